@@ -49,7 +49,7 @@ fn main() {
             .map(|i| plan.nodes[i].path.rsplit('/').next().unwrap().to_owned())
             .unwrap_or_default();
         println!(
-            "t {:5.2} q {:?} mis {:5.1} clear {:?} grip {:7.3} {:7.3} {:7.3} goal {:7.3} {:7.3} {:7.3} gap {:.4} heights {:?} {leaf}",
+            "t {:5.2} q {:?} mis {:5.1} clear {:?} grip {:7.3} {:7.3} {:7.3} goal {:7.3} {:7.3} {:7.3} gap {:.4} objects {:?} {leaf}",
             tr.t_s[k],
             tr.q[k]
                 .iter()
@@ -64,9 +64,9 @@ fn main() {
             tr.goal[k][1],
             tr.goal[k][2],
             tr.gap[k],
-            tr.heights
+            tr.objects
                 .iter()
-                .map(|h| (h[k] * 1000.0).round() / 1000.0)
+                .map(|h| h[k].map(|x| (x * 1000.0).round() / 1000.0))
                 .collect::<Vec<_>>()
         );
     }

@@ -96,16 +96,17 @@ pub fn plot_episode(
             );
         }
         let (lo, hi) = tr
-            .heights
+            .objects
             .iter()
             .flatten()
+            .map(|p| p[2])
             .filter(|x| x.is_finite())
-            .fold((f64::MAX, f64::MIN), |(a, b), x| (a.min(*x), b.max(*x)));
+            .fold((f64::MAX, f64::MIN), |(a, b), x| (a.min(x), b.max(x)));
         let mut ch = c.build_cartesian_2d(0.0..t_end, (lo - 0.01)..(hi + 0.01))?;
         if text {
             ch.configure_mesh().x_desc("t, s").draw()?;
         }
-        for (k, hs) in tr.heights.iter().enumerate() {
+        for (k, ps) in tr.objects.iter().enumerate() {
             let col = if tr.names[k] == "cubeA" {
                 RED
             } else if tr.names[k] == "cubeB" {
@@ -114,7 +115,7 @@ pub fn plot_episode(
                 BLACK
             };
             ch.draw_series(LineSeries::new(
-                tr.t_s.iter().copied().zip(hs.iter().copied()),
+                tr.t_s.iter().copied().zip(ps.iter().map(|p| p[2])),
                 col.stroke_width(2),
             ))?;
         }

@@ -79,6 +79,9 @@ impl World {
         integration.contact_softness.natural_frequency = params.contact_frequency_hz as f32;
         integration.contact_softness.damping_ratio = params.contact_damping_ratio as f32;
         integration.num_solver_iterations = params.solver_iterations;
+        // Recycling keeps a pair's contact points until the pair has moved 5 cm, far more than
+        // a gripper's clearance: a stale pad–cube contact 18 mm apart pushed a cube away.
+        integration.contact_recycling = false;
         World {
             params: params.clone(),
             gravity: vec(&Vector3::from(params.gravity)),

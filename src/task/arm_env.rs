@@ -53,9 +53,9 @@ pub struct Trace {
     pub goal: Vec<[f64; 3]>,
     /// Finger gap between the pads, m.
     pub gap: Vec<f64>,
-    /// Height of each named object's centre, in name order.
-    pub heights: Vec<Vec<f64>>,
-    /// Names of the objects in `heights`.
+    /// Each named object's centre, in name order.
+    pub objects: Vec<Vec<[f64; 3]>>,
+    /// Names of the objects in `objects`.
     pub names: Vec<String>,
     /// How far the fingers are from closing square to cubeA, degrees.
     pub misalign_deg: Vec<f64>,
@@ -135,13 +135,91 @@ impl ArmEnv {
         Some(if d > quarter / 2.0 { d - quarter } else { d })
     }
 
-    /// Turns the gripper about the vertical so its fingers close across a face of the named
-    /// object (the nearest of its four face directions). Does nothing for an unknown object.
+    /// Turns the gripper about the vertical so its fingers close across a pair of faces of the
+    /// named object. Of the four wrist yaws that do (two face pairs, each reachable turning either
+    /// way), it takes the smallest turn that keeps the last wrist joint 0.3 rad inside its
+    /// limits, preferring the face pair whose open fingers stay 1.5 cm clear of other objects
+    /// (a neighbour along the closing axis gets knocked). Does nothing for an unknown object.
     pub fn align_fingers_with(&mut self, name: &str) {
-        if let Some(d) = self.face_yaw_error(name, &self.osc.goal_rotation()) {
-            let yaw = self.osc.yaw() + d;
+        use std::f64::consts::{FRAC_PI_2, PI};
+        let Some(d) = self.face_yaw_error(name, &self.osc.goal_rotation()) else {
+            return;
+        };
+        let s = self.world.robot_state(self.robot);
+        let poses = self.model.forward(&self.base, &s.q);
+        let tool = self.model.frame_pose(&poses, self.osc.tool());
+        let goal_axis = self.osc.goal_rotation() * self.closing_axis_in_tool();
+        let axis = tool.rotation * self.closing_axis_in_tool();
+        let goal_yaw = goal_axis.y.atan2(goal_axis.x);
+        // How far the tool lags its yaw goal now.
+        let lag = {
+            let l = (goal_yaw - axis.y.atan2(axis.x)).rem_euclid(2.0 * PI);
+            if l > PI { l - 2.0 * PI } else { l }
+        };
+        // The wrist joint that turns the tool about the vertical, and which way.
+        let wrist = self.osc.tool().body.filter(|&b| b < s.q.len());
+        let wrist_limits = wrist.map(|b| {
+            let j = &self.model.bodies[b];
+            let up = (poses.bodies[b].rotation * j.axis).z;
+            (b, j.limits.lower + 0.3, j.limits.upper - 0.3, up)
+        });
+        let other = if d < 0.0 {
+            d + FRAC_PI_2
+        } else {
+            d - FRAC_PI_2
+        };
+        let (room_d, room_o) = (
+            self.finger_room(name, goal_yaw + d),
+            self.finger_room(name, goal_yaw + other),
+        );
+        let mut best: Option<((bool, bool, f64), f64)> = None;
+        for (base, room, rival) in [(d, room_d, room_o), (other, room_o, room_d)] {
+            for turn in [base, base + PI, base - PI] {
+                let feasible = wrist_limits.is_none_or(|(b, lo, hi, up)| {
+                    let q = s.q[b] + (turn + lag) / up;
+                    up.abs() > 0.5 && (lo..=hi).contains(&q)
+                });
+                let roomy = room >= 0.015 || room >= rival;
+                let key = (feasible, roomy, -turn.abs());
+                if best.is_none_or(|(k, _)| key > k) {
+                    best = Some((key, turn));
+                }
+            }
+        }
+        if let Some((_, turn)) = best {
+            let yaw = self.osc.yaw() + turn;
             self.osc.set_yaw(yaw);
         }
+    }
+
+    /// The horizontal distance (m) from the open fingers, closing along `axis_yaw` around the
+    /// named object's centre, to the footprint of every other object.
+    fn finger_room(&self, name: &str, axis_yaw: f64) -> f64 {
+        let Some(c) = self.object_position(name) else {
+            return f64::INFINITY;
+        };
+        let (s, co) = axis_yaw.sin_cos();
+        // Each open finger spans 32–46 mm from the centre along the axis and is 10 mm wide.
+        const FINGER_HALF_WIDTH: f64 = 0.005;
+        let mut room = f64::INFINITY;
+        for (other, id) in &self.objects {
+            if other == name {
+                continue;
+            }
+            let p = self.world.object_pose(*id);
+            let h = self.sizes[other];
+            let inv = p.rotation.inverse();
+            for side in [-1.0, 1.0] {
+                for r in [0.032, 0.039, 0.0455] {
+                    let f = Vector3::new(c.x + side * r * co, c.y + side * r * s, p.translation.z);
+                    let l = inv * (f - p.translation.vector);
+                    let dx = (l.x.abs() - h[0]).max(0.0);
+                    let dy = (l.y.abs() - h[1]).max(0.0);
+                    room = room.min((dx * dx + dy * dy).sqrt() - FINGER_HALF_WIDTH);
+                }
+            }
+        }
+        room
     }
 
     /// How far (rad) the fingers now are from closing across a face of the named object.
@@ -289,7 +367,7 @@ impl ArmEnv {
     pub fn record_trace(&mut self) {
         let names = self.object_names();
         self.trace = Some(Trace {
-            heights: vec![Vec::new(); names.len()],
+            objects: vec![Vec::new(); names.len()],
             names,
             ..Trace::default()
         });
@@ -327,9 +405,12 @@ impl ArmEnv {
             .as_ref()
             .map(|tr| tr.names.clone())
             .unwrap_or_default();
-        let hs: Vec<f64> = names
+        let hs: Vec<[f64; 3]> = names
             .iter()
-            .map(|n| self.object_position(n).map_or(f64::NAN, |p| p.z))
+            .map(|n| {
+                self.object_position(n)
+                    .map_or([f64::NAN; 3], |p| [p.x, p.y, p.z])
+            })
             .collect();
         if let Some(tr) = self.trace.as_mut() {
             tr.t_s.push(t);
@@ -339,7 +420,7 @@ impl ArmEnv {
             tr.misalign_deg.push(mis);
             tr.clearance.push(clear);
             tr.q.push(self.world.robot_state(self.robot).q);
-            for (h, v) in tr.heights.iter_mut().zip(hs) {
+            for (h, v) in tr.objects.iter_mut().zip(hs) {
                 h.push(v);
             }
         }
