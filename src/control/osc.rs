@@ -27,6 +27,10 @@ pub struct OscGains {
     /// Damping ε of the task-space inertia's inverse near singularities, in units of
     /// (J M⁻¹ Jᵀ) eigenvalues (1/kg or 1/(kg m²)); well below the smallest of a healthy pose (~0.2). Default 0 (a plain inverse; 0.02 measured no better on stacking).
     pub singularity_damping: f64,
+    /// Fastest turn of the orientation goal toward a new yaw, rad/s. Default 1.5: a goal
+    /// turned 40° at once saturated the 9 N m wrist joints and let the forearm roll the wrist
+    /// into its singularity.
+    pub max_yaw_rate: f64,
 }
 
 impl Default for OscGains {
@@ -39,6 +43,7 @@ impl Default for OscGains {
             max_step_m: 0.05,
             torque_limits: vec![80.0, 80.0, 40.0, 40.0, 9.0, 9.0, 9.0],
             singularity_damping: 0.0,
+            max_yaw_rate: 1.5,
         }
     }
 }
@@ -68,8 +73,12 @@ pub struct Osc {
     goal_position: Vector3<f64>,
     /// The tool orientation at start; the goal is this turned about world z by `yaw`.
     start_rotation: UnitQuaternion<f64>,
+    /// Yaw asked for, and the yaw the goal has turned to so far (at `max_yaw_rate`).
     yaw: f64,
+    yaw_now: f64,
     goal_rotation: UnitQuaternion<f64>,
+    /// The orientation goal on its way to `goal_rotation`.
+    rotation_now: UnitQuaternion<f64>,
     posture: Vec<f64>,
 }
 
@@ -112,7 +121,9 @@ impl Osc {
             goal_position: pose.translation.vector,
             start_rotation: pose.rotation,
             yaw: 0.0,
+            yaw_now: 0.0,
             goal_rotation: pose.rotation,
+            rotation_now: pose.rotation,
             gains,
         })
     }
@@ -145,7 +156,8 @@ impl Osc {
         self.goal_position = from + Vector3::from(c) * self.gains.max_step_m;
     }
 
-    /// Turns the orientation goal to the start orientation rotated by `yaw` (rad) about world z.
+    /// Turns the orientation goal toward the start orientation rotated by `yaw` (rad) about
+    /// world z, at most `max_yaw_rate` as [`Osc::advance`] is called.
     pub fn set_yaw(&mut self, yaw: f64) {
         if yaw.is_finite() {
             self.yaw = yaw;
@@ -154,12 +166,20 @@ impl Osc {
         }
     }
 
-    /// The yaw of the orientation goal from the start orientation, rad.
+    /// Moves the turning orientation goal `dt_s` seconds on toward the yaw asked for.
+    pub fn advance(&mut self, dt_s: f64) {
+        let step = self.gains.max_yaw_rate * dt_s;
+        self.yaw_now += (self.yaw - self.yaw_now).clamp(-step, step);
+        self.rotation_now =
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), self.yaw_now) * self.start_rotation;
+    }
+
+    /// The yaw asked for, from the start orientation, rad.
     pub fn yaw(&self) -> f64 {
         self.yaw
     }
 
-    /// The orientation goal.
+    /// The orientation asked for (the goal turns toward it at `max_yaw_rate`).
     pub fn goal_rotation(&self) -> UnitQuaternion<f64> {
         self.goal_rotation
     }
@@ -203,7 +223,7 @@ impl Osc {
         let kd = 2.0 * g.kp.sqrt() * g.damping_ratio;
         let kd_w = 2.0 * g.kp_orientation.sqrt() * g.damping_ratio;
         let e = self.goal_position - x;
-        let e_rot = (self.goal_rotation * pose.rotation.inverse()).scaled_axis();
+        let e_rot = (self.rotation_now * pose.rotation.inverse()).scaled_axis();
         let acc_v = e * g.kp - Vector3::new(v[0], v[1], v[2]) * kd;
         let acc_w = e_rot * g.kp_orientation - Vector3::new(w[0], w[1], w[2]) * kd_w;
         // The full 6 × 6 task-space inertia: robosuite inverts the position and orientation

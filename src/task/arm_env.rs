@@ -342,6 +342,7 @@ impl ArmEnv {
             0
         };
         for _ in 0..self.substeps {
+            self.osc.advance(self.world.dt_s());
             let s = self.world.robot_state(self.robot);
             let poses = self.model.forward(&self.base, &s.q);
             // One Newton–Euler pass serves the OSC and the fingers' compensation.
