@@ -7,6 +7,7 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use crate::run::Episode;
+use crate::task::{HockeyConfig, HockeyTrace};
 
 const FONTS: [&str; 2] = [
     "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
@@ -137,51 +138,201 @@ pub fn plot_episode(
             BLACK.stroke_width(2),
         ))?;
 
-        // Which leaf ran.
-        let mut leaves: Vec<usize> = e.active_leaf.iter().flatten().copied().collect();
-        leaves.sort_unstable();
-        leaves.dedup();
-        let mut c = ChartBuilder::on(&panels[3]);
-        c.margin(12)
-            .x_label_area_size(if text { 30 } else { 0 })
-            .y_label_area_size(if text { 150 } else { 0 });
-        if text {
-            c.caption("leaf running", ("sans-serif", 18));
-        }
-        let rows = leaves.len().max(1) as f64;
-        let mut ch = c.build_cartesian_2d(0.0..t_end, 0.0..rows)?;
-        if text {
-            let names: Vec<String> = leaves
-                .iter()
-                .map(|i| leaf_names.get(*i).cloned().unwrap_or_default())
-                .collect();
-            ch.configure_mesh()
-                .y_labels(leaves.len() + 1)
-                .y_label_formatter(&|y| names.get(y.floor() as usize).cloned().unwrap_or_default())
-                .x_desc("t, s")
-                .draw()?;
-        }
-        let dt = tr.t_s.get(1).map_or(0.05, |t1| t1 - tr.t_s[0]);
-        for (k, leaf) in e.active_leaf.iter().enumerate() {
-            if let Some(row) = leaf.and_then(|l| leaves.iter().position(|x| *x == l)) {
-                let t = tr.t_s.get(k).copied().unwrap_or(0.0);
-                ch.draw_series(std::iter::once(Rectangle::new(
-                    [(t, row as f64 + 0.15), (t + dt, row as f64 + 0.85)],
-                    Palette99::pick(row).filled(),
-                )))?;
-            }
-        }
+        leaf_timeline(&panels[3], e, &tr.t_s, leaf_names, text)?;
         root.present()?;
     }
+    write_png(&buf, w, h, dir, e.index)
+}
+
+type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
+
+/// A timeline of the leaf running at each control period, one row a leaf.
+fn leaf_timeline<T>(
+    area: &Area<'_>,
+    e: &Episode<T>,
+    t_s: &[f64],
+    leaf_names: &[String],
+    text: bool,
+) -> DrawResult<()> {
+    let t_end = t_s.last().copied().unwrap_or(1.0).max(1e-3);
+    let mut leaves: Vec<usize> = e.active_leaf.iter().flatten().copied().collect();
+    leaves.sort_unstable();
+    leaves.dedup();
+    let mut c = ChartBuilder::on(area);
+    c.margin(12)
+        .x_label_area_size(if text { 30 } else { 0 })
+        .y_label_area_size(if text { 150 } else { 0 });
+    if text {
+        c.caption("leaf running", ("sans-serif", 18));
+    }
+    let rows = leaves.len().max(1) as f64;
+    let mut ch = c.build_cartesian_2d(0.0..t_end, 0.0..rows)?;
+    if text {
+        let names: Vec<String> = leaves
+            .iter()
+            .map(|i| leaf_names.get(*i).cloned().unwrap_or_default())
+            .collect();
+        ch.configure_mesh()
+            .y_labels(leaves.len() + 1)
+            .y_label_formatter(&|y| names.get(y.floor() as usize).cloned().unwrap_or_default())
+            .x_desc("t, s")
+            .draw()?;
+    }
+    let dt = t_s.get(1).map_or(0.05, |t1| t1 - t_s[0]);
+    for (k, leaf) in e.active_leaf.iter().enumerate() {
+        if let Some(row) = leaf.and_then(|l| leaves.iter().position(|x| *x == l)) {
+            let t = t_s.get(k).copied().unwrap_or(0.0);
+            ch.draw_series(std::iter::once(Rectangle::new(
+                [(t, row as f64 + 0.15), (t + dt, row as f64 + 0.85)],
+                Palette99::pick(row).filled(),
+            )))?;
+        }
+    }
+    Ok(())
+}
+
+/// Encodes an RGB buffer as `dir/episode_<index>.png`, written whole (temp file and rename).
+fn write_png(
+    buf: &[u8],
+    w: u32,
+    h: u32,
+    dir: &Path,
+    index: usize,
+) -> DrawResult<std::path::PathBuf> {
     let mut png_bytes = Vec::new();
     {
         let mut enc = png::Encoder::new(&mut png_bytes, w, h);
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
-        enc.write_header()?.write_image_data(&buf)?;
+        enc.write_header()?.write_image_data(buf)?;
     }
     std::fs::create_dir_all(dir)?;
-    let path = dir.join(format!("episode_{}.png", e.index));
+    let path = dir.join(format!("episode_{index}.png"));
     crate::io::write_atomic(&path, &png_bytes)?;
     Ok(path)
+}
+
+/// Draws an air-hockey episode into `dir/episode_<i>.png`: the puck's and the mallet's paths
+/// on the table (with the commanded mallet reference), joint positions and velocities against
+/// their limits (dashed: the challenge's 95 %), and the leaf timeline.
+pub fn plot_hockey(
+    e: &Episode<HockeyTrace>,
+    config: &HockeyConfig,
+    leaf_names: &[String],
+    dir: &Path,
+) -> DrawResult<std::path::PathBuf> {
+    let tr = e.trace.as_ref().ok_or("the episode kept no trace")?;
+    let text = register_font();
+    let (w, h) = (1400u32, 1000u32);
+    let mut buf = vec![0u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let panels = root.split_evenly((2, 2));
+        let t_end = tr.t_s.last().copied().unwrap_or(1.0).max(1e-3);
+        let (lx, ly) = (config.table_size[0] / 2.0, config.table_size[1] / 2.0);
+
+        // The table from above.
+        let mut c = ChartBuilder::on(&panels[0]);
+        c.margin(12)
+            .x_label_area_size(if text { 30 } else { 0 })
+            .y_label_area_size(if text { 40 } else { 0 });
+        if text {
+            c.caption(
+                "table: puck (blue), mallet (red), reference (pink)",
+                ("sans-serif", 18),
+            );
+        }
+        let mut ch = c.build_cartesian_2d(-(lx + 0.05)..(lx + 0.05), -(ly + 0.05)..(ly + 0.05))?;
+        if text {
+            ch.configure_mesh().x_desc("x, m").y_desc("y, m").draw()?;
+        }
+        let g = config.goal_width / 2.0;
+        let outline = vec![(-lx, g), (-lx, ly), (lx, ly), (lx, g), (lx + 0.0, g)];
+        ch.draw_series(LineSeries::new(outline, BLACK.stroke_width(3)))?;
+        ch.draw_series(LineSeries::new(
+            vec![(-lx, -g), (-lx, -ly), (lx, -ly), (lx, -g)],
+            BLACK.stroke_width(3),
+        ))?;
+        ch.draw_series(LineSeries::new(vec![(0.0, -ly), (0.0, ly)], BLACK.mix(0.3)))?;
+        for x in [-lx, lx] {
+            ch.draw_series(LineSeries::new(
+                vec![(x, -g), (x, g)],
+                GREEN.stroke_width(5),
+            ))?;
+        }
+        ch.draw_series(LineSeries::new(
+            tr.mallet_ref.iter().map(|p| (p[0], p[1])),
+            RGBColor(255, 150, 190).stroke_width(1),
+        ))?;
+        ch.draw_series(LineSeries::new(
+            tr.mallet.iter().map(|p| (p[0], p[1])),
+            RED.stroke_width(2),
+        ))?;
+        ch.draw_series(LineSeries::new(
+            tr.puck.iter().map(|p| (p[0], p[1])),
+            BLUE.stroke_width(2),
+        ))?;
+        if let (Some(p), Some(m)) = (tr.puck.first(), tr.mallet.first()) {
+            ch.draw_series([
+                Circle::new((p[0], p[1]), 5, BLUE.filled()),
+                Circle::new((m[0], m[1]), 5, RED.filled()),
+            ])?;
+        }
+
+        // Joint positions and velocities against their limits.
+        let colors = [RED, GREEN, BLUE];
+        for (panel, (title, series, limits)) in [
+            (
+                "joint positions, rad (limits solid, 95 % dashed)",
+                &tr.q,
+                tr.q_limit,
+            ),
+            (
+                "joint velocities, rad/s (limits solid, 95 % dashed)",
+                &tr.qd,
+                tr.qd_limit,
+            ),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let top = limits.iter().copied().fold(0.0, f64::max) * 1.05;
+            let mut c = ChartBuilder::on(&panels[1 + panel]);
+            c.margin(12)
+                .x_label_area_size(if text { 30 } else { 0 })
+                .y_label_area_size(if text { 50 } else { 0 });
+            if text {
+                c.caption(title, ("sans-serif", 18));
+            }
+            let mut ch = c.build_cartesian_2d(0.0..t_end, -top..top)?;
+            if text {
+                ch.configure_mesh().x_desc("t, s").draw()?;
+            }
+            for i in 0..3 {
+                for sign in [-1.0, 1.0] {
+                    ch.draw_series(LineSeries::new(
+                        vec![(0.0, sign * limits[i]), (t_end, sign * limits[i])],
+                        colors[i].mix(0.5),
+                    ))?;
+                    ch.draw_series(DashedLineSeries::new(
+                        vec![
+                            (0.0, sign * 0.95 * limits[i]),
+                            (t_end, sign * 0.95 * limits[i]),
+                        ],
+                        6,
+                        4,
+                        colors[i].mix(0.5).into(),
+                    ))?;
+                }
+                ch.draw_series(LineSeries::new(
+                    tr.t_s.iter().copied().zip(series.iter().map(|q| q[i])),
+                    colors[i].stroke_width(2),
+                ))?;
+            }
+        }
+        leaf_timeline(&panels[3], e, &tr.t_s, leaf_names, text)?;
+        root.present()?;
+    }
+    write_png(&buf, w, h, dir, e.index)
 }

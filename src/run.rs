@@ -5,9 +5,13 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
+use crate::bt::{Context, Tree};
 use crate::bt::{NodeClass, OutcomeCounter, Plan, Registry, Status, TickRecorder};
 use crate::robot::Model;
-use crate::task::{ArmEnv, StackConfig, StackGoal, Trace};
+use crate::task::{
+    ArmEnv, HockeyConfig, HockeyEnv, HockeyTrace, ServeOutcome, StackConfig, StackGoal, Trace,
+    VIOLATION_KINDS,
+};
 
 /// The seed of episode `i` of a run with seed `seed` (SplitMix64 of both), so episode `i` can
 /// be rerun alone.
@@ -28,9 +32,9 @@ pub struct Keep {
     pub ticks: bool,
 }
 
-/// How one episode ended.
+/// How one episode ended; `T` is the task's plot trace.
 #[derive(Clone, Debug)]
-pub struct Episode {
+pub struct Episode<T = Trace> {
     /// Index in the run.
     pub index: usize,
     /// The episode's own seed.
@@ -49,8 +53,12 @@ pub struct Episode {
     pub goal_detail: String,
     /// Final pose (x, y, z) of every object, by name.
     pub final_positions: Vec<(String, [f64; 3])>,
+    /// Constraint kinds violated in the episode (air hockey; empty for stacking).
+    pub violations: Vec<&'static str>,
+    /// How each served puck ended (air hockey), e.g. `scored`.
+    pub serves: Vec<ServeOutcome>,
     /// Trace, if kept.
-    pub trace: Option<Trace>,
+    pub trace: Option<T>,
     /// Tick log, if kept.
     pub tick_log: Option<TickRecorder>,
     /// Which leaf was running at each control period (pre-order index of the deepest running
@@ -81,6 +89,78 @@ impl crate::bt::Observer for Watch {
     }
 }
 
+/// A tree being ticked in a scene, with what is kept of it.
+struct Ticking<E: 'static> {
+    tree: Tree<E>,
+    leaves: Vec<usize>,
+    active: Vec<Option<usize>>,
+    keep: Keep,
+}
+
+impl<E: Context + 'static> Ticking<E> {
+    fn new(plan: &Plan, registry: &Registry<E>, keep: Keep) -> Result<Self, String> {
+        let mut tree = plan.build(registry).map_err(|e| e.to_string())?;
+        let n = tree.len();
+        tree.set_observer(Box::new(Watch {
+            counter: OutcomeCounter::new(n),
+            log: keep.ticks.then(TickRecorder::default),
+        }));
+        let leaves = (0..n)
+            .filter(|&i| {
+                matches!(
+                    plan.nodes[i].class,
+                    NodeClass::Action | NodeClass::Condition
+                )
+            })
+            .collect();
+        Ok(Ticking {
+            tree,
+            leaves,
+            active: Vec::new(),
+            keep,
+        })
+    }
+
+    fn tick(&mut self, env: &mut E) -> Status {
+        let s = self.tree.tick(env);
+        if self.keep.trace {
+            self.active.push(deepest_running(&self.tree, &self.leaves));
+        }
+        s
+    }
+
+    /// A control period with no leaf running.
+    fn idle(&mut self) {
+        if self.keep.trace {
+            self.active.push(None);
+        }
+    }
+
+    /// Halts a still running tree and returns per-leaf outcomes, the tick log and the active
+    /// leaf of each control period.
+    fn finish(
+        mut self,
+        env: &mut E,
+        status: Status,
+    ) -> (
+        Vec<(usize, [u32; 3])>,
+        Option<TickRecorder>,
+        Vec<Option<usize>>,
+    ) {
+        if status == Status::Running {
+            self.tree.halt(env);
+        }
+        let watch: Box<dyn std::any::Any> = self.tree.take_observer().expect("observer set above");
+        let watch = watch.downcast::<Watch>().expect("the observer is a Watch");
+        let outcomes = self
+            .leaves
+            .iter()
+            .map(|&i| (i, watch.counter.counts[i]))
+            .collect();
+        (outcomes, watch.log, self.active)
+    }
+}
+
 /// Runs one stacking episode: the scene of `seed`, a fresh tree, ticked at the control rate
 /// until the root finishes or the horizon; a stacked cube must then stay put for 0.5 s.
 pub fn stack_episode(
@@ -93,34 +173,14 @@ pub fn stack_episode(
     keep: Keep,
 ) -> Result<Episode, String> {
     let mut env = config.build(model, seed).map_err(|e| e.to_string())?;
-    let mut tree = plan.build(registry).map_err(|e| e.to_string())?;
-    let n = tree.len();
-    tree.set_observer(Box::new(Watch {
-        counter: OutcomeCounter::new(n),
-        log: keep.ticks.then(TickRecorder::default),
-    }));
+    let mut ticking = Ticking::new(plan, registry, keep)?;
     if keep.trace {
         env.record_trace();
     }
-    let leaves: Vec<usize> = (0..n)
-        .filter(|&i| {
-            matches!(
-                plan.nodes[i].class,
-                NodeClass::Action | NodeClass::Condition
-            )
-        })
-        .collect();
-    let mut active = Vec::new();
     let mut status = Status::Running;
     while status == Status::Running && env.ticks() < config.horizon {
-        status = tree.tick(&mut env);
-        if keep.trace {
-            active.push(deepest_running(&tree, &leaves));
-        }
+        status = ticking.tick(&mut env);
         env.step();
-    }
-    if status == Status::Running {
-        tree.halt(&mut env);
     }
     let mut success = status == Status::Success && config.goal_met(&env);
     if success && config.goal == StackGoal::Stack {
@@ -132,14 +192,11 @@ pub fn stack_episode(
         let settle = (0.5 / env.control_dt_s()).round() as u64;
         for _ in 0..settle {
             env.step();
-            if keep.trace {
-                active.push(None);
-            }
+            ticking.idle();
             success &= config.goal_met(&env);
         }
     }
-    let watch: Box<dyn std::any::Any> = tree.take_observer().expect("observer set above");
-    let watch = watch.downcast::<Watch>().expect("the observer is a Watch");
+    let (leaf_outcomes, tick_log, active_leaf) = ticking.finish(&mut env, status);
     let goal_detail = format!(
         "on_top={} holding={} touching={}",
         env.on_top("cubeA", "cubeB"),
@@ -158,19 +215,79 @@ pub fn stack_episode(
         status,
         ticks: env.ticks(),
         sim_s: env.now(),
-        leaf_outcomes: leaves
-            .iter()
-            .map(|&i| (i, watch.counter.counts[i]))
-            .collect(),
+        leaf_outcomes,
         goal_detail,
         final_positions,
+        violations: Vec::new(),
+        serves: Vec::new(),
         trace: env.trace().cloned(),
-        tick_log: watch.log,
-        active_leaf: active,
+        tick_log,
+        active_leaf,
     })
 }
 
-fn deepest_running(tree: &crate::bt::Tree<ArmEnv>, leaves: &[usize]) -> Option<usize> {
+/// Runs one air-hockey episode: the scene of `seed`, a fresh tree ticked at the control rate
+/// while the task lasts (the challenge's absorbing states, or every serve played). A tree that
+/// finishes early leaves the arm holding its last command until the task ends.
+pub fn hockey_episode(
+    plan: &Plan,
+    registry: &Registry<HockeyEnv>,
+    config: &HockeyConfig,
+    model: Arc<Model>,
+    index: usize,
+    seed: u64,
+    keep: Keep,
+) -> Result<Episode<HockeyTrace>, String> {
+    let mut env = config.build(model, seed).map_err(|e| e.to_string())?;
+    let mut ticking = Ticking::new(plan, registry, keep)?;
+    if keep.trace {
+        env.record_trace();
+    }
+    let mut status = Status::Running;
+    while !env.ended() {
+        if status == Status::Running {
+            status = ticking.tick(&mut env);
+        } else {
+            ticking.idle();
+        }
+        env.step();
+    }
+    let (leaf_outcomes, tick_log, active_leaf) = ticking.finish(&mut env, status);
+    let p = env.puck_position();
+    let v = env.puck_velocity();
+    let goal_detail = format!(
+        "puck=({:.3}, {:.3}) v=({:.2}, {:.2}) serves={:?}",
+        p.x,
+        p.y,
+        v.x,
+        v.y,
+        env.outcomes()
+    );
+    let violations = VIOLATION_KINDS
+        .iter()
+        .zip(env.violations())
+        .filter(|(_, v)| *v)
+        .map(|(k, _)| *k)
+        .collect();
+    Ok(Episode {
+        index,
+        seed,
+        success: env.success(),
+        status,
+        ticks: env.ticks(),
+        sim_s: env.now(),
+        leaf_outcomes,
+        goal_detail,
+        final_positions: vec![("puck".into(), [p.x, p.y, 0.0])],
+        violations,
+        serves: env.outcomes().to_vec(),
+        trace: env.trace().cloned(),
+        tick_log,
+        active_leaf,
+    })
+}
+
+fn deepest_running<E>(tree: &Tree<E>, leaves: &[usize]) -> Option<usize> {
     leaves
         .iter()
         .rev()
@@ -178,8 +295,42 @@ fn deepest_running(tree: &crate::bt::Tree<ArmEnv>, leaves: &[usize]) -> Option<u
         .find(|&i| tree.state(i) == crate::bt::NodeState::Running)
 }
 
-/// Runs episodes `0..episodes` on `threads` threads; `progress` is called after each. Results
-/// come back in index order and do not depend on the thread count.
+/// Runs `run(i)` for episodes `0..episodes` on `threads` threads; `progress` is called after
+/// each. Results come back in index order and do not depend on the thread count.
+pub fn in_parallel<T: Send>(
+    episodes: usize,
+    threads: usize,
+    run: &(dyn Fn(usize) -> Result<T, String> + Sync),
+    progress: &(dyn Fn(&T) + Sync),
+) -> Result<Vec<T>, String> {
+    let next = AtomicUsize::new(0);
+    let results: Mutex<Vec<(usize, Result<T, String>)>> = Mutex::new(Vec::with_capacity(episodes));
+    std::thread::scope(|s| {
+        for _ in 0..threads.max(1) {
+            s.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    if i >= episodes {
+                        break;
+                    }
+                    let r = run(i);
+                    if let Ok(e) = &r {
+                        progress(e);
+                    }
+                    results
+                        .lock()
+                        .expect("no thread panics holding the lock")
+                        .push((i, r));
+                }
+            });
+        }
+    });
+    let mut all = results.into_inner().expect("threads joined");
+    all.sort_by_key(|(i, _)| *i);
+    all.into_iter().map(|(_, r)| r).collect()
+}
+
+/// Runs stacking episodes `0..episodes` of a run seeded `seed` on `threads` threads.
 pub fn stack_episodes(
     plan: &Plan,
     registry: &Registry<ArmEnv>,
@@ -190,41 +341,49 @@ pub fn stack_episodes(
     threads: usize,
     progress: &(dyn Fn(&Episode) + Sync),
 ) -> Result<Vec<Episode>, String> {
-    let next = AtomicUsize::new(0);
-    let results: Mutex<Vec<Result<Episode, String>>> = Mutex::new(Vec::with_capacity(episodes));
-    std::thread::scope(|s| {
-        for _ in 0..threads.max(1) {
-            s.spawn(|| {
-                loop {
-                    let i = next.fetch_add(1, Ordering::Relaxed);
-                    if i >= episodes {
-                        break;
-                    }
-                    let r = stack_episode(
-                        plan,
-                        registry,
-                        config,
-                        model.clone(),
-                        i,
-                        episode_seed(seed, i),
-                        Keep::default(),
-                    );
-                    if let Ok(e) = &r {
-                        progress(e);
-                    }
-                    results
-                        .lock()
-                        .expect("no thread panics holding the lock")
-                        .push(r);
-                }
-            });
-        }
-    });
-    let mut all = results
-        .into_inner()
-        .expect("threads joined")
-        .into_iter()
-        .collect::<Result<Vec<_>, _>>()?;
-    all.sort_by_key(|e| e.index);
-    Ok(all)
+    in_parallel(
+        episodes,
+        threads,
+        &|i| {
+            stack_episode(
+                plan,
+                registry,
+                config,
+                model.clone(),
+                i,
+                episode_seed(seed, i),
+                Keep::default(),
+            )
+        },
+        progress,
+    )
+}
+
+/// Runs air-hockey episodes `0..episodes` of a run seeded `seed` on `threads` threads.
+pub fn hockey_episodes(
+    plan: &Plan,
+    registry: &Registry<HockeyEnv>,
+    config: &HockeyConfig,
+    model: Arc<Model>,
+    seed: u64,
+    episodes: usize,
+    threads: usize,
+    progress: &(dyn Fn(&Episode<HockeyTrace>) + Sync),
+) -> Result<Vec<Episode<HockeyTrace>>, String> {
+    in_parallel(
+        episodes,
+        threads,
+        &|i| {
+            hockey_episode(
+                plan,
+                registry,
+                config,
+                model.clone(),
+                i,
+                episode_seed(seed, i),
+                Keep::default(),
+            )
+        },
+        progress,
+    )
 }

@@ -13,8 +13,10 @@ use clap::{Parser, Subcommand, ValueEnum};
 use arbor::bt::export::{XmlFlavor, btcpp_xml, dot, show};
 use arbor::bt::{Direction, LoadErrors, Loader, ManualClock, Plan, Registry, Status};
 use arbor::io::write_atomic;
-use arbor::run::{Episode, Keep, episode_seed, stack_episode, stack_episodes};
-use arbor::task::{ArmEnv, StackConfig};
+use arbor::run::{
+    Episode, Keep, episode_seed, hockey_episode, hockey_episodes, stack_episode, stack_episodes,
+};
+use arbor::task::{ArmEnv, HockeyConfig, HockeyEnv, StackConfig};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -131,6 +133,7 @@ impl std::error::Error for Reported {}
 enum Reg {
     Clock(Registry<ManualClock>),
     Arm(Registry<ArmEnv>),
+    Hockey(Registry<HockeyEnv>),
 }
 
 /// Evaluates `$e` with `$r` bound to whichever registry `$reg` holds.
@@ -139,6 +142,7 @@ macro_rules! with_reg {
         match $reg {
             Reg::Clock($r) => $e,
             Reg::Arm($r) => $e,
+            Reg::Hockey($r) => $e,
         }
     };
 }
@@ -147,7 +151,8 @@ fn registry_for(task: Option<&str>) -> Result<Reg> {
     match task {
         None | Some("none") => Ok(Reg::Clock(Registry::new())),
         Some("stack") => Ok(Reg::Arm(arbor::skills::arm_registry())),
-        Some(t) => bail!("task `{t}` has no world in this build (available: none, stack)"),
+        Some("hockey") => Ok(Reg::Hockey(arbor::skills::hockey_registry())),
+        Some(t) => bail!("task `{t}` has no world in this build (available: none, stack, hockey)"),
     }
 }
 
@@ -191,6 +196,14 @@ fn plan(file: &Path) -> Result<(Plan, Reg)> {
     }
 }
 
+fn hockey_config(plan: &Plan) -> Result<HockeyConfig> {
+    match &plan.world {
+        Some(w) => serde_yaml::from_value(w.clone())
+            .map_err(|e| anyhow::anyhow!("{}: `world:` {e}", plan.file.display())),
+        None => Ok(HockeyConfig::default()),
+    }
+}
+
 fn world_config(plan: &Plan) -> Result<StackConfig> {
     let cfg: StackConfig = match &plan.world {
         Some(w) => serde_yaml::from_value(w.clone())
@@ -216,8 +229,13 @@ fn validate(files: &[PathBuf], json: bool) -> Result<bool> {
             })
             .and_then(|reg| with_reg!(&reg, r => Loader::new(r).load(f).map(|(p, _)| p)))
             .and_then(|p| {
-                if p.task.as_deref() == Some("stack") {
-                    world_config(&p).map_err(|e| {
+                let checked = match p.task.as_deref() {
+                    Some("stack") => world_config(&p).map(|_| ()),
+                    Some("hockey") => hockey_config(&p).map(|_| ()),
+                    _ => Ok(()),
+                };
+                {
+                    checked.map_err(|e| {
                         LoadErrors(vec![arbor::bt::LoadError {
                             location: arbor::bt::Location::file(f.clone().into()),
                             node_path: None,
@@ -408,13 +426,7 @@ fn run_stack(
             .map_err(anyhow::Error::msg)?,
         ],
         None => {
-            let bar = indicatif::ProgressBar::new(args.episodes as u64);
-            bar.set_style(
-                indicatif::ProgressStyle::with_template(
-                    "{bar:40} {pos}/{len} episodes, {msg} [{elapsed_precise} < {eta}]",
-                )
-                .expect("template"),
-            );
+            let bar = progress_bar(args.episodes);
             let ok = std::sync::atomic::AtomicUsize::new(0);
             let eps = stack_episodes(
                 plan,
@@ -424,16 +436,7 @@ fn run_stack(
                 args.seed,
                 args.episodes,
                 threads,
-                &|e| {
-                    if e.success {
-                        ok.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                    }
-                    bar.set_message(format!(
-                        "{} succeeded",
-                        ok.load(std::sync::atomic::Ordering::Relaxed)
-                    ));
-                    bar.inc(1);
-                },
+                &|e| tick_bar(&bar, &ok, e.success),
             )
             .map_err(anyhow::Error::msg)?;
             bar.finish_and_clear();
@@ -464,30 +467,29 @@ fn run_stack(
             write_tick_logs(args, plan, reg, rec, &paths)?;
         }
         if let Some(dir) = &args.plot {
-            // Label leaves by their last three path segments: `pick/sequence[1]/descend`.
-            let names: Vec<String> = plan
-                .nodes
-                .iter()
-                .map(|n| {
-                    n.path
-                        .rsplit('/')
-                        .take(3)
-                        .collect::<Vec<_>>()
-                        .into_iter()
-                        .rev()
-                        .collect::<Vec<_>>()
-                        .join("/")
-                })
-                .collect();
+            let names = leaf_labels(plan);
             let path = arbor::plot::plot_episode(&e, &names, dir)
                 .map_err(|err| anyhow::anyhow!("cannot plot into {}: {err}", dir.display()))?;
             println!("plot: {}", path.display());
         }
     }
+    report(args, file, plan, &episodes, threads, wall_s)
+}
+
+/// Prints a run's table (and writes its JSON): success overall and per subtask (leaf), the
+/// mean simulated episode, wall time and, for air hockey, constraint violations and serves.
+fn report<T>(
+    args: &RunArgs,
+    file: &Path,
+    plan: &Plan,
+    episodes: &[Episode<T>],
+    threads: usize,
+    wall_s: f64,
+) -> Result<bool> {
     let n = episodes.len();
     let successes = episodes.iter().filter(|e| e.success).count();
     let mut subtasks: BTreeMap<usize, [u64; 2]> = BTreeMap::new();
-    for e in &episodes {
+    for e in episodes {
         for (node, [s, f, h]) in &e.leaf_outcomes {
             let entry = subtasks.entry(*node).or_default();
             entry[0] += (*s + *f + *h) as u64;
@@ -514,6 +516,41 @@ fn run_stack(
         n as f64 / wall_s,
         ticks as f64 / wall_s
     );
+    let hockey = plan.task.as_deref() == Some("hockey");
+    let violations: BTreeMap<&str, usize> = arbor::task::VIOLATION_KINDS
+        .iter()
+        .map(|k| {
+            (
+                *k,
+                episodes.iter().filter(|e| e.violations.contains(k)).count(),
+            )
+        })
+        .collect();
+    let mut serves: BTreeMap<&str, usize> = ["scored", "conceded", "stopped", "other"]
+        .into_iter()
+        .map(|k| (k, 0))
+        .collect();
+    for o in episodes.iter().flat_map(|e| &e.serves) {
+        *serves.entry(serve_name(*o)).or_default() += 1;
+    }
+    if hockey {
+        println!(
+            "constraint violations (episodes): {}",
+            violations
+                .iter()
+                .map(|(k, n)| format!("{k} {n}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        println!(
+            "serves: {}",
+            serves
+                .iter()
+                .map(|(k, n)| format!("{k} {n}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
     if let Some(p) = &args.json {
         let subs: serde_json::Map<String, serde_json::Value> = subtasks
             .iter()
@@ -529,6 +566,11 @@ fn run_stack(
             "success_rate": successes as f64 / n.max(1) as f64, "subtasks": subs, "sim_s": mean_sim, "wall_s": wall_s,
             "failed_episodes": episodes.iter().filter(|e| !e.success).map(|e| e.index).collect::<Vec<_>>(),
         });
+        let mut report = report;
+        if hockey {
+            report["violations"] = serde_json::json!(violations);
+            report["serves"] = serde_json::json!(serves);
+        }
         output(
             Some(p),
             &format!("{}\n", serde_json::to_string_pretty(&report)?),
@@ -537,12 +579,142 @@ fn run_stack(
     Ok(successes == n)
 }
 
+fn serve_name(o: arbor::task::ServeOutcome) -> &'static str {
+    use arbor::task::ServeOutcome::*;
+    match o {
+        Scored => "scored",
+        Conceded => "conceded",
+        Stopped => "stopped",
+        Other => "other",
+    }
+}
+
+/// Runs seeded episodes of an air-hockey tree and reports success, violations and serves.
+fn run_hockey(
+    args: &RunArgs,
+    file: &Path,
+    plan: &Plan,
+    reg: &Reg,
+    registry: &Registry<HockeyEnv>,
+) -> Result<bool> {
+    let config = hockey_config(plan)?;
+    let model = config
+        .load_model(Path::new("."))
+        .context("loading the robot")?;
+    let threads = args
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let t0 = std::time::Instant::now();
+    let keep_ticks = args.tick_log.is_some() || args.btlog.is_some();
+    let episodes = match args.episode {
+        Some(i) => vec![
+            hockey_episode(
+                plan,
+                registry,
+                &config,
+                model.clone(),
+                i,
+                episode_seed(args.seed, i),
+                Keep::default(),
+            )
+            .map_err(anyhow::Error::msg)?,
+        ],
+        None => {
+            let bar = progress_bar(args.episodes);
+            let ok = std::sync::atomic::AtomicUsize::new(0);
+            let eps = hockey_episodes(
+                plan,
+                registry,
+                &config,
+                model.clone(),
+                args.seed,
+                args.episodes,
+                threads,
+                &|e| {
+                    tick_bar(&bar, &ok, e.success);
+                },
+            )
+            .map_err(anyhow::Error::msg)?;
+            bar.finish_and_clear();
+            eps
+        }
+    };
+    let wall_s = t0.elapsed().as_secs_f64();
+    if keep_ticks || args.plot.is_some() {
+        let first = episodes.first().map_or(0, |e| e.index);
+        let keep = Keep {
+            trace: args.plot.is_some(),
+            ticks: keep_ticks,
+        };
+        let e = hockey_episode(
+            plan,
+            registry,
+            &config,
+            model.clone(),
+            first,
+            episode_seed(args.seed, first),
+            keep,
+        )
+        .map_err(anyhow::Error::msg)?;
+        if let Some(rec) = &e.tick_log {
+            let paths: Vec<String> = plan.nodes.iter().map(|n| n.path.clone()).collect();
+            write_tick_logs(args, plan, reg, rec, &paths)?;
+        }
+        if let Some(dir) = &args.plot {
+            let path = arbor::plot::plot_hockey(&e, &config, &leaf_labels(plan), dir)
+                .map_err(|err| anyhow::anyhow!("cannot plot into {}: {err}", dir.display()))?;
+            println!("plot: {}", path.display());
+        }
+    }
+    report(args, file, plan, &episodes, threads, wall_s)
+}
+
+fn progress_bar(n: usize) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(n as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} episodes, {msg} [{elapsed_precise} < {eta}]",
+        )
+        .expect("template"),
+    );
+    bar
+}
+
+fn tick_bar(bar: &indicatif::ProgressBar, ok: &std::sync::atomic::AtomicUsize, success: bool) {
+    if success {
+        ok.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    }
+    bar.set_message(format!(
+        "{} succeeded",
+        ok.load(std::sync::atomic::Ordering::Relaxed)
+    ));
+    bar.inc(1);
+}
+
+/// Leaves labelled by their last three path segments: `pick/sequence[1]/descend`.
+fn leaf_labels(plan: &Plan) -> Vec<String> {
+    plan.nodes
+        .iter()
+        .map(|n| {
+            n.path
+                .rsplit('/')
+                .take(3)
+                .collect::<Vec<_>>()
+                .into_iter()
+                .rev()
+                .collect::<Vec<_>>()
+                .join("/")
+        })
+        .collect()
+}
+
 fn run(args: &RunArgs) -> Result<bool> {
     let file = args.tree.as_deref().expect("clap requires a tree");
     let (plan, reg) = plan(file)?;
     match &reg {
         Reg::Clock(r) => run_clock(args, file, &plan, &reg, r),
         Reg::Arm(r) => run_stack(args, file, &plan, &reg, r),
+        Reg::Hockey(r) => run_hockey(args, file, &plan, &reg, r),
     }
 }
 

@@ -4,9 +4,11 @@
 
 mod gripper;
 mod osc;
+mod pd;
 
 pub use gripper::{Gripper, GripperGains};
 pub use osc::{Osc, OscGains};
+pub use pd::{JointPd, PdGains};
 
 /// Why a controller cannot be built for a model.
 #[derive(Debug, thiserror::Error)]

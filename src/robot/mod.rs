@@ -5,11 +5,13 @@
 
 mod dynamics;
 mod error;
+mod ik;
 mod kinematics;
 mod model;
 mod urdf;
 
 pub use error::UrdfError;
+pub use ik::{IkSolution, PositionIk};
 pub use kinematics::Poses;
 pub use model::{Body, Frame, JointKind, JointLimits, Model, Shape, ShapeKind};
 pub use urdf::{load_urdf, parse_urdf};

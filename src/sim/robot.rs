@@ -50,6 +50,7 @@ fn collider(kind: &ShapeKind) -> ColliderBuilder {
         ShapeKind::Capsule { radius, length } => {
             ColliderBuilder::capsule_z(length as f32 / 2.0, radius as f32)
         }
+        // URDF cylinders stand along z, Rapier's along y.
         ShapeKind::Cylinder { radius, length } => {
             ColliderBuilder::cylinder(length as f32 / 2.0, radius as f32)
         }
@@ -113,8 +114,15 @@ impl SimRobot {
                     // Zero density: the body's mass properties come from the URDF alone.
                     // A robot's links never collide with each other (their URDF shapes overlap at
                     // the joints); they collide with everything else.
+                    let upright = match s.kind {
+                        ShapeKind::Cylinder { .. } => UnitQuaternion::from_axis_angle(
+                            &Vector3::x_axis(),
+                            std::f64::consts::FRAC_PI_2,
+                        ),
+                        _ => UnitQuaternion::identity(),
+                    };
                     let c = collider(&s.kind)
-                        .position(pose(&s.pose))
+                        .position(pose(&(s.pose * upright)))
                         .density(0.0)
                         .friction(friction as f32)
                         .restitution(0.0)
@@ -242,6 +250,22 @@ impl World {
             s.qd.push(v[r.dofs[i]] as f64);
         }
         s
+    }
+
+    /// Gives every collision shape of the robot restitution `e` (combined with the larger of
+    /// the two in a contact), e.g. an air-hockey mallet's.
+    pub fn set_robot_restitution(&mut self, id: RobotId, e: f64) {
+        let handles: Vec<ColliderHandle> = self.robots[id.0]
+            .colliders
+            .iter()
+            .flatten()
+            .copied()
+            .collect();
+        for h in handles {
+            let c = &mut self.colliders[h];
+            c.set_restitution(e as f32);
+            c.set_restitution_combine_rule(CoefficientCombineRule::Max);
+        }
     }
 
     /// The robot's model.

@@ -50,6 +50,8 @@ pub struct RobotId(pub(crate) usize);
 pub(crate) struct Object {
     pub(crate) body: RigidBodyHandle,
     pub(crate) collider: ColliderHandle,
+    /// Exponential decay rates (1/s) of x, y and yaw velocity, for a puck on an air table.
+    pub(crate) planar_damping: Option<[f64; 3]>,
 }
 
 /// A Rapier world stepped at a fixed dt.
@@ -135,8 +137,94 @@ impl World {
         let collider = self
             .colliders
             .insert_with_parent(c.build(), body, &mut self.bodies);
-        self.objects.push(Object { body, collider });
+        self.objects.push(Object {
+            body,
+            collider,
+            planar_damping: None,
+        });
         ObjectId(self.objects.len() - 1)
+    }
+
+    /// A fixed, frictionless box (a rim of an air-hockey table) with restitution `restitution`.
+    /// Robots pass through it (the challenge excludes the arm from the rims).
+    pub fn add_rim(&mut self, at: &Isometry3<f64>, half: [f64; 3], restitution: f64) -> ObjectId {
+        let body = self
+            .bodies
+            .insert(RigidBodyBuilder::fixed().pose(pose(at)).build());
+        let c = ColliderBuilder::cuboid(half[0] as f32, half[1] as f32, half[2] as f32)
+            .friction(0.0)
+            .restitution(restitution as f32)
+            .collision_groups(InteractionGroups::new(
+                Group::GROUP_3,
+                Group::ALL.difference(Group::GROUP_2 | Group::GROUP_3),
+                InteractionTestMode::And,
+            ));
+        let collider = self
+            .colliders
+            .insert_with_parent(c.build(), body, &mut self.bodies);
+        self.objects.push(Object {
+            body,
+            collider,
+            planar_damping: None,
+        });
+        ObjectId(self.objects.len() - 1)
+    }
+
+    /// A puck: a frictionless cylinder (axis z) of `radius`, `half_height` and `mass` sliding in
+    /// the plane of its centre `at`, with no table contact (an air table), its x, y and yaw
+    /// velocities decaying at `damping` (1/s). Its restitution is combined with the larger of
+    /// the two (Rapier's `Max` rule), so a rim's and a mallet's own values apply.
+    pub fn add_puck(
+        &mut self,
+        at: &Vector3<f64>,
+        radius: f64,
+        half_height: f64,
+        mass: f64,
+        restitution: f64,
+        damping: [f64; 3],
+    ) -> ObjectId {
+        let rb = RigidBodyBuilder::dynamic()
+            .translation(vec(at))
+            .enabled_translations(true, true, false)
+            .enabled_rotations(false, false, true)
+            .gravity_scale(0.0)
+            .can_sleep(false)
+            .build();
+        let body = self.bodies.insert(rb);
+        // Rapier's cylinders stand along y; the puck's stands along z.
+        let c = ColliderBuilder::cylinder(half_height as f32, radius as f32)
+            .rotation(rapier3d::glamx::Vec3::new(
+                std::f32::consts::FRAC_PI_2,
+                0.0,
+                0.0,
+            ))
+            .mass(mass as f32)
+            .friction(0.0)
+            .restitution(restitution as f32)
+            .restitution_combine_rule(CoefficientCombineRule::Max);
+        let collider = self
+            .colliders
+            .insert_with_parent(c.build(), body, &mut self.bodies);
+        self.objects.push(Object {
+            body,
+            collider,
+            planar_damping: Some(damping),
+        });
+        ObjectId(self.objects.len() - 1)
+    }
+
+    /// Moves an object to `position` with velocities `linvel` and `angvel` (world frame).
+    pub fn set_object_state(
+        &mut self,
+        id: ObjectId,
+        position: &Vector3<f64>,
+        linvel: &Vector3<f64>,
+        angvel: &Vector3<f64>,
+    ) {
+        let rb = &mut self.bodies[self.objects[id.0].body];
+        rb.set_translation(vec(position), true);
+        rb.set_linvel(vec(linvel), true);
+        rb.set_angvel(vec(angvel), true);
     }
 
     /// A fixed box (e.g. a table) with half extents `half` (m).
@@ -223,6 +311,22 @@ impl World {
             &(),
         );
         self.steps += 1;
+        let dt = self.params.dt_s;
+        for o in &self.objects {
+            if let Some([cx, cy, cw]) = o.planar_damping {
+                let rb = &mut self.bodies[o.body];
+                let v = rb.linvel();
+                let w = rb.angvel();
+                let v = rapier3d::glamx::Vec3::new(
+                    v.x * (-cx * dt).exp() as f32,
+                    v.y * (-cy * dt).exp() as f32,
+                    v.z,
+                );
+                let w = rapier3d::glamx::Vec3::new(w.x, w.y, w.z * (-cw * dt).exp() as f32);
+                rb.set_linvel(v, false);
+                rb.set_angvel(w, false);
+            }
+        }
     }
 
     /// True if the two colliders are within 1 mm of each other.

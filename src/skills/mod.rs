@@ -5,7 +5,10 @@
 
 mod conditions;
 mod gripper;
+mod hockey;
 mod motion;
+
+pub use hockey::{hockey_registry, register_hockey};
 
 use crate::bt::{Registry, RegistryError};
 use crate::task::ArmEnv;

@@ -2,10 +2,14 @@
 //! steps one control period. Knows nothing of trees beyond being a [`crate::bt::Context`].
 
 mod arm_env;
+mod hockey;
+mod puck;
 mod stack;
 
 pub use arm_env::Trace;
 pub use arm_env::{ArmCommand, ArmEnv};
+pub use hockey::{HockeyConfig, HockeyEnv, HockeyTask, HockeyTrace, ServeOutcome, VIOLATION_KINDS};
+pub use puck::{PuckModel, PuckState};
 pub use stack::{StackConfig, StackGoal, StackStart};
 
 /// Why a scene cannot be built.
@@ -25,4 +29,7 @@ pub enum TaskError {
         /// What is wrong.
         message: String,
     },
+    /// The robot does not fit the scene.
+    #[error("{0}")]
+    Config(String),
 }

@@ -1,0 +1,524 @@
+//! Air-hockey leaves: `hit`, `defend`, `ready` and the conditions `puck_in_own_half`,
+//! `puck_approaching`, `puck_slow`. Each plans a mallet path on the table from the reference
+//! last commanded (so leaves hand over without a jump), re-plans from the observed puck every
+//! tick, and commands the point of its path one control period ahead through the scene's IK.
+//!
+//! | leaf | Success | Failure | Running |
+//! | --- | --- | --- | --- |
+//! | hit | the puck leaves the strike moving toward the opponent's end | the strike ended and the puck did not | approaching, striking |
+//! | defend | the puck is slow (< 0.1 m/s) in the own half | the puck escaped into the opponent's half | waiting, catching |
+//! | ready | the mallet is home and still | — | moving |
+//! | puck_in_own_half | puck centre x < 0 | otherwise | — |
+//! | puck_approaching | puck moving toward the own goal faster than `speed` | otherwise | — |
+//! | puck_slow | puck slower than `speed` | otherwise | — |
+
+use std::sync::Arc;
+
+use nalgebra::Vector2;
+
+use crate::bt::{Input, KindSpec, Leaf, LeafContext, Registry, RegistryError, Status};
+use crate::task::{HockeyEnv, PuckState};
+
+type V2 = Vector2<f64>;
+
+/// A cubic Hermite segment of the mallet path between two times.
+#[derive(Clone, Copy, Debug)]
+struct Segment {
+    t0: f64,
+    t1: f64,
+    p0: V2,
+    v0: V2,
+    p1: V2,
+    v1: V2,
+}
+
+impl Segment {
+    fn sample(&self, t: f64) -> (V2, V2) {
+        let h = (self.t1 - self.t0).max(1e-9);
+        let s = ((t - self.t0) / h).clamp(0.0, 1.0);
+        let (s2, s3) = (s * s, s * s * s);
+        let p = self.p0 * (2.0 * s3 - 3.0 * s2 + 1.0)
+            + self.v0 * h * (s3 - 2.0 * s2 + s)
+            + self.p1 * (-2.0 * s3 + 3.0 * s2)
+            + self.v1 * h * (s3 - s2);
+        let v = (self.p0 * (6.0 * s2 - 6.0 * s)
+            + self.v0 * h * (3.0 * s2 - 4.0 * s + 1.0)
+            + self.p1 * (-6.0 * s2 + 6.0 * s)
+            + self.v1 * h * (3.0 * s2 - 2.0 * s))
+            / h;
+        (p, v)
+    }
+}
+
+/// A mallet path: segments in time order; before the first and after the last it holds.
+#[derive(Clone, Debug, Default)]
+struct Path {
+    segments: Vec<Segment>,
+}
+
+impl Path {
+    fn sample(&self, t: f64) -> Option<(V2, V2)> {
+        let first = self.segments.first()?;
+        if t <= first.t0 {
+            return Some(first.sample(first.t0));
+        }
+        for s in &self.segments {
+            if t <= s.t1 {
+                return Some(s.sample(t));
+            }
+        }
+        let last = self.segments.last()?;
+        Some((last.p1, V2::zeros()))
+    }
+
+    fn end(&self) -> f64 {
+        self.segments.last().map_or(0.0, |s| s.t1)
+    }
+
+    fn push(&mut self, t0: f64, t1: f64, p0: V2, v0: V2, p1: V2, v1: V2) {
+        self.segments.push(Segment {
+            t0,
+            t1,
+            p0,
+            v0,
+            p1,
+            v1,
+        });
+    }
+}
+
+/// Cruise speed of repositioning moves, m/s, and the time a move of `d` metres from `v0` takes.
+const CRUISE: f64 = 0.9;
+fn move_time(d: f64, v0: f64) -> f64 {
+    (1.8 * d / CRUISE + 0.4 * v0).max(0.2)
+}
+
+/// A move from the current reference to `to` at rest, starting now.
+fn move_to(env: &HockeyEnv, to: V2) -> Path {
+    let (p, v) = env.mallet_reference();
+    let now = env.now();
+    let mut path = Path::default();
+    let t = move_time((to - p).norm(), v.norm());
+    path.push(now, now + t, p, v, to, V2::zeros());
+    path
+}
+
+/// Commands the path's point one control period ahead.
+fn follow(env: &mut HockeyEnv, path: &Path) {
+    let t = env.now() + env.control_dt_s();
+    if let Some((p, v)) = path.sample(t) {
+        env.command_mallet(p, v);
+    }
+}
+
+fn inside(env: &HockeyEnv, p: &V2, margin: f64) -> bool {
+    let ([x_min, x_max], y_max) = env.workspace();
+    p.x >= x_min + margin && p.x <= x_max - margin && p.y.abs() <= y_max - margin
+}
+
+/// Distance from `c` to the segment a–b.
+fn segment_distance(a: &V2, b: &V2, c: &V2) -> f64 {
+    let ab = b - a;
+    let s = ((c - a).dot(&ab) / ab.norm_squared().max(1e-12)).clamp(0.0, 1.0);
+    (a + ab * s - c).norm()
+}
+
+// ---------------------------------------------------------------- hit
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum HitPhase {
+    Approach,
+    Strike,
+}
+
+struct Hit {
+    speed: Input<f64>,
+    path: Path,
+    /// Where the puck was when the strike was planned, and when the strike ends.
+    planned_at: V2,
+    contact_t: f64,
+    phase: HitPhase,
+}
+
+impl Hit {
+    /// Plans a strike through the puck toward the opponent's goal (directly, or banked off a
+    /// side rim when the direct line has no room behind the puck). None: no strike fits.
+    fn plan(&mut self, env: &HockeyEnv, v_max: f64) -> Option<()> {
+        let p = env.puck_position();
+        let c = env.config();
+        let (lx, ly) = (c.table_size[0] / 2.0, c.table_size[1] / 2.0);
+        let bank = 2.0 * (ly - c.puck_radius);
+        let r = env.contact_distance();
+        let base = V2::new(c.robot_base[0], c.robot_base[1]);
+        let reach = 1.36;
+        let (now_p, _) = env.mallet_reference();
+        for aim in [V2::new(lx, 0.0), V2::new(lx, bank), V2::new(lx, -bank)] {
+            let u = (aim - p).normalize();
+            for back in [0.22, 0.18, 0.14, 0.11, 0.08] {
+                let s0 = p - u * (r + back);
+                if !inside(env, &s0, 0.0) {
+                    continue;
+                }
+                // Stop after the contact within reach and the workspace.
+                let contact = p - u * r;
+                let Some(follow) = [0.14, 0.10, 0.07, 0.05].into_iter().find(|f| {
+                    let e = contact + u * *f;
+                    inside(env, &e, 0.0) && (e - base).norm() < reach
+                }) else {
+                    continue;
+                };
+                // Constant acceleration over `back` to the strike speed, ≤ 4 m/s².
+                let v = v_max.min((2.0 * 4.0 * back).sqrt());
+                let now = env.now();
+                let (ref_p, ref_v) = env.mallet_reference();
+                let mut path = Path::default();
+                // Go round behind the puck if the straight move would brush it.
+                let via = s0 - u * 0.12;
+                let t_a = if segment_distance(&now_p, &s0, &p) < r + 0.03 && inside(env, &via, 0.0)
+                {
+                    let t1 = now + move_time((via - ref_p).norm(), ref_v.norm());
+                    path.push(now, t1, ref_p, ref_v, via, V2::zeros());
+                    let t2 = t1 + move_time(0.12, 0.0);
+                    path.push(t1, t2, via, V2::zeros(), s0, V2::zeros());
+                    t2
+                } else {
+                    let t1 = now + move_time((s0 - ref_p).norm(), ref_v.norm());
+                    path.push(now, t1, ref_p, ref_v, s0, V2::zeros());
+                    t1
+                };
+                let t_s = t_a + 0.08;
+                path.push(t_a, t_s, s0, V2::zeros(), s0, V2::zeros());
+                let t_c = t_s + 2.0 * back / v;
+                path.push(t_s, t_c, s0, V2::zeros(), contact, u * v);
+                let t_e = t_c + 2.0 * follow / v;
+                path.push(t_c, t_e, contact, u * v, contact + u * follow, V2::zeros());
+                self.path = path;
+                self.planned_at = p;
+                self.contact_t = t_c;
+                self.phase = HitPhase::Approach;
+                return Some(());
+            }
+        }
+        None
+    }
+}
+
+impl Leaf<HockeyEnv> for Hit {
+    fn on_start(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
+        let Ok(v) = self.speed.get(cx.bb) else {
+            return Status::Failure;
+        };
+        if self.plan(cx.ctx, v).is_none() {
+            return Status::Failure;
+        }
+        self.on_running(cx)
+    }
+
+    fn on_running(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
+        let env = &mut *cx.ctx;
+        let now = env.now();
+        let p = env.puck_position();
+        let pv = env.puck_velocity();
+        if self.phase == HitPhase::Approach {
+            if now >= self.contact_t - 0.25 {
+                self.phase = HitPhase::Strike;
+            } else if (p - self.planned_at).norm() > 0.005 {
+                // The puck moved before the strike: aim again from where it is.
+                let Ok(v) = self.speed.get(cx.bb) else {
+                    return Status::Failure;
+                };
+                if self.plan(env, v).is_none() {
+                    return Status::Failure;
+                }
+            }
+        }
+        if self.phase == HitPhase::Strike && now > self.contact_t && pv.x > 0.2 {
+            return Status::Success;
+        }
+        if now > self.path.end() {
+            return Status::Failure;
+        }
+        follow(env, &self.path);
+        Status::Running
+    }
+}
+
+// ---------------------------------------------------------------- defend
+
+struct Defend {
+    /// Catch line: the puck is met near this x (m), between `x_min` and `x_max`.
+    x_catch: Input<f64>,
+    path: Path,
+    /// The catch being executed: predicted contact time and point.
+    contact: Option<(f64, V2)>,
+}
+
+/// Where and when the mallet meets the predicted puck, and how it moves then.
+struct Catch {
+    t: f64,
+    puck: PuckState,
+    /// Mallet centre at contact and its velocity.
+    at: V2,
+    vel: V2,
+}
+
+impl Defend {
+    /// Picks the first predicted puck state, from the catch line back toward the own goal,
+    /// that the mallet can reach in time and that lies inside the workspace.
+    fn choose(&self, env: &HockeyEnv, x_catch: f64) -> Option<Catch> {
+        let now = env.now();
+        let p = env.puck_position();
+        let v = env.puck_velocity();
+        let path = env.puck_model().predict(p, v, 0.002, 3.0);
+        let r = env.contact_distance();
+        let e = env.config().mallet_restitution;
+        let (ref_p, ref_v) = env.mallet_reference();
+        let mut best: Option<Catch> = None;
+        for s in path.iter().filter(|s| s.p.x <= x_catch && s.p.x >= -0.70) {
+            let speed = s.v.norm();
+            if speed < 0.05 {
+                break;
+            }
+            let d = s.v / speed;
+            // Moving with the puck at e/(1+e) of its speed stops it: (1+e)·u_m − e·u_p = 0.
+            let vel = d * (speed * e / (1.0 + e));
+            let at = s.p + d * r;
+            let lead = 0.12;
+            let start = at - vel * lead;
+            if !inside(env, &at, 0.0)
+                || !inside(env, &start, 0.0)
+                || !inside(env, &(at + vel * 0.25), -0.02)
+            {
+                continue;
+            }
+            let need = move_time((start - ref_p).norm(), ref_v.norm());
+            if s.t - lead >= need {
+                best = Some(Catch {
+                    t: now + s.t,
+                    puck: *s,
+                    at,
+                    vel,
+                });
+                break;
+            }
+        }
+        best
+    }
+
+    fn plan(&mut self, env: &HockeyEnv, c: &Catch) {
+        let now = env.now();
+        let (ref_p, ref_v) = env.mallet_reference();
+        let lead = 0.12;
+        let t_start = c.t - lead;
+        let start = c.at - c.vel * lead;
+        let mut path = Path::default();
+        if t_start > now {
+            path.push(now, t_start, ref_p, ref_v, start, c.vel);
+        }
+        // Through the contact at the catching speed, then to rest over 0.25 s.
+        let t_after = c.t + 0.06;
+        let after = c.at + c.vel * 0.06;
+        path.push(
+            t_start.max(now),
+            t_after,
+            if t_start > now { start } else { ref_p },
+            if t_start > now { c.vel } else { ref_v },
+            after,
+            c.vel,
+        );
+        let stop = after + c.vel * 0.125;
+        path.push(t_after, t_after + 0.25, after, c.vel, stop, V2::zeros());
+        self.path = path;
+        self.contact = Some((c.t, c.puck.p));
+    }
+}
+
+impl Leaf<HockeyEnv> for Defend {
+    fn on_start(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
+        self.contact = None;
+        self.path = Path::default();
+        self.on_running(cx)
+    }
+
+    fn on_running(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
+        let Ok(x_catch) = self.x_catch.get(cx.bb) else {
+            return Status::Failure;
+        };
+        let env = &mut *cx.ctx;
+        let now = env.now();
+        let p = env.puck_position();
+        let v = env.puck_velocity();
+        if v.norm() < 0.1 && p.x < 0.0 {
+            return Status::Success;
+        }
+        if p.x > 0.0 && v.x > 0.0 {
+            return Status::Failure;
+        }
+        // Re-plan until the catch begins; during it, only if the puck's predicted contact
+        // point has moved (it was deflected, or the earlier prediction was off).
+        let committed = self
+            .contact
+            .is_some_and(|(t, _)| now >= t - 0.14 && now <= t + 0.3);
+        if !committed {
+            match self.choose(env, x_catch) {
+                Some(c) => self.plan(env, &c),
+                None if self.path.segments.is_empty() || now > self.path.end() => {
+                    // Nothing catchable: stand on the puck's line in front of the goal.
+                    let y = p.y.clamp(-0.12, 0.12);
+                    self.path = move_to(env, V2::new(-0.85, y));
+                    self.contact = None;
+                }
+                None => {}
+            }
+        }
+        follow(env, &self.path);
+        Status::Running
+    }
+}
+
+// ---------------------------------------------------------------- ready
+
+struct Ready {
+    path: Path,
+}
+
+impl Leaf<HockeyEnv> for Ready {
+    fn on_start(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
+        let home = cx.ctx.home();
+        self.path = move_to(cx.ctx, home);
+        self.on_running(cx)
+    }
+
+    fn on_running(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
+        let env = &mut *cx.ctx;
+        follow(env, &self.path);
+        let home = env.home();
+        if env.now() > self.path.end()
+            && (env.mallet_position() - home).norm() < 0.01
+            && env.mallet_velocity().norm() < 0.05
+        {
+            Status::Success
+        } else {
+            Status::Running
+        }
+    }
+}
+
+// ---------------------------------------------------------------- conditions
+
+struct InOwnHalf;
+impl Leaf<HockeyEnv> for InOwnHalf {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
+        Status::from_bool(cx.ctx.puck_in_play() && cx.ctx.puck_position().x < 0.0)
+    }
+}
+
+struct Approaching(Input<f64>);
+impl Leaf<HockeyEnv> for Approaching {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
+        let s = self.0.get(cx.bb).unwrap_or(f64::INFINITY);
+        Status::from_bool(cx.ctx.puck_in_play() && cx.ctx.puck_velocity().x < -s)
+    }
+}
+
+struct Slow(Input<f64>);
+impl Leaf<HockeyEnv> for Slow {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
+        let s = self.0.get(cx.bb).unwrap_or(0.0);
+        Status::from_bool(cx.ctx.puck_in_play() && cx.ctx.puck_velocity().norm() < s)
+    }
+}
+
+/// Registers the air-hockey leaves.
+pub fn register_hockey(r: &mut Registry<HockeyEnv>) -> Result<(), RegistryError> {
+    r.register(
+        KindSpec::action("hit", "strikes the puck into the opponent's goal, banking off a side rim if the direct line has no room")
+            .input_or::<f64>("speed", 1.2, "largest mallet speed at contact, m/s"),
+        Arc::new(|a| {
+            Ok(Box::new(Hit {
+                speed: a.input("speed")?,
+                path: Path::default(),
+                planned_at: V2::zeros(),
+                contact_t: 0.0,
+                phase: HitPhase::Approach,
+            }))
+        }),
+    )?;
+    r.register(
+        KindSpec::action(
+            "defend",
+            "meets the incoming puck on its predicted path and moves with it to take its speed out",
+        )
+        .input_or::<f64>("x_catch", -0.35, "the puck is met at or behind this x, m"),
+        Arc::new(|a| {
+            Ok(Box::new(Defend {
+                x_catch: a.input("x_catch")?,
+                path: Path::default(),
+                contact: None,
+            }))
+        }),
+    )?;
+    r.register(
+        KindSpec::action(
+            "ready",
+            "returns the mallet to its home point and waits there",
+        ),
+        Arc::new(|_| {
+            Ok(Box::new(Ready {
+                path: Path::default(),
+            }))
+        }),
+    )?;
+    r.register(
+        KindSpec::condition(
+            "puck_in_own_half",
+            "succeeds while a puck in play is in the robot's half",
+        ),
+        Arc::new(|_| Ok(Box::new(InOwnHalf))),
+    )?;
+    r.register(
+        KindSpec::condition(
+            "puck_approaching",
+            "succeeds while the puck moves toward the robot's goal faster than `speed`",
+        )
+        .input_or::<f64>("speed", 0.1, "m/s"),
+        Arc::new(|a| Ok(Box::new(Approaching(a.input("speed")?)))),
+    )?;
+    r.register(
+        KindSpec::condition(
+            "puck_slow",
+            "succeeds while the puck is slower than `speed`",
+        )
+        .input_or::<f64>("speed", 0.3, "m/s"),
+        Arc::new(|a| Ok(Box::new(Slow(a.input("speed")?)))),
+    )?;
+    Ok(())
+}
+
+/// A registry with the built-in nodes and every air-hockey leaf.
+pub fn hockey_registry() -> Registry<HockeyEnv> {
+    let mut r = Registry::new();
+    register_hockey(&mut r).expect("hockey leaves have distinct names");
+    r
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hermite_meets_its_ends() {
+        let s = Segment {
+            t0: 1.0,
+            t1: 1.5,
+            p0: V2::new(0.0, 0.0),
+            v0: V2::new(1.0, 0.0),
+            p1: V2::new(0.3, 0.2),
+            v1: V2::new(0.0, -1.0),
+        };
+        let (p, v) = s.sample(1.0);
+        assert!((p - s.p0).norm() < 1e-12 && (v - s.v0).norm() < 1e-12);
+        let (p, v) = s.sample(1.5);
+        assert!((p - s.p1).norm() < 1e-12 && (v - s.v1).norm() < 1e-12);
+    }
+}

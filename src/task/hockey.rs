@@ -1,0 +1,686 @@
+//! The air-hockey scene of seed 002 (the Air Hockey Challenge's 3-DoF task): the table with its
+//! rims and goals, a puck sliding on air, and the planar arm holding a mallet under the
+//! challenge's joint control chain. Tasks `hit` (a resting puck into the opponent's goal),
+//! `defend` (stop an incoming puck in the own half) and `play` (a server sends pucks from the
+//! defend distribution, one after another). Constraint violations are counted as the challenge
+//! counts them. Numbers from `shared/reference/air-hockey.md`; world frame = table frame.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use nalgebra::{Isometry3, Vector2, Vector3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::TaskError;
+use super::puck::PuckModel;
+use crate::bt::Context;
+use crate::control::{JointPd, PdGains};
+use crate::robot::{Frame, Model, PositionIk};
+use crate::sim::{ObjectId, RobotId, SimParams, World};
+
+/// Which air-hockey task an episode is.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HockeyTask {
+    /// A puck at rest in the own half; success: it ends in the opponent's goal.
+    #[default]
+    Hit,
+    /// A puck coming toward the own goal; success: it ends stopped in the own half.
+    Defend,
+    /// `serves` pucks from the defend distribution, one after another.
+    Play,
+}
+
+/// The air-hockey scene's parameters. Defaults are the reference's.
+#[derive(Clone, Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct HockeyConfig {
+    /// The task. Default `hit`.
+    pub task: HockeyTask,
+    /// Pucks served in a `play` episode. Default 5.
+    pub serves: usize,
+    /// Robot description. Default `robots/planar_3dof.urdf`.
+    pub robot: String,
+    /// Base position, m. Default (−1.51, 0, −0.1).
+    pub robot_base: [f64; 3],
+    /// Start joints, rad. Default [−1.1557, 1.3002, 1.4428] (the mallet at (−0.86, 0)).
+    pub q0: [f64; 3],
+    /// The mallet frame. Default `mallet`.
+    pub mallet_frame: String,
+    /// Mallet radius, m. Default 0.04815.
+    pub mallet_radius: f64,
+    /// Playing area, m. Default 1.948 × 1.038.
+    pub table_size: [f64; 2],
+    /// Goal width, m. Default 0.25.
+    pub goal_width: f64,
+    /// Rim thickness, m. Default 0.045.
+    pub rim_thickness: f64,
+    /// Puck radius, m. Default 0.03165.
+    pub puck_radius: f64,
+    /// Puck mass, kg. Default 0.01.
+    pub puck_mass: f64,
+    /// Decay of the puck's x, y and spin velocity, 1/s. Default [0.2125, 0.2562, 0.4].
+    pub puck_damping: [f64; 3],
+    /// Rim restitution. Default 0.79.
+    pub rim_restitution: f64,
+    /// Mallet–puck restitution. Default 0.43 (the challenge's MuJoCo contact, measured).
+    pub mallet_restitution: f64,
+    /// Control rate, Hz. Default 50.
+    pub control_hz: f64,
+    /// Longest episode (per serve in `play`), control periods. Default 500.
+    pub horizon: u64,
+    /// Physics; the step defaults to 1 ms here.
+    pub sim: SimParams,
+    /// Joint controller.
+    pub pd: PdGains,
+    /// Hit start: puck x range and largest |y|, m. Default [−0.7, −0.2] and 0.39105.
+    pub hit_x: [f64; 2],
+    /// Largest |y| of a hit start, m.
+    pub hit_y: f64,
+    /// Defend start: puck x range, m. Default [0.29, 0.65].
+    pub defend_x: [f64; 2],
+    /// Largest |y| of a defend start, m. Default 0.4.
+    pub defend_y: f64,
+    /// Defend start speed range, m/s. Default [1, 3].
+    pub defend_speed: [f64; 2],
+    /// Largest heading off straight at the own goal, rad. Default 0.5.
+    pub defend_heading: f64,
+    /// Largest spin, rad/s. Default 10.
+    pub defend_spin: f64,
+}
+
+impl Default for HockeyConfig {
+    fn default() -> Self {
+        HockeyConfig {
+            task: HockeyTask::Hit,
+            serves: 5,
+            robot: "robots/planar_3dof.urdf".into(),
+            robot_base: [-1.51, 0.0, -0.1],
+            q0: [-1.1557, 1.3002, 1.4428],
+            mallet_frame: "mallet".into(),
+            mallet_radius: 0.04815,
+            table_size: [1.948, 1.038],
+            goal_width: 0.25,
+            rim_thickness: 0.045,
+            puck_radius: 0.03165,
+            puck_mass: 0.01,
+            puck_damping: [0.2125, 0.2562, 0.4],
+            rim_restitution: 0.79,
+            mallet_restitution: 0.43,
+            control_hz: 50.0,
+            horizon: 500,
+            sim: SimParams {
+                dt_s: 0.001,
+                ..SimParams::default()
+            },
+            pd: PdGains::default(),
+            hit_x: [-0.7, -0.2],
+            hit_y: 0.39105,
+            defend_x: [0.29, 0.65],
+            defend_y: 0.4,
+            defend_speed: [1.0, 3.0],
+            defend_heading: 0.5,
+            defend_spin: 10.0,
+        }
+    }
+}
+
+/// The constraint kinds the challenge counts, in report order.
+pub const VIOLATION_KINDS: [&str; 3] = ["joint_position", "joint_velocity", "ee_position"];
+
+/// How a served puck ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ServeOutcome {
+    /// In the opponent's goal.
+    Scored,
+    /// In the own goal.
+    Conceded,
+    /// Stopped in the own half by the defend rule.
+    Stopped,
+    /// Anything else (out, stuck, time).
+    Other,
+}
+
+/// What the plots of an air-hockey episode are drawn from, one entry a control period.
+#[derive(Clone, Debug, Default)]
+pub struct HockeyTrace {
+    /// Simulated time, s.
+    pub t_s: Vec<f64>,
+    /// Puck centre, table frame.
+    pub puck: Vec<[f64; 2]>,
+    /// Mallet centre, measured.
+    pub mallet: Vec<[f64; 2]>,
+    /// Mallet reference the leaf commanded.
+    pub mallet_ref: Vec<[f64; 2]>,
+    /// Joint positions and velocities, measured.
+    pub q: Vec<[f64; 3]>,
+    /// Joint velocities, measured.
+    pub qd: Vec<[f64; 3]>,
+    /// Joint position and velocity limits (the model's).
+    pub q_limit: [f64; 3],
+    /// Joint velocity limits.
+    pub qd_limit: [f64; 3],
+}
+
+/// An air-hockey scene.
+pub struct HockeyEnv {
+    world: World,
+    model: Arc<Model>,
+    robot: RobotId,
+    base: Isometry3<f64>,
+    pd: JointPd,
+    ik: PositionIk,
+    mallet: Frame,
+    puck: ObjectId,
+    puck_model: PuckModel,
+    config: HockeyConfig,
+    substeps: usize,
+    ticks: u64,
+    rng: ChaCha8Rng,
+    /// Violated kinds this episode, and control periods in violation per kind.
+    violated: [bool; 3],
+    violation_steps: [u64; 3],
+    /// The Cartesian reference last commanded (position, velocity).
+    mallet_ref: (Vector2<f64>, Vector2<f64>),
+    home: Vector2<f64>,
+    /// The current serve: its first control period, whether the puck has crossed into the
+    /// opponent's half, and the outcomes of finished serves.
+    serve_tick: u64,
+    crossed: bool,
+    outcomes: Vec<ServeOutcome>,
+    /// Control periods left before the next serve (play), or `None` while one is in play.
+    pause: Option<u64>,
+    ended: bool,
+    trace: Option<HockeyTrace>,
+    commands_refused: u64,
+}
+
+impl Context for HockeyEnv {
+    fn now_s(&self) -> f64 {
+        self.world.time_s()
+    }
+}
+
+impl HockeyConfig {
+    /// Loads the robot model, resolving its path against `root`.
+    pub fn load_model(&self, root: &Path) -> Result<Arc<Model>, TaskError> {
+        Ok(Arc::new(Model::from_urdf(&root.join(&self.robot))?))
+    }
+
+    fn puck_model(&self) -> PuckModel {
+        PuckModel {
+            damping: [self.puck_damping[0], self.puck_damping[1]],
+            restitution: self.rim_restitution,
+            bound: [
+                self.table_size[0] / 2.0 - self.puck_radius,
+                self.table_size[1] / 2.0 - self.puck_radius,
+            ],
+            goal_half: self.goal_width / 2.0,
+            radius: self.puck_radius,
+        }
+    }
+
+    /// Builds the scene of `seed`.
+    pub fn build(&self, model: Arc<Model>, seed: u64) -> Result<HockeyEnv, TaskError> {
+        if model.dof() != 3 {
+            return Err(TaskError::Config(format!(
+                "air hockey needs a 3-joint planar arm; `{}` has {} joints",
+                self.robot,
+                model.dof()
+            )));
+        }
+        let mallet = model
+            .frame(&self.mallet_frame)
+            .ok_or_else(|| {
+                TaskError::Config(format!(
+                    "robot `{}` has no frame `{}`",
+                    self.robot, self.mallet_frame
+                ))
+            })?
+            .clone();
+        let substeps = (1.0 / (self.control_hz * self.sim.dt_s)).round().max(1.0) as usize;
+        let mut world = World::new(&self.sim);
+        let (lx, ly) = (self.table_size[0] / 2.0, self.table_size[1] / 2.0);
+        let t = self.rim_thickness;
+        let h = 0.02;
+        let rim = |w: &mut World, x: f64, y: f64, hx: f64, hy: f64| {
+            w.add_rim(
+                &Isometry3::translation(x, y, h),
+                [hx, hy, h],
+                self.rim_restitution,
+            );
+        };
+        // Long sides, then each end in two pieces around its goal mouth.
+        rim(&mut world, 0.0, ly + t / 2.0, lx + t, t / 2.0);
+        rim(&mut world, 0.0, -ly - t / 2.0, lx + t, t / 2.0);
+        let g = self.goal_width / 2.0;
+        let piece = (ly - g) / 2.0;
+        for sx in [-1.0, 1.0] {
+            for sy in [-1.0, 1.0] {
+                rim(
+                    &mut world,
+                    sx * (lx + t / 2.0),
+                    sy * (g + piece),
+                    t / 2.0,
+                    piece,
+                );
+            }
+        }
+        let puck = world.add_puck(
+            &Vector3::new(0.0, 0.0, 0.01),
+            self.puck_radius,
+            0.01,
+            self.puck_mass,
+            0.0,
+            self.puck_damping,
+        );
+        let base =
+            Isometry3::translation(self.robot_base[0], self.robot_base[1], self.robot_base[2]);
+        let robot = world.add_robot(model.clone(), &base, &self.q0, 0.0);
+        world.set_robot_restitution(robot, self.mallet_restitution);
+        let pd = JointPd::new(&model, self.pd.clone(), &self.q0, 1.0 / self.control_hz)?;
+        let f = self.pd.limit_fraction;
+        let ik = PositionIk {
+            frame: mallet.clone(),
+            axes: vec![0, 1],
+            rest: self.q0.to_vec(),
+            lower: model.bodies.iter().map(|b| f * b.limits.lower).collect(),
+            upper: model.bodies.iter().map(|b| f * b.limits.upper).collect(),
+        };
+        let home3 = model
+            .frame_pose(&model.forward(&base, &self.q0), &mallet)
+            .translation
+            .vector;
+        let home = Vector2::new(home3.x, home3.y);
+        let mut env = HockeyEnv {
+            world,
+            model,
+            robot,
+            base,
+            pd,
+            ik,
+            mallet,
+            puck,
+            puck_model: self.puck_model(),
+            config: self.clone(),
+            substeps,
+            ticks: 0,
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            violated: [false; 3],
+            violation_steps: [0; 3],
+            mallet_ref: (home, Vector2::zeros()),
+            home,
+            serve_tick: 0,
+            crossed: false,
+            outcomes: Vec::new(),
+            pause: None,
+            ended: false,
+            trace: None,
+            commands_refused: 0,
+        };
+        env.serve();
+        Ok(env)
+    }
+}
+
+impl HockeyEnv {
+    /// Places the next puck: at rest for `hit`, moving toward the own goal otherwise.
+    fn serve(&mut self) {
+        let c = &self.config;
+        let (p, v, w) = match c.task {
+            HockeyTask::Hit => {
+                let x = self.rng.random_range(c.hit_x[0]..=c.hit_x[1]);
+                let y = self.rng.random_range(-c.hit_y..=c.hit_y);
+                (Vector2::new(x, y), Vector2::zeros(), 0.0)
+            }
+            HockeyTask::Defend | HockeyTask::Play => {
+                let x = self.rng.random_range(c.defend_x[0]..=c.defend_x[1]);
+                let y = self.rng.random_range(-c.defend_y..=c.defend_y);
+                let speed = self.rng.random_range(c.defend_speed[0]..=c.defend_speed[1]);
+                let a = self.rng.random_range(-c.defend_heading..=c.defend_heading);
+                let w = self.rng.random_range(-c.defend_spin..=c.defend_spin);
+                (
+                    Vector2::new(x, y),
+                    Vector2::new(-a.cos() * speed, a.sin() * speed),
+                    w,
+                )
+            }
+        };
+        self.world.set_object_state(
+            self.puck,
+            &Vector3::new(p.x, p.y, 0.01),
+            &Vector3::new(v.x, v.y, 0.0),
+            &Vector3::new(0.0, 0.0, w),
+        );
+        self.serve_tick = self.ticks;
+        self.crossed = false;
+        self.pause = None;
+    }
+
+    /// The control period, s.
+    pub fn control_dt_s(&self) -> f64 {
+        self.world.dt_s() * self.substeps as f64
+    }
+
+    /// Simulated time, s.
+    pub fn now(&self) -> f64 {
+        self.world.time_s()
+    }
+
+    /// Control periods stepped.
+    pub fn ticks(&self) -> u64 {
+        self.ticks
+    }
+
+    /// The scene's parameters.
+    pub fn config(&self) -> &HockeyConfig {
+        &self.config
+    }
+
+    /// The puck's motion model (for prediction).
+    pub fn puck_model(&self) -> &PuckModel {
+        &self.puck_model
+    }
+
+    /// Puck centre on the table, m.
+    pub fn puck_position(&self) -> Vector2<f64> {
+        let p = self.world.object_pose(self.puck).translation.vector;
+        Vector2::new(p.x, p.y)
+    }
+
+    /// Puck velocity, m/s.
+    pub fn puck_velocity(&self) -> Vector2<f64> {
+        let (v, _) = self.world.object_velocity(self.puck);
+        Vector2::new(v.x, v.y)
+    }
+
+    /// Puck spin, rad/s.
+    pub fn puck_spin(&self) -> f64 {
+        self.world.object_velocity(self.puck).1.z
+    }
+
+    fn mallet_pose(&self, q: &[f64]) -> Vector3<f64> {
+        self.model
+            .frame_pose(&self.model.forward(&self.base, q), &self.mallet)
+            .translation
+            .vector
+    }
+
+    /// Mallet centre, measured, m.
+    pub fn mallet_position(&self) -> Vector2<f64> {
+        let p = self.mallet_pose(&self.world.robot_state(self.robot).q);
+        Vector2::new(p.x, p.y)
+    }
+
+    /// Mallet velocity, measured, m/s.
+    pub fn mallet_velocity(&self) -> Vector2<f64> {
+        let s = self.world.robot_state(self.robot);
+        let poses = self.model.forward(&self.base, &s.q);
+        let j = self.model.frame_jacobian(&poses, &self.mallet);
+        let v = j * nalgebra::DVector::from_column_slice(&s.qd);
+        Vector2::new(v[0], v[1])
+    }
+
+    /// The mallet's home (its start point), m.
+    pub fn home(&self) -> Vector2<f64> {
+        self.home
+    }
+
+    /// The Cartesian reference last commanded: position and velocity.
+    pub fn mallet_reference(&self) -> (Vector2<f64>, Vector2<f64>) {
+        self.mallet_ref
+    }
+
+    /// Mallet radius plus puck radius: centre distance at contact, m.
+    pub fn contact_distance(&self) -> f64 {
+        self.config.mallet_radius + self.config.puck_radius
+    }
+
+    /// Where the mallet centre may be commanded: the challenge's table constraint (x above
+    /// −0.926, |y| below 0.471) shrunk by 2 cm.
+    pub fn workspace(&self) -> ([f64; 2], f64) {
+        let lx = self.config.table_size[0] / 2.0;
+        // The challenge's bound: the mallet centre 0.04815 m inside the home end's rim.
+        let x_min = -lx + self.config.mallet_radius + 0.02;
+        let y_max = self.config.table_size[1] / 2.0 - self.config.mallet_radius - 0.02;
+        ([x_min, -0.05], y_max)
+    }
+
+    /// Commands the mallet to be at `p` moving at `v` at the end of the coming control period,
+    /// through inverse kinematics; the point is first kept inside [`HockeyEnv::workspace`].
+    /// Returns the distance (m) by which the target was out of reach.
+    pub fn command_mallet(&mut self, p: Vector2<f64>, v: Vector2<f64>) -> f64 {
+        let ([x_min, x_max], y_max) = self.workspace();
+        let pc = Vector2::new(p.x.clamp(x_min, x_max), p.y.clamp(-y_max, y_max));
+        let v = if pc == p { v } else { Vector2::zeros() };
+        let seed = self.pd.command().0.to_vec();
+        let (sol, qd) = self.ik.solve_with_velocity(
+            &self.model,
+            &self.base,
+            &Vector3::new(pc.x, pc.y, 0.0),
+            &Vector3::new(v.x, v.y, 0.0),
+            &seed,
+        );
+        self.set_joint_command(&sol.q, &qd);
+        self.mallet_ref = (pc, v);
+        sol.residual + (pc - p).norm()
+    }
+
+    /// Commands joint positions and velocities for the end of the coming control period. A
+    /// non-finite command is refused and counted; the last one is held.
+    pub fn set_joint_command(&mut self, q: &[f64], qd: &[f64]) -> bool {
+        let ok = self.pd.set_command(q, qd);
+        if !ok {
+            self.commands_refused += 1;
+        }
+        ok
+    }
+
+    /// Joint positions and velocities, measured.
+    pub fn joints(&self) -> (Vec<f64>, Vec<f64>) {
+        let s = self.world.robot_state(self.robot);
+        (s.q, s.qd)
+    }
+
+    /// The joint controller (its reference, limiter counts).
+    pub fn controller(&self) -> &JointPd {
+        &self.pd
+    }
+
+    /// The robot model.
+    pub fn model(&self) -> &Arc<Model> {
+        &self.model
+    }
+
+    /// Advances one control period.
+    pub fn step(&mut self) {
+        let dt = self.world.dt_s();
+        for _ in 0..self.substeps {
+            let s = self.world.robot_state(self.robot);
+            let poses = self.model.forward(&self.base, &s.q);
+            let bias = self
+                .model
+                .bias_torques(&poses, &s.qd, &crate::robot::GRAVITY);
+            let tau = self.pd.torques(&self.model, &poses, &s.q, &s.qd, &bias, dt);
+            self.world.set_joint_torques(self.robot, tau.as_slice());
+            self.world.step();
+        }
+        self.ticks += 1;
+        self.check_constraints();
+        self.referee();
+        if self.trace.is_some() {
+            self.record();
+        }
+    }
+
+    fn check_constraints(&mut self) {
+        let s = self.world.robot_state(self.robot);
+        let mut now = [false; 3];
+        for (i, b) in self.model.bodies.iter().enumerate() {
+            let mid = 0.5 * (b.limits.lower + b.limits.upper);
+            let half = 0.5 * (b.limits.upper - b.limits.lower);
+            now[0] |= (s.q[i] - mid).abs() > 0.95 * half;
+            now[1] |= s.qd[i].abs() > 0.95 * b.limits.velocity;
+        }
+        let m = self.mallet_pose(&s.q);
+        let lx = self.config.table_size[0] / 2.0;
+        let x_min = -lx + self.config.mallet_radius;
+        let y_max = self.config.table_size[1] / 2.0 - self.config.mallet_radius;
+        now[2] = m.x < x_min || m.y.abs() > y_max || m.z.abs() > 0.02;
+        for k in 0..3 {
+            if now[k] {
+                self.violated[k] = true;
+                self.violation_steps[k] += 1;
+            }
+        }
+    }
+
+    /// Decides whether the current serve is over (the challenge's absorbing states) and, in
+    /// `play`, serves the next puck after a pause.
+    fn referee(&mut self) {
+        if self.ended {
+            return;
+        }
+        if let Some(left) = self.pause {
+            if left == 0 {
+                self.serve();
+            } else {
+                self.pause = Some(left - 1);
+            }
+            return;
+        }
+        let p = self.puck_position();
+        let v = self.puck_velocity();
+        let (lx, ly) = (
+            self.config.table_size[0] / 2.0,
+            self.config.table_size[1] / 2.0,
+        );
+        let goal = self.config.goal_width / 2.0;
+        let out = p.x.abs() > lx || p.y.abs() > ly;
+        if p.x > 0.0 {
+            self.crossed = true;
+        }
+        let elapsed = self.ticks - self.serve_tick;
+        let slow = v.norm() < 0.1;
+        let over = out
+            || elapsed >= self.config.horizon
+            || match self.config.task {
+                // Back on the robot's side after crossing: the hit has failed.
+                HockeyTask::Hit => p.x > 0.0 && v.x < 0.0,
+                HockeyTask::Defend => (p.x > 0.0 && v.x > 0.0) || slow,
+                // A stopped puck stays in play (the tree hits it) unless out of reach.
+                HockeyTask::Play => p.x > 0.0 && slow,
+            };
+        let outcome = over.then(|| {
+            if out && p.x > lx && p.y.abs() < goal {
+                ServeOutcome::Scored
+            } else if out && p.x < -lx && p.y.abs() < goal {
+                ServeOutcome::Conceded
+            } else if self.config.task == HockeyTask::Defend && self.stopped_in_own_half() {
+                ServeOutcome::Stopped
+            } else {
+                ServeOutcome::Other
+            }
+        });
+        if let Some(o) = outcome {
+            self.outcomes.push(o);
+            let more =
+                self.config.task == HockeyTask::Play && self.outcomes.len() < self.config.serves;
+            if more {
+                // Park the puck out of play (beyond the opponent's end) during the pause.
+                self.world.set_object_state(
+                    self.puck,
+                    &Vector3::new(lx + 1.0, 0.0, 0.01),
+                    &Vector3::zeros(),
+                    &Vector3::zeros(),
+                );
+                self.pause = Some((0.5 * self.config.control_hz) as u64);
+            } else {
+                self.ended = true;
+            }
+        }
+    }
+
+    fn stopped_in_own_half(&self) -> bool {
+        let p = self.puck_position();
+        let v = self.puck_velocity();
+        -0.8 < p.x && p.x <= -0.2 && v.x < 0.1
+    }
+
+    /// True once the episode is over (every serve finished).
+    pub fn ended(&self) -> bool {
+        self.ended
+    }
+
+    /// True while a puck is in play (not between serves).
+    pub fn puck_in_play(&self) -> bool {
+        self.pause.is_none() && !self.ended
+    }
+
+    /// The outcome of every finished serve.
+    pub fn outcomes(&self) -> &[ServeOutcome] {
+        &self.outcomes
+    }
+
+    /// Whether each constraint kind was violated this episode ([`VIOLATION_KINDS`] order).
+    pub fn violations(&self) -> [bool; 3] {
+        self.violated
+    }
+
+    /// Control periods spent violating each kind.
+    pub fn violation_steps(&self) -> [u64; 3] {
+        self.violation_steps
+    }
+
+    /// Non-finite commands refused.
+    pub fn commands_refused(&self) -> u64 {
+        self.commands_refused
+    }
+
+    /// The task's success: hit — the (last) puck is in the opponent's goal; defend — it ended
+    /// stopped in the own half; play — no serve conceded and at least one scored.
+    pub fn success(&self) -> bool {
+        match self.config.task {
+            HockeyTask::Hit => self.outcomes.last() == Some(&ServeOutcome::Scored),
+            HockeyTask::Defend => self.outcomes.last() == Some(&ServeOutcome::Stopped),
+            HockeyTask::Play => {
+                !self.outcomes.contains(&ServeOutcome::Conceded)
+                    && self.outcomes.contains(&ServeOutcome::Scored)
+            }
+        }
+    }
+
+    /// Starts recording a trace for plots.
+    pub fn record_trace(&mut self) {
+        let q_limit = [0, 1, 2].map(|i| self.model.bodies[i].limits.upper);
+        let qd_limit = [0, 1, 2].map(|i| self.model.bodies[i].limits.velocity);
+        self.trace = Some(HockeyTrace {
+            q_limit,
+            qd_limit,
+            ..HockeyTrace::default()
+        });
+        self.record();
+    }
+
+    /// The trace recorded so far.
+    pub fn trace(&self) -> Option<&HockeyTrace> {
+        self.trace.as_ref()
+    }
+
+    fn record(&mut self) {
+        let t = self.world.time_s();
+        let p = self.puck_position();
+        let m = self.mallet_position();
+        let r = self.mallet_ref.0;
+        let s = self.world.robot_state(self.robot);
+        if let Some(tr) = self.trace.as_mut() {
+            tr.t_s.push(t);
+            tr.puck.push([p.x, p.y]);
+            tr.mallet.push([m.x, m.y]);
+            tr.mallet_ref.push([r.x, r.y]);
+            tr.q.push([s.q[0], s.q[1], s.q[2]]);
+            tr.qd.push([s.qd[0], s.qd[1], s.qd[2]]);
+        }
+    }
+}

@@ -1,0 +1,81 @@
+//! The puck's motion on the air-hockey table as the scene simulates it: velocity decaying
+//! exponentially per axis, reflected off the rims with a restitution (frictionless rims keep
+//! the tangential velocity), leaving the table through a goal mouth. Skills predict with it;
+//! a test checks it against the simulated puck.
+
+use nalgebra::Vector2;
+
+/// The table as the puck's centre sees it.
+#[derive(Clone, Copy, Debug)]
+pub struct PuckModel {
+    /// Velocity decay along x and y, 1/s.
+    pub damping: [f64; 2],
+    /// Normal restitution at the rims.
+    pub restitution: f64,
+    /// Farthest the centre gets from the table centre along x and y (the rim minus the radius).
+    pub bound: [f64; 2],
+    /// Half the goal width; a centre with |y| below this minus the radius passes the end rim.
+    pub goal_half: f64,
+    /// Puck radius, m.
+    pub radius: f64,
+}
+
+/// A predicted puck state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PuckState {
+    /// Time from now, s.
+    pub t: f64,
+    /// Centre, m.
+    pub p: Vector2<f64>,
+    /// Velocity, m/s.
+    pub v: Vector2<f64>,
+}
+
+impl PuckModel {
+    /// True if a centre at `p` is past an end rim inside the goal mouth (scored or conceded).
+    pub fn in_goal_mouth(&self, p: &Vector2<f64>) -> bool {
+        p.y.abs() < self.goal_half - self.radius
+    }
+
+    /// The states every `dt` s for `horizon` s from (p, v), stopping once the puck leaves the
+    /// table through a goal.
+    pub fn predict(
+        &self,
+        p: Vector2<f64>,
+        v: Vector2<f64>,
+        dt: f64,
+        horizon: f64,
+    ) -> Vec<PuckState> {
+        let n = (horizon / dt).ceil() as usize;
+        let mut out = Vec::with_capacity(n + 1);
+        let (mut p, mut v) = (p, v);
+        out.push(PuckState { t: 0.0, p, v });
+        let decay = [(-self.damping[0] * dt).exp(), (-self.damping[1] * dt).exp()];
+        for k in 1..=n {
+            p += v * dt;
+            v = Vector2::new(v.x * decay[0], v.y * decay[1]);
+            if p.y.abs() > self.bound[1] {
+                p.y = p.y.signum() * (2.0 * self.bound[1] - p.y.abs());
+                v.y = -self.restitution * v.y;
+            }
+            if p.x.abs() > self.bound[0] {
+                if self.in_goal_mouth(&p) {
+                    out.push(PuckState {
+                        t: k as f64 * dt,
+                        p,
+                        v,
+                    });
+                    break;
+                }
+                p.x = p.x.signum() * (2.0 * self.bound[0] - p.x.abs());
+                v.x = -self.restitution * v.x;
+            }
+            out.push(PuckState {
+                t: k as f64 * dt,
+                p,
+                v,
+            });
+        }
+        out
+    }
+}
