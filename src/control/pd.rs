@@ -164,7 +164,7 @@ impl JointPd {
             || qd.len() != self.command_q.len()
             || !q.iter().chain(qd).all(|x| x.is_finite())
         {
-            self.hold();
+            self.stop();
             return false;
         }
         self.cubic = Cubic::hermite(&self.command_q, &self.command_qd, q, qd, self.period_s);
@@ -174,11 +174,20 @@ impl JointPd {
         true
     }
 
-    /// Repeats the last command's position at rest.
-    fn hold(&mut self) {
-        let q = self.command_q.clone();
+    /// Brings the arm to rest: the next cubic ends where the last command's velocity, braking
+    /// evenly over one period, takes it, at zero velocity (the limiter keeps the braking within
+    /// bounds). For periods in which nobody commands the arm.
+    pub fn stop(&mut self) {
+        let t = self.period_s;
+        let q: Vec<f64> = self
+            .command_q
+            .iter()
+            .zip(&self.command_qd)
+            .map(|(q, v)| q + 0.5 * v * t)
+            .collect();
         let zeros = vec![0.0; q.len()];
-        self.cubic = Cubic::hermite(&self.command_q, &self.command_qd, &q, &zeros, self.period_s);
+        self.cubic = Cubic::hermite(&self.command_q, &self.command_qd, &q, &zeros, t);
+        self.command_q = q;
         self.command_qd.fill(0.0);
         self.t_s = 0.0;
     }

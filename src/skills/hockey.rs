@@ -87,10 +87,61 @@ impl Path {
     }
 }
 
+/// How many times slower the path between `t0` and `t1` must run for its joint velocities and
+/// accelerations (through IK, by finite differences) to stay within `fraction` of the limits.
+fn time_scale(env: &HockeyEnv, path: &Path, t0: f64, t1: f64, fraction: f64) -> f64 {
+    let (vl, al) = env.joint_rate_limits();
+    let dt = 0.01;
+    let n = ((t1 - t0) / dt).ceil().max(2.0) as usize;
+    let mut qs: Vec<Vec<f64>> = Vec::with_capacity(n + 1);
+    for k in 0..=n {
+        let t = t0 + (t1 - t0) * k as f64 / n as f64;
+        let Some((p, _)) = path.sample(t) else { return 1.0 };
+        let q = env.mallet_ik(&p, qs.last().map(Vec::as_slice));
+        qs.push(q);
+    }
+    let h = (t1 - t0) / n as f64;
+    let mut k: f64 = 1.0;
+    for i in 1..qs.len() {
+        for j in 0..vl.len() {
+            let v = (qs[i][j] - qs[i - 1][j]) / h;
+            k = k.max(v.abs() / (fraction * vl[j]));
+            if i + 1 < qs.len() {
+                let a = (qs[i + 1][j] - 2.0 * qs[i][j] + qs[i - 1][j]) / (h * h);
+                k = k.max((a.abs() / (fraction * al[j])).sqrt());
+            }
+        }
+    }
+    k
+}
+
 /// Cruise speed of repositioning moves, m/s, and the time a move of `d` metres from `v0` takes.
+/// (A rest-to-rest cubic over `d` in time T peaks at 1.5 d/T and accelerates at 6 d/T².)
 const CRUISE: f64 = 0.9;
+const ACCEL: f64 = 3.0;
 fn move_time(d: f64, v0: f64) -> f64 {
-    (1.8 * d / CRUISE + 0.4 * v0).max(0.2)
+    (1.5 * d / CRUISE)
+        .max((6.0 * d / ACCEL).sqrt())
+        .max(2.4 * v0 / ACCEL)
+        .max(0.15)
+}
+
+/// Adds a segment from (p0, v0) at `t0` to (p1, v1), lasting at least `t`, stretched until the
+/// joints can follow it within 80 % of their limits. Returns its end time.
+#[allow(clippy::too_many_arguments)]
+fn push_feasible(env: &HockeyEnv, path: &mut Path, t0: f64, t: f64, p0: V2, v0: V2, p1: V2, v1: V2) -> f64 {
+    let mut t = t;
+    for _ in 0..3 {
+        let mut one = Path::default();
+        one.push(t0, t0 + t, p0, v0, p1, v1);
+        let k = time_scale(env, &one, t0, t0 + t, 0.8);
+        if k <= 1.0 {
+            break;
+        }
+        t *= k * 1.05;
+    }
+    path.push(t0, t0 + t, p0, v0, p1, v1);
+    t0 + t
 }
 
 /// A move from the current reference to `to` at rest, starting now.
@@ -99,7 +150,7 @@ fn move_to(env: &HockeyEnv, to: V2) -> Path {
     let now = env.now();
     let mut path = Path::default();
     let t = move_time((to - p).norm(), v.norm());
-    path.push(now, now + t, p, v, to, V2::zeros());
+    push_feasible(env, &mut path, now, t, p, v, to, V2::zeros());
     path
 }
 
@@ -174,20 +225,29 @@ impl Hit {
                 let mut path = Path::default();
                 // Go round behind the puck if the straight move would brush it.
                 let via = s0 - u * 0.12;
-                let t_a = if segment_distance(&now_p, &s0, &p) < r + 0.03 && inside(env, &via, 0.0)
-                {
-                    let t1 = now + move_time((via - ref_p).norm(), ref_v.norm());
-                    path.push(now, t1, ref_p, ref_v, via, V2::zeros());
-                    let t2 = t1 + move_time(0.12, 0.0);
-                    path.push(t1, t2, via, V2::zeros(), s0, V2::zeros());
-                    t2
+                let t_a = if segment_distance(&now_p, &s0, &p) < r + 0.03 && inside(env, &via, 0.0) {
+                    let t = move_time((via - ref_p).norm(), ref_v.norm());
+                    let t1 = push_feasible(env, &mut path, now, t, ref_p, ref_v, via, V2::zeros());
+                    push_feasible(env, &mut path, t1, move_time(0.12, 0.0), via, V2::zeros(), s0, V2::zeros())
                 } else {
-                    let t1 = now + move_time((s0 - ref_p).norm(), ref_v.norm());
-                    path.push(now, t1, ref_p, ref_v, s0, V2::zeros());
-                    t1
+                    let t = move_time((s0 - ref_p).norm(), ref_v.norm());
+                    push_feasible(env, &mut path, now, t, ref_p, ref_v, s0, V2::zeros())
                 };
                 let t_s = t_a + 0.08;
                 path.push(t_a, t_s, s0, V2::zeros(), s0, V2::zeros());
+                // The strike, slowed until the joints can follow it exactly (the limiter would
+                // bend it off the aim line).
+                let mut v = v;
+                for _ in 0..3 {
+                    let mut strike = Path::default();
+                    let t_c = t_s + 2.0 * back / v;
+                    strike.push(t_s, t_c, s0, V2::zeros(), contact, u * v);
+                    let k = time_scale(env, &strike, t_s, t_c, 0.8);
+                    if k <= 1.0 {
+                        break;
+                    }
+                    v /= k * 1.02;
+                }
                 let t_c = t_s + 2.0 * back / v;
                 path.push(t_s, t_c, s0, V2::zeros(), contact, u * v);
                 let t_e = t_c + 2.0 * follow / v;

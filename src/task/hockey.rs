@@ -194,6 +194,8 @@ pub struct HockeyEnv {
     ended: bool,
     trace: Option<HockeyTrace>,
     commands_refused: u64,
+    /// A command was set since the last step.
+    commanded: bool,
 }
 
 impl Context for HockeyEnv {
@@ -318,6 +320,7 @@ impl HockeyConfig {
             ended: false,
             trace: None,
             commands_refused: 0,
+            commanded: false,
         };
         env.serve();
         Ok(env)
@@ -325,6 +328,16 @@ impl HockeyConfig {
 }
 
 impl HockeyEnv {
+    /// Puts the puck at `p` moving at `v` with spin `w` (tests, custom serves).
+    pub fn set_puck(&mut self, p: Vector2<f64>, v: Vector2<f64>, w: f64) {
+        self.world.set_object_state(
+            self.puck,
+            &Vector3::new(p.x, p.y, 0.01),
+            &Vector3::new(v.x, v.y, 0.0),
+            &Vector3::new(0.0, 0.0, w),
+        );
+    }
+
     /// Places the next puck: at rest for `hit`, moving toward the own goal otherwise.
     fn serve(&mut self) {
         let c = &self.config;
@@ -463,6 +476,10 @@ impl HockeyEnv {
             &seed,
         );
         self.set_joint_command(&sol.q, &qd);
+        if std::env::var("DBG").is_ok() {
+            let m = self.mallet_position();
+            eprintln!("DBG t {:.2} ref ({:.3},{:.3}) v ({:.2},{:.2}) res {:.4} q {:?} qd {:?} meas ({:.3},{:.3}) qm {:?} puck {:?}", self.now(), pc.x, pc.y, v.x, v.y, sol.residual, sol.q.iter().map(|x| (x*100.0).round()/100.0).collect::<Vec<_>>(), qd.iter().map(|x| (x*100.0).round()/100.0).collect::<Vec<_>>(), m.x, m.y, self.joints().0.iter().map(|x| (x*100.0).round()/100.0).collect::<Vec<_>>(), self.puck_position());
+        }
         self.mallet_ref = (pc, v);
         sol.residual + (pc - p).norm()
     }
@@ -471,10 +488,27 @@ impl HockeyEnv {
     /// non-finite command is refused and counted; the last one is held.
     pub fn set_joint_command(&mut self, q: &[f64], qd: &[f64]) -> bool {
         let ok = self.pd.set_command(q, qd);
+        self.commanded = true;
         if !ok {
             self.commands_refused += 1;
         }
         ok
+    }
+
+    /// The joints that put the mallet at `p` (from the last command's joints).
+    pub fn mallet_ik(&self, p: &Vector2<f64>, seed: Option<&[f64]>) -> Vec<f64> {
+        let seed = seed.unwrap_or(self.pd.command().0);
+        self.ik
+            .solve(&self.model, &self.base, &Vector3::new(p.x, p.y, 0.0), seed)
+            .q
+    }
+
+    /// Joint velocity and acceleration limits (the model's and the controller's).
+    pub fn joint_rate_limits(&self) -> (Vec<f64>, Vec<f64>) {
+        (
+            self.model.bodies.iter().map(|b| b.limits.velocity).collect(),
+            self.config.pd.acceleration_limits.clone(),
+        )
     }
 
     /// Joint positions and velocities, measured.
@@ -495,6 +529,11 @@ impl HockeyEnv {
 
     /// Advances one control period.
     pub fn step(&mut self) {
+        if !std::mem::take(&mut self.commanded) {
+            // Nobody commanded this period (the tree has finished): come to rest.
+            self.pd.stop();
+            self.mallet_ref.1 = Vector2::zeros();
+        }
         let dt = self.world.dt_s();
         for _ in 0..self.substeps {
             let s = self.world.robot_state(self.robot);
