@@ -51,7 +51,10 @@
 
   <link name="mallet">
     <inertial><origin xyz="0 0 0"/><mass value="0.1"/><inertia ixx="0.000061" ixy="0" ixz="0" iyy="0.000061" iyz="0" izz="0.000116"/></inertial>
-    <collision><origin xyz="0 0 0.01" rpy="0 0 0"/><geometry><cylinder radius="0.04815" length="0.02"/></geometry></collision>
+    <!-- A sphere, not a cylinder: with the puck also a sphere at the same height, the contact is
+         exactly that of two discs (parry's cylinder contacts are polygonal: a measured 11°
+         error in the normal sent hits wide). -->
+    <collision><origin xyz="0 0 0.01" rpy="0 0 0"/><geometry><sphere radius="0.04815"/></geometry></collision>
   </link>
   <joint name="mallet_mount" type="fixed">
     <parent link="planar_robot_hand"/><child link="mallet"/>

@@ -170,8 +170,8 @@ impl World {
         ObjectId(self.objects.len() - 1)
     }
 
-    /// A puck: a frictionless cylinder (axis z) of `radius`, `half_height` and `mass` sliding in
-    /// the plane of its centre `at`, with no table contact (an air table), its x, y and yaw
+    /// A puck: a frictionless disc of `radius` and `mass` (`half_height` is its thickness, which
+    /// the contact does not use) sliding in the plane of its centre `at`, with no table contact (an air table), its x, y and yaw
     /// velocities decaying at `damping` (1/s). Its restitution is combined with the larger of
     /// the two (Rapier's `Max` rule), so a rim's and a mallet's own values apply.
     pub fn add_puck(
@@ -191,13 +191,10 @@ impl World {
             .can_sleep(false)
             .build();
         let body = self.bodies.insert(rb);
-        // Rapier's cylinders stand along y; the puck's stands along z.
-        let c = ColliderBuilder::cylinder(half_height as f32, radius as f32)
-            .rotation(rapier3d::glamx::Vec3::new(
-                std::f32::consts::FRAC_PI_2,
-                0.0,
-                0.0,
-            ))
+        // A ball, not a cylinder: parry's cylinder contacts are polygonal (a measured 11° error
+        // in the normal); a ball against a ball or a box at the same height is an exact disc.
+        let _ = half_height;
+        let c = ColliderBuilder::ball(radius as f32)
             .mass(mass as f32)
             .friction(0.0)
             .restitution(restitution as f32)

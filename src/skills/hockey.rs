@@ -293,6 +293,11 @@ impl Leaf<HockeyEnv> for Hit {
             }
         }
         if self.phase == HitPhase::Strike && now > self.contact_t && pv.x > 0.2 {
+            if std::env::var("DBG2").is_ok() {
+                let aim = (V2::new(0.974, 0.0) - self.planned_at).normalize();
+                let m = env.mallet_position();
+                eprintln!("DBG2 puck dir err {:.2} deg speed {:.2} planned {:?} now {:?} mallet {:?} aimline-dist {:.4}", (pv.y.atan2(pv.x) - aim.y.atan2(aim.x)).to_degrees(), pv.norm(), self.planned_at, p, m, ((m - self.planned_at).perp(&aim)));
+            }
             return Status::Success;
         }
         if now > self.path.end() {
