@@ -20,10 +20,10 @@ fn controller_tracks_a_feasible_joint_trajectory() {
     let model = cfg.load_model(Path::new(env!("CARGO_MANIFEST_DIR"))).unwrap();
     let mut env = cfg.build(model, 1).unwrap();
     let q0 = cfg.q0;
-    // Within 60 % of the velocity and acceleration limits: amplitude A, frequency w with
-    // A w <= 0.6 v and A w^2 <= 0.6 a.
+    // Inside the position limits and within 60 % of the velocity and acceleration limits:
+    // amplitude A, frequency w with A w <= 0.6 v and A w^2 <= 0.6 a.
     let w = 2.0 * PI * 0.5;
-    let amp = [0.25, 0.25, 0.3];
+    let amp = [0.15, 0.1, 0.1];
     let dt = env.control_dt_s();
     let mut worst: f64 = 0.0;
     for k in 1..=150 {
@@ -34,10 +34,6 @@ fn controller_tracks_a_feasible_joint_trajectory() {
         env.set_joint_command(&q, &qd);
         env.step();
         let (qm, _) = env.joints();
-        if k % 10 == 0 {
-            let (qr, _, _) = env.controller().reference();
-            eprintln!("t {t:.2} cmd {:?} ref {:?} meas {:?} limited {}", &q, qr, qm, env.controller().limited_steps());
-        }
         if t > 0.1 {
             for i in 0..3 {
                 worst = worst.max((qm[i] - q[i]).abs());
@@ -45,5 +41,26 @@ fn controller_tracks_a_feasible_joint_trajectory() {
         }
     }
     eprintln!("worst tracking error {worst:.5} rad");
-    assert!(worst < 0.01, "tracking error {worst} rad");
+    assert_eq!(env.controller().limited_steps(), 0, "a feasible trajectory needs no limiting");
+    // One control period of lag at most: the command is for the end of the period.
+    let lag = amp[0] * w * env.control_dt_s();
+    assert!(worst < lag, "tracking error {worst} rad, one period's motion {lag} rad");
+}
+
+#[test]
+fn the_mallet_collides_where_kinematics_puts_it() {
+    let cfg = config(HockeyTask::Hit);
+    let model = cfg.load_model(Path::new(env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let mut env = cfg.build(model, 1).unwrap();
+    let m = env.mallet_position();
+    // The reference's home point, from its forward-kinematics check.
+    assert!((m.x + 0.860).abs() < 1e-3 && m.y.abs() < 1e-3, "home at {m:?}");
+    for dir in [0.0f64, 1.0, 2.0, 3.0, 4.0, 5.0] {
+        let u = nalgebra::Vector2::new(dir.cos(), dir.sin());
+        let r = cfg.mallet_radius + cfg.puck_radius;
+        env.set_puck(m + u * (r + 0.01), nalgebra::Vector2::zeros(), 0.0);
+        env.step(); // Rapier moves colliders with their bodies in a step.
+        let gap = env.mallet_puck_gap();
+        assert!((gap - 0.01).abs() < 1e-4, "direction {dir}: gap {gap}");
+    }
 }

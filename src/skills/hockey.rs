@@ -117,8 +117,8 @@ fn time_scale(env: &HockeyEnv, path: &Path, t0: f64, t1: f64, fraction: f64) -> 
 
 /// Cruise speed of repositioning moves, m/s, and the time a move of `d` metres from `v0` takes.
 /// (A rest-to-rest cubic over `d` in time T peaks at 1.5 d/T and accelerates at 6 d/T².)
-const CRUISE: f64 = 0.9;
-const ACCEL: f64 = 3.0;
+const CRUISE: f64 = 1.2;
+const ACCEL: f64 = 4.5;
 fn move_time(d: f64, v0: f64) -> f64 {
     (1.5 * d / CRUISE)
         .max((6.0 * d / ACCEL).sqrt())
@@ -316,6 +316,8 @@ struct Defend {
     path: Path,
     /// The catch being executed: predicted contact time and point.
     contact: Option<(f64, V2)>,
+    /// The puck velocity and time the plan was made from.
+    planned_from: (V2, f64),
 }
 
 /// Where and when the mallet meets the predicted puck, and how it moves then.
@@ -327,10 +329,22 @@ struct Catch {
     vel: V2,
 }
 
+/// The catch's timing: the mallet waits at rest on the puck's line, accelerates along it for
+/// `accel_s` to the catching velocity, and is `LEAD` s into that velocity at the contact.
+const LEAD: f64 = 0.08;
+const SLACK: f64 = 0.1;
+fn accel_s(vel: &V2) -> f64 {
+    (vel.norm() / ACCEL).max(0.05)
+}
+fn wait_point(c: &Catch) -> V2 {
+    c.at - c.vel * (LEAD + accel_s(&c.vel) / 2.0)
+}
+
 impl Defend {
     /// Picks the first predicted puck state, from the catch line back toward the own goal,
-    /// that the mallet can reach in time and that lies inside the workspace.
-    fn choose(&self, env: &HockeyEnv, x_catch: f64) -> Option<Catch> {
+    /// where the mallet can be waiting on the puck's line in time, everything inside the
+    /// workspace.
+    fn choose(&self, env: &HockeyEnv, x_catch: f64) -> Option<(Catch, Path)> {
         let now = env.now();
         let p = env.puck_position();
         let v = env.puck_velocity();
@@ -338,8 +352,7 @@ impl Defend {
         let r = env.contact_distance();
         let e = env.config().mallet_restitution;
         let (ref_p, ref_v) = env.mallet_reference();
-        let mut best: Option<Catch> = None;
-        for s in path.iter().filter(|s| s.p.x <= x_catch && s.p.x >= -0.70) {
+        for s in path.iter().step_by(10).filter(|s| s.p.x <= x_catch && s.p.x >= -0.72) {
             let speed = s.v.norm();
             if speed < 0.05 {
                 break;
@@ -347,54 +360,64 @@ impl Defend {
             let d = s.v / speed;
             // Moving with the puck at e/(1+e) of its speed stops it: (1+e)·u_m − e·u_p = 0.
             let vel = d * (speed * e / (1.0 + e));
-            let at = s.p + d * r;
-            let lead = 0.12;
-            let start = at - vel * lead;
-            if !inside(env, &at, 0.0)
-                || !inside(env, &start, 0.0)
-                || !inside(env, &(at + vel * 0.25), -0.02)
-            {
+            let c = Catch { t: now + s.t, puck: *s, at: s.p + d * r, vel };
+            let w = wait_point(&c);
+            let stop = c.at + vel * (0.06 + 0.5 * accel_s(&vel));
+            if !inside(env, &c.at, 0.0) || !inside(env, &w, 0.0) || !inside(env, &stop, -0.02) {
                 continue;
             }
-            let need = move_time((start - ref_p).norm(), ref_v.norm());
-            if s.t - lead >= need {
-                best = Some(Catch {
-                    t: now + s.t,
-                    puck: *s,
-                    at,
-                    vel,
-                });
-                break;
+            let t_go = c.t - LEAD - accel_s(&vel);
+            let need = move_time((w - ref_p).norm(), ref_v.norm());
+            if now + need + SLACK <= t_go {
+                if let Some(plan) = Self::plan(env, &c) {
+                    return Some((c, plan));
+                }
+            }
+            // No time to wait on the line: swing onto it at the catching velocity.
+            let start = c.at - c.vel * LEAD;
+            let t_in = c.t - LEAD - now;
+            if t_in > 0.1
+                && t_in >= 0.6 * move_time((start - ref_p).norm(), 0.0)
+                && inside(env, &start, 0.0)
+            {
+                let mut plan = Path::default();
+                let t_end = push_feasible(env, &mut plan, now, t_in, ref_p, ref_v, start, c.vel);
+                if t_end <= c.t - LEAD + 1e-9 {
+                    let t_after = c.t + 0.06;
+                    let after = c.at + c.vel * 0.06;
+                    plan.push(c.t - LEAD, t_after, start, c.vel, after, c.vel);
+                    let ta = accel_s(&c.vel);
+                    plan.push(t_after, t_after + ta, after, c.vel, after + c.vel * (0.5 * ta), V2::zeros());
+                    return Some((c, plan));
+                }
             }
         }
-        best
+        None
     }
 
-    fn plan(&mut self, env: &HockeyEnv, c: &Catch) {
+    /// The mallet path of a catch, if the mallet can be waiting in time.
+    fn plan(env: &HockeyEnv, c: &Catch) -> Option<Path> {
         let now = env.now();
         let (ref_p, ref_v) = env.mallet_reference();
-        let lead = 0.12;
-        let t_start = c.t - lead;
-        let start = c.at - c.vel * lead;
+        let ta = accel_s(&c.vel);
+        let w = wait_point(c);
+        let t_go = c.t - LEAD - ta;
         let mut path = Path::default();
-        if t_start > now {
-            path.push(now, t_start, ref_p, ref_v, start, c.vel);
+        let t = move_time((w - ref_p).norm(), ref_v.norm());
+        let t_w = push_feasible(env, &mut path, now, t, ref_p, ref_v, w, V2::zeros());
+        if t_w + SLACK > t_go {
+            return None;
         }
-        // Through the contact at the catching speed, then to rest over 0.25 s.
+        path.push(t_w, t_go, w, V2::zeros(), w, V2::zeros());
+        let start = c.at - c.vel * LEAD;
+        path.push(t_go, c.t - LEAD, w, V2::zeros(), start, c.vel);
+        // Through the contact at the catching velocity, then to rest.
         let t_after = c.t + 0.06;
         let after = c.at + c.vel * 0.06;
-        path.push(
-            t_start.max(now),
-            t_after,
-            if t_start > now { start } else { ref_p },
-            if t_start > now { c.vel } else { ref_v },
-            after,
-            c.vel,
-        );
-        let stop = after + c.vel * 0.125;
-        path.push(t_after, t_after + 0.25, after, c.vel, stop, V2::zeros());
-        self.path = path;
-        self.contact = Some((c.t, c.puck.p));
+        path.push(c.t - LEAD, t_after, start, c.vel, after, c.vel);
+        let stop = after + c.vel * (0.5 * ta);
+        path.push(t_after, t_after + ta, after, c.vel, stop, V2::zeros());
+        Some(path)
     }
 }
 
@@ -402,6 +425,7 @@ impl Leaf<HockeyEnv> for Defend {
     fn on_start(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
         self.contact = None;
         self.path = Path::default();
+        self.planned_from = (V2::zeros(), f64::NEG_INFINITY);
         self.on_running(cx)
     }
 
@@ -424,9 +448,15 @@ impl Leaf<HockeyEnv> for Defend {
         let committed = self
             .contact
             .is_some_and(|(t, _)| now >= t - 0.14 && now <= t + 0.3);
-        if !committed {
+        // A new plan when the puck's motion changed (a bounce, a touch) or every 0.1 s.
+        let changed = (v - self.planned_from.0).norm() > 0.03 || now - self.planned_from.1 > 0.1;
+        if !committed && changed {
+            self.planned_from = (v, now);
             match self.choose(env, x_catch) {
-                Some(c) => self.plan(env, &c),
+                Some((c, path)) => {
+                    self.path = path;
+                    self.contact = Some((c.t, c.puck.p));
+                }
                 None if self.path.segments.is_empty() || now > self.path.end() => {
                     // Nothing catchable: stand on the puck's line in front of the goal.
                     let y = p.y.clamp(-0.12, 0.12);
@@ -520,6 +550,7 @@ pub fn register_hockey(r: &mut Registry<HockeyEnv>) -> Result<(), RegistryError>
                 x_catch: a.input("x_catch")?,
                 path: Path::default(),
                 contact: None,
+                planned_from: (V2::zeros(), f64::NEG_INFINITY),
             }))
         }),
     )?;

@@ -445,6 +445,12 @@ impl HockeyEnv {
         self.mallet_ref
     }
 
+    /// Gap between the mallet's and the puck's collision shapes, m (0 in contact).
+    pub fn mallet_puck_gap(&self) -> f64 {
+        let last = self.model.dof() - 1;
+        self.world.link_distance(self.robot, last, self.puck)
+    }
+
     /// Mallet radius plus puck radius: centre distance at contact, m.
     pub fn contact_distance(&self) -> f64 {
         self.config.mallet_radius + self.config.puck_radius
