@@ -565,6 +565,7 @@ fn report<T>(
             "tree": file.display().to_string(), "episodes": n, "seed": args.seed, "successes": successes,
             "success_rate": successes as f64 / n.max(1) as f64, "subtasks": subs, "sim_s": mean_sim, "wall_s": wall_s,
             "failed_episodes": episodes.iter().filter(|e| !e.success).map(|e| e.index).collect::<Vec<_>>(),
+            "failures": episodes.iter().filter(|e| !e.success).take(50).map(|e| serde_json::json!({"episode": e.index, "status": e.status.to_string(), "detail": e.goal_detail})).collect::<Vec<_>>(),
         });
         let mut report = report;
         if hockey {

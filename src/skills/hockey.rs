@@ -117,8 +117,8 @@ fn time_scale(env: &HockeyEnv, path: &Path, t0: f64, t1: f64, fraction: f64) -> 
 
 /// Cruise speed of repositioning moves, m/s, and the time a move of `d` metres from `v0` takes.
 /// (A rest-to-rest cubic over `d` in time T peaks at 1.5 d/T and accelerates at 6 d/T².)
-const CRUISE: f64 = 1.2;
-const ACCEL: f64 = 4.5;
+const CRUISE: f64 = 2.0;
+const ACCEL: f64 = 8.0;
 fn move_time(d: f64, v0: f64) -> f64 {
     (1.5 * d / CRUISE)
         .max((6.0 * d / ACCEL).sqrt())
@@ -331,10 +331,12 @@ struct Catch {
 
 /// The catch's timing: the mallet waits at rest on the puck's line, accelerates along it for
 /// `accel_s` to the catching velocity, and is `LEAD` s into that velocity at the contact.
-const LEAD: f64 = 0.08;
-const SLACK: f64 = 0.1;
+const LEAD: f64 = 0.06;
+/// How long the catching velocity is held after the contact, s.
+const HOLD: f64 = 0.03;
+const SLACK: f64 = 0.03;
 fn accel_s(vel: &V2) -> f64 {
-    (vel.norm() / ACCEL).max(0.05)
+    (vel.norm() / 4.0).max(0.05)
 }
 fn wait_point(c: &Catch) -> V2 {
     c.at - c.vel * (LEAD + accel_s(&c.vel) / 2.0)
@@ -352,7 +354,7 @@ impl Defend {
         let r = env.contact_distance();
         let e = env.config().mallet_restitution;
         let (ref_p, ref_v) = env.mallet_reference();
-        for s in path.iter().step_by(10).filter(|s| s.p.x <= x_catch && s.p.x >= -0.72) {
+        for s in path.iter().step_by(10).filter(|s| s.p.x <= x_catch && s.p.x >= -0.8) {
             let speed = s.v.norm();
             if speed < 0.05 {
                 break;
@@ -362,31 +364,42 @@ impl Defend {
             let vel = d * (speed * e / (1.0 + e));
             let c = Catch { t: now + s.t, puck: *s, at: s.p + d * r, vel };
             let w = wait_point(&c);
-            let stop = c.at + vel * (0.06 + 0.5 * accel_s(&vel));
+            let stop = c.at + vel * (HOLD + 0.25 * accel_s(&vel));
             if !inside(env, &c.at, 0.0) || !inside(env, &w, 0.0) || !inside(env, &stop, -0.02) {
                 continue;
             }
             let t_go = c.t - LEAD - accel_s(&vel);
             let need = move_time((w - ref_p).norm(), ref_v.norm());
+            // A plan must keep clear of the predicted puck until its catch begins.
+            let clear_of_puck = |plan: &Path| {
+                path.iter().step_by(5).take_while(|q| now + q.t < c.t - LEAD).all(|q| {
+                    plan.sample(now + q.t).is_none_or(|(m, _)| (m - q.p).norm() > r + 0.015)
+                })
+            };
             if now + need + SLACK <= t_go {
-                if let Some(plan) = Self::plan(env, &c) {
+                if let Some(plan) = Self::plan(env, &c).filter(|p| clear_of_puck(p)) {
+                    if std::env::var("DBG3").is_ok() {
+                        eprintln!("DBG3 wait now {:.2} catch t {:.3} puck {:?} v {:?} at {:?} vel {:?} w {:?}", now, c.t, s.p, s.v, c.at, c.vel, w);
+                    }
                     return Some((c, plan));
                 }
             }
-            // No time to wait on the line: swing onto it at the catching velocity.
+            // No time to wait on the line: swing onto it at the catching velocity, if the swing
+            // keeps clear of the predicted puck until the catch.
             let start = c.at - c.vel * LEAD;
             let t_in = c.t - LEAD - now;
-            if t_in > 0.1
-                && t_in >= 0.6 * move_time((start - ref_p).norm(), 0.0)
-                && inside(env, &start, 0.0)
-            {
+            if t_in > 0.1 && inside(env, &start, 0.0) {
                 let mut plan = Path::default();
                 let t_end = push_feasible(env, &mut plan, now, t_in, ref_p, ref_v, start, c.vel);
-                if t_end <= c.t - LEAD + 1e-9 {
-                    let t_after = c.t + 0.06;
-                    let after = c.at + c.vel * 0.06;
+                let clear = t_end <= c.t - LEAD + 1e-9 && clear_of_puck(&plan);
+                if clear {
+                    if std::env::var("DBG3").is_ok() {
+                        eprintln!("DBG3 swing now {:.2} catch t {:.3} puck {:?} v {:?} at {:?} vel {:?} start {:?}", now, c.t, s.p, s.v, c.at, c.vel, start);
+                    }
+                    let t_after = c.t + HOLD;
+                    let after = c.at + c.vel * HOLD;
                     plan.push(c.t - LEAD, t_after, start, c.vel, after, c.vel);
-                    let ta = accel_s(&c.vel);
+                    let ta = 0.5 * accel_s(&c.vel);
                     plan.push(t_after, t_after + ta, after, c.vel, after + c.vel * (0.5 * ta), V2::zeros());
                     return Some((c, plan));
                 }
@@ -412,11 +425,12 @@ impl Defend {
         let start = c.at - c.vel * LEAD;
         path.push(t_go, c.t - LEAD, w, V2::zeros(), start, c.vel);
         // Through the contact at the catching velocity, then to rest.
-        let t_after = c.t + 0.06;
-        let after = c.at + c.vel * 0.06;
+        let t_after = c.t + HOLD;
+        let after = c.at + c.vel * HOLD;
         path.push(c.t - LEAD, t_after, start, c.vel, after, c.vel);
-        let stop = after + c.vel * (0.5 * ta);
-        path.push(t_after, t_after + ta, after, c.vel, stop, V2::zeros());
+        // Braking after the contact may be harder: the aim no longer matters.
+        let stop = after + c.vel * (0.25 * ta);
+        path.push(t_after, t_after + 0.5 * ta, after, c.vel, stop, V2::zeros());
         Some(path)
     }
 }
