@@ -354,7 +354,12 @@ impl Defend {
         let r = env.contact_distance();
         let e = env.config().mallet_restitution;
         let (ref_p, ref_v) = env.mallet_reference();
-        for s in path.iter().step_by(10).filter(|s| s.p.x <= x_catch && s.p.x >= -0.8) {
+        // Up to the puck's return into the opponent's half, where the task ends.
+        let until = path
+            .iter()
+            .position(|s| s.p.x > 0.0 && s.v.x > 0.0)
+            .unwrap_or(path.len());
+        for s in path[..until].iter().step_by(10).filter(|s| s.p.x <= x_catch && s.p.x >= -0.8) {
             let speed = s.v.norm();
             if speed < 0.05 {
                 break;
