@@ -5,5 +5,5 @@ rate_hz: 50
 world: { task: defend }
 tree:
   sequence:
-    - defend: { x_catch: -0.35 }
+    - defend: { x_catch: -0.3 }
     - ready: {}

@@ -127,14 +127,14 @@ fn move_time(d: f64, v0: f64) -> f64 {
 }
 
 /// Adds a segment from (p0, v0) at `t0` to (p1, v1), lasting at least `t`, stretched until the
-/// joints can follow it within 80 % of their limits. Returns its end time.
+/// joints can follow it within 85 % of their limits. Returns its end time.
 #[allow(clippy::too_many_arguments)]
 fn push_feasible(env: &HockeyEnv, path: &mut Path, t0: f64, t: f64, p0: V2, v0: V2, p1: V2, v1: V2) -> f64 {
     let mut t = t;
     for _ in 0..3 {
         let mut one = Path::default();
         one.push(t0, t0 + t, p0, v0, p1, v1);
-        let k = time_scale(env, &one, t0, t0 + t, 0.8);
+        let k = time_scale(env, &one, t0, t0 + t, 0.85);
         if k <= 1.0 {
             break;
         }
@@ -334,7 +334,7 @@ struct Catch {
 const LEAD: f64 = 0.06;
 /// How long the catching velocity is held after the contact, s.
 const HOLD: f64 = 0.03;
-const SLACK: f64 = 0.03;
+const SLACK: f64 = 0.0;
 fn accel_s(vel: &V2) -> f64 {
     (vel.norm() / 4.0).max(0.05)
 }
