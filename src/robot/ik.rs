@@ -56,24 +56,27 @@ impl PositionIk {
     ) -> IkSolution {
         let n = seed.len();
         let mut q = DVector::from_column_slice(seed);
+        let rest = DVector::from_column_slice(&self.rest);
+        let m = self.axes.len();
         for _ in 0..40 {
             let poses = model.forward(base, q.as_slice());
+            let p = model.frame_pose(&poses, &self.frame).translation.vector;
+            let e = DVector::from_iterator(m, self.axes.iter().map(|&a| target[a] - p[a]));
             let jf = model.frame_jacobian(&poses, &self.frame);
-            let j = DMatrix::from_fn(self.axes.len(), n, |r, c| jf[(self.axes[r], c)]);
-            let e = self.error(model, base, q.as_slice(), target);
+            let j = DMatrix::from_fn(m, n, |r, c| jf[(self.axes[r], c)]);
             // Damped pseudo-inverse: well defined at full stretch, exact away from it.
-            let jjt =
-                &j * j.transpose() + DMatrix::identity(self.axes.len(), self.axes.len()) * 1e-6;
+            let jjt = &j * j.transpose() + DMatrix::identity(m, m) * 1e-6;
             let Some(inv) = jjt.try_inverse() else { break };
             let pinv = j.transpose() * inv;
             let null = DMatrix::identity(n, n) - &pinv * &j;
-            let rest = DVector::from_column_slice(&self.rest);
-            let dq = &pinv * &e + null * (rest - &q) * 0.5;
+            // A full step to the target and, in the null space, to the rest posture: exact for
+            // a linear map, a few iterations for the arm.
+            let dq = &pinv * &e + null * (&rest - &q);
             q += &dq;
             for i in 0..n {
                 q[i] = q[i].clamp(self.lower[i], self.upper[i]);
             }
-            if dq.amax() < 1e-10 {
+            if dq.amax() < 1e-9 {
                 break;
             }
         }
