@@ -367,7 +367,14 @@ impl Defend {
             let d = s.v / speed;
             // Moving with the puck at e/(1+e) of its speed stops it: (1+e)·u_m − e·u_p = 0.
             let vel = d * (speed * e / (1.0 + e));
-            let c = Catch { t: now + s.t, puck: *s, at: s.p + d * r, vel };
+            let mut c = Catch { t: now + s.t, puck: *s, at: s.p + d * r, vel };
+            // A puck running along a side rim is met as squarely as the workspace allows: the
+            // glancing part of its speed is caught again afterwards, slower.
+            let (_, y_max) = env.workspace();
+            let y_c = c.at.y.clamp(-y_max, y_max);
+            if (y_c - c.at.y).abs() < 0.02 {
+                c.at.y = y_c;
+            }
             let w = wait_point(&c);
             let stop = c.at + vel * (HOLD + 0.25 * accel_s(&vel));
             if !inside(env, &c.at, 0.0) || !inside(env, &w, 0.0) || !inside(env, &stop, -0.02) {
