@@ -17,7 +17,9 @@ fn config(task: HockeyTask) -> HockeyConfig {
 #[test]
 fn controller_tracks_a_feasible_joint_trajectory() {
     let cfg = config(HockeyTask::Hit);
-    let model = cfg.load_model(Path::new(env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let model = cfg
+        .load_model(Path::new(env!("CARGO_MANIFEST_DIR")))
+        .unwrap();
     let mut env = cfg.build(model, 1).unwrap();
     let q0 = cfg.q0;
     // Inside the position limits and within 60 % of the velocity and acceleration limits:
@@ -29,7 +31,9 @@ fn controller_tracks_a_feasible_joint_trajectory() {
     for k in 1..=150 {
         let t = k as f64 * dt;
         // Starts at rest: q0 + A (1 − cos wt).
-        let q: Vec<f64> = (0..3).map(|i| q0[i] + amp[i] * (1.0 - (w * t).cos())).collect();
+        let q: Vec<f64> = (0..3)
+            .map(|i| q0[i] + amp[i] * (1.0 - (w * t).cos()))
+            .collect();
         let qd: Vec<f64> = (0..3).map(|i| amp[i] * w * (w * t).sin()).collect();
         env.set_joint_command(&q, &qd);
         env.step();
@@ -41,20 +45,32 @@ fn controller_tracks_a_feasible_joint_trajectory() {
         }
     }
     eprintln!("worst tracking error {worst:.5} rad");
-    assert_eq!(env.controller().limited_steps(), 0, "a feasible trajectory needs no limiting");
+    assert_eq!(
+        env.controller().limited_steps(),
+        0,
+        "a feasible trajectory needs no limiting"
+    );
     // One control period of lag at most: the command is for the end of the period.
     let lag = amp[0] * w * env.control_dt_s();
-    assert!(worst < lag, "tracking error {worst} rad, one period's motion {lag} rad");
+    assert!(
+        worst < lag,
+        "tracking error {worst} rad, one period's motion {lag} rad"
+    );
 }
 
 #[test]
 fn the_mallet_collides_where_kinematics_puts_it() {
     let cfg = config(HockeyTask::Hit);
-    let model = cfg.load_model(Path::new(env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let model = cfg
+        .load_model(Path::new(env!("CARGO_MANIFEST_DIR")))
+        .unwrap();
     let mut env = cfg.build(model, 1).unwrap();
     let m = env.mallet_position();
     // The reference's home point, from its forward-kinematics check.
-    assert!((m.x + 0.860).abs() < 1e-3 && m.y.abs() < 1e-3, "home at {m:?}");
+    assert!(
+        (m.x + 0.860).abs() < 1e-3 && m.y.abs() < 1e-3,
+        "home at {m:?}"
+    );
     for dir in [0.0f64, 1.0, 2.0, 3.0, 4.0, 5.0] {
         let u = nalgebra::Vector2::new(dir.cos(), dir.sin());
         let r = cfg.mallet_radius + cfg.puck_radius;

@@ -96,7 +96,9 @@ fn time_scale(env: &HockeyEnv, path: &Path, t0: f64, t1: f64, fraction: f64) -> 
     let mut qs: Vec<Vec<f64>> = Vec::with_capacity(n + 1);
     for k in 0..=n {
         let t = t0 + (t1 - t0) * k as f64 / n as f64;
-        let Some((p, _)) = path.sample(t) else { return 1.0 };
+        let Some((p, _)) = path.sample(t) else {
+            return 1.0;
+        };
         let q = env.mallet_ik(&p, qs.last().map(Vec::as_slice));
         qs.push(q);
     }
@@ -129,7 +131,16 @@ fn move_time(d: f64, v0: f64) -> f64 {
 /// Adds a segment from (p0, v0) at `t0` to (p1, v1), lasting at least `t`, stretched until the
 /// joints can follow it within 85 % of their limits. Returns its end time.
 #[allow(clippy::too_many_arguments)]
-fn push_feasible(env: &HockeyEnv, path: &mut Path, t0: f64, t: f64, p0: V2, v0: V2, p1: V2, v1: V2) -> f64 {
+fn push_feasible(
+    env: &HockeyEnv,
+    path: &mut Path,
+    t0: f64,
+    t: f64,
+    p0: V2,
+    v0: V2,
+    p1: V2,
+    v1: V2,
+) -> f64 {
     let mut t = t;
     for _ in 0..3 {
         let mut one = Path::default();
@@ -225,10 +236,20 @@ impl Hit {
                 let mut path = Path::default();
                 // Go round behind the puck if the straight move would brush it.
                 let via = s0 - u * 0.12;
-                let t_a = if segment_distance(&now_p, &s0, &p) < r + 0.03 && inside(env, &via, 0.0) {
+                let t_a = if segment_distance(&now_p, &s0, &p) < r + 0.03 && inside(env, &via, 0.0)
+                {
                     let t = move_time((via - ref_p).norm(), ref_v.norm());
                     let t1 = push_feasible(env, &mut path, now, t, ref_p, ref_v, via, V2::zeros());
-                    push_feasible(env, &mut path, t1, move_time(0.12, 0.0), via, V2::zeros(), s0, V2::zeros())
+                    push_feasible(
+                        env,
+                        &mut path,
+                        t1,
+                        move_time(0.12, 0.0),
+                        via,
+                        V2::zeros(),
+                        s0,
+                        V2::zeros(),
+                    )
                 } else {
                     let t = move_time((s0 - ref_p).norm(), ref_v.norm());
                     push_feasible(env, &mut path, now, t, ref_p, ref_v, s0, V2::zeros())
@@ -293,11 +314,6 @@ impl Leaf<HockeyEnv> for Hit {
             }
         }
         if self.phase == HitPhase::Strike && now > self.contact_t && pv.x > 0.2 {
-            if std::env::var("DBG2").is_ok() {
-                let aim = (V2::new(0.974, 0.0) - self.planned_at).normalize();
-                let m = env.mallet_position();
-                eprintln!("DBG2 puck dir err {:.2} deg speed {:.2} planned {:?} now {:?} mallet {:?} aimline-dist {:.4}", (pv.y.atan2(pv.x) - aim.y.atan2(aim.x)).to_degrees(), pv.norm(), self.planned_at, p, m, ((m - self.planned_at).perp(&aim)));
-            }
             return Status::Success;
         }
         if now > self.path.end() {
@@ -359,7 +375,11 @@ impl Defend {
             .iter()
             .position(|s| s.p.x > 0.0 && s.v.x > 0.0)
             .unwrap_or(path.len());
-        for s in path[..until].iter().step_by(10).filter(|s| s.p.x <= x_catch && s.p.x >= -0.8) {
+        for s in path[..until]
+            .iter()
+            .step_by(10)
+            .filter(|s| s.p.x <= x_catch && s.p.x >= -0.8)
+        {
             let speed = s.v.norm();
             if speed < 0.05 {
                 break;
@@ -367,7 +387,12 @@ impl Defend {
             let d = s.v / speed;
             // Moving with the puck at e/(1+e) of its speed stops it: (1+e)·u_m − e·u_p = 0.
             let vel = d * (speed * e / (1.0 + e));
-            let mut c = Catch { t: now + s.t, puck: *s, at: s.p + d * r, vel };
+            let mut c = Catch {
+                t: now + s.t,
+                puck: *s,
+                at: s.p + d * r,
+                vel,
+            };
             // A puck running along a side rim is met as squarely as the workspace allows: the
             // glancing part of its speed is caught again afterwards, slower.
             let (_, y_max) = env.workspace();
@@ -384,15 +409,16 @@ impl Defend {
             let need = move_time((w - ref_p).norm(), ref_v.norm());
             // A plan must keep clear of the predicted puck until its catch begins.
             let clear_of_puck = |plan: &Path| {
-                path.iter().step_by(5).take_while(|q| now + q.t < c.t - LEAD).all(|q| {
-                    plan.sample(now + q.t).is_none_or(|(m, _)| (m - q.p).norm() > r + 0.015)
-                })
+                path.iter()
+                    .step_by(5)
+                    .take_while(|q| now + q.t < c.t - LEAD)
+                    .all(|q| {
+                        plan.sample(now + q.t)
+                            .is_none_or(|(m, _)| (m - q.p).norm() > r + 0.015)
+                    })
             };
             if now + need + SLACK <= t_go {
                 if let Some(plan) = Self::plan(env, &c).filter(|p| clear_of_puck(p)) {
-                    if std::env::var("DBG3").is_ok() {
-                        eprintln!("DBG3 wait now {:.2} catch t {:.3} puck {:?} v {:?} at {:?} vel {:?} w {:?}", now, c.t, s.p, s.v, c.at, c.vel, w);
-                    }
                     return Some((c, plan));
                 }
             }
@@ -405,14 +431,18 @@ impl Defend {
                 let t_end = push_feasible(env, &mut plan, now, t_in, ref_p, ref_v, start, c.vel);
                 let clear = t_end <= c.t - LEAD + 1e-9 && clear_of_puck(&plan);
                 if clear {
-                    if std::env::var("DBG3").is_ok() {
-                        eprintln!("DBG3 swing now {:.2} catch t {:.3} puck {:?} v {:?} at {:?} vel {:?} start {:?}", now, c.t, s.p, s.v, c.at, c.vel, start);
-                    }
                     let t_after = c.t + HOLD;
                     let after = c.at + c.vel * HOLD;
                     plan.push(c.t - LEAD, t_after, start, c.vel, after, c.vel);
                     let ta = 0.5 * accel_s(&c.vel);
-                    plan.push(t_after, t_after + ta, after, c.vel, after + c.vel * (0.5 * ta), V2::zeros());
+                    plan.push(
+                        t_after,
+                        t_after + ta,
+                        after,
+                        c.vel,
+                        after + c.vel * (0.5 * ta),
+                        V2::zeros(),
+                    );
                     return Some((c, plan));
                 }
             }

@@ -482,10 +482,6 @@ impl HockeyEnv {
             &seed,
         );
         self.set_joint_command(&sol.q, &qd);
-        if std::env::var("DBG").is_ok() {
-            let m = self.mallet_position();
-            eprintln!("DBG t {:.2} ref ({:.3},{:.3}) v ({:.2},{:.2}) res {:.4} q {:?} qd {:?} meas ({:.3},{:.3}) qm {:?} puck {:?}", self.now(), pc.x, pc.y, v.x, v.y, sol.residual, sol.q.iter().map(|x| (x*100.0).round()/100.0).collect::<Vec<_>>(), qd.iter().map(|x| (x*100.0).round()/100.0).collect::<Vec<_>>(), m.x, m.y, self.joints().0.iter().map(|x| (x*100.0).round()/100.0).collect::<Vec<_>>(), self.puck_position());
-        }
         self.mallet_ref = (pc, v);
         sol.residual + (pc - p).norm()
     }
@@ -512,7 +508,11 @@ impl HockeyEnv {
     /// Joint velocity and acceleration limits (the model's and the controller's).
     pub fn joint_rate_limits(&self) -> (Vec<f64>, Vec<f64>) {
         (
-            self.model.bodies.iter().map(|b| b.limits.velocity).collect(),
+            self.model
+                .bodies
+                .iter()
+                .map(|b| b.limits.velocity)
+                .collect(),
             self.config.pd.acceleration_limits.clone(),
         )
     }
