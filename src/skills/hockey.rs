@@ -216,7 +216,7 @@ impl Hit {
         let (now_p, _) = env.mallet_reference();
         for aim in [V2::new(lx, 0.0), V2::new(lx, bank), V2::new(lx, -bank)] {
             let u = (aim - p).normalize();
-            for back in [0.22, 0.18, 0.14, 0.11, 0.08] {
+            for back in [0.22, 0.18, 0.14, 0.11, 0.08, 0.05, 0.03] {
                 let s0 = p - u * (r + back);
                 if !inside(env, &s0, 0.0) {
                     continue;

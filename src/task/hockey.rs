@@ -189,7 +189,7 @@ pub struct HockeyEnv {
     serve_tick: u64,
     crossed: bool,
     outcomes: Vec<ServeOutcome>,
-    /// Control periods left before the next serve (play), or `None` while one is in play.
+    /// Control periods left before the next serve (play: 1 s), or `None` while one is in play.
     pause: Option<u64>,
     ended: bool,
     trace: Option<HockeyTrace>,
@@ -640,7 +640,7 @@ impl HockeyEnv {
                     &Vector3::zeros(),
                     &Vector3::zeros(),
                 );
-                self.pause = Some((0.5 * self.config.control_hz) as u64);
+                self.pause = Some(self.config.control_hz as u64);
             } else {
                 self.ended = true;
             }
