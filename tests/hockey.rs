@@ -80,3 +80,187 @@ fn the_mallet_collides_where_kinematics_puts_it() {
         assert!((gap - 0.01).abs() < 1e-4, "direction {dir}: gap {gap}");
     }
 }
+
+fn scene(task: HockeyTask, seed: u64) -> (HockeyConfig, arbor::task::HockeyEnv) {
+    let cfg = config(task);
+    let model = cfg
+        .load_model(Path::new(env!("CARGO_MANIFEST_DIR")))
+        .unwrap();
+    let env = cfg.build(model, seed).unwrap();
+    (cfg, env)
+}
+
+/// Runs `seconds` of the scene with the arm holding still at home.
+fn coast(env: &mut arbor::task::HockeyEnv, seconds: f64) {
+    let steps = (seconds / env.control_dt_s()).round() as usize;
+    for _ in 0..steps {
+        env.step();
+    }
+}
+
+use nalgebra::Vector2;
+
+#[test]
+fn the_puck_decays_at_the_reference_rates() {
+    // The reference's fitted decay: 0.2125 /s along x, 0.2562 /s along y.
+    let (_, mut env) = scene(HockeyTask::Hit, 1);
+    env.set_puck(Vector2::new(-0.5, 0.0), Vector2::new(1.0, 0.0), 0.0);
+    coast(&mut env, 1.0);
+    let v = env.puck_velocity();
+    let want = (-0.2125f64).exp();
+    assert!(
+        (v.x - want).abs() < 0.005 * want,
+        "vx {} against {want}",
+        v.x
+    );
+
+    let (_, mut env) = scene(HockeyTask::Hit, 1);
+    env.set_puck(Vector2::new(0.0, -0.4), Vector2::new(0.0, 0.5), 0.0);
+    coast(&mut env, 1.0);
+    let v = env.puck_velocity();
+    let want = 0.5 * (-0.2562f64).exp();
+    assert!(
+        (v.y - want).abs() < 0.005 * want,
+        "vy {} against {want}",
+        v.y
+    );
+}
+
+#[test]
+fn a_side_rim_returns_079_of_the_normal_speed_and_keeps_the_tangential() {
+    let (_, mut env) = scene(HockeyTask::Hit, 1);
+    let (vx0, vy0) = (0.3, 1.5);
+    env.set_puck(Vector2::new(0.3, 0.3), Vector2::new(vx0, vy0), 0.0);
+    coast(&mut env, 0.4);
+    let t = env.now();
+    let v = env.puck_velocity();
+    // Decay and the rim's restitution both scale a component, so they commute.
+    let want_y = -0.79 * vy0 * (-0.2562 * t).exp();
+    let want_x = vx0 * (-0.2125 * t).exp();
+    assert!(
+        (v.y - want_y).abs() < 0.02 * want_y.abs(),
+        "vy {} against {want_y}",
+        v.y
+    );
+    assert!(
+        (v.x - want_x).abs() < 0.01 * want_x,
+        "vx {} against {want_x}",
+        v.x
+    );
+}
+
+#[test]
+fn the_mallet_returns_043_of_a_head_on_puck() {
+    // 0.43: the challenge's MuJoCo mallet contact (solref 0.02 0.3), measured there.
+    let (_, mut env) = scene(HockeyTask::Hit, 1);
+    let home = env.mallet_position();
+    env.set_puck(home + Vector2::new(0.4, 0.0), Vector2::new(-1.0, 0.0), 0.0);
+    coast(&mut env, 0.8);
+    let t = env.now();
+    let v = env.puck_velocity();
+    let want = 0.43 * (-0.2125 * t).exp();
+    assert!((v.x - want).abs() < 0.05, "rebound {} against {want}", v.x);
+    assert!(
+        v.y.abs() < 1e-3,
+        "a head-on rebound stays on the line: vy {}",
+        v.y
+    );
+}
+
+#[test]
+fn impossible_commands_never_take_the_arm_past_the_limits() {
+    let (_, mut env) = scene(HockeyTask::Hit, 1);
+    let model = env.model().clone();
+    let dt = env.control_dt_s();
+    for k in 0..150 {
+        // Far beyond every position limit and 10x every velocity limit, flipping sides.
+        let s = if (k / 25) % 2 == 0 { 1.0 } else { -1.0 };
+        let q: Vec<f64> = model
+            .bodies
+            .iter()
+            .map(|b| s * 3.0 * b.limits.upper)
+            .collect();
+        let qd: Vec<f64> = model
+            .bodies
+            .iter()
+            .map(|b| s * 10.0 * b.limits.velocity)
+            .collect();
+        env.set_joint_command(&q, &qd);
+        env.step();
+        let (qm, qdm) = env.joints();
+        for (i, b) in model.bodies.iter().enumerate() {
+            assert!(
+                qm[i].abs() <= 0.95 * b.limits.upper,
+                "t {:.2}: q{i} {}",
+                k as f64 * dt,
+                qm[i]
+            );
+            assert!(
+                qdm[i].abs() <= 0.95 * b.limits.velocity,
+                "t {:.2}: qd{i} {}",
+                k as f64 * dt,
+                qdm[i]
+            );
+        }
+    }
+    // The joint kinds never trip; joint commands bypass the mallet's workspace, so the mallet
+    // leaving the table is counted (the counter sees what the challenge's would).
+    assert_eq!(env.violations(), [false, false, true]);
+    assert!(env.controller().limited_steps() > 0);
+    // A non-finite command is refused and counted.
+    assert!(!env.set_joint_command(&[f64::NAN, 0.0, 0.0], &[0.0; 3]));
+    assert_eq!(env.commands_refused(), 1);
+}
+
+fn run(tree: &str, seed: u64, n: usize) -> Vec<arbor::run::Episode<arbor::task::HockeyTrace>> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let registry = arbor::skills::hockey_registry();
+    let plan = arbor::bt::Loader::new(&registry)
+        .plan(&root.join(tree))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let cfg: HockeyConfig = plan
+        .world
+        .clone()
+        .map(|w| serde_yaml::from_value(w).unwrap())
+        .unwrap_or_default();
+    let model = cfg.load_model(root).unwrap();
+    arbor::run::hockey_episodes(&plan, &registry, &cfg, model, seed, n, 2, &|_| {}).unwrap()
+}
+
+#[test]
+fn seeded_hits_score_without_violations() {
+    let eps = run("trees/hockey_hit.yaml", 3, 10);
+    let scored = eps.iter().filter(|e| e.success).count();
+    assert!(scored >= 9, "{scored}/10 scored");
+    assert!(eps.iter().all(|e| e.violations.is_empty()));
+    // Scored means through the opponent's goal mouth.
+    for e in eps.iter().filter(|e| e.success) {
+        let [x, y, _] = e.final_positions[0].1;
+        assert!(x > 0.974 && y.abs() < 0.125, "scored at ({x}, {y})");
+    }
+}
+
+#[test]
+fn seeded_defends_stop_the_puck_in_the_own_half_without_violations() {
+    let eps = run("trees/hockey_defend.yaml", 3, 10);
+    let stopped = eps.iter().filter(|e| e.success).count();
+    assert!(stopped >= 7, "{stopped}/10 stopped");
+    assert!(eps.iter().all(|e| e.violations.is_empty()));
+    for e in eps.iter().filter(|e| e.success) {
+        let [x, _, _] = e.final_positions[0].1;
+        assert!(-0.8 < x && x <= -0.2, "stopped at x {x}");
+    }
+}
+
+#[test]
+fn the_same_seed_gives_the_same_hockey_episode() {
+    let a = run("trees/hockey_defend.yaml", 9, 2);
+    let b = run("trees/hockey_defend.yaml", 9, 2);
+    for (x, y) in a.iter().zip(&b) {
+        assert_eq!(x.ticks, y.ticks);
+        assert_eq!(
+            x.final_positions[0].1.map(f64::to_bits),
+            y.final_positions[0].1.map(f64::to_bits)
+        );
+    }
+}

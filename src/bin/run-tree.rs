@@ -570,11 +570,13 @@ fn report<T>(
         let mut report = report;
         if hockey {
             report["violations"] = serde_json::json!(violations);
-            report["violating_episodes"] = serde_json::json!(episodes
-                .iter()
-                .filter(|e| !e.violations.is_empty())
-                .map(|e| serde_json::json!({"episode": e.index, "kinds": e.violations}))
-                .collect::<Vec<_>>());
+            report["violating_episodes"] = serde_json::json!(
+                episodes
+                    .iter()
+                    .filter(|e| !e.violations.is_empty())
+                    .map(|e| serde_json::json!({"episode": e.index, "kinds": e.violations}))
+                    .collect::<Vec<_>>()
+            );
             report["serves"] = serde_json::json!(serves);
         }
         output(
