@@ -267,15 +267,48 @@ fn a_tree_that_fails_exits_1() {
 #[test]
 fn the_readme_documents_every_registered_node_kind() {
     let readme = std::fs::read_to_string("README.md").unwrap();
-    let o = run_tree(&["nodes", "--json"]);
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    for n in v["nodes"].as_array().unwrap() {
-        let name = n["name"].as_str().unwrap();
-        assert!(
-            readme.contains(&format!("| `{name}` (")),
-            "README's node reference lacks `{name}`"
-        );
+    for task in ["stack", "hockey"] {
+        let o = run_tree(&["nodes", "--json", "--task", task]);
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        for n in v["nodes"].as_array().unwrap() {
+            let name = n["name"].as_str().unwrap();
+            assert!(
+                readme.contains(&format!("| `{name}` (")),
+                "README's node reference lacks `{name}` ({task})"
+            );
+        }
     }
+}
+
+#[test]
+fn run_tree_runs_hockey_episodes_and_reports_violations() {
+    let out = tmp("hockey.json");
+    let o = run_tree(&[
+        "trees/hockey_hit.yaml",
+        "--episodes",
+        "3",
+        "--seed",
+        "5",
+        "--json",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        matches!(o.status.code(), Some(0) | Some(1)),
+        "{}",
+        text(&o.stderr)
+    );
+    assert!(text(&o.stdout).contains("constraint violations (episodes)"));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(v["episodes"], 3);
+    for kind in ["joint_position", "joint_velocity", "ee_position"] {
+        assert!(v["violations"][kind].is_u64(), "violations.{kind} in {v}");
+    }
+    let served: u64 = ["scored", "conceded", "stopped", "other"]
+        .iter()
+        .map(|k| v["serves"][k].as_u64().unwrap())
+        .sum();
+    assert_eq!(served, 3, "one puck served an episode");
 }
 
 #[test]

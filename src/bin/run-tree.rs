@@ -61,6 +61,10 @@ struct RunArgs {
     /// Write every status change of the first episode as a Groot2 .btlog file.
     #[arg(long, value_name = "FILE")]
     btlog: Option<PathBuf>,
+    /// Override a `world:` setting of the tree, e.g. `--world placement_range_m=0.15` or
+    /// `--world osc.kp=300` (the value is YAML). Repeatable.
+    #[arg(long = "world", value_name = "KEY=VALUE")]
+    world: Vec<String>,
     /// Write PNG plots of the first episode (or of --episode I) into this folder.
     #[arg(long, value_name = "DIR")]
     plot: Option<PathBuf>,
@@ -716,9 +720,41 @@ fn leaf_labels(plan: &Plan) -> Vec<String> {
         .collect()
 }
 
+/// Applies `--world KEY=VALUE` overrides to the plan's `world:` map (dotted keys reach into
+/// nested maps).
+fn override_world(plan: &mut Plan, sets: &[String]) -> Result<()> {
+    for set in sets {
+        let Some((key, value)) = set.split_once('=') else {
+            bail!("--world {set}: expected KEY=VALUE");
+        };
+        let value: serde_yaml::Value = serde_yaml::from_str(value)
+            .map_err(|e| anyhow::anyhow!("--world {set}: the value is not YAML: {e}"))?;
+        let mut node = plan
+            .world
+            .get_or_insert_with(|| serde_yaml::Value::Mapping(Default::default()));
+        let parts: Vec<&str> = key.split('.').collect();
+        for (i, part) in parts.iter().enumerate() {
+            let map = match node {
+                serde_yaml::Value::Mapping(m) => m,
+                _ => bail!("--world {set}: `{}` is not a map", parts[..i].join(".")),
+            };
+            let k = serde_yaml::Value::String((*part).to_owned());
+            if i + 1 == parts.len() {
+                map.insert(k, value.clone());
+                break;
+            }
+            node = map
+                .entry(k)
+                .or_insert_with(|| serde_yaml::Value::Mapping(Default::default()));
+        }
+    }
+    Ok(())
+}
+
 fn run(args: &RunArgs) -> Result<bool> {
     let file = args.tree.as_deref().expect("clap requires a tree");
-    let (plan, reg) = plan(file)?;
+    let (mut plan, reg) = plan(file)?;
+    override_world(&mut plan, &args.world)?;
     match &reg {
         Reg::Clock(r) => run_clock(args, file, &plan, &reg, r),
         Reg::Arm(r) => run_stack(args, file, &plan, &reg, r),

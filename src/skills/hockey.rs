@@ -514,8 +514,14 @@ impl Leaf<HockeyEnv> for Defend {
                     self.contact = Some((c.t, c.puck.p));
                 }
                 None if self.path.segments.is_empty() || now > self.path.end() => {
-                    // Nothing catchable: stand on the puck's line in front of the goal.
-                    let y = p.y.clamp(-0.12, 0.12);
+                    // Nothing catchable: stand where the puck will cross the goal mouth.
+                    let cross = env
+                        .puck_model()
+                        .predict(p, v, 0.005, 3.0)
+                        .into_iter()
+                        .find(|s| s.p.x <= -0.85 && s.v.x < 0.0)
+                        .map_or(p.y, |s| s.p.y);
+                    let y = cross.clamp(-0.12, 0.12);
                     self.path = move_to(env, V2::new(-0.85, y));
                     self.contact = None;
                 }
@@ -600,7 +606,7 @@ pub fn register_hockey(r: &mut Registry<HockeyEnv>) -> Result<(), RegistryError>
             "defend",
             "meets the incoming puck on its predicted path and moves with it to take its speed out",
         )
-        .input_or::<f64>("x_catch", -0.35, "the puck is met at or behind this x, m"),
+        .input_or::<f64>("x_catch", -0.3, "the puck is met at or behind this x, m"),
         Arc::new(|a| {
             Ok(Box::new(Defend {
                 x_catch: a.input("x_catch")?,

@@ -457,12 +457,13 @@ impl HockeyEnv {
     }
 
     /// Where the mallet centre may be commanded: the challenge's table constraint (x above
-    /// −0.926, |y| below 0.471) shrunk by 1 cm for tracking error.
+    /// −0.926, |y| below 0.471) shrunk by 2 cm for tracking error (1 cm was overshot once in
+    /// 1,000 defends).
     pub fn workspace(&self) -> ([f64; 2], f64) {
         let lx = self.config.table_size[0] / 2.0;
         // The challenge's bound: the mallet centre 0.04815 m inside the home end's rim.
-        let x_min = -lx + self.config.mallet_radius + 0.01;
-        let y_max = self.config.table_size[1] / 2.0 - self.config.mallet_radius - 0.01;
+        let x_min = -lx + self.config.mallet_radius + 0.02;
+        let y_max = self.config.table_size[1] / 2.0 - self.config.mallet_radius - 0.02;
         ([x_min, -0.05], y_max)
     }
 

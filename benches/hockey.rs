@@ -1,0 +1,61 @@
+//! Speed of the air-hockey scene on one core: a control step (20 physics steps of 1 ms with the
+//! cubic, the limiter and the PD with feed-forward at each, and the constraint checks), the same
+//! with the puck bouncing and the arm moving, and whole scripted hit and defend episodes. The
+//! challenge runs 1 kHz physics with 50 Hz control, so real time is 50 control steps a second.
+
+use std::path::Path;
+
+use arbor::bt::Loader;
+use arbor::run::{Keep, episode_seed, hockey_episode};
+use arbor::task::{HockeyConfig, HockeyTask};
+use criterion::{Criterion, criterion_group, criterion_main};
+use nalgebra::Vector2;
+
+fn bench(c: &mut Criterion) {
+    let config = HockeyConfig::default();
+    let model = config.load_model(Path::new(".")).expect("robot loads");
+    let mut g = c.benchmark_group("hockey");
+    g.sample_size(20);
+    let mut env = config.build(model.clone(), 1).expect("scene");
+    let q0 = config.q0;
+    let mut k = 0u64;
+    g.bench_function("control_step_20_physics_steps", |b| {
+        b.iter(|| {
+            // A joint sweep (inside the limits) and a puck kept in play.
+            k += 1;
+            let t = k as f64 * 0.02;
+            let w = std::f64::consts::PI;
+            let q: Vec<f64> = (0..3).map(|i| q0[i] + 0.1 * (1.0 - (w * t).cos())).collect();
+            let qd: Vec<f64> = (0..3).map(|_| 0.1 * w * (w * t).sin()).collect();
+            env.set_joint_command(&q, &qd);
+            if k % 100 == 0 {
+                env.set_puck(Vector2::new(0.0, 0.0), Vector2::new(1.5, 1.1), 0.0);
+            }
+            env.step();
+        })
+    });
+    g.sample_size(10);
+    for (name, tree, task) in [
+        ("hit_episode", "trees/hockey_hit.yaml", HockeyTask::Hit),
+        ("defend_episode", "trees/hockey_defend.yaml", HockeyTask::Defend),
+    ] {
+        let registry = arbor::skills::hockey_registry();
+        let plan = Loader::new(&registry).plan(Path::new(tree)).expect("tree loads");
+        let cfg = HockeyConfig {
+            task,
+            ..HockeyConfig::default()
+        };
+        let mut i = 0;
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                i += 1;
+                hockey_episode(&plan, &registry, &cfg, model.clone(), i, episode_seed(0, i), Keep::default())
+                    .expect("episode")
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
