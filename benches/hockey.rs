@@ -25,7 +25,9 @@ fn bench(c: &mut Criterion) {
             k += 1;
             let t = k as f64 * 0.02;
             let w = std::f64::consts::PI;
-            let q: Vec<f64> = (0..3).map(|i| q0[i] + 0.1 * (1.0 - (w * t).cos())).collect();
+            let q: Vec<f64> = (0..3)
+                .map(|i| q0[i] + 0.1 * (1.0 - (w * t).cos()))
+                .collect();
             let qd: Vec<f64> = (0..3).map(|_| 0.1 * w * (w * t).sin()).collect();
             env.set_joint_command(&q, &qd);
             if k % 100 == 0 {
@@ -37,10 +39,16 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10);
     for (name, tree, task) in [
         ("hit_episode", "trees/hockey_hit.yaml", HockeyTask::Hit),
-        ("defend_episode", "trees/hockey_defend.yaml", HockeyTask::Defend),
+        (
+            "defend_episode",
+            "trees/hockey_defend.yaml",
+            HockeyTask::Defend,
+        ),
     ] {
         let registry = arbor::skills::hockey_registry();
-        let plan = Loader::new(&registry).plan(Path::new(tree)).expect("tree loads");
+        let plan = Loader::new(&registry)
+            .plan(Path::new(tree))
+            .expect("tree loads");
         let cfg = HockeyConfig {
             task,
             ..HockeyConfig::default()
@@ -49,8 +57,16 @@ fn bench(c: &mut Criterion) {
         g.bench_function(name, |b| {
             b.iter(|| {
                 i += 1;
-                hockey_episode(&plan, &registry, &cfg, model.clone(), i, episode_seed(0, i), Keep::default())
-                    .expect("episode")
+                hockey_episode(
+                    &plan,
+                    &registry,
+                    &cfg,
+                    model.clone(),
+                    i,
+                    episode_seed(0, i),
+                    Keep::default(),
+                )
+                .expect("episode")
             })
         });
     }
