@@ -364,3 +364,25 @@ fn plot_writes_a_png_of_the_episode() {
     assert_eq!(u32::from_be_bytes(png[16..20].try_into().unwrap()), 1400);
     assert_eq!(u32::from_be_bytes(png[20..24].try_into().unwrap()), 1000);
 }
+
+#[test]
+fn world_overrides_reach_the_scene_and_bad_ones_are_named() {
+    let o = run_tree(&["trees/hockey_hit.yaml", "--world", "horizon=nope"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o.stderr).contains("horizon"), "{}", text(&o.stderr));
+    let o = run_tree(&["trees/hockey_hit.yaml", "--world", "bogus_key=1"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o.stderr).contains("bogus_key"), "{}", text(&o.stderr));
+    let o = run_tree(&["trees/hockey_hit.yaml", "--world", "no-equals-sign"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o.stderr).contains("KEY=VALUE"), "{}", text(&o.stderr));
+    // A served puck already in the goal mouth with zero horizon ends at once, as a score.
+    let o = run_tree(&[
+        "trees/hockey_hit.yaml",
+        "--world",
+        "hit_x=[0.99, 0.99]",
+        "--world",
+        "hit_y=0.0",
+    ]);
+    assert!(text(&o.stdout).contains("scored 1"), "{}", text(&o.stdout));
+}

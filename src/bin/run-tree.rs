@@ -200,20 +200,27 @@ fn plan(file: &Path) -> Result<(Plan, Reg)> {
     }
 }
 
-fn hockey_config(plan: &Plan) -> Result<HockeyConfig> {
+/// Reads a scene's `world:`; an error names the field's path (e.g. `world.osc.kp`).
+fn scene_config<T: serde::de::DeserializeOwned + Default>(plan: &Plan) -> Result<T> {
     match &plan.world {
-        Some(w) => serde_yaml::from_value(w.clone())
-            .map_err(|e| anyhow::anyhow!("{}: `world:` {e}", plan.file.display())),
-        None => Ok(HockeyConfig::default()),
+        Some(w) => serde_path_to_error::deserialize(w.clone()).map_err(|e| {
+            let path = e.path().to_string();
+            anyhow::anyhow!(
+                "{}: `world.{path}`: {}",
+                plan.file.display(),
+                e.into_inner()
+            )
+        }),
+        None => Ok(T::default()),
     }
 }
 
+fn hockey_config(plan: &Plan) -> Result<HockeyConfig> {
+    scene_config(plan)
+}
+
 fn world_config(plan: &Plan) -> Result<StackConfig> {
-    let cfg: StackConfig = match &plan.world {
-        Some(w) => serde_yaml::from_value(w.clone())
-            .map_err(|e| anyhow::anyhow!("{}: `world:` {e}", plan.file.display()))?,
-        None => StackConfig::default(),
-    };
+    let cfg: StackConfig = scene_config(plan)?;
     cfg.check()
         .map_err(|e| anyhow::anyhow!("{}: `world:` {e}", plan.file.display()))?;
     Ok(cfg)
