@@ -13,9 +13,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 use arbor::bt::export::{XmlFlavor, btcpp_xml, dot, show};
 use arbor::bt::{Direction, LoadErrors, Loader, ManualClock, Plan, Registry, Status};
 use arbor::io::write_atomic;
-use arbor::run::{
-    Episode, Keep, episode_seed, hockey_episode, hockey_episodes, stack_episode, stack_episodes,
-};
+use arbor::run::{Episode, Keep, episode_seed, hockey_episode, stack_episode};
 use arbor::task::{ArmEnv, HockeyConfig, HockeyEnv, StackConfig};
 
 #[derive(Parser, Debug)]
@@ -418,35 +416,46 @@ fn run_stack(
     let model = config
         .load_model(Path::new("."))
         .context("loading the robot")?;
+    run_episodes(
+        args,
+        file,
+        plan,
+        reg,
+        &|i, seed, keep| stack_episode(plan, registry, &config, model.clone(), i, seed, keep),
+        &|e, dir| arbor::plot::plot_episode(e, &leaf_labels(plan), dir),
+    )
+}
+
+/// Writes a plot of an episode into a folder, returning the file.
+type PlotFn<'a, T> = dyn Fn(&Episode<T>, &Path) -> Result<PathBuf, Box<dyn std::error::Error>> + 'a;
+
+/// Runs `--episodes` seeded episodes (or `--episode I` alone) with a progress bar, reruns the
+/// first one keeping its trace and tick log when `--plot`, `--tick-log` or `--btlog` ask (same
+/// seed, same episode, bit for bit), and reports.
+fn run_episodes<T: Send>(
+    args: &RunArgs,
+    file: &Path,
+    plan: &Plan,
+    reg: &Reg,
+    episode: &(dyn Fn(usize, u64, Keep) -> Result<Episode<T>, String> + Sync),
+    plot: &PlotFn<'_, T>,
+) -> Result<bool> {
     let threads = args
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let t0 = std::time::Instant::now();
     let keep_ticks = args.tick_log.is_some() || args.btlog.is_some();
-    let episodes: Vec<Episode> = match args.episode {
+    let episodes = match args.episode {
         Some(i) => vec![
-            stack_episode(
-                plan,
-                registry,
-                &config,
-                model.clone(),
-                i,
-                episode_seed(args.seed, i),
-                Keep::default(),
-            )
-            .map_err(anyhow::Error::msg)?,
+            episode(i, episode_seed(args.seed, i), Keep::default()).map_err(anyhow::Error::msg)?,
         ],
         None => {
             let bar = progress_bar(args.episodes);
             let ok = std::sync::atomic::AtomicUsize::new(0);
-            let eps = stack_episodes(
-                plan,
-                registry,
-                &config,
-                model.clone(),
-                args.seed,
+            let eps = arbor::run::in_parallel(
                 args.episodes,
                 threads,
+                &|i| episode(i, episode_seed(args.seed, i), Keep::default()),
                 &|e| tick_bar(&bar, &ok, e.success),
             )
             .map_err(anyhow::Error::msg)?;
@@ -456,30 +465,18 @@ fn run_stack(
     };
     let wall_s = t0.elapsed().as_secs_f64();
     if keep_ticks || args.plot.is_some() {
-        // The first episode once more, alone, keeping what the flags ask for: same seed, same
-        // episode, bit for bit.
         let first = episodes.first().map_or(0, |e| e.index);
         let keep = Keep {
             trace: args.plot.is_some(),
             ticks: keep_ticks,
         };
-        let e = stack_episode(
-            plan,
-            registry,
-            &config,
-            model.clone(),
-            first,
-            episode_seed(args.seed, first),
-            keep,
-        )
-        .map_err(anyhow::Error::msg)?;
+        let e = episode(first, episode_seed(args.seed, first), keep).map_err(anyhow::Error::msg)?;
         if let Some(rec) = &e.tick_log {
             let paths: Vec<String> = plan.nodes.iter().map(|n| n.path.clone()).collect();
             write_tick_logs(args, plan, reg, rec, &paths)?;
         }
         if let Some(dir) = &args.plot {
-            let names = leaf_labels(plan);
-            let path = arbor::plot::plot_episode(&e, &names, dir)
+            let path = plot(&e, dir)
                 .map_err(|err| anyhow::anyhow!("cannot plot into {}: {err}", dir.display()))?;
             println!("plot: {}", path.display());
         }
@@ -620,72 +617,14 @@ fn run_hockey(
     let model = config
         .load_model(Path::new("."))
         .context("loading the robot")?;
-    let threads = args
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let t0 = std::time::Instant::now();
-    let keep_ticks = args.tick_log.is_some() || args.btlog.is_some();
-    let episodes = match args.episode {
-        Some(i) => vec![
-            hockey_episode(
-                plan,
-                registry,
-                &config,
-                model.clone(),
-                i,
-                episode_seed(args.seed, i),
-                Keep::default(),
-            )
-            .map_err(anyhow::Error::msg)?,
-        ],
-        None => {
-            let bar = progress_bar(args.episodes);
-            let ok = std::sync::atomic::AtomicUsize::new(0);
-            let eps = hockey_episodes(
-                plan,
-                registry,
-                &config,
-                model.clone(),
-                args.seed,
-                args.episodes,
-                threads,
-                &|e| {
-                    tick_bar(&bar, &ok, e.success);
-                },
-            )
-            .map_err(anyhow::Error::msg)?;
-            bar.finish_and_clear();
-            eps
-        }
-    };
-    let wall_s = t0.elapsed().as_secs_f64();
-    if keep_ticks || args.plot.is_some() {
-        let first = episodes.first().map_or(0, |e| e.index);
-        let keep = Keep {
-            trace: args.plot.is_some(),
-            ticks: keep_ticks,
-        };
-        let e = hockey_episode(
-            plan,
-            registry,
-            &config,
-            model.clone(),
-            first,
-            episode_seed(args.seed, first),
-            keep,
-        )
-        .map_err(anyhow::Error::msg)?;
-        if let Some(rec) = &e.tick_log {
-            let paths: Vec<String> = plan.nodes.iter().map(|n| n.path.clone()).collect();
-            write_tick_logs(args, plan, reg, rec, &paths)?;
-        }
-        if let Some(dir) = &args.plot {
-            let path = arbor::plot::plot_hockey(&e, &config, &leaf_labels(plan), dir)
-                .map_err(|err| anyhow::anyhow!("cannot plot into {}: {err}", dir.display()))?;
-            println!("plot: {}", path.display());
-        }
-    }
-    report(args, file, plan, &episodes, threads, wall_s)
+    run_episodes(
+        args,
+        file,
+        plan,
+        reg,
+        &|i, seed, keep| hockey_episode(plan, registry, &config, model.clone(), i, seed, keep),
+        &|e, dir| arbor::plot::plot_hockey(e, &config, &leaf_labels(plan), dir),
+    )
 }
 
 fn progress_bar(n: usize) -> indicatif::ProgressBar {

@@ -170,15 +170,13 @@ impl World {
         ObjectId(self.objects.len() - 1)
     }
 
-    /// A puck: a frictionless disc of `radius` and `mass` (`half_height` is its thickness, which
-    /// the contact does not use) sliding in the plane of its centre `at`, with no table contact (an air table), its x, y and yaw
+    /// A puck: a frictionless disc of `radius` and `mass` sliding in the plane of its centre `at`, with no table contact (an air table), its x, y and yaw
     /// velocities decaying at `damping` (1/s). Its restitution is combined with the larger of
     /// the two (Rapier's `Max` rule), so a rim's and a mallet's own values apply.
     pub fn add_puck(
         &mut self,
         at: &Vector3<f64>,
         radius: f64,
-        half_height: f64,
         mass: f64,
         restitution: f64,
         damping: [f64; 3],
@@ -193,7 +191,6 @@ impl World {
         let body = self.bodies.insert(rb);
         // A ball, not a cylinder: parry's cylinder contacts are polygonal (a measured 11° error
         // in the normal); a ball against a ball or a box at the same height is an exact disc.
-        let _ = half_height;
         let c = ColliderBuilder::ball(radius as f32)
             .mass(mass as f32)
             .friction(0.0)

@@ -272,7 +272,6 @@ impl HockeyConfig {
         let puck = world.add_puck(
             &Vector3::new(0.0, 0.0, 0.01),
             self.puck_radius,
-            0.01,
             self.puck_mass,
             0.0,
             self.puck_damping,
