@@ -120,6 +120,25 @@ impl World {
         self.steps
     }
 
+    /// Inserts a body with one collider as a named-object slot.
+    fn insert_object(
+        &mut self,
+        rb: RigidBody,
+        c: ColliderBuilder,
+        planar_damping: Option<[f64; 3]>,
+    ) -> ObjectId {
+        let body = self.bodies.insert(rb);
+        let collider = self
+            .colliders
+            .insert_with_parent(c.build(), body, &mut self.bodies);
+        self.objects.push(Object {
+            body,
+            collider,
+            planar_damping,
+        });
+        ObjectId(self.objects.len() - 1)
+    }
+
     fn add_object(
         &mut self,
         rb: RigidBody,
@@ -127,30 +146,18 @@ impl World {
         mass: Option<f64>,
         friction: f64,
     ) -> ObjectId {
-        let body = self.bodies.insert(rb);
         let mut c = ColliderBuilder::cuboid(half[0] as f32, half[1] as f32, half[2] as f32)
             .friction(friction as f32)
             .restitution(0.0);
         if let Some(m) = mass {
             c = c.mass(m as f32);
         }
-        let collider = self
-            .colliders
-            .insert_with_parent(c.build(), body, &mut self.bodies);
-        self.objects.push(Object {
-            body,
-            collider,
-            planar_damping: None,
-        });
-        ObjectId(self.objects.len() - 1)
+        self.insert_object(rb, c, None)
     }
 
     /// A fixed, frictionless box (a rim of an air-hockey table) with restitution `restitution`.
     /// Robots pass through it (the challenge excludes the arm from the rims).
     pub fn add_rim(&mut self, at: &Isometry3<f64>, half: [f64; 3], restitution: f64) -> ObjectId {
-        let body = self
-            .bodies
-            .insert(RigidBodyBuilder::fixed().pose(pose(at)).build());
         let c = ColliderBuilder::cuboid(half[0] as f32, half[1] as f32, half[2] as f32)
             .friction(0.0)
             .restitution(restitution as f32)
@@ -159,19 +166,12 @@ impl World {
                 Group::ALL.difference(Group::GROUP_2 | Group::GROUP_3),
                 InteractionTestMode::And,
             ));
-        let collider = self
-            .colliders
-            .insert_with_parent(c.build(), body, &mut self.bodies);
-        self.objects.push(Object {
-            body,
-            collider,
-            planar_damping: None,
-        });
-        ObjectId(self.objects.len() - 1)
+        self.insert_object(RigidBodyBuilder::fixed().pose(pose(at)).build(), c, None)
     }
 
-    /// A puck: a frictionless disc of `radius` and `mass` sliding in the plane of its centre `at`, with no table contact (an air table), its x, y and yaw
-    /// velocities decaying at `damping` (1/s). Its restitution is combined with the larger of
+    /// A puck: a frictionless disc of `radius` and `mass` sliding in the plane of its centre
+    /// `at`, with no table contact (an air table), its x, y and yaw velocities decaying at
+    /// `damping` (1/s). Its restitution is combined with the larger of
     /// the two (Rapier's `Max` rule), so a rim's and a mallet's own values apply.
     pub fn add_puck(
         &mut self,
@@ -188,7 +188,6 @@ impl World {
             .gravity_scale(0.0)
             .can_sleep(false)
             .build();
-        let body = self.bodies.insert(rb);
         // A ball, not a cylinder: parry's cylinder contacts are polygonal (a measured 11° error
         // in the normal); a ball against a ball or a box at the same height is an exact disc.
         let c = ColliderBuilder::ball(radius as f32)
@@ -196,15 +195,7 @@ impl World {
             .friction(0.0)
             .restitution(restitution as f32)
             .restitution_combine_rule(CoefficientCombineRule::Max);
-        let collider = self
-            .colliders
-            .insert_with_parent(c.build(), body, &mut self.bodies);
-        self.objects.push(Object {
-            body,
-            collider,
-            planar_damping: Some(damping),
-        });
-        ObjectId(self.objects.len() - 1)
+        self.insert_object(rb, c, Some(damping))
     }
 
     /// Moves an object to `position` with velocities `linvel` and `angvel` (world frame).
