@@ -347,12 +347,16 @@ struct Catch {
 
 /// The catch's timing: the mallet waits at rest on the puck's line, accelerates along it for
 /// `accel_s` to the catching velocity, and is `LEAD` s into that velocity at the contact.
-const LEAD: f64 = 0.06;
+const LEAD: f64 = 0.03;
 /// How long the catching velocity is held after the contact, s.
 const HOLD: f64 = 0.03;
 const SLACK: f64 = 0.0;
+/// How long the mallet brakes from the catching velocity after the contact (at 8 m/s²), s.
+fn brake_s(vel: &V2) -> f64 {
+    (vel.norm() / 8.0).max(0.025)
+}
 fn accel_s(vel: &V2) -> f64 {
-    (vel.norm() / 4.0).max(0.05)
+    (vel.norm() / 8.0).max(0.04)
 }
 fn wait_point(c: &Catch) -> V2 {
     c.at - c.vel * (LEAD + accel_s(&c.vel) / 2.0)
@@ -401,8 +405,8 @@ impl Defend {
                 c.at.y = y_c;
             }
             let w = wait_point(&c);
-            let stop = c.at + vel * (HOLD + 0.25 * accel_s(&vel));
-            if !inside(env, &c.at, 0.0) || !inside(env, &w, 0.0) || !inside(env, &stop, -0.02) {
+            let stop = c.at + vel * (HOLD + 0.5 * brake_s(&vel));
+            if !inside(env, &c.at, 0.0) || !inside(env, &w, 0.0) || !inside(env, &stop, 0.0) {
                 continue;
             }
             let t_go = c.t - LEAD - accel_s(&vel);
@@ -434,7 +438,7 @@ impl Defend {
                     let t_after = c.t + HOLD;
                     let after = c.at + c.vel * HOLD;
                     plan.push(c.t - LEAD, t_after, start, c.vel, after, c.vel);
-                    let ta = 0.5 * accel_s(&c.vel);
+                    let ta = brake_s(&c.vel);
                     plan.push(
                         t_after,
                         t_after + ta,
@@ -471,8 +475,9 @@ impl Defend {
         let after = c.at + c.vel * HOLD;
         path.push(c.t - LEAD, t_after, start, c.vel, after, c.vel);
         // Braking after the contact may be harder: the aim no longer matters.
-        let stop = after + c.vel * (0.25 * ta);
-        path.push(t_after, t_after + 0.5 * ta, after, c.vel, stop, V2::zeros());
+        let tb = brake_s(&c.vel);
+        let stop = after + c.vel * (0.5 * tb);
+        path.push(t_after, t_after + tb, after, c.vel, stop, V2::zeros());
         Some(path)
     }
 }
