@@ -44,6 +44,8 @@ fn the_model_has_seven_arm_joints_and_two_fingers() {
 }
 
 #[test]
+// 1.1283 is the reference's hand height, not 2/√π.
+#[allow(clippy::approx_constant)]
 fn grip_point_at_the_start_pose_matches_the_reference() {
     // ../shared/reference/stack-robosuite.md: grip point (-0.1103, 0.1603, 1.0193) and hand
     // (-0.1104, 0.1603, 1.1283) at q = [0, -1.18, 0, 2.18, 0, 0.57, -1.57].

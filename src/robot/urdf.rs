@@ -317,12 +317,9 @@ pub fn parse_urdf(file: &Path, src: &str) -> Result<Model, UrdfError> {
             .iter()
             .rev()
         {
-            let child_offset = if j.joint_type == urdf_rs::JointType::Fixed {
-                offset * pose(&j.origin)
-            } else {
-                offset * pose(&j.origin)
-            };
-            stack.push((&j.child.link, body, child_offset, Some(j)));
+            // A fixed child folds into this body at the composed offset; a moving one starts a
+            // body whose joint sits there.
+            stack.push((&j.child.link, body, offset * pose(&j.origin), Some(j)));
         }
     }
     for (b, p) in model.bodies.iter_mut().zip(props) {
