@@ -37,13 +37,7 @@ pub fn plot_episode(
     dir: &Path,
 ) -> DrawResult<std::path::PathBuf> {
     let tr = e.trace.as_ref().ok_or("the episode kept no trace")?;
-    let text = register_font();
-    let (w, h) = (1400u32, 1000u32);
-    let mut buf = vec![0u8; (w * h * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-        root.fill(&WHITE)?;
-        let panels = root.split_evenly((2, 2));
+    four_panels(dir, e.index, |panels, text| {
         let t_end = tr.t_s.last().copied().unwrap_or(1.0).max(0.1);
         let series = |i: usize, goal: bool| -> Vec<(f64, f64)> {
             tr.t_s
@@ -61,16 +55,12 @@ pub fn plot_episode(
             .chain(&tr.goal)
             .flat_map(|p| p.iter().copied())
             .fold((f64::MAX, f64::MIN), |(a, b), x| (a.min(x), b.max(x)));
-        let mut c = ChartBuilder::on(&panels[0]);
-        c.margin(12)
-            .x_label_area_size(if text { 30 } else { 0 })
-            .y_label_area_size(if text { 50 } else { 0 });
-        if text {
-            c.caption(
-                "grip point (solid) and OSC goal (dashed), m",
-                ("sans-serif", 18),
-            );
-        }
+        let mut c = panel(
+            &panels[0],
+            "grip point (solid) and OSC goal (dashed), m",
+            50,
+            text,
+        );
         let mut ch = c.build_cartesian_2d(0.0..t_end, (lo - 0.02)..(hi + 0.02))?;
         if text {
             ch.configure_mesh().x_desc("t, s").draw()?;
@@ -86,16 +76,12 @@ pub fn plot_episode(
         }
 
         // Object heights.
-        let mut c = ChartBuilder::on(&panels[1]);
-        c.margin(12)
-            .x_label_area_size(if text { 30 } else { 0 })
-            .y_label_area_size(if text { 50 } else { 0 });
-        if text {
-            c.caption(
-                format!("object heights, m ({})", tr.names.join(", ")),
-                ("sans-serif", 18),
-            );
-        }
+        let mut c = panel(
+            &panels[1],
+            format!("object heights, m ({})", tr.names.join(", ")),
+            50,
+            text,
+        );
         let (lo, hi) = tr
             .objects
             .iter()
@@ -122,13 +108,7 @@ pub fn plot_episode(
         }
 
         // Finger gap.
-        let mut c = ChartBuilder::on(&panels[2]);
-        c.margin(12)
-            .x_label_area_size(if text { 30 } else { 0 })
-            .y_label_area_size(if text { 50 } else { 0 });
-        if text {
-            c.caption("gap between the pads, m", ("sans-serif", 18));
-        }
+        let mut c = panel(&panels[2], "gap between the pads, m", 50, text);
         let mut ch = c.build_cartesian_2d(0.0..t_end, 0.0..0.065)?;
         if text {
             ch.configure_mesh().x_desc("t, s").draw()?;
@@ -139,12 +119,49 @@ pub fn plot_episode(
         ))?;
 
         leaf_timeline(&panels[3], e, &tr.t_s, leaf_names, text)?;
-        root.present()?;
-    }
-    write_png(&buf, w, h, dir, e.index)
+        Ok(())
+    })
 }
 
 type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
+
+/// A 1400 × 1000 white canvas split into 2 × 2 panels, drawn by `draw` (given the panels and
+/// whether text can be drawn) and written as `dir/episode_<index>.png`.
+fn four_panels(
+    dir: &Path,
+    index: usize,
+    draw: impl FnOnce(&[Area<'_>], bool) -> DrawResult<()>,
+) -> DrawResult<std::path::PathBuf> {
+    let text = register_font();
+    let (w, h) = (1400u32, 1000u32);
+    let mut buf = vec![0u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let panels = root.split_evenly((2, 2));
+        draw(&panels, text)?;
+        root.present()?;
+    }
+    write_png(&buf, w, h, dir, index)
+}
+
+/// A chart on one panel: margins, label areas (`y_label` px wide) and the caption when text
+/// can be drawn, none of them otherwise.
+fn panel<'a, 'b>(
+    area: &'a Area<'b>,
+    caption: impl AsRef<str>,
+    y_label: u32,
+    text: bool,
+) -> ChartBuilder<'a, 'b, BitMapBackend<'b>> {
+    let mut c = ChartBuilder::on(area);
+    c.margin(12)
+        .x_label_area_size(if text { 30 } else { 0 })
+        .y_label_area_size(if text { y_label } else { 0 });
+    if text {
+        c.caption(caption.as_ref(), ("sans-serif", 18));
+    }
+    c
+}
 
 /// A timeline of the leaf running at each control period, one row a leaf.
 fn leaf_timeline<T>(
@@ -158,13 +175,7 @@ fn leaf_timeline<T>(
     let mut leaves: Vec<usize> = e.active_leaf.iter().flatten().copied().collect();
     leaves.sort_unstable();
     leaves.dedup();
-    let mut c = ChartBuilder::on(area);
-    c.margin(12)
-        .x_label_area_size(if text { 30 } else { 0 })
-        .y_label_area_size(if text { 150 } else { 0 });
-    if text {
-        c.caption("leaf running", ("sans-serif", 18));
-    }
+    let mut c = panel(area, "leaf running", 150, text);
     let rows = leaves.len().max(1) as f64;
     let mut ch = c.build_cartesian_2d(0.0..t_end, 0.0..rows)?;
     if text {
@@ -222,27 +233,17 @@ pub fn plot_hockey(
     dir: &Path,
 ) -> DrawResult<std::path::PathBuf> {
     let tr = e.trace.as_ref().ok_or("the episode kept no trace")?;
-    let text = register_font();
-    let (w, h) = (1400u32, 1000u32);
-    let mut buf = vec![0u8; (w * h * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-        root.fill(&WHITE)?;
-        let panels = root.split_evenly((2, 2));
+    four_panels(dir, e.index, |panels, text| {
         let t_end = tr.t_s.last().copied().unwrap_or(1.0).max(1e-3);
         let (lx, ly) = (config.table_size[0] / 2.0, config.table_size[1] / 2.0);
 
         // The table from above.
-        let mut c = ChartBuilder::on(&panels[0]);
-        c.margin(12)
-            .x_label_area_size(if text { 30 } else { 0 })
-            .y_label_area_size(if text { 40 } else { 0 });
-        if text {
-            c.caption(
-                "table: puck (blue), mallet (red), reference (pink)",
-                ("sans-serif", 18),
-            );
-        }
+        let mut c = panel(
+            &panels[0],
+            "table: puck (blue), mallet (red), reference (pink)",
+            40,
+            text,
+        );
         let mut ch = c.build_cartesian_2d(-(lx + 0.05)..(lx + 0.05), -(ly + 0.05)..(ly + 0.05))?;
         if text {
             ch.configure_mesh().x_desc("x, m").y_desc("y, m").draw()?;
@@ -282,7 +283,7 @@ pub fn plot_hockey(
 
         // Joint positions and velocities against their limits.
         let colors = [RED, GREEN, BLUE];
-        for (panel, (title, series, limits)) in [
+        for (k, (title, series, limits)) in [
             (
                 "joint positions, rad (limits solid, 95 % dashed)",
                 &tr.q,
@@ -298,13 +299,7 @@ pub fn plot_hockey(
         .enumerate()
         {
             let top = limits.iter().copied().fold(0.0, f64::max) * 1.05;
-            let mut c = ChartBuilder::on(&panels[1 + panel]);
-            c.margin(12)
-                .x_label_area_size(if text { 30 } else { 0 })
-                .y_label_area_size(if text { 50 } else { 0 });
-            if text {
-                c.caption(title, ("sans-serif", 18));
-            }
+            let mut c = panel(&panels[1 + k], title, 50, text);
             let mut ch = c.build_cartesian_2d(0.0..t_end, -top..top)?;
             if text {
                 ch.configure_mesh().x_desc("t, s").draw()?;
@@ -332,7 +327,6 @@ pub fn plot_hockey(
             }
         }
         leaf_timeline(&panels[3], e, &tr.t_s, leaf_names, text)?;
-        root.present()?;
-    }
-    write_png(&buf, w, h, dir, e.index)
+        Ok(())
+    })
 }

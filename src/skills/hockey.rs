@@ -17,7 +17,7 @@ use std::sync::Arc;
 use nalgebra::Vector2;
 
 use crate::bt::{Input, KindSpec, Leaf, LeafContext, Registry, RegistryError, Status};
-use crate::task::{HockeyEnv, PuckState};
+use crate::task::HockeyEnv;
 
 type V2 = Vector2<f64>;
 
@@ -213,7 +213,8 @@ impl Hit {
         let r = env.contact_distance();
         let base = V2::new(c.robot_base[0], c.robot_base[1]);
         let reach = 1.36;
-        let (now_p, _) = env.mallet_reference();
+        let now = env.now();
+        let (ref_p, ref_v) = env.mallet_reference();
         for aim in [V2::new(lx, 0.0), V2::new(lx, bank), V2::new(lx, -bank)] {
             let u = (aim - p).normalize();
             for back in [0.22, 0.18, 0.14, 0.11, 0.08, 0.05, 0.03] {
@@ -231,12 +232,10 @@ impl Hit {
                 };
                 // Constant acceleration over `back` to the strike speed, ≤ 4 m/s².
                 let v = v_max.min((2.0 * 4.0 * back).sqrt());
-                let now = env.now();
-                let (ref_p, ref_v) = env.mallet_reference();
                 let mut path = Path::default();
                 // Go round behind the puck if the straight move would brush it.
                 let via = s0 - u * 0.12;
-                let t_a = if segment_distance(&now_p, &s0, &p) < r + 0.03 && inside(env, &via, 0.0)
+                let t_a = if segment_distance(&ref_p, &s0, &p) < r + 0.03 && inside(env, &via, 0.0)
                 {
                     let t = move_time((via - ref_p).norm(), ref_v.norm());
                     let t1 = push_feasible(env, &mut path, now, t, ref_p, ref_v, via, V2::zeros());
@@ -330,16 +329,16 @@ struct Defend {
     /// Catch line: the puck is met near this x (m), between `x_min` and `x_max`.
     x_catch: Input<f64>,
     path: Path,
-    /// The catch being executed: predicted contact time and point.
-    contact: Option<(f64, V2)>,
+    /// The predicted contact time of the catch being executed.
+    contact: Option<f64>,
     /// The puck velocity and time the plan was made from.
     planned_from: (V2, f64),
 }
 
 /// Where and when the mallet meets the predicted puck, and how it moves then.
 struct Catch {
+    /// Contact time, s.
     t: f64,
-    puck: PuckState,
     /// Mallet centre at contact and its velocity.
     at: V2,
     vel: V2,
@@ -393,7 +392,6 @@ impl Defend {
             let vel = d * (speed * e / (1.0 + e));
             let mut c = Catch {
                 t: now + s.t,
-                puck: *s,
                 at: s.p + d * r,
                 vel,
             };
@@ -504,11 +502,10 @@ impl Leaf<HockeyEnv> for Defend {
         if p.x > 0.0 && v.x > 0.0 {
             return Status::Failure;
         }
-        // Re-plan until the catch begins; during it, only if the puck's predicted contact
-        // point has moved (it was deflected, or the earlier prediction was off).
+        // Re-plan until the catch begins (0.14 s before the contact), not during it.
         let committed = self
             .contact
-            .is_some_and(|(t, _)| now >= t - 0.14 && now <= t + 0.3);
+            .is_some_and(|t| now >= t - 0.14 && now <= t + 0.3);
         // A new plan when the puck's motion changed (a bounce, a touch) or every 0.1 s.
         let changed = (v - self.planned_from.0).norm() > 0.03 || now - self.planned_from.1 > 0.1;
         if !committed && changed {
@@ -516,7 +513,7 @@ impl Leaf<HockeyEnv> for Defend {
             match self.choose(env, x_catch) {
                 Some((c, path)) => {
                     self.path = path;
-                    self.contact = Some((c.t, c.puck.p));
+                    self.contact = Some(c.t);
                 }
                 None if self.path.segments.is_empty() || now > self.path.end() => {
                     // Nothing catchable: stand where the puck will cross the goal mouth.
