@@ -9,6 +9,7 @@ pub mod bt;
 pub mod control;
 pub mod io;
 pub mod plot;
+pub mod record;
 pub mod robot;
 pub mod run;
 pub mod sim;

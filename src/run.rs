@@ -7,10 +7,12 @@ use std::sync::{Arc, Mutex};
 
 use crate::bt::{Context, Tree};
 use crate::bt::{NodeClass, OutcomeCounter, Plan, Registry, Status, TickRecorder};
+use crate::record::McapRecorder;
+pub use crate::record::TickHashes;
 use crate::robot::Model;
 use crate::task::{
-    ArmEnv, HockeyConfig, HockeyEnv, HockeyTrace, ServeOutcome, StackConfig, StackGoal, Trace,
-    VIOLATION_KINDS,
+    ArmEnv, HockeyConfig, HockeyEnv, HockeyTrace, SceneView, ServeOutcome, StackConfig, StackGoal,
+    Trace, VIOLATION_KINDS,
 };
 
 /// The seed of episode `i` of a run with seed `seed` (SplitMix64 of both), so episode `i` can
@@ -24,12 +26,14 @@ pub fn episode_seed(seed: u64, i: usize) -> u64 {
 }
 
 /// What to keep of an episode beyond its outcome.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub struct Keep {
     /// The grip point, goal, finger and object trace for plots.
     pub trace: bool,
-    /// Every status change of the tree.
+    /// Every status change of the tree, and each tick's observation and command hashes.
     pub ticks: bool,
+    /// Write a 3-D MCAP recording of the episode to this file.
+    pub mcap: Option<std::path::PathBuf>,
 }
 
 /// How one episode ended; `T` is the task's plot trace.
@@ -61,6 +65,10 @@ pub struct Episode<T = Trace> {
     pub trace: Option<T>,
     /// Tick log, if kept.
     pub tick_log: Option<TickRecorder>,
+    /// Per tick, the observation and command hashes, if the tick log was kept.
+    pub tick_hashes: Vec<TickHashes>,
+    /// The MCAP recording written, if one was asked for.
+    pub mcap: Option<std::path::PathBuf>,
     /// Which leaf was running at each control period (pre-order index of the deepest running
     /// leaf), if the trace was kept.
     pub active_leaf: Vec<Option<usize>>,
@@ -95,15 +103,22 @@ struct Ticking<E: 'static> {
     leaves: Vec<usize>,
     active: Vec<Option<usize>>,
     keep: Keep,
+    hashes: Vec<TickHashes>,
+    recorder: Option<McapRecorder>,
+    paths: Vec<String>,
 }
 
-impl<E: Context + 'static> Ticking<E> {
-    fn new(plan: &Plan, registry: &Registry<E>, keep: Keep) -> Result<Self, String> {
+impl<E: Context + SceneView + 'static> Ticking<E> {
+    fn new(plan: &Plan, registry: &Registry<E>, keep: Keep, env: &E) -> Result<Self, String> {
         let mut tree = plan.build(registry).map_err(|e| e.to_string())?;
         let n = tree.len();
+        let recorder = match &keep.mcap {
+            Some(p) => Some(McapRecorder::create(p, env).map_err(|e| e.to_string())?),
+            None => None,
+        };
         tree.set_observer(Box::new(Watch {
             counter: OutcomeCounter::new(n),
-            log: keep.ticks.then(TickRecorder::default),
+            log: (keep.ticks || recorder.is_some()).then(TickRecorder::default),
         }));
         let leaves = (0..n)
             .filter(|&i| {
@@ -113,20 +128,41 @@ impl<E: Context + 'static> Ticking<E> {
                 )
             })
             .collect();
+        let paths = plan.nodes.iter().map(|n| n.path.clone()).collect();
         Ok(Ticking {
             tree,
             leaves,
             active: Vec::new(),
             keep,
+            hashes: Vec::new(),
+            recorder,
+            paths,
         })
     }
 
     fn tick(&mut self, env: &mut E) -> Status {
+        let obs = self.keep.ticks.then(|| env.observation_hashes());
+        let t_s = env.now_s();
         let s = self.tree.tick(env);
+        if let Some(obs) = obs {
+            self.hashes.push(TickHashes {
+                tick: self.tree.ticks(),
+                t_s,
+                obs,
+                cmd: env.command_hash(),
+            });
+        }
         if self.keep.trace {
             self.active.push(deepest_running(&self.tree, &self.leaves));
         }
         s
+    }
+
+    /// Records the scene after a control period's physics, if recording.
+    fn stepped(&mut self, env: &E) {
+        if let Some(r) = self.recorder.as_mut() {
+            r.step(env);
+        }
     }
 
     /// A control period with no leaf running.
@@ -138,15 +174,7 @@ impl<E: Context + 'static> Ticking<E> {
 
     /// Halts a still running tree and returns per-leaf outcomes, the tick log and the active
     /// leaf of each control period.
-    fn finish(
-        mut self,
-        env: &mut E,
-        status: Status,
-    ) -> (
-        Vec<(usize, [u32; 3])>,
-        Option<TickRecorder>,
-        Vec<Option<usize>>,
-    ) {
+    fn finish(mut self, env: &mut E, status: Status) -> Result<Finished, String> {
         if status == Status::Running {
             self.tree.halt(env);
         }
@@ -157,8 +185,33 @@ impl<E: Context + 'static> Ticking<E> {
             .iter()
             .map(|&i| (i, watch.counter.counts[i]))
             .collect();
-        (outcomes, watch.log, self.active)
+        let mcap = match self.recorder.take() {
+            Some(mut r) => {
+                if let Some(log) = &watch.log {
+                    r.tree_changes(&log.transitions, &self.paths);
+                }
+                Some(r.finish().map_err(|e| e.to_string())?)
+            }
+            None => None,
+        };
+        let tick_log = if self.keep.ticks { watch.log } else { None };
+        Ok(Finished {
+            leaf_outcomes: outcomes,
+            tick_log,
+            active_leaf: self.active,
+            tick_hashes: self.hashes,
+            mcap,
+        })
     }
+}
+
+/// What is left of a tree once its episode is over.
+struct Finished {
+    leaf_outcomes: Vec<(usize, [u32; 3])>,
+    tick_log: Option<TickRecorder>,
+    active_leaf: Vec<Option<usize>>,
+    tick_hashes: Vec<TickHashes>,
+    mcap: Option<std::path::PathBuf>,
 }
 
 /// Runs one stacking episode: the scene of `seed`, a fresh tree, ticked at the control rate
@@ -173,14 +226,16 @@ pub fn stack_episode(
     keep: Keep,
 ) -> Result<Episode, String> {
     let mut env = config.build(model, seed).map_err(|e| e.to_string())?;
-    let mut ticking = Ticking::new(plan, registry, keep)?;
     if keep.trace {
         env.record_trace();
     }
+    let mut ticking = Ticking::new(plan, registry, keep, &env)?;
+    ticking.stepped(&env);
     let mut status = Status::Running;
     while status == Status::Running && env.ticks() < config.horizon {
         status = ticking.tick(&mut env);
         env.step();
+        ticking.stepped(&env);
     }
     let mut success = status == Status::Success && config.goal_met(&env);
     if success && config.goal == StackGoal::Stack {
@@ -192,11 +247,12 @@ pub fn stack_episode(
         let settle = (0.5 / env.control_dt_s()).round() as u64;
         for _ in 0..settle {
             env.step();
+            ticking.stepped(&env);
             ticking.idle();
             success &= config.goal_met(&env);
         }
     }
-    let (leaf_outcomes, tick_log, active_leaf) = ticking.finish(&mut env, status);
+    let f = ticking.finish(&mut env, status)?;
     let goal_detail = format!(
         "on_top={} holding={} touching={}",
         env.on_top("cubeA", "cubeB"),
@@ -215,14 +271,16 @@ pub fn stack_episode(
         status,
         ticks: env.ticks(),
         sim_s: env.now(),
-        leaf_outcomes,
+        leaf_outcomes: f.leaf_outcomes,
         goal_detail,
         final_positions,
         violations: Vec::new(),
         serves: Vec::new(),
         trace: env.trace().cloned(),
-        tick_log,
-        active_leaf,
+        tick_log: f.tick_log,
+        tick_hashes: f.tick_hashes,
+        mcap: f.mcap,
+        active_leaf: f.active_leaf,
     })
 }
 
@@ -239,10 +297,11 @@ pub fn hockey_episode(
     keep: Keep,
 ) -> Result<Episode<HockeyTrace>, String> {
     let mut env = config.build(model, seed).map_err(|e| e.to_string())?;
-    let mut ticking = Ticking::new(plan, registry, keep)?;
     if keep.trace {
         env.record_trace();
     }
+    let mut ticking = Ticking::new(plan, registry, keep, &env)?;
+    ticking.stepped(&env);
     let mut status = Status::Running;
     while !env.ended() {
         if status == Status::Running {
@@ -251,8 +310,9 @@ pub fn hockey_episode(
             ticking.idle();
         }
         env.step();
+        ticking.stepped(&env);
     }
-    let (leaf_outcomes, tick_log, active_leaf) = ticking.finish(&mut env, status);
+    let f = ticking.finish(&mut env, status)?;
     let p = env.puck_position();
     let v = env.puck_velocity();
     let goal_detail = format!(
@@ -276,14 +336,16 @@ pub fn hockey_episode(
         status,
         ticks: env.ticks(),
         sim_s: env.now(),
-        leaf_outcomes,
+        leaf_outcomes: f.leaf_outcomes,
         goal_detail,
         final_positions: vec![("puck".into(), [p.x, p.y, 0.0])],
         violations,
         serves: env.outcomes().to_vec(),
         trace: env.trace().cloned(),
-        tick_log,
-        active_leaf,
+        tick_log: f.tick_log,
+        tick_hashes: f.tick_hashes,
+        mcap: f.mcap,
+        active_leaf: f.active_leaf,
     })
 }
 

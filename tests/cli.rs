@@ -188,11 +188,15 @@ fn running_writes_a_jsonl_tick_log_and_a_groot2_btlog() {
         bl.to_str().unwrap(),
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
-    let lines: Vec<serde_json::Value> = std::fs::read_to_string(&jl)
+    let all: Vec<serde_json::Value> = std::fs::read_to_string(&jl)
         .unwrap()
         .lines()
         .map(|l| serde_json::from_str(l).unwrap())
         .collect();
+    // A header naming the run, so it can be replayed.
+    assert_eq!(all[0]["arbor_tick_log"], 1);
+    assert_eq!(all[0]["tree"], "trees/demo.yaml");
+    let lines: Vec<&serde_json::Value> = all.iter().filter(|l| l.get("node").is_some()).collect();
     // The first tick starts the warm-up wait; the last change is the root's success.
     assert_eq!(
         lines[0]["node"],
@@ -385,4 +389,79 @@ fn world_overrides_reach_the_scene_and_bad_ones_are_named() {
         "hit_y=0.0",
     ]);
     assert!(text(&o.stdout).contains("scored 1"), "{}", text(&o.stdout));
+}
+
+/// The tick lines (observation and command hashes) of a tick log, by tick.
+fn hash_lines(path: &std::path::Path) -> Vec<serde_json::Value> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap())
+        .filter(|l| l.get("obs").is_some())
+        .collect()
+}
+
+#[test]
+fn replay_reruns_a_tick_log_and_diff_names_where_a_changed_gain_parts_ways() {
+    let a = tmp("replay_a.jsonl");
+    let b = tmp("replay_b.jsonl");
+    let o = run_tree(&[
+        "trees/stack.yaml",
+        "--seed",
+        "4",
+        "--tick-log",
+        a.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let ticks = hash_lines(&a);
+    assert!(ticks.len() > 40, "one hash line per tick: {}", ticks.len());
+    assert!(ticks[0]["obs"]["joints"].is_string() && ticks[0]["obs"]["cubeA"].is_string());
+
+    let o = run_tree(&["replay", a.to_str().unwrap()]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}{}",
+        text(&o.stdout),
+        text(&o.stderr)
+    );
+    assert!(text(&o.stdout).contains("identical"), "{}", text(&o.stdout));
+
+    // The same seed with a softer OSC: the leaves see the same scene at tick 1 and command the
+    // same, so the logs part ways where the arm first moved differently.
+    let o = run_tree(&[
+        "trees/stack.yaml",
+        "--seed",
+        "4",
+        "--world",
+        "osc.kp=300",
+        "--tick-log",
+        b.to_str().unwrap(),
+    ]);
+    assert!(o.status.code().is_some(), "{}", text(&o.stderr));
+    let other = hash_lines(&b);
+    let first = ticks
+        .iter()
+        .zip(&other)
+        .find(|(x, y)| x != y)
+        .map(|(x, _)| x["tick"].as_u64().unwrap())
+        .unwrap();
+    assert!(first > 1);
+    let o = run_tree(&["diff", a.to_str().unwrap(), b.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o.stderr));
+    let out = text(&o.stdout);
+    assert!(out.contains(&format!("tick {first} ")), "{out}");
+    assert!(out.contains("observation `joints`"), "{out}");
+
+    // A log of the same run compared with itself is identical; a damaged one is named by line.
+    let o = run_tree(&["diff", a.to_str().unwrap(), a.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0));
+    let bad = tmp("replay_bad.jsonl");
+    let mut t = std::fs::read_to_string(&a).unwrap();
+    t.insert_str(t.find('\n').unwrap() + 1, "{not json\n");
+    std::fs::write(&bad, t).unwrap();
+    let o = run_tree(&["replay", bad.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = text(&o.stderr);
+    assert!(err.contains("replay_bad.jsonl:2:"), "{err}");
 }

@@ -149,6 +149,40 @@ fn a_side_rim_returns_079_of_the_normal_speed_and_keeps_the_tangential() {
     );
 }
 
+/// Where the simulated puck is after `seconds`, and where the skills' model predicts it.
+fn simulated_and_predicted(
+    p: Vector2<f64>,
+    v: Vector2<f64>,
+    seconds: f64,
+) -> (Vector2<f64>, Vector2<f64>) {
+    let (_, mut env) = scene(HockeyTask::Hit, 1);
+    env.set_puck(p, v, 0.0);
+    let predicted = env.puck_model().predict(p, v, 0.001, seconds);
+    coast(&mut env, seconds);
+    (env.puck_position(), predicted.last().unwrap().p)
+}
+
+#[test]
+fn the_puck_model_predicts_the_simulated_puck_off_rims_and_goal_posts() {
+    // Off the far side rim and the opponent's end rim beside its goal.
+    let (sim, pred) = simulated_and_predicted(Vector2::new(0.2, 0.0), Vector2::new(1.5, 1.2), 1.0);
+    assert!(
+        (sim - pred).norm() < 0.01,
+        "side and end rim: simulated {sim:?}, predicted {pred:?}"
+    );
+    // Onto the edge of the opponent's goal post (centre 0.11 m off the axis, between the
+    // mouth's free width 0.093 and the post at 0.125): it bounces off along the line from the
+    // post's corner to its centre, back into the table and across the axis, neither into the
+    // goal nor straight back as off a flat rim.
+    let p0 = Vector2::new(0.5, 0.11);
+    let (sim, pred) = simulated_and_predicted(p0, Vector2::new(2.0, 0.0), 0.6);
+    assert!(sim.x < 0.9 && sim.y < 0.0, "the post turns the puck across: {sim:?}");
+    assert!(
+        (sim - pred).norm() < 0.02,
+        "goal post: simulated {sim:?}, predicted {pred:?}"
+    );
+}
+
 #[test]
 fn the_mallet_returns_043_of_a_head_on_puck() {
     // 0.43: the challenge's MuJoCo mallet contact (solref 0.02 0.3), measured there.
@@ -210,6 +244,34 @@ fn impossible_commands_never_take_the_arm_past_the_limits() {
     // A non-finite command is refused and counted.
     assert!(!env.set_joint_command(&[f64::NAN, 0.0, 0.0], &[0.0; 3]));
     assert_eq!(env.commands_refused(), 1);
+}
+
+#[test]
+fn mallet_commands_at_speed_into_a_bound_never_leave_the_table() {
+    // A leaf's path running straight through the side and the home end at 1 m/s: the scene
+    // brakes the mallet before each bound and slides it along, so the challenge's counter (the
+    // mallet centre inside the table) never trips.
+    for dir in [
+        Vector2::new(0.0, 1.0),
+        Vector2::new(0.3, -1.0),
+        Vector2::new(-1.0, 0.2),
+    ] {
+        let (_, mut env) = scene(HockeyTask::Hit, 1);
+        let dt = env.control_dt_s();
+        let v = dir.normalize();
+        let mut p = env.mallet_position();
+        for _ in 0..75 {
+            p += v * dt;
+            env.command_mallet(p, v);
+            env.step();
+        }
+        assert_eq!(env.violations(), [false, false, false], "toward {dir:?}");
+        // And it got there: on the bound the path ran into, not stopped short.
+        let ([x_min, _], y_max) = env.workspace();
+        let m = env.mallet_position();
+        let on_bound = (m.y.abs() - y_max).abs() < 0.02 || (m.x - x_min).abs() < 0.02;
+        assert!(on_bound, "toward {dir:?}: mallet at {m:?}");
+    }
 }
 
 fn run(tree: &str, seed: u64, n: usize) -> Vec<arbor::run::Episode<arbor::task::HockeyTrace>> {

@@ -69,6 +69,20 @@ struct RunArgs {
     /// Write the run's result as JSON to this file ("-" for stdout).
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
+    /// Write a 3-D MCAP recording (Foxglove, Lichtblick) of chosen episodes into this folder,
+    /// one `episode_<i>.mcap` each: episode 0 (or --episode I) unless --mcap-episodes or
+    /// --mcap-failed choose.
+    #[arg(long, value_name = "DIR")]
+    mcap: Option<PathBuf>,
+    /// Episodes to record with --mcap, e.g. `0,5`.
+    #[arg(long, value_name = "LIST", value_delimiter = ',', requires = "mcap")]
+    mcap_episodes: Vec<usize>,
+    /// Record the failed episodes with --mcap.
+    #[arg(long, requires = "mcap")]
+    mcap_failed: bool,
+    /// Print nothing (replay runs the episode again this way).
+    #[arg(skip)]
+    quiet: bool,
 }
 
 #[derive(Subcommand, Debug)]
@@ -101,6 +115,19 @@ enum Command {
         /// The world whose leaves to list (none, stack).
         #[arg(long, default_value = "stack")]
         task: String,
+    },
+    /// Run a tick log's episode again from its header (tree, seed, episode, --world) and say
+    /// whether it is identical, tick by tick; exit 1 if not.
+    Replay {
+        /// A tick log written by `--tick-log`.
+        log: PathBuf,
+    },
+    /// Report the first tick, node and quantity where two tick logs part ways; exit 1 if they do.
+    Diff {
+        /// First log.
+        a: PathBuf,
+        /// Second log.
+        b: PathBuf,
     },
     /// Write a tree in another tool's format.
     Export {
@@ -341,10 +368,23 @@ fn write_tick_logs(
     plan: &Plan,
     reg: &Reg,
     rec: &arbor::bt::TickRecorder,
-    paths: &[String],
+    hashes: &[arbor::record::TickHashes],
+    episode: usize,
 ) -> Result<()> {
+    let paths: Vec<String> = plan.nodes.iter().map(|n| n.path.clone()).collect();
     if let Some(p) = &args.tick_log {
-        write_atomic(p, rec.to_jsonl(paths).as_bytes())
+        let header = arbor::record::TickLogHeader {
+            arbor_tick_log: arbor::record::TICK_LOG_VERSION,
+            tree: args
+                .tree
+                .as_deref()
+                .map_or(String::new(), |t| t.display().to_string()),
+            seed: args.seed,
+            episode,
+            world: args.world.clone(),
+        };
+        let text = arbor::record::tick_log_jsonl(&header, &rec.transitions, hashes, &paths);
+        write_atomic(p, text.as_bytes())
             .with_context(|| format!("cannot write {}", p.display()))?;
     }
     if let Some(p) = &args.btlog {
@@ -356,6 +396,92 @@ fn write_tick_logs(
             .with_context(|| format!("cannot write {}", p.display()))?;
     }
     Ok(())
+}
+
+fn read_tick_log(p: &Path) -> Result<arbor::record::TickLog> {
+    let text =
+        std::fs::read_to_string(p).with_context(|| format!("cannot read {}", p.display()))?;
+    Ok(arbor::record::parse_tick_log(
+        &text,
+        &p.display().to_string(),
+    )?)
+}
+
+fn print_divergence(d: &Option<arbor::record::Divergence>, a: &Path, b: &Path) -> bool {
+    match d {
+        None => {
+            println!("identical: {} and {}", a.display(), b.display());
+            true
+        }
+        Some(d) => {
+            println!(
+                "part ways at tick {} (t = {:.3} s): {}   [a = {}, b = {}]",
+                d.tick,
+                d.t_s,
+                d.what,
+                a.display(),
+                b.display()
+            );
+            false
+        }
+    }
+}
+
+/// `run-tree diff A B`.
+fn diff(a: &Path, b: &Path) -> Result<bool> {
+    let (la, lb) = (read_tick_log(a)?, read_tick_log(b)?);
+    if la.header != lb.header {
+        println!("note: different runs: a {:?}, b {:?}", la.header, lb.header);
+    }
+    Ok(print_divergence(
+        &arbor::record::first_divergence(&la, &lb),
+        a,
+        b,
+    ))
+}
+
+/// `run-tree replay LOG`: the same run again, its log compared with the recorded one.
+fn replay(log: &Path) -> Result<bool> {
+    let recorded = read_tick_log(log)?;
+    let h = &recorded.header;
+    let again = std::env::temp_dir().join(format!(
+        "arbor-replay-{}-{}.jsonl",
+        std::process::id(),
+        h.episode
+    ));
+    let args = RunArgs {
+        tree: Some(PathBuf::from(&h.tree)),
+        episodes: 1,
+        seed: h.seed,
+        episode: Some(h.episode),
+        threads: Some(1),
+        max_ticks: 100_000,
+        tick_log: Some(again.clone()),
+        btlog: None,
+        world: h.world.clone(),
+        plot: None,
+        json: None,
+        mcap: None,
+        mcap_episodes: Vec::new(),
+        mcap_failed: false,
+        quiet: true,
+    };
+    run(&args).with_context(|| format!("replaying {}", log.display()))?;
+    let replayed = read_tick_log(&again)?;
+    let _ = std::fs::remove_file(&again);
+    println!(
+        "replayed {} (tree {}, seed {}, episode {}, {} ticks)",
+        log.display(),
+        h.tree,
+        h.seed,
+        h.episode,
+        replayed.ticks.len()
+    );
+    Ok(print_divergence(
+        &arbor::record::first_divergence(&recorded, &replayed),
+        log,
+        Path::new("replay"),
+    ))
 }
 
 /// Runs an engine-only tree on a clock advancing one control period a tick.
@@ -384,7 +510,7 @@ fn run_clock(
         tree.halt(&mut clock);
     }
     if let Some(rec) = tree.take_recorder() {
-        write_tick_logs(args, plan, reg, &rec, tree.paths())?;
+        write_tick_logs(args, plan, reg, &rec, &[], 0)?;
     }
     let outcome = if status == Status::Running {
         "running (max ticks reached)".to_owned()
@@ -394,6 +520,7 @@ fn run_clock(
     let report = serde_json::json!({"tree": file.display().to_string(), "status": outcome, "ticks": tree.ticks(), "sim_s": clock.t_s});
     match &args.json {
         Some(p) => output(Some(p), &format!("{report}\n"))?,
+        None if args.quiet => {}
         None => println!(
             "{}: {outcome} after {} ticks ({:.3} s of context time)",
             file.display(),
@@ -464,21 +591,44 @@ fn run_episodes<T: Send>(
         }
     };
     let wall_s = t0.elapsed().as_secs_f64();
+    let first = episodes.first().map_or(0, |e| e.index);
     if keep_ticks || args.plot.is_some() {
-        let first = episodes.first().map_or(0, |e| e.index);
         let keep = Keep {
             trace: args.plot.is_some(),
             ticks: keep_ticks,
+            mcap: None,
         };
         let e = episode(first, episode_seed(args.seed, first), keep).map_err(anyhow::Error::msg)?;
         if let Some(rec) = &e.tick_log {
-            let paths: Vec<String> = plan.nodes.iter().map(|n| n.path.clone()).collect();
-            write_tick_logs(args, plan, reg, rec, &paths)?;
+            write_tick_logs(args, plan, reg, rec, &e.tick_hashes, e.index)?;
         }
         if let Some(dir) = &args.plot {
             let path = plot(&e, dir)
                 .map_err(|err| anyhow::anyhow!("cannot plot into {}: {err}", dir.display()))?;
             println!("plot: {}", path.display());
+        }
+    }
+    if let Some(dir) = &args.mcap {
+        // Episodes are deterministic: each chosen one runs again, recording.
+        let mut chosen: Vec<usize> = args.mcap_episodes.clone();
+        if args.mcap_failed {
+            chosen.extend(episodes.iter().filter(|e| !e.success).map(|e| e.index));
+        }
+        if chosen.is_empty() && !args.mcap_failed {
+            chosen.push(first);
+        }
+        chosen.sort_unstable();
+        chosen.dedup();
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        for i in chosen {
+            let keep = Keep {
+                mcap: Some(dir.join(format!("episode_{i}.mcap"))),
+                ..Keep::default()
+            };
+            let e = episode(i, episode_seed(args.seed, i), keep).map_err(anyhow::Error::msg)?;
+            if let (Some(p), false) = (&e.mcap, args.quiet) {
+                println!("mcap: {}", p.display());
+            }
         }
     }
     report(args, file, plan, &episodes, threads, wall_s)
@@ -507,6 +657,9 @@ fn report<T>(
     let mean_sim = episodes.iter().map(|e| e.sim_s).sum::<f64>() / n.max(1) as f64;
     let ticks: u64 = episodes.iter().map(|e| e.ticks).sum();
     let rate = 100.0 * successes as f64 / n.max(1) as f64;
+    if args.quiet {
+        return Ok(successes == n);
+    }
     println!(
         "{}: {successes}/{n} episodes succeeded ({rate:.1} %), seed {}",
         file.display(),
@@ -726,6 +879,8 @@ fn main() -> ExitCode {
             .and_then(|(p, _)| output(out.as_deref(), &if *as_dot { dot(&p) } else { show(&p) }))
             .map(|_| true),
         Some(Command::Nodes { json, task }) => nodes(*json, task).map(|_| true),
+        Some(Command::Replay { log }) => replay(log),
+        Some(Command::Diff { a, b }) => diff(a, b),
         Some(Command::Export {
             file,
             to: ExportFormat::Btcpp,

@@ -22,8 +22,8 @@ pub struct PdGains {
     /// The reference stays within this fraction of the position, velocity and acceleration
     /// limits. Default 0.9, inside the challenge's 95 % constraint with room for tracking error.
     pub limit_fraction: f64,
-    /// Bandwidth (rad/s) with which the limited reference rejoins the cubic after saturating.
-    /// Default 60.
+    /// Bandwidth (rad/s) with which the limited reference rejoins the cubic after saturating,
+    /// near it; farther off, the rejoin is bounded by braking. Default 60.
     pub rejoin_rad_s: f64,
 }
 
@@ -224,8 +224,12 @@ impl JointPd {
         for (i, b) in self.bounds.iter().enumerate() {
             let (qc, vc, ac) = self.cubic.sample(i, self.t_s);
             let (qr, vr) = (self.ref_q[i], self.ref_qd[i]);
-            // Follow the cubic exactly when it is feasible; rejoin it critically damped when not.
-            let want = ac + w * w * (qc - qr) + 2.0 * w * (vc - vr);
+            // Follow the cubic exactly when it is feasible. Once it was not, rejoin it at the
+            // velocity from which half the acceleration bound still stops on it: a linear
+            // (critically damped) rejoin saturates and overshoots by as much as it lagged.
+            let e = qc - qr;
+            let closing = (w * e.abs()).min((b.acceleration * e.abs()).sqrt());
+            let want = ac + (vc + e.signum() * closing - vr) / dt_s;
             let a = want.clamp(-b.acceleration, b.acceleration);
             // Never faster than a stop at full deceleration before a position limit allows.
             let v_hi = b

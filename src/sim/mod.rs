@@ -4,7 +4,9 @@
 
 mod convert;
 mod robot;
+mod view;
 mod world;
 
 pub use robot::RobotState;
+pub use view::{BodyView, ShapeView};
 pub use world::{ObjectId, RobotId, SimParams, World};

@@ -52,6 +52,8 @@ pub(crate) struct Object {
     pub(crate) collider: ColliderHandle,
     /// Exponential decay rates (1/s) of x, y and yaw velocity, for a puck on an air table.
     pub(crate) planar_damping: Option<[f64; 3]>,
+    /// Name for viewers and logs.
+    pub(crate) name: String,
 }
 
 /// A Rapier world stepped at a fixed dt.
@@ -131,10 +133,12 @@ impl World {
         let collider = self
             .colliders
             .insert_with_parent(c.build(), body, &mut self.bodies);
+        let name = format!("object{}", self.objects.len());
         self.objects.push(Object {
             body,
             collider,
             planar_damping,
+            name,
         });
         ObjectId(self.objects.len() - 1)
     }

@@ -17,7 +17,7 @@ use std::sync::Arc;
 use nalgebra::Vector2;
 
 use crate::bt::{Input, KindSpec, Leaf, LeafContext, Registry, RegistryError, Status};
-use crate::task::HockeyEnv;
+use crate::task::{HockeyEnv, PuckState};
 
 type V2 = Vector2<f64>;
 
@@ -178,6 +178,22 @@ fn inside(env: &HockeyEnv, p: &V2, margin: f64) -> bool {
     p.x >= x_min + margin && p.x <= x_max - margin && p.y.abs() <= y_max - margin
 }
 
+/// Largest mallet acceleration and speed worth a feasibility check, m/s² and m/s: well above
+/// what the arm reaches anywhere on the table (about 8 m/s² and 2 m/s), so nothing feasible is
+/// ruled out.
+const REACH_ACCEL: f64 = 25.0;
+const REACH_SPEED: f64 = 3.0;
+
+/// A cheap necessary test for a segment: its end accelerations and mid-point speed in reach.
+fn within_reach(s: &Segment) -> bool {
+    let h = (s.t1 - s.t0).max(1e-9);
+    let dp = s.p1 - s.p0;
+    let a0 = (dp * 6.0 - s.v0 * (4.0 * h) - s.v1 * (2.0 * h)) / (h * h);
+    let a1 = (-dp * 6.0 + s.v0 * (2.0 * h) + s.v1 * (4.0 * h)) / (h * h);
+    let (_, v_mid) = s.sample(0.5 * (s.t0 + s.t1));
+    a0.norm() <= REACH_ACCEL && a1.norm() <= REACH_ACCEL && v_mid.norm() <= REACH_SPEED
+}
+
 /// Distance from `c` to the segment a–b.
 fn segment_distance(a: &V2, b: &V2, c: &V2) -> f64 {
     let ab = b - a;
@@ -333,6 +349,8 @@ struct Defend {
     contact: Option<f64>,
     /// The puck velocity and time the plan was made from.
     planned_from: (V2, f64),
+    /// The puck path the plan was made for, in absolute time.
+    expected: Vec<PuckState>,
 }
 
 /// Where and when the mallet meets the predicted puck, and how it moves then.
@@ -350,6 +368,8 @@ const LEAD: f64 = 0.03;
 /// How long the catching velocity is held after the contact, s.
 const HOLD: f64 = 0.03;
 const SLACK: f64 = 0.0;
+/// Speeds across the puck's line a swing may have at the contact, m/s, in order of preference.
+const SLIDES: [f64; 5] = [0.0, 0.3, -0.3, 0.6, -0.6];
 /// How long the mallet brakes from the catching velocity after the contact (at 8 m/s²), s.
 fn brake_s(vel: &V2) -> f64 {
     (vel.norm() / 8.0).max(0.025)
@@ -365,7 +385,7 @@ impl Defend {
     /// Picks the first predicted puck state, from the catch line back toward the own goal,
     /// where the mallet can be waiting on the puck's line in time, everything inside the
     /// workspace.
-    fn choose(&self, env: &HockeyEnv, x_catch: f64) -> Option<(Catch, Path)> {
+    fn choose(&self, env: &HockeyEnv, x_catch: f64) -> (Vec<PuckState>, Option<(Catch, Path)>) {
         let now = env.now();
         let p = env.puck_position();
         let v = env.puck_velocity();
@@ -419,37 +439,66 @@ impl Defend {
                             .is_none_or(|(m, _)| (m - q.p).norm() > r + 0.015)
                     })
             };
-            if now + need + SLACK <= t_go {
+            // Straight moves that would cross the puck are ruled out before the costly
+            // feasibility stretch (inverse kinematics along the path).
+            let mut quick = Path::default();
+            quick.push(now, now + need, ref_p, ref_v, w, V2::zeros());
+            if now + need + SLACK <= t_go && clear_of_puck(&quick) {
                 if let Some(plan) = Self::plan(env, &c).filter(|p| clear_of_puck(p)) {
-                    return Some((c, plan));
+                    return (path, Some((c, plan)));
                 }
             }
-            // No time to wait on the line: swing onto it at the catching velocity, if the swing
-            // keeps clear of the predicted puck until the catch.
-            let start = c.at - c.vel * LEAD;
+            // No time to wait on the line: swing onto it. The contact is frictionless, so only
+            // the mallet's speed along the puck's line must match; it may also slide across the
+            // line, which lets it come in from the side.
             let t_in = c.t - LEAD - now;
-            if t_in > 0.1 && inside(env, &start, 0.0) {
-                let mut plan = Path::default();
-                let t_end = push_feasible(env, &mut plan, now, t_in, ref_p, ref_v, start, c.vel);
-                let clear = t_end <= c.t - LEAD + 1e-9 && clear_of_puck(&plan);
-                if clear {
-                    let t_after = c.t + HOLD;
-                    let after = c.at + c.vel * HOLD;
-                    plan.push(c.t - LEAD, t_after, start, c.vel, after, c.vel);
-                    let ta = brake_s(&c.vel);
-                    plan.push(
-                        t_after,
-                        t_after + ta,
-                        after,
-                        c.vel,
-                        after + c.vel * (0.5 * ta),
-                        V2::zeros(),
-                    );
-                    return Some((c, plan));
+            if t_in <= 0.1 {
+                continue;
+            }
+            let across = V2::new(-d.y, d.x);
+            for slide in SLIDES {
+                let u = vel + across * slide;
+                let start = c.at - u * LEAD;
+                let stop = c.at + u * (HOLD + 0.5 * brake_s(&u));
+                if !inside(env, &start, 0.0) || !inside(env, &stop, 0.0) {
+                    continue;
                 }
+                let mut plan = Path::default();
+                plan.push(now, now + t_in, ref_p, ref_v, start, u);
+                if !within_reach(&plan.segments[0]) || !clear_of_puck(&plan) {
+                    continue;
+                }
+                plan.segments.clear();
+                let t_end = push_feasible(env, &mut plan, now, t_in, ref_p, ref_v, start, u);
+                if t_end > c.t - LEAD + 1e-9 || !clear_of_puck(&plan) {
+                    continue;
+                }
+                let t_after = c.t + HOLD;
+                let after = c.at + u * HOLD;
+                plan.push(c.t - LEAD, t_after, start, u, after, u);
+                let ta = brake_s(&u);
+                plan.push(
+                    t_after,
+                    t_after + ta,
+                    after,
+                    u,
+                    after + u * (0.5 * ta),
+                    V2::zeros(),
+                );
+                let c = Catch { vel: u, ..c };
+                return (path, Some((c, plan)));
             }
         }
-        None
+        (path, None)
+    }
+
+    /// True if the observed puck velocity at `now` is not the one the plan expected.
+    fn departed(&self, now: f64, v: &V2) -> bool {
+        let i = self.expected.partition_point(|s| s.t < now);
+        self.expected
+            .get(i)
+            .or(self.expected.last())
+            .is_some_and(|s| (s.v - v).norm() > 0.15)
     }
 
     /// The mallet path of a catch, if the mallet can be waiting in time.
@@ -485,6 +534,7 @@ impl Leaf<HockeyEnv> for Defend {
         self.contact = None;
         self.path = Path::default();
         self.planned_from = (V2::zeros(), f64::NEG_INFINITY);
+        self.expected.clear();
         self.on_running(cx)
     }
 
@@ -502,25 +552,34 @@ impl Leaf<HockeyEnv> for Defend {
         if p.x > 0.0 && v.x > 0.0 {
             return Status::Failure;
         }
-        // Re-plan until the catch begins (0.14 s before the contact), not during it.
-        let committed = self
+        // Re-plan until the catch begins (0.14 s before the contact), not during it, unless
+        // the puck has left the path the catch was planned for (an unforeseen bounce).
+        let off_course = self
             .contact
-            .is_some_and(|t| now >= t - 0.14 && now <= t + 0.3);
+            .is_some_and(|t| now < t - 0.02 && self.departed(now, &v));
+        let committed = !off_course
+            && self
+                .contact
+                .is_some_and(|t| now >= t - 0.14 && now <= t + 0.3);
         // A new plan when the puck's motion changed (a bounce, a touch) or every 0.1 s.
         let changed = (v - self.planned_from.0).norm() > 0.03 || now - self.planned_from.1 > 0.1;
         if !committed && changed {
             self.planned_from = (v, now);
-            match self.choose(env, x_catch) {
+            let (predicted, choice) = self.choose(env, x_catch);
+            self.expected = predicted
+                .into_iter()
+                .map(|s| PuckState { t: now + s.t, ..s })
+                .collect();
+            match choice {
                 Some((c, path)) => {
                     self.path = path;
                     self.contact = Some(c.t);
                 }
-                None if self.path.segments.is_empty() || now > self.path.end() => {
+                None if self.path.segments.is_empty() || now > self.path.end() || off_course => {
                     // Nothing catchable: stand where the puck will cross the goal mouth.
-                    let cross = env
-                        .puck_model()
-                        .predict(p, v, 0.005, 3.0)
-                        .into_iter()
+                    let cross = self
+                        .expected
+                        .iter()
                         .find(|s| s.p.x <= -0.85 && s.v.x < 0.0)
                         .map_or(p.y, |s| s.p.y);
                     let y = cross.clamp(-0.12, 0.12);
@@ -611,6 +670,7 @@ pub fn register_hockey(r: &mut Registry<HockeyEnv>) -> Result<(), RegistryError>
         .input_or::<f64>("x_catch", -0.3, "the puck is met at or behind this x, m"),
         Arc::new(|a| {
             Ok(Box::new(Defend {
+                expected: Vec::new(),
                 x_catch: a.input("x_catch")?,
                 path: Path::default(),
                 contact: None,

@@ -427,3 +427,24 @@ impl ArmEnv {
         }
     }
 }
+
+impl super::SceneView for ArmEnv {
+    fn world(&self) -> &World {
+        &self.world
+    }
+
+    fn robot(&self) -> RobotId {
+        self.robot
+    }
+
+    fn target_and_actual(&self) -> (Vector3<f64>, Vector3<f64>) {
+        (self.osc.goal(), self.grip_position())
+    }
+
+    fn command_values(&self) -> Vec<f64> {
+        let g = self.osc.goal();
+        let mut v = self.command.delta.to_vec();
+        v.extend([self.command.grip, g.x, g.y, g.z]);
+        v
+    }
+}

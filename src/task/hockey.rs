@@ -204,6 +204,10 @@ impl Context for HockeyEnv {
     }
 }
 
+/// Deceleration the mallet is allowed for stopping before a workspace bound, m/s² (the arm
+/// reaches about twice this in its worst direction).
+const BOUND_BRAKE: f64 = 6.0;
+
 impl HockeyConfig {
     /// Loads the robot model, resolving its path against `root`.
     pub fn load_model(&self, root: &Path) -> Result<Arc<Model>, TaskError> {
@@ -247,11 +251,13 @@ impl HockeyConfig {
         let t = self.rim_thickness;
         let h = 0.02;
         let rim = |w: &mut World, x: f64, y: f64, hx: f64, hy: f64| {
-            w.add_rim(
+            let id = w.add_rim(
                 &Isometry3::translation(x, y, h),
                 [hx, hy, h],
                 self.rim_restitution,
             );
+            let n = w.bodies_count();
+            w.name_object(id, &format!("rim{n}"));
         };
         // Long sides, then each end in two pieces around its goal mouth.
         rim(&mut world, 0.0, ly + t / 2.0, lx + t, t / 2.0);
@@ -276,6 +282,7 @@ impl HockeyConfig {
             0.0,
             self.puck_damping,
         );
+        world.name_object(puck, "puck");
         let base =
             Isometry3::translation(self.robot_base[0], self.robot_base[1], self.robot_base[2]);
         let robot = world.add_robot(model.clone(), &base, &self.q0, 0.0);
@@ -471,8 +478,7 @@ impl HockeyEnv {
     /// Returns the distance (m) by which the target was out of reach.
     pub fn command_mallet(&mut self, p: Vector2<f64>, v: Vector2<f64>) -> f64 {
         let ([x_min, x_max], y_max) = self.workspace();
-        let pc = Vector2::new(p.x.clamp(x_min, x_max), p.y.clamp(-y_max, y_max));
-        let v = if pc == p { v } else { Vector2::zeros() };
+        let (pc, v) = self.brake_before_bounds(p, v, [x_min, -y_max], [x_max, y_max]);
         let seed = self.pd.command().0.to_vec();
         let (sol, qd) = self.ik.solve_with_velocity(
             &self.model,
@@ -484,6 +490,43 @@ impl HockeyEnv {
         self.set_joint_command(&sol.q, &qd);
         self.mallet_ref = (pc, v);
         sol.residual + (pc - p).norm()
+    }
+
+    /// Keeps a mallet command inside the box [lo, hi]: toward each side it may not move faster
+    /// than a stop at [`BOUND_BRAKE`] allows before the side, and on a side it slides along it.
+    /// Leaves' paths may bulge toward a bound; without this a mallet arriving at speed would
+    /// overshoot it by more than the margin.
+    fn brake_before_bounds(
+        &self,
+        p: Vector2<f64>,
+        v: Vector2<f64>,
+        lo: [f64; 2],
+        hi: [f64; 2],
+    ) -> (Vector2<f64>, Vector2<f64>) {
+        let prev = self.mallet_ref.0;
+        let dt = 1.0 / self.config.control_hz;
+        let (mut p, mut v) = (p, v);
+        for k in 0..2 {
+            for (bound, s) in [(hi[k], 1.0), (lo[k], -1.0)] {
+                // The point advances toward the side no faster than it could still stop, and
+                // arrives with the velocity it can stop from in the room left.
+                let room = ((bound - prev[k]) * s).max(0.0);
+                let step_max = (dt * (2.0 * BOUND_BRAKE * room).sqrt()).min(room);
+                if (p[k] - prev[k]) * s > step_max {
+                    p[k] = prev[k] + s * step_max;
+                }
+                let left = ((bound - p[k]) * s).max(0.0);
+                let allowed = (2.0 * BOUND_BRAKE * left).sqrt();
+                if v[k] * s > allowed {
+                    v[k] = s * allowed;
+                }
+            }
+            if p[k] <= lo[k] || p[k] >= hi[k] {
+                p[k] = p[k].clamp(lo[k], hi[k]);
+                v[k] = 0.0;
+            }
+        }
+        (p, v)
     }
 
     /// Commands joint positions and velocities for the end of the coming control period. A
@@ -727,5 +770,26 @@ impl HockeyEnv {
             tr.q.push([s.q[0], s.q[1], s.q[2]]);
             tr.qd.push([s.qd[0], s.qd[1], s.qd[2]]);
         }
+    }
+}
+
+impl super::SceneView for HockeyEnv {
+    fn world(&self) -> &World {
+        &self.world
+    }
+
+    fn robot(&self) -> RobotId {
+        self.robot
+    }
+
+    fn target_and_actual(&self) -> (Vector3<f64>, Vector3<f64>) {
+        let (r, _) = self.mallet_ref;
+        let m = self.mallet_position();
+        (Vector3::new(r.x, r.y, 0.0), Vector3::new(m.x, m.y, 0.0))
+    }
+
+    fn command_values(&self) -> Vec<f64> {
+        let (q, qd) = self.pd.command();
+        q.iter().chain(qd).copied().collect()
     }
 }

@@ -12,6 +12,39 @@ pub use hockey::{HockeyConfig, HockeyEnv, HockeyTask, HockeyTrace, ServeOutcome,
 pub use puck::{PuckModel, PuckState};
 pub use stack::{StackConfig, StackGoal, StackStart};
 
+/// What recordings and tick logs read of a scene, whatever its task: the world, the robot, the
+/// tool's target, and hashes of what the leaves observe and of what they command.
+pub trait SceneView {
+    /// The physics world.
+    fn world(&self) -> &crate::sim::World;
+    /// The robot.
+    fn robot(&self) -> crate::sim::RobotId;
+    /// Where the control layer is driving the tool, and where the tool is (world frame, m).
+    fn target_and_actual(&self) -> (nalgebra::Vector3<f64>, nalgebra::Vector3<f64>);
+    /// The last command the leaves gave the control layer, as numbers.
+    fn command_values(&self) -> Vec<f64>;
+
+    /// Per observed quantity, a hash of its value now: `joints` (positions and velocities),
+    /// then every moving object by name (pose and velocity).
+    fn observation_hashes(&self) -> Vec<(String, u64)> {
+        let w = self.world();
+        let s = w.robot_state(self.robot());
+        let mut out = vec![(
+            "joints".to_string(),
+            crate::record::hash_f64s(s.q.iter().chain(&s.qd).copied()),
+        )];
+        for (name, values) in w.moving_objects() {
+            out.push((name, crate::record::hash_f64s(values)));
+        }
+        out
+    }
+
+    /// A hash of [`SceneView::command_values`].
+    fn command_hash(&self) -> u64 {
+        crate::record::hash_f64s(self.command_values())
+    }
+}
+
 /// Why a scene cannot be built.
 #[derive(Debug, thiserror::Error)]
 pub enum TaskError {

@@ -1,7 +1,7 @@
 //! The puck's motion on the air-hockey table as the scene simulates it: velocity decaying
-//! exponentially per axis, reflected off the rims with a restitution (frictionless rims keep
-//! the tangential velocity), leaving the table through a goal mouth. Skills predict with it;
-//! a test checks it against the simulated puck.
+//! exponentially per axis, reflected off the rims and the goal posts' edges with a restitution
+//! (frictionless rims keep the tangential velocity), leaving the table through a goal mouth.
+//! Skills predict with it; a test checks it against the simulated puck.
 
 use nalgebra::Vector2;
 
@@ -32,11 +32,6 @@ pub struct PuckState {
 }
 
 impl PuckModel {
-    /// True if a centre at `p` is past an end rim inside the goal mouth (scored or conceded).
-    pub fn in_goal_mouth(&self, p: &Vector2<f64>) -> bool {
-        p.y.abs() < self.goal_half - self.radius
-    }
-
     /// The states every `dt` s for `horizon` s from (p, v), stopping once the puck leaves the
     /// table through a goal.
     pub fn predict(
@@ -59,16 +54,46 @@ impl PuckModel {
                 v.y = -self.restitution * v.y;
             }
             if p.x.abs() > self.bound[0] {
-                if self.in_goal_mouth(&p) {
+                if p.y.abs() >= self.goal_half {
+                    // The end rim's face beside the goal.
+                    p.x = p.x.signum() * (2.0 * self.bound[0] - p.x.abs());
+                    v.x = -self.restitution * v.x;
+                } else if p.x.abs() > self.bound[0] + self.radius {
+                    // Through the mouth, past the rim's inner face: out of the table.
                     out.push(PuckState {
                         t: k as f64 * dt,
                         p,
                         v,
                     });
                     break;
+                } else {
+                    // Inside the mouth's opening, the goal post's edge may be touched: the rim
+                    // pieces end in sharp corners, and a puck meeting one bounces off along the
+                    // line from the corner to its centre.
+                    let corner = Vector2::new(
+                        p.x.signum() * (self.bound[0] + self.radius),
+                        p.y.signum() * self.goal_half,
+                    );
+                    let off = p - corner;
+                    if off.norm() < self.radius && v.dot(&off) < 0.0 {
+                        // Back to the instant of contact within the step, reflect there, and
+                        // go on for the rest of the step: the corner's normal turns fast.
+                        let p0 = p - v * dt;
+                        let d0 = p0 - corner;
+                        let (a, b, c) = (
+                            v.norm_squared(),
+                            2.0 * d0.dot(&v),
+                            d0.norm_squared() - self.radius * self.radius,
+                        );
+                        let disc = (b * b - 4.0 * a * c).max(0.0);
+                        let tau = ((-b - disc.sqrt()) / (2.0 * a)).clamp(0.0, dt);
+                        let at = p0 + v * tau;
+                        let n = (at - corner).normalize();
+                        let vn = v.dot(&n);
+                        v -= n * ((1.0 + self.restitution) * vn);
+                        p = at + v * (dt - tau);
+                    }
                 }
-                p.x = p.x.signum() * (2.0 * self.bound[0] - p.x.abs());
-                v.x = -self.restitution * v.x;
             }
             out.push(PuckState {
                 t: k as f64 * dt,

@@ -159,11 +159,12 @@ impl StackConfig {
         let mut world = World::new(&self.sim);
         let top = self.table_top_z;
         let th = self.table_half;
-        world.add_fixed_box(
+        let table = world.add_fixed_box(
             &Isometry3::translation(0.0, 0.0, top - th[2]),
             th,
             self.friction,
         );
+        world.name_object(table, "table");
 
         // Cube placement: uniform in the range, resampled while too close (robosuite's rule).
         let r = self.placement_range_m;
@@ -201,10 +202,9 @@ impl StackConfig {
                 in_hand_a = Some((*h, *m));
                 continue;
             }
-            objects.insert(
-                name.clone(),
-                world.add_box(&pose, [*h; 3], *m, self.friction),
-            );
+            let id = world.add_box(&pose, [*h; 3], *m, self.friction);
+            world.name_object(id, name);
+            objects.insert(name.clone(), id);
             sizes.insert(name.clone(), [*h; 3]);
         }
 
@@ -256,6 +256,7 @@ impl StackConfig {
             );
             let at = Isometry3::from_parts(Translation3::from(g), pose.rotation);
             let id = env.world.add_box(&at, [h; 3], m, self.friction);
+            env.world.name_object(id, "cubeA");
             env.objects.insert("cubeA".into(), id);
             env.sizes.insert("cubeA".into(), [h; 3]);
             env.set_command(ArmCommand {
