@@ -176,7 +176,10 @@ fn the_puck_model_predicts_the_simulated_puck_off_rims_and_goal_posts() {
     // goal nor straight back as off a flat rim.
     let p0 = Vector2::new(0.5, 0.11);
     let (sim, pred) = simulated_and_predicted(p0, Vector2::new(2.0, 0.0), 0.6);
-    assert!(sim.x < 0.9 && sim.y < 0.0, "the post turns the puck across: {sim:?}");
+    assert!(
+        sim.x < 0.9 && sim.y < 0.0,
+        "the post turns the puck across: {sim:?}"
+    );
     assert!(
         (sim - pred).norm() < 0.02,
         "goal post: simulated {sim:?}, predicted {pred:?}"

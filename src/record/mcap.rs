@@ -323,7 +323,7 @@ impl McapRecorder {
         };
         let handle = self.handle.take().expect("finished once");
         let bytes = handle.close().map_err(|e| err(e.to_string()))?.into_inner();
-        crate::io::write_atomic(&self.path, &bytes).map_err(|e| err(e.to_string()))?;
+        crate::io::write_atomic_unsynced(&self.path, &bytes).map_err(|e| err(e.to_string()))?;
         Ok(self.path.clone())
     }
 }

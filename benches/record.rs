@@ -1,0 +1,76 @@
+//! What recording costs: the same seeded stacking and hockey episodes run plain, with the tick
+//! log (observation and command hashes every tick), and with an MCAP recording written. The
+//! same episode each iteration, so the ratios are of identical work.
+
+use std::path::Path;
+
+use arbor::bt::Loader;
+use arbor::run::{Keep, hockey_episode, stack_episode};
+use arbor::task::{HockeyConfig, StackConfig};
+use criterion::{Criterion, criterion_group, criterion_main};
+
+fn bench(c: &mut Criterion) {
+    let dir = std::env::temp_dir().join(format!("arbor-bench-record-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let kinds = |name: &str| {
+        [
+            ("off", Keep::default()),
+            (
+                "tick_log",
+                Keep {
+                    ticks: true,
+                    ..Keep::default()
+                },
+            ),
+            (
+                "mcap",
+                Keep {
+                    mcap: Some(dir.join(format!("{name}.mcap"))),
+                    ..Keep::default()
+                },
+            ),
+        ]
+    };
+
+    let registry = arbor::skills::arm_registry();
+    let plan = Loader::new(&registry)
+        .plan(Path::new("trees/stack.yaml"))
+        .expect("stack tree loads");
+    let config: StackConfig =
+        serde_yaml::from_value(plan.world.clone().expect("world")).expect("world config");
+    let model = config.load_model(Path::new(".")).expect("robot loads");
+    let mut g = c.benchmark_group("record_stack_episode");
+    g.sample_size(10);
+    for (kind, keep) in kinds("stack") {
+        g.bench_function(kind, |b| {
+            b.iter(|| {
+                stack_episode(&plan, &registry, &config, model.clone(), 0, 5, keep.clone())
+                    .expect("episode")
+            })
+        });
+    }
+    g.finish();
+
+    let registry = arbor::skills::hockey_registry();
+    let plan = Loader::new(&registry)
+        .plan(Path::new("trees/hockey_hit.yaml"))
+        .expect("hockey tree loads");
+    let config: HockeyConfig =
+        serde_yaml::from_value(plan.world.clone().expect("world")).expect("world config");
+    let model = config.load_model(Path::new(".")).expect("robot loads");
+    let mut g = c.benchmark_group("record_hockey_hit_episode");
+    g.sample_size(20);
+    for (kind, keep) in kinds("hockey") {
+        g.bench_function(kind, |b| {
+            b.iter(|| {
+                hockey_episode(&plan, &registry, &config, model.clone(), 0, 3, keep.clone())
+                    .expect("episode")
+            })
+        });
+    }
+    g.finish();
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

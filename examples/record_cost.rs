@@ -1,0 +1,77 @@
+//! What recording costs, without the drift of a shared machine: one seeded episode of a task
+//! (`stack` or `hit`) with recording `off`, `ticks` (the tick log's hashes) or `mcap`, for
+//! counting instructions under callgrind, or `compare`: the three interleaved, 15 runs each,
+//! wall-clock medians.
+//!
+//! `valgrind --tool=callgrind target/release/examples/record_cost stack mcap`
+//! `target/release/examples/record_cost hit compare`
+
+use std::path::Path;
+
+use arbor::bt::Loader;
+use arbor::run::{Keep, hockey_episode, stack_episode};
+use arbor::task::{HockeyConfig, StackConfig};
+
+fn keep_for(mode: &str) -> Keep {
+    match mode {
+        "off" => Keep::default(),
+        "ticks" => Keep {
+            ticks: true,
+            ..Keep::default()
+        },
+        _ => Keep {
+            mcap: Some(std::env::temp_dir().join("arbor-record-cost.mcap")),
+            ..Keep::default()
+        },
+    }
+}
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let task = args.next().unwrap_or_else(|| "hit".into());
+    let mode = args.next().unwrap_or_else(|| "off".into());
+    let episode: Box<dyn Fn(Keep) -> u64> = if task == "stack" {
+        let registry = arbor::skills::arm_registry();
+        let plan = Loader::new(&registry)
+            .plan(Path::new("trees/stack.yaml"))
+            .expect("tree loads");
+        let config: StackConfig =
+            serde_yaml::from_value(plan.world.clone().expect("world")).expect("world config");
+        let model = config.load_model(Path::new(".")).expect("robot loads");
+        Box::new(move |keep| {
+            stack_episode(&plan, &registry, &config, model.clone(), 0, 5, keep)
+                .expect("episode")
+                .ticks
+        })
+    } else {
+        let registry = arbor::skills::hockey_registry();
+        let plan = Loader::new(&registry)
+            .plan(Path::new("trees/hockey_hit.yaml"))
+            .expect("tree loads");
+        let config: HockeyConfig =
+            serde_yaml::from_value(plan.world.clone().expect("world")).expect("world config");
+        let model = config.load_model(Path::new(".")).expect("robot loads");
+        Box::new(move |keep| {
+            hockey_episode(&plan, &registry, &config, model.clone(), 0, 3, keep)
+                .expect("episode")
+                .ticks
+        })
+    };
+    if mode == "compare" {
+        let kinds = ["off", "ticks", "mcap"];
+        let mut t: Vec<Vec<f64>> = vec![Vec::new(); 3];
+        for _ in 0..15 {
+            for (k, kind) in kinds.iter().enumerate() {
+                let t0 = std::time::Instant::now();
+                episode(keep_for(kind));
+                t[k].push(t0.elapsed().as_secs_f64() * 1e3);
+            }
+        }
+        for (k, kind) in kinds.iter().enumerate() {
+            t[k].sort_by(f64::total_cmp);
+            println!("{task} {kind}: median {:.1} ms", t[k][t[k].len() / 2]);
+        }
+        return;
+    }
+    println!("{task} {mode}: {} ticks", episode(keep_for(&mode)));
+}
