@@ -31,7 +31,7 @@ fn main() {
         seed,
         arbor::run::Keep {
             trace: true,
-            ticks: false,
+            ..Default::default()
         },
     )
     .unwrap();

@@ -61,7 +61,12 @@ fn a_stacking_recording_has_every_topic_and_the_brick_where_the_simulation_had_i
     // One message a control step on every per-step topic, from t = 0 to the episode's end,
     // stamped with simulated time.
     let tf = &m["/tf"];
-    assert_eq!(tf.len(), trace.t_s.len() + 1, "the start and every step");
+    let stamps: Vec<u64> = tf.iter().map(|(t, _)| *t).collect();
+    let steps: Vec<u64> = trace.t_s.iter().map(|&t| nanos(t)).collect();
+    assert_eq!(
+        stamps, steps,
+        "the start and every control step, at simulated time"
+    );
     for topic in ["/joint_states", "/tool/target", "/tool/actual"] {
         assert_eq!(m[topic].len(), tf.len(), "{topic}");
     }
