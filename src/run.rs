@@ -7,7 +7,7 @@ use std::sync::{Arc, Mutex};
 
 use crate::bt::{Context, Tree};
 use crate::bt::{NodeClass, OutcomeCounter, Plan, Registry, Status, TickRecorder};
-use crate::record::McapRecorder;
+use crate::record::EpisodeRecorder;
 pub use crate::record::TickHashes;
 use crate::robot::Model;
 use crate::task::{
@@ -34,6 +34,8 @@ pub struct Keep {
     pub ticks: bool,
     /// Write a 3-D MCAP recording of the episode to this file.
     pub mcap: Option<std::path::PathBuf>,
+    /// Write a Rerun `.rrd` recording of the episode to this file (feature `rerun`).
+    pub rrd: Option<std::path::PathBuf>,
 }
 
 /// How one episode ended; `T` is the task's plot trace.
@@ -67,8 +69,8 @@ pub struct Episode<T = Trace> {
     pub tick_log: Option<TickRecorder>,
     /// Per tick, the observation and command hashes, if the tick log was kept.
     pub tick_hashes: Vec<TickHashes>,
-    /// The MCAP recording written, if one was asked for.
-    pub mcap: Option<std::path::PathBuf>,
+    /// The recordings written (MCAP, `.rrd`), if any were asked for.
+    pub recordings: Vec<std::path::PathBuf>,
     /// Which leaf was running at each control period (pre-order index of the deepest running
     /// leaf), if the trace was kept.
     pub active_leaf: Vec<Option<usize>>,
@@ -104,7 +106,7 @@ struct Ticking<E: 'static> {
     active: Vec<Option<usize>>,
     keep: Keep,
     hashes: Vec<TickHashes>,
-    recorder: Option<McapRecorder>,
+    recorder: Option<EpisodeRecorder>,
     paths: Vec<String>,
 }
 
@@ -112,10 +114,8 @@ impl<E: Context + SceneView + 'static> Ticking<E> {
     fn new(plan: &Plan, registry: &Registry<E>, keep: Keep, env: &E) -> Result<Self, String> {
         let mut tree = plan.build(registry).map_err(|e| e.to_string())?;
         let n = tree.len();
-        let recorder = match &keep.mcap {
-            Some(p) => Some(McapRecorder::create(p, env).map_err(|e| e.to_string())?),
-            None => None,
-        };
+        let recorder = EpisodeRecorder::create(keep.mcap.as_deref(), keep.rrd.as_deref(), env)
+            .map_err(|e| e.to_string())?;
         tree.set_observer(Box::new(Watch {
             counter: OutcomeCounter::new(n),
             log: (keep.ticks || recorder.is_some()).then(TickRecorder::default),
@@ -190,9 +190,9 @@ impl<E: Context + SceneView + 'static> Ticking<E> {
                 if let Some(log) = &watch.log {
                     r.tree_changes(&log.transitions, &self.paths);
                 }
-                Some(r.finish().map_err(|e| e.to_string())?)
+                r.finish().map_err(|e| e.to_string())?
             }
-            None => None,
+            None => Vec::new(),
         };
         let tick_log = if self.keep.ticks { watch.log } else { None };
         Ok(Finished {
@@ -200,7 +200,7 @@ impl<E: Context + SceneView + 'static> Ticking<E> {
             tick_log,
             active_leaf: self.active,
             tick_hashes: self.hashes,
-            mcap,
+            recordings: mcap,
         })
     }
 }
@@ -211,7 +211,7 @@ struct Finished {
     tick_log: Option<TickRecorder>,
     active_leaf: Vec<Option<usize>>,
     tick_hashes: Vec<TickHashes>,
-    mcap: Option<std::path::PathBuf>,
+    recordings: Vec<std::path::PathBuf>,
 }
 
 /// Runs one stacking episode: the scene of `seed`, a fresh tree, ticked at the control rate
@@ -279,7 +279,7 @@ pub fn stack_episode(
         trace: env.trace().cloned(),
         tick_log: f.tick_log,
         tick_hashes: f.tick_hashes,
-        mcap: f.mcap,
+        recordings: f.recordings,
         active_leaf: f.active_leaf,
     })
 }
@@ -344,7 +344,7 @@ pub fn hockey_episode(
         trace: env.trace().cloned(),
         tick_log: f.tick_log,
         tick_hashes: f.tick_hashes,
-        mcap: f.mcap,
+        recordings: f.recordings,
         active_leaf: f.active_leaf,
     })
 }

@@ -142,3 +142,26 @@ fn a_hockey_recording_draws_the_puck_mallet_and_rims() {
         .expect("the mallet is a sphere on a robot link");
     assert!(mallet.frame_locked);
 }
+
+/// With the `rerun` feature: the same episode as an `.rrd` file, framed as Rerun's format
+/// (`RRF2`). The viewer check is a developer's: `pip install rerun-sdk==0.36.3`, `rerun FILE`.
+#[cfg(feature = "rerun")]
+#[test]
+fn a_rerun_recording_is_written_whole() {
+    let registry = arbor::skills::hockey_registry();
+    let plan = Loader::new(&registry)
+        .plan(Path::new("trees/hockey_hit.yaml"))
+        .unwrap();
+    let config: HockeyConfig = serde_yaml::from_value(plan.world.clone().unwrap()).unwrap();
+    let model = config.load_model(Path::new(".")).unwrap();
+    let path = std::env::temp_dir().join(format!("arbor-hockey-{}.rrd", std::process::id()));
+    let keep = Keep {
+        rrd: Some(path.clone()),
+        ..Keep::default()
+    };
+    let e = hockey_episode(&plan, &registry, &config, model, 0, 3, keep).unwrap();
+    assert_eq!(e.recordings, vec![path.clone()]);
+    let bytes = std::fs::read(&path).unwrap();
+    assert_eq!(&bytes[..4], b"RRF2");
+    assert!(bytes.len() > 10_000, "{} bytes", bytes.len());
+}

@@ -74,11 +74,15 @@ struct RunArgs {
     /// --mcap-failed choose.
     #[arg(long, value_name = "DIR")]
     mcap: Option<PathBuf>,
-    /// Episodes to record with --mcap, e.g. `0,5`.
-    #[arg(long, value_name = "LIST", value_delimiter = ',', requires = "mcap")]
+    /// Write a Rerun `.rrd` recording of the same episodes into this folder (a build with
+    /// `--features rerun`).
+    #[arg(long, value_name = "DIR")]
+    rrd: Option<PathBuf>,
+    /// Episodes to record with --mcap or --rrd, e.g. `0,5`.
+    #[arg(long, value_name = "LIST", value_delimiter = ',')]
     mcap_episodes: Vec<usize>,
-    /// Record the failed episodes with --mcap.
-    #[arg(long, requires = "mcap")]
+    /// Record the failed episodes with --mcap or --rrd.
+    #[arg(long)]
     mcap_failed: bool,
     /// Print nothing (replay runs the episode again this way).
     #[arg(skip)]
@@ -462,6 +466,7 @@ fn replay(log: &Path) -> Result<bool> {
         plot: None,
         json: None,
         mcap: None,
+        rrd: None,
         mcap_episodes: Vec::new(),
         mcap_failed: false,
         quiet: true,
@@ -596,7 +601,7 @@ fn run_episodes<T: Send>(
         let keep = Keep {
             trace: args.plot.is_some(),
             ticks: keep_ticks,
-            mcap: None,
+            ..Keep::default()
         };
         let e = episode(first, episode_seed(args.seed, first), keep).map_err(anyhow::Error::msg)?;
         if let Some(rec) = &e.tick_log {
@@ -608,7 +613,7 @@ fn run_episodes<T: Send>(
             println!("plot: {}", path.display());
         }
     }
-    if let Some(dir) = &args.mcap {
+    if args.mcap.is_some() || args.rrd.is_some() {
         // Episodes are deterministic: each chosen one runs again, recording.
         let mut chosen: Vec<usize> = args.mcap_episodes.clone();
         if args.mcap_failed {
@@ -619,15 +624,25 @@ fn run_episodes<T: Send>(
         }
         chosen.sort_unstable();
         chosen.dedup();
-        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        for dir in [&args.mcap, &args.rrd].into_iter().flatten() {
+            std::fs::create_dir_all(dir)
+                .with_context(|| format!("cannot create {}", dir.display()))?;
+        }
         for i in chosen {
             let keep = Keep {
-                mcap: Some(dir.join(format!("episode_{i}.mcap"))),
+                mcap: args
+                    .mcap
+                    .as_ref()
+                    .map(|d| d.join(format!("episode_{i}.mcap"))),
+                rrd: args
+                    .rrd
+                    .as_ref()
+                    .map(|d| d.join(format!("episode_{i}.rrd"))),
                 ..Keep::default()
             };
             let e = episode(i, episode_seed(args.seed, i), keep).map_err(anyhow::Error::msg)?;
-            if let (Some(p), false) = (&e.mcap, args.quiet) {
-                println!("mcap: {}", p.display());
+            for p in e.recordings.iter().filter(|_| !args.quiet) {
+                println!("recording: {}", p.display());
             }
         }
     }

@@ -13,6 +13,7 @@ use foxglove::messages::{
 use foxglove::{Channel, Context, McapWriter, McapWriterHandle, RawChannel, Schema};
 use nalgebra::Isometry3;
 
+use super::{RecordError, body_rgba};
 use crate::bt::Transition;
 use crate::sim::{BodyView, ShapeView};
 use crate::task::SceneView;
@@ -41,19 +42,6 @@ pub const TOPICS: [(&str, &str); 6] = [
         "foxglove.Log: each node's status change, `path: from -> to`",
     ),
 ];
-
-/// Why a recording could not be made.
-#[derive(Debug, thiserror::Error)]
-pub enum RecordError {
-    /// The MCAP writer failed.
-    #[error("recording {path}: {message}")]
-    Mcap {
-        /// The file being written.
-        path: PathBuf,
-        /// What failed.
-        message: String,
-    },
-}
 
 const JOINT_STATE_SCHEMA: &str = r#"{"title":"JointState","type":"object","properties":{
 "name":{"type":"array","items":{"type":"string"}},
@@ -112,17 +100,27 @@ fn pose(p: &Isometry3<f64>) -> Option<Pose> {
 }
 
 fn color(b: &BodyView) -> Option<Color> {
-    let (r, g, bl, a) = match b.name.as_str() {
-        n if b.robot_link && n.contains("finger") => (0.9, 0.6, 0.1, 1.0),
-        _ if b.robot_link => (0.55, 0.6, 0.7, 1.0),
-        "table" => (0.45, 0.35, 0.25, 1.0),
-        "cubeA" => (0.85, 0.15, 0.15, 1.0),
-        "cubeB" => (0.15, 0.65, 0.2, 1.0),
-        "puck" => (0.1, 0.1, 0.1, 1.0),
-        n if n.starts_with("rim") => (0.9, 0.9, 0.95, 0.8),
-        _ => (0.3, 0.3, 0.9, 1.0),
-    };
-    Some(Color { r, g, b: bl, a })
+    let [r, g, b, a] = body_rgba(b);
+    Some(Color { r, g, b, a })
+}
+
+fn cylinder(
+    local: &Isometry3<f64>,
+    radius: f64,
+    half_height: f64,
+    color: Option<Color>,
+) -> CylinderPrimitive {
+    CylinderPrimitive {
+        pose: pose(local),
+        size: v3(&nalgebra::Vector3::new(
+            2.0 * radius,
+            2.0 * radius,
+            2.0 * half_height,
+        )),
+        bottom_scale: 1.0,
+        top_scale: 1.0,
+        color,
+    }
 }
 
 fn entity(b: &BodyView) -> SceneEntity {
@@ -148,32 +146,16 @@ fn entity(b: &BodyView) -> SceneEntity {
             ShapeView::Cylinder {
                 radius,
                 half_height,
-            } => e.cylinders.push(CylinderPrimitive {
-                pose: pose(local),
-                size: v3(&nalgebra::Vector3::new(
-                    2.0 * radius,
-                    2.0 * radius,
-                    2.0 * half_height,
-                )),
-                bottom_scale: 1.0,
-                top_scale: 1.0,
-                color: color(b),
-            }),
+            } => e
+                .cylinders
+                .push(cylinder(local, radius, half_height, color(b))),
             ShapeView::Capsule {
                 radius,
                 half_height,
             } => {
-                e.cylinders.push(CylinderPrimitive {
-                    pose: pose(local),
-                    size: v3(&nalgebra::Vector3::new(
-                        2.0 * radius,
-                        2.0 * radius,
-                        2.0 * half_height,
-                    )),
-                    bottom_scale: 1.0,
-                    top_scale: 1.0,
-                    color: color(b),
-                });
+                // No capsule primitive: a cylinder and a ball at each end.
+                e.cylinders
+                    .push(cylinder(local, radius, half_height, color(b)));
                 for s in [-1.0, 1.0] {
                     let end = local * Isometry3::translation(0.0, 0.0, s * half_height);
                     e.spheres.push(SpherePrimitive {
@@ -191,7 +173,7 @@ fn entity(b: &BodyView) -> SceneEntity {
 impl McapRecorder {
     /// Starts the recording of an episode of `scene` to `path`, with its shapes at time 0.
     pub fn create(path: &Path, scene: &dyn SceneView) -> Result<McapRecorder, RecordError> {
-        let err = |e: foxglove::FoxgloveError| RecordError::Mcap {
+        let err = |e: foxglove::FoxgloveError| RecordError::Write {
             path: path.to_path_buf(),
             message: e.to_string(),
         };
@@ -317,7 +299,7 @@ impl McapRecorder {
 
     /// Closes the recording and writes the file whole.
     pub fn finish(mut self) -> Result<PathBuf, RecordError> {
-        let err = |message: String| RecordError::Mcap {
+        let err = |message: String| RecordError::Write {
             path: self.path.clone(),
             message,
         };
