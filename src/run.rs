@@ -141,10 +141,12 @@ impl<E: Context + SceneView + 'static> Ticking<E> {
     }
 
     fn tick(&mut self, env: &mut E) -> Status {
-        let obs = self.keep.ticks.then(|| env.observation_hashes());
-        let t_s = env.now_s();
+        let seen = self
+            .keep
+            .ticks
+            .then(|| (env.now_s(), env.observation_hashes()));
         let s = self.tree.tick(env);
-        if let Some(obs) = obs {
+        if let Some((t_s, obs)) = seen {
             self.hashes.push(TickHashes {
                 tick: self.tree.ticks(),
                 t_s,
@@ -185,7 +187,7 @@ impl<E: Context + SceneView + 'static> Ticking<E> {
             .iter()
             .map(|&i| (i, watch.counter.counts[i]))
             .collect();
-        let mcap = match self.recorder.take() {
+        let recordings = match self.recorder.take() {
             Some(mut r) => {
                 if let Some(log) = &watch.log {
                     r.tree_changes(&log.transitions, &self.paths);
@@ -200,7 +202,7 @@ impl<E: Context + SceneView + 'static> Ticking<E> {
             tick_log,
             active_leaf: self.active,
             tick_hashes: self.hashes,
-            recordings: mcap,
+            recordings,
         })
     }
 }

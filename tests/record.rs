@@ -111,20 +111,24 @@ fn a_stacking_recording_has_every_topic_and_the_brick_where_the_simulation_had_i
     }
 }
 
-#[test]
-fn a_hockey_recording_draws_the_puck_mallet_and_rims() {
+/// Seed 3's episode of the hit tree, keeping `keep`.
+fn hit_episode(keep: Keep) -> arbor::run::Episode<arbor::task::HockeyTrace> {
     let registry = arbor::skills::hockey_registry();
     let plan = Loader::new(&registry)
         .plan(Path::new("trees/hockey_hit.yaml"))
         .unwrap();
     let config: HockeyConfig = serde_yaml::from_value(plan.world.clone().unwrap()).unwrap();
     let model = config.load_model(Path::new(".")).unwrap();
+    hockey_episode(&plan, &registry, &config, model, 0, 3, keep).unwrap()
+}
+
+#[test]
+fn a_hockey_recording_draws_the_puck_mallet_and_rims() {
     let path = std::env::temp_dir().join(format!("arbor-hockey-{}.mcap", std::process::id()));
-    let keep = Keep {
+    let e = hit_episode(Keep {
         mcap: Some(path.clone()),
         ..Keep::default()
-    };
-    let e = hockey_episode(&plan, &registry, &config, model, 0, 3, keep).unwrap();
+    });
     let m = messages(&path);
     assert_eq!(m["/tf"].len() as u64, e.ticks + 1);
     let scene = SceneUpdate::decode(&m["/scene"][0].1[..]).unwrap();
@@ -148,18 +152,11 @@ fn a_hockey_recording_draws_the_puck_mallet_and_rims() {
 #[cfg(feature = "rerun")]
 #[test]
 fn a_rerun_recording_is_written_whole() {
-    let registry = arbor::skills::hockey_registry();
-    let plan = Loader::new(&registry)
-        .plan(Path::new("trees/hockey_hit.yaml"))
-        .unwrap();
-    let config: HockeyConfig = serde_yaml::from_value(plan.world.clone().unwrap()).unwrap();
-    let model = config.load_model(Path::new(".")).unwrap();
     let path = std::env::temp_dir().join(format!("arbor-hockey-{}.rrd", std::process::id()));
-    let keep = Keep {
+    let e = hit_episode(Keep {
         rrd: Some(path.clone()),
         ..Keep::default()
-    };
-    let e = hockey_episode(&plan, &registry, &config, model, 0, 3, keep).unwrap();
+    });
     assert_eq!(e.recordings, vec![path.clone()]);
     let bytes = std::fs::read(&path).unwrap();
     assert_eq!(&bytes[..4], b"RRF2");

@@ -63,25 +63,23 @@ impl Observer for TickRecorder {
     }
 }
 
-impl TickRecorder {
-    /// JSON lines, one change a line:
+impl Transition {
+    /// Appends this change as one JSON line, the tick log's format:
     /// `{"tick":1,"t_s":0.0,"node":"tree/sequence","from":"idle","to":"running"}`.
-    pub fn to_jsonl(&self, paths: &[String]) -> String {
-        let mut out = String::with_capacity(self.transitions.len() * 96);
-        for t in &self.transitions {
-            let node = serde_json::Value::from(paths[t.node as usize].as_str());
-            let _ = writeln!(
-                out,
-                r#"{{"tick":{},"t_s":{},"node":{node},"from":"{}","to":"{}"}}"#,
-                t.tick,
-                serde_json::Value::from(t.t_s),
-                t.from.as_str(),
-                t.to.as_str()
-            );
-        }
-        out
+    pub fn write_jsonl(&self, path: &str, out: &mut String) {
+        let _ = writeln!(
+            out,
+            r#"{{"tick":{},"t_s":{},"node":{},"from":"{}","to":"{}"}}"#,
+            self.tick,
+            serde_json::Value::from(self.t_s),
+            serde_json::Value::from(path),
+            self.from.as_str(),
+            self.to.as_str()
+        );
     }
+}
 
+impl TickRecorder {
     /// A Groot2 / BehaviorTree.CPP `FileLogger2` file: the magic `BTCPP4-FileLogger2`, a
     /// protocol byte 1, the tree XML's length (int32 LE) and the XML (with a `_uid` per node:
     /// pre-order index + 1), the start time (int64 LE, µs since the Unix epoch), then 9 bytes a

@@ -86,16 +86,20 @@ fn v3(v: &nalgebra::Vector3<f64>) -> Option<Vector3> {
     })
 }
 
-fn pose(p: &Isometry3<f64>) -> Option<Pose> {
+fn quat(p: &Isometry3<f64>) -> Option<Quaternion> {
     let q = p.rotation.quaternion();
+    Some(Quaternion {
+        x: q.i,
+        y: q.j,
+        z: q.k,
+        w: q.w,
+    })
+}
+
+fn pose(p: &Isometry3<f64>) -> Option<Pose> {
     Some(Pose {
         position: v3(&p.translation.vector),
-        orientation: Some(Quaternion {
-            x: q.i,
-            y: q.j,
-            z: q.k,
-            w: q.w,
-        }),
+        orientation: quat(p),
     })
 }
 
@@ -229,20 +233,12 @@ impl McapRecorder {
             .bodies
             .iter()
             .zip(&self.poses)
-            .map(|(b, p)| {
-                let q = p.rotation.quaternion();
-                FrameTransform {
-                    timestamp: stamp(t),
-                    parent_frame_id: "world".into(),
-                    child_frame_id: b.name.clone(),
-                    translation: v3(&p.translation.vector),
-                    rotation: Some(Quaternion {
-                        x: q.i,
-                        y: q.j,
-                        z: q.k,
-                        w: q.w,
-                    }),
-                }
+            .map(|(b, p)| FrameTransform {
+                timestamp: stamp(t),
+                parent_frame_id: "world".into(),
+                child_frame_id: b.name.clone(),
+                translation: v3(&p.translation.vector),
+                rotation: quat(p),
             })
             .collect();
         self.tf.log_with_time(&FrameTransforms { transforms }, ns);

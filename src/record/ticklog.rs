@@ -102,17 +102,8 @@ pub fn to_jsonl(
         serde_json::to_string(header).expect("plain data")
     );
     let mut c = 0;
-    let change_line = |out: &mut String, t: &Transition| {
-        let _ = writeln!(
-            out,
-            r#"{{"tick":{},"t_s":{},"node":{},"from":"{}","to":"{}"}}"#,
-            t.tick,
-            serde_json::Value::from(t.t_s),
-            serde_json::Value::from(paths[t.node as usize].as_str()),
-            t.from.as_str(),
-            t.to.as_str()
-        );
-    };
+    let change_line =
+        |out: &mut String, t: &Transition| t.write_jsonl(&paths[t.node as usize], out);
     for h in hashes {
         while c < changes.len() && changes[c].tick < h.tick {
             change_line(&mut out, &changes[c]);

@@ -89,11 +89,6 @@ impl World {
         self.objects[id.0].name = name.to_string();
     }
 
-    /// How many objects the world has.
-    pub fn bodies_count(&self) -> usize {
-        self.objects.len()
-    }
-
     /// Every object and robot link with its shapes, in a fixed order that
     /// [`World::body_poses`] follows.
     pub fn bodies_view(&self) -> Vec<BodyView> {

@@ -256,8 +256,7 @@ impl HockeyConfig {
                 [hx, hy, h],
                 self.rim_restitution,
             );
-            let n = w.bodies_count();
-            w.name_object(id, &format!("rim{n}"));
+            w.name_object(id, &format!("rim{}", id.0));
         };
         // Long sides, then each end in two pieces around its goal mouth.
         rim(&mut world, 0.0, ly + t / 2.0, lx + t, t / 2.0);
