@@ -8,6 +8,7 @@
 pub mod bt;
 pub mod control;
 pub mod io;
+pub mod learn;
 pub mod plot;
 pub mod record;
 pub mod robot;

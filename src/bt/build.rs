@@ -79,6 +79,7 @@ impl Plan {
                         .collect();
                     let args = LeafArgs {
                         path: &n.path,
+                        file: n.location.path(),
                         ports: &ports,
                     };
                     let built = match registry.builder(&n.kind) {

@@ -238,6 +238,7 @@ pub(crate) fn camel_case(s: &str) -> String {
 #[derive(Debug)]
 pub struct LeafArgs<'a> {
     pub(crate) path: &'a str,
+    pub(crate) file: &'a std::path::Path,
     pub(crate) ports: &'a [(String, Source)],
 }
 
@@ -245,6 +246,11 @@ impl LeafArgs<'_> {
     /// The node path of the leaf being built, for messages.
     pub fn path(&self) -> &str {
         self.path
+    }
+
+    /// The tree file the leaf is written in; paths in its ports resolve against its folder.
+    pub fn file(&self) -> &std::path::Path {
+        self.file
     }
 
     fn source(&self, name: &str) -> Result<&Source, String> {

@@ -7,6 +7,7 @@ mod conditions;
 mod gripper;
 mod hockey;
 mod motion;
+mod policy;
 
 pub use hockey::{hockey_registry, register_hockey};
 
@@ -18,6 +19,7 @@ pub fn register_arm(r: &mut Registry<ArmEnv>) -> Result<(), RegistryError> {
     motion::register(r)?;
     gripper::register(r)?;
     conditions::register(r)?;
+    policy::register(r, true)?;
     Ok(())
 }
 

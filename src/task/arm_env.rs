@@ -37,6 +37,8 @@ pub struct ArmEnv {
     pub(crate) ticks: u64,
     /// Consecutive control periods with a closing gripper command.
     pub(crate) closed_for: u64,
+    /// Learned actions the policy guard refused.
+    pub(crate) actions_refused: u64,
     pub(crate) table_top_z: f64,
     /// Grip-point path and goals, if recording.
     pub(crate) trace: Option<Trace>,

@@ -194,6 +194,8 @@ pub struct HockeyEnv {
     ended: bool,
     trace: Option<HockeyTrace>,
     commands_refused: u64,
+    /// Learned actions the policy guard refused.
+    pub(crate) actions_refused: u64,
     /// A command was set since the last step.
     commanded: bool,
 }
@@ -325,6 +327,7 @@ impl HockeyConfig {
             ended: false,
             trace: None,
             commands_refused: 0,
+            actions_refused: 0,
             commanded: false,
         };
         env.serve();

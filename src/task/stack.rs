@@ -242,6 +242,7 @@ impl StackConfig {
             },
             ticks: 0,
             closed_for: 0,
+            actions_refused: 0,
             table_top_z: top,
             trace: None,
         };

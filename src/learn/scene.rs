@@ -1,0 +1,347 @@
+//! The one registry of what a learned leaf observes and commands, per scene: named observation
+//! features (parsed once at load into cheap evaluators) and the action vector with the bounds the
+//! guard enforces. Dataset recording writes the same features, so a recorded column and a
+//! model's input are the same numbers by construction.
+
+use crate::bt::Context;
+use crate::task::{ArmCommand, ArmEnv, HockeyEnv};
+
+/// A scene a learned leaf can act in.
+pub trait PolicyScene: Context + Sized + 'static {
+    /// A parsed observation feature.
+    type Feature: Clone + std::fmt::Debug + Send + Sync + 'static;
+
+    /// Parses a feature name into its evaluator and its component names (`ee_to_cubeA.x`, …);
+    /// an error lists what the scene offers.
+    fn feature(name: &str) -> Result<(Self::Feature, Vec<String>), String>;
+
+    /// Appends the feature's value now; an error if it does not exist in this scene (an object
+    /// of another name).
+    fn observe(&self, f: &Self::Feature, out: &mut Vec<f32>) -> Result<(), String>;
+
+    /// The features a recording writes for this scene.
+    fn recorded_features(&self) -> Vec<String>;
+
+    /// Names of the action's components.
+    fn action_names() -> &'static [&'static str];
+
+    /// Per action component, the range outside which the guard refuses the action. Wider than
+    /// the command's own range: the command saturates, the guard catches garbage.
+    fn action_bounds() -> &'static [(f32, f32)];
+
+    /// The command last set, as an action vector (what a recording stores as `action`).
+    fn action(&self) -> Vec<f32>;
+
+    /// Keeps the tool's orientation on the named object while a policy commands the rest (the
+    /// arm's fingers square to a cube's faces); nothing by default.
+    fn hold_orientation(&mut self, _object: &str) {}
+
+    /// Commands an action the guard has passed.
+    fn act(&mut self, a: &[f32]);
+
+    /// Counts an action the guard refused.
+    fn refuse_action(&mut self);
+
+    /// Actions refused so far.
+    fn actions_refused(&self) -> u64;
+}
+
+/// Parses every feature of a comma- or space-separated list, with the total width.
+pub fn parse_features<S: PolicyScene>(
+    list: &str,
+) -> Result<(Vec<S::Feature>, Vec<String>), String> {
+    let mut feats = Vec::new();
+    let mut names = Vec::new();
+    for n in list.split([',', ' ']).filter(|s| !s.is_empty()) {
+        let (f, comps) = S::feature(n)?;
+        feats.push(f);
+        names.extend(comps);
+    }
+    if feats.is_empty() {
+        return Err("the observation names no features".into());
+    }
+    Ok((feats, names))
+}
+
+fn xyz(name: &str) -> Vec<String> {
+    ["x", "y", "z"]
+        .iter()
+        .map(|c| format!("{name}.{c}"))
+        .collect()
+}
+
+fn indexed(name: &str, n: usize) -> Vec<String> {
+    (0..n).map(|i| format!("{name}.{i}")).collect()
+}
+
+/// An observation of the arm scene.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ArmFeature {
+    /// `ee_to_<object>`: from the grip point to the object's centre, m (seed 001's input).
+    EeTo(String),
+    /// `<object>_position`: the object's centre, world frame, m.
+    Position(String),
+    /// `grip_position`: the grip point, world frame, m.
+    Grip,
+    /// `gripper_fingers`: both finger joints, m (0 open, 0.023 closed).
+    Fingers,
+    /// `joint_positions`: the seven arm joints, rad.
+    JointPositions,
+    /// `joint_velocities`: the seven arm joints, rad/s.
+    JointVelocities,
+}
+
+const ARM_FEATURES: &str = "ee_to_<object>, <object>_position, grip_position, gripper_fingers, joint_positions, joint_velocities";
+
+impl PolicyScene for ArmEnv {
+    type Feature = ArmFeature;
+
+    fn feature(name: &str) -> Result<(ArmFeature, Vec<String>), String> {
+        let f = if let Some(o) = name.strip_prefix("ee_to_").filter(|o| !o.is_empty()) {
+            ArmFeature::EeTo(o.to_owned())
+        } else if name == "grip_position" {
+            ArmFeature::Grip
+        } else if let Some(o) = name.strip_suffix("_position").filter(|o| !o.is_empty()) {
+            ArmFeature::Position(o.to_owned())
+        } else {
+            match name {
+                "gripper_fingers" => ArmFeature::Fingers,
+                "joint_positions" => ArmFeature::JointPositions,
+                "joint_velocities" => ArmFeature::JointVelocities,
+                _ => {
+                    return Err(format!(
+                        "unknown observation feature `{name}` (the stacking scene has {ARM_FEATURES})"
+                    ));
+                }
+            }
+        };
+        let comps = match &f {
+            ArmFeature::Fingers => vec![format!("{name}.left"), format!("{name}.right")],
+            ArmFeature::JointPositions | ArmFeature::JointVelocities => indexed(name, 7),
+            _ => xyz(name),
+        };
+        Ok((f, comps))
+    }
+
+    fn observe(&self, f: &ArmFeature, out: &mut Vec<f32>) -> Result<(), String> {
+        let object = |o: &str| {
+            self.object_position(o)
+                .ok_or_else(|| format!("the scene has no object `{o}`"))
+        };
+        let v3 = |out: &mut Vec<f32>, v: nalgebra::Vector3<f64>| {
+            out.extend([v.x as f32, v.y as f32, v.z as f32])
+        };
+        match f {
+            ArmFeature::EeTo(o) => v3(out, object(o)? - self.grip_position()),
+            ArmFeature::Position(o) => v3(out, object(o)?),
+            ArmFeature::Grip => v3(out, self.grip_position()),
+            ArmFeature::Fingers => out.extend(self.fingers().iter().map(|&x| x as f32)),
+            ArmFeature::JointPositions | ArmFeature::JointVelocities => {
+                let s = self.world.robot_state(self.robot);
+                let v = if matches!(f, ArmFeature::JointPositions) {
+                    &s.q
+                } else {
+                    &s.qd
+                };
+                out.extend(v.iter().take(7).map(|&x| x as f32));
+            }
+        }
+        Ok(())
+    }
+
+    fn recorded_features(&self) -> Vec<String> {
+        let objects = self.object_names();
+        let mut v: Vec<String> = objects.iter().map(|o| format!("ee_to_{o}")).collect();
+        v.extend(["gripper_fingers", "grip_position"].map(String::from));
+        v.extend(objects.iter().map(|o| format!("{o}_position")));
+        v.extend(["joint_positions", "joint_velocities"].map(String::from));
+        v
+    }
+
+    fn hold_orientation(&mut self, object: &str) {
+        self.align_fingers_with(object);
+    }
+
+    fn action_names() -> &'static [&'static str] {
+        &["dx", "dy", "dz", "grip"]
+    }
+
+    fn action_bounds() -> &'static [(f32, f32)] {
+        &[(-1.5, 1.5); 4]
+    }
+
+    fn action(&self) -> Vec<f32> {
+        let c = self.command();
+        vec![
+            c.delta[0] as f32,
+            c.delta[1] as f32,
+            c.delta[2] as f32,
+            c.grip as f32,
+        ]
+    }
+
+    fn act(&mut self, a: &[f32]) {
+        let d = |i: usize| f64::from(a[i]).clamp(-1.0, 1.0);
+        self.set_command(ArmCommand {
+            delta: [d(0), d(1), d(2)],
+            grip: d(3),
+        });
+    }
+
+    fn refuse_action(&mut self) {
+        self.actions_refused += 1;
+    }
+
+    fn actions_refused(&self) -> u64 {
+        self.actions_refused
+    }
+}
+
+/// An observation of the air-hockey scene (table frame, m and m/s).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HockeyFeature {
+    /// `puck_position`.
+    PuckPosition,
+    /// `puck_velocity`.
+    PuckVelocity,
+    /// `mallet_position`, measured.
+    MalletPosition,
+    /// `mallet_velocity`, measured.
+    MalletVelocity,
+    /// `mallet_reference`: the last commanded position and velocity (4).
+    MalletReference,
+    /// `joint_positions`: the three joints, rad.
+    JointPositions,
+    /// `joint_velocities`: the three joints, rad/s.
+    JointVelocities,
+}
+
+const HOCKEY_FEATURES: [&str; 7] = [
+    "puck_position",
+    "puck_velocity",
+    "mallet_position",
+    "mallet_velocity",
+    "mallet_reference",
+    "joint_positions",
+    "joint_velocities",
+];
+
+impl PolicyScene for HockeyEnv {
+    type Feature = HockeyFeature;
+
+    fn feature(name: &str) -> Result<(HockeyFeature, Vec<String>), String> {
+        use HockeyFeature::*;
+        let f = match name {
+            "puck_position" => PuckPosition,
+            "puck_velocity" => PuckVelocity,
+            "mallet_position" => MalletPosition,
+            "mallet_velocity" => MalletVelocity,
+            "mallet_reference" => MalletReference,
+            "joint_positions" => JointPositions,
+            "joint_velocities" => JointVelocities,
+            _ => {
+                return Err(format!(
+                    "unknown observation feature `{name}` (the air-hockey scene has {})",
+                    HOCKEY_FEATURES.join(", ")
+                ));
+            }
+        };
+        let comps = match f {
+            MalletReference => ["x", "y", "vx", "vy"]
+                .iter()
+                .map(|c| format!("{name}.{c}"))
+                .collect(),
+            JointPositions | JointVelocities => indexed(name, 3),
+            _ => vec![format!("{name}.x"), format!("{name}.y")],
+        };
+        Ok((f, comps))
+    }
+
+    fn observe(&self, f: &HockeyFeature, out: &mut Vec<f32>) -> Result<(), String> {
+        use HockeyFeature::*;
+        let v2 =
+            |out: &mut Vec<f32>, v: nalgebra::Vector2<f64>| out.extend([v.x as f32, v.y as f32]);
+        match f {
+            PuckPosition => v2(out, self.puck_position()),
+            PuckVelocity => v2(out, self.puck_velocity()),
+            MalletPosition => v2(out, self.mallet_position()),
+            MalletVelocity => v2(out, self.mallet_velocity()),
+            MalletReference => {
+                let (p, v) = self.mallet_reference();
+                v2(out, p);
+                v2(out, v);
+            }
+            JointPositions | JointVelocities => {
+                let (q, qd) = self.joints();
+                let v = if *f == JointPositions { q } else { qd };
+                out.extend(v.iter().map(|&x| x as f32));
+            }
+        }
+        Ok(())
+    }
+
+    fn recorded_features(&self) -> Vec<String> {
+        HOCKEY_FEATURES.iter().map(|s| s.to_string()).collect()
+    }
+
+    fn action_names() -> &'static [&'static str] {
+        &["x", "y", "vx", "vy"]
+    }
+
+    fn action_bounds() -> &'static [(f32, f32)] {
+        // The table is 1.948 × 1.038 m; the fastest mallet moves at about 3 m/s.
+        &[(-1.2, 1.2), (-0.7, 0.7), (-8.0, 8.0), (-8.0, 8.0)]
+    }
+
+    fn action(&self) -> Vec<f32> {
+        let (p, v) = self.mallet_reference();
+        vec![p.x as f32, p.y as f32, v.x as f32, v.y as f32]
+    }
+
+    fn act(&mut self, a: &[f32]) {
+        let f = |i: usize| f64::from(a[i]);
+        self.command_mallet(
+            nalgebra::Vector2::new(f(0), f(1)),
+            nalgebra::Vector2::new(f(2), f(3)),
+        );
+    }
+
+    fn refuse_action(&mut self) {
+        self.actions_refused += 1;
+    }
+
+    fn actions_refused(&self) -> u64 {
+        self.actions_refused
+    }
+}
+
+/// Why the guard refused an action.
+#[derive(Clone, Debug, PartialEq)]
+pub enum GuardTrip {
+    /// Component `index` is NaN or infinite.
+    NotFinite {
+        /// Which component.
+        index: usize,
+    },
+    /// Component `index` is outside its bounds.
+    OutOfRange {
+        /// Which component.
+        index: usize,
+        /// Its value.
+        value: f32,
+    },
+}
+
+/// Checks an action before it reaches the controller: every component finite and within its
+/// bounds.
+pub fn guard(a: &[f32], bounds: &[(f32, f32)]) -> Result<(), GuardTrip> {
+    for (index, (&x, &(lo, hi))) in a.iter().zip(bounds).enumerate() {
+        if !x.is_finite() {
+            return Err(GuardTrip::NotFinite { index });
+        }
+        if x < lo || x > hi {
+            return Err(GuardTrip::OutOfRange { index, value: x });
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,167 @@
+//! The `policy` leaf: a learned ONNX policy acting through the same command the scripted leaves
+//! give. Each tick it assembles the declared observation, runs the model, passes the action
+//! through the guard and commands it. The model is loaded once per registry, when the tree is
+//! first built (`run-tree` builds one at load), and shared by every episode.
+//!
+//! | leaf | Success | Failure | Running |
+//! | --- | --- | --- | --- |
+//! | policy | — | the guard refused the action (NaN, infinite, out of range), the observation cannot be made, or the model failed | otherwise: it acts until a condition or decorator above it ends it |
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+
+use crate::bt::{KindSpec, Leaf, LeafArgs, LeafContext, Registry, RegistryError, Status, Value};
+use crate::learn::{OnnxPolicy, PolicyScene, PolicySession, guard, parse_features};
+
+/// Models already loaded, by resolved path and observation width.
+type Cache = Arc<Mutex<HashMap<(PathBuf, usize), Arc<OnnxPolicy>>>>;
+
+struct Policy<S: PolicyScene> {
+    features: Arc<Vec<S::Feature>>,
+    session: PolicySession,
+    obs: Vec<f32>,
+    align: Option<String>,
+    path: String,
+}
+
+impl<S: PolicyScene> Leaf<S> for Policy<S>
+where
+    S::Feature: Send,
+{
+    fn on_running(&mut self, cx: &mut LeafContext<'_, S>) -> Status {
+        self.obs.clear();
+        for f in self.features.iter() {
+            if let Err(e) = cx.ctx.observe(f, &mut self.obs) {
+                tracing::warn!(leaf = %self.path, "policy: {e}");
+                return Status::Failure;
+            }
+        }
+        if let Some(o) = &self.align {
+            cx.ctx.hold_orientation(o);
+        }
+        let a = match self.session.run(&self.obs) {
+            Ok(a) => a,
+            Err(e) => {
+                tracing::warn!(leaf = %self.path, "policy: {e}");
+                return Status::Failure;
+            }
+        };
+        if let Err(trip) = guard(a, S::action_bounds()) {
+            tracing::debug!(leaf = %self.path, ?trip, "policy: action refused");
+            cx.ctx.refuse_action();
+            return Status::Failure;
+        }
+        cx.ctx.act(a);
+        Status::Running
+    }
+}
+
+fn literal_str(a: &LeafArgs<'_>, port: &str) -> Result<Option<String>, String> {
+    match a.literal(port)? {
+        Some(Value::Str(s)) => Ok(Some(s.clone())),
+        Some(other) => Err(format!("`{port}` must be a string, not {other}")),
+        None => Err(format!(
+            "`{port}` must be written in the tree file (it is read when the tree loads), not a blackboard reference"
+        )),
+    }
+}
+
+/// Resolves a model path against the folder of the tree file that names it.
+fn resolve(file: &Path, model: &str) -> PathBuf {
+    let m = Path::new(model);
+    if m.is_absolute() {
+        m.to_owned()
+    } else {
+        file.parent().unwrap_or(Path::new("")).join(m)
+    }
+}
+
+fn build<S: PolicyScene>(
+    a: &LeafArgs<'_>,
+    cache: &Cache,
+    with_align: bool,
+) -> Result<Box<dyn Leaf<S>>, String>
+where
+    S::Feature: Send,
+{
+    let model = literal_str(a, "model")?.unwrap_or_default();
+    let observation = literal_str(a, "observation")?.unwrap_or_default();
+    let (features, names) =
+        parse_features::<S>(&observation).map_err(|e| format!("`observation`: {e}"))?;
+    let listed: Vec<&str> = observation
+        .split([',', ' '])
+        .filter(|s| !s.is_empty())
+        .collect();
+    let declared = format!("observation [{}]", listed.join(", "));
+    let path = resolve(a.file(), &model);
+    let key = (path.clone(), names.len());
+    let policy = {
+        let mut c = cache
+            .lock()
+            .map_err(|_| "model cache poisoned".to_string())?;
+        match c.get(&key) {
+            Some(p) => p.clone(),
+            None => {
+                let actions = S::action_names();
+                let p = Arc::new(
+                    OnnxPolicy::load(
+                        &path,
+                        names.len(),
+                        &declared,
+                        actions.len(),
+                        &format!("action [{}]", actions.join(", ")),
+                    )
+                    .map_err(|e| e.to_string())?,
+                );
+                tracing::info!(model = %path.display(), load_s = p.load_s, "policy loaded");
+                c.insert(key, p.clone());
+                p
+            }
+        }
+    };
+    let align = if with_align {
+        literal_str(a, "align")?.filter(|s| !s.is_empty())
+    } else {
+        None
+    };
+    Ok(Box::new(Policy::<S> {
+        features: Arc::new(features),
+        session: policy.session().map_err(|e| e.to_string())?,
+        obs: Vec::with_capacity(names.len()),
+        align,
+        path: a.path().to_owned(),
+    }))
+}
+
+/// Registers `policy` for scene `S`; `align` adds the arm's port that keeps the fingers square
+/// to an object while the policy moves the grip point.
+pub(crate) fn register<S: PolicyScene>(
+    r: &mut Registry<S>,
+    with_align: bool,
+) -> Result<(), RegistryError>
+where
+    S::Feature: Send,
+{
+    let cache: Cache = Arc::default();
+    let mut spec = KindSpec::action(
+        "policy",
+        "a learned ONNX policy: observation features in, the scene's action out, guarded",
+    )
+    .input::<String>(
+        "model",
+        "ONNX file, relative to this tree file; stats in <model>.norm.json beside it, if any",
+    )
+    .input::<String>(
+        "observation",
+        "feature names, comma-separated, in the order the model takes them",
+    );
+    if with_align {
+        spec = spec.input_or::<String>(
+            "align",
+            String::new(),
+            "keep the fingers square to this object's faces (empty: hold the current yaw)",
+        );
+    }
+    r.register(spec, Arc::new(move |a| build::<S>(a, &cache, with_align)))
+}
