@@ -7,8 +7,10 @@ use std::sync::{Arc, Mutex};
 
 use crate::bt::{Context, Tree};
 use crate::bt::{NodeClass, OutcomeCounter, Plan, Registry, Status, TickRecorder};
+use crate::learn::PolicyScene;
 use crate::record::EpisodeRecorder;
 pub use crate::record::TickHashes;
+use crate::record::dataset::EpisodeFrames;
 use crate::robot::Model;
 use crate::task::{
     ArmEnv, HockeyConfig, HockeyEnv, HockeyTrace, SceneView, ServeOutcome, StackConfig, StackGoal,
@@ -36,6 +38,12 @@ pub struct Keep {
     pub mcap: Option<std::path::PathBuf>,
     /// Write a Rerun `.rrd` recording of the episode to this file (feature `rerun`).
     pub rrd: Option<std::path::PathBuf>,
+    /// Record a dataset frame per tick: the scene's recorded features, the action and the leaf
+    /// that acted.
+    pub frames: bool,
+    /// Label frames with this tree instead (DAgger): it is ticked first on the same scene, its
+    /// command is recorded, and the episode's own tree then commands the robot.
+    pub expert: Option<Arc<Plan>>,
 }
 
 /// How one episode ended; `T` is the task's plot trace.
@@ -74,6 +82,10 @@ pub struct Episode<T = Trace> {
     /// Which leaf was running at each control period (pre-order index of the deepest running
     /// leaf), if the trace was kept.
     pub active_leaf: Vec<Option<usize>>,
+    /// Dataset frames, if kept.
+    pub frames: Option<EpisodeFrames>,
+    /// Learned actions the guard refused.
+    pub actions_refused: u64,
 }
 
 /// Observes the tree for both statistics and, optionally, the full tick log.
@@ -100,7 +112,7 @@ impl crate::bt::Observer for Watch {
 }
 
 /// A tree being ticked in a scene, with what is kept of it.
-struct Ticking<E: 'static> {
+struct Ticking<E: PolicyScene> {
     tree: Tree<E>,
     leaves: Vec<usize>,
     active: Vec<Option<usize>>,
@@ -108,11 +120,56 @@ struct Ticking<E: 'static> {
     hashes: Vec<TickHashes>,
     recorder: Option<EpisodeRecorder>,
     paths: Vec<String>,
+    dataset: Option<Frames<E>>,
 }
 
-impl<E: Context + SceneView + 'static> Ticking<E> {
+/// Dataset frames being recorded, and the expert tree that labels them, if any.
+struct Frames<E: PolicyScene> {
+    features: Vec<E::Feature>,
+    frames: EpisodeFrames,
+    expert: Option<(Tree<E>, Vec<usize>, Vec<Arc<str>>)>,
+    /// Leaf paths as shared labels, by pre-order index.
+    labels: Vec<Arc<str>>,
+    last: Option<usize>,
+    obs: Vec<f32>,
+}
+
+fn action_leaves(plan: &Plan) -> Vec<usize> {
+    (0..plan.nodes.len())
+        .filter(|&i| plan.nodes[i].class == NodeClass::Action)
+        .collect()
+}
+
+impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
     fn new(plan: &Plan, registry: &Registry<E>, keep: Keep, env: &E) -> Result<Self, String> {
         let mut tree = plan.build(registry).map_err(|e| e.to_string())?;
+        let dataset = if keep.frames {
+            let mut features = Vec::new();
+            for name in env.recorded_features() {
+                features.push(E::feature(&name)?.0);
+            }
+            let labels = |p: &Plan| -> Vec<Arc<str>> {
+                p.nodes.iter().map(|n| Arc::from(n.path.as_str())).collect()
+            };
+            let expert = match &keep.expert {
+                Some(x) => Some((
+                    x.build(registry).map_err(|e| e.to_string())?,
+                    action_leaves(x),
+                    labels(x),
+                )),
+                None => None,
+            };
+            Some(Frames {
+                features,
+                frames: EpisodeFrames::default(),
+                expert,
+                labels: labels(plan),
+                last: None,
+                obs: Vec::new(),
+            })
+        } else {
+            None
+        };
         let n = tree.len();
         let recorder = EpisodeRecorder::create(keep.mcap.as_deref(), keep.rrd.as_deref(), env)
             .map_err(|e| e.to_string())?;
@@ -137,6 +194,7 @@ impl<E: Context + SceneView + 'static> Ticking<E> {
             hashes: Vec::new(),
             recorder,
             paths,
+            dataset,
         })
     }
 
@@ -145,7 +203,48 @@ impl<E: Context + SceneView + 'static> Ticking<E> {
             .keep
             .ticks
             .then(|| (env.now_s(), env.observation_hashes()));
-        let s = self.tree.tick(env);
+        let s = match self.dataset.as_mut() {
+            Some(d) => {
+                d.obs.clear();
+                for f in &d.features {
+                    if let Err(e) = env.observe(f, &mut d.obs) {
+                        tracing::warn!("recording: {e}");
+                    }
+                }
+                let t_s = env.now_s() as f32;
+                let expert_frame = match d.expert.as_mut() {
+                    Some((x, leaves, labels)) => {
+                        let st = x.tick(env);
+                        let a = env.action();
+                        let label = deepest_running(x, leaves).map(|i| labels[i].clone());
+                        if st != Status::Running {
+                            // Done or failed: it starts over on the next tick, from wherever
+                            // the learner has taken the scene.
+                            x.halt(env);
+                        }
+                        Some((a, label))
+                    }
+                    None => None,
+                };
+                let s = self.tree.tick(env);
+                let frame = match expert_frame {
+                    Some((a, label)) => label.map(|l| (a, l)),
+                    None => {
+                        let now = deepest_running(&self.tree, &self.leaves).or(d.last);
+                        d.last = now;
+                        now.map(|i| (env.action(), d.labels[i].clone()))
+                    }
+                };
+                if let Some((a, label)) = frame {
+                    d.frames.t_s.push(t_s);
+                    d.frames.obs.extend_from_slice(&d.obs);
+                    d.frames.action.extend(a);
+                    d.frames.subtask.push(label);
+                }
+                s
+            }
+            None => self.tree.tick(env),
+        };
         if let Some((t_s, obs)) = seen {
             self.hashes.push(TickHashes {
                 tick: self.tree.ticks(),
@@ -203,6 +302,7 @@ impl<E: Context + SceneView + 'static> Ticking<E> {
             active_leaf: self.active,
             tick_hashes: self.hashes,
             recordings,
+            frames: self.dataset.map(|d| d.frames),
         })
     }
 }
@@ -214,6 +314,7 @@ struct Finished {
     active_leaf: Vec<Option<usize>>,
     tick_hashes: Vec<TickHashes>,
     recordings: Vec<std::path::PathBuf>,
+    frames: Option<EpisodeFrames>,
 }
 
 /// Runs one stacking episode: the scene of `seed`, a fresh tree, ticked at the control rate
@@ -283,6 +384,13 @@ pub fn stack_episode(
         tick_hashes: f.tick_hashes,
         recordings: f.recordings,
         active_leaf: f.active_leaf,
+        frames: f.frames.map(|fr| EpisodeFrames {
+            index,
+            seed,
+            success,
+            ..fr
+        }),
+        actions_refused: env.actions_refused(),
     })
 }
 
@@ -331,10 +439,11 @@ pub fn hockey_episode(
         .filter(|(_, v)| *v)
         .map(|(k, _)| *k)
         .collect();
+    let success = env.success();
     Ok(Episode {
         index,
         seed,
-        success: env.success(),
+        success,
         status,
         ticks: env.ticks(),
         sim_s: env.now(),
@@ -348,6 +457,13 @@ pub fn hockey_episode(
         tick_hashes: f.tick_hashes,
         recordings: f.recordings,
         active_leaf: f.active_leaf,
+        frames: f.frames.map(|fr| EpisodeFrames {
+            index,
+            seed,
+            success,
+            ..fr
+        }),
+        actions_refused: env.actions_refused(),
     })
 }
 

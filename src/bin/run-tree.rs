@@ -84,9 +84,32 @@ struct RunArgs {
     /// Record the failed episodes with --mcap or --rrd.
     #[arg(long)]
     mcap_failed: bool,
+    /// Record a demonstration dataset into this folder: per control step the scene's
+    /// observation features, the action and the leaf that acted; only successful episodes
+    /// unless --record-all.
+    #[arg(long, value_name = "DIR")]
+    record: Option<PathBuf>,
+    /// Dataset format for --record: a LeRobot v3.0 dataset folder, or one .npz file.
+    #[arg(long, value_enum, default_value_t = DatasetFormat::Lerobot)]
+    format: DatasetFormat,
+    /// Keep failed episodes in the --record dataset too.
+    #[arg(long)]
+    record_all: bool,
+    /// DAgger: label --record frames with this (scripted) tree's action, ticked in shadow on
+    /// the same scene, while the run's tree commands the robot.
+    #[arg(long, value_name = "TREE")]
+    expert: Option<PathBuf>,
     /// Print nothing (replay runs the episode again this way).
     #[arg(skip)]
     quiet: bool,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum DatasetFormat {
+    /// LeRobot v3.0: meta/info.json, data/chunk-000/file-000.parquet, meta/episodes, tasks, stats.
+    Lerobot,
+    /// One .npz of the same columns (the --record path is the file).
+    Npz,
 }
 
 #[derive(Subcommand, Debug)]
@@ -219,7 +242,9 @@ fn output(path: Option<&Path>, text: &str) -> Result<()> {
 fn plan(file: &Path) -> Result<(Plan, Reg)> {
     let reg =
         registry_for(task_of(file).as_deref()).with_context(|| format!("{}", file.display()))?;
-    let planned = with_reg!(&reg, r => Loader::new(r).plan(file));
+    // Building one tree now loads its models and checks every leaf, before any episode runs.
+    let planned =
+        with_reg!(&reg, r => Loader::new(r).plan(file).and_then(|p| p.build(r).map(|_| p)));
     match planned {
         Ok(p) => Ok((p, reg)),
         Err(e) => {
@@ -470,6 +495,10 @@ fn replay(log: &Path) -> Result<bool> {
         mcap_episodes: Vec::new(),
         mcap_failed: false,
         quiet: true,
+        record: None,
+        format: DatasetFormat::Lerobot,
+        record_all: false,
+        expert: None,
     };
     run(&args).with_context(|| format!("replaying {}", log.display()))?;
     let replayed = read_tick_log(&again)?;
@@ -555,6 +584,10 @@ fn run_stack(
         reg,
         &|i, seed, keep| stack_episode(plan, registry, &config, model.clone(), i, seed, keep),
         &|e, dir| arbor::plot::plot_episode(e, &leaf_labels(plan), dir),
+        &|| {
+            let env = config.build(model.clone(), 0).map_err(|e| e.to_string())?;
+            arbor::learn::dataset_spec(&env, config.control_hz, "sawyer")
+        },
     )
 }
 
@@ -571,15 +604,40 @@ fn run_episodes<T: Send>(
     reg: &Reg,
     episode: &(dyn Fn(usize, u64, Keep) -> Result<Episode<T>, String> + Sync),
     plot: &PlotFn<'_, T>,
+    spec: &dyn Fn() -> Result<arbor::record::dataset::DatasetSpec, String>,
 ) -> Result<bool> {
     let threads = args
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let t0 = std::time::Instant::now();
     let keep_ticks = args.tick_log.is_some() || args.btlog.is_some();
-    let episodes = match args.episode {
+    let expert = match &args.expert {
+        Some(x) => {
+            let (xp, _) = self::plan(x)?;
+            if xp.task != plan.task {
+                bail!(
+                    "--expert {}: its task {:?} is not the run's {:?}",
+                    x.display(),
+                    xp.task,
+                    plan.task
+                );
+            }
+            Some(std::sync::Arc::new(xp))
+        }
+        None => None,
+    };
+    if expert.is_some() && args.record.is_none() {
+        bail!("--expert labels a dataset: give --record DIR too");
+    }
+    let main_keep = Keep {
+        frames: args.record.is_some(),
+        expert,
+        ..Keep::default()
+    };
+    let mut episodes = match args.episode {
         Some(i) => vec![
-            episode(i, episode_seed(args.seed, i), Keep::default()).map_err(anyhow::Error::msg)?,
+            episode(i, episode_seed(args.seed, i), main_keep.clone())
+                .map_err(anyhow::Error::msg)?,
         ],
         None => {
             let bar = progress_bar(args.episodes);
@@ -587,7 +645,7 @@ fn run_episodes<T: Send>(
             let eps = arbor::run::in_parallel(
                 args.episodes,
                 threads,
-                &|i| episode(i, episode_seed(args.seed, i), Keep::default()),
+                &|i| episode(i, episode_seed(args.seed, i), main_keep.clone()),
                 &|e| tick_bar(&bar, &ok, e.success),
             )
             .map_err(anyhow::Error::msg)?;
@@ -596,6 +654,27 @@ fn run_episodes<T: Send>(
         }
     };
     let wall_s = t0.elapsed().as_secs_f64();
+    if let Some(dir) = &args.record {
+        let spec = spec().map_err(anyhow::Error::msg)?;
+        let kept: Vec<_> = episodes
+            .iter_mut()
+            .filter(|e| e.success || args.record_all)
+            .filter_map(|e| e.frames.take())
+            .collect();
+        let frames: usize = kept.iter().map(|e| e.len()).sum();
+        match args.format {
+            DatasetFormat::Lerobot => arbor::record::dataset::write_lerobot(dir, &spec, &kept),
+            DatasetFormat::Npz => arbor::record::dataset::write_npz(dir, &spec, &kept),
+        }
+        .with_context(|| format!("cannot write the dataset {}", dir.display()))?;
+        if !args.quiet {
+            println!(
+                "dataset: {} ({} episodes, {frames} frames)",
+                dir.display(),
+                kept.len()
+            );
+        }
+    }
     let first = episodes.first().map_or(0, |e| e.index);
     if keep_ticks || args.plot.is_some() {
         let keep = Keep {
@@ -692,6 +771,14 @@ fn report<T>(
         n as f64 / wall_s,
         ticks as f64 / wall_s
     );
+    let refused: u64 = episodes.iter().map(|e| e.actions_refused).sum();
+    let learned = plan.nodes.iter().any(|n| n.kind == "policy");
+    if learned {
+        println!(
+            "learned actions refused by the guard: {refused} (in {} episodes)",
+            episodes.iter().filter(|e| e.actions_refused > 0).count()
+        );
+    }
     let hockey = plan.task.as_deref() == Some("hockey");
     let violations: BTreeMap<&str, usize> = arbor::task::VIOLATION_KINDS
         .iter()
@@ -744,6 +831,7 @@ fn report<T>(
             "failures": episodes.iter().filter(|e| !e.success).take(50).map(|e| serde_json::json!({"episode": e.index, "status": e.status.to_string(), "detail": e.goal_detail})).collect::<Vec<_>>(),
         });
         let mut report = report;
+        report["actions_refused"] = serde_json::json!(refused);
         if hockey {
             report["violations"] = serde_json::json!(violations);
             report["violating_episodes"] = serde_json::json!(
@@ -792,6 +880,10 @@ fn run_hockey(
         reg,
         &|i, seed, keep| hockey_episode(plan, registry, &config, model.clone(), i, seed, keep),
         &|e, dir| arbor::plot::plot_hockey(e, &config, &leaf_labels(plan), dir),
+        &|| {
+            let env = config.build(model.clone(), 0).map_err(|e| e.to_string())?;
+            arbor::learn::dataset_spec(&env, config.control_hz, "planar_3dof")
+        },
     )
 }
 

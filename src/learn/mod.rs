@@ -6,4 +6,6 @@ mod onnx;
 mod scene;
 
 pub use onnx::{Norm, OnnxPolicy, PolicyError, PolicySession, Stats};
-pub use scene::{ArmFeature, GuardTrip, HockeyFeature, PolicyScene, guard, parse_features};
+pub use scene::{
+    ArmFeature, GuardTrip, HockeyFeature, PolicyScene, dataset_spec, guard, parse_features,
+};

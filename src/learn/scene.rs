@@ -46,6 +46,25 @@ pub trait PolicyScene: Context + Sized + 'static {
     fn actions_refused(&self) -> u64;
 }
 
+/// The dataset layout of a scene's recordings: its recorded features and action.
+pub fn dataset_spec<S: PolicyScene>(
+    scene: &S,
+    control_hz: f64,
+    robot_type: &str,
+) -> Result<crate::record::dataset::DatasetSpec, String> {
+    let mut features = Vec::new();
+    for name in scene.recorded_features() {
+        let (_, comps) = S::feature(&name)?;
+        features.push((name, comps));
+    }
+    Ok(crate::record::dataset::DatasetSpec {
+        fps: control_hz.round() as u32,
+        robot_type: robot_type.to_owned(),
+        features,
+        action: S::action_names().iter().map(|s| s.to_string()).collect(),
+    })
+}
+
 /// Parses every feature of a comma- or space-separated list, with the total width.
 pub fn parse_features<S: PolicyScene>(
     list: &str,

@@ -4,6 +4,7 @@
 //! log), and the hashes the tick log carries for replay. Reads a scene only through
 //! [`crate::task::SceneView`].
 
+pub mod dataset;
 mod mcap;
 #[cfg(feature = "rerun")]
 mod rrd;
