@@ -127,7 +127,7 @@ struct Ticking<E: PolicyScene> {
 struct Frames<E: PolicyScene> {
     features: Vec<E::Feature>,
     frames: EpisodeFrames,
-    expert: Option<(Tree<E>, Vec<usize>, Vec<Arc<str>>)>,
+    expert: Option<(Tree<E>, Vec<usize>, Vec<Arc<str>>, Option<E::Command>)>,
     /// Leaf paths as shared labels, by pre-order index.
     labels: Vec<Arc<str>>,
     last: Option<usize>,
@@ -156,6 +156,7 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
                     x.build(registry).map_err(|e| e.to_string())?,
                     action_leaves(x),
                     labels(x),
+                    None,
                 )),
                 None => None,
             };
@@ -213,9 +214,16 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
                 }
                 let t_s = env.now_s() as f32;
                 let expert_frame = match d.expert.as_mut() {
-                    Some((x, leaves, labels)) => {
+                    Some((x, leaves, labels, own)) => {
+                        // The expert acts on its own last command, the learner on its.
+                        let learner = env.command_state();
+                        if let Some(c) = own.as_ref() {
+                            env.restore_command(c);
+                        }
                         let st = x.tick(env);
                         let a = env.action();
+                        *own = Some(env.command_state());
+                        env.restore_command(&learner);
                         let label = deepest_running(x, leaves).map(|i| labels[i].clone());
                         if st != Status::Running {
                             // Done or failed: it starts over on the next tick, from wherever

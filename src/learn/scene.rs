@@ -11,6 +11,16 @@ pub trait PolicyScene: Context + Sized + 'static {
     /// A parsed observation feature.
     type Feature: Clone + std::fmt::Debug + Send + Sync + 'static;
 
+    /// Everything the leaves' last command set in the control layer, so an expert ticked in
+    /// shadow (DAgger) sees its own last command, not the learner's.
+    type Command: Clone + Send;
+
+    /// The control layer's command state now.
+    fn command_state(&self) -> Self::Command;
+
+    /// Puts back a command state taken by [`PolicyScene::command_state`].
+    fn restore_command(&mut self, c: &Self::Command);
+
     /// Parses a feature name into its evaluator and its component names (`ee_to_cubeA.x`, …);
     /// an error lists what the scene offers.
     fn feature(name: &str) -> Result<(Self::Feature, Vec<String>), String>;
@@ -102,6 +112,8 @@ pub enum ArmFeature {
     Position(String),
     /// `grip_position`: the grip point, world frame, m.
     Grip,
+    /// `grip_height`: the grip point above the table top, m.
+    GripHeight,
     /// `gripper_fingers`: both finger joints, m (0 open, 0.023 closed).
     Fingers,
     /// `joint_positions`: the seven arm joints, rad.
@@ -110,16 +122,28 @@ pub enum ArmFeature {
     JointVelocities,
 }
 
-const ARM_FEATURES: &str = "ee_to_<object>, <object>_position, grip_position, gripper_fingers, joint_positions, joint_velocities";
+const ARM_FEATURES: &str = "ee_to_<object>, <object>_position, grip_position, grip_height, gripper_fingers, joint_positions, joint_velocities";
 
 impl PolicyScene for ArmEnv {
     type Feature = ArmFeature;
+    type Command = (ArmCommand, f64);
+
+    fn command_state(&self) -> (ArmCommand, f64) {
+        (self.command(), self.osc.yaw())
+    }
+
+    fn restore_command(&mut self, c: &(ArmCommand, f64)) {
+        self.set_command(c.0);
+        self.osc.set_yaw(c.1);
+    }
 
     fn feature(name: &str) -> Result<(ArmFeature, Vec<String>), String> {
         let f = if let Some(o) = name.strip_prefix("ee_to_").filter(|o| !o.is_empty()) {
             ArmFeature::EeTo(o.to_owned())
         } else if name == "grip_position" {
             ArmFeature::Grip
+        } else if name == "grip_height" {
+            ArmFeature::GripHeight
         } else if let Some(o) = name.strip_suffix("_position").filter(|o| !o.is_empty()) {
             ArmFeature::Position(o.to_owned())
         } else {
@@ -136,6 +160,7 @@ impl PolicyScene for ArmEnv {
         };
         let comps = match &f {
             ArmFeature::Fingers => vec![format!("{name}.left"), format!("{name}.right")],
+            ArmFeature::GripHeight => vec![name.to_owned()],
             ArmFeature::JointPositions | ArmFeature::JointVelocities => indexed(name, 7),
             _ => xyz(name),
         };
@@ -154,6 +179,9 @@ impl PolicyScene for ArmEnv {
             ArmFeature::EeTo(o) => v3(out, object(o)? - self.grip_position()),
             ArmFeature::Position(o) => v3(out, object(o)?),
             ArmFeature::Grip => v3(out, self.grip_position()),
+            ArmFeature::GripHeight => {
+                out.push((self.grip_position().z - self.table_top_z()) as f32)
+            }
             ArmFeature::Fingers => out.extend(self.fingers().iter().map(|&x| x as f32)),
             ArmFeature::JointPositions | ArmFeature::JointVelocities => {
                 let s = self.world.robot_state(self.robot);
@@ -171,7 +199,7 @@ impl PolicyScene for ArmEnv {
     fn recorded_features(&self) -> Vec<String> {
         let objects = self.object_names();
         let mut v: Vec<String> = objects.iter().map(|o| format!("ee_to_{o}")).collect();
-        v.extend(["gripper_fingers", "grip_position"].map(String::from));
+        v.extend(["gripper_fingers", "grip_position", "grip_height"].map(String::from));
         v.extend(objects.iter().map(|o| format!("{o}_position")));
         v.extend(["joint_positions", "joint_velocities"].map(String::from));
         v
@@ -190,13 +218,10 @@ impl PolicyScene for ArmEnv {
     }
 
     fn action(&self) -> Vec<f32> {
+        // As the OSC applies it: scripted leaves command the whole error, the OSC clamps.
         let c = self.command();
-        vec![
-            c.delta[0] as f32,
-            c.delta[1] as f32,
-            c.delta[2] as f32,
-            c.grip as f32,
-        ]
+        let d = |x: f64| x.clamp(-1.0, 1.0) as f32;
+        vec![d(c.delta[0]), d(c.delta[1]), d(c.delta[2]), d(c.grip)]
     }
 
     fn act(&mut self, a: &[f32]) {
@@ -247,6 +272,15 @@ const HOCKEY_FEATURES: [&str; 7] = [
 
 impl PolicyScene for HockeyEnv {
     type Feature = HockeyFeature;
+    type Command = crate::task::HockeyCommand;
+
+    fn command_state(&self) -> crate::task::HockeyCommand {
+        self.command_state()
+    }
+
+    fn restore_command(&mut self, c: &crate::task::HockeyCommand) {
+        self.restore_command(c);
+    }
 
     fn feature(name: &str) -> Result<(HockeyFeature, Vec<String>), String> {
         use HockeyFeature::*;

@@ -163,6 +163,14 @@ pub struct HockeyTrace {
     pub qd_limit: [f64; 3],
 }
 
+/// A snapshot of the air-hockey control layer's command (see [`HockeyEnv::command_state`]).
+#[derive(Clone, Debug)]
+pub struct HockeyCommand {
+    pd: JointPd,
+    mallet_ref: (Vector2<f64>, Vector2<f64>),
+    commanded: bool,
+}
+
 /// An air-hockey scene.
 pub struct HockeyEnv {
     world: World,
@@ -529,6 +537,23 @@ impl HockeyEnv {
             }
         }
         (p, v)
+    }
+
+    /// The control layer's command state: the joint controller, the Cartesian reference and
+    /// whether a command was set this period.
+    pub fn command_state(&self) -> HockeyCommand {
+        HockeyCommand {
+            pd: self.pd.clone(),
+            mallet_ref: self.mallet_ref,
+            commanded: self.commanded,
+        }
+    }
+
+    /// Puts back a command state taken by [`HockeyEnv::command_state`].
+    pub fn restore_command(&mut self, c: &HockeyCommand) {
+        self.pd = c.pd.clone();
+        self.mallet_ref = c.mallet_ref;
+        self.commanded = c.commanded;
     }
 
     /// Commands joint positions and velocities for the end of the coming control period. A

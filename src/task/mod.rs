@@ -8,7 +8,9 @@ mod stack;
 
 pub use arm_env::Trace;
 pub use arm_env::{ArmCommand, ArmEnv};
-pub use hockey::{HockeyConfig, HockeyEnv, HockeyTask, HockeyTrace, ServeOutcome, VIOLATION_KINDS};
+pub use hockey::{
+    HockeyCommand, HockeyConfig, HockeyEnv, HockeyTask, HockeyTrace, ServeOutcome, VIOLATION_KINDS,
+};
 pub use puck::{PuckModel, PuckState};
 pub use stack::{StackConfig, StackGoal, StackStart};
 

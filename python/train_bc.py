@@ -1,0 +1,190 @@
+#!/usr/bin/env python3
+"""Behaviour cloning of one subtask from an arbor recording, exported to ONNX.
+
+Reads a dataset written by `run-tree TREE --record DIR` (LeRobot v3.0 folder, or the `.npz` of
+`--format npz`; several may be given and are aggregated, as DAgger does), keeps the frames whose
+subtask label (the acting leaf's path) contains `--subtask`, and fits seed 001's network: a
+hidden layer of 32 ReLU units, a linear (dx, dy, dz) head and a tanh gripper head, trained on
+    MSE(dx) + lambda * BCE_beta(g)
+where BCE_beta weights the "open" targets by beta, so a gripper that fails to open costs more.
+Other sizes by `--hidden 64,64`. Observations are standardised with stats written beside the
+model (`<model>.norm.json`, which the policy leaf reads). Exports with `torch.onnx.export`: the
+dynamo exporter (default, weights in a `.onnx.data` sidecar) or `--exporter torchscript`.
+
+    python python/train_bc.py --data /tmp/demos --subtask /pick/ \
+        --observation ee_to_cubeA,gripper_fingers --out models/pick.onnx
+"""
+
+import argparse
+import json
+import os
+import sys
+import tempfile
+
+import numpy as np
+
+
+def load_frames(path):
+    """Columns of one recording as numpy arrays, and its subtask labels."""
+    if path.endswith(".npz"):
+        z = np.load(path)
+        cols = {k: z[k] for k in z.files}
+        tasks = [str(t) for t in cols.pop("tasks")]
+        return cols, tasks
+    import pyarrow.parquet as pq
+
+    data = pq.read_table(os.path.join(path, "data", "chunk-000", "file-000.parquet"))
+    cols = {}
+    for name in data.column_names:
+        col = data.column(name).combine_chunks()
+        if hasattr(col, "flatten") and str(col.type).startswith("fixed_size_list"):
+            width = col.type.list_size
+            cols[name] = col.flatten().to_numpy().reshape(-1, width)
+        else:
+            cols[name] = col.to_numpy()
+    tasks_t = pq.read_table(os.path.join(path, "meta", "tasks.parquet"))
+    order = np.argsort(tasks_t.column("task_index").to_numpy())
+    tasks = [tasks_t.column("task").to_pylist()[i] for i in order]
+    return cols, tasks
+
+
+def select(paths, subtask, features, max_episodes):
+    xs, ys, n_eps = [], [], 0
+    for path in paths:
+        cols, tasks = load_frames(path)
+        keep_task = np.array([subtask in t for t in tasks])
+        mask = keep_task[cols["task_index"]]
+        if max_episodes is not None:
+            remaining = max_episodes - n_eps
+            if remaining <= 0:
+                break
+            mask &= cols["episode_index"] < remaining
+        n_eps += len(np.unique(cols["episode_index"][mask]))
+        missing = [f for f in features if f"observation.{f}" not in cols]
+        if missing:
+            sys.exit(f"{path}: no feature {missing}; it has "
+                     + ", ".join(k[12:] for k in cols if k.startswith("observation.")))
+        x = np.concatenate([cols[f"observation.{f}"].reshape(len(mask), -1) for f in features], axis=1)
+        xs.append(x[mask])
+        ys.append(cols["action"][mask])
+    if not xs or sum(len(x) for x in xs) == 0:
+        sys.exit(f"no frames with subtask containing {subtask!r}")
+    return np.concatenate(xs).astype(np.float32), np.concatenate(ys).astype(np.float32), n_eps
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--data", nargs="+", required=True, help="recordings (LeRobot folders or .npz)")
+    ap.add_argument("--subtask", required=True, help="keep frames whose leaf path contains this, e.g. /pick/")
+    ap.add_argument("--observation", required=True, help="feature names, comma-separated, as the leaf declares")
+    ap.add_argument("--out", required=True, help="the .onnx to write")
+    ap.add_argument("--hidden", default="32", help="hidden layer sizes, e.g. 32 or 64,64")
+    ap.add_argument("--epochs", type=int, default=40)
+    ap.add_argument("--batch", type=int, default=256)
+    ap.add_argument("--lr", type=float, default=3e-3)
+    ap.add_argument("--lam", type=float, default=5.0, help="lambda: weight of the gripper loss")
+    ap.add_argument("--beta", type=float, default=2.0, help="beta: weight of 'open' gripper targets")
+    ap.add_argument("--episodes", type=int, default=None, help="use only the first N episodes")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--exporter", choices=["dynamo", "torchscript"], default="dynamo")
+    ap.add_argument("--action", default="arm", choices=["arm", "linear"],
+                    help="arm: (dx, dy, dz) linear + tanh gripper with BCE; linear: all outputs MSE")
+    args = ap.parse_args()
+
+    import torch
+    from torch import nn
+
+    torch.manual_seed(args.seed)
+    np.random.seed(args.seed)
+    features = [f for f in args.observation.replace(" ", ",").split(",") if f]
+    x, y, n_eps = select(args.data, args.subtask, features, args.episodes)
+    mean, std = x.mean(0), x.std(0)
+    # A floor of 5 mm (or 5 mrad): a feature nearly constant in the demonstrations (closed
+    # fingers while placing) must not turn a millimetre of difference into a huge input.
+    std = np.maximum(std, 0.005)
+    xn = (x - mean) / std
+    act_mean = act_std = None
+    if args.action == "linear":
+        act_mean, act_std = y.mean(0), y.std(0)
+        act_std[act_std < 1e-6] = 1.0
+        y = (y - act_mean) / act_std
+
+    sizes = [x.shape[1]] + [int(h) for h in args.hidden.split(",")]
+    layers = []
+    for a, b in zip(sizes, sizes[1:]):
+        layers += [nn.Linear(a, b), nn.ReLU()]
+    body = nn.Sequential(*layers, nn.Linear(sizes[-1], y.shape[1]))
+
+    class ArmPolicy(nn.Module):
+        """Seed 001's heads: linear motion, tanh gripper."""
+
+        def __init__(self, body):
+            super().__init__()
+            self.body = body
+
+        def forward(self, obs):
+            out = self.body(obs)
+            return torch.cat([out[:, :3], torch.tanh(out[:, 3:4])], dim=1)
+
+    model = ArmPolicy(body) if args.action == "arm" else body
+    opt = torch.optim.Adam(model.parameters(), lr=args.lr)
+    sched = torch.optim.lr_scheduler.CosineAnnealingLR(opt, T_max=args.epochs)
+    X, Y = torch.from_numpy(xn), torch.from_numpy(y)
+    n = len(X)
+    for epoch in range(args.epochs):
+        perm = torch.randperm(n)
+        total = 0.0
+        for i in range(0, n, args.batch):
+            idx = perm[i:i + args.batch]
+            out = model(X[idx])
+            t = Y[idx]
+            if args.action == "arm":
+                mse = ((out[:, :3] - t[:, :3]) ** 2).mean()
+                p = ((out[:, 3] + 1) / 2).clamp(1e-6, 1 - 1e-6)
+                closed = (t[:, 3] > 0).float()
+                bce = -(closed * torch.log(p) + args.beta * (1 - closed) * torch.log(1 - p)).mean()
+                loss = mse + args.lam * bce
+            else:
+                loss = ((out - t) ** 2).mean()
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            total += loss.item() * len(idx)
+        sched.step()
+        if epoch % 10 == 0 or epoch == args.epochs - 1:
+            print(f"epoch {epoch:3d} loss {total / n:.5f}", file=sys.stderr)
+
+    model.eval()
+    out_dir = os.path.dirname(os.path.abspath(args.out))
+    os.makedirs(out_dir, exist_ok=True)
+    example = torch.zeros(1, x.shape[1])
+    base = os.path.basename(args.out)
+    # Exported into a scratch folder beside the target, then renamed (sidecar first): a reader
+    # never sees half a model. The dynamo exporter names its sidecar `<file>.data`.
+    with tempfile.TemporaryDirectory(dir=out_dir) as scratch:
+        tmp = os.path.join(scratch, base)
+        if args.exporter == "dynamo":
+            torch.onnx.export(model, (example,), tmp, dynamo=True, input_names=["observation"],
+                              output_names=["action"], external_data=True)
+        else:
+            torch.onnx.export(model, (example,), tmp, dynamo=False, input_names=["observation"],
+                              output_names=["action"],
+                              dynamic_axes={"observation": {0: "batch"}, "action": {0: "batch"}})
+        if os.path.exists(tmp + ".data"):
+            os.replace(tmp + ".data", args.out + ".data")
+        elif os.path.exists(args.out + ".data"):
+            os.remove(args.out + ".data")
+        os.replace(tmp, args.out)
+    norm = {"observation": {"mean": mean.tolist(), "std": std.tolist()}}
+    if act_mean is not None:
+        norm["action"] = {"mean": act_mean.tolist(), "std": act_std.tolist()}
+    norm_path = os.path.splitext(args.out)[0] + ".norm.json"
+    with open(norm_path + ".tmp", "w") as f:
+        json.dump(norm, f, indent=1)
+    os.replace(norm_path + ".tmp", norm_path)
+    print(json.dumps({"model": args.out, "frames": int(n), "episodes": int(n_eps),
+                      "features": features, "hidden": args.hidden, "exporter": args.exporter}))
+
+
+if __name__ == "__main__":
+    main()
