@@ -1,0 +1,269 @@
+//! Learned leaves without torch: ONNX models from both of PyTorch's exporters load with tract
+//! and reproduce onnxruntime's outputs (fixtures by python/make_onnx_fixtures.py); bad files are
+//! clear load errors naming the file; the contract between model and declared observation is
+//! checked at load with the tree file's line; the guard stops garbage actions, the leaf fails,
+//! a scripted fallback takes over and the report counts it.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use arbor::bt::{Loader, Plan, Registry};
+use arbor::learn::{GuardTrip, OnnxPolicy, PolicyError, guard};
+use arbor::robot::Model;
+use arbor::run::{Keep, episode_seed, stack_episode};
+use arbor::task::{ArmEnv, StackConfig};
+
+const FIX: &str = "tests/fixtures/onnx";
+
+fn cases(path: &str) -> (Vec<Vec<f32>>, Vec<Vec<f32>>) {
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let rows = |k: &str| -> Vec<Vec<f32>> {
+        v[k].as_array()
+            .unwrap()
+            .iter()
+            .map(|r| {
+                r.as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|x| x.as_f64().unwrap() as f32)
+                    .collect()
+            })
+            .collect()
+    };
+    (rows("inputs"), rows("outputs"))
+}
+
+/// tract and onnxruntime may differ by a few float steps.
+fn close(a: f32, b: f32) -> bool {
+    (a - b).abs() <= 1e-5 * a.abs().max(b.abs()).max(1.0)
+}
+
+fn load(path: &str, inputs: usize) -> Result<OnnxPolicy, PolicyError> {
+    OnnxPolicy::load(
+        Path::new(path),
+        inputs,
+        "observation [test]",
+        4,
+        "action [dx, dy, dz, grip]",
+    )
+}
+
+fn check_against(policy: OnnxPolicy, fixture: &str) {
+    let (xs, ys) = cases(fixture);
+    let mut s = Arc::new(policy).session().unwrap();
+    for (x, y) in xs.iter().zip(&ys) {
+        let a = s.run(x).unwrap();
+        for (p, q) in a.iter().zip(y) {
+            assert!(
+                close(*p, *q),
+                "{fixture}: tract {a:?} onnxruntime {y:?} for {x:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn both_exporters_load_and_match_onnxruntime() {
+    // dynamo: symbolic batch, weights in tiny_dynamo.onnx.data.
+    check_against(
+        load(&format!("{FIX}/tiny_dynamo.onnx"), 5).unwrap(),
+        &format!("{FIX}/tiny.json"),
+    );
+    check_against(
+        load(&format!("{FIX}/tiny_torchscript.onnx"), 5).unwrap(),
+        &format!("{FIX}/tiny.json"),
+    );
+}
+
+#[test]
+fn committed_models_match_onnxruntime_with_their_normalisation() {
+    for (name, inputs) in [("pick", 6), ("place", 5)] {
+        let p = OnnxPolicy::load(
+            Path::new(&format!("models/{name}.onnx")),
+            inputs,
+            "obs",
+            4,
+            "act",
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+        check_against(p, &format!("tests/fixtures/policy/{name}.json"));
+    }
+}
+
+fn load_error(file: &str) -> String {
+    let e = load(&format!("{FIX}/{file}"), 5)
+        .expect_err(file)
+        .to_string();
+    assert!(
+        e.contains(&format!("{FIX}/{file}")),
+        "the error names the file: {e}"
+    );
+    e
+}
+
+#[test]
+fn bad_files_are_clear_errors_naming_the_file() {
+    assert!(load_error("empty.onnx").contains("is empty"));
+    assert!(load_error("not_onnx.onnx").contains("not an ONNX model"));
+    assert!(load_error("truncated.onnx").contains("truncated"));
+    let e = load_error("no_sidecar.onnx");
+    assert!(
+        e.contains("no_sidecar.onnx.data") && e.contains("missing"),
+        "{e}"
+    );
+    let e = load_error("unsupported.onnx");
+    assert!(
+        e.contains("`StringNormalizer`") && e.contains("not supported"),
+        "{e}"
+    );
+    let e = load("tests/fixtures/onnx/absent.onnx", 5)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("absent.onnx") && e.contains("cannot read"),
+        "{e}"
+    );
+}
+
+fn stack_setup(world: &str) -> (Registry<ArmEnv>, StackConfig, Arc<Model>) {
+    let registry = arbor::skills::arm_registry();
+    let config: StackConfig = serde_yaml::from_str(world).unwrap();
+    let model = config.load_model(Path::new(".")).unwrap();
+    (registry, config, model)
+}
+
+fn plan_tree(registry: &Registry<ArmEnv>, name: &str, src: &str) -> Result<Plan, String> {
+    let plan = Loader::new(registry)
+        .plan_str(name, src)
+        .map_err(|e| e.to_string())?;
+    plan.build(registry).map_err(|e| e.to_string())?;
+    Ok(plan)
+}
+
+#[test]
+fn the_tree_loader_checks_the_model_against_the_declared_observation() {
+    let (registry, _, _) = stack_setup("{}");
+    // tests/fixtures/onnx/wide.yaml would sit beside the models: paths resolve from the tree.
+    let src = "version: 1\ntask: stack\ntree:\n  sequence:\n    - ungrasp: {}\n    - policy:\n        model: tiny_torchscript.onnx\n        observation: ee_to_cubeA, gripper_fingers, grip_height\n";
+    let e = plan_tree(&registry, "tests/fixtures/onnx/wide.yaml", src).unwrap_err();
+    assert!(
+        e.starts_with("tests/fixtures/onnx/wide.yaml:6:"),
+        "names the file and line of the leaf: {e}"
+    );
+    assert!(
+        e.contains("takes [batch, 5] floats but observation [ee_to_cubeA, gripper_fingers, grip_height] has 6"),
+        "{e}"
+    );
+    let src = src.replace(
+        "ee_to_cubeA, gripper_fingers, grip_height",
+        "ee_to_cubeA, fingertips",
+    );
+    let e = plan_tree(&registry, "tests/fixtures/onnx/wide.yaml", &src).unwrap_err();
+    assert!(
+        e.contains("unknown observation feature `fingertips`") && e.contains("gripper_fingers"),
+        "{e}"
+    );
+    let src = src
+        .replace("tiny_torchscript.onnx", "empty.onnx")
+        .replace("fingertips", "gripper_fingers");
+    let e = plan_tree(&registry, "tests/fixtures/onnx/wide.yaml", &src).unwrap_err();
+    assert!(
+        e.contains("tests/fixtures/onnx/empty.onnx: the model file is empty"),
+        "{e}"
+    );
+}
+
+#[test]
+fn the_guard_refuses_nan_infinity_and_out_of_range() {
+    let b = [(-1.5f32, 1.5f32); 4];
+    assert_eq!(guard(&[0.2, -1.0, 1.5, 0.0], &b), Ok(()));
+    assert_eq!(
+        guard(&[0.2, f32::NAN, 0.0, 0.0], &b),
+        Err(GuardTrip::NotFinite { index: 1 })
+    );
+    assert_eq!(
+        guard(&[0.2, 0.0, f32::NEG_INFINITY, 0.0], &b),
+        Err(GuardTrip::NotFinite { index: 2 })
+    );
+    assert_eq!(
+        guard(&[0.0, 0.0, 0.0, 1.6], &b),
+        Err(GuardTrip::OutOfRange {
+            index: 3,
+            value: 1.6
+        })
+    );
+}
+
+/// A garbage policy behind a fallback: the guard fails the leaf on its first action, the
+/// scripted pick lifts the cube, and the refusal is counted.
+#[test]
+fn a_refused_action_hands_over_to_the_scripted_fallback() {
+    let (registry, config, model) =
+        stack_setup("{goal: lift, osc: {kp: 1500, kp_orientation: 1500}}");
+    for garbage in ["nan.onnx", "huge.onnx"] {
+        let src = format!(
+            "version: 1\ntask: stack\ninclude: [../../../trees/pick.yaml]\ntree:\n  fallback:\n    - policy: {{ model: {garbage}, observation: \"ee_to_cubeA, gripper_fingers\" }}\n    - subtree: pick\n      object: cubeA\n"
+        );
+        let plan = plan_tree(&registry, "tests/fixtures/onnx/guarded.yaml", &src).unwrap();
+        let e = stack_episode(
+            &plan,
+            &registry,
+            &config,
+            model.clone(),
+            0,
+            episode_seed(0, 0),
+            Keep::default(),
+        )
+        .unwrap();
+        assert_eq!(
+            e.actions_refused, 1,
+            "{garbage}: one refusal, then the scripted pick"
+        );
+        let policy = e
+            .leaf_outcomes
+            .iter()
+            .find(|(i, _)| plan.nodes[*i].kind == "policy")
+            .unwrap();
+        assert_eq!(
+            policy.1,
+            [0, 1, 0],
+            "{garbage}: the policy leaf failed once"
+        );
+        assert!(
+            e.success,
+            "{garbage}: the scripted pick lifted the cube: {}",
+            e.goal_detail
+        );
+    }
+}
+
+/// The committed pick and place policies stack cubeA on cubeB: the leaf runs the model at the control rate
+/// against the physics (a smoke test of the whole path; the success rate is measured by
+/// `run-tree trees/stack_learned.yaml --episodes 1000`).
+#[test]
+fn the_committed_policies_stack_the_cube() {
+    let (registry, _, _) = stack_setup("{}");
+    let plan = Loader::new(&registry)
+        .plan(Path::new("trees/stack_learned.yaml"))
+        .unwrap();
+    let mut config: StackConfig = serde_yaml::from_value(plan.world.clone().unwrap()).unwrap();
+    let model = config.load_model(Path::new(".")).unwrap();
+    config.horizon = 300;
+    let mut lifted = 0;
+    for i in 0..4 {
+        let e = stack_episode(
+            &plan,
+            &registry,
+            &config,
+            model.clone(),
+            i,
+            episode_seed(5, i),
+            Keep::default(),
+        )
+        .unwrap();
+        assert_eq!(e.actions_refused, 0);
+        lifted += usize::from(e.success);
+    }
+    assert!(lifted >= 3, "{lifted}/4 stacked");
+}
