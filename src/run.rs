@@ -127,7 +127,13 @@ struct Ticking<E: PolicyScene> {
 struct Frames<E: PolicyScene> {
     features: Vec<E::Feature>,
     frames: EpisodeFrames,
-    expert: Option<(Tree<E>, Vec<usize>, Vec<Arc<str>>, Option<E::Command>)>,
+    expert: Option<(
+        Tree<E>,
+        Vec<usize>,
+        Vec<Arc<str>>,
+        Option<E::Command>,
+        Option<usize>,
+    )>,
     /// Leaf paths as shared labels, by pre-order index.
     labels: Vec<Arc<str>>,
     last: Option<usize>,
@@ -156,6 +162,7 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
                     x.build(registry).map_err(|e| e.to_string())?,
                     action_leaves(x),
                     labels(x),
+                    None,
                     None,
                 )),
                 None => None,
@@ -214,7 +221,7 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
                 }
                 let t_s = env.now_s() as f32;
                 let expert_frame = match d.expert.as_mut() {
-                    Some((x, leaves, labels, own)) => {
+                    Some((x, leaves, labels, own, last)) => {
                         // The expert acts on its own last command, the learner on its.
                         let learner = env.command_state();
                         if let Some(c) = own.as_ref() {
@@ -224,7 +231,11 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
                         let a = env.action();
                         *own = Some(env.command_state());
                         env.restore_command(&learner);
-                        let label = deepest_running(x, leaves).map(|i| labels[i].clone());
+                        // Between a finish and the restart no leaf runs: the last one labels
+                        // the frame, so frames stay one control period apart.
+                        let now = deepest_running(x, leaves).or(*last);
+                        *last = now;
+                        let label = now.map(|i| labels[i].clone());
                         if st != Status::Running {
                             // Done or failed: it starts over on the next tick, from wherever
                             // the learner has taken the scene.

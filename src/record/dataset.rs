@@ -257,12 +257,15 @@ pub fn write_lerobot(
         detail: e,
     };
     for ((name, comps), values) in spec.features.iter().zip(&c.features) {
-        fields.push(Field::new(
-            format!("observation.{name}"),
-            list_type(comps.len()),
-            true,
-        ));
-        arrays.push(fixed_list(values.clone(), comps.len()).map_err(enc)?);
+        let key = format!("observation.{name}");
+        // LeRobot stores a feature of shape [1] as a plain column.
+        if comps.len() == 1 {
+            fields.push(Field::new(key, DataType::Float32, true));
+            arrays.push(Arc::new(Float32Array::from(values.clone())));
+        } else {
+            fields.push(Field::new(key, list_type(comps.len()), true));
+            arrays.push(fixed_list(values.clone(), comps.len()).map_err(enc)?);
+        }
     }
     fields.push(Field::new("action", list_type(spec.action.len()), true));
     arrays.push(fixed_list(c.action.clone(), spec.action.len()).map_err(enc)?);

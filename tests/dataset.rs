@@ -1,0 +1,156 @@
+//! `run-tree --record`: a LeRobot v3.0 dataset (or `.npz`) opened by an independent reader,
+//! python/check_dataset.py with pyarrow and numpy, as LeRobot opens it. A Python with both is
+//! found on PATH or made once in target/ci-python from python/requirements-ci.txt.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+
+fn run_tree(args: &[&str]) -> std::process::Output {
+    let out = Command::new(env!("CARGO_BIN_EXE_run-tree"))
+        .args(args)
+        .output()
+        .expect("run-tree runs");
+    assert!(
+        out.status.code() == Some(0) || out.status.code() == Some(1),
+        "run-tree {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+fn imports(python: &Path) -> bool {
+    Command::new(python)
+        .args(["-c", "import pyarrow, numpy"])
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
+/// A Python that imports pyarrow and numpy.
+fn python() -> &'static Path {
+    static PY: OnceLock<PathBuf> = OnceLock::new();
+    PY.get_or_init(|| {
+        let system = PathBuf::from("python3");
+        if imports(&system) {
+            return system;
+        }
+        let venv = Path::new(env!("CARGO_TARGET_TMPDIR")).join("../ci-python");
+        let py = venv.join("bin/python");
+        if !imports(&py) {
+            let ok = Command::new("python3")
+                .args(["-m", "venv"])
+                .arg(&venv)
+                .status()
+                .is_ok_and(|s| s.success());
+            assert!(ok, "cannot create a venv at {}", venv.display());
+            let out = Command::new(&py)
+                .args(["-m", "pip", "install", "-q", "-r", "python/requirements-ci.txt"])
+                .output()
+                .expect("pip runs");
+            assert!(
+                out.status.success(),
+                "pip install -r python/requirements-ci.txt: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+        }
+        py
+    })
+}
+
+fn check(path: &Path) -> serde_json::Value {
+    let out = Command::new(python())
+        .arg("python/check_dataset.py")
+        .arg(path)
+        .output()
+        .expect("python runs");
+    assert!(
+        out.status.success(),
+        "check_dataset {}: {}",
+        path.display(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("a JSON summary")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    let _ = std::fs::remove_file(&d);
+    d
+}
+
+#[test]
+fn a_recording_is_a_lerobot_v3_dataset() {
+    let dir = scratch("ds_lerobot");
+    let d = dir.to_str().unwrap();
+    run_tree(&["trees/stack.yaml", "--episodes", "3", "--seed", "2", "--record", d]);
+    let s = check(&dir);
+    assert_eq!(s["episodes"], 3);
+    let tasks: Vec<&str> = s["tasks"].as_array().unwrap().iter().map(|t| t.as_str().unwrap()).collect();
+    // Every leaf of the scripted tree acted, each a subtask label.
+    for leaf in ["pick/sequence[0]/prime", "pick/sequence[2]/grasp", "place/sequence[2]/ungrasp"] {
+        assert!(tasks.iter().any(|t| t.ends_with(leaf)), "{leaf} in {tasks:?}");
+    }
+    for f in ["observation.ee_to_cubeA", "observation.gripper_fingers", "observation.grip_height", "action", "timestamp", "task_index"] {
+        assert!(s["features"].as_array().unwrap().iter().any(|x| x == f), "{f}");
+    }
+    assert!(s["success"].as_array().unwrap().iter().all(|x| x == true));
+    // The seeds are the run's episode seeds.
+    let want: Vec<String> = (0..3).map(|i| arbor::run::episode_seed(2, i).to_string()).collect();
+    let got: Vec<String> = s["seed"].as_array().unwrap().iter().map(|x| x.as_str().unwrap().to_owned()).collect();
+    assert_eq!(got, want);
+    // Written by rename: nothing is left beside it.
+    let leftovers: Vec<_> = std::fs::read_dir(dir.parent().unwrap())
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().starts_with(".ds_lerobot."))
+        .collect();
+    assert!(leftovers.is_empty());
+}
+
+#[test]
+fn failed_episodes_are_left_out_unless_asked_for() {
+    // A horizon of 20 control periods (1 s) is too short to stack.
+    let dir = scratch("ds_failed");
+    let d = dir.to_str().unwrap();
+    run_tree(&["trees/stack.yaml", "--episodes", "2", "--world", "horizon=20", "--record", d]);
+    assert_eq!(check(&dir)["episodes"], 0);
+    run_tree(&["trees/stack.yaml", "--episodes", "2", "--world", "horizon=20", "--record", d, "--record-all"]);
+    let s = check(&dir);
+    assert_eq!(s["episodes"], 2);
+    assert_eq!(s["frames"], 40, "20 frames per episode, one per control period");
+    assert!(s["success"].as_array().unwrap().iter().all(|x| x == false));
+}
+
+#[test]
+fn npz_holds_the_same_frames() {
+    let dir = scratch("ds_same");
+    let npz = scratch("ds_same.npz");
+    run_tree(&["trees/stack.yaml", "--episodes", "2", "--record", dir.to_str().unwrap()]);
+    run_tree(&["trees/stack.yaml", "--episodes", "2", "--record", npz.to_str().unwrap(), "--format", "npz"]);
+    let (a, b) = (check(&dir), check(&npz));
+    assert_eq!(a["frames"], b["frames"]);
+    assert_eq!(a["tasks"], b["tasks"]);
+    assert_eq!(a["seed"], b["seed"]);
+}
+
+/// DAgger: the learned tree acts, the scripted expert labels; its leaves are the subtasks.
+#[test]
+fn an_expert_labels_the_learner_s_states() {
+    let dir = scratch("ds_dagger");
+    run_tree(&[
+        "trees/stack_learned.yaml",
+        "--episodes",
+        "2",
+        "--record",
+        dir.to_str().unwrap(),
+        "--record-all",
+        "--expert",
+        "trees/stack_demo.yaml",
+    ]);
+    let s = check(&dir);
+    assert_eq!(s["episodes"], 2);
+    let tasks: Vec<&str> = s["tasks"].as_array().unwrap().iter().map(|t| t.as_str().unwrap()).collect();
+    assert!(tasks.iter().all(|t| t.contains("/pick") || t.contains("/place/")), "{tasks:?}");
+    assert!(!tasks.iter().any(|t| t.contains("policy")), "labels are the expert's leaves");
+}
