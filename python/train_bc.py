@@ -64,12 +64,14 @@ def select(paths, subtask, features, max_episodes):
         if missing:
             sys.exit(f"{path}: no feature {missing}; it has "
                      + ", ".join(k[12:] for k in cols if k.startswith("observation.")))
-        x = np.concatenate([cols[f"observation.{f}"].reshape(len(mask), -1) for f in features], axis=1)
+        parts = [cols[f"observation.{f}"].reshape(len(mask), -1) for f in features]
+        widths = [p.shape[1] for p in parts]
+        x = np.concatenate(parts, axis=1)
         xs.append(x[mask])
         ys.append(cols["action"][mask])
     if not xs or sum(len(x) for x in xs) == 0:
         sys.exit(f"no frames with subtask containing {subtask!r}")
-    return np.concatenate(xs).astype(np.float32), np.concatenate(ys).astype(np.float32), n_eps
+    return np.concatenate(xs).astype(np.float32), np.concatenate(ys).astype(np.float32), n_eps, widths
 
 
 def main():
@@ -80,6 +82,8 @@ def main():
     ap.add_argument("--out", required=True, help="the .onnx to write")
     ap.add_argument("--hidden", default="32", help="hidden layer sizes, e.g. 32 or 64,64")
     ap.add_argument("--epochs", type=int, default=40)
+    ap.add_argument("--min-steps", type=int, default=0,
+                    help="train for at least this many batches (small datasets get more epochs)")
     ap.add_argument("--batch", type=int, default=256)
     ap.add_argument("--lr", type=float, default=3e-3)
     ap.add_argument("--lam", type=float, default=5.0, help="lambda: weight of the gripper loss")
@@ -89,6 +93,9 @@ def main():
     ap.add_argument("--exporter", choices=["dynamo", "torchscript"], default="dynamo")
     ap.add_argument("--action", default="arm", choices=["arm", "linear"],
                     help="arm: (dx, dy, dz) linear + tanh gripper with BCE; linear: all outputs MSE")
+    ap.add_argument("--residual", default=None,
+                    help="an observation feature as wide as the action (mallet_reference): the net "
+                         "learns the change from it, and the exported model adds it back")
     args = ap.parse_args()
 
     import torch
@@ -97,13 +104,23 @@ def main():
     torch.manual_seed(args.seed)
     np.random.seed(args.seed)
     features = [f for f in args.observation.replace(" ", ",").split(",") if f]
-    x, y, n_eps = select(args.data, args.subtask, features, args.episodes)
+    x, y, n_eps, widths = select(args.data, args.subtask, features, args.episodes)
     mean, std = x.mean(0), x.std(0)
     # A floor of 5 mm (or 5 mrad): a feature nearly constant in the demonstrations (closed
     # fingers while placing) must not turn a millimetre of difference into a huge input.
     std = np.maximum(std, 0.005)
     xn = (x - mean) / std
     act_mean = act_std = None
+    res_idx = None
+    if args.residual:
+        start = 0
+        for f, width in zip(features, widths):
+            if f == args.residual:
+                res_idx = list(range(start, start + width))
+            start += width
+        if res_idx is None or len(res_idx) != y.shape[1]:
+            sys.exit(f"--residual {args.residual}: not an observation feature as wide as the action")
+        y = y - x[:, res_idx]
     if args.action == "linear":
         act_mean, act_std = y.mean(0), y.std(0)
         act_std[act_std < 1e-6] = 1.0
@@ -127,10 +144,14 @@ def main():
             return torch.cat([out[:, :3], torch.tanh(out[:, 3:4])], dim=1)
 
     model = ArmPolicy(body) if args.action == "arm" else body
+    train_model = model
     opt = torch.optim.Adam(model.parameters(), lr=args.lr)
     sched = torch.optim.lr_scheduler.CosineAnnealingLR(opt, T_max=args.epochs)
     X, Y = torch.from_numpy(xn), torch.from_numpy(y)
     n = len(X)
+    batches = max(1, -(-n // args.batch))
+    args.epochs = max(args.epochs, -(-args.min_steps // batches))
+    sched = torch.optim.lr_scheduler.CosineAnnealingLR(opt, T_max=args.epochs)
     for epoch in range(args.epochs):
         perm = torch.randperm(n)
         total = 0.0
@@ -155,6 +176,28 @@ def main():
             print(f"epoch {epoch:3d} loss {total / n:.5f}", file=sys.stderr)
 
     model.eval()
+    if act_mean is not None:
+        # The exported model maps back to physical units itself (and adds the residual).
+        class Export(nn.Module):
+            def __init__(self, net):
+                super().__init__()
+                self.net = net
+                self.register_buffer("am", torch.from_numpy(act_mean))
+                self.register_buffer("asd", torch.from_numpy(act_std))
+                if res_idx is not None:
+                    self.register_buffer("idx", torch.tensor(res_idx))
+                    self.register_buffer("m", torch.from_numpy(mean[res_idx]))
+                    self.register_buffer("sd", torch.from_numpy(std[res_idx]))
+
+            def forward(self, obs):
+                out = self.net(obs) * self.asd + self.am
+                if res_idx is not None:
+                    out = out + obs[:, self.idx] * self.sd + self.m
+                return out
+
+        model = Export(model)
+        model.eval()
+        act_mean = None
     out_dir = os.path.dirname(os.path.abspath(args.out))
     os.makedirs(out_dir, exist_ok=True)
     example = torch.zeros(1, x.shape[1])

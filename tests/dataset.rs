@@ -44,7 +44,14 @@ fn python() -> &'static Path {
                 .is_ok_and(|s| s.success());
             assert!(ok, "cannot create a venv at {}", venv.display());
             let out = Command::new(&py)
-                .args(["-m", "pip", "install", "-q", "-r", "python/requirements-ci.txt"])
+                .args([
+                    "-m",
+                    "pip",
+                    "install",
+                    "-q",
+                    "-r",
+                    "python/requirements-ci.txt",
+                ])
                 .output()
                 .expect("pip runs");
             assert!(
@@ -83,21 +90,58 @@ fn scratch(name: &str) -> PathBuf {
 fn a_recording_is_a_lerobot_v3_dataset() {
     let dir = scratch("ds_lerobot");
     let d = dir.to_str().unwrap();
-    run_tree(&["trees/stack.yaml", "--episodes", "3", "--seed", "2", "--record", d]);
+    run_tree(&[
+        "trees/stack.yaml",
+        "--episodes",
+        "3",
+        "--seed",
+        "2",
+        "--record",
+        d,
+    ]);
     let s = check(&dir);
     assert_eq!(s["episodes"], 3);
-    let tasks: Vec<&str> = s["tasks"].as_array().unwrap().iter().map(|t| t.as_str().unwrap()).collect();
+    let tasks: Vec<&str> = s["tasks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t.as_str().unwrap())
+        .collect();
     // Every leaf of the scripted tree acted, each a subtask label.
-    for leaf in ["pick/sequence[0]/prime", "pick/sequence[2]/grasp", "place/sequence[2]/ungrasp"] {
-        assert!(tasks.iter().any(|t| t.ends_with(leaf)), "{leaf} in {tasks:?}");
+    for leaf in [
+        "pick/sequence[0]/prime",
+        "pick/sequence[2]/grasp",
+        "place/sequence[2]/ungrasp",
+    ] {
+        assert!(
+            tasks.iter().any(|t| t.ends_with(leaf)),
+            "{leaf} in {tasks:?}"
+        );
     }
-    for f in ["observation.ee_to_cubeA", "observation.gripper_fingers", "observation.grip_height", "action", "timestamp", "task_index"] {
-        assert!(s["features"].as_array().unwrap().iter().any(|x| x == f), "{f}");
+    for f in [
+        "observation.ee_to_cubeA",
+        "observation.gripper_fingers",
+        "observation.grip_height",
+        "action",
+        "timestamp",
+        "task_index",
+    ] {
+        assert!(
+            s["features"].as_array().unwrap().iter().any(|x| x == f),
+            "{f}"
+        );
     }
     assert!(s["success"].as_array().unwrap().iter().all(|x| x == true));
     // The seeds are the run's episode seeds.
-    let want: Vec<String> = (0..3).map(|i| arbor::run::episode_seed(2, i).to_string()).collect();
-    let got: Vec<String> = s["seed"].as_array().unwrap().iter().map(|x| x.as_str().unwrap().to_owned()).collect();
+    let want: Vec<String> = (0..3)
+        .map(|i| arbor::run::episode_seed(2, i).to_string())
+        .collect();
+    let got: Vec<String> = s["seed"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_str().unwrap().to_owned())
+        .collect();
     assert_eq!(got, want);
     // Written by rename: nothing is left beside it.
     let leftovers: Vec<_> = std::fs::read_dir(dir.parent().unwrap())
@@ -113,12 +157,32 @@ fn failed_episodes_are_left_out_unless_asked_for() {
     // A horizon of 20 control periods (1 s) is too short to stack.
     let dir = scratch("ds_failed");
     let d = dir.to_str().unwrap();
-    run_tree(&["trees/stack.yaml", "--episodes", "2", "--world", "horizon=20", "--record", d]);
+    run_tree(&[
+        "trees/stack.yaml",
+        "--episodes",
+        "2",
+        "--world",
+        "horizon=20",
+        "--record",
+        d,
+    ]);
     assert_eq!(check(&dir)["episodes"], 0);
-    run_tree(&["trees/stack.yaml", "--episodes", "2", "--world", "horizon=20", "--record", d, "--record-all"]);
+    run_tree(&[
+        "trees/stack.yaml",
+        "--episodes",
+        "2",
+        "--world",
+        "horizon=20",
+        "--record",
+        d,
+        "--record-all",
+    ]);
     let s = check(&dir);
     assert_eq!(s["episodes"], 2);
-    assert_eq!(s["frames"], 40, "20 frames per episode, one per control period");
+    assert_eq!(
+        s["frames"], 40,
+        "20 frames per episode, one per control period"
+    );
     assert!(s["success"].as_array().unwrap().iter().all(|x| x == false));
 }
 
@@ -126,8 +190,22 @@ fn failed_episodes_are_left_out_unless_asked_for() {
 fn npz_holds_the_same_frames() {
     let dir = scratch("ds_same");
     let npz = scratch("ds_same.npz");
-    run_tree(&["trees/stack.yaml", "--episodes", "2", "--record", dir.to_str().unwrap()]);
-    run_tree(&["trees/stack.yaml", "--episodes", "2", "--record", npz.to_str().unwrap(), "--format", "npz"]);
+    run_tree(&[
+        "trees/stack.yaml",
+        "--episodes",
+        "2",
+        "--record",
+        dir.to_str().unwrap(),
+    ]);
+    run_tree(&[
+        "trees/stack.yaml",
+        "--episodes",
+        "2",
+        "--record",
+        npz.to_str().unwrap(),
+        "--format",
+        "npz",
+    ]);
     let (a, b) = (check(&dir), check(&npz));
     assert_eq!(a["frames"], b["frames"]);
     assert_eq!(a["tasks"], b["tasks"]);
@@ -150,7 +228,20 @@ fn an_expert_labels_the_learner_s_states() {
     ]);
     let s = check(&dir);
     assert_eq!(s["episodes"], 2);
-    let tasks: Vec<&str> = s["tasks"].as_array().unwrap().iter().map(|t| t.as_str().unwrap()).collect();
-    assert!(tasks.iter().all(|t| t.contains("/pick") || t.contains("/place/")), "{tasks:?}");
-    assert!(!tasks.iter().any(|t| t.contains("policy")), "labels are the expert's leaves");
+    let tasks: Vec<&str> = s["tasks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t.as_str().unwrap())
+        .collect();
+    assert!(
+        tasks
+            .iter()
+            .all(|t| t.contains("/pick") || t.contains("/place/")),
+        "{tasks:?}"
+    );
+    assert!(
+        !tasks.iter().any(|t| t.contains("policy")),
+        "labels are the expert's leaves"
+    );
 }

@@ -971,7 +971,9 @@ fn run(args: &RunArgs) -> Result<bool> {
 fn main() -> ExitCode {
     tracing_subscriber::fmt()
         .with_env_filter(
-            tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| "warn".into()),
+            tracing_subscriber::EnvFilter::try_from_default_env()
+                // tract warns of every opset above 18, which PyTorch exports by default and tract runs.
+                .unwrap_or_else(|_| "warn,tract_onnx=error".into()),
         )
         .with_writer(std::io::stderr)
         .init();

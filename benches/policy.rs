@@ -1,0 +1,53 @@
+//! Cost of a learned leaf per tick at batch 1, the whole leaf: observation assembly (forward
+//! kinematics for the grip point), the tract run, the guard and the command; beside it, the
+//! scripted `prime` leaf ticked on the same scene as the baseline; and the model's load
+//! (read, check, type, optimise) time.
+
+use std::path::Path;
+
+use arbor::bt::{Loader, Tree};
+use arbor::learn::OnnxPolicy;
+use arbor::task::{ArmEnv, StackConfig};
+use criterion::{Criterion, criterion_group, criterion_main};
+
+fn tree(src: &str) -> Tree<ArmEnv> {
+    let registry = arbor::skills::arm_registry();
+    let plan = Loader::new(&registry)
+        .plan_str("trees/bench.yaml", src)
+        .expect("bench tree plans");
+    plan.build(&registry).expect("bench tree builds")
+}
+
+fn bench(c: &mut Criterion) {
+    let config = StackConfig::default();
+    let model = config.load_model(Path::new(".")).expect("robot loads");
+    let mut env = config.build(model, 1).expect("scene");
+    let mut g = c.benchmark_group("policy");
+    let leaves = [
+        (
+            "place_5_32_4_leaf_tick",
+            "policy: { model: ../models/place.onnx, observation: \"ee_to_cubeB, gripper_fingers\" }",
+        ),
+        (
+            "pick_6_32_4_leaf_tick",
+            "policy: { model: ../models/pick.onnx, observation: \"ee_to_cubeA, gripper_fingers, grip_height\", align: cubeA }",
+        ),
+        (
+            "scripted_prime_tick",
+            "prime: { above: cubeA, height: 0.10 }",
+        ),
+    ];
+    for (name, leaf) in leaves {
+        let mut t = tree(&format!("version: 1\ntask: stack\ntree:\n  {leaf}\n"));
+        g.bench_function(name, |b| b.iter(|| t.tick(&mut env)));
+    }
+    g.bench_function("place_5_32_4_load_and_optimise", |b| {
+        b.iter(|| {
+            OnnxPolicy::load(Path::new("models/place.onnx"), 5, "obs", 4, "action").expect("loads")
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

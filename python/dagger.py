@@ -1,0 +1,103 @@
+#!/usr/bin/env python3
+"""DAgger for trees/stack_learned.yaml: roll out the learned leaves, label every state they
+visit with the scripted expert's action (trees/stack_demo.yaml ticked in shadow on the same
+scene, so the label is the closed-loop primitive's command from that very state), aggregate with
+the demonstrations, retrain both policies; N rounds.
+
+    python python/dagger.py --demos /tmp/demos --rounds 3 --rollouts 200 --out models
+
+Round 0 is plain behaviour cloning of the demonstrations. Each round records with
+`run-tree <tree> --record <round dir> --record-all --expert trees/stack_demo.yaml`.
+"""
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+
+ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+RUN_TREE = os.path.join(ROOT, "target", "release", "run-tree")
+PICK_OBS = "ee_to_cubeA,gripper_fingers,grip_height"
+PLACE_OBS = "ee_to_cubeB,gripper_fingers"
+
+
+def sh(cmd, **kw):
+    r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, **kw)
+    if r.returncode not in (0, 1):
+        sys.exit(f"{' '.join(cmd)} failed:\n{r.stderr}")
+    return r
+
+
+def train(data, out_dir, episodes=None, hidden="32"):
+    """Trains pick and place on `data` (a list of recordings) into out_dir; returns its tree."""
+    os.makedirs(out_dir, exist_ok=True)
+    for name, sub, obs, beta in [("pick", "/pick", PICK_OBS, 2.0), ("place", "/place/", PLACE_OBS, 8.0)]:
+        cmd = [sys.executable, "python/train_bc.py", "--data", *data, "--subtask", sub,
+               "--observation", obs, "--out", os.path.join(out_dir, f"{name}.onnx"),
+               "--epochs", "20", "--min-steps", "4000", "--beta", str(beta), "--hidden", hidden]
+        if episodes is not None:
+            cmd += ["--episodes", str(episodes)]
+        r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+        if r.returncode != 0:
+            sys.exit(f"train_bc failed:\n{r.stderr}")
+    tree = open(os.path.join(ROOT, "trees", "stack_learned.yaml")).read().replace("../models/", "")
+    path = os.path.join(out_dir, "stack_learned.yaml")
+    open(path, "w").write(tree)
+    return path
+
+
+def evaluate(tree, episodes, seed=1):
+    out = tree + f".eval{episodes}.json"
+    sh([RUN_TREE, tree, "--episodes", str(episodes), "--seed", str(seed), "--json", out])
+    return json.load(open(out))["success_rate"]
+
+
+def dagger(demos, out_dir, rounds, rollouts, demo_episodes=None, seed=1000, hidden="32"):
+    data = [demos]
+    tree = train(data, os.path.join(out_dir, "round0"), demo_episodes, hidden)
+    for r in range(1, rounds + 1):
+        rec = os.path.join(out_dir, f"rollouts{r}")
+        sh([RUN_TREE, tree, "--episodes", str(rollouts), "--seed", str(seed + r), "--record", rec,
+            "--record-all", "--expert", "trees/stack_demo.yaml"])
+        data.append(rec)
+        # The demonstrations stay limited to the first demo_episodes; rollouts are all kept.
+        tree = train_aggregate(data, os.path.join(out_dir, f"round{r}"), demo_episodes, hidden)
+    return tree
+
+
+def train_aggregate(data, out_dir, demo_episodes, hidden):
+    if demo_episodes is None:
+        return train(data, out_dir, None, hidden)
+    # train_bc's --episodes counts across recordings: give it the demos' share plus all rollouts.
+    import numpy as np
+    import pyarrow.parquet as pq
+    total = demo_episodes
+    for d in data[1:]:
+        total += pq.read_metadata(os.path.join(d, "meta", "episodes", "chunk-000", "file-000.parquet")).num_rows
+    return train(data, out_dir, total, hidden)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--demos", required=True, help="a recording of trees/stack_demo.yaml")
+    ap.add_argument("--demo-episodes", type=int, default=None, help="use only the first N demonstrations")
+    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--rollouts", type=int, default=200, help="learner episodes labelled per round")
+    ap.add_argument("--work", default="/tmp/arbor-dagger")
+    ap.add_argument("--out", default=None, help="copy the final models here (e.g. models)")
+    ap.add_argument("--eval", type=int, default=200, help="episodes to evaluate the final tree on")
+    args = ap.parse_args()
+    tree = dagger(args.demos, args.work, args.rounds, args.rollouts, args.demo_episodes)
+    rate = evaluate(tree, args.eval)
+    print(json.dumps({"tree": tree, "success_rate": rate}))
+    if args.out:
+        import shutil
+        d = os.path.dirname(tree)
+        for f in os.listdir(d):
+            if f.endswith((".onnx", ".onnx.data", ".norm.json")):
+                shutil.copy(os.path.join(d, f), os.path.join(args.out, f))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,75 @@
+#!/usr/bin/env python3
+"""Success of trees/stack_learned.yaml against the number of expert-labelled episodes, for plain
+behaviour cloning and for DAgger, as docs/data_efficiency.png and .json.
+
+BC(N) clones the first N demonstrations. DAgger(N) clones the first N/2, then runs 2 rounds of
+N/4 learner rollouts each, labelled by the scripted expert: N labelled episodes in all. Every
+point is evaluated on the same --eval episodes (seed 1; demonstrations are seed 0).
+
+    python python/data_efficiency.py --demos /tmp/demos_2400 --eval 200
+"""
+
+import argparse
+import json
+import os
+
+import dagger
+
+ROOT = dagger.ROOT
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--demos", required=True)
+    ap.add_argument("--sizes", default="50,100,300,1000,2400")
+    ap.add_argument("--eval", type=int, default=200)
+    ap.add_argument("--work", default="/tmp/arbor-efficiency")
+    args = ap.parse_args()
+    sizes = [int(s) for s in args.sizes.split(",")]
+    out_json = os.path.join(ROOT, "docs", "data_efficiency.json")
+    results = json.load(open(out_json)) if os.path.exists(out_json) else {}
+    for n in sizes:
+        for method in ["bc", "dagger"]:
+            key = f"{method}/{n}"
+            if key in results:
+                continue
+            work = os.path.join(args.work, f"{method}_{n}")
+            if method == "bc":
+                tree = dagger.train([args.demos], work, n)
+            else:
+                tree = dagger.dagger(args.demos, work, 2, max(1, n // 4), demo_episodes=max(1, n // 2))
+            rate = dagger.evaluate(tree, args.eval)
+            results[key] = {"success_rate": rate, "episodes": args.eval, "tree": tree}
+            print(key, rate, flush=True)
+            with open(out_json + ".tmp", "w") as f:
+                json.dump(results, f, indent=1)
+            os.replace(out_json + ".tmp", out_json)
+    plot(results, sizes, args.eval)
+
+
+def plot(results, sizes, episodes):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for method, label, style in [("bc", "behaviour cloning", "o-"), ("dagger", "DAgger (half demos, 2 rounds)", "s-")]:
+        xs = [n for n in sizes if f"{method}/{n}" in results]
+        ys = [100 * results[f"{method}/{n}"]["success_rate"] for n in xs]
+        ax.plot(xs, ys, style, label=label)
+    ax.axhline(95, color="grey", ls=":", lw=1)
+    ax.axhline(67, color="tab:red", ls="--", lw=1, label="seed 001 cloning (67 %)")
+    ax.set_xscale("log")
+    ax.set_xticks(sizes)
+    ax.set_xticklabels([str(s) for s in sizes])
+    ax.set_xlabel("expert-labelled episodes")
+    ax.set_ylabel(f"full pick-and-place success, % of {episodes}")
+    ax.set_ylim(0, 100)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="lower right")
+    ax.set_title("trees/stack_learned.yaml: 5-32-4 place, 6-32-4 pick")
+    fig.tight_layout()
+    fig.savefig(os.path.join(ROOT, "docs", "data_efficiency.png"), dpi=110)
+
+
+if __name__ == "__main__":
+    main()

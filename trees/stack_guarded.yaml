@@ -1,0 +1,60 @@
+# The learned leaves of trees/stack_learned.yaml with scripted fallbacks. Each learned subtask
+# runs under a time limit; if its policy fails (the guard refused an action), runs out of time,
+# or hands over without the cube in hand, the scripted subtask takes over from wherever the
+# robot is: the primitives are closed-loop, so any state a policy leaves behind is a start.
+version: 1
+task: stack
+rate_hz: 20
+world:
+  placement_range_m: 0.08
+  osc: { kp: 1500, kp_orientation: 1500 }
+blackboard: { source: cubeA, target: cubeB }
+include: [pick.yaml, place.yaml]
+tree:
+  sequence:
+    - fallback:
+        - sequence:
+            - timeout:
+                seconds: 8.0
+                child:
+                  reactive_fallback:
+                    - gripper_closed_for: { ticks: 70 }
+                    - policy:
+                        model: ../models/pick.onnx
+                        observation: ee_to_cubeA, gripper_fingers, grip_height
+                        align: cubeA
+            - holding: { object: "{source}" }
+        - subtree: scripted_pick
+          object: "{source}"
+    - fallback:
+        - timeout:
+            seconds: 6.0
+            child:
+              reactive_fallback:
+                - sequence:
+                    - on_top: { object: "{source}", on: "{target}" }
+                    - inverter:
+                        child:
+                          holding: { object: "{source}" }
+                - policy:
+                    model: ../models/place.onnx
+                    observation: ee_to_cubeB, gripper_fingers
+        - fallback:
+            - sequence:                       # still in hand: place it
+                - holding: { object: "{source}" }
+                - subtree: place
+                  object: "{source}"
+                  on: "{target}"
+            - sequence:                       # dropped: pick it up again, then place it
+                - subtree: scripted_pick
+                  object: "{source}"
+                - subtree: place
+                  object: "{source}"
+                  on: "{target}"
+subtrees:
+  scripted_pick:
+    sequence:
+      - ungrasp: {}
+      - ascend: { height: 0.12 }
+      - subtree: pick
+        object: "{object}"
