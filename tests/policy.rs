@@ -78,7 +78,7 @@ fn both_exporters_load_and_match_onnxruntime() {
 
 #[test]
 fn committed_models_match_onnxruntime_with_their_normalisation() {
-    for (name, inputs) in [("pick", 6), ("place", 5)] {
+    for (name, inputs) in [("pick", 6), ("place", 5), ("hit", 10)] {
         let p = OnnxPolicy::load(
             Path::new(&format!("models/{name}.onnx")),
             inputs,
@@ -266,4 +266,24 @@ fn the_committed_policies_stack_the_cube() {
         lifted += usize::from(e.success);
     }
     assert!(lifted >= 3, "{lifted}/4 stacked");
+}
+
+/// The learned hit leaf runs in the air-hockey scene through the PD chain: it strikes the puck
+/// into the goal in most episodes (its rate over 1,000 is in the README) and the guard never
+/// has to step in.
+#[test]
+fn the_committed_hit_policy_scores() {
+    let registry = arbor::skills::hockey_registry();
+    let plan = Loader::new(&registry).plan(Path::new("trees/hockey_hit_learned.yaml")).unwrap();
+    plan.build(&registry).unwrap();
+    let config: arbor::task::HockeyConfig = serde_yaml::from_value(plan.world.clone().unwrap()).unwrap();
+    let model = config.load_model(Path::new(".")).unwrap();
+    let mut scored = 0;
+    for i in 0..6 {
+        let e = arbor::run::hockey_episode(&plan, &registry, &config, model.clone(), i, episode_seed(3, i), Keep::default())
+            .unwrap();
+        assert_eq!(e.actions_refused, 0);
+        scored += usize::from(e.success);
+    }
+    assert!(scored >= 3, "{scored}/6 scored");
 }

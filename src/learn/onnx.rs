@@ -230,7 +230,7 @@ impl OnnxPolicy {
                 }
             }
         }
-        for n in &graph.node {
+        for (i, n) in graph.node.iter().enumerate() {
             let standard = n.domain.is_empty() || n.domain == "ai.onnx";
             if !standard || !onnx.op_register.0.contains_key(&n.op_type) {
                 return Err(PolicyError::Unsupported {
@@ -240,7 +240,11 @@ impl OnnxPolicy {
                     } else {
                         format!("{}::{}", n.domain, n.op_type)
                     },
-                    node: n.name.clone(),
+                    node: if n.name.is_empty() {
+                        format!("#{i}")
+                    } else {
+                        n.name.clone()
+                    },
                 });
             }
         }
