@@ -1,7 +1,8 @@
 # The learned leaves of trees/stack_learned.yaml with scripted fallbacks. Each learned subtask
 # runs under a time limit; if its policy fails (the guard refused an action), runs out of time,
 # or hands over without the cube in hand, the scripted subtask takes over from wherever the
-# robot is: the primitives are closed-loop, so any state a policy leaves behind is a start.
+# robot is: the primitives are closed-loop, so any state a policy leaves behind is a start. The
+# scripted place is retried as in trees/stack_recover.yaml (a dropped cube is picked up again).
 version: 1
 task: stack
 rate_hz: 20
@@ -39,18 +40,22 @@ tree:
                 - policy:
                     model: ../models/place.onnx
                     observation: ee_to_cubeB, gripper_fingers
-        - fallback:
-            - sequence:                       # still in hand: place it
-                - holding: { object: "{source}" }
-                - subtree: place
-                  object: "{source}"
-                  on: "{target}"
-            - sequence:                       # dropped: pick it up again, then place it
-                - subtree: scripted_pick
-                  object: "{source}"
-                - subtree: place
-                  object: "{source}"
-                  on: "{target}"
+        - retry:                              # scripted, as trees/stack_recover.yaml
+            n: 3
+            child:
+              fallback:
+                - timeout:
+                    seconds: 8.0
+                    child:
+                      sequence:                   # still in hand: place it
+                        - holding: { object: "{source}" }
+                        - subtree: place
+                          object: "{source}"
+                          on: "{target}"
+                - sequence:                       # dropped or stalled: pick it up again,
+                    - subtree: scripted_pick      # then fail so the retry places it
+                      object: "{source}"
+                    - always_failure
 subtrees:
   scripted_pick:
     sequence:
