@@ -62,20 +62,8 @@ def dagger(demos, out_dir, rounds, rollouts, demo_episodes=None, seed=1000, hidd
             "--record-all", "--expert", "trees/stack_demo.yaml"])
         data.append(rec)
         # The demonstrations stay limited to the first demo_episodes; rollouts are all kept.
-        tree = train_aggregate(data, os.path.join(out_dir, f"round{r}"), demo_episodes, hidden)
+        tree = train(data, os.path.join(out_dir, f"round{r}"), demo_episodes, hidden)
     return tree
-
-
-def train_aggregate(data, out_dir, demo_episodes, hidden):
-    if demo_episodes is None:
-        return train(data, out_dir, None, hidden)
-    # train_bc's --episodes counts across recordings: give it the demos' share plus all rollouts.
-    import numpy as np
-    import pyarrow.parquet as pq
-    total = demo_episodes
-    for d in data[1:]:
-        total += pq.read_metadata(os.path.join(d, "meta", "episodes", "chunk-000", "file-000.parquet")).num_rows
-    return train(data, out_dir, total, hidden)
 
 
 def main():

@@ -50,15 +50,14 @@ def load_frames(path):
 
 def select(paths, subtask, features, max_episodes):
     xs, ys, n_eps = [], [], 0
-    for path in paths:
+    for k, path in enumerate(paths):
         cols, tasks = load_frames(path)
         keep_task = np.array([subtask in t for t in tasks])
         mask = keep_task[cols["task_index"]]
-        if max_episodes is not None:
-            remaining = max_episodes - n_eps
-            if remaining <= 0:
-                break
-            mask &= cols["episode_index"] < remaining
+        # --episodes limits the demonstrations (the first recording); DAgger's rollouts after it
+        # are used whole.
+        if max_episodes is not None and k == 0:
+            mask &= cols["episode_index"] < max_episodes
         n_eps += len(np.unique(cols["episode_index"][mask]))
         missing = [f for f in features if f"observation.{f}" not in cols]
         if missing:
@@ -88,7 +87,8 @@ def main():
     ap.add_argument("--lr", type=float, default=3e-3)
     ap.add_argument("--lam", type=float, default=5.0, help="lambda: weight of the gripper loss")
     ap.add_argument("--beta", type=float, default=2.0, help="beta: weight of 'open' gripper targets")
-    ap.add_argument("--episodes", type=int, default=None, help="use only the first N episodes")
+    ap.add_argument("--episodes", type=int, default=None,
+                    help="use only the first N episodes of the first --data recording")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--exporter", choices=["dynamo", "torchscript"], default="dynamo")
     ap.add_argument("--action", default="arm", choices=["arm", "linear"],

@@ -78,7 +78,7 @@ fn both_exporters_load_and_match_onnxruntime() {
 
 #[test]
 fn committed_models_match_onnxruntime_with_their_normalisation() {
-    for (name, inputs) in [("pick", 6), ("place", 5), ("hit", 10)] {
+    for (name, inputs) in [("pick", 6), ("place", 5), ("hit", 12)] {
         let p = OnnxPolicy::load(
             Path::new(&format!("models/{name}.onnx")),
             inputs,
@@ -274,14 +274,25 @@ fn the_committed_policies_stack_the_cube() {
 #[test]
 fn the_committed_hit_policy_scores() {
     let registry = arbor::skills::hockey_registry();
-    let plan = Loader::new(&registry).plan(Path::new("trees/hockey_hit_learned.yaml")).unwrap();
+    let plan = Loader::new(&registry)
+        .plan(Path::new("trees/hockey_hit_learned.yaml"))
+        .unwrap();
     plan.build(&registry).unwrap();
-    let config: arbor::task::HockeyConfig = serde_yaml::from_value(plan.world.clone().unwrap()).unwrap();
+    let config: arbor::task::HockeyConfig =
+        serde_yaml::from_value(plan.world.clone().unwrap()).unwrap();
     let model = config.load_model(Path::new(".")).unwrap();
     let mut scored = 0;
     for i in 0..6 {
-        let e = arbor::run::hockey_episode(&plan, &registry, &config, model.clone(), i, episode_seed(3, i), Keep::default())
-            .unwrap();
+        let e = arbor::run::hockey_episode(
+            &plan,
+            &registry,
+            &config,
+            model.clone(),
+            i,
+            episode_seed(3, i),
+            Keep::default(),
+        )
+        .unwrap();
         assert_eq!(e.actions_refused, 0);
         scored += usize::from(e.success);
     }
