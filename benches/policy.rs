@@ -39,8 +39,22 @@ fn bench(c: &mut Criterion) {
     ];
     for (name, leaf) in leaves {
         let mut t = tree(&format!("version: 1\ntask: stack\ntree:\n  {leaf}\n"));
-        g.bench_function(name, |b| b.iter(|| t.tick(&mut env)));
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                env.forget_kinematics();
+                t.tick(&mut env)
+            })
+        });
     }
+    // The tract run alone, for the split of the leaf's time.
+    let policy = std::sync::Arc::new(
+        OnnxPolicy::load(Path::new("models/place.onnx"), 5, "obs", 4, "action").expect("loads"),
+    );
+    let mut session = policy.session().expect("session");
+    let obs = [0.01f32, -0.02, 0.1, 0.006, 0.006];
+    g.bench_function("place_5_32_4_tract_run", |b| {
+        b.iter(|| session.run(std::hint::black_box(&obs)).expect("runs")[0])
+    });
     g.bench_function("place_5_32_4_load_and_optimise", |b| {
         b.iter(|| {
             OnnxPolicy::load(Path::new("models/place.onnx"), 5, "obs", 4, "action").expect("loads")

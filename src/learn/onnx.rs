@@ -353,6 +353,7 @@ impl OnnxPolicy {
         Ok(PolicySession {
             policy: self.clone(),
             state,
+            input: Vec::with_capacity(self.inputs),
             action: vec![0.0; self.outputs],
         })
     }
@@ -398,6 +399,7 @@ fn read_norm(model: &Path, inputs: usize, outputs: usize) -> Result<Norm, Policy
 pub struct PolicySession {
     policy: Arc<OnnxPolicy>,
     state: TypedSimpleState,
+    input: Vec<f32>,
     action: Vec<f32>,
 }
 
@@ -405,7 +407,9 @@ impl PolicySession {
     /// The action for one observation (normalised in and out as the stats say).
     pub fn run(&mut self, obs: &[f32]) -> Result<&[f32], PolicyError> {
         let p = &self.policy;
-        let mut x: Vec<f32> = obs.to_vec();
+        let x = &mut self.input;
+        x.clear();
+        x.extend_from_slice(obs);
         if let Some(s) = &p.norm.observation {
             for (i, v) in x.iter_mut().enumerate() {
                 if s.std[i] > 0.0 {
@@ -417,7 +421,7 @@ impl PolicySession {
             path: p.path.clone(),
             detail: format!("{e:#}"),
         };
-        let input = Tensor::from_shape(&[1, p.inputs], &x).map_err(err)?;
+        let input = Tensor::from_shape(&[1, p.inputs], x).map_err(err)?;
         let out = self.state.run(tvec![input.into()]).map_err(err)?;
         let y = out[0].to_plain_array_view::<f32>().map_err(err)?;
         for (a, v) in self.action.iter_mut().zip(y.iter()) {

@@ -42,6 +42,9 @@ pub struct ArmEnv {
     pub(crate) table_top_z: f64,
     /// Grip-point path and goals, if recording.
     pub(crate) trace: Option<Trace>,
+    /// The grip point and finger joints of the current physics state, computed on first use
+    /// after a step: every leaf and observation of a tick reads the same forward kinematics.
+    pub(crate) kinematics: std::sync::OnceLock<(Vector3<f64>, Vec<f64>)>,
 }
 
 /// What an episode's plots are drawn from, one entry a control period.
@@ -111,12 +114,30 @@ impl ArmEnv {
 
     /// The grip point, world frame.
     pub fn grip_position(&self) -> Vector3<f64> {
-        let s = self.world.robot_state(self.robot);
-        let poses = self.model.forward(&self.base, &s.q);
-        self.model
-            .frame_pose(&poses, self.osc.tool())
-            .translation
-            .vector
+        self.kinematics().0
+    }
+
+    /// Forgets the cached grip point and fingers, as a physics step does (benches tick leaves
+    /// without stepping, and must pay the forward kinematics every tick as a real tick does).
+    #[doc(hidden)]
+    pub fn forget_kinematics(&mut self) {
+        self.kinematics = std::sync::OnceLock::new();
+    }
+
+    fn kinematics(&self) -> &(Vector3<f64>, Vec<f64>) {
+        self.kinematics.get_or_init(|| {
+            let s = self.world.robot_state(self.robot);
+            let poses = self.model.forward(&self.base, &s.q);
+            let grip = self
+                .model
+                .frame_pose(&poses, self.osc.tool())
+                .translation
+                .vector;
+            (
+                grip,
+                self.gripper.fingers().iter().map(|&i| s.q[i]).collect(),
+            )
+        })
     }
 
     /// The displacement a full-scale motion command asks for, m.
@@ -278,8 +299,7 @@ impl ArmEnv {
 
     /// Finger joint positions (0 open, 0.023 m closed).
     pub fn fingers(&self) -> Vec<f64> {
-        let s = self.world.robot_state(self.robot);
-        self.gripper.fingers().iter().map(|&i| s.q[i]).collect()
+        self.kinematics().1.clone()
     }
 
     /// Gap between the pads, m: 0.0596 open, 0.0136 fully closed.
@@ -335,6 +355,7 @@ impl ArmEnv {
     /// Advances one control period under the current command.
     pub fn step(&mut self) {
         let grip = self.grip_position();
+        self.forget_kinematics();
         let delta = self.command.delta;
         self.osc.set_delta(&grip, &delta);
         self.gripper.set_command(self.command.grip);

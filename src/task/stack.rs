@@ -245,6 +245,7 @@ impl StackConfig {
             actions_refused: 0,
             table_top_z: top,
             trace: None,
+            kinematics: std::sync::OnceLock::new(),
         };
         if let Some((h, m)) = in_hand_a {
             // cubeA between the open pads at the grip point, yaw aligned with the fingers; close
