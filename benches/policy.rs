@@ -55,6 +55,21 @@ fn bench(c: &mut Criterion) {
     g.bench_function("place_5_32_4_tract_run", |b| {
         b.iter(|| session.run(std::hint::black_box(&obs)).expect("runs")[0])
     });
+    // A plain Linear-ReLU-Linear 5-32-4 (no gripper head) for comparison.
+    let plain = std::sync::Arc::new(
+        OnnxPolicy::load(
+            Path::new("tests/fixtures/onnx/tiny_torchscript.onnx"),
+            5,
+            "obs",
+            4,
+            "action",
+        )
+        .expect("loads"),
+    );
+    let mut plain_session = plain.session().expect("session");
+    g.bench_function("plain_5_32_4_tract_run", |b| {
+        b.iter(|| plain_session.run(std::hint::black_box(&obs)).expect("runs")[0])
+    });
     g.bench_function("place_5_32_4_load_and_optimise", |b| {
         b.iter(|| {
             OnnxPolicy::load(Path::new("models/place.onnx"), 5, "obs", 4, "action").expect("loads")

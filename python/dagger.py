@@ -42,6 +42,7 @@ def train(data, out_dir, episodes=None, hidden="32"):
         if r.returncode != 0:
             sys.exit(f"train_bc failed:\n{r.stderr}")
     tree = open(os.path.join(ROOT, "trees", "stack_learned.yaml")).read().replace("../models/", "")
+    tree = tree.replace("ee_to_cubeA, gripper_fingers, grip_height", PICK_OBS.replace(",", ", "))
     path = os.path.join(out_dir, "stack_learned.yaml")
     open(path, "w").write(tree)
     return path
@@ -75,7 +76,11 @@ def main():
     ap.add_argument("--work", default="/tmp/arbor-dagger")
     ap.add_argument("--out", default=None, help="copy the final models here (e.g. models)")
     ap.add_argument("--eval", type=int, default=200, help="episodes to evaluate the final tree on")
+    ap.add_argument("--pick-observation", default=None, help="the pick policy's features")
     args = ap.parse_args()
+    if args.pick_observation:
+        global PICK_OBS
+        PICK_OBS = args.pick_observation
     tree = dagger(args.demos, args.work, args.rounds, args.rollouts, args.demo_episodes)
     rate = evaluate(tree, args.eval)
     print(json.dumps({"tree": tree, "success_rate": rate}))

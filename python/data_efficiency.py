@@ -56,6 +56,10 @@ def plot(results, sizes, episodes):
         xs = [n for n in sizes if f"{method}/{n}" in results]
         ys = [100 * results[f"{method}/{n}"]["success_rate"] for n in xs]
         ax.plot(xs, ys, style, label=label)
+    extra = results.get("dagger_misalignment/300")
+    if extra:
+        ax.plot([300], [100 * extra["success_rate"]], "D", color="tab:green",
+                label="DAgger, pick also observing the fingers' misalignment")
     ax.axhline(95, color="grey", ls=":", lw=1)
     ax.axhline(67, color="tab:red", ls="--", lw=1, label="seed 001 cloning (67 %)")
     ax.set_xscale("log")
@@ -65,7 +69,7 @@ def plot(results, sizes, episodes):
     ax.set_ylabel(f"full pick-and-place success, % of {episodes}")
     ax.set_ylim(0, 100)
     ax.grid(alpha=0.3)
-    ax.legend(loc="lower right")
+    ax.legend(loc="center right", fontsize=8)
     ax.set_title("trees/stack_learned.yaml: 5-32-4 place, 6-32-4 pick")
     fig.tight_layout()
     fig.savefig(os.path.join(ROOT, "docs", "data_efficiency.png"), dpi=110)

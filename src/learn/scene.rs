@@ -116,13 +116,15 @@ pub enum ArmFeature {
     GripHeight,
     /// `gripper_fingers`: both finger joints, m (0 open, 0.023 closed).
     Fingers,
+    /// `misalignment_<object>`: how far the fingers are from closing square to its faces, rad.
+    Misalignment(String),
     /// `joint_positions`: the seven arm joints, rad.
     JointPositions,
     /// `joint_velocities`: the seven arm joints, rad/s.
     JointVelocities,
 }
 
-const ARM_FEATURES: &str = "ee_to_<object>, <object>_position, grip_position, grip_height, gripper_fingers, joint_positions, joint_velocities";
+const ARM_FEATURES: &str = "ee_to_<object>, <object>_position, misalignment_<object>, grip_position, grip_height, gripper_fingers, joint_positions, joint_velocities";
 
 impl PolicyScene for ArmEnv {
     type Feature = ArmFeature;
@@ -144,6 +146,8 @@ impl PolicyScene for ArmEnv {
             ArmFeature::Grip
         } else if name == "grip_height" {
             ArmFeature::GripHeight
+        } else if let Some(o) = name.strip_prefix("misalignment_").filter(|o| !o.is_empty()) {
+            ArmFeature::Misalignment(o.to_owned())
         } else if let Some(o) = name.strip_suffix("_position").filter(|o| !o.is_empty()) {
             ArmFeature::Position(o.to_owned())
         } else {
@@ -160,7 +164,7 @@ impl PolicyScene for ArmEnv {
         };
         let comps = match &f {
             ArmFeature::Fingers => vec![format!("{name}.left"), format!("{name}.right")],
-            ArmFeature::GripHeight => vec![name.to_owned()],
+            ArmFeature::GripHeight | ArmFeature::Misalignment(_) => vec![name.to_owned()],
             ArmFeature::JointPositions | ArmFeature::JointVelocities => indexed(name, 7),
             _ => xyz(name),
         };
@@ -179,6 +183,10 @@ impl PolicyScene for ArmEnv {
             ArmFeature::EeTo(o) => v3(out, object(o)? - self.grip_position()),
             ArmFeature::Position(o) => v3(out, object(o)?),
             ArmFeature::Grip => v3(out, self.grip_position()),
+            ArmFeature::Misalignment(o) => {
+                object(o)?;
+                out.push(self.finger_misalignment(o) as f32)
+            }
             ArmFeature::GripHeight => {
                 out.push((self.grip_position().z - self.table_top_z()) as f32)
             }
@@ -201,6 +209,7 @@ impl PolicyScene for ArmEnv {
         let mut v: Vec<String> = objects.iter().map(|o| format!("ee_to_{o}")).collect();
         v.extend(["gripper_fingers", "grip_position", "grip_height"].map(String::from));
         v.extend(objects.iter().map(|o| format!("{o}_position")));
+        v.extend(objects.iter().map(|o| format!("misalignment_{o}")));
         v.extend(["joint_positions", "joint_velocities"].map(String::from));
         v
     }
