@@ -125,19 +125,25 @@ struct Ticking<E: PolicyScene> {
 
 /// Dataset frames being recorded, and the expert tree that labels them, if any.
 struct Frames<E: PolicyScene> {
-    features: Vec<E::Feature>,
+    /// The scene's recorded features and their widths.
+    features: Vec<(E::Feature, usize)>,
     frames: EpisodeFrames,
-    expert: Option<(
-        Tree<E>,
-        Vec<usize>,
-        Vec<Arc<str>>,
-        Option<E::Command>,
-        Option<usize>,
-    )>,
+    expert: Option<Expert<E>>,
     /// Leaf paths as shared labels, by pre-order index.
     labels: Vec<Arc<str>>,
     last: Option<usize>,
     obs: Vec<f32>,
+}
+
+/// The tree that labels frames in shadow (DAgger).
+struct Expert<E: PolicyScene> {
+    tree: Tree<E>,
+    leaves: Vec<usize>,
+    labels: Vec<Arc<str>>,
+    /// Its own last command, put back before it ticks.
+    command: Option<E::Command>,
+    /// The leaf that acted last.
+    last: Option<usize>,
 }
 
 fn action_leaves(plan: &Plan) -> Vec<usize> {
@@ -152,19 +158,20 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
         let dataset = if keep.frames {
             let mut features = Vec::new();
             for name in env.recorded_features() {
-                features.push(E::feature(&name)?.0);
+                let (f, comps) = E::feature(&name)?;
+                features.push((f, comps.len()));
             }
             let labels = |p: &Plan| -> Vec<Arc<str>> {
                 p.nodes.iter().map(|n| Arc::from(n.path.as_str())).collect()
             };
             let expert = match &keep.expert {
-                Some(x) => Some((
-                    x.build(registry).map_err(|e| e.to_string())?,
-                    action_leaves(x),
-                    labels(x),
-                    None,
-                    None,
-                )),
+                Some(x) => Some(Expert {
+                    tree: x.build(registry).map_err(|e| e.to_string())?,
+                    leaves: action_leaves(x),
+                    labels: labels(x),
+                    command: None,
+                    last: None,
+                }),
                 None => None,
             };
             Some(Frames {
@@ -214,32 +221,36 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
         let s = match self.dataset.as_mut() {
             Some(d) => {
                 d.obs.clear();
-                for f in &d.features {
+                for (f, width) in &d.features {
+                    let at = d.obs.len();
                     if let Err(e) = env.observe(f, &mut d.obs) {
+                        // Keep every frame the same width: NaN marks what was not observed.
                         tracing::warn!("recording: {e}");
+                        d.obs.truncate(at);
+                        d.obs.resize(at + width, f32::NAN);
                     }
                 }
                 let t_s = env.now_s() as f32;
                 let expert_frame = match d.expert.as_mut() {
-                    Some((x, leaves, labels, own, last)) => {
+                    Some(x) => {
                         // The expert acts on its own last command, the learner on its.
                         let learner = env.command_state();
-                        if let Some(c) = own.as_ref() {
+                        if let Some(c) = x.command.as_ref() {
                             env.restore_command(c);
                         }
-                        let st = x.tick(env);
+                        let st = x.tree.tick(env);
                         let a = env.action();
-                        *own = Some(env.command_state());
+                        x.command = Some(env.command_state());
                         env.restore_command(&learner);
                         // Between a finish and the restart no leaf runs: the last one labels
                         // the frame, so frames stay one control period apart.
-                        let now = deepest_running(x, leaves).or(*last);
-                        *last = now;
-                        let label = now.map(|i| labels[i].clone());
+                        let now = deepest_running(&x.tree, &x.leaves).or(x.last);
+                        x.last = now;
+                        let label = now.map(|i| x.labels[i].clone());
                         if st != Status::Running {
                             // Done or failed: it starts over on the next tick, from wherever
                             // the learner has taken the scene.
-                            x.halt(env);
+                            x.tree.halt(env);
                         }
                         Some((a, label))
                     }
