@@ -62,8 +62,8 @@ pub enum PolicyError {
         /// The node's name.
         node: String,
     },
-    /// The model's input or output does not fit the leaf.
-    #[error("{path}: {message}")]
+    /// The model's input or output does not fit the leaf (the message starts with the file).
+    #[error("{message}")]
     Contract {
         /// The model.
         path: PathBuf,
@@ -259,7 +259,8 @@ impl OnnxPolicy {
             return Err(PolicyError::Contract {
                 path: p(),
                 message: format!(
-                    "a policy has one input and one output; this model has {} inputs and {} outputs",
+                    "{}: a policy has one input and one output; this model has {} inputs and {} outputs",
+                    path.display(),
                     real_inputs.len(),
                     graph.output.len()
                 ),
