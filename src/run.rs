@@ -332,7 +332,7 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
             active_leaf: self.active,
             tick_hashes: self.hashes,
             recordings,
-            frames: self.dataset.map(|d| d.frames),
+            dataset: self.dataset.map(|d| d.frames),
         })
     }
 }
@@ -344,7 +344,22 @@ struct Finished {
     active_leaf: Vec<Option<usize>>,
     tick_hashes: Vec<TickHashes>,
     recordings: Vec<std::path::PathBuf>,
+    dataset: Option<EpisodeFrames>,
+}
+
+/// Dataset frames stamped with the episode they belong to.
+fn stamped(
     frames: Option<EpisodeFrames>,
+    index: usize,
+    seed: u64,
+    success: bool,
+) -> Option<EpisodeFrames> {
+    frames.map(|fr| EpisodeFrames {
+        index,
+        seed,
+        success,
+        ..fr
+    })
 }
 
 /// Runs one stacking episode: the scene of `seed`, a fresh tree, ticked at the control rate
@@ -414,12 +429,7 @@ pub fn stack_episode(
         tick_hashes: f.tick_hashes,
         recordings: f.recordings,
         active_leaf: f.active_leaf,
-        frames: f.frames.map(|fr| EpisodeFrames {
-            index,
-            seed,
-            success,
-            ..fr
-        }),
+        frames: stamped(f.dataset, index, seed, success),
         actions_refused: env.actions_refused(),
     })
 }
@@ -487,12 +497,7 @@ pub fn hockey_episode(
         tick_hashes: f.tick_hashes,
         recordings: f.recordings,
         active_leaf: f.active_leaf,
-        frames: f.frames.map(|fr| EpisodeFrames {
-            index,
-            seed,
-            success,
-            ..fr
-        }),
+        frames: stamped(f.dataset, index, seed, success),
         actions_refused: env.actions_refused(),
     })
 }

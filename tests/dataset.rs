@@ -79,6 +79,15 @@ fn check(path: &Path) -> serde_json::Value {
     serde_json::from_slice(&out.stdout).expect("a JSON summary")
 }
 
+/// A JSON array of strings.
+fn strings(v: &serde_json::Value) -> Vec<&str> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t.as_str().unwrap())
+        .collect()
+}
+
 fn scratch(name: &str) -> PathBuf {
     let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
     let _ = std::fs::remove_dir_all(&d);
@@ -101,12 +110,7 @@ fn a_recording_is_a_lerobot_v3_dataset() {
     ]);
     let s = check(&dir);
     assert_eq!(s["episodes"], 3);
-    let tasks: Vec<&str> = s["tasks"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|t| t.as_str().unwrap())
-        .collect();
+    let tasks = strings(&s["tasks"]);
     // Every leaf of the scripted tree acted, each a subtask label.
     for leaf in [
         "pick/sequence[0]/prime",
@@ -228,12 +232,7 @@ fn an_expert_labels_the_learner_s_states() {
     ]);
     let s = check(&dir);
     assert_eq!(s["episodes"], 2);
-    let tasks: Vec<&str> = s["tasks"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|t| t.as_str().unwrap())
-        .collect();
+    let tasks = strings(&s["tasks"]);
     assert!(
         tasks
             .iter()
