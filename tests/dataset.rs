@@ -244,3 +244,19 @@ fn an_expert_labels_the_learner_s_states() {
         "labels are the expert's leaves"
     );
 }
+
+#[test]
+fn recording_a_tree_without_a_scene_is_an_input_error() {
+    let dir = scratch("ds_clock");
+    let out = Command::new(env!("CARGO_BIN_EXE_run-tree"))
+        .args(["trees/demo.yaml", "--record", dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("trees/demo.yaml") && err.contains("no `task:`"),
+        "{err}"
+    );
+    assert!(!dir.exists(), "nothing written");
+}

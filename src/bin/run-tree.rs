@@ -526,6 +526,12 @@ fn run_clock(
     reg: &Reg,
     registry: &Registry<ManualClock>,
 ) -> Result<bool> {
+    if args.record.is_some() || args.expert.is_some() {
+        bail!(
+            "{}: --record and --expert need a scene to observe; the tree has no `task:`",
+            file.display()
+        );
+    }
     let mut tree = plan.build(registry).map_err(|e| {
         print_errors(&e);
         anyhow::Error::from(Reported)
