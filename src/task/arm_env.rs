@@ -42,9 +42,18 @@ pub struct ArmEnv {
     pub(crate) table_top_z: f64,
     /// Grip-point path and goals, if recording.
     pub(crate) trace: Option<Trace>,
-    /// The grip point and finger joints of the current physics state, computed on first use
-    /// after a step: every leaf and observation of a tick reads the same forward kinematics.
-    pub(crate) kinematics: std::sync::OnceLock<(Vector3<f64>, Vec<f64>)>,
+    /// The forward kinematics of the current physics state, computed on first use after a
+    /// step: every leaf and observation of a tick reads the same.
+    pub(crate) kinematics: std::sync::OnceLock<Kinematics>,
+}
+
+/// The arm's joints, body poses, tool pose and finger joints for one physics state.
+#[derive(Debug)]
+pub(crate) struct Kinematics {
+    q: Vec<f64>,
+    poses: crate::robot::Poses,
+    tool: Isometry3<f64>,
+    fingers: Vec<f64>,
 }
 
 /// What an episode's plots are drawn from, one entry a control period.
@@ -114,7 +123,7 @@ impl ArmEnv {
 
     /// The grip point, world frame.
     pub fn grip_position(&self) -> Vector3<f64> {
-        self.kinematics().0
+        self.kinematics().tool.translation.vector
     }
 
     /// Forgets the cached grip point and fingers, as a physics step does (benches tick leaves
@@ -124,19 +133,18 @@ impl ArmEnv {
         self.kinematics = std::sync::OnceLock::new();
     }
 
-    fn kinematics(&self) -> &(Vector3<f64>, Vec<f64>) {
+    fn kinematics(&self) -> &Kinematics {
         self.kinematics.get_or_init(|| {
-            let s = self.world.robot_state(self.robot);
-            let poses = self.model.forward(&self.base, &s.q);
-            let grip = self
-                .model
-                .frame_pose(&poses, self.osc.tool())
-                .translation
-                .vector;
-            (
-                grip,
-                self.gripper.fingers().iter().map(|&i| s.q[i]).collect(),
-            )
+            let q = self.world.robot_state(self.robot).q;
+            let poses = self.model.forward(&self.base, &q);
+            let tool = self.model.frame_pose(&poses, self.osc.tool());
+            let fingers = self.gripper.fingers().iter().map(|&i| q[i]).collect();
+            Kinematics {
+                q,
+                poses,
+                tool,
+                fingers,
+            }
         })
     }
 
@@ -168,9 +176,8 @@ impl ArmEnv {
         let Some(d) = self.face_yaw_error(name, &self.osc.goal_rotation()) else {
             return;
         };
-        let s = self.world.robot_state(self.robot);
-        let poses = self.model.forward(&self.base, &s.q);
-        let tool = self.model.frame_pose(&poses, self.osc.tool());
+        let k = self.kinematics();
+        let (q, poses, tool) = (&k.q, &k.poses, &k.tool);
         let goal_axis = self.osc.goal_rotation() * self.closing_axis_in_tool();
         let axis = tool.rotation * self.closing_axis_in_tool();
         let goal_yaw = goal_axis.y.atan2(goal_axis.x);
@@ -180,7 +187,7 @@ impl ArmEnv {
             if l > PI { l - 2.0 * PI } else { l }
         };
         // The wrist joint that turns the tool about the vertical, and which way.
-        let wrist = self.osc.tool().body.filter(|&b| b < s.q.len());
+        let wrist = self.osc.tool().body.filter(|&b| b < q.len());
         let wrist_limits = wrist.map(|b| {
             let j = &self.model.bodies[b];
             let up = (poses.bodies[b].rotation * j.axis).z;
@@ -199,7 +206,7 @@ impl ArmEnv {
         for (base, room, rival) in [(d, room_d, room_o), (other, room_o, room_d)] {
             for turn in [base, base + PI, base - PI] {
                 let feasible = wrist_limits.is_none_or(|(b, lo, hi, up)| {
-                    let q = s.q[b] + (turn + lag) / up;
+                    let q = q[b] + (turn + lag) / up;
                     up.abs() > 0.5 && (lo..=hi).contains(&q)
                 });
                 let roomy = room >= 0.015 || room >= rival;
@@ -247,9 +254,7 @@ impl ArmEnv {
 
     /// How far (rad) the fingers now are from closing across a face of the named object.
     pub fn finger_misalignment(&self, name: &str) -> f64 {
-        let s = self.world.robot_state(self.robot);
-        let poses = self.model.forward(&self.base, &s.q);
-        let tool = self.model.frame_pose(&poses, self.osc.tool()).rotation;
+        let tool = self.kinematics().tool.rotation;
         self.face_yaw_error(name, &tool)
             .map_or(f64::INFINITY, f64::abs)
     }
@@ -299,7 +304,7 @@ impl ArmEnv {
 
     /// Finger joint positions (0 open, 0.023 m closed).
     pub fn fingers(&self) -> Vec<f64> {
-        self.kinematics().1.clone()
+        self.kinematics().fingers.clone()
     }
 
     /// Gap between the pads, m: 0.0596 open, 0.0136 fully closed.
