@@ -298,3 +298,13 @@ fn the_committed_hit_policy_scores() {
     }
     assert!(scored >= 3, "{scored}/6 scored");
 }
+
+#[test]
+fn an_observation_of_the_wrong_width_is_an_error_not_a_panic() {
+    let policy = load(&format!("{FIX}/tiny_torchscript.onnx"), 5).unwrap();
+    let mut s = Arc::new(policy).session().unwrap();
+    let e = s.run(&[0.0; 3]).unwrap_err().to_string();
+    assert!(e.contains("3 values") && e.contains("takes 5"), "{e}");
+    // The session still runs a right-sized observation after the refusal.
+    assert!(s.run(&[0.0; 5]).is_ok());
+}

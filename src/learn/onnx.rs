@@ -354,7 +354,12 @@ impl OnnxPolicy {
         Ok(PolicySession {
             policy: self.clone(),
             state,
-            input: Vec::with_capacity(self.inputs),
+            input: Arc::new(Tensor::zero::<f32>(&[1, self.inputs]).map_err(|e| {
+                PolicyError::Tract {
+                    path: self.path.clone(),
+                    detail: format!("{e:#}"),
+                }
+            })?),
             action: vec![0.0; self.outputs],
         })
     }
@@ -396,11 +401,12 @@ fn read_norm(model: &Path, inputs: usize, outputs: usize) -> Result<Norm, Policy
     Ok(norm)
 }
 
-/// One leaf's use of a policy: its tract state and an action buffer.
+/// One leaf's use of a policy: its tract state, its input tensor and an action buffer.
 pub struct PolicySession {
     policy: Arc<OnnxPolicy>,
     state: TypedSimpleState,
-    input: Vec<f32>,
+    /// `[1, inputs]`, refilled in place each run: tract drops its reference when a run ends.
+    input: Arc<Tensor>,
     action: Vec<f32>,
 }
 
@@ -408,9 +414,27 @@ impl PolicySession {
     /// The action for one observation (normalised in and out as the stats say).
     pub fn run(&mut self, obs: &[f32]) -> Result<&[f32], PolicyError> {
         let p = &self.policy;
-        let x = &mut self.input;
-        x.clear();
-        x.extend_from_slice(obs);
+        let err = |e: TractError| PolicyError::Tract {
+            path: p.path.clone(),
+            detail: format!("{e:#}"),
+        };
+        if obs.len() != p.inputs {
+            return Err(PolicyError::Tract {
+                path: p.path.clone(),
+                detail: format!(
+                    "an observation of {} values for a model that takes {}",
+                    obs.len(),
+                    p.inputs
+                ),
+            });
+        }
+        if Arc::get_mut(&mut self.input).is_none() {
+            self.input = Arc::new(Tensor::zero::<f32>(&[1, p.inputs]).map_err(err)?);
+        }
+        let tensor = Arc::get_mut(&mut self.input).expect("the input tensor was just made unique");
+        let mut plain = tensor.try_as_plain_ram_mut().map_err(err)?;
+        let x = plain.as_slice_mut::<f32>().map_err(err)?;
+        x.copy_from_slice(obs);
         if let Some(s) = &p.norm.observation {
             for (i, v) in x.iter_mut().enumerate() {
                 if s.std[i] > 0.0 {
@@ -418,13 +442,13 @@ impl PolicySession {
                 }
             }
         }
-        let err = |e: TractError| PolicyError::Tract {
-            path: p.path.clone(),
-            detail: format!("{e:#}"),
-        };
-        let input = Tensor::from_shape(&[1, p.inputs], x).map_err(err)?;
-        let out = self.state.run(tvec![input.into()]).map_err(err)?;
-        let y = out[0].to_plain_array_view::<f32>().map_err(err)?;
+        let out = self
+            .state
+            .run(tvec![TValue::from_const(self.input.clone())])
+            .map_err(err)?;
+        clear_upper_vector_state();
+        let plain = out[0].try_as_plain_ram().map_err(err)?;
+        let y = plain.as_slice::<f32>().map_err(err)?;
         for (a, v) in self.action.iter_mut().zip(y.iter()) {
             *a = *v;
         }
@@ -436,5 +460,23 @@ impl PolicySession {
             }
         }
         Ok(&self.action)
+    }
+}
+
+/// tract's AVX-512 kernels return with the upper vector registers dirty; until they are cleared,
+/// every legacy-SSE instruction after them (libm's `sincos` in the forward kinematics is one)
+/// pays a false dependency on those registers.
+#[inline]
+fn clear_upper_vector_state() {
+    #[cfg(target_arch = "x86_64")]
+    {
+        #[target_feature(enable = "avx")]
+        fn zeroupper() {
+            std::arch::x86_64::_mm256_zeroupper();
+        }
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU was just checked to support AVX.
+            unsafe { zeroupper() }
+        }
     }
 }
