@@ -4,7 +4,7 @@ visit with the scripted expert's action (trees/stack_demo.yaml ticked in shadow 
 scene, so the label is the closed-loop primitive's command from that very state), aggregate with
 the demonstrations, retrain both policies; N rounds.
 
-    python python/dagger.py --demos /tmp/demos --rounds 3 --rollouts 200 --out models
+    python python/dagger.py --demos /tmp/demos --rounds 3 --rollouts 200 --mix 0.5 --out models
 
 Round 0 is plain behaviour cloning of the demonstrations. Each round records with
 `run-tree <tree> --record <round dir> --record-all --expert trees/stack_demo.yaml`.
@@ -17,7 +17,7 @@ import subprocess
 import sys
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
-RUN_TREE = os.path.join(ROOT, "target", "release", "run-tree")
+RUN_TREE = os.environ.get("ARBOR_RUN_TREE", os.path.join(ROOT, "target", "release", "run-tree"))
 PICK_OBS = "ee_to_cubeA,gripper_fingers,grip_height"
 PLACE_OBS = "ee_to_cubeB,gripper_fingers"
 
@@ -54,13 +54,15 @@ def evaluate(tree, episodes, seed=1):
     return json.load(open(out))["success_rate"]
 
 
-def dagger(demos, out_dir, rounds, rollouts, demo_episodes=None, seed=1000, hidden="32"):
+def dagger(demos, out_dir, rounds, rollouts, demo_episodes=None, seed=1000, hidden="32", mix=0.0):
+    """Round r rolls out the mixture β·expert + (1 − β)·learner with β = mix**r (Ross et al.
+    2011's decaying β; round 0, the demonstrations, is β = 1)."""
     data = [demos]
     tree = train(data, os.path.join(out_dir, "round0"), demo_episodes, hidden)
     for r in range(1, rounds + 1):
         rec = os.path.join(out_dir, f"rollouts{r}")
         sh([RUN_TREE, tree, "--episodes", str(rollouts), "--seed", str(seed + r), "--record", rec,
-            "--record-all", "--expert", "trees/stack_demo.yaml"])
+            "--record-all", "--expert", "trees/stack_demo.yaml", "--expert-mix", str(mix ** r)])
         data.append(rec)
         # The demonstrations stay limited to the first demo_episodes; rollouts are all kept.
         tree = train(data, os.path.join(out_dir, f"round{r}"), demo_episodes, hidden)
@@ -77,11 +79,13 @@ def main():
     ap.add_argument("--out", default=None, help="copy the final models here (e.g. models)")
     ap.add_argument("--eval", type=int, default=200, help="episodes to evaluate the final tree on")
     ap.add_argument("--pick-observation", default=None, help="the pick policy's features")
+    ap.add_argument("--mix", type=float, default=0.0,
+                    help="β decay p: round r's rollouts are driven by the expert with probability p**r each period")
     args = ap.parse_args()
     if args.pick_observation:
         global PICK_OBS
         PICK_OBS = args.pick_observation
-    tree = dagger(args.demos, args.work, args.rounds, args.rollouts, args.demo_episodes)
+    tree = dagger(args.demos, args.work, args.rounds, args.rollouts, args.demo_episodes, mix=args.mix)
     rate = evaluate(tree, args.eval)
     print(json.dumps({"tree": tree, "success_rate": rate}))
     if args.out:

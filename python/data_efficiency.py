@@ -24,20 +24,28 @@ def main():
     ap.add_argument("--sizes", default="50,100,300,1000,2400")
     ap.add_argument("--eval", type=int, default=200)
     ap.add_argument("--work", default="/tmp/arbor-efficiency")
+    ap.add_argument("--pick-observation", default=None,
+                    help="the pick policy's features (default: the committed tree's)")
+    ap.add_argument("--tag", default="", help="suffix of this sweep's keys in the JSON, e.g. _mis")
+    ap.add_argument("--mix", type=float, default=0.0, help="DAgger's β decay (see dagger.py)")
+    ap.add_argument("--methods", default="bc,dagger")
     args = ap.parse_args()
+    if args.pick_observation:
+        dagger.PICK_OBS = args.pick_observation
     sizes = [int(s) for s in args.sizes.split(",")]
     out_json = os.path.join(ROOT, "docs", "data_efficiency.json")
     results = json.load(open(out_json)) if os.path.exists(out_json) else {}
     for n in sizes:
-        for method in ["bc", "dagger"]:
-            key = f"{method}/{n}"
+        for method in args.methods.split(","):
+            key = f"{method}{args.tag}/{n}"
             if key in results:
                 continue
-            work = os.path.join(args.work, f"{method}_{n}")
+            work = os.path.join(args.work, f"{method}{args.tag}_{n}")
             if method == "bc":
                 tree = dagger.train([args.demos], work, n)
             else:
-                tree = dagger.dagger(args.demos, work, 2, max(1, n // 4), demo_episodes=max(1, n // 2))
+                tree = dagger.dagger(args.demos, work, 2, max(1, n // 4), demo_episodes=max(1, n // 2),
+                                     mix=args.mix)
             rate = dagger.evaluate(tree, args.eval)
             results[key] = {"success_rate": rate, "episodes": args.eval, "tree": tree}
             print(key, rate, flush=True)

@@ -44,6 +44,10 @@ pub struct Keep {
     /// Label frames with this tree instead (DAgger): it is ticked first on the same scene, its
     /// command is recorded, and the episode's own tree then commands the robot.
     pub expert: Option<Arc<Plan>>,
+    /// DAgger's β: the probability, each control period, that the expert's command drives the
+    /// robot instead of the episode's tree (the mixture policy β·expert + (1 − β)·learner).
+    /// Drawn from the episode's seed; 0 leaves the learner in charge throughout.
+    pub expert_mix: f64,
 }
 
 /// How one episode ended; `T` is the task's plot trace.
@@ -144,6 +148,9 @@ struct Expert<E: PolicyScene> {
     command: Option<E::Command>,
     /// The leaf that acted last.
     last: Option<usize>,
+    /// β, and the draws that decide who commands each period.
+    mix: f64,
+    rng: rand_chacha::ChaCha8Rng,
 }
 
 fn action_leaves(plan: &Plan) -> Vec<usize> {
@@ -153,7 +160,13 @@ fn action_leaves(plan: &Plan) -> Vec<usize> {
 }
 
 impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
-    fn new(plan: &Plan, registry: &Registry<E>, keep: Keep, env: &E) -> Result<Self, String> {
+    fn new(
+        plan: &Plan,
+        registry: &Registry<E>,
+        keep: Keep,
+        env: &E,
+        seed: u64,
+    ) -> Result<Self, String> {
         let mut tree = plan.build(registry).map_err(|e| e.to_string())?;
         let dataset = if keep.frames {
             let mut features = Vec::new();
@@ -171,6 +184,9 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
                     labels: labels(x),
                     command: None,
                     last: None,
+                    mix: keep.expert_mix,
+                    // Its own stream: mixing draws must not shift the scene's randomness.
+                    rng: rand::SeedableRng::seed_from_u64(seed ^ 0xDA66_E12B_E7A0_0001),
                 }),
                 None => None,
             };
@@ -257,6 +273,13 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
                     None => None,
                 };
                 let s = self.tree.tick(env);
+                if let Some(x) = d.expert.as_mut()
+                    && x.mix > 0.0
+                    && rand::Rng::random::<f64>(&mut x.rng) < x.mix
+                    && let Some(c) = x.command.as_ref()
+                {
+                    env.restore_command(c);
+                }
                 let frame = match expert_frame {
                     Some((a, label)) => label.map(|l| (a, l)),
                     None => {
@@ -377,7 +400,7 @@ pub fn stack_episode(
     if keep.trace {
         env.record_trace();
     }
-    let mut ticking = Ticking::new(plan, registry, keep, &env)?;
+    let mut ticking = Ticking::new(plan, registry, keep, &env, seed)?;
     ticking.stepped(&env);
     let mut status = Status::Running;
     while status == Status::Running && env.ticks() < config.horizon {
@@ -450,7 +473,7 @@ pub fn hockey_episode(
     if keep.trace {
         env.record_trace();
     }
-    let mut ticking = Ticking::new(plan, registry, keep, &env)?;
+    let mut ticking = Ticking::new(plan, registry, keep, &env, seed)?;
     ticking.stepped(&env);
     let mut status = Status::Running;
     while !env.ended() {

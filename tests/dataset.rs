@@ -260,3 +260,53 @@ fn recording_a_tree_without_a_scene_is_an_input_error() {
     );
     assert!(!dir.exists(), "nothing written");
 }
+
+/// DAgger's mixture policy: with β = 1 the expert's command drives the robot every period, so a
+/// learner that only waits still stacks the cube; with β = 0 it does not.
+#[test]
+fn the_expert_mix_hands_the_robot_to_the_expert() {
+    let dir = scratch("ds_mix");
+    std::fs::create_dir_all(&dir).unwrap();
+    let learner = dir.join("idle.yaml");
+    std::fs::write(
+        &learner,
+        "version: 1\ntask: stack\nrate_hz: 20\n\
+         world:\n  placement_range_m: 0.08\n  osc: { kp: 1500, kp_orientation: 1500 }\n  horizon: 200\n\
+         tree:\n  reactive_fallback:\n    - sequence:\n        - on_top: { object: cubeA, on: cubeB }\n\
+         \x20       - inverter: { child: { holding: { object: cubeA } } }\n\
+         \x20   - wait: { seconds: 30 }\n",
+    )
+    .unwrap();
+    let rate = |beta: &str| {
+        let rec = dir.join(format!("rec_{beta}"));
+        let json = dir.join(format!("run_{beta}.json"));
+        run_tree(&[
+            learner.to_str().unwrap(),
+            "--episodes",
+            "2",
+            "--seed",
+            "3",
+            "--record",
+            rec.to_str().unwrap(),
+            "--record-all",
+            "--expert",
+            "trees/stack_demo.yaml",
+            "--expert-mix",
+            beta,
+            "--json",
+            json.to_str().unwrap(),
+        ]);
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        v["success_rate"].as_f64().unwrap()
+    };
+    assert_eq!(rate("1"), 1.0, "the expert drove: both stacked");
+    assert_eq!(rate("0"), 0.0, "the idle learner drove: nothing stacked");
+    let out = Command::new(env!("CARGO_BIN_EXE_run-tree"))
+        .args([learner.to_str().unwrap(), "--expert-mix", "1.5"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("1.5 is not a probability"), "{err}");
+}

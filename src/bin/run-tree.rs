@@ -99,9 +99,26 @@ struct RunArgs {
     /// the same scene, while the run's tree commands the robot.
     #[arg(long, value_name = "TREE")]
     expert: Option<PathBuf>,
+    /// DAgger's β with --expert: the probability, each control period, that the expert's command
+    /// drives the robot instead of the run's tree (drawn from the episode's seed). Frames are
+    /// labelled with the expert's action either way.
+    #[arg(long, value_name = "BETA", default_value_t = 0.0, value_parser = parse_beta)]
+    expert_mix: f64,
     /// Print nothing (replay runs the episode again this way).
     #[arg(skip)]
     quiet: bool,
+}
+
+fn parse_beta(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(b) if (0.0..=1.0).contains(&b) => Ok(b),
+        Ok(b) => Err(format!(
+            "{b} is not a probability: give a number from 0 to 1"
+        )),
+        Err(_) => Err(format!(
+            "`{s}` is not a number: give a probability from 0 to 1"
+        )),
+    }
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -499,6 +516,7 @@ fn replay(log: &Path) -> Result<bool> {
         format: DatasetFormat::Lerobot,
         record_all: false,
         expert: None,
+        expert_mix: 0.0,
     };
     run(&args).with_context(|| format!("replaying {}", log.display()))?;
     let replayed = read_tick_log(&again)?;
@@ -635,9 +653,13 @@ fn run_episodes<T: Send>(
     if expert.is_some() && args.record.is_none() {
         bail!("--expert labels a dataset: give --record DIR too");
     }
+    if args.expert_mix > 0.0 && expert.is_none() {
+        bail!("--expert-mix mixes in the expert's command: give --expert TREE too");
+    }
     let main_keep = Keep {
         frames: args.record.is_some(),
         expert,
+        expert_mix: args.expert_mix,
         ..Keep::default()
     };
     let mut episodes = match args.episode {
