@@ -465,3 +465,21 @@ fn replay_reruns_a_tick_log_and_diff_names_where_a_changed_gain_parts_ways() {
     let err = text(&o.stderr);
     assert!(err.contains("replay_bad.jsonl:2:"), "{err}");
 }
+
+/// `run-tree nodes | head -1`: a reader that closes early ends the program quietly, exit 0, no
+/// panic on the broken pipe.
+#[test]
+fn a_closed_stdout_is_not_a_panic() {
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_run-tree"))
+        .arg("nodes")
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Close the read end before the child has written anything.
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}

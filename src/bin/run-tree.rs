@@ -245,12 +245,37 @@ fn print_errors(e: &LoadErrors) {
     }
 }
 
+/// `println!` that ends the program quietly when stdout is closed (`run-tree … | head`) rather
+/// than panicking on the broken pipe.
+macro_rules! out {
+    ($($arg:tt)*) => { emit(format_args!($($arg)*), true) };
+}
+
+fn emit(text: std::fmt::Arguments<'_>, newline: bool) {
+    use std::io::Write;
+    let mut stdout = std::io::stdout().lock();
+    let written = stdout.write_fmt(text).and_then(|()| {
+        if newline {
+            stdout.write_all(b"\n")
+        } else {
+            Ok(())
+        }
+    });
+    if let Err(e) = written {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("error: cannot write to stdout: {e}");
+        std::process::exit(2);
+    }
+}
+
 fn output(path: Option<&Path>, text: &str) -> Result<()> {
     match path {
         Some(p) if p != Path::new("-") => write_atomic(p, text.as_bytes())
             .with_context(|| format!("cannot write {}", p.display())),
         _ => {
-            print!("{text}");
+            emit(format_args!("{text}"), false);
             Ok(())
         }
     }
@@ -335,7 +360,7 @@ fn validate(files: &[PathBuf], json: bool) -> Result<bool> {
                 .collect(),
         };
         match &result {
-            Ok(n) if !json => println!("ok: {} ({n} nodes)", f.display()),
+            Ok(n) if !json => out!("ok: {} ({n} nodes)", f.display()),
             Err(e) if !json => print_errors(e),
             _ => {}
         }
@@ -343,7 +368,7 @@ fn validate(files: &[PathBuf], json: bool) -> Result<bool> {
         report.push(serde_json::json!({"file": f.display().to_string(), "ok": result.is_ok(), "errors": errors}));
     }
     if json {
-        println!(
+        out!(
             "{}",
             serde_json::to_string_pretty(&serde_json::json!({"files": report}))?
         );
@@ -370,14 +395,14 @@ fn nodes(json: bool, task: &str) -> Result<()> {
                 serde_json::json!({"name": k.name, "class": k.class, "children": k.arity.describe(), "description": k.description, "ports": ports})
             })
             .collect();
-        println!(
+        out!(
             "{}",
             serde_json::to_string_pretty(&serde_json::json!({"nodes": kinds}))?
         );
         return Ok(());
     }
     for k in &kinds {
-        println!(
+        out!(
             "{}  [{}, {}]  {}",
             k.name,
             k.class.as_str(),
@@ -394,7 +419,7 @@ fn nodes(json: bool, task: &str) -> Result<()> {
                 Some(d) => format!("default {d}"),
                 None => "required".into(),
             };
-            println!(
+            out!(
                 "    {dir} {:<10} {:<7} {:<14} {}",
                 p.name,
                 p.ty.name(),
@@ -403,7 +428,7 @@ fn nodes(json: bool, task: &str) -> Result<()> {
             );
         }
     }
-    println!(
+    out!(
         "subtree  [subtree call]  `subtree: NAME` with `key: value` remaps and optional `_autoremap: true`"
     );
     Ok(())
@@ -456,11 +481,11 @@ fn read_tick_log(p: &Path) -> Result<arbor::record::TickLog> {
 fn print_divergence(d: &Option<arbor::record::Divergence>, a: &Path, b: &Path) -> bool {
     match d {
         None => {
-            println!("identical: {} and {}", a.display(), b.display());
+            out!("identical: {} and {}", a.display(), b.display());
             true
         }
         Some(d) => {
-            println!(
+            out!(
                 "part ways at tick {} (t = {:.3} s): {}   [a = {}, b = {}]",
                 d.tick,
                 d.t_s,
@@ -477,7 +502,7 @@ fn print_divergence(d: &Option<arbor::record::Divergence>, a: &Path, b: &Path) -
 fn diff(a: &Path, b: &Path) -> Result<bool> {
     let (la, lb) = (read_tick_log(a)?, read_tick_log(b)?);
     if la.header != lb.header {
-        println!("note: different runs: a {:?}, b {:?}", la.header, lb.header);
+        out!("note: different runs: a {:?}, b {:?}", la.header, lb.header);
     }
     Ok(print_divergence(
         &arbor::record::first_divergence(&la, &lb),
@@ -521,7 +546,7 @@ fn replay(log: &Path) -> Result<bool> {
     run(&args).with_context(|| format!("replaying {}", log.display()))?;
     let replayed = read_tick_log(&again)?;
     let _ = std::fs::remove_file(&again);
-    println!(
+    out!(
         "replayed {} (tree {}, seed {}, episode {}, {} ticks)",
         log.display(),
         h.tree,
@@ -579,7 +604,7 @@ fn run_clock(
     match &args.json {
         Some(p) => output(Some(p), &format!("{report}\n"))?,
         None if args.quiet => {}
-        None => println!(
+        None => out!(
             "{}: {outcome} after {} ticks ({:.3} s of context time)",
             file.display(),
             tree.ticks(),
@@ -696,7 +721,7 @@ fn run_episodes<T: Send>(
         }
         .with_context(|| format!("cannot write the dataset {}", dir.display()))?;
         if !args.quiet {
-            println!(
+            out!(
                 "dataset: {} ({} episodes, {frames} frames)",
                 dir.display(),
                 kept.len()
@@ -717,7 +742,7 @@ fn run_episodes<T: Send>(
         if let Some(dir) = &args.plot {
             let path = plot(&e, dir)
                 .map_err(|err| anyhow::anyhow!("cannot plot into {}: {err}", dir.display()))?;
-            println!("plot: {}", path.display());
+            out!("plot: {}", path.display());
         }
     }
     if args.mcap.is_some() || args.rrd.is_some() {
@@ -749,7 +774,7 @@ fn run_episodes<T: Send>(
             };
             let e = episode(i, episode_seed(args.seed, i), keep).map_err(anyhow::Error::msg)?;
             for p in e.recordings.iter().filter(|_| !args.quiet) {
-                println!("recording: {}", p.display());
+                out!("recording: {}", p.display());
             }
         }
     }
@@ -782,19 +807,21 @@ fn report<T>(
     if args.quiet {
         return Ok(successes == n);
     }
-    println!(
+    out!(
         "{}: {successes}/{n} episodes succeeded ({rate:.1} %), seed {}",
         file.display(),
         args.seed
     );
-    println!(
+    out!(
         "{:<60} {:>9} {:>10}",
-        "subtask (leaf)", "attempts", "successes"
+        "subtask (leaf)",
+        "attempts",
+        "successes"
     );
     for (node, [a, s]) in &subtasks {
-        println!("{:<60} {a:>9} {s:>10}", plan.nodes[*node].path);
+        out!("{:<60} {a:>9} {s:>10}", plan.nodes[*node].path);
     }
-    println!(
+    out!(
         "mean simulated episode {mean_sim:.2} s; wall {wall_s:.2} s on {threads} threads ({:.2} episodes/s, {:.0} control steps/s)",
         n as f64 / wall_s,
         ticks as f64 / wall_s
@@ -802,7 +829,7 @@ fn report<T>(
     let refused: u64 = episodes.iter().map(|e| e.actions_refused).sum();
     let learned = plan.nodes.iter().any(|n| n.kind == "policy");
     if learned {
-        println!(
+        out!(
             "learned actions refused by the guard: {refused} (in {} episodes)",
             episodes.iter().filter(|e| e.actions_refused > 0).count()
         );
@@ -825,7 +852,7 @@ fn report<T>(
         *serves.entry(serve_name(*o)).or_default() += 1;
     }
     if hockey {
-        println!(
+        out!(
             "constraint violations (episodes): {}",
             violations
                 .iter()
@@ -833,7 +860,7 @@ fn report<T>(
                 .collect::<Vec<_>>()
                 .join(", ")
         );
-        println!(
+        out!(
             "serves: {}",
             serves
                 .iter()
