@@ -483,3 +483,44 @@ fn a_closed_stdout_is_not_a_panic() {
     assert_eq!(out.status.code(), Some(0), "{err}");
     assert!(!err.contains("panicked"), "{err}");
 }
+
+/// A bad `world:` field is an input error at its line and column, for a run and for validate.
+#[test]
+fn a_bad_world_field_names_its_line_and_column() {
+    let f = tmp("bad_world.yaml");
+    std::fs::write(
+        &f,
+        "version: 1\ntask: stack\nworld:\n  placement_range_m: 0.08\n  osc: { kp: fast }\n  horizon: 10\ntree:\n  wait: { seconds: 1 }\n",
+    )
+    .unwrap();
+    let name = f.to_str().unwrap();
+    let o = run_tree(&[name]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = text(&o.stderr);
+    assert!(
+        err.contains(&format!(
+            "{name}:5:10: `world.osc.kp`: invalid type: string \"fast\""
+        )),
+        "{err}"
+    );
+    let o = run_tree(&["validate", name]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o.stderr).contains(&format!("{name}:5:10: `world.osc.kp`")),
+        "{}",
+        text(&o.stderr)
+    );
+    // A value out of range is checked after parsing, and still points at its line.
+    std::fs::write(
+        &f,
+        "version: 1\ntask: stack\nworld:\n  horizon: 10\n  placement_range_m: -3\ntree:\n  wait: { seconds: 1 }\n",
+    )
+    .unwrap();
+    let err = text(&run_tree(&[name]).stderr);
+    assert!(
+        err.contains(&format!(
+            "{name}:5:3: `world:` scene parameter `placement_range_m`"
+        )),
+        "{err}"
+    );
+}

@@ -296,29 +296,54 @@ fn plan(file: &Path) -> Result<(Plan, Reg)> {
     }
 }
 
-/// Reads a scene's `world:`; an error names the field's path (e.g. `world.osc.kp`).
-fn scene_config<T: serde::de::DeserializeOwned + Default>(plan: &Plan) -> Result<T> {
+/// An error in the main file's `world:`, at the field's line and column when the file writes it.
+fn world_error(plan: &Plan, field: Option<&str>, message: String) -> arbor::bt::LoadError {
+    let (line, col) = field
+        .and_then(|f| plan.world_location(f))
+        .or_else(|| plan.world_location(""))
+        .unwrap_or((0, 0));
+    arbor::bt::LoadError {
+        location: arbor::bt::Location {
+            file: plan.file.clone(),
+            line,
+            col,
+        },
+        node_path: None,
+        message,
+    }
+}
+
+/// Reads a scene's `world:`; an error names the field's path (e.g. `world.osc.kp`) and where
+/// the file writes it.
+fn scene_config<T: serde::de::DeserializeOwned + Default>(
+    plan: &Plan,
+) -> Result<T, arbor::bt::LoadError> {
     match &plan.world {
         Some(w) => serde_path_to_error::deserialize(w.clone()).map_err(|e| {
             let path = e.path().to_string();
-            anyhow::anyhow!(
-                "{}: `world.{path}`: {}",
-                plan.file.display(),
-                e.into_inner()
+            world_error(
+                plan,
+                Some(&path),
+                format!("`world.{path}`: {}", e.into_inner()),
             )
         }),
         None => Ok(T::default()),
     }
 }
 
-fn hockey_config(plan: &Plan) -> Result<HockeyConfig> {
+fn hockey_config(plan: &Plan) -> Result<HockeyConfig, arbor::bt::LoadError> {
     scene_config(plan)
 }
 
-fn world_config(plan: &Plan) -> Result<StackConfig> {
+fn world_config(plan: &Plan) -> Result<StackConfig, arbor::bt::LoadError> {
     let cfg: StackConfig = scene_config(plan)?;
-    cfg.check()
-        .map_err(|e| anyhow::anyhow!("{}: `world:` {e}", plan.file.display()))?;
+    cfg.check().map_err(|e| {
+        let field = match &e {
+            arbor::task::TaskError::Param { name, .. } => Some(*name),
+            _ => None,
+        };
+        world_error(plan, field, format!("`world:` {e}"))
+    })?;
     Ok(cfg)
 }
 
@@ -341,15 +366,7 @@ fn validate(files: &[PathBuf], json: bool) -> Result<bool> {
                     Some("hockey") => hockey_config(&p).map(|_| ()),
                     _ => Ok(()),
                 };
-                {
-                    checked.map_err(|e| {
-                        LoadErrors(vec![arbor::bt::LoadError {
-                            location: arbor::bt::Location::file(f.clone().into()),
-                            node_path: None,
-                            message: e.to_string(),
-                        }])
-                    })?;
-                }
+                checked.map_err(|e| LoadErrors(vec![e]))?;
                 Ok(p.nodes.len())
             });
         let errors: Vec<serde_json::Value> = match &result {

@@ -19,6 +19,9 @@ pub struct TreeDoc {
     /// `world:` — the world's parameters (scene, physics, controllers), read by the world, not
     /// by the engine.
     pub world: Option<serde_yaml::Value>,
+    /// Line and column of `world:` (key `""`) and of every entry under it, by path (`osc/kp`),
+    /// so the world's errors can point at the file.
+    pub world_at: std::collections::HashMap<String, (usize, usize)>,
     /// `blackboard:` — initial values of root-scope keys.
     pub blackboard: Vec<BlackboardEntry>,
     /// `include:` — files whose subtrees this file may call, resolved against this file's folder.

@@ -81,6 +81,26 @@ pub struct Plan {
 }
 
 impl Plan {
+    /// Line and column in the main file of a `world:` field, given as a dotted path (`osc.kp`,
+    /// `zones[1].x`, as `serde_path_to_error` writes it); the nearest enclosing entry the file
+    /// writes, else `world:` itself.
+    pub fn world_location(&self, field: &str) -> Option<(usize, usize)> {
+        let at = &self.docs.first()?.world_at;
+        let mut path: Vec<String> = field
+            .replace('[', ".")
+            .replace(']', "")
+            .split('.')
+            .filter(|s| !s.is_empty() && *s != "?")
+            .map(str::to_owned)
+            .collect();
+        loop {
+            if let Some(p) = at.get(&path.join("/")) {
+                return Some(*p);
+            }
+            path.pop()?;
+        }
+    }
+
     /// Subtree definitions of all files, by name.
     pub fn subtree(&self, name: &str) -> Option<&SubtreeDoc> {
         self.docs

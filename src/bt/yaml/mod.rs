@@ -150,7 +150,14 @@ impl<'r, C: Context + 'static> Loader<'r, C> {
         let mut p = parse::Parser::new(file.clone(), &spans, self.registry);
         let doc = p.file(&value, &base);
         match doc {
-            Some(d) if p.errors.is_empty() => Ok(d),
+            Some(mut d) if p.errors.is_empty() => {
+                d.world_at = spans
+                    .under("world")
+                    .into_iter()
+                    .map(|(k, pos)| (k, (pos.line, pos.col)))
+                    .collect();
+                Ok(d)
+            }
             _ => Err(LoadErrors(p.errors)),
         }
     }

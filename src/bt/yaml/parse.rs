@@ -221,6 +221,7 @@ impl<'a> Parser<'a> {
             task: None,
             rate_hz: 20.0,
             world: None,
+            world_at: Default::default(),
             blackboard: Vec::new(),
             includes: Vec::new(),
             root: None,

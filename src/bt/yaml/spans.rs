@@ -72,6 +72,22 @@ impl SpanMap {
         e.key.unwrap_or(e.value)
     }
 
+    /// Where each entry under `prefix` starts (its key, else its value), by path relative to it.
+    pub(crate) fn under(&self, prefix: &str) -> Vec<(String, Pos)> {
+        let start = format!("{prefix}/");
+        self.map
+            .iter()
+            .filter_map(|(k, e)| {
+                let rel = if k == prefix {
+                    ""
+                } else {
+                    k.strip_prefix(&start)?
+                };
+                Some((rel.to_owned(), e.key.unwrap_or(e.value)))
+            })
+            .collect()
+    }
+
     fn lookup(&self, mut path: &str) -> Entry {
         loop {
             if let Some(e) = self.map.get(path) {
