@@ -524,3 +524,16 @@ fn a_bad_world_field_names_its_line_and_column() {
         "{err}"
     );
 }
+
+/// A bad value given by `--world` is said to come from the flag, not from a line of the file.
+#[test]
+fn a_bad_world_override_is_blamed_on_the_flag() {
+    let o = run_tree(&["trees/stack.yaml", "--world", "osc.kp=fast"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = text(&o.stderr);
+    assert!(
+        err.contains("trees/stack.yaml: `world.osc.kp`: invalid type: string \"fast\"")
+            && err.contains("(set by --world)"),
+        "{err}"
+    );
+}

@@ -302,6 +302,11 @@ fn world_error(plan: &Plan, field: Option<&str>, message: String) -> arbor::bt::
         .and_then(|f| plan.world_location(f))
         .or_else(|| plan.world_location(""))
         .unwrap_or((0, 0));
+    let message = if line == 0 && field.is_some() {
+        format!("{message} (set by --world)")
+    } else {
+        message
+    };
     arbor::bt::LoadError {
         location: arbor::bt::Location {
             file: plan.file.clone(),
@@ -1011,6 +1016,14 @@ fn override_world(plan: &mut Plan, sets: &[String]) -> Result<()> {
             .world
             .get_or_insert_with(|| serde_yaml::Value::Mapping(Default::default()));
         let parts: Vec<&str> = key.split('.').collect();
+        // The value is no longer the file's: its errors must not point at the file's line.
+        if let Some(doc) = plan.docs.first_mut() {
+            let path = parts.join("/");
+            let under = format!("{path}/");
+            doc.world_at
+                .retain(|k, _| *k != path && !k.starts_with(&under));
+            doc.world_at.insert(path, (0, 0));
+        }
         for (i, part) in parts.iter().enumerate() {
             let map = match node {
                 serde_yaml::Value::Mapping(m) => m,
