@@ -153,3 +153,27 @@ fn conditions_read_the_scene() {
         "at the start nothing is held, stacked or closed"
     );
 }
+
+/// The reactive expert (trees/stack_reactive.yaml) chooses from the scene, not from how far it
+/// has got: started with cubeA already in the hand, it places it, where the sequence of
+/// trees/stack_demo.yaml goes back to pick a cube it is holding and fails.
+#[test]
+fn the_reactive_expert_takes_over_from_any_state() {
+    let (plan, registry, mut config, model) = load("trees/stack_reactive.yaml");
+    let eps = stack_episodes(&plan, &registry, &config, model.clone(), 2, 3, 2, &|_| {}).unwrap();
+    assert!(
+        eps.iter().all(|e| e.success && stacked(e)),
+        "from the table"
+    );
+    config.start = arbor::task::StackStart::InHand;
+    let eps = stack_episodes(&plan, &registry, &config, model.clone(), 2, 3, 2, &|_| {}).unwrap();
+    assert!(
+        eps.iter().all(|e| e.success && stacked(e)),
+        "from the hand: {:?}",
+        eps.iter().map(|e| &e.goal_detail).collect::<Vec<_>>()
+    );
+    let (plan, registry, mut config, model) = load("trees/stack_demo.yaml");
+    config.start = arbor::task::StackStart::InHand;
+    let eps = stack_episodes(&plan, &registry, &config, model, 2, 3, 2, &|_| {}).unwrap();
+    assert!(eps.iter().all(|e| !e.success), "the sequence cannot");
+}

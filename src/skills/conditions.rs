@@ -5,9 +5,15 @@
 //! | holding | both pads touch the object | otherwise |
 //! | gripper_closed_for | the gripper has been commanded closed for `ticks` control periods | otherwise |
 //! | on_top | `object` rests on `on` (touching, centred, at the stacked height) | otherwise |
+//! | over | the grip point is within `tolerance` of the object's vertical axis, above its centre | otherwise |
+//! | descended | the grip point is within `tolerance` of where `descend` onto `onto` (carrying `carrying`) ends | otherwise |
+//!
+//! `over` and `descended` let a tree choose a primitive from the state alone (a reactive expert,
+//! the kind DAgger's labels need), where a sequence chooses from how far it has got.
 
 use std::sync::Arc;
 
+use super::motion::descend_target;
 use super::read_str;
 use crate::bt::{Input, KindSpec, Leaf, LeafContext, Registry, RegistryError, Status};
 use crate::task::ArmEnv;
@@ -48,6 +54,48 @@ impl Leaf<ArmEnv> for OnTop {
     }
 }
 
+/// Horizontal and vertical offset of the grip point from an object's centre.
+fn grip_offset(env: &ArmEnv, object: &str) -> Option<(f64, f64)> {
+    let d = env.grip_position() - env.object_position(object)?;
+    Some(((d.x * d.x + d.y * d.y).sqrt(), d.z))
+}
+
+struct Over(Input<String>, Input<f64>);
+
+impl Leaf<ArmEnv> for Over {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
+        let (Some(o), Ok(tol)) = (
+            read_str(&self.0, cx.bb, "over: `object`"),
+            self.1.get(cx.bb),
+        ) else {
+            return Status::Failure;
+        };
+        Status::from_bool(grip_offset(cx.ctx, &o).is_some_and(|(xy, z)| xy < tol && z > 0.0))
+    }
+}
+
+struct Descended {
+    onto: Input<String>,
+    carrying: Input<String>,
+    tolerance: Input<f64>,
+}
+
+impl Leaf<ArmEnv> for Descended {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
+        let (Some(onto), Some(carry), Ok(tol)) = (
+            read_str(&self.onto, cx.bb, "descended: `onto`"),
+            read_str(&self.carrying, cx.bb, "descended: `carrying`"),
+            self.tolerance.get(cx.bb),
+        ) else {
+            return Status::Failure;
+        };
+        Status::from_bool(
+            descend_target(cx.ctx, &onto, &carry)
+                .is_some_and(|t| (t - cx.ctx.grip_position()).norm() < tol),
+        )
+    }
+}
+
 pub(super) fn register(r: &mut Registry<ArmEnv>) -> Result<(), RegistryError> {
     r.register(
         KindSpec::condition("holding", "succeeds while both pads touch the object")
@@ -67,6 +115,31 @@ pub(super) fn register(r: &mut Registry<ArmEnv>) -> Result<(), RegistryError> {
             .input::<String>("object", "the upper object")
             .input::<String>("on", "the lower object"),
         Arc::new(|a| Ok(Box::new(OnTop(a.input("object")?, a.input("on")?)))),
+    )?;
+    r.register(
+        KindSpec::condition(
+            "over",
+            "succeeds while the grip point is within `tolerance` of the object's vertical axis, above its centre",
+        )
+        .input::<String>("object", "object name")
+        .input_or::<f64>("tolerance", 0.01, "horizontal distance that counts as over it, m"),
+        Arc::new(|a| Ok(Box::new(Over(a.input("object")?, a.input("tolerance")?)))),
+    )?;
+    r.register(
+        KindSpec::condition(
+            "descended",
+            "succeeds while the grip point is within `tolerance` of where `descend` onto `onto` (carrying `carrying`) ends",
+        )
+        .input::<String>("onto", "object name")
+        .input_or::<String>("carrying", String::new(), "the object held (empty: none)")
+        .input_or::<f64>("tolerance", 0.005, "distance that counts as there, m"),
+        Arc::new(|a| {
+            Ok(Box::new(Descended {
+                onto: a.input("onto")?,
+                carrying: a.input("carrying")?,
+                tolerance: a.input("tolerance")?,
+            }))
+        }),
     )?;
     Ok(())
 }

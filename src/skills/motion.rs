@@ -103,18 +103,12 @@ impl Leaf<ArmEnv> for Descend {
         ) else {
             return Status::Failure;
         };
-        let (Some(p), Some(h)) = (cx.ctx.object_position(&name), cx.ctx.object_half(&name)) else {
+        let Some(target) = descend_target(cx.ctx, &name, &carry) else {
             return Status::Failure;
         };
         if carry.is_empty() {
             cx.ctx.align_fingers_with(&name);
         }
-        // Carrying a cube: stop with its bottom 3 mm above the top face, so it drops flat.
-        let offset = match cx.ctx.object_half(&carry) {
-            Some(c) if !carry.is_empty() => h[2] + c[2] + 0.003,
-            _ => 0.0,
-        };
-        let target = grip_target(cx.ctx, p + Vector3::new(0.0, 0.0, offset), &carry);
         // Going down onto a cube waits for the fingers to be turned square to it (3°).
         let square = !carry.is_empty() || cx.ctx.finger_misalignment(&name) < 0.05;
         let d = drive_with(cx.ctx, &target, if square { 0.004 } else { 0.0 }, 0.4);
@@ -124,6 +118,23 @@ impl Leaf<ArmEnv> for Descend {
             Status::Running
         }
     }
+}
+
+/// Where `descend` onto `onto` (carrying `carrying`, empty: nothing) takes the grip point: onto
+/// the object's centre, or, carrying a cube, to where that cube's bottom is 3 mm above the top
+/// face, so it drops flat. `None` if an object is unknown.
+pub(crate) fn descend_target(env: &ArmEnv, onto: &str, carrying: &str) -> Option<Vector3<f64>> {
+    let p = env.object_position(onto)?;
+    let h = env.object_half(onto)?;
+    let offset = match env.object_half(carrying) {
+        Some(c) if !carrying.is_empty() => h[2] + c[2] + 0.003,
+        _ => 0.0,
+    };
+    Some(grip_target(
+        env,
+        p + Vector3::new(0.0, 0.0, offset),
+        carrying,
+    ))
 }
 
 struct Ascend {
