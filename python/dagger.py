@@ -20,6 +20,7 @@ ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 RUN_TREE = os.environ.get("ARBOR_RUN_TREE", os.path.join(ROOT, "target", "release", "run-tree"))
 PICK_OBS = "ee_to_cubeA,gripper_fingers,grip_height"
 PLACE_OBS = "ee_to_cubeB,gripper_fingers"
+EXPERT = "trees/stack_demo.yaml"
 
 
 def sh(cmd, **kw):
@@ -62,7 +63,7 @@ def dagger(demos, out_dir, rounds, rollouts, demo_episodes=None, seed=1000, hidd
     for r in range(1, rounds + 1):
         rec = os.path.join(out_dir, f"rollouts{r}")
         sh([RUN_TREE, tree, "--episodes", str(rollouts), "--seed", str(seed + r), "--record", rec,
-            "--record-all", "--expert", "trees/stack_demo.yaml", "--expert-mix", str(mix ** r)])
+            "--record-all", "--expert", EXPERT, "--expert-mix", str(mix ** r)])
         data.append(rec)
         # The demonstrations stay limited to the first demo_episodes; rollouts are all kept.
         tree = train(data, os.path.join(out_dir, f"round{r}"), demo_episodes, hidden)
@@ -79,12 +80,15 @@ def main():
     ap.add_argument("--out", default=None, help="copy the final models here (e.g. models)")
     ap.add_argument("--eval", type=int, default=200, help="episodes to evaluate the final tree on")
     ap.add_argument("--pick-observation", default=None, help="the pick policy's features")
+    ap.add_argument("--expert", default=EXPERT,
+                    help="the labelling tree (trees/stack_reactive.yaml: chooses from the state alone)")
     ap.add_argument("--mix", type=float, default=0.0,
                     help="β decay p: round r's rollouts are driven by the expert with probability p**r each period")
     args = ap.parse_args()
+    global PICK_OBS, EXPERT
     if args.pick_observation:
-        global PICK_OBS
         PICK_OBS = args.pick_observation
+    EXPERT = args.expert
     tree = dagger(args.demos, args.work, args.rounds, args.rollouts, args.demo_episodes, mix=args.mix)
     rate = evaluate(tree, args.eval)
     print(json.dumps({"tree": tree, "success_rate": rate}))
