@@ -15,14 +15,14 @@ tree:
   sequence:
     - reactive_fallback:
         - gripper_closed_for: { ticks: 70 }
-        - subtree: reactive_pick
+        - subtree: pick
           object: "{source}"
-    - subtree: reactive_place
+    - subtree: place
       object: "{source}"
       on: "{target}"
 subtrees:
   # Each branch's action is kept running when it finishes: only the conditions choose, each tick.
-  reactive_pick:
+  pick:
     reactive_fallback:
       # Held, and the fingers have had time to settle: lift to 15 cm and stay there.
       - reactive_sequence:
@@ -48,7 +48,7 @@ subtrees:
           child:
             prime: { above: "{object}", height: 0.10 }
   # Succeeds once the cube rests on the target, released, and the grip point is back up.
-  reactive_place:
+  place:
     reactive_fallback:
       # Released on the target: back up, clear of it.
       - reactive_sequence:
