@@ -71,6 +71,7 @@ def dagger(demos, out_dir, rounds, rollouts, demo_episodes=None, seed=1000, hidd
 
 
 def main():
+    global PICK_OBS, EXPERT
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--demos", required=True, help="a recording of trees/stack_demo.yaml")
     ap.add_argument("--demo-episodes", type=int, default=None, help="use only the first N demonstrations")
@@ -85,7 +86,6 @@ def main():
     ap.add_argument("--mix", type=float, default=0.0,
                     help="β decay p: round r's rollouts are driven by the expert with probability p**r each period")
     args = ap.parse_args()
-    global PICK_OBS, EXPERT
     if args.pick_observation:
         PICK_OBS = args.pick_observation
     EXPERT = args.expert

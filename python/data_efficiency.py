@@ -57,12 +57,20 @@ def main():
     plot(results, sizes, args.eval)
 
 
-SERIES = [
-    ("bc", "cloning, pick observes [ee_to_cubeA, fingers, grip_height] (committed)", "o-", "tab:blue"),
-    ("dagger", "DAgger, same observation, β = 0", "s--", "tab:blue"),
-    ("bc_mis", "cloning, pick also observes misalignment_cubeA", "o-", "tab:green"),
-    ("dagger_mis", "DAgger, same observation, β = 0", "s--", "tab:green"),
-    ("dagger_mis_mix", "DAgger, same observation, β = 0.5^round", "^:", "tab:purple"),
+# (key, label, style, colour) per panel: the expert whose labels DAgger uses.
+PANELS = [
+    ("expert: trees/stack_demo.yaml (a sequence)", [
+        ("bc", "cloning, pick observes ee_to_cubeA, fingers, grip_height (committed models)", "o-", "tab:blue"),
+        ("dagger", "DAgger, same observation", "s--", "tab:blue"),
+        ("bc_mis", "cloning, pick also observes misalignment_cubeA", "o-", "tab:green"),
+        ("dagger_mis", "DAgger, same observation", "s--", "tab:green"),
+        ("dagger_mis_mix", "DAgger, same, rollouts mixed β = 0.5^round", "^:", "tab:purple"),
+    ]),
+    ("expert: trees/stack_reactive.yaml (reactive)", [
+        ("bc_rx", "cloning of the reactive expert (pick observes misalignment_cubeA)", "o-", "tab:orange"),
+        ("dagger_rx", "DAgger labelled by the reactive expert", "s--", "tab:orange"),
+        ("dagger_rx_mix", "DAgger, rollouts mixed β = 0.5^round", "^:", "tab:red"),
+    ]),
 ]
 
 
@@ -70,24 +78,26 @@ def plot(results, sizes, episodes):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(8, 5))
-    for key, label, style, colour in SERIES:
-        xs = [n for n in sizes if f"{key}/{n}" in results]
-        if not xs:
-            continue
-        ys = [100 * results[f"{key}/{n}"]["success_rate"] for n in xs]
-        ax.plot(xs, ys, style, color=colour, label=label)
-    ax.axhline(95, color="grey", ls=":", lw=1)
-    ax.axhline(67, color="tab:red", ls="--", lw=1, label="seed 001 cloning (67 %)")
-    ax.set_xscale("log")
-    ax.set_xticks(sizes)
-    ax.set_xticklabels([str(s) for s in sizes])
-    ax.set_xlabel("expert-labelled episodes (DAgger: half demonstrations, half labelled rollouts in 2 rounds)")
-    ax.set_ylabel(f"full pick-and-place success, % of {episodes}")
-    ax.set_ylim(0, 101)
-    ax.grid(alpha=0.3)
-    ax.legend(loc="lower right", fontsize=7.5)
-    ax.set_title("trees/stack_learned.yaml: 5-32-4 place, 6- or 7-32-4 pick")
+    fig, axes = plt.subplots(1, 2, figsize=(12, 5), sharey=True)
+    for ax, (title, series) in zip(axes, PANELS):
+        for key, label, style, colour in series:
+            xs = [n for n in sizes if f"{key}/{n}" in results]
+            if not xs:
+                continue
+            ys = [100 * results[f"{key}/{n}"]["success_rate"] for n in xs]
+            ax.plot(xs, ys, style, color=colour, label=label)
+        ax.axhline(95, color="grey", ls=":", lw=1)
+        ax.axhline(67, color="tab:red", ls="--", lw=1, label="seed 001 cloning (67 %)")
+        ax.set_xscale("log")
+        ax.set_xticks(sizes)
+        ax.set_xticklabels([str(s) for s in sizes])
+        ax.set_xlabel("expert-labelled episodes (DAgger: half demonstrations, half rollouts, 2 rounds)", fontsize=8)
+        ax.set_ylim(0, 101)
+        ax.grid(alpha=0.3)
+        ax.legend(loc="center right", fontsize=7)
+        ax.set_title(title, fontsize=10)
+    axes[0].set_ylabel(f"full pick-and-place success, % of {episodes} episodes")
+    fig.suptitle("trees/stack_learned.yaml: 5-32-4 place, 6-32-4 (7-32-4 with misalignment) pick", fontsize=10)
     fig.tight_layout()
     fig.savefig(os.path.join(ROOT, "docs", "data_efficiency.png"), dpi=110)
 
