@@ -30,12 +30,14 @@ def main():
     ap.add_argument("--mix", type=float, default=0.0, help="DAgger's β decay (see dagger.py)")
     ap.add_argument("--methods", default="bc,dagger")
     ap.add_argument("--expert", default=dagger.EXPERT, help="DAgger's labelling tree")
+    ap.add_argument("--json", default=os.path.join(ROOT, "docs", "data_efficiency.json"),
+                    help="results file, read first: points already in it are not run again")
     args = ap.parse_args()
     if args.pick_observation:
         dagger.PICK_OBS = args.pick_observation
     dagger.EXPERT = args.expert
     sizes = [int(s) for s in args.sizes.split(",")]
-    out_json = os.path.join(ROOT, "docs", "data_efficiency.json")
+    out_json = args.json
     results = json.load(open(out_json)) if os.path.exists(out_json) else {}
     for n in sizes:
         for method in args.methods.split(","):
