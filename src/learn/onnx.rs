@@ -405,7 +405,7 @@ fn read_norm(model: &Path, inputs: usize, outputs: usize) -> Result<Norm, Policy
 pub struct PolicySession {
     policy: Arc<OnnxPolicy>,
     state: TypedSimpleState,
-    /// `[1, inputs]`, refilled in place each run: tract drops its reference when a run ends.
+    /// `[1, inputs]`, refilled in place each run.
     input: Arc<Tensor>,
     action: Vec<f32>,
 }
@@ -428,11 +428,10 @@ impl PolicySession {
                 ),
             });
         }
-        if Arc::get_mut(&mut self.input).is_none() {
-            self.input = Arc::new(Tensor::zero::<f32>(&[1, p.inputs]).map_err(err)?);
-        }
-        let tensor = Arc::get_mut(&mut self.input).expect("the input tensor was just made unique");
-        let mut plain = tensor.try_as_plain_ram_mut().map_err(err)?;
+        // Unique once tract's run has ended; copied only if something still holds it.
+        let mut plain = Arc::make_mut(&mut self.input)
+            .try_as_plain_ram_mut()
+            .map_err(err)?;
         let x = plain.as_slice_mut::<f32>().map_err(err)?;
         x.copy_from_slice(obs);
         if let Some(s) = &p.norm.observation {

@@ -13,7 +13,7 @@
 
 use std::sync::Arc;
 
-use super::motion::descend_target;
+use super::motion::{DescendPorts, descend_target};
 use super::read_str;
 use crate::bt::{Input, KindSpec, Leaf, LeafContext, Registry, RegistryError, Status};
 use crate::task::ArmEnv;
@@ -74,19 +74,11 @@ impl Leaf<ArmEnv> for Over {
     }
 }
 
-struct Descended {
-    onto: Input<String>,
-    carrying: Input<String>,
-    tolerance: Input<f64>,
-}
+struct Descended(DescendPorts);
 
 impl Leaf<ArmEnv> for Descended {
     fn on_running(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
-        let (Some(onto), Some(carry), Ok(tol)) = (
-            read_str(&self.onto, cx.bb, "descended: `onto`"),
-            read_str(&self.carrying, cx.bb, "descended: `carrying`"),
-            self.tolerance.get(cx.bb),
-        ) else {
+        let Some((onto, carry, tol)) = self.0.read(cx.bb, "descended") else {
             return Status::Failure;
         };
         Status::from_bool(
@@ -126,20 +118,11 @@ pub(super) fn register(r: &mut Registry<ArmEnv>) -> Result<(), RegistryError> {
         Arc::new(|a| Ok(Box::new(Over(a.input("object")?, a.input("tolerance")?)))),
     )?;
     r.register(
-        KindSpec::condition(
+        DescendPorts::declare(KindSpec::condition(
             "descended",
             "succeeds while the grip point is within `tolerance` of where `descend` onto `onto` (carrying `carrying`) ends",
-        )
-        .input::<String>("onto", "object name")
-        .input_or::<String>("carrying", String::new(), "the object held (empty: none)")
-        .input_or::<f64>("tolerance", 0.005, "distance that counts as there, m"),
-        Arc::new(|a| {
-            Ok(Box::new(Descended {
-                onto: a.input("onto")?,
-                carrying: a.input("carrying")?,
-                tolerance: a.input("tolerance")?,
-            }))
-        }),
+        )),
+        Arc::new(|a| Ok(Box::new(Descended(DescendPorts::new(a)?)))),
     )?;
     Ok(())
 }

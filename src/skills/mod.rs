@@ -34,7 +34,7 @@ pub fn arm_registry() -> Registry<ArmEnv> {
 pub(crate) fn read_str(
     p: &crate::bt::Input<String>,
     bb: &crate::bt::Blackboard,
-    what: &str,
+    what: impl std::fmt::Display,
 ) -> Option<String> {
     match p.get(bb) {
         Ok(s) => Some(s.to_owned()),

@@ -13,7 +13,9 @@ use std::sync::Arc;
 use nalgebra::Vector3;
 
 use super::read_str;
-use crate::bt::{Input, KindSpec, Leaf, LeafContext, Registry, RegistryError, Status};
+use crate::bt::{
+    Blackboard, Input, KindSpec, Leaf, LeafArgs, LeafContext, Registry, RegistryError, Status,
+};
 use crate::task::ArmEnv;
 
 /// Commands a step toward `target` and returns the remaining distance. Vertical motion waits
@@ -88,19 +90,48 @@ impl Leaf<ArmEnv> for Prime {
     }
 }
 
-struct Descend {
+/// `descend`'s ports, shared with the `descended` condition so that the two read the same
+/// end point of the descent.
+pub(crate) struct DescendPorts {
     onto: Input<String>,
     carrying: Input<String>,
     tolerance: Input<f64>,
 }
 
+impl DescendPorts {
+    /// Declares `onto`, `carrying` and `tolerance` on a kind.
+    pub(crate) fn declare(spec: KindSpec) -> KindSpec {
+        spec.input::<String>("onto", "object name")
+            .input_or::<String>(
+                "carrying",
+                String::new(),
+                "the object held, to stack it on top (empty: none)",
+            )
+            .input_or::<f64>("tolerance", 0.005, "distance that counts as arrived, m")
+    }
+
+    pub(crate) fn new(a: &LeafArgs<'_>) -> Result<Self, String> {
+        Ok(DescendPorts {
+            onto: a.input("onto")?,
+            carrying: a.input("carrying")?,
+            tolerance: a.input("tolerance")?,
+        })
+    }
+
+    /// The object, the carried object (empty: none) and the tolerance; `None` if a port cannot
+    /// be read (logged under `kind`).
+    pub(crate) fn read(&self, bb: &Blackboard, kind: &str) -> Option<(String, String, f64)> {
+        let onto = read_str(&self.onto, bb, format_args!("{kind}: `onto`"))?;
+        let carrying = read_str(&self.carrying, bb, format_args!("{kind}: `carrying`"))?;
+        Some((onto, carrying, self.tolerance.get(bb).ok()?))
+    }
+}
+
+struct Descend(DescendPorts);
+
 impl Leaf<ArmEnv> for Descend {
     fn on_running(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
-        let (Some(name), Some(carry), Ok(tol)) = (
-            read_str(&self.onto, cx.bb, "descend: `onto`"),
-            read_str(&self.carrying, cx.bb, "descend: `carrying`"),
-            self.tolerance.get(cx.bb),
-        ) else {
+        let Some((name, carry, tol)) = self.0.read(cx.bb, "descend") else {
             return Status::Failure;
         };
         let Some(target) = descend_target(cx.ctx, &name, &carry) else {
@@ -190,11 +221,8 @@ pub(super) fn register(r: &mut Registry<ArmEnv>) -> Result<(), RegistryError> {
         }),
     )?;
     r.register(
-        KindSpec::action("descend", "moves the grip point onto an object's centre, or onto its top face with a carried object")
-            .input::<String>("onto", "object name")
-            .input_or::<String>("carrying", String::new(), "the object held, to stack it on top (empty: none)")
-            .input_or::<f64>("tolerance", 0.005, "distance that counts as arrived, m"),
-        Arc::new(|a| Ok(Box::new(Descend { onto: a.input("onto")?, carrying: a.input("carrying")?, tolerance: a.input("tolerance")? }))),
+        DescendPorts::declare(KindSpec::action("descend", "moves the grip point onto an object's centre, or onto its top face with a carried object")),
+        Arc::new(|a| Ok(Box::new(Descend(DescendPorts::new(a)?)))),
     )?;
     r.register(
         KindSpec::action("ascend", "raises the grip point to `height` above the table; with `holding`, fails if that object is dropped")
