@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use arbor::bt::Loader;
-use arbor::run::{Keep, episode_seed, hockey_episode};
+use arbor::run::{Keep, episode, episode_seed};
 use arbor::task::{HockeyConfig, HockeyTask};
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::Vector2;
@@ -57,7 +57,7 @@ fn bench(c: &mut Criterion) {
         g.bench_function(name, |b| {
             b.iter(|| {
                 i += 1;
-                hockey_episode(
+                episode(
                     &plan,
                     &registry,
                     &cfg,

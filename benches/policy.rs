@@ -7,7 +7,7 @@ use std::path::Path;
 
 use arbor::bt::{Loader, Tree};
 use arbor::learn::OnnxPolicy;
-use arbor::task::{ArmEnv, StackConfig};
+use arbor::task::ArmEnv;
 use criterion::{Criterion, criterion_group, criterion_main};
 
 fn tree(src: &str) -> Tree<ArmEnv> {
@@ -18,9 +18,17 @@ fn tree(src: &str) -> Tree<ArmEnv> {
     plan.build(&registry).expect("bench tree builds")
 }
 
+/// An empty plan of the arm scene, to read the default scene through.
+fn tree_plan() -> arbor::bt::Plan {
+    let registry = arbor::skills::arm_registry();
+    Loader::new(&registry)
+        .plan_str("trees/bench.yaml", "version: 1\ntask: stack\nblackboard: { source: cubeA, target: cubeB }\ntree:\n  always_success: {}\n")
+        .expect("bench tree plans")
+}
+
 fn bench(c: &mut Criterion) {
-    let config = StackConfig::default();
-    let model = config.load_model(Path::new(".")).expect("robot loads");
+    let config = arbor::run::arm_setup(tree_plan(), &[]).expect("scene loads").config;
+    let model = config.load_model().expect("robot loads");
     let mut env = config.build(model, 1).expect("scene");
     let mut g = c.benchmark_group("policy");
     let leaves = [

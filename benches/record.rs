@@ -4,9 +4,7 @@
 
 use std::path::Path;
 
-use arbor::bt::Loader;
-use arbor::run::{Keep, hockey_episode, stack_episode};
-use arbor::task::{HockeyConfig, StackConfig};
+use arbor::run::{Keep, episode};
 use criterion::{Criterion, criterion_group, criterion_main};
 
 fn bench(c: &mut Criterion) {
@@ -44,7 +42,7 @@ fn bench(c: &mut Criterion) {
     for (kind, keep) in kinds("stack") {
         g.bench_function(kind, |b| {
             b.iter(|| {
-                stack_episode(&plan, &registry, &config, model.clone(), 0, 5, keep.clone())
+                episode(plan, registry, config, model.clone(), 0, 5, keep.clone())
                     .expect("episode")
             })
         });
@@ -63,7 +61,7 @@ fn bench(c: &mut Criterion) {
     for (kind, keep) in kinds("hockey") {
         g.bench_function(kind, |b| {
             b.iter(|| {
-                hockey_episode(&plan, &registry, &config, model.clone(), 0, 3, keep.clone())
+                episode(plan, registry, config, model.clone(), 0, 3, keep.clone())
                     .expect("episode")
             })
         });

@@ -4,26 +4,16 @@
 
 use std::path::Path;
 
-use arbor::bt::Loader;
-use arbor::run::{Keep, episode_seed, stack_episode};
-use arbor::task::{ArmCommand, StackConfig};
+use arbor::run::Keep;
+use arbor::task::ArmCommand;
 use criterion::{Criterion, criterion_group, criterion_main};
 
 fn bench(c: &mut Criterion) {
-    let registry = arbor::skills::arm_registry();
-    let plan = Loader::new(&registry)
-        .plan(Path::new("trees/stack.yaml"))
-        .expect("stack tree loads");
-    let config: StackConfig = plan
-        .world
-        .clone()
-        .map(|w| serde_yaml::from_value(w).expect("world config"))
-        .unwrap_or_default();
-    let model = config.load_model(Path::new(".")).expect("robot loads");
+    let setup = arbor::run::load_arm(Path::new("trees/stack.yaml"), &[]).expect("stack tree loads");
 
     let mut g = c.benchmark_group("stack");
     g.sample_size(20);
-    let mut env = config.build(model.clone(), 1).expect("scene");
+    let mut env = setup.config.build(setup.model.clone(), 1).expect("scene");
     env.set_command(ArmCommand {
         delta: [0.2, -0.1, -0.2],
         grip: -1.0,
@@ -45,16 +35,7 @@ fn bench(c: &mut Criterion) {
         let mut i = 0;
         b.iter(|| {
             i += 1;
-            stack_episode(
-                &plan,
-                &registry,
-                &config,
-                model.clone(),
-                i,
-                episode_seed(0, i),
-                Keep::default(),
-            )
-            .expect("episode")
+            setup.episode(i, Keep::default(), 0).expect("episode")
         })
     });
     g.finish();

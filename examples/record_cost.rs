@@ -8,9 +8,7 @@
 
 use std::path::Path;
 
-use arbor::bt::Loader;
-use arbor::run::{Keep, hockey_episode, stack_episode};
-use arbor::task::{HockeyConfig, StackConfig};
+use arbor::run::{Keep, episode};
 
 fn keep_for(mode: &str) -> Keep {
     match mode {
@@ -31,28 +29,16 @@ fn main() {
     let task = args.next().unwrap_or_else(|| "hit".into());
     let mode = args.next().unwrap_or_else(|| "off".into());
     let episode: Box<dyn Fn(Keep) -> u64> = if task == "stack" {
-        let registry = arbor::skills::arm_registry();
-        let plan = Loader::new(&registry)
-            .plan(Path::new("trees/stack.yaml"))
-            .expect("tree loads");
-        let config: StackConfig =
-            serde_yaml::from_value(plan.world.clone().expect("world")).expect("world config");
-        let model = config.load_model(Path::new(".")).expect("robot loads");
+        let s = arbor::run::load_arm(Path::new("trees/stack.yaml"), &[]).expect("tree loads");
         Box::new(move |keep| {
-            stack_episode(&plan, &registry, &config, model.clone(), 0, 5, keep)
+            episode(&s.plan, &s.registry, &s.config, s.model.clone(), 0, 5, keep)
                 .expect("episode")
                 .ticks
         })
     } else {
-        let registry = arbor::skills::hockey_registry();
-        let plan = Loader::new(&registry)
-            .plan(Path::new("trees/hockey_hit.yaml"))
-            .expect("tree loads");
-        let config: HockeyConfig =
-            serde_yaml::from_value(plan.world.clone().expect("world")).expect("world config");
-        let model = config.load_model(Path::new(".")).expect("robot loads");
+        let s = arbor::run::load_hockey(Path::new("trees/hockey_hit.yaml"), &[]).expect("tree loads");
         Box::new(move |keep| {
-            hockey_episode(&plan, &registry, &config, model.clone(), 0, 3, keep)
+            episode(&s.plan, &s.registry, &s.config, s.model.clone(), 0, 3, keep)
                 .expect("episode")
                 .ticks
         })

@@ -10,31 +10,19 @@ fn main() {
         .unwrap_or("trees/stack.yaml");
     let run_seed: u64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(0);
     let index: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(0);
-    let seed = arbor::run::episode_seed(run_seed, index);
-    let registry = arbor::skills::arm_registry();
-    let plan = arbor::bt::Loader::new(&registry)
-        .plan(Path::new(file))
-        .unwrap_or_else(|e| panic!("{e}"));
-    let config: arbor::task::StackConfig = plan
-        .world
-        .clone()
-        .map(|w| serde_yaml::from_value(w).unwrap())
-        .unwrap_or_default();
-    let model = config.load_model(Path::new(".")).unwrap();
+    let setup = arbor::run::load_arm(Path::new(file), &[]).unwrap_or_else(|e| panic!("{e}"));
+    let plan = &setup.plan;
     let t0 = std::time::Instant::now();
-    let e = arbor::run::stack_episode(
-        &plan,
-        &registry,
-        &config,
-        model,
-        0,
-        seed,
-        arbor::run::Keep {
-            trace: true,
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let e = setup
+        .episode(
+            index,
+            arbor::run::Keep {
+                trace: true,
+                ..Default::default()
+            },
+            run_seed,
+        )
+        .unwrap();
     let tr = e.trace.as_ref().unwrap();
     let every: usize = std::env::var("EVERY")
         .ok()

@@ -16,6 +16,7 @@ pub mod run;
 pub mod sim;
 pub mod skills;
 pub mod task;
+pub mod util;
 
 /// The README's Rust examples, compiled and run as doctests so they cannot drift.
 #[cfg(doctest)]

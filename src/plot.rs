@@ -330,3 +330,36 @@ pub fn plot_hockey(
         Ok(())
     })
 }
+
+/// A scene whose episodes can be plotted: the plot half of the scene contract.
+pub trait PlotScene: crate::task::Scene {
+    /// Draws the episode into `dir/episode_<i>.png`; `leaf_names` names each node.
+    fn plot(
+        e: &Episode<Self::Trace>,
+        config: &Self::Config,
+        leaf_names: &[String],
+        dir: &Path,
+    ) -> DrawResult<std::path::PathBuf>;
+}
+
+impl PlotScene for crate::task::ArmEnv {
+    fn plot(
+        e: &Episode,
+        _config: &crate::task::ArmScene,
+        leaf_names: &[String],
+        dir: &Path,
+    ) -> DrawResult<std::path::PathBuf> {
+        plot_episode(e, leaf_names, dir)
+    }
+}
+
+impl PlotScene for crate::task::HockeyEnv {
+    fn plot(
+        e: &Episode<HockeyTrace>,
+        config: &HockeyConfig,
+        leaf_names: &[String],
+        dir: &Path,
+    ) -> DrawResult<std::path::PathBuf> {
+        plot_hockey(e, config, leaf_names, dir)
+    }
+}

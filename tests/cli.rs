@@ -434,7 +434,7 @@ fn replay_reruns_a_tick_log_and_diff_names_where_a_changed_gain_parts_ways() {
         "--seed",
         "4",
         "--world",
-        "osc.kp=300",
+        "robot.osc.kp=300",
         "--tick-log",
         b.to_str().unwrap(),
     ]);
@@ -490,7 +490,7 @@ fn a_bad_world_field_names_its_line_and_column() {
     let f = tmp("bad_world.yaml");
     std::fs::write(
         &f,
-        "version: 1\ntask: stack\nworld:\n  placement_range_m: 0.08\n  osc: { kp: fast }\n  horizon: 10\ntree:\n  wait: { seconds: 1 }\n",
+        "version: 1\ntask: stack\nworld:\n  placement: { range_m: 0.08 }\n  robot: { osc: { kp: fast } }\n  horizon: 10\nblackboard: { source: cubeA, target: cubeB }\ntree:\n  wait: { seconds: 1 }\n",
     )
     .unwrap();
     let name = f.to_str().unwrap();
@@ -499,27 +499,27 @@ fn a_bad_world_field_names_its_line_and_column() {
     let err = text(&o.stderr);
     assert!(
         err.contains(&format!(
-            "{name}:5:10: `world.osc.kp`: invalid type: string \"fast\""
+            "{name}:5:19: `world.robot.osc.kp`: invalid type: string \"fast\""
         )),
         "{err}"
     );
     let o = run_tree(&["validate", name]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
-        text(&o.stderr).contains(&format!("{name}:5:10: `world.osc.kp`")),
+        text(&o.stderr).contains(&format!("{name}:5:19: `world.robot.osc.kp`")),
         "{}",
         text(&o.stderr)
     );
     // A value out of range is checked after parsing, and still points at its line.
     std::fs::write(
         &f,
-        "version: 1\ntask: stack\nworld:\n  horizon: 10\n  placement_range_m: -3\ntree:\n  wait: { seconds: 1 }\n",
+        "version: 1\ntask: stack\nworld:\n  horizon: 10\n  placement: { range_m: -3 }\nblackboard: { source: cubeA, target: cubeB }\ntree:\n  wait: { seconds: 1 }\n",
     )
     .unwrap();
     let err = text(&run_tree(&[name]).stderr);
     assert!(
         err.contains(&format!(
-            "{name}:5:3: `world:` scene parameter `placement_range_m`"
+            "{name}:5:16: `world.placement.range_m`: -3 must not be negative"
         )),
         "{err}"
     );
@@ -528,11 +528,11 @@ fn a_bad_world_field_names_its_line_and_column() {
 /// A bad value given by `--world` is said to come from the flag, not from a line of the file.
 #[test]
 fn a_bad_world_override_is_blamed_on_the_flag() {
-    let o = run_tree(&["trees/stack.yaml", "--world", "osc.kp=fast"]);
+    let o = run_tree(&["trees/stack.yaml", "--world", "robot.osc.kp=fast"]);
     assert_eq!(o.status.code(), Some(2));
     let err = text(&o.stderr);
     assert!(
-        err.contains("trees/stack.yaml: `world.osc.kp`: invalid type: string \"fast\"")
+        err.contains("trees/stack.yaml: `world.robot.osc.kp`: invalid type: string \"fast\"")
             && err.contains("(set by --world)"),
         "{err}"
     );

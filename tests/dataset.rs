@@ -271,7 +271,8 @@ fn the_expert_mix_hands_the_robot_to_the_expert() {
     std::fs::write(
         &learner,
         "version: 1\ntask: stack\nrate_hz: 20\n\
-         world:\n  placement_range_m: 0.08\n  osc: { kp: 1500, kp_orientation: 1500 }\n  horizon: 200\n\
+         world:\n  placement: { range_m: 0.08 }\n  robot: { osc: { kp: 1500, kp_orientation: 1500 } }\n  horizon: 200\n\
+         blackboard: { source: cubeA, target: cubeB }\n\
          tree:\n  reactive_fallback:\n    - sequence:\n        - on_top: { object: cubeA, on: cubeB }\n\
          \x20       - inverter: { child: { holding: { object: cubeA } } }\n\
          \x20   - wait: { seconds: 30 }\n",

@@ -279,17 +279,10 @@ fn mallet_commands_at_speed_into_a_bound_never_leave_the_table() {
 
 fn run(tree: &str, seed: u64, n: usize) -> Vec<arbor::run::Episode<arbor::task::HockeyTrace>> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let registry = arbor::skills::hockey_registry();
-    let plan = arbor::bt::Loader::new(&registry)
-        .plan(&root.join(tree))
-        .unwrap_or_else(|e| panic!("{e}"));
-    let cfg: HockeyConfig = plan
-        .world
-        .clone()
-        .map(|w| serde_yaml::from_value(w).unwrap())
-        .unwrap_or_default();
-    let model = cfg.load_model(root).unwrap();
-    arbor::run::hockey_episodes(&plan, &registry, &cfg, model, seed, n, 2, &|_| {}).unwrap()
+    arbor::run::load_hockey(&root.join(tree), &[])
+        .unwrap_or_else(|e| panic!("{e}"))
+        .episodes(seed, n, 2)
+        .unwrap()
 }
 
 #[test]

@@ -9,9 +9,8 @@ use std::sync::Arc;
 
 use arbor::bt::{Loader, Plan, Registry};
 use arbor::learn::{GuardTrip, OnnxPolicy, PolicyError, guard};
-use arbor::robot::Model;
-use arbor::run::{Keep, episode_seed, stack_episode};
-use arbor::task::{ArmEnv, StackConfig};
+use arbor::run::{Keep, arm_setup, load_arm, load_hockey};
+use arbor::task::ArmEnv;
 
 const FIX: &str = "tests/fixtures/onnx";
 
@@ -126,13 +125,6 @@ fn bad_files_are_clear_errors_naming_the_file() {
     );
 }
 
-fn stack_setup(world: &str) -> (Registry<ArmEnv>, StackConfig, Arc<Model>) {
-    let registry = arbor::skills::arm_registry();
-    let config: StackConfig = serde_yaml::from_str(world).unwrap();
-    let model = config.load_model(Path::new(".")).unwrap();
-    (registry, config, model)
-}
-
 fn plan_tree(registry: &Registry<ArmEnv>, name: &str, src: &str) -> Result<Plan, String> {
     let plan = Loader::new(registry)
         .plan_str(name, src)
@@ -143,7 +135,7 @@ fn plan_tree(registry: &Registry<ArmEnv>, name: &str, src: &str) -> Result<Plan,
 
 #[test]
 fn the_tree_loader_checks_the_model_against_the_declared_observation() {
-    let (registry, _, _) = stack_setup("{}");
+    let registry = arbor::skills::arm_registry();
     // tests/fixtures/onnx/wide.yaml would sit beside the models: paths resolve from the tree.
     let src = "version: 1\ntask: stack\ntree:\n  sequence:\n    - ungrasp: {}\n    - policy:\n        model: tiny_torchscript.onnx\n        observation: ee_to_cubeA, gripper_fingers, grip_height\n";
     let e = plan_tree(&registry, "tests/fixtures/onnx/wide.yaml", src).unwrap_err();
@@ -199,23 +191,15 @@ fn the_guard_refuses_nan_infinity_and_out_of_range() {
 /// scripted pick lifts the cube, and the refusal is counted.
 #[test]
 fn a_refused_action_hands_over_to_the_scripted_fallback() {
-    let (registry, config, model) =
-        stack_setup("{goal: lift, osc: {kp: 1500, kp_orientation: 1500}}");
+    let registry = arbor::skills::arm_registry();
     for garbage in ["nan.onnx", "huge.onnx"] {
         let src = format!(
             "version: 1\ntask: stack\ninclude: [../../../trees/pick.yaml]\ntree:\n  fallback:\n    - policy: {{ model: {garbage}, observation: \"ee_to_cubeA, gripper_fingers\" }}\n    - subtree: pick\n      object: cubeA\n"
         );
         let plan = plan_tree(&registry, "tests/fixtures/onnx/guarded.yaml", &src).unwrap();
-        let e = stack_episode(
-            &plan,
-            &registry,
-            &config,
-            model.clone(),
-            0,
-            episode_seed(0, 0),
-            Keep::default(),
-        )
-        .unwrap();
+        let lift = "goal={condition: {all: [{holding: {object: cubeA}}, {lifted: {object: cubeA}}]}}";
+        let s = arm_setup(plan.clone(), &[lift, "robot.osc={kp: 1500, kp_orientation: 1500}"]).unwrap();
+        let e = s.episode(0, Keep::default(), 0).unwrap();
         assert_eq!(
             e.actions_refused, 1,
             "{garbage}: one refusal, then the scripted pick"
@@ -243,25 +227,10 @@ fn a_refused_action_hands_over_to_the_scripted_fallback() {
 /// `run-tree trees/stack_learned.yaml --episodes 1000`).
 #[test]
 fn the_committed_policies_stack_the_cube() {
-    let (registry, _, _) = stack_setup("{}");
-    let plan = Loader::new(&registry)
-        .plan(Path::new("trees/stack_learned.yaml"))
-        .unwrap();
-    let mut config: StackConfig = serde_yaml::from_value(plan.world.clone().unwrap()).unwrap();
-    let model = config.load_model(Path::new(".")).unwrap();
-    config.horizon = 300;
+    let s = load_arm(Path::new("trees/stack_learned.yaml"), &["horizon=300"]).unwrap();
     let mut lifted = 0;
     for i in 0..4 {
-        let e = stack_episode(
-            &plan,
-            &registry,
-            &config,
-            model.clone(),
-            i,
-            episode_seed(5, i),
-            Keep::default(),
-        )
-        .unwrap();
+        let e = s.episode(i, Keep::default(), 5).unwrap();
         assert_eq!(e.actions_refused, 0);
         lifted += usize::from(e.success);
     }
@@ -273,26 +242,10 @@ fn the_committed_policies_stack_the_cube() {
 /// has to step in.
 #[test]
 fn the_committed_hit_policy_scores() {
-    let registry = arbor::skills::hockey_registry();
-    let plan = Loader::new(&registry)
-        .plan(Path::new("trees/hockey_hit_learned.yaml"))
-        .unwrap();
-    plan.build(&registry).unwrap();
-    let config: arbor::task::HockeyConfig =
-        serde_yaml::from_value(plan.world.clone().unwrap()).unwrap();
-    let model = config.load_model(Path::new(".")).unwrap();
+    let s = load_hockey(Path::new("trees/hockey_hit_learned.yaml"), &[]).unwrap();
     let mut scored = 0;
     for i in 0..6 {
-        let e = arbor::run::hockey_episode(
-            &plan,
-            &registry,
-            &config,
-            model.clone(),
-            i,
-            episode_seed(3, i),
-            Keep::default(),
-        )
-        .unwrap();
+        let e = s.episode(i, Keep::default(), 3).unwrap();
         assert_eq!(e.actions_refused, 0);
         scored += usize::from(e.success);
     }

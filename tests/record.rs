@@ -4,9 +4,7 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use arbor::bt::Loader;
-use arbor::run::{Keep, hockey_episode, stack_episode};
-use arbor::task::{HockeyConfig, StackConfig};
+use arbor::run::{Keep, episode, load_arm, load_hockey};
 use foxglove::Decode;
 use foxglove::messages::{FrameTransforms, SceneUpdate};
 
@@ -28,12 +26,8 @@ fn nanos(t: f64) -> u64 {
 
 #[test]
 fn a_stacking_recording_has_every_topic_and_the_brick_where_the_simulation_had_it() {
-    let registry = arbor::skills::arm_registry();
-    let plan = Loader::new(&registry)
-        .plan(Path::new("trees/stack.yaml"))
-        .unwrap();
-    let config: StackConfig = serde_yaml::from_value(plan.world.clone().unwrap()).unwrap();
-    let model = config.load_model(Path::new(".")).unwrap();
+    let s = load_arm(Path::new("trees/stack.yaml"), &[]).unwrap();
+    let (plan, registry, config, model) = (&s.plan, &s.registry, &s.config, s.model.clone());
     let dir = std::env::temp_dir().join(format!("arbor-record-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("stack.mcap");
@@ -42,14 +36,14 @@ fn a_stacking_recording_has_every_topic_and_the_brick_where_the_simulation_had_i
         ticks: true,
         ..Keep::default()
     };
-    let rec = stack_episode(&plan, &registry, &config, model.clone(), 0, 5, keep).unwrap();
+    let rec = episode(plan, registry, config, model.clone(), 0, 5, keep).unwrap();
     assert!(rec.success);
     // The same episode again, traced: the simulation's own cube positions each step.
     let keep = Keep {
         trace: true,
         ..Keep::default()
     };
-    let traced = stack_episode(&plan, &registry, &config, model, 0, 5, keep).unwrap();
+    let traced = episode(plan, registry, config, model, 0, 5, keep).unwrap();
     let trace = traced.trace.unwrap();
 
     let m = messages(&path);
@@ -113,13 +107,8 @@ fn a_stacking_recording_has_every_topic_and_the_brick_where_the_simulation_had_i
 
 /// Seed 3's episode of the hit tree, keeping `keep`.
 fn hit_episode(keep: Keep) -> arbor::run::Episode<arbor::task::HockeyTrace> {
-    let registry = arbor::skills::hockey_registry();
-    let plan = Loader::new(&registry)
-        .plan(Path::new("trees/hockey_hit.yaml"))
-        .unwrap();
-    let config: HockeyConfig = serde_yaml::from_value(plan.world.clone().unwrap()).unwrap();
-    let model = config.load_model(Path::new(".")).unwrap();
-    hockey_episode(&plan, &registry, &config, model, 0, 3, keep).unwrap()
+    let s = load_hockey(Path::new("trees/hockey_hit.yaml"), &[]).unwrap();
+    episode(&s.plan, &s.registry, &s.config, s.model.clone(), 0, 3, keep).unwrap()
 }
 
 #[test]

@@ -2,51 +2,44 @@
 //! geometry a user cares about (the red cube ends on the green one) and for determinism.
 
 use std::path::Path;
-use std::sync::Arc;
 
-use arbor::bt::{Loader, Plan, Registry};
-use arbor::robot::Model;
-use arbor::run::{Episode, Keep, episode_seed, stack_episode, stack_episodes};
-use arbor::task::{ArmEnv, StackConfig};
+use arbor::bt::Loader;
+use arbor::run::{Episode, Keep, Setup, arm_setup, load_arm};
+use arbor::task::ArmEnv;
 
-fn load(tree: &str) -> (Plan, Registry<ArmEnv>, StackConfig, Arc<Model>) {
-    let registry = arbor::skills::arm_registry();
-    let plan = Loader::new(&registry)
-        .plan(Path::new(tree))
-        .unwrap_or_else(|e| panic!("{e}"));
-    let config: StackConfig = plan
-        .world
-        .clone()
-        .map(|w| serde_yaml::from_value(w).unwrap())
-        .unwrap_or_default();
-    let model = config.load_model(Path::new(".")).unwrap();
-    (plan, registry, config, model)
+fn load(tree: &str, world: &[&str]) -> Setup<ArmEnv> {
+    load_arm(Path::new(tree), world).unwrap_or_else(|e| panic!("{e}"))
 }
 
 fn position(e: &Episode, name: &str) -> [f64; 3] {
     e.final_positions.iter().find(|(n, _)| n == name).unwrap().1
 }
 
-/// cubeA's centre sits on cubeB's top face: 0.045 m above cubeB's centre (half sizes 0.02 and
-/// 0.025) and within cubeB's half width horizontally.
+/// `a`'s centre sits on `b`'s top face: `gap` m above `b`'s centre (the two half heights) and
+/// within `b`'s half width horizontally.
+fn on(e: &Episode, a: &str, b: &str, gap: f64, half_width: f64) -> bool {
+    let (a, b) = (position(e, a), position(e, b));
+    ((a[2] - b[2]) - gap).abs() < 0.003
+        && ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt() < half_width
+}
+
+/// cubeA (half size 0.02) on cubeB (0.025).
 fn stacked(e: &Episode) -> bool {
-    let (a, b) = (position(e, "cubeA"), position(e, "cubeB"));
-    ((a[2] - b[2]) - 0.045).abs() < 0.003
-        && ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt() < 0.025
+    on(e, "cubeA", "cubeB", 0.045, 0.025)
 }
 
 #[test]
 fn the_scripted_tree_stacks_cube_a_on_cube_b() {
-    let (plan, registry, config, model) = load("trees/stack.yaml");
-    // The scripted tree stacks about four scenes in five (the note has the measured rate);
-    // eight seeded scenes must give at least five, and every reported success must be a stack.
-    let eps = stack_episodes(&plan, &registry, &config, model, 7, 8, 2, &|_| {}).unwrap();
+    let s = load("trees/stack.yaml", &[]);
+    // Eight seeded scenes must give at least seven stacks (the README has the measured rate),
+    // and every reported success must be a stack.
+    let eps = s.episodes(7, 8, 2).unwrap();
     let ok: Vec<&Episode> = eps.iter().filter(|e| e.success).collect();
     assert!(
-        ok.len() >= 5,
+        ok.len() >= 7,
         "only {} of 8 stacked: {:?}",
         ok.len(),
-        eps.iter().map(|e| &e.goal_detail).collect::<Vec<_>>()
+        eps.iter().map(|e| &e.failed).collect::<Vec<_>>()
     );
     for e in ok {
         assert!(
@@ -61,28 +54,10 @@ fn the_scripted_tree_stacks_cube_a_on_cube_b() {
 
 #[test]
 fn the_same_seed_gives_the_same_episode_bit_for_bit_and_episode_i_alone() {
-    let (plan, registry, config, model) = load("trees/stack.yaml");
-    let run = stack_episodes(&plan, &registry, &config, model.clone(), 11, 3, 2, &|_| {}).unwrap();
-    let alone = stack_episode(
-        &plan,
-        &registry,
-        &config,
-        model.clone(),
-        2,
-        episode_seed(11, 2),
-        Keep::default(),
-    )
-    .unwrap();
-    let again = stack_episode(
-        &plan,
-        &registry,
-        &config,
-        model,
-        2,
-        episode_seed(11, 2),
-        Keep::default(),
-    )
-    .unwrap();
+    let s = load("trees/stack.yaml", &[]);
+    let run = s.episodes(11, 3, 2).unwrap();
+    let alone = s.episode(2, Keep::default(), 11).unwrap();
+    let again = s.episode(2, Keep::default(), 11).unwrap();
     let bits = |e: &Episode| {
         e.final_positions
             .iter()
@@ -100,20 +75,20 @@ fn the_same_seed_gives_the_same_episode_bit_for_bit_and_episode_i_alone() {
 
 #[test]
 fn placing_from_a_start_with_the_cube_in_hand() {
-    let (plan, registry, config, model) = load("trees/place.yaml");
-    let eps = stack_episodes(&plan, &registry, &config, model, 3, 3, 2, &|_| {}).unwrap();
+    let s = load("trees/place.yaml", &[]);
+    let eps = s.episodes(3, 3, 2).unwrap();
     let ok = eps.iter().filter(|e| e.success && stacked(e)).count();
     assert!(
         ok >= 2,
         "only {ok} of 3 placed: {:?}",
-        eps.iter().map(|e| &e.goal_detail).collect::<Vec<_>>()
+        eps.iter().map(|e| &e.failed).collect::<Vec<_>>()
     );
 }
 
 #[test]
 fn picking_lifts_the_cube_off_the_table() {
-    let (plan, registry, config, model) = load("trees/pick.yaml");
-    let eps = stack_episodes(&plan, &registry, &config, model, 5, 3, 2, &|_| {}).unwrap();
+    let s = load("trees/pick.yaml", &[]);
+    let eps = s.episodes(5, 3, 2).unwrap();
     for e in eps.iter().filter(|e| e.success) {
         // Held at least 5 cm above its resting height of 0.82 m.
         assert!(position(e, "cubeA")[2] > 0.87, "{:?}", position(e, "cubeA"));
@@ -128,9 +103,8 @@ fn grasp_fails_when_it_closes_on_nothing() {
     let plan = Loader::new(&registry)
         .plan_str("grasp_air.yaml", src)
         .unwrap();
-    let config = StackConfig::default();
-    let model = config.load_model(Path::new(".")).unwrap();
-    let e = stack_episode(&plan, &registry, &config, model, 0, 1, Keep::default()).unwrap();
+    let s = arm_setup(plan, &[]).unwrap();
+    let e = s.episode(0, Keep::default(), 1).unwrap();
     assert_eq!(e.status, arbor::bt::Status::Failure);
     assert!(
         e.ticks < 20,
@@ -142,15 +116,18 @@ fn grasp_fails_when_it_closes_on_nothing() {
 #[test]
 fn conditions_read_the_scene() {
     let registry = arbor::skills::arm_registry();
-    let src = "version: 1\ntask: stack\ntree:\n  sequence:\n    - inverter: { holding: { object: cubeA } }\n    - inverter: { on_top: { object: cubeA, on: cubeB } }\n    - inverter: { gripper_closed_for: { ticks: 1 } }\n";
+    let src = "version: 1\ntask: stack\ntree:\n  sequence:\n    - inverter: { holding: { object: cubeA } }\n    - inverter: { on_top: { object: cubeA, on: cubeB } }\n    - inverter: { gripper_closed_for: { ticks: 1 } }\n    - inverter: { lifted: { object: cubeA } }\n    - upright: { object: cubeB }\n    - inverter: { in_region: { object: cubeA, region: far } }\n";
     let plan = Loader::new(&registry).plan_str("conds.yaml", src).unwrap();
-    let config = StackConfig::default();
-    let model = config.load_model(Path::new(".")).unwrap();
-    let e = stack_episode(&plan, &registry, &config, model, 0, 1, Keep::default()).unwrap();
+    let s = arm_setup(
+        plan,
+        &["regions={far: {centre: [0.3, 0.3, 0.9], half: [0.05, 0.05, 0.05]}}"],
+    )
+    .unwrap();
+    let e = s.episode(0, Keep::default(), 1).unwrap();
     assert_eq!(
         e.status,
         arbor::bt::Status::Success,
-        "at the start nothing is held, stacked or closed"
+        "at the start nothing is held, stacked, closed or lifted, cubeB stands upright and cubeA is not in the far corner"
     );
 }
 
@@ -159,21 +136,47 @@ fn conditions_read_the_scene() {
 /// trees/stack_demo.yaml goes back to pick a cube it is holding and fails.
 #[test]
 fn the_reactive_expert_takes_over_from_any_state() {
-    let (plan, registry, mut config, model) = load("trees/stack_reactive.yaml");
-    let eps = stack_episodes(&plan, &registry, &config, model.clone(), 2, 3, 2, &|_| {}).unwrap();
+    let eps = load("trees/stack_reactive.yaml", &[]).episodes(2, 3, 2).unwrap();
     assert!(
         eps.iter().all(|e| e.success && stacked(e)),
         "from the table"
     );
-    config.start = arbor::task::StackStart::InHand;
-    let eps = stack_episodes(&plan, &registry, &config, model.clone(), 2, 3, 2, &|_| {}).unwrap();
+    let in_hand = ["start.in_hand=cubeA"];
+    let eps = load("trees/stack_reactive.yaml", &in_hand)
+        .episodes(2, 3, 2)
+        .unwrap();
     assert!(
         eps.iter().all(|e| e.success && stacked(e)),
         "from the hand: {:?}",
-        eps.iter().map(|e| &e.goal_detail).collect::<Vec<_>>()
+        eps.iter().map(|e| &e.failed).collect::<Vec<_>>()
     );
-    let (plan, registry, mut config, model) = load("trees/stack_demo.yaml");
-    config.start = arbor::task::StackStart::InHand;
-    let eps = stack_episodes(&plan, &registry, &config, model, 2, 3, 2, &|_| {}).unwrap();
+    let eps = load("trees/stack_demo.yaml", &in_hand)
+        .episodes(2, 3, 2)
+        .unwrap();
     assert!(eps.iter().all(|e| !e.success), "the sequence cannot");
+}
+
+/// A new user's first experiment: the same tree with `source` and `target` swapped stacks
+/// cubeB on cubeA, and the goal written with those keys scores it as the other stack.
+#[test]
+fn swapping_source_and_target_scores_the_other_stack() {
+    let s = load("trees/stack_reverse.yaml", &[]);
+    let eps = s.episodes(3, 4, 2).unwrap();
+    let ok: Vec<&Episode> = eps.iter().filter(|e| e.success).collect();
+    assert!(ok.len() >= 3, "{:?}", eps.iter().map(|e| &e.failed).collect::<Vec<_>>());
+    for e in ok {
+        assert!(on(e, "cubeB", "cubeA", 0.045, 0.02), "cubeB on cubeA");
+    }
+}
+
+/// A failed episode names the goal condition that was false.
+#[test]
+fn a_failure_names_the_false_goal_condition() {
+    // Nothing moves: the tree succeeds at once and cubeA is not on cubeB.
+    let registry = arbor::skills::arm_registry();
+    let src = "version: 1\ntask: stack\nblackboard: { source: cubeA, target: cubeB }\ntree:\n  always_success: {}\n";
+    let plan = Loader::new(&registry).plan_str("idle.yaml", src).unwrap();
+    let e = arm_setup(plan, &[]).unwrap().episode(0, Keep::default(), 1).unwrap();
+    assert!(!e.success);
+    assert_eq!(e.failed.as_deref(), Some("on_top(cubeA, on: cubeB) is false"));
 }

@@ -2,7 +2,7 @@
 version: 1
 task: hockey
 rate_hz: 50
-world: { task: defend }
+world: { scene: ../scenes/hockey.yaml, task: defend }
 tree:
   sequence:
     - defend: { x_catch: -0.3 }

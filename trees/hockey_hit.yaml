@@ -2,7 +2,7 @@
 version: 1
 task: hockey
 rate_hz: 50
-world: { task: hit }
+world: { scene: ../scenes/hockey.yaml, task: hit }
 tree:
   sequence:
     - hit: { speed: 1.2 }

@@ -6,7 +6,7 @@
 version: 1
 task: hockey
 rate_hz: 50
-world: { task: hit }
+world: { scene: ../scenes/hockey.yaml, task: hit }
 tree:
   sequence:
     - reactive_fallback:

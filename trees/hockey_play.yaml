@@ -4,7 +4,7 @@
 version: 1
 task: hockey
 rate_hz: 50
-world: { task: play, serves: 5 }
+world: { scene: ../scenes/hockey.yaml, task: play, serves: 5 }
 tree:
   keep_running_until_failure:
     force_success:

@@ -2,7 +2,14 @@
 version: 1
 task: stack
 rate_hz: 20
-world: { goal: lift }
+world:
+  scene: ../scenes/stack.yaml
+  goal:                        # the pick subtask: the object held 5 cm up when the tree ends
+    condition:
+      all:
+        - holding: { object: "{source}" }
+        - lifted: { object: "{source}", height: 0.05 }
+    hold_s: 0
 blackboard: { source: cubeA }
 tree:
   subtree: pick

@@ -3,7 +3,7 @@
 version: 1
 task: stack
 rate_hz: 20
-world: { start: in_hand }
+world: { scene: ../scenes/stack.yaml, start: { in_hand: cubeA } }
 blackboard: { source: cubeA, target: cubeB }
 tree:
   subtree: place

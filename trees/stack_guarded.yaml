@@ -7,8 +7,9 @@ version: 1
 task: stack
 rate_hz: 20
 world:
-  placement_range_m: 0.08
-  osc: { kp: 1500, kp_orientation: 1500 }
+  scene: ../scenes/stack.yaml
+  placement: { range_m: 0.08 }
+  robot: { osc: { kp: 1500, kp_orientation: 1500 } }
 blackboard: { source: cubeA, target: cubeB }
 include: [pick.yaml, place.yaml]
 tree:

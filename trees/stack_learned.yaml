@@ -6,9 +6,11 @@ version: 1
 task: stack
 rate_hz: 20
 world:
-  placement_range_m: 0.08
-  osc: { kp: 1500, kp_orientation: 1500 }
+  scene: ../scenes/stack.yaml
+  placement: { range_m: 0.08 }
+  robot: { osc: { kp: 1500, kp_orientation: 1500 } }
   horizon: 300                # 15 s: the scripted expert takes 3.7 s
+blackboard: { source: cubeA, target: cubeB }   # the scene's goal: source on target
 tree:
   sequence:
     - reactive_fallback:

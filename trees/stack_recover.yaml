@@ -5,7 +5,8 @@ version: 1
 task: stack
 rate_hz: 20
 world:
-  osc: { kp: 1500, kp_orientation: 1500 }
+  scene: ../scenes/stack.yaml
+  robot: { osc: { kp: 1500, kp_orientation: 1500 } }
 blackboard: { source: cubeA, target: cubeB }
 include: [pick.yaml, place.yaml]
 tree:

@@ -3,7 +3,6 @@
 //!
 //! Exit codes: 0 success, 1 the task failed, 2 usage or input error.
 
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -11,10 +10,13 @@ use anyhow::{Context as _, Result, bail};
 use clap::{Parser, Subcommand, ValueEnum};
 
 use arbor::bt::export::{XmlFlavor, btcpp_xml, dot, show};
-use arbor::bt::{Direction, LoadErrors, Loader, ManualClock, Plan, Registry, Status};
+use arbor::bt::{Context, Direction, LoadErrors, ManualClock, Plan, Registry, Status};
 use arbor::io::write_atomic;
-use arbor::run::{Episode, Keep, episode_seed, hockey_episode, stack_episode};
-use arbor::task::{ArmEnv, HockeyConfig, HockeyEnv, StackConfig};
+use arbor::learn::PolicyScene;
+use arbor::plot::PlotScene;
+use arbor::run::{Keep, Loaded, Reg, Setup, plan_tree, registry_for};
+use arbor::task::Scene;
+use arbor::with_reg;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -202,43 +204,6 @@ impl std::fmt::Display for Reported {
 }
 impl std::error::Error for Reported {}
 
-/// The registry of the world a tree names with `task:`.
-enum Reg {
-    Clock(Registry<ManualClock>),
-    Arm(Registry<ArmEnv>),
-    Hockey(Registry<HockeyEnv>),
-}
-
-/// Evaluates `$e` with `$r` bound to whichever registry `$reg` holds.
-macro_rules! with_reg {
-    ($reg:expr, $r:ident => $e:expr) => {
-        match $reg {
-            Reg::Clock($r) => $e,
-            Reg::Arm($r) => $e,
-            Reg::Hockey($r) => $e,
-        }
-    };
-}
-
-fn registry_for(task: Option<&str>) -> Result<Reg> {
-    match task {
-        None | Some("none") => Ok(Reg::Clock(Registry::new())),
-        Some("stack") => Ok(Reg::Arm(arbor::skills::arm_registry())),
-        Some("hockey") => Ok(Reg::Hockey(arbor::skills::hockey_registry())),
-        Some(t) => bail!("task `{t}` has no world in this build (available: none, stack, hockey)"),
-    }
-}
-
-/// Reads only the `task:` of a file, so its world's registry can check the rest.
-fn task_of(path: &Path) -> Option<String> {
-    let src = std::fs::read_to_string(path).ok()?;
-    if src.len() > 4 << 20 {
-        return None;
-    }
-    let v: serde_yaml::Value = serde_yaml::from_str(&src).ok()?;
-    v.get("task")?.as_str().map(str::to_owned)
-}
-
 fn print_errors(e: &LoadErrors) {
     for err in e.iter() {
         eprintln!("error: {err}");
@@ -282,98 +247,20 @@ fn output(path: Option<&Path>, text: &str) -> Result<()> {
 }
 
 fn plan(file: &Path) -> Result<(Plan, Reg)> {
-    let reg =
-        registry_for(task_of(file).as_deref()).with_context(|| format!("{}", file.display()))?;
-    // Building one tree now loads its models and checks every leaf, before any episode runs.
-    let planned =
-        with_reg!(&reg, r => Loader::new(r).plan(file).and_then(|p| p.build(r).map(|_| p)));
-    match planned {
-        Ok(p) => Ok((p, reg)),
-        Err(e) => {
-            print_errors(&e);
-            Err(Reported.into())
-        }
-    }
-}
-
-/// An error in the main file's `world:`, at the field's line and column when the file writes it.
-fn world_error(plan: &Plan, field: Option<&str>, message: String) -> arbor::bt::LoadError {
-    let (line, col) = field
-        .and_then(|f| plan.world_location(f))
-        .or_else(|| plan.world_location(""))
-        .unwrap_or((0, 0));
-    let message = if line == 0 && field.is_some() {
-        format!("{message} (set by --world)")
-    } else {
-        message
-    };
-    arbor::bt::LoadError {
-        location: arbor::bt::Location {
-            file: plan.file.clone(),
-            line,
-            col,
-        },
-        node_path: None,
-        message,
-    }
-}
-
-/// Reads a scene's `world:`; an error names the field's path (e.g. `world.osc.kp`) and where
-/// the file writes it.
-fn scene_config<T: serde::de::DeserializeOwned + Default>(
-    plan: &Plan,
-) -> Result<T, arbor::bt::LoadError> {
-    match &plan.world {
-        Some(w) => serde_path_to_error::deserialize(w.clone()).map_err(|e| {
-            let path = e.path().to_string();
-            world_error(
-                plan,
-                Some(&path),
-                format!("`world.{path}`: {}", e.into_inner()),
-            )
-        }),
-        None => Ok(T::default()),
-    }
-}
-
-fn hockey_config(plan: &Plan) -> Result<HockeyConfig, arbor::bt::LoadError> {
-    scene_config(plan)
-}
-
-fn world_config(plan: &Plan) -> Result<StackConfig, arbor::bt::LoadError> {
-    let cfg: StackConfig = scene_config(plan)?;
-    cfg.check().map_err(|e| {
-        let field = match &e {
-            arbor::task::TaskError::Param { name, .. } => Some(*name),
-            _ => None,
-        };
-        world_error(plan, field, format!("`world:` {e}"))
-    })?;
-    Ok(cfg)
+    plan_tree(file).map_err(|e| {
+        print_errors(&e);
+        Reported.into()
+    })
 }
 
 fn validate(files: &[PathBuf], json: bool) -> Result<bool> {
     let mut all_ok = true;
     let mut report = Vec::new();
     for f in files {
-        let result = registry_for(task_of(f).as_deref())
-            .map_err(|e| {
-                LoadErrors(vec![arbor::bt::LoadError {
-                    location: arbor::bt::Location::file(f.clone().into()),
-                    node_path: None,
-                    message: e.to_string(),
-                }])
-            })
-            .and_then(|reg| with_reg!(&reg, r => Loader::new(r).load(f).map(|(p, _)| p)))
-            .and_then(|p| {
-                let checked = match p.task.as_deref() {
-                    Some("stack") => world_config(&p).map(|_| ()),
-                    Some("hockey") => hockey_config(&p).map(|_| ()),
-                    _ => Ok(()),
-                };
-                checked.map_err(|e| LoadErrors(vec![e]))?;
-                Ok(p.nodes.len())
-            });
+        let result = plan_tree(f).and_then(|(p, reg)| {
+            let n = p.nodes.len();
+            arbor::run::load_plan(p, reg, &[]).map(|_| n)
+        });
         let errors: Vec<serde_json::Value> = match &result {
             Ok(_) => Vec::new(),
             Err(e) => e
@@ -403,7 +290,7 @@ fn validate(files: &[PathBuf], json: bool) -> Result<bool> {
 }
 
 fn nodes(json: bool, task: &str) -> Result<()> {
-    let reg = registry_for(Some(task))?;
+    let reg = registry_for(Some(task)).map_err(anyhow::Error::msg)?;
     let kinds: Vec<arbor::bt::KindSpec> = with_reg!(&reg, r => r.kinds().cloned().collect());
     if json {
         let kinds: Vec<serde_json::Value> = kinds
@@ -636,47 +523,23 @@ fn run_clock(
     Ok(status == Status::Success)
 }
 
-/// Runs seeded episodes of a stacking tree and reports success per subtask.
-fn run_stack(
-    args: &RunArgs,
-    file: &Path,
-    plan: &Plan,
-    reg: &Reg,
-    registry: &Registry<ArmEnv>,
-) -> Result<bool> {
-    let config = world_config(plan)?;
-    let model = config
-        .load_model(Path::new("."))
-        .context("loading the robot")?;
-    run_episodes(
-        args,
-        file,
-        plan,
-        reg,
-        &|i, seed, keep| stack_episode(plan, registry, &config, model.clone(), i, seed, keep),
-        &|e, dir| arbor::plot::plot_episode(e, &leaf_labels(plan), dir),
-        &|| {
-            let env = config.build(model.clone(), 0).map_err(|e| e.to_string())?;
-            arbor::learn::dataset_spec(&env, config.control_hz, "sawyer")
-        },
-    )
-}
-
-/// Writes a plot of an episode into a folder, returning the file.
-type PlotFn<'a, T> = dyn Fn(&Episode<T>, &Path) -> Result<PathBuf, Box<dyn std::error::Error>> + 'a;
-
 /// Runs `--episodes` seeded episodes (or `--episode I` alone) with a progress bar, reruns the
 /// first one keeping its trace and tick log when `--plot`, `--tick-log` or `--btlog` ask (same
 /// seed, same episode, bit for bit), and reports.
-fn run_episodes<T: Send>(
-    args: &RunArgs,
-    file: &Path,
-    plan: &Plan,
-    reg: &Reg,
-    episode: &(dyn Fn(usize, u64, Keep) -> Result<Episode<T>, String> + Sync),
-    plot: &PlotFn<'_, T>,
-    spec: &dyn Fn() -> Result<arbor::record::dataset::DatasetSpec, String>,
-) -> Result<bool> {
+fn run_scene<S>(args: &RunArgs, file: &Path, reg: &Reg, setup: &Setup<S>) -> Result<bool>
+where
+    S: Scene + Context + PolicyScene + PlotScene,
+    S::Trace: Send,
+{
+    let plan = &setup.plan;
+    let episode = |i: usize, _seed: u64, keep: Keep| setup.episode(i, keep, args.seed);
+    let spec = || -> Result<arbor::record::dataset::DatasetSpec, String> {
+        let env = setup.scene(0, args.seed)?;
+        arbor::learn::dataset_spec(&env, 1.0 / env.control_period_s(), &setup.model.name)
+    };
+    let plot = |e: &arbor::run::Episode<S::Trace>, dir: &Path| {
+        S::plot(e, &setup.config, &leaf_labels(plan), dir)
+    };
     let threads = args
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
@@ -711,7 +574,7 @@ fn run_episodes<T: Send>(
     };
     let mut episodes = match args.episode {
         Some(i) => vec![
-            episode(i, episode_seed(args.seed, i), main_keep.clone())
+            episode(i, 0, main_keep.clone())
                 .map_err(anyhow::Error::msg)?,
         ],
         None => {
@@ -720,7 +583,7 @@ fn run_episodes<T: Send>(
             let eps = arbor::run::in_parallel(
                 args.episodes,
                 threads,
-                &|i| episode(i, episode_seed(args.seed, i), main_keep.clone()),
+                &|i| episode(i, 0, main_keep.clone()),
                 &|e| tick_bar(&bar, &ok, e.success),
             )
             .map_err(anyhow::Error::msg)?;
@@ -757,7 +620,7 @@ fn run_episodes<T: Send>(
             ticks: keep_ticks,
             ..Keep::default()
         };
-        let e = episode(first, episode_seed(args.seed, first), keep).map_err(anyhow::Error::msg)?;
+        let e = episode(first, 0, keep).map_err(anyhow::Error::msg)?;
         if let Some(rec) = &e.tick_log {
             write_tick_logs(args, plan, reg, rec, &e.tick_hashes, e.index)?;
         }
@@ -794,174 +657,23 @@ fn run_episodes<T: Send>(
                     .map(|d| d.join(format!("episode_{i}.rrd"))),
                 ..Keep::default()
             };
-            let e = episode(i, episode_seed(args.seed, i), keep).map_err(anyhow::Error::msg)?;
+            let e = episode(i, 0, keep).map_err(anyhow::Error::msg)?;
             for p in e.recordings.iter().filter(|_| !args.quiet) {
                 out!("recording: {}", p.display());
             }
         }
     }
-    report(args, file, plan, &episodes, threads, wall_s)
-}
-
-/// Prints a run's table (and writes its JSON): success overall and per subtask (leaf), the
-/// mean simulated episode, wall time and, for air hockey, constraint violations and serves.
-fn report<T>(
-    args: &RunArgs,
-    file: &Path,
-    plan: &Plan,
-    episodes: &[Episode<T>],
-    threads: usize,
-    wall_s: f64,
-) -> Result<bool> {
-    let n = episodes.len();
-    let successes = episodes.iter().filter(|e| e.success).count();
-    let mut subtasks: BTreeMap<usize, [u64; 2]> = BTreeMap::new();
-    for e in episodes {
-        for (node, [s, f, h]) in &e.leaf_outcomes {
-            let entry = subtasks.entry(*node).or_default();
-            entry[0] += (*s + *f + *h) as u64;
-            entry[1] += *s as u64;
-        }
-    }
-    let mean_sim = episodes.iter().map(|e| e.sim_s).sum::<f64>() / n.max(1) as f64;
-    let ticks: u64 = episodes.iter().map(|e| e.ticks).sum();
-    let rate = 100.0 * successes as f64 / n.max(1) as f64;
-    if args.quiet {
-        return Ok(successes == n);
-    }
-    out!(
-        "{}: {successes}/{n} episodes succeeded ({rate:.1} %), seed {}",
-        file.display(),
-        args.seed
-    );
-    out!(
-        "{:<60} {:>9} {:>10}",
-        "subtask (leaf)",
-        "attempts",
-        "successes"
-    );
-    for (node, [a, s]) in &subtasks {
-        out!("{:<60} {a:>9} {s:>10}", plan.nodes[*node].path);
-    }
-    out!(
-        "mean simulated episode {mean_sim:.2} s; wall {wall_s:.2} s on {threads} threads ({:.2} episodes/s, {:.0} control steps/s)",
-        n as f64 / wall_s,
-        ticks as f64 / wall_s
-    );
-    let refused: u64 = episodes.iter().map(|e| e.actions_refused).sum();
-    let learned = plan.nodes.iter().any(|n| n.kind == "policy");
-    if learned {
-        out!(
-            "learned actions refused by the guard: {refused} (in {} episodes)",
-            episodes.iter().filter(|e| e.actions_refused > 0).count()
-        );
-    }
-    let hockey = plan.task.as_deref() == Some("hockey");
-    let violations: BTreeMap<&str, usize> = arbor::task::VIOLATION_KINDS
-        .iter()
-        .map(|k| {
-            (
-                *k,
-                episodes.iter().filter(|e| e.violations.contains(k)).count(),
-            )
-        })
-        .collect();
-    let mut serves: BTreeMap<&str, usize> = ["scored", "conceded", "stopped", "other"]
-        .into_iter()
-        .map(|k| (k, 0))
-        .collect();
-    for o in episodes.iter().flat_map(|e| &e.serves) {
-        *serves.entry(serve_name(*o)).or_default() += 1;
-    }
-    if hockey {
-        out!(
-            "constraint violations (episodes): {}",
-            violations
-                .iter()
-                .map(|(k, n)| format!("{k} {n}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
-        out!(
-            "serves: {}",
-            serves
-                .iter()
-                .map(|(k, n)| format!("{k} {n}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
+    let r = arbor::run::report(file, args.seed, plan, &episodes, threads, wall_s);
+    if !args.quiet {
+        emit(format_args!("{}", r.text), false);
     }
     if let Some(p) = &args.json {
-        let subs: serde_json::Map<String, serde_json::Value> = subtasks
-            .iter()
-            .map(|(node, [a, s])| {
-                (
-                    plan.nodes[*node].path.clone(),
-                    serde_json::json!({"attempts": a, "successes": s}),
-                )
-            })
-            .collect();
-        let report = serde_json::json!({
-            "tree": file.display().to_string(), "episodes": n, "seed": args.seed, "successes": successes,
-            "success_rate": successes as f64 / n.max(1) as f64, "subtasks": subs, "sim_s": mean_sim, "wall_s": wall_s,
-            "failed_episodes": episodes.iter().filter(|e| !e.success).map(|e| e.index).collect::<Vec<_>>(),
-            "failures": episodes.iter().filter(|e| !e.success).take(50).map(|e| serde_json::json!({"episode": e.index, "status": e.status.to_string(), "detail": e.goal_detail})).collect::<Vec<_>>(),
-        });
-        let mut report = report;
-        report["actions_refused"] = serde_json::json!(refused);
-        if hockey {
-            report["violations"] = serde_json::json!(violations);
-            report["violating_episodes"] = serde_json::json!(
-                episodes
-                    .iter()
-                    .filter(|e| !e.violations.is_empty())
-                    .map(|e| serde_json::json!({"episode": e.index, "kinds": e.violations}))
-                    .collect::<Vec<_>>()
-            );
-            report["serves"] = serde_json::json!(serves);
-        }
         output(
             Some(p),
-            &format!("{}\n", serde_json::to_string_pretty(&report)?),
+            &format!("{}\n", serde_json::to_string_pretty(&r.json)?),
         )?;
     }
-    Ok(successes == n)
-}
-
-fn serve_name(o: arbor::task::ServeOutcome) -> &'static str {
-    use arbor::task::ServeOutcome::*;
-    match o {
-        Scored => "scored",
-        Conceded => "conceded",
-        Stopped => "stopped",
-        Other => "other",
-    }
-}
-
-/// Runs seeded episodes of an air-hockey tree and reports success, violations and serves.
-fn run_hockey(
-    args: &RunArgs,
-    file: &Path,
-    plan: &Plan,
-    reg: &Reg,
-    registry: &Registry<HockeyEnv>,
-) -> Result<bool> {
-    let config = hockey_config(plan)?;
-    let model = config
-        .load_model(Path::new("."))
-        .context("loading the robot")?;
-    run_episodes(
-        args,
-        file,
-        plan,
-        reg,
-        &|i, seed, keep| hockey_episode(plan, registry, &config, model.clone(), i, seed, keep),
-        &|e, dir| arbor::plot::plot_hockey(e, &config, &leaf_labels(plan), dir),
-        &|| {
-            let env = config.build(model.clone(), 0).map_err(|e| e.to_string())?;
-            arbor::learn::dataset_spec(&env, config.control_hz, "planar_3dof")
-        },
-    )
+    Ok(r.all_succeeded)
 }
 
 fn progress_bar(n: usize) -> indicatif::ProgressBar {
@@ -1003,53 +715,19 @@ fn leaf_labels(plan: &Plan) -> Vec<String> {
         .collect()
 }
 
-/// Applies `--world KEY=VALUE` overrides to the plan's `world:` map (dotted keys reach into
-/// nested maps).
-fn override_world(plan: &mut Plan, sets: &[String]) -> Result<()> {
-    for set in sets {
-        let Some((key, value)) = set.split_once('=') else {
-            bail!("--world {set}: expected KEY=VALUE");
-        };
-        let value: serde_yaml::Value = serde_yaml::from_str(value)
-            .map_err(|e| anyhow::anyhow!("--world {set}: the value is not YAML: {e}"))?;
-        let mut node = plan
-            .world
-            .get_or_insert_with(|| serde_yaml::Value::Mapping(Default::default()));
-        let parts: Vec<&str> = key.split('.').collect();
-        // The value is no longer the file's: its errors must not point at the file's line.
-        if let Some(doc) = plan.docs.first_mut() {
-            let path = parts.join("/");
-            let under = format!("{path}/");
-            doc.world_at
-                .retain(|k, _| *k != path && !k.starts_with(&under));
-            doc.world_at.insert(path, (0, 0));
-        }
-        for (i, part) in parts.iter().enumerate() {
-            let map = match node {
-                serde_yaml::Value::Mapping(m) => m,
-                _ => bail!("--world {set}: `{}` is not a map", parts[..i].join(".")),
-            };
-            let k = serde_yaml::Value::String((*part).to_owned());
-            if i + 1 == parts.len() {
-                map.insert(k, value.clone());
-                break;
-            }
-            node = map
-                .entry(k)
-                .or_insert_with(|| serde_yaml::Value::Mapping(Default::default()));
-        }
-    }
-    Ok(())
-}
-
 fn run(args: &RunArgs) -> Result<bool> {
     let file = args.tree.as_deref().expect("clap requires a tree");
-    let (mut plan, reg) = plan(file)?;
-    override_world(&mut plan, &args.world)?;
-    match &reg {
-        Reg::Clock(r) => run_clock(args, file, &plan, &reg, r),
-        Reg::Arm(r) => run_stack(args, file, &plan, &reg, r),
-        Reg::Hockey(r) => run_hockey(args, file, &plan, &reg, r),
+    let (plan, reg) = plan(file)?;
+    // The registry again for exports in tick logs; the loaded one moves into the setup.
+    let export_reg = registry_for(plan.task.as_deref()).map_err(anyhow::Error::msg)?;
+    let loaded = arbor::run::load_plan(plan, reg, &args.world).map_err(|e| {
+        print_errors(&e);
+        anyhow::Error::from(Reported)
+    })?;
+    match &loaded {
+        Loaded::Clock(plan, r) => run_clock(args, file, plan, &export_reg, r),
+        Loaded::Arm(setup) => run_scene(args, file, &export_reg, setup),
+        Loaded::Hockey(setup) => run_scene(args, file, &export_reg, setup),
     }
 }
 

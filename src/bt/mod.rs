@@ -30,6 +30,7 @@ pub use log::{Observer, OutcomeCounter, TickRecorder, Transition};
 pub use plan::{Plan, PlanNode, PlanParam, SlotInfo};
 pub use registry::{
     Arity, Direction, KindSpec, LeafArgs, LeafBuilder, NodeClass, PortSpec, Registry, RegistryError,
+    suggest,
 };
 pub use status::{NodeState, Status};
 pub use tree::Tree;

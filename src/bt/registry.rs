@@ -386,7 +386,7 @@ impl<C> Registry<C> {
 
 /// The candidate closest to `name` by edit distance, if within a third of its length (at least
 /// 2 edits); the basis of every "did you mean" in load errors.
-pub(crate) fn suggest<'a>(
+pub fn suggest<'a>(
     name: &str,
     candidates: impl IntoIterator<Item = &'a str>,
 ) -> Option<&'a str> {

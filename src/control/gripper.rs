@@ -27,6 +27,15 @@ impl Default for GripperGains {
     }
 }
 
+impl GripperGains {
+    /// Checks the forces and the stiffness: none negative, the force limit above zero.
+    pub fn check(&self, c: &mut crate::util::Checker) {
+        c.non_negative("squeeze_n", self.squeeze_n);
+        c.non_negative("kp_open", self.kp_open);
+        c.positive("max_force_n", self.max_force_n);
+    }
+}
+
 /// The gripper controller for a set of finger joints whose positive direction closes.
 #[derive(Clone, Debug)]
 pub struct Gripper {

@@ -22,7 +22,8 @@ pub struct OscGains {
     pub kp_null: f64,
     /// The displacement a full-scale command asks for, m. Default 0.05.
     pub max_step_m: f64,
-    /// Torque limit of each arm joint, N m. Default Sawyer's [80, 80, 40, 40, 9, 9, 9].
+    /// Torque limit of each arm joint, N m. Default empty: the robot description's effort
+    /// limits (the Sawyer's are [80, 80, 40, 40, 9, 9, 9]).
     pub torque_limits: Vec<f64>,
     /// Damping ε of the task-space inertia's inverse near singularities, in units of
     /// (J M⁻¹ Jᵀ) eigenvalues (1/kg or 1/(kg m²)); well below the smallest of a healthy pose (~0.2). Default 0 (a plain inverse; 0.02 measured no better on stacking).
@@ -41,10 +42,25 @@ impl Default for OscGains {
             kp_orientation: 150.0,
             kp_null: 10.0,
             max_step_m: 0.05,
-            torque_limits: vec![80.0, 80.0, 40.0, 40.0, 9.0, 9.0, 9.0],
+            torque_limits: Vec::new(),
             singularity_damping: 0.0,
             max_yaw_rate: 1.5,
         }
+    }
+}
+
+impl OscGains {
+    /// Checks every gain and limit: stiffnesses and the step positive, damping and limits not
+    /// negative.
+    pub fn check(&self, c: &mut crate::util::Checker) {
+        c.positive("kp", self.kp);
+        c.non_negative("damping_ratio", self.damping_ratio);
+        c.positive("kp_orientation", self.kp_orientation);
+        c.non_negative("kp_null", self.kp_null);
+        c.positive("max_step_m", self.max_step_m);
+        c.positive_all("torque_limits", &self.torque_limits);
+        c.non_negative("singularity_damping", self.singularity_damping);
+        c.positive("max_yaw_rate", self.max_yaw_rate);
     }
 }
 
@@ -89,7 +105,7 @@ impl Osc {
         model: &Model,
         joints: &[&str],
         tool: &str,
-        gains: OscGains,
+        mut gains: OscGains,
         base: &Isometry3<f64>,
         q0: &[f64],
     ) -> Result<Osc, ControlError> {
@@ -106,6 +122,9 @@ impl Osc {
             .frame(tool)
             .ok_or_else(|| missing("frame", tool))?
             .clone();
+        if gains.torque_limits.is_empty() {
+            gains.torque_limits = idx.iter().map(|&i| model.bodies[i].limits.effort).collect();
+        }
         if gains.torque_limits.len() != idx.len() {
             return Err(ControlError::Length {
                 what: "torque_limits",

@@ -40,6 +40,20 @@ impl Default for PdGains {
     }
 }
 
+impl PdGains {
+    /// Checks the gains and limits: gains not negative, limits positive, the fraction in (0, 1].
+    pub fn check(&self, c: &mut crate::util::Checker) {
+        c.non_negative_all("kp", &self.kp);
+        c.non_negative_all("kd", &self.kd);
+        c.positive_all("acceleration_limits", &self.acceleration_limits);
+        c.fraction("limit_fraction", self.limit_fraction);
+        if self.limit_fraction == 0.0 {
+            c.fail("limit_fraction", "0 leaves the joints no range: give a fraction in (0, 1]");
+        }
+        c.positive("rejoin_rad_s", self.rejoin_rad_s);
+    }
+}
+
 /// One joint's bounds as the limiter applies them.
 #[derive(Clone, Copy, Debug)]
 struct Bounds {

@@ -40,6 +40,9 @@ pub enum RecordError {
 
 /// The colour a viewer draws a body in (RGBA, 0–1).
 pub(crate) fn body_rgba(b: &crate::sim::BodyView) -> [f64; 4] {
+    if let Some(c) = b.colour {
+        return c;
+    }
     match b.name.as_str() {
         n if b.robot_link && n.contains("finger") => [0.9, 0.6, 0.1, 1.0],
         _ if b.robot_link => [0.55, 0.6, 0.7, 1.0],
@@ -119,15 +122,4 @@ impl EpisodeRecorder {
     }
 }
 
-/// FNV-1a over the bit patterns of `values`: a stable hash (same build, same input, same
-/// value) of a vector of floats, for comparing runs tick by tick.
-pub fn hash_f64s(values: impl IntoIterator<Item = f64>) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for v in values {
-        for b in v.to_bits().to_le_bytes() {
-            h ^= b as u64;
-            h = h.wrapping_mul(0x0000_0100_0000_01b3);
-        }
-    }
-    h
-}
+pub use crate::util::hash_f64s;

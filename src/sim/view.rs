@@ -38,6 +38,8 @@ pub struct BodyView {
     pub shapes: Vec<(Isometry3<f64>, ShapeView)>,
     /// True for a robot link.
     pub robot_link: bool,
+    /// Colour the scene gives it (RGBA, 0–1), if any.
+    pub colour: Option<[f64; 4]>,
 }
 
 fn shape_view(c: &rapier3d::prelude::Collider) -> Option<(Isometry3<f64>, ShapeView)> {
@@ -101,6 +103,7 @@ impl World {
                 name: o.name.clone(),
                 shapes,
                 robot_link: false,
+                colour: o.colour,
             });
         }
         for r in &self.robots {
@@ -113,6 +116,7 @@ impl World {
                     name: b.name.clone(),
                     shapes,
                     robot_link: true,
+                    colour: None,
                 });
             }
         }

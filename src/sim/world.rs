@@ -39,6 +39,22 @@ impl Default for SimParams {
     }
 }
 
+impl SimParams {
+    /// Checks the step (positive, at most 0.1 s), gravity, the contact model and the iterations.
+    pub fn check(&self, c: &mut crate::util::Checker) {
+        c.positive("dt_s", self.dt_s);
+        if self.dt_s > 0.1 {
+            c.fail("dt_s", format!("{} s is not a physics step: give at most 0.1 s", self.dt_s));
+        }
+        c.finite_all("gravity", &self.gravity);
+        c.positive("contact_frequency_hz", self.contact_frequency_hz);
+        c.non_negative("contact_damping_ratio", self.contact_damping_ratio);
+        if !(1..=100).contains(&self.solver_iterations) {
+            c.fail("solver_iterations", format!("{} must be from 1 to 100", self.solver_iterations));
+        }
+    }
+}
+
 /// A rigid object of the scene (a table, a brick).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct ObjectId(pub(crate) usize);
@@ -54,6 +70,21 @@ pub(crate) struct Object {
     pub(crate) planar_damping: Option<[f64; 3]>,
     /// Name for viewers and logs.
     pub(crate) name: String,
+    /// Colour for viewers (RGBA, 0–1), if the scene gives one.
+    pub(crate) colour: Option<[f64; 4]>,
+}
+
+/// The collision shape of an object, in its body's frame; cylinders and capsules stand along z.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum BodyShape {
+    /// A box of these half extents, m.
+    Box([f64; 3]),
+    /// A ball of this radius, m.
+    Ball(f64),
+    /// A cylinder: radius and half height, m.
+    Cylinder(f64, f64),
+    /// A capsule: radius and half the segment's length, m.
+    Capsule(f64, f64),
 }
 
 /// A Rapier world stepped at a fixed dt.
@@ -139,6 +170,7 @@ impl World {
             collider,
             planar_damping,
             name,
+            colour: None,
         });
         ObjectId(self.objects.len() - 1)
     }
@@ -244,6 +276,45 @@ impl World {
             .can_sleep(false)
             .build();
         self.add_object(rb, half, Some(mass), friction)
+    }
+
+    /// An object of any [`BodyShape`]: fixed, or dynamic with `mass` kg of uniform density.
+    /// A box is built exactly as [`World::add_box`] and [`World::add_fixed_box`] build one.
+    pub fn add_shape(
+        &mut self,
+        at: &Isometry3<f64>,
+        shape: BodyShape,
+        mass: Option<f64>,
+        friction: f64,
+    ) -> ObjectId {
+        let rb = match mass {
+            Some(_) => RigidBodyBuilder::dynamic().pose(pose(at)).can_sleep(false),
+            None => RigidBodyBuilder::fixed().pose(pose(at)),
+        }
+        .build();
+        let upright = Pose::from_parts(
+            Vector::ZERO,
+            rapier3d::glamx::Quat::from_rotation_x(std::f32::consts::FRAC_PI_2),
+        );
+        let c = match shape {
+            BodyShape::Box(half) => return self.add_object(rb, half, mass, friction),
+            BodyShape::Ball(r) => ColliderBuilder::ball(r as f32),
+            // Rapier's cylinder stands along y: turned onto z.
+            BodyShape::Cylinder(r, h) => {
+                ColliderBuilder::cylinder(h as f32, r as f32).position(upright)
+            }
+            BodyShape::Capsule(r, h) => ColliderBuilder::capsule_z(h as f32, r as f32),
+        };
+        let mut c = c.friction(friction as f32).restitution(0.0);
+        if let Some(m) = mass {
+            c = c.mass(m as f32);
+        }
+        self.insert_object(rb, c, None)
+    }
+
+    /// Gives an object a colour for viewers (RGBA, 0–1).
+    pub fn set_object_colour(&mut self, id: ObjectId, rgba: [f64; 4]) {
+        self.objects[id.0].colour = Some(rgba);
     }
 
     /// An object's pose.

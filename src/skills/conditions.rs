@@ -5,6 +5,9 @@
 //! | holding | both pads touch the object | otherwise |
 //! | gripper_closed_for | the gripper has been commanded closed for `ticks` control periods | otherwise |
 //! | on_top | `object` rests on `on` (touching, centred, at the stacked height) | otherwise |
+//! | in_region | `object`'s centre is inside the scene's region `region` | otherwise |
+//! | lifted | `object`'s centre is `height` above where it rests on the table | otherwise |
+//! | upright | `object`'s z axis is within `tolerance_rad` of the vertical | otherwise |
 //! | over | the grip point is within `tolerance` of the object's vertical axis, above its centre | otherwise |
 //! | descended | the grip point is within `tolerance` of where `descend` onto `onto` (carrying `carrying`) ends | otherwise |
 //!
@@ -49,6 +52,42 @@ impl Leaf<ArmEnv> for OnTop {
             read_str(&self.1, cx.bb, "on_top: `on`"),
         ) {
             (Some(a), Some(b)) => Status::from_bool(cx.ctx.on_top(&a, &b)),
+            _ => Status::Failure,
+        }
+    }
+}
+
+struct InRegion(Input<String>, Input<String>);
+
+impl Leaf<ArmEnv> for InRegion {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
+        match (
+            read_str(&self.0, cx.bb, "in_region: `object`"),
+            read_str(&self.1, cx.bb, "in_region: `region`"),
+        ) {
+            (Some(o), Some(r)) => Status::from_bool(cx.ctx.in_region(&o, &r)),
+            _ => Status::Failure,
+        }
+    }
+}
+
+struct Lifted(Input<String>, Input<f64>);
+
+impl Leaf<ArmEnv> for Lifted {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
+        match (read_str(&self.0, cx.bb, "lifted: `object`"), self.1.get(cx.bb)) {
+            (Some(o), Ok(h)) => Status::from_bool(cx.ctx.lifted(&o, h)),
+            _ => Status::Failure,
+        }
+    }
+}
+
+struct Upright(Input<String>, Input<f64>);
+
+impl Leaf<ArmEnv> for Upright {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
+        match (read_str(&self.0, cx.bb, "upright: `object`"), self.1.get(cx.bb)) {
+            (Some(o), Ok(t)) => Status::from_bool(cx.ctx.upright(&o, t)),
             _ => Status::Failure,
         }
     }
@@ -107,6 +146,24 @@ pub(super) fn register(r: &mut Registry<ArmEnv>) -> Result<(), RegistryError> {
             .input::<String>("object", "the upper object")
             .input::<String>("on", "the lower object"),
         Arc::new(|a| Ok(Box::new(OnTop(a.input("object")?, a.input("on")?)))),
+    )?;
+    r.register(
+        KindSpec::condition("in_region", "succeeds while `object`'s centre is inside the scene's region `region`")
+            .input::<String>("object", "object name")
+            .input::<String>("region", "a region of the scene (`regions:`, or a bin's name)"),
+        Arc::new(|a| Ok(Box::new(InRegion(a.input("object")?, a.input("region")?)))),
+    )?;
+    r.register(
+        KindSpec::condition("lifted", "succeeds while `object`'s centre is `height` above where it rests on the table")
+            .input::<String>("object", "object name")
+            .input_or::<f64>("height", 0.05, "height above its resting height, m"),
+        Arc::new(|a| Ok(Box::new(Lifted(a.input("object")?, a.input("height")?)))),
+    )?;
+    r.register(
+        KindSpec::condition("upright", "succeeds while `object`'s z axis is within `tolerance_rad` of the vertical")
+            .input::<String>("object", "object name")
+            .input_or::<f64>("tolerance_rad", 0.1, "largest tilt, rad"),
+        Arc::new(|a| Ok(Box::new(Upright(a.input("object")?, a.input("tolerance_rad")?)))),
     )?;
     r.register(
         KindSpec::condition(

@@ -11,8 +11,21 @@ mod policy;
 
 pub use hockey::{hockey_registry, register_hockey};
 
-use crate::bt::{Registry, RegistryError};
-use crate::task::ArmEnv;
+use crate::bt::{Context, Registry, RegistryError};
+use crate::task::{ArmEnv, HockeyEnv};
+
+// Where scenes meet leaves: the engine reads only their clock.
+impl Context for ArmEnv {
+    fn now_s(&self) -> f64 {
+        self.now()
+    }
+}
+
+impl Context for HockeyEnv {
+    fn now_s(&self) -> f64 {
+        self.now()
+    }
+}
 
 /// Registers every arm leaf.
 pub fn register_arm(r: &mut Registry<ArmEnv>) -> Result<(), RegistryError> {

@@ -7,7 +7,6 @@ use std::sync::Arc;
 
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
-use crate::bt::Context;
 use crate::control::{Gripper, Osc};
 use crate::robot::Model;
 use crate::sim::{ObjectId, RobotId, World};
@@ -29,8 +28,24 @@ pub struct ArmEnv {
     pub(crate) base: Isometry3<f64>,
     pub(crate) osc: Osc,
     pub(crate) gripper: Gripper,
+    /// Every named body a leaf may refer to: the movable objects and the fixtures.
     pub(crate) objects: HashMap<String, ObjectId>,
+    /// Half extents of each (a shape's bounding box).
     pub(crate) sizes: HashMap<String, [f64; 3]>,
+    /// The movable objects, in placement order.
+    pub(crate) movable: Vec<String>,
+    /// Regions for goals.
+    pub(crate) regions: Vec<(String, Region)>,
+    /// The hand's geometry.
+    pub(crate) hand: Hand,
+    /// The fingers' closing axis in the tool frame.
+    pub(crate) closing_in_tool: Vector3<f64>,
+    /// The object the trace follows.
+    pub(crate) focus: String,
+    /// What counts as success, its object names resolved.
+    pub(crate) goal: super::Goal,
+    /// Longest episode, control periods.
+    pub(crate) horizon: u64,
     pub(crate) substeps: usize,
     pub(crate) command: ArmCommand,
     /// Control periods stepped.
@@ -45,6 +60,47 @@ pub struct ArmEnv {
     /// The forward kinematics of the current physics state, computed on first use after a
     /// step: every leaf and observation of a tick reads the same.
     pub(crate) kinematics: std::sync::OnceLock<Kinematics>,
+}
+
+/// A box-shaped region of the world: centre and half extents, m.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Region {
+    /// Centre, world frame.
+    pub centre: Vector3<f64>,
+    /// Half extents.
+    pub half: Vector3<f64>,
+}
+
+/// The geometry of a parallel gripper that leaves and plots need beyond the URDF's joints.
+#[derive(Clone, Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Hand {
+    /// Gap between the pads with the fingers open (finger joints at 0), m; each finger joint
+    /// closes it by its own travel.
+    pub open_gap_m: f64,
+    /// The frame whose `closing_axis` the fingers close along (empty: the tool frame).
+    pub closing_frame: String,
+    /// The closing axis in that frame.
+    pub closing_axis: [f64; 3],
+    /// Distances from the grip point along the closing axis at which the open fingers are
+    /// sampled when checking their clearance from other objects, m.
+    pub finger_samples_m: Vec<f64>,
+    /// Half the width of a finger across the closing axis, m.
+    pub finger_half_width_m: f64,
+}
+
+impl Hand {
+    /// Checks the geometry.
+    pub fn check(&self, c: &mut crate::util::Checker) {
+        c.positive("open_gap_m", self.open_gap_m);
+        if c.finite_all("closing_axis", &self.closing_axis)
+            && Vector3::from(self.closing_axis).norm() < 1e-9
+        {
+            c.fail("closing_axis", "the zero vector is not an axis");
+        }
+        c.non_negative_all("finger_samples_m", &self.finger_samples_m);
+        c.non_negative("finger_half_width_m", self.finger_half_width_m);
+    }
 }
 
 /// The arm's joints, body poses, tool pose and finger joints for one physics state.
@@ -71,18 +127,13 @@ pub struct Trace {
     pub objects: Vec<Vec<[f64; 3]>>,
     /// Names of the objects in `objects`.
     pub names: Vec<String>,
-    /// How far the fingers are from closing square to cubeA, degrees.
+    /// How far the fingers are from closing square to the focus object, degrees.
     pub misalign_deg: Vec<f64>,
     /// Joint positions.
     pub q: Vec<Vec<f64>>,
-    /// Distance from the arm (every link but the fingers) and from each finger to cubeA, m.
+    /// Distance from the arm (every link but the fingers) and from each finger to the focus
+    /// object, m.
     pub clearance: Vec<[f64; 3]>,
-}
-
-impl Context for ArmEnv {
-    fn now_s(&self) -> f64 {
-        self.world.time_s()
-    }
 }
 
 impl ArmEnv {
@@ -229,8 +280,6 @@ impl ArmEnv {
             return f64::INFINITY;
         };
         let (s, co) = axis_yaw.sin_cos();
-        // Each open finger spans 32–46 mm from the centre along the axis and is 10 mm wide.
-        const FINGER_HALF_WIDTH: f64 = 0.005;
         let mut room = f64::INFINITY;
         for (other, id) in &self.objects {
             if other == name {
@@ -240,12 +289,12 @@ impl ArmEnv {
             let h = self.sizes[other];
             let inv = p.rotation.inverse();
             for side in [-1.0, 1.0] {
-                for r in [0.032, 0.039, 0.0455] {
+                for &r in &self.hand.finger_samples_m {
                     let f = Vector3::new(c.x + side * r * co, c.y + side * r * s, p.translation.z);
                     let l = inv * (f - p.translation.vector);
                     let dx = (l.x.abs() - h[0]).max(0.0);
                     let dy = (l.y.abs() - h[1]).max(0.0);
-                    room = room.min((dx * dx + dy * dy).sqrt() - FINGER_HALF_WIDTH);
+                    room = room.min((dx * dx + dy * dy).sqrt() - self.hand.finger_half_width_m);
                 }
             }
         }
@@ -261,13 +310,7 @@ impl ArmEnv {
 
     /// The fingers' closing axis in the tool frame.
     fn closing_axis_in_tool(&self) -> Vector3<f64> {
-        let tool = self.osc.tool();
-        let gb = self
-            .model
-            .frame("gripper_base")
-            .map(|f| f.offset)
-            .unwrap_or_else(Isometry3::identity);
-        (tool.offset.inverse() * gb).rotation * Vector3::y()
+        self.closing_in_tool
     }
 
     /// The OSC's position goal.
@@ -290,11 +333,43 @@ impl ArmEnv {
         self.object_pose(name).map(|p| p.translation.vector)
     }
 
-    /// Names of the objects, sorted.
+    /// Names of the movable objects, sorted.
     pub fn object_names(&self) -> Vec<String> {
-        let mut v: Vec<String> = self.objects.keys().cloned().collect();
+        let mut v = self.movable.clone();
         v.sort();
         v
+    }
+
+    /// The named region of the scene.
+    pub fn region(&self, name: &str) -> Option<Region> {
+        self.regions.iter().find(|(n, _)| n == name).map(|(_, r)| *r)
+    }
+
+    /// True if the object's centre is inside the named region.
+    pub fn in_region(&self, object: &str, region: &str) -> bool {
+        match (self.object_position(object), self.region(region)) {
+            (Some(p), Some(r)) => {
+                let d = p - r.centre;
+                (0..3).all(|i| d[i].abs() <= r.half[i])
+            }
+            _ => false,
+        }
+    }
+
+    /// True if the object's centre is at least `height` above where it would rest on the table.
+    pub fn lifted(&self, object: &str, height: f64) -> bool {
+        match (self.object_position(object), self.object_half(object)) {
+            (Some(p), Some(h)) => p.z > self.table_top_z + h[2] + height,
+            _ => false,
+        }
+    }
+
+    /// True if the object's own z axis is within `tolerance_rad` of the vertical.
+    pub fn upright(&self, object: &str, tolerance_rad: f64) -> bool {
+        self.object_pose(object).is_some_and(|p| {
+            let z = p.rotation * Vector3::z();
+            z.z.clamp(-1.0, 1.0).acos() <= tolerance_rad
+        })
     }
 
     /// Height of the table top, m.
@@ -302,14 +377,14 @@ impl ArmEnv {
         self.table_top_z
     }
 
-    /// Finger joint positions (0 open, 0.023 m closed).
+    /// Finger joint positions, m (0 open).
     pub fn fingers(&self) -> Vec<f64> {
         self.kinematics().fingers.clone()
     }
 
-    /// Gap between the pads, m: 0.0596 open, 0.0136 fully closed.
+    /// Gap between the pads, m (the hand's `open_gap_m` when open).
     pub fn finger_gap(&self) -> f64 {
-        0.0596 - self.fingers().iter().sum::<f64>()
+        self.hand.open_gap_m - self.fingers().iter().sum::<f64>()
     }
 
     /// Finger speeds, m/s (positive closing).
@@ -413,19 +488,19 @@ impl ArmEnv {
         let g = self.grip_position();
         let goal = self.osc.goal();
         let gap = self.finger_gap();
-        let mis = self.finger_misalignment("cubeA").to_degrees();
-        let clear = match self.objects.get("cubeA") {
+        let mis = self.finger_misalignment(&self.focus).to_degrees();
+        let clear = match self.objects.get(&self.focus) {
             Some(id) => {
                 let f = self.gripper.fingers();
                 let others = (0..self.model.dof())
                     .filter(|b| !f.contains(b))
                     .map(|b| self.world.link_distance(self.robot, b, *id))
                     .fold(f64::INFINITY, f64::min);
-                [
-                    others,
-                    self.world.link_distance(self.robot, f[0], *id),
-                    self.world.link_distance(self.robot, f[1], *id),
-                ]
+                let finger = |k: usize| {
+                    f.get(k)
+                        .map_or(f64::NAN, |&b| self.world.link_distance(self.robot, b, *id))
+                };
+                [others, finger(0), finger(1)]
             }
             None => [f64::NAN; 3],
         };
@@ -474,5 +549,98 @@ impl super::SceneView for ArmEnv {
         let mut v = self.command.delta.to_vec();
         v.extend([self.command.grip, g.x, g.y, g.z]);
         v
+    }
+}
+
+impl super::Scene for ArmEnv {
+    type Config = super::ArmScene;
+    type Trace = Trace;
+
+    fn build(config: &super::ArmScene, model: Arc<Model>, seed: u64) -> Result<Self, super::TaskError> {
+        config.build(model, seed)
+    }
+
+    fn time_s(&self) -> f64 {
+        self.now()
+    }
+
+    fn control_ticks(&self) -> u64 {
+        self.ticks
+    }
+
+    fn control_period_s(&self) -> f64 {
+        self.control_dt_s()
+    }
+
+    fn step_period(&mut self) {
+        self.step();
+    }
+
+    fn ended(&self) -> bool {
+        self.ticks >= self.horizon
+    }
+
+    fn judge(&mut self, tree_succeeded: bool, stepped: &mut dyn FnMut(&Self)) -> super::Verdict {
+        let goal = self.goal.clone();
+        let Some(cond) = goal.condition else {
+            return super::Verdict {
+                success: tree_succeeded,
+                detail: String::new(),
+                failed: (!tree_succeeded).then(|| "the tree did not succeed".to_owned()),
+            };
+        };
+        let mut failed = if tree_succeeded {
+            cond.why_not(self).map(|c| format!("{c} is false"))
+        } else {
+            Some("the tree did not succeed".to_owned())
+        };
+        if failed.is_none() && goal.hold_s > 0.0 {
+            // Still true after the hold, with the arm standing still (and, by default, let go).
+            if goal.release {
+                self.set_command(ArmCommand {
+                    delta: [0.0; 3],
+                    grip: -1.0,
+                });
+            } else {
+                self.set_motion([0.0; 3]);
+            }
+            let periods = (goal.hold_s / self.control_dt_s()).round() as u64;
+            let t0 = self.now();
+            for _ in 0..periods {
+                self.step();
+                stepped(self);
+                if failed.is_none()
+                    && let Some(c) = cond.why_not(self)
+                {
+                    failed = Some(format!(
+                        "{c} became false {:.2} s into the {} s hold",
+                        self.now() - t0,
+                        goal.hold_s
+                    ));
+                }
+            }
+        }
+        let mut detail = Vec::new();
+        cond.detail(self, &mut detail);
+        super::Verdict {
+            success: failed.is_none(),
+            detail: detail.join(" "),
+            failed,
+        }
+    }
+
+    fn final_positions(&self) -> Vec<(String, [f64; 3])> {
+        self.object_names()
+            .into_iter()
+            .filter_map(|name| self.object_position(&name).map(|p| (name, [p.x, p.y, p.z])))
+            .collect()
+    }
+
+    fn record_trace(&mut self) {
+        ArmEnv::record_trace(self);
+    }
+
+    fn trace(&self) -> Option<&Trace> {
+        ArmEnv::trace(self)
     }
 }

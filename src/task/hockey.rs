@@ -14,7 +14,6 @@ use rand_chacha::ChaCha8Rng;
 
 use super::TaskError;
 use super::puck::PuckModel;
-use crate::bt::Context;
 use crate::control::{JointPd, PdGains};
 use crate::robot::{Frame, Model, PositionIk};
 use crate::sim::{ObjectId, RobotId, SimParams, World};
@@ -208,17 +207,55 @@ pub struct HockeyEnv {
     commanded: bool,
 }
 
-impl Context for HockeyEnv {
-    fn now_s(&self) -> f64 {
-        self.world.time_s()
-    }
-}
-
 /// Deceleration the mallet is allowed for stopping before a workspace bound, m/s² (the arm
 /// reaches about twice this in its worst direction).
 const BOUND_BRAKE: f64 = 6.0;
 
 impl HockeyConfig {
+    /// Checks every value; each failure names its field's path.
+    pub fn check(&self) -> Result<(), Vec<crate::util::FieldError>> {
+        let mut c = crate::util::Checker::new("");
+        if self.task == HockeyTask::Play && (self.serves == 0 || self.serves > 10_000) {
+            c.fail("serves", format!("{} serves: give 1 to 10000", self.serves));
+        }
+        c.finite_all("robot_base", &self.robot_base);
+        c.finite_all("q0", &self.q0);
+        c.positive("mallet_radius", self.mallet_radius);
+        c.positive_all("table_size", &self.table_size);
+        c.positive("goal_width", self.goal_width);
+        if self.goal_width.is_finite() && self.goal_width >= self.table_size[1] {
+            c.fail("goal_width", format!("{} m is not narrower than the table", self.goal_width));
+        }
+        c.positive("rim_thickness", self.rim_thickness);
+        c.positive("puck_radius", self.puck_radius);
+        c.positive("puck_mass", self.puck_mass);
+        c.non_negative_all("puck_damping", &self.puck_damping);
+        c.fraction("rim_restitution", self.rim_restitution);
+        c.fraction("mallet_restitution", self.mallet_restitution);
+        c.positive("control_hz", self.control_hz);
+        c.under("sim", |c| self.sim.check(c));
+        if self.control_hz > 0.0 && self.control_hz.is_finite() && self.sim.dt_s > 0.0 {
+            let n = (1.0 / (self.control_hz * self.sim.dt_s)).round();
+            if n > super::arm_scene::MAX_SUBSTEPS {
+                c.fail(
+                    "control_hz",
+                    format!("{} Hz takes {n} physics steps a period: at most {}", self.control_hz, super::arm_scene::MAX_SUBSTEPS),
+                );
+            }
+        }
+        c.under("pd", |c| self.pd.check(c));
+        c.range("hit_x", self.hit_x);
+        c.non_negative("hit_y", self.hit_y);
+        c.range("defend_x", self.defend_x);
+        c.non_negative("defend_y", self.defend_y);
+        if c.range("defend_speed", self.defend_speed) && self.defend_speed[0] < 0.0 {
+            c.fail("defend_speed", "a speed is not negative");
+        }
+        c.non_negative("defend_heading", self.defend_heading);
+        c.non_negative("defend_spin", self.defend_spin);
+        c.finish()
+    }
+
     /// Loads the robot model, resolving its path against `root`.
     pub fn load_model(&self, root: &Path) -> Result<Arc<Model>, TaskError> {
         Ok(Arc::new(Model::from_urdf(&root.join(&self.robot))?))
@@ -239,6 +276,11 @@ impl HockeyConfig {
 
     /// Builds the scene of `seed`.
     pub fn build(&self, model: Arc<Model>, seed: u64) -> Result<HockeyEnv, TaskError> {
+        if let Err(e) = self.check() {
+            return Err(TaskError::Config(
+                e.iter().map(|e| e.to_string()).collect::<Vec<_>>().join("; "),
+            ));
+        }
         if model.dof() != 3 {
             return Err(TaskError::Config(format!(
                 "air hockey needs a 3-joint planar arm; `{}` has {} joints",
@@ -818,5 +860,84 @@ impl super::SceneView for HockeyEnv {
     fn command_values(&self) -> Vec<f64> {
         let (q, qd) = self.pd.command();
         q.iter().chain(qd).copied().collect()
+    }
+}
+
+impl super::Scene for HockeyEnv {
+    type Config = HockeyConfig;
+    type Trace = HockeyTrace;
+
+    fn build(config: &HockeyConfig, model: Arc<Model>, seed: u64) -> Result<Self, TaskError> {
+        config.build(model, seed)
+    }
+
+    fn time_s(&self) -> f64 {
+        self.now()
+    }
+
+    fn control_ticks(&self) -> u64 {
+        self.ticks
+    }
+
+    fn control_period_s(&self) -> f64 {
+        self.control_dt_s()
+    }
+
+    fn step_period(&mut self) {
+        self.step();
+    }
+
+    fn ended(&self) -> bool {
+        self.ended
+    }
+
+    fn plays_on(&self) -> bool {
+        true
+    }
+
+    fn judge(&mut self, _tree_succeeded: bool, _stepped: &mut dyn FnMut(&Self)) -> super::Verdict {
+        let p = self.puck_position();
+        let v = self.puck_velocity();
+        let detail = format!(
+            "puck=({:.3}, {:.3}) v=({:.2}, {:.2}) serves={:?}",
+            p.x, p.y, v.x, v.y, self.outcomes
+        );
+        let success = self.success();
+        let want = match self.config.task {
+            HockeyTask::Hit => "the puck in the opponent's goal",
+            HockeyTask::Defend => "the puck stopped in the own half",
+            HockeyTask::Play => "no serve conceded and one scored",
+        };
+        super::Verdict {
+            success,
+            failed: (!success).then(|| format!("{want} is false (serves {:?})", self.outcomes)),
+            detail,
+        }
+    }
+
+    fn final_positions(&self) -> Vec<(String, [f64; 3])> {
+        let p = self.puck_position();
+        vec![("puck".into(), [p.x, p.y, 0.0])]
+    }
+
+    fn violations(&self) -> Vec<&'static str> {
+        VIOLATION_KINDS
+            .iter()
+            .zip(self.violated)
+            .filter(|(_, v)| *v)
+            .map(|(k, _)| *k)
+            .collect()
+    }
+
+    fn serves(&self) -> Vec<ServeOutcome> {
+        self.outcomes.clone()
+    }
+
+    fn record_trace(&mut self) {
+        HockeyEnv::record_trace(self);
+    }
+
+    fn trace(&self) -> Option<&HockeyTrace> {
+        HockeyEnv::trace(self)
     }
 }

@@ -1,18 +1,28 @@
-//! Scenes and their rules, and the environment that joins world, controllers and task and
-//! steps one control period. Knows nothing of trees beyond being a [`crate::bt::Context`].
+//! Scenes and their rules: a scene file's contents as typed, checked configuration, the
+//! environment that joins world, controllers and task and steps one control period, and the
+//! referees (the goal condition from the file, constraint accounting). Knows nothing of trees,
+//! leaves, recorders or runners.
 
 mod arm_env;
+mod arm_scene;
+mod goal;
 mod hockey;
+mod named;
 mod puck;
-mod stack;
+mod scene;
 
-pub use arm_env::Trace;
-pub use arm_env::{ArmCommand, ArmEnv};
+pub use arm_env::{ArmCommand, ArmEnv, Hand, Region, Trace};
+pub use arm_scene::{
+    ArmRobot, ArmScene, Beside, Bin, Clutter, Fixture, Object, Placement, PlacementRules,
+    RegionSpec, Shape, Start, Table,
+};
+pub use goal::{Condition, Goal};
+pub use named::Named;
+pub use scene::{Scene, Verdict};
 pub use hockey::{
     HockeyCommand, HockeyConfig, HockeyEnv, HockeyTask, HockeyTrace, ServeOutcome, VIOLATION_KINDS,
 };
 pub use puck::{PuckModel, PuckState};
-pub use stack::{StackConfig, StackGoal, StackStart};
 
 /// What recordings and tick logs read of a scene, whatever its task: the world, the robot, the
 /// tool's target, and hashes of what the leaves observe and of what they command.
@@ -33,17 +43,17 @@ pub trait SceneView {
         let s = w.robot_state(self.robot());
         let mut out = vec![(
             "joints".to_string(),
-            crate::record::hash_f64s(s.q.iter().chain(&s.qd).copied()),
+            crate::util::hash_f64s(s.q.iter().chain(&s.qd).copied()),
         )];
         for (name, values) in w.moving_objects() {
-            out.push((name, crate::record::hash_f64s(values)));
+            out.push((name, crate::util::hash_f64s(values)));
         }
         out
     }
 
     /// A hash of [`SceneView::command_values`].
     fn command_hash(&self) -> u64 {
-        crate::record::hash_f64s(self.command_values())
+        crate::util::hash_f64s(self.command_values())
     }
 }
 

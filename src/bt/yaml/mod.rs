@@ -8,6 +8,27 @@ pub(crate) mod spans;
 pub use parse::FORMAT_VERSION;
 pub use spans::Limits;
 
+/// `a`/`an` and a short description of a YAML value, for "found …" in messages.
+pub fn describe_value(v: &serde_yaml::Value) -> String {
+    parse::describe(v)
+}
+
+/// Where each entry of a YAML document starts (line, column, from 1), by its path of keys and
+/// indices joined with `/` (`robot/osc/kp`, `robot/q0/3`), checked against `limits` (depth,
+/// aliases, duplicate keys). For other YAML files than trees (scene files) that want located
+/// errors; an error gives its line, column and message.
+pub fn positions(
+    src: &str,
+    limits: &Limits,
+) -> Result<std::collections::HashMap<String, (usize, usize)>, (usize, usize, String)> {
+    let spans = spans::scan(src, limits).map_err(|f| (f.pos.line, f.pos.col, f.message))?;
+    Ok(spans
+        .all()
+        .into_iter()
+        .map(|(k, p)| (k, (p.line, p.col)))
+        .collect())
+}
+
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;

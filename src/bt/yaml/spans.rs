@@ -88,6 +88,14 @@ impl SpanMap {
             .collect()
     }
 
+    /// Where every entry starts (its key, else its value), by path.
+    pub(crate) fn all(&self) -> Vec<(String, Pos)> {
+        self.map
+            .iter()
+            .map(|(k, e)| (k.clone(), e.key.unwrap_or(e.value)))
+            .collect()
+    }
+
     fn lookup(&self, mut path: &str) -> Entry {
         loop {
             if let Some(e) = self.map.get(path) {

@@ -2,6 +2,16 @@
 //! many in parallel on every core, with per-subtask statistics. The command line is a thin layer
 //! over this.
 
+mod report;
+mod task;
+pub mod world;
+
+pub use report::{Report, report, serve_name};
+pub use task::{
+    Loaded, Reg, Setup, WORLDS, arm_scene, default_arm_scene, default_hockey_scene, hockey_scene,
+    arm_setup, load, load_arm, load_hockey, load_plan, plan_tree, registry_for, task_of,
+};
+
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
@@ -12,10 +22,7 @@ use crate::record::EpisodeRecorder;
 pub use crate::record::TickHashes;
 use crate::record::dataset::EpisodeFrames;
 use crate::robot::Model;
-use crate::task::{
-    ArmEnv, HockeyConfig, HockeyEnv, HockeyTrace, SceneView, ServeOutcome, StackConfig, StackGoal,
-    Trace, VIOLATION_KINDS,
-};
+use crate::task::{Scene, SceneView, ServeOutcome, Trace};
 
 /// The seed of episode `i` of a run with seed `seed` (SplitMix64 of both), so episode `i` can
 /// be rerun alone.
@@ -67,8 +74,10 @@ pub struct Episode<T = Trace> {
     pub sim_s: f64,
     /// Per leaf (pre-order index): successes, failures, halts.
     pub leaf_outcomes: Vec<(usize, [u32; 3])>,
-    /// The goal's conditions at the end, e.g. `on_top=true holding=false touching=true`.
+    /// The goal's tests at the end, e.g. `on_top(cubeA, on: cubeB)=true holding(cubeA)=false`.
     pub goal_detail: String,
+    /// Why the episode failed, naming the goal condition that was false.
+    pub failed: Option<String>,
     /// Final pose (x, y, z) of every object, by name.
     pub final_positions: Vec<(String, [f64; 3])>,
     /// Constraint kinds violated in the episode (air hockey; empty for stacking).
@@ -385,91 +394,22 @@ fn stamped(
     })
 }
 
-/// Runs one stacking episode: the scene of `seed`, a fresh tree, ticked at the control rate
-/// until the root finishes or the horizon; a stacked cube must then stay put for 0.5 s.
-pub fn stack_episode(
+/// Runs one episode of any scene: the scene of `seed`, a fresh tree, ticked at the control
+/// rate until the root finishes (or, for a scene that plays on, until the scene ends) or the
+/// horizon; then the scene's referee judges it, holding the goal if the scene's file asks.
+pub fn episode<S>(
     plan: &Plan,
-    registry: &Registry<ArmEnv>,
-    config: &StackConfig,
+    registry: &Registry<S>,
+    config: &S::Config,
     model: Arc<Model>,
     index: usize,
     seed: u64,
     keep: Keep,
-) -> Result<Episode, String> {
-    let mut env = config.build(model, seed).map_err(|e| e.to_string())?;
-    if keep.trace {
-        env.record_trace();
-    }
-    let mut ticking = Ticking::new(plan, registry, keep, &env, seed)?;
-    ticking.stepped(&env);
-    let mut status = Status::Running;
-    while status == Status::Running && env.ticks() < config.horizon {
-        status = ticking.tick(&mut env);
-        env.step();
-        ticking.stepped(&env);
-    }
-    let mut success = status == Status::Success && config.goal_met(&env);
-    if success && config.goal == StackGoal::Stack {
-        // Released and still there 0.5 s later.
-        env.set_command(crate::task::ArmCommand {
-            delta: [0.0; 3],
-            grip: -1.0,
-        });
-        let settle = (0.5 / env.control_dt_s()).round() as u64;
-        for _ in 0..settle {
-            env.step();
-            ticking.stepped(&env);
-            ticking.idle();
-            success &= config.goal_met(&env);
-        }
-    }
-    let f = ticking.finish(&mut env, status)?;
-    let goal_detail = format!(
-        "on_top={} holding={} touching={}",
-        env.on_top("cubeA", "cubeB"),
-        env.holding("cubeA"),
-        env.touching("cubeA", "cubeB")
-    );
-    let final_positions = env
-        .object_names()
-        .into_iter()
-        .filter_map(|name| env.object_position(&name).map(|p| (name, [p.x, p.y, p.z])))
-        .collect();
-    Ok(Episode {
-        index,
-        seed,
-        success,
-        status,
-        ticks: env.ticks(),
-        sim_s: env.now(),
-        leaf_outcomes: f.leaf_outcomes,
-        goal_detail,
-        final_positions,
-        violations: Vec::new(),
-        serves: Vec::new(),
-        trace: env.trace().cloned(),
-        tick_log: f.tick_log,
-        tick_hashes: f.tick_hashes,
-        recordings: f.recordings,
-        active_leaf: f.active_leaf,
-        frames: stamped(f.dataset, index, seed, success),
-        actions_refused: env.actions_refused(),
-    })
-}
-
-/// Runs one air-hockey episode: the scene of `seed`, a fresh tree ticked at the control rate
-/// while the task lasts (the challenge's absorbing states, or every serve played). A tree that
-/// finishes early leaves the arm holding its last command until the task ends.
-pub fn hockey_episode(
-    plan: &Plan,
-    registry: &Registry<HockeyEnv>,
-    config: &HockeyConfig,
-    model: Arc<Model>,
-    index: usize,
-    seed: u64,
-    keep: Keep,
-) -> Result<Episode<HockeyTrace>, String> {
-    let mut env = config.build(model, seed).map_err(|e| e.to_string())?;
+) -> Result<Episode<S::Trace>, String>
+where
+    S: Scene + Context + PolicyScene,
+{
+    let mut env = S::build(config, model, seed).map_err(|e| e.to_string())?;
     if keep.trace {
         env.record_trace();
     }
@@ -479,42 +419,33 @@ pub fn hockey_episode(
     while !env.ended() {
         if status == Status::Running {
             status = ticking.tick(&mut env);
-        } else {
+        } else if env.plays_on() {
             ticking.idle();
+        } else {
+            break;
         }
-        env.step();
+        env.step_period();
         ticking.stepped(&env);
     }
+    let verdict = env.judge(status == Status::Success, &mut |env| {
+        ticking.stepped(env);
+        ticking.idle();
+    });
     let f = ticking.finish(&mut env, status)?;
-    let p = env.puck_position();
-    let v = env.puck_velocity();
-    let goal_detail = format!(
-        "puck=({:.3}, {:.3}) v=({:.2}, {:.2}) serves={:?}",
-        p.x,
-        p.y,
-        v.x,
-        v.y,
-        env.outcomes()
-    );
-    let violations = VIOLATION_KINDS
-        .iter()
-        .zip(env.violations())
-        .filter(|(_, v)| *v)
-        .map(|(k, _)| *k)
-        .collect();
-    let success = env.success();
+    let success = verdict.success;
     Ok(Episode {
         index,
         seed,
         success,
         status,
-        ticks: env.ticks(),
-        sim_s: env.now(),
+        ticks: env.control_ticks(),
+        sim_s: env.time_s(),
         leaf_outcomes: f.leaf_outcomes,
-        goal_detail,
-        final_positions: vec![("puck".into(), [p.x, p.y, 0.0])],
-        violations,
-        serves: env.outcomes().to_vec(),
+        goal_detail: verdict.detail,
+        failed: verdict.failed,
+        final_positions: env.final_positions(),
+        violations: env.violations(),
+        serves: env.serves(),
         trace: env.trace().cloned(),
         tick_log: f.tick_log,
         tick_hashes: f.tick_hashes,
@@ -568,51 +499,27 @@ pub fn in_parallel<T: Send>(
     all.into_iter().map(|(_, r)| r).collect()
 }
 
-/// Runs stacking episodes `0..episodes` of a run seeded `seed` on `threads` threads.
-pub fn stack_episodes(
+/// Runs episodes `0..episodes` of a run seeded `seed` on `threads` threads.
+#[allow(clippy::too_many_arguments)]
+pub fn episodes<S>(
     plan: &Plan,
-    registry: &Registry<ArmEnv>,
-    config: &StackConfig,
+    registry: &Registry<S>,
+    config: &S::Config,
     model: Arc<Model>,
     seed: u64,
     episodes: usize,
     threads: usize,
-    progress: &(dyn Fn(&Episode) + Sync),
-) -> Result<Vec<Episode>, String> {
+    progress: &(dyn Fn(&Episode<S::Trace>) + Sync),
+) -> Result<Vec<Episode<S::Trace>>, String>
+where
+    S: Scene + Context + PolicyScene,
+    S::Trace: Send,
+{
     in_parallel(
         episodes,
         threads,
         &|i| {
-            stack_episode(
-                plan,
-                registry,
-                config,
-                model.clone(),
-                i,
-                episode_seed(seed, i),
-                Keep::default(),
-            )
-        },
-        progress,
-    )
-}
-
-/// Runs air-hockey episodes `0..episodes` of a run seeded `seed` on `threads` threads.
-pub fn hockey_episodes(
-    plan: &Plan,
-    registry: &Registry<HockeyEnv>,
-    config: &HockeyConfig,
-    model: Arc<Model>,
-    seed: u64,
-    episodes: usize,
-    threads: usize,
-    progress: &(dyn Fn(&Episode<HockeyTrace>) + Sync),
-) -> Result<Vec<Episode<HockeyTrace>>, String> {
-    in_parallel(
-        episodes,
-        threads,
-        &|i| {
-            hockey_episode(
+            episode(
                 plan,
                 registry,
                 config,

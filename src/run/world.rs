@@ -1,0 +1,415 @@
+//! Reading a tree's world: its `world:` map, the scene file it names with `scene:` (which may
+//! name a base scene of its own), and `--world KEY=VALUE` overrides, merged into one document
+//! in which every field remembers where it was written. A field that does not parse or fails
+//! its check is reported at that place: file, line and column, and the field's path.
+//!
+//! Merging: maps merge key by key, the later writer winning; anything else (numbers, lists) is
+//! replaced whole, and `key: ~` removes the key. Order: base scene, scene, the tree's `world:`, then the overrides. Relative
+//! paths in a field (a robot's URDF) are taken relative to the file that wrote the field.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use serde_yaml::{Mapping, Value};
+
+use crate::bt::{LoadError, LoadErrors, Location, Plan};
+use crate::util::FieldError;
+
+/// Largest scene file accepted, bytes.
+const MAX_SCENE_BYTES: usize = 1 << 20;
+/// Deepest chain of scenes naming base scenes.
+const MAX_SCENE_DEPTH: usize = 8;
+
+/// Where a field was written.
+#[derive(Clone, Debug, PartialEq)]
+enum Origin {
+    /// In a file, at a line and column.
+    File(Arc<PathBuf>, usize, usize),
+    /// By `--world` on the command line.
+    Flag,
+}
+
+/// A tree's world, merged, with each field's origin.
+#[derive(Clone, Debug)]
+pub struct WorldDoc {
+    /// The merged document.
+    pub value: Value,
+    origins: HashMap<String, Origin>,
+    /// The tree file, where errors without a place of their own are reported.
+    tree: Arc<PathBuf>,
+}
+
+fn slash_path(dotted: &str) -> String {
+    dotted
+        .replace('[', ".")
+        .replace(']', "")
+        .split('.')
+        .filter(|s| !s.is_empty() && *s != "?")
+        .collect::<Vec<_>>()
+        .join("/")
+}
+
+/// Merges `over` into `base`; `origins` of replaced subtrees are forgotten.
+fn merge(base: &mut Value, over: Value, path: &str, origins: &mut HashMap<String, Origin>) {
+    match (base, over) {
+        (Value::Mapping(b), Value::Mapping(o)) => {
+            for (k, v) in o {
+                let seg = match &k {
+                    Value::String(s) => s.clone(),
+                    other => serde_yaml::to_string(other).unwrap_or_default().trim().to_owned(),
+                };
+                let p = if path.is_empty() {
+                    seg
+                } else {
+                    format!("{path}/{seg}")
+                };
+                match b.get_mut(&k) {
+                    Some(slot) if slot.is_mapping() && v.is_mapping() => {
+                        merge(slot, v, &p, origins)
+                    }
+                    // `key: ~` removes what a base scene gave (an object, a fixture).
+                    Some(_) if v.is_null() => {
+                        let under = format!("{p}/");
+                        origins.retain(|q, _| *q != p && !q.starts_with(&under));
+                        b.remove(&k);
+                    }
+                    _ => {
+                        let under = format!("{p}/");
+                        origins.retain(|q, _| !q.starts_with(&under));
+                        b.insert(k, v);
+                    }
+                }
+            }
+        }
+        (b, o) => *b = o,
+    }
+}
+
+impl WorldDoc {
+    /// The tree's world: `scene:` (relative to the tree file) or, with none, `default_scene`,
+    /// merged under the tree's `world:` and the `--world` overrides.
+    pub fn read(
+        plan: &Plan,
+        default_scene: Option<&Path>,
+        overrides: &[String],
+    ) -> Result<WorldDoc, LoadErrors> {
+        let tree = plan.file.clone();
+        let tree_dir = tree.parent().map(Path::to_path_buf).unwrap_or_default();
+        let mut doc = WorldDoc {
+            value: Value::Mapping(Mapping::new()),
+            origins: HashMap::new(),
+            tree: tree.clone(),
+        };
+        let mut world = plan
+            .world
+            .clone()
+            .unwrap_or_else(|| Value::Mapping(Mapping::new()));
+        let scene = match world.as_mapping_mut().and_then(|m| m.remove("scene")) {
+            Some(Value::String(s)) => Some(tree_dir.join(s)),
+            Some(other) => {
+                let (line, col) = plan.world_location("scene").unwrap_or((0, 0));
+                return Err(LoadErrors(vec![LoadError {
+                    location: Location {
+                        file: tree.clone(),
+                        line,
+                        col,
+                    },
+                    node_path: None,
+                    message: format!(
+                        "`world.scene` expects the path of a scene file; found {}",
+                        crate::bt::yaml::describe_value(&other)
+                    ),
+                }]));
+            }
+            None => default_scene.map(Path::to_path_buf),
+        };
+        if let Some(s) = scene {
+            doc.load_scene(&s, 0, (&tree, plan.world_location("scene")))?;
+        }
+        let at = &plan.docs.first().map(|d| d.world_at.clone()).unwrap_or_default();
+        merge(&mut doc.value, world, "", &mut doc.origins);
+        for (k, (line, col)) in at {
+            if k != "scene" && !k.starts_with("scene/") {
+                doc.origins
+                    .insert(k.clone(), Origin::File(tree.clone(), *line, *col));
+            }
+        }
+        doc.apply_overrides(overrides)?;
+        Ok(doc)
+    }
+
+    /// Reads a scene file (and its base scenes) into the document.
+    fn load_scene(
+        &mut self,
+        path: &Path,
+        depth: usize,
+        named_at: (&Arc<PathBuf>, Option<(usize, usize)>),
+    ) -> Result<(), LoadErrors> {
+        let file = Arc::new(path.to_path_buf());
+        let named = |message: String| {
+            let (line, col) = named_at.1.unwrap_or((0, 0));
+            LoadErrors(vec![LoadError {
+                location: Location {
+                    file: named_at.0.clone(),
+                    line,
+                    col,
+                },
+                node_path: None,
+                message,
+            }])
+        };
+        if depth >= MAX_SCENE_DEPTH {
+            return Err(named(format!(
+                "scene {} names base scenes more than {MAX_SCENE_DEPTH} deep (a cycle?)",
+                path.display()
+            )));
+        }
+        let src = std::fs::read_to_string(path)
+            .map_err(|e| named(format!("cannot read the scene file {}: {e}", path.display())))?;
+        let at = |line: usize, col: usize, message: String| {
+            LoadErrors(vec![LoadError {
+                location: Location {
+                    file: file.clone(),
+                    line,
+                    col,
+                },
+                node_path: None,
+                message,
+            }])
+        };
+        if src.len() > MAX_SCENE_BYTES {
+            return Err(at(
+                0,
+                0,
+                format!(
+                    "scene file is {} bytes; scene files are limited to {MAX_SCENE_BYTES}",
+                    src.len()
+                ),
+            ));
+        }
+        let positions = crate::bt::yaml::positions(&src, &crate::bt::Limits::default())
+            .map_err(|(l, c, m)| at(l, c, m))?;
+        let mut value: Value = serde_yaml::from_str(&src).map_err(|e| {
+            let (l, c) = e.location().map_or((1, 1), |l| (l.line(), l.column()));
+            at(l, c, format!("YAML error: {e}"))
+        })?;
+        let Some(map) = value.as_mapping_mut() else {
+            return Err(at(1, 1, "a scene file is a map of the scene's parameters".into()));
+        };
+        if let Some(base) = map.remove("scene") {
+            let Value::String(b) = base else {
+                let (l, c) = positions.get("scene").copied().unwrap_or((1, 1));
+                return Err(at(l, c, "`scene` expects the path of a base scene file".into()));
+            };
+            let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+            self.load_scene(&dir.join(b), depth + 1, (&file, positions.get("scene").copied()))?;
+        }
+        merge(&mut self.value, value, "", &mut self.origins);
+        for (k, (l, c)) in positions {
+            if k != "scene" {
+                self.origins.insert(k, Origin::File(file.clone(), l, c));
+            }
+        }
+        Ok(())
+    }
+
+    /// Applies `--world KEY=VALUE` overrides (dotted keys reach into nested maps).
+    fn apply_overrides(&mut self, sets: &[String]) -> Result<(), LoadErrors> {
+        let flag = |message: String| {
+            LoadErrors(vec![LoadError {
+                location: Location::file(self.tree.clone()),
+                node_path: None,
+                message,
+            }])
+        };
+        for set in sets {
+            let Some((key, value)) = set.split_once('=') else {
+                return Err(flag(format!("--world {set}: expected KEY=VALUE")));
+            };
+            let value: Value = serde_yaml::from_str(value)
+                .map_err(|e| flag(format!("--world {set}: the value is not YAML: {e}")))?;
+            let parts: Vec<&str> = key.split('.').collect();
+            if parts.iter().any(|p| p.is_empty()) {
+                return Err(flag(format!("--world {set}: `{key}` is not a dotted key")));
+            }
+            let mut over = value;
+            for p in parts.iter().rev() {
+                let mut m = Mapping::new();
+                m.insert(Value::String((*p).to_owned()), over);
+                over = Value::Mapping(m);
+            }
+            let path = parts.join("/");
+            if let Err(at) = check_mergeable(&self.value, &parts) {
+                return Err(flag(format!("--world {set}: `{at}` is not a map")));
+            }
+            merge(&mut self.value, over, "", &mut self.origins);
+            let under = format!("{path}/");
+            self.origins.retain(|k, _| *k != path && !k.starts_with(&under));
+            self.origins.insert(path, Origin::Flag);
+        }
+        Ok(())
+    }
+
+    /// Rewrites the relative path at `field` (slash path) to be relative to the file that wrote
+    /// it; a path given by `--world` stays relative to the working directory.
+    pub fn resolve_path(&mut self, field: &str) {
+        let dir = match self.origin(field) {
+            Some(Origin::File(f, ..)) => f.parent().map(Path::to_path_buf).unwrap_or_default(),
+            _ => PathBuf::new(),
+        };
+        let mut node = &mut self.value;
+        for seg in field.split('/') {
+            match node.get_mut(seg) {
+                Some(n) => node = n,
+                None => return,
+            }
+        }
+        if let Value::String(s) = node
+            && Path::new(s.as_str()).is_relative()
+        {
+            *s = dir.join(&*s).display().to_string();
+        }
+    }
+
+    fn origin(&self, slash: &str) -> Option<Origin> {
+        let mut p = slash.to_owned();
+        loop {
+            if let Some(o) = self.origins.get(&p) {
+                return Some(o.clone());
+            }
+            match p.rfind('/') {
+                Some(i) => p.truncate(i),
+                None if !p.is_empty() => p.clear(),
+                None => return None,
+            }
+        }
+    }
+
+    /// An error about the field at dotted `field` (`robot.osc.kp`), at the place that wrote it.
+    pub fn error(&self, field: &str, message: &str) -> LoadError {
+        let slash = slash_path(field);
+        let (location, name) = match self.origin(&slash) {
+            Some(Origin::File(f, line, col)) => {
+                let name = if f == self.tree {
+                    format!("world.{field}")
+                } else {
+                    field.to_owned()
+                };
+                (Location { file: f, line, col }, name)
+            }
+            Some(Origin::Flag) => (Location::file(self.tree.clone()), format!("world.{field}")),
+            None => (Location::file(self.tree.clone()), format!("world.{field}")),
+        };
+        let flag = matches!(self.origin(&slash), Some(Origin::Flag));
+        let mut message = if field.is_empty() {
+            format!("`world`: {message}")
+        } else {
+            format!("`{name}`: {message}")
+        };
+        if flag {
+            message.push_str(" (set by --world)");
+        }
+        LoadError {
+            location,
+            node_path: None,
+            message,
+        }
+    }
+
+    /// Deserialises the world into `T`; a bad field is reported where it was written, with a
+    /// suggestion for a misspelt key.
+    pub fn parse<T: serde::de::DeserializeOwned>(&self) -> Result<T, LoadErrors> {
+        serde_path_to_error::deserialize(self.value.clone()).map_err(|e| {
+            let mut path = e.path().to_string();
+            if path == "." {
+                path.clear();
+            }
+            let inner = e.into_inner().to_string();
+            let message = with_suggestion(&inner);
+            // An unknown key is reported where it is written.
+            let field = match unknown_name(&inner) {
+                Some(k) if inner.starts_with("unknown field") => {
+                    if path.is_empty() {
+                        k.to_owned()
+                    } else {
+                        format!("{path}.{k}")
+                    }
+                }
+                _ => path,
+            };
+            LoadErrors(vec![self.error(&field, &message)])
+        })
+    }
+
+    /// The field errors of a check, each located.
+    pub fn field_errors(&self, errors: Vec<FieldError>) -> LoadErrors {
+        LoadErrors(
+            errors
+                .iter()
+                .map(|e| self.error(&e.field, &e.message))
+                .collect(),
+        )
+    }
+}
+
+/// The first map along `parts` that is not a map, if one is.
+fn check_mergeable(v: &Value, parts: &[&str]) -> Result<(), String> {
+    let mut node = v;
+    for (i, p) in parts.iter().enumerate().take(parts.len().saturating_sub(1)) {
+        match node.get(*p) {
+            Some(n) if n.is_mapping() => node = n,
+            Some(_) => return Err(parts[..=i].join(".")),
+            None => return Ok(()),
+        }
+    }
+    Ok(())
+}
+
+/// The name in backquotes that an "unknown field/variant `x`" message is about.
+fn unknown_name(message: &str) -> Option<&str> {
+    let rest = message
+        .strip_prefix("unknown field `")
+        .or_else(|| message.strip_prefix("unknown variant `"))?;
+    rest.split('`').next()
+}
+
+/// serde's "unknown field `kpp`, expected one of `kp`, …" with "; did you mean `kp`?".
+fn with_suggestion(message: &str) -> String {
+    let Some(name) = unknown_name(message) else {
+        return message.to_owned();
+    };
+    let Some((_, expected)) = message.split_once("expected") else {
+        return message.to_owned();
+    };
+    let candidates: Vec<&str> = expected.split('`').skip(1).step_by(2).collect();
+    match crate::bt::suggest(name, candidates) {
+        Some(s) => format!("{message}; did you mean `{s}`?"),
+        None => message.to_owned(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_misspelt_key_gets_a_suggestion() {
+        let m = with_suggestion("unknown field `kpp`, expected one of `kp`, `kd`");
+        assert!(m.ends_with("did you mean `kp`?"), "{m}");
+        assert_eq!(
+            with_suggestion("invalid type: string"),
+            "invalid type: string"
+        );
+    }
+
+    #[test]
+    fn maps_merge_and_the_rest_is_replaced() {
+        let mut a: Value = serde_yaml::from_str("{a: {b: 1, c: [1, 2]}, d: 3}").unwrap();
+        let b: Value = serde_yaml::from_str("{a: {c: [9]}, d: ~, e: 4}").unwrap();
+        let mut o = HashMap::new();
+        merge(&mut a, b, "", &mut o);
+        let want: Value = serde_yaml::from_str("{a: {b: 1, c: [9]}, e: 4}").unwrap();
+        assert_eq!(a, want);
+    }
+}

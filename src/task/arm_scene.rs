@@ -1,0 +1,901 @@
+//! An arm scene as a file describes it (`scenes/*.yaml`, reference in `docs/scenes.md`): the
+//! robot (description, base, start joints and their noise, tool frame, fingers, hand geometry,
+//! controller gains), the tables, the objects with their shapes and placement distributions,
+//! clutter, static fixtures (boxes, bins) and regions, the start, the goal and the physics.
+//! [`ArmScene::check`] checks every value; [`ArmScene::build`] makes the world of one seed.
+
+use std::collections::HashMap;
+use std::f64::consts::TAU;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::TaskError;
+use super::arm_env::{ArmCommand, ArmEnv, Hand, Region};
+use super::goal::Goal;
+use super::named::Named;
+use crate::control::{Gripper, GripperGains, Osc, OscGains};
+use crate::robot::Model;
+use crate::sim::{BodyShape, SimParams, World};
+use crate::util::Checker;
+
+fn one() -> f64 {
+    1.0
+}
+
+/// The arm and its controllers.
+#[derive(Clone, Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArmRobot {
+    /// Robot description (URDF), relative to the file that names it.
+    pub urdf: PathBuf,
+    /// Base position, world frame, m.
+    pub base: [f64; 3],
+    /// The joints the OSC drives, base to tool.
+    pub arm_joints: Vec<String>,
+    /// The frame the OSC moves (the grip point).
+    pub tool_frame: String,
+    /// Finger joints, each positive closing.
+    pub fingers: Vec<String>,
+    /// Start positions of `arm_joints`, rad.
+    pub q0: Vec<f64>,
+    /// Gaussian noise on the start joints, rad. Default 0.
+    #[serde(default)]
+    pub q0_noise_rad: f64,
+    /// Friction of the links. Default 1.
+    #[serde(default = "one")]
+    pub friction: f64,
+    /// The hand's geometry.
+    pub hand: Hand,
+    /// Arm controller.
+    #[serde(default)]
+    pub osc: OscGains,
+    /// Gripper controller.
+    #[serde(default)]
+    pub gripper: GripperGains,
+}
+
+/// A table: a fixed box whose top is at `top_z`.
+#[derive(Clone, Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Table {
+    /// Centre of the top, x and y, m. Default (0, 0).
+    #[serde(default)]
+    pub centre: [f64; 2],
+    /// Height of the top, m.
+    pub top_z: f64,
+    /// Half extents, m.
+    pub half: [f64; 3],
+    /// Friction. Default 1.
+    #[serde(default = "one")]
+    pub friction: f64,
+}
+
+/// A shape as a file writes it: one of its keys (serde_yaml 0.9 reads enums only from YAML
+/// tags, so the one-key map a user writes is read as this and converted).
+#[derive(Clone, Copy, Debug, Default, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ShapeSpec {
+    #[serde(rename = "box")]
+    cuboid: Option<[f64; 3]>,
+    sphere: Option<f64>,
+    cylinder: Option<[f64; 2]>,
+    capsule: Option<[f64; 2]>,
+}
+
+impl TryFrom<ShapeSpec> for Shape {
+    type Error = String;
+    fn try_from(s: ShapeSpec) -> Result<Shape, String> {
+        let all = [
+            s.cuboid.map(Shape::Box),
+            s.sphere.map(Shape::Sphere),
+            s.cylinder.map(Shape::Cylinder),
+            s.capsule.map(Shape::Capsule),
+        ];
+        one_of(all, "`box: [hx, hy, hz]`, `sphere: r`, `cylinder: [r, half_height]` or `capsule: [r, half_height]`")
+    }
+}
+
+/// The one value given, or an error naming what may be given.
+pub(crate) fn one_of<T, const N: usize>(all: [Option<T>; N], what: &str) -> Result<T, String> {
+    let mut given = all.into_iter().flatten();
+    match (given.next(), given.next()) {
+        (Some(v), None) => Ok(v),
+        (None, _) => Err(format!("give one of {what}")),
+        (Some(_), Some(_)) => Err(format!("give only one of {what}")),
+    }
+}
+
+/// The shape of an object; cylinders and capsules stand on their ends.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize)]
+#[serde(try_from = "ShapeSpec")]
+pub enum Shape {
+    /// Half extents, m.
+    Box([f64; 3]),
+    /// Radius, m.
+    Sphere(f64),
+    /// Radius and half height, m.
+    Cylinder([f64; 2]),
+    /// Radius and half the segment's length, m.
+    Capsule([f64; 2]),
+}
+
+impl Shape {
+    /// Half extents of the shape's bounding box, m (what leaves stack and grasp by).
+    pub fn half(&self) -> [f64; 3] {
+        match *self {
+            Shape::Box(h) => h,
+            Shape::Sphere(r) => [r; 3],
+            Shape::Cylinder([r, h]) => [r, r, h],
+            Shape::Capsule([r, h]) => [r, r, h + r],
+        }
+    }
+
+    fn body(&self) -> BodyShape {
+        match *self {
+            Shape::Box(h) => BodyShape::Box(h),
+            Shape::Sphere(r) => BodyShape::Ball(r),
+            Shape::Cylinder([r, h]) => BodyShape::Cylinder(r, h),
+            Shape::Capsule([r, h]) => BodyShape::Capsule(r, h),
+        }
+    }
+
+    fn check(&self, c: &mut Checker) {
+        match self {
+            Shape::Box(h) => c.positive_all("box", h),
+            Shape::Sphere(r) => c.positive("sphere", *r),
+            Shape::Cylinder(v) => c.positive_all("cylinder", v),
+            Shape::Capsule(v) => c.positive_all("capsule", v),
+        }
+    }
+}
+
+/// Beside another object: at `distance_m` from its centre, in a direction drawn at random.
+#[derive(Clone, Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Beside {
+    /// The other object (placed earlier in the file).
+    pub object: String,
+    /// Centre to centre, m.
+    pub distance_m: f64,
+}
+
+/// Where an object starts: uniform in a region (the scene's default one unless given), on top
+/// of another object, beside one, or at a fixed point; with a yaw drawn from a range.
+#[derive(Clone, Debug, Default, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Placement {
+    /// x and y ranges of the centre, m. Default the scene's `placement.range_m` square around
+    /// the first table's centre.
+    pub region: Option<[[f64; 2]; 2]>,
+    /// On top of this object (placed earlier in the file), centred.
+    pub on: Option<String>,
+    /// Beside an object.
+    pub beside: Option<Beside>,
+    /// A fixed centre, x and y, m.
+    pub at: Option<[f64; 2]>,
+    /// Yaw range, rad. Default [0, 2π).
+    pub yaw: Option<[f64; 2]>,
+}
+
+/// The scene's placement rules.
+#[derive(Clone, Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlacementRules {
+    /// Objects without a region are uniform in ±this around the first table's centre, m.
+    /// Default 0.08 (robosuite's Stack; seed 001 used 0.15).
+    pub range_m: f64,
+    /// Uniform placements are drawn again while their centre is closer than this to an
+    /// object placed before, m. Default 0.0637.
+    pub min_separation_m: f64,
+    /// Draws before the rule gives up and takes one more draw unchecked (robosuite's). Default
+    /// 1000.
+    pub attempts: usize,
+    /// Objects start this far above their support, m, and settle. Default 0.01.
+    pub drop_m: f64,
+}
+
+impl Default for PlacementRules {
+    fn default() -> Self {
+        PlacementRules {
+            range_m: 0.08,
+            min_separation_m: 0.0637,
+            attempts: 1000,
+            drop_m: 0.01,
+        }
+    }
+}
+
+/// A movable object.
+#[derive(Clone, Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Object {
+    /// Shape and size.
+    pub shape: Shape,
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Friction. Default 1.
+    #[serde(default = "one")]
+    pub friction: f64,
+    /// Colour for viewers, RGB in [0, 1].
+    #[serde(default)]
+    pub colour: Option<[f64; 3]>,
+    /// Where it starts.
+    #[serde(default)]
+    pub placement: Placement,
+}
+
+/// Clutter: `count` bricks named `clutter0`, `clutter1`, …, placed after the objects by the
+/// default rule.
+#[derive(Clone, Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Clutter {
+    /// How many. Default 0.
+    pub count: usize,
+    /// Shape. Default a 4 cm cube.
+    pub shape: Shape,
+    /// Mass, kg. Default 0.064.
+    pub mass_kg: f64,
+    /// Colour, RGB in [0, 1].
+    pub colour: Option<[f64; 3]>,
+}
+
+impl Default for Clutter {
+    fn default() -> Self {
+        Clutter {
+            count: 0,
+            shape: Shape::Box([0.02; 3]),
+            mass_kg: 0.064,
+            colour: None,
+        }
+    }
+}
+
+/// A bin built from boxes on a table: a floor (the fixture's own name, which leaves can descend
+/// onto) and four walls; its inside is a region of the same name.
+#[derive(Clone, Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Bin {
+    /// Centre, x and y, m.
+    pub centre: [f64; 2],
+    /// Half extents of the inside, x and y, m.
+    pub inner_half: [f64; 2],
+    /// Height of the walls above the floor, m.
+    pub height: f64,
+    /// Wall thickness, m. Default 0.01.
+    #[serde(default = "bin_wall")]
+    pub wall: f64,
+    /// Floor thickness, m. Default 0.01.
+    #[serde(default = "bin_wall")]
+    pub floor: f64,
+}
+
+fn bin_wall() -> f64 {
+    0.01
+}
+
+/// A fixed box: centre (x, y, z) and half extents, m, and yaw, rad.
+#[derive(Clone, Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoxFixture {
+    /// Centre, m.
+    pub at: [f64; 3],
+    /// Half extents, m.
+    pub half: [f64; 3],
+    /// Yaw, rad. Default 0.
+    #[serde(default)]
+    pub yaw: f64,
+}
+
+#[derive(Clone, Debug, Default, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FixtureSpec {
+    #[serde(rename = "box")]
+    cuboid: Option<BoxFixture>,
+    bin: Option<Bin>,
+}
+
+impl TryFrom<FixtureSpec> for Fixture {
+    type Error = String;
+    fn try_from(s: FixtureSpec) -> Result<Fixture, String> {
+        one_of(
+            [s.cuboid.map(Fixture::Box), s.bin.map(Fixture::Bin)],
+            "`box: {at, half, yaw}` or `bin: {centre, inner_half, height, wall, floor}`",
+        )
+    }
+}
+
+/// A static fixture.
+#[derive(Clone, Debug, serde::Deserialize)]
+#[serde(try_from = "FixtureSpec")]
+pub enum Fixture {
+    /// A fixed box.
+    Box(BoxFixture),
+    /// A bin.
+    Bin(Bin),
+}
+
+/// A named box-shaped region, for goals (`in_region`): centre and half extents, m.
+#[derive(Clone, Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RegionSpec {
+    /// Centre, m.
+    pub centre: [f64; 3],
+    /// Half extents, m.
+    pub half: [f64; 3],
+}
+
+/// Where an episode starts.
+#[derive(Clone, Debug, Default, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Start {
+    /// This object starts held between the closed fingers above the table (seed 001's place
+    /// subtask) instead of where its placement puts it.
+    pub in_hand: Option<String>,
+}
+
+/// An arm scene: what its file holds.
+#[derive(Clone, Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArmScene {
+    /// The robot.
+    pub robot: ArmRobot,
+    /// Tables by name; the first is where placements default to.
+    pub tables: Named<Table>,
+    /// Placement rules.
+    #[serde(default)]
+    pub placement: PlacementRules,
+    /// Movable objects, placed in this order.
+    #[serde(default)]
+    pub objects: Named<Object>,
+    /// Clutter bricks.
+    #[serde(default)]
+    pub clutter: Clutter,
+    /// Static fixtures.
+    #[serde(default)]
+    pub fixtures: Named<Fixture>,
+    /// Regions for goals.
+    #[serde(default)]
+    pub regions: Named<RegionSpec>,
+    /// The object plots follow (finger misalignment, clearance). Default the first object.
+    #[serde(default)]
+    pub focus: Option<String>,
+    /// The start.
+    #[serde(default)]
+    pub start: Start,
+    /// What counts as success.
+    #[serde(default)]
+    pub goal: Goal,
+    /// Control rate, Hz. Default 20.
+    #[serde(default = "default_hz")]
+    pub control_hz: f64,
+    /// Longest episode, control periods. Default 1000.
+    #[serde(default = "default_horizon")]
+    pub horizon: u64,
+    /// Physics.
+    #[serde(default)]
+    pub sim: SimParams,
+}
+
+fn default_hz() -> f64 {
+    20.0
+}
+
+fn default_horizon() -> u64 {
+    1000
+}
+
+/// Most physics steps a control period may take: a slower control rate than this would stall
+/// a run between ticks.
+pub const MAX_SUBSTEPS: f64 = 10_000.0;
+
+fn gauss(rng: &mut ChaCha8Rng) -> f64 {
+    // Box–Muller: deterministic across platforms, unlike a library's ziggurat tables might be.
+    let u1: f64 = rng.random::<f64>().max(1e-300);
+    let u2: f64 = rng.random();
+    (-2.0 * u1.ln()).sqrt() * (TAU * u2).cos()
+}
+
+fn rgba(c: [f64; 3]) -> [f64; 4] {
+    [c[0], c[1], c[2], 1.0]
+}
+
+impl ArmScene {
+    /// Every object name, clutter included, in placement order.
+    pub fn object_names(&self) -> Vec<String> {
+        let mut v: Vec<String> = self.objects.iter().map(|(n, _)| n.to_owned()).collect();
+        v.extend((0..self.clutter.count).map(|i| format!("clutter{i}")));
+        v
+    }
+
+    /// Every region name: the `regions:` and each bin's.
+    pub fn region_names(&self) -> Vec<String> {
+        let mut v: Vec<String> = self.regions.iter().map(|(n, _)| n.to_owned()).collect();
+        v.extend(
+            self.fixtures
+                .iter()
+                .filter(|(_, f)| matches!(f, Fixture::Bin(_)))
+                .map(|(n, _)| n.to_owned()),
+        );
+        v
+    }
+
+    /// Checks every value; each failure names its field's path.
+    pub fn check(&self) -> Result<(), Vec<crate::util::FieldError>> {
+        let mut c = Checker::new("");
+        let r = &self.robot;
+        c.under("robot", |c| {
+            c.finite_all("base", &r.base);
+            c.finite_all("q0", &r.q0);
+            if r.q0.len() != r.arm_joints.len() {
+                c.fail(
+                    "q0",
+                    format!(
+                        "{} values for {} arm joints",
+                        r.q0.len(),
+                        r.arm_joints.len()
+                    ),
+                );
+            }
+            if r.arm_joints.is_empty() {
+                c.fail("arm_joints", "name at least one joint");
+            }
+            c.non_negative("q0_noise_rad", r.q0_noise_rad);
+            c.non_negative("friction", r.friction);
+            c.under("hand", |c| r.hand.check(c));
+            c.under("osc", |c| r.osc.check(c));
+            c.under("gripper", |c| r.gripper.check(c));
+        });
+        if self.tables.is_empty() {
+            c.fail("tables", "a scene needs at least one table");
+        }
+        for (name, t) in self.tables.iter() {
+            c.under(&format!("tables.{name}"), |c| {
+                c.finite_all("centre", &t.centre);
+                c.finite("top_z", t.top_z);
+                c.positive_all("half", &t.half);
+                c.non_negative("friction", t.friction);
+            });
+        }
+        let p = &self.placement;
+        let table_half = self.tables.0.first().map_or(f64::INFINITY, |(_, t)| t.half[0].min(t.half[1]));
+        c.under("placement", |c| {
+            c.non_negative("range_m", p.range_m);
+            if p.range_m.is_finite() && p.range_m >= table_half {
+                c.fail(
+                    "range_m",
+                    format!("{} m must be in [0, {table_half}) (on the table)", p.range_m),
+                );
+            }
+            c.non_negative("min_separation_m", p.min_separation_m);
+            if p.attempts == 0 || p.attempts > 1_000_000 {
+                c.fail("attempts", format!("{} must be from 1 to 1000000", p.attempts));
+            }
+            c.non_negative("drop_m", p.drop_m);
+        });
+        let names = self.object_names();
+        for (i, (name, o)) in self.objects.iter().enumerate() {
+            c.under(&format!("objects.{name}"), |c| {
+                c.under("shape", |c| o.shape.check(c));
+                c.positive("mass_kg", o.mass_kg);
+                c.non_negative("friction", o.friction);
+                if let Some(col) = o.colour {
+                    for (k, x) in col.iter().enumerate() {
+                        c.fraction(&format!("colour[{k}]"), *x);
+                    }
+                }
+                let pl = &o.placement;
+                c.under("placement", |c| {
+                    if let Some([x, y]) = pl.region {
+                        c.range("region[0]", x);
+                        c.range("region[1]", y);
+                    }
+                    if let Some(y) = pl.yaw {
+                        c.range("yaw", y);
+                    }
+                    if let Some(a) = pl.at {
+                        c.finite_all("at", &a);
+                    }
+                    let earlier = &names[..i];
+                    let mut known = |field: &str, other: &str| {
+                        if !earlier.iter().any(|n| n == other) {
+                            c.fail(
+                                field,
+                                format!("`{other}` is not an object placed before `{name}`"),
+                            );
+                        }
+                    };
+                    if let Some(on) = &pl.on {
+                        known("on", on);
+                    }
+                    if let Some(b) = &pl.beside {
+                        known("beside.object", &b.object);
+                    }
+                    if let Some(b) = &pl.beside {
+                        c.non_negative("beside.distance_m", b.distance_m);
+                    }
+                    let kinds = [
+                        pl.region.is_some(),
+                        pl.on.is_some(),
+                        pl.beside.is_some(),
+                        pl.at.is_some(),
+                    ];
+                    if kinds.iter().filter(|k| **k).count() > 1 {
+                        c.fail("", "give one of `region`, `on`, `beside` and `at`");
+                    }
+                });
+            });
+        }
+        c.under("clutter", |c| {
+            c.under("shape", |c| self.clutter.shape.check(c));
+            c.positive("mass_kg", self.clutter.mass_kg);
+            if self.clutter.count > 100 {
+                c.fail("count", format!("{} bricks: at most 100", self.clutter.count));
+            }
+        });
+        for (name, f) in self.fixtures.iter() {
+            c.under(&format!("fixtures.{name}"), |c| match f {
+                Fixture::Box(BoxFixture { at, half, yaw }) => c.under("box", |c| {
+                    c.finite_all("at", at);
+                    c.positive_all("half", half);
+                    c.finite("yaw", *yaw);
+                }),
+                Fixture::Bin(b) => c.under("bin", |c| {
+                    c.finite_all("centre", &b.centre);
+                    c.positive_all("inner_half", &b.inner_half);
+                    c.positive("height", b.height);
+                    c.positive("wall", b.wall);
+                    c.positive("floor", b.floor);
+                }),
+            });
+            if names.iter().any(|n| n == name) {
+                c.fail(&format!("fixtures.{name}"), "an object has the same name");
+            }
+        }
+        for (name, r) in self.regions.iter() {
+            c.under(&format!("regions.{name}"), |c| {
+                c.finite_all("centre", &r.centre);
+                c.non_negative_all("half", &r.half);
+            });
+        }
+        if let Some(f) = &self.focus
+            && !names.contains(f)
+        {
+            c.fail("focus", format!("`{f}` is not an object of the scene"));
+        }
+        if let Some(h) = &self.start.in_hand
+            && !self.objects.iter().any(|(n, _)| n == h)
+        {
+            c.fail("start.in_hand", format!("`{h}` is not an object of the scene"));
+        }
+        c.under("goal", |c| {
+            c.non_negative("hold_s", self.goal.hold_s);
+            if let Some(g) = &self.goal.condition {
+                c.under("condition", |c| g.check(c));
+            }
+        });
+        c.positive("control_hz", self.control_hz);
+        c.under("sim", |c| self.sim.check(c));
+        if self.control_hz > 0.0 && self.sim.dt_s > 0.0 && self.control_hz.is_finite() {
+            let n = (1.0 / self.control_hz / self.sim.dt_s).round();
+            if n < 1.0 {
+                c.fail(
+                    "control_hz",
+                    format!("{} Hz is not a rate slower than the physics", self.control_hz),
+                );
+            } else if n > MAX_SUBSTEPS {
+                c.fail(
+                    "control_hz",
+                    format!(
+                        "{} Hz takes {n} physics steps a period: at most {MAX_SUBSTEPS}",
+                        self.control_hz
+                    ),
+                );
+            }
+        }
+        if let Some(g) = self.goal.condition.as_ref() {
+            // Names not written as blackboard keys can be checked now.
+            let (mut objs, mut regions) = (Vec::new(), Vec::new());
+            g.names(&mut objs, &mut regions);
+            let region_names = self.region_names();
+            for o in objs.iter().filter(|o| !o.starts_with('{')) {
+                if !names.contains(o) {
+                    c.fail("goal.condition", format!("`{o}` is not an object of the scene"));
+                }
+            }
+            for r in regions.iter().filter(|o| !o.starts_with('{')) {
+                if !region_names.contains(r) {
+                    c.fail("goal.condition", format!("`{r}` is not a region of the scene"));
+                }
+            }
+        }
+        c.finish()
+    }
+
+    /// Loads the robot description.
+    pub fn load_model(&self) -> Result<Arc<Model>, TaskError> {
+        Ok(Arc::new(Model::from_urdf(&self.robot.urdf)?))
+    }
+
+    /// Builds the scene for one seed: the same seed gives the same scene, bit for bit.
+    pub fn build(&self, model: Arc<Model>, seed: u64) -> Result<ArmEnv, TaskError> {
+        if let Err(e) = self.check() {
+            return Err(TaskError::Config(
+                e.iter().map(|e| e.to_string()).collect::<Vec<_>>().join("; "),
+            ));
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut world = World::new(&self.sim);
+        let (first_table, t0) = &self.tables.0[0];
+        let top = t0.top_z;
+        let centre = t0.centre;
+        let mut fixed = HashMap::new();
+        let mut sizes = HashMap::new();
+        for (name, t) in self.tables.iter() {
+            let id = world.add_fixed_box(
+                &Isometry3::translation(t.centre[0], t.centre[1], t.top_z - t.half[2]),
+                t.half,
+                t.friction,
+            );
+            world.name_object(id, name);
+            let _ = first_table;
+        }
+        let mut regions: Vec<(String, Region)> = self
+            .regions
+            .iter()
+            .map(|(n, r)| {
+                (
+                    n.to_owned(),
+                    Region {
+                        centre: Vector3::from(r.centre),
+                        half: Vector3::from(r.half),
+                    },
+                )
+            })
+            .collect();
+        for (name, f) in self.fixtures.iter() {
+            match f {
+                Fixture::Box(BoxFixture { at, half, yaw }) => {
+                    let pose = Isometry3::from_parts(
+                        Translation3::new(at[0], at[1], at[2]),
+                        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), *yaw),
+                    );
+                    let id = world.add_fixed_box(&pose, *half, t0.friction);
+                    world.name_object(id, name);
+                    fixed.insert(name.to_owned(), id);
+                    sizes.insert(name.to_owned(), *half);
+                }
+                Fixture::Bin(b) => {
+                    let [ix, iy] = b.inner_half;
+                    let (w, fl, h) = (b.wall, b.floor, b.height);
+                    let (cx, cy) = (b.centre[0], b.centre[1]);
+                    let floor_half = [ix + w, iy + w, fl / 2.0];
+                    let id = world.add_fixed_box(
+                        &Isometry3::translation(cx, cy, top + fl / 2.0),
+                        floor_half,
+                        t0.friction,
+                    );
+                    world.name_object(id, name);
+                    world.set_object_colour(id, [0.55, 0.45, 0.3, 1.0]);
+                    fixed.insert(name.to_owned(), id);
+                    sizes.insert(name.to_owned(), floor_half);
+                    let wz = top + fl + h / 2.0;
+                    let walls = [
+                        ("x+", [cx + ix + w / 2.0, cy], [w / 2.0, iy + w, h / 2.0]),
+                        ("x-", [cx - ix - w / 2.0, cy], [w / 2.0, iy + w, h / 2.0]),
+                        ("y+", [cx, cy + iy + w / 2.0], [ix, w / 2.0, h / 2.0]),
+                        ("y-", [cx, cy - iy - w / 2.0], [ix, w / 2.0, h / 2.0]),
+                    ];
+                    for (side, [x, y], half) in walls {
+                        let id =
+                            world.add_fixed_box(&Isometry3::translation(x, y, wz), half, t0.friction);
+                        let wall = format!("{name}_wall{side}");
+                        world.name_object(id, &wall);
+                        world.set_object_colour(id, [0.55, 0.45, 0.3, 1.0]);
+                        fixed.insert(wall.clone(), id);
+                        sizes.insert(wall, half);
+                    }
+                    regions.push((
+                        name.to_owned(),
+                        Region {
+                            centre: Vector3::new(cx, cy, top + fl + h / 2.0),
+                            half: Vector3::new(ix, iy, h / 2.0),
+                        },
+                    ));
+                }
+            }
+        }
+
+        // Placement: uniform in the region, drawn again while too close (robosuite's rule).
+        let rules = &self.placement;
+        let r = rules.range_m;
+        let default_region = [
+            [centre[0] - r, centre[0] + r],
+            [centre[1] - r, centre[1] + r],
+        ];
+        let mut placed: Vec<(String, f64, f64, f64)> = Vec::new(); // name, x, y, top z
+        let mut objects = HashMap::new();
+        let mut movable = Vec::new();
+        let mut in_hand = None;
+        let clutter = (0..self.clutter.count).map(|i| {
+            (
+                format!("clutter{i}"),
+                Object {
+                    shape: self.clutter.shape,
+                    mass_kg: self.clutter.mass_kg,
+                    friction: 1.0,
+                    colour: self.clutter.colour,
+                    placement: Placement::default(),
+                },
+            )
+        });
+        let all: Vec<(String, Object)> = self.objects.0.iter().cloned().chain(clutter).collect();
+        for (name, o) in &all {
+            let half = o.shape.half();
+            let pl = &o.placement;
+            let find = |n: &str| placed.iter().find(|p| p.0 == n).cloned();
+            let (x, y, z) = if let Some(on) = &pl.on {
+                let (_, x, y, t) = find(on).expect("checked: placed before");
+                (x, y, t + half[2] + rules.drop_m)
+            } else if let Some(b) = &pl.beside {
+                let (_, x, y, _) = find(&b.object).expect("checked: placed before");
+                let a = rng.random_range(0.0..TAU);
+                let (s, co) = a.sin_cos();
+                (x + b.distance_m * co, y + b.distance_m * s, top + half[2] + rules.drop_m)
+            } else if let Some([x, y]) = pl.at {
+                (x, y, top + half[2] + rules.drop_m)
+            } else {
+                let [rx, ry] = pl.region.unwrap_or(default_region);
+                let draw = |rng: &mut ChaCha8Rng| {
+                    (
+                        rng.random_range(rx[0]..=rx[1]),
+                        rng.random_range(ry[0]..=ry[1]),
+                    )
+                };
+                let far = |p: (f64, f64)| {
+                    placed.iter().all(|q| {
+                        ((p.0 - q.1).powi(2) + (p.1 - q.2).powi(2)).sqrt()
+                            >= rules.min_separation_m
+                    })
+                };
+                let mut chosen = None;
+                for _ in 0..rules.attempts {
+                    let p = draw(&mut rng);
+                    if far(p) {
+                        chosen = Some(p);
+                        break;
+                    }
+                }
+                let (x, y) = chosen.unwrap_or_else(|| draw(&mut rng));
+                (x, y, top + half[2] + rules.drop_m)
+            };
+            let [y0, y1] = pl.yaw.unwrap_or([0.0, TAU]);
+            let yaw = if y1 > y0 { rng.random_range(y0..y1) } else { y0 };
+            placed.push((name.clone(), x, y, z + half[2] - rules.drop_m));
+            sizes.insert(name.clone(), half);
+            if self.start.in_hand.as_deref() == Some(name.as_str()) {
+                in_hand = Some(o.clone());
+                movable.push(name.clone());
+                continue;
+            }
+            let pose = Isometry3::from_parts(
+                Translation3::new(x, y, z),
+                UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw),
+            );
+            let id = world.add_shape(&pose, o.shape.body(), Some(o.mass_kg), o.friction);
+            world.name_object(id, name);
+            if let Some(c) = o.colour {
+                world.set_object_colour(id, rgba(c));
+            }
+            objects.insert(name.clone(), id);
+            movable.push(name.clone());
+        }
+
+        let rb = &self.robot;
+        let base = Isometry3::translation(rb.base[0], rb.base[1], rb.base[2]);
+        let joint = |n: &str| {
+            model.joint_index(n).ok_or_else(|| {
+                TaskError::Config(format!("robot `{}` has no joint `{n}`", model.name))
+            })
+        };
+        let mut q = vec![0.0; model.dof()];
+        for (k, name) in rb.arm_joints.iter().enumerate() {
+            q[joint(name)?] = rb.q0[k] + rb.q0_noise_rad * gauss(&mut rng);
+        }
+        // In hand, the fingers start just closed on the object so the squeeze holds it at once.
+        let f0 = match &in_hand {
+            Some(o) => {
+                ((rb.hand.open_gap_m - 2.0 * o.shape.half()[1]) / rb.fingers.len().max(1) as f64)
+                    .max(0.0)
+            }
+            None => 0.0,
+        };
+        for name in &rb.fingers {
+            q[joint(name)?] = f0;
+        }
+        let robot = world.add_robot(model.clone(), &base, &q, rb.friction);
+        let arm: Vec<&str> = rb.arm_joints.iter().map(String::as_str).collect();
+        let fingers: Vec<&str> = rb.fingers.iter().map(String::as_str).collect();
+        let osc = Osc::new(&model, &arm, &rb.tool_frame, rb.osc.clone(), &base, &q)?;
+        let gripper = Gripper::new(&model, &fingers, rb.gripper.clone())?;
+        let closing = match model.frame(&rb.hand.closing_frame) {
+            Some(f) => f.offset,
+            None if rb.hand.closing_frame.is_empty() => Isometry3::identity(),
+            None => {
+                return Err(TaskError::Config(format!(
+                    "robot `{}` has no frame `{}` (robot.hand.closing_frame)",
+                    model.name, rb.hand.closing_frame
+                )));
+            }
+        };
+        let substeps = (1.0 / self.control_hz / self.sim.dt_s).round() as usize;
+        for (n, id) in fixed {
+            objects.insert(n, id);
+        }
+        let focus = self
+            .focus
+            .clone()
+            .or_else(|| all.first().map(|(n, _)| n.clone()))
+            .unwrap_or_default();
+        let mut env = ArmEnv {
+            world,
+            model,
+            robot,
+            base,
+            osc,
+            gripper,
+            objects,
+            sizes,
+            movable,
+            regions,
+            hand: rb.hand.clone(),
+            closing_in_tool: Vector3::zeros(),
+            focus,
+            goal: self.goal.clone(),
+            horizon: self.horizon,
+            substeps,
+            command: ArmCommand {
+                delta: [0.0; 3],
+                grip: -1.0,
+            },
+            ticks: 0,
+            closed_for: 0,
+            actions_refused: 0,
+            table_top_z: top,
+            trace: None,
+            kinematics: std::sync::OnceLock::new(),
+        };
+        env.closing_in_tool =
+            (env.osc.tool().offset.inverse() * closing).rotation * Vector3::from(rb.hand.closing_axis);
+        if let Some(o) = in_hand {
+            // The object between the open pads at the grip point, yaw aligned with the fingers;
+            // close and let the squeeze settle before the episode's first tick.
+            let name = self.start.in_hand.clone().expect("in hand");
+            let g = env.grip_position();
+            let pose = env.model.frame_pose(
+                &env.model
+                    .forward(&env.base, &env.world.robot_state(env.robot).q),
+                env.osc.tool(),
+            );
+            let at = Isometry3::from_parts(Translation3::from(g), pose.rotation);
+            let id = env.world.add_shape(&at, o.shape.body(), Some(o.mass_kg), o.friction);
+            env.world.name_object(id, &name);
+            if let Some(c) = o.colour {
+                env.world.set_object_colour(id, rgba(c));
+            }
+            env.objects.insert(name, id);
+            env.set_command(ArmCommand {
+                delta: [0.0; 3],
+                grip: 1.0,
+            });
+            for _ in 0..4 {
+                env.step();
+            }
+            env.ticks = 0;
+        }
+        Ok(env)
+    }
+}

@@ -1,0 +1,77 @@
+//! The scene contract: what every scene (the arm scenes, the air-hockey table) offers the
+//! runners, recorders, plots and the Python environments, so that none of them knows which
+//! scene it drives. Built from a config and a seed; stepped one control period at a time (the
+//! controllers run at the physics rate underneath); a clock; a referee that gives the goal's
+//! state; a trace for plots; a [`SceneView`] for recordings. Observation features by name are
+//! the same contract's learning side, `learn::PolicyScene`, which lives with the features.
+
+use std::sync::Arc;
+
+use super::{SceneView, ServeOutcome, TaskError};
+use crate::robot::Model;
+
+/// The referee's verdict on an episode.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Verdict {
+    /// The task succeeded.
+    pub success: bool,
+    /// The goal's tests and their values at the end, e.g. `on_top(cubeA, on: cubeB)=true`.
+    pub detail: String,
+    /// Why it failed, naming the goal condition that was false (empty on success).
+    pub failed: Option<String>,
+}
+
+/// A scene an episode runs in.
+pub trait Scene: SceneView + Sized + Send + 'static {
+    /// Its parameters, as its file gives them (checked).
+    type Config: Send + Sync;
+    /// What its plots are drawn from.
+    type Trace: Clone + Send;
+
+    /// The scene of `seed`: the same seed gives the same scene, bit for bit.
+    fn build(config: &Self::Config, model: Arc<Model>, seed: u64) -> Result<Self, TaskError>;
+
+    /// Simulated time, s.
+    fn time_s(&self) -> f64;
+
+    /// Control periods stepped.
+    fn control_ticks(&self) -> u64;
+
+    /// The control period, s.
+    fn control_period_s(&self) -> f64;
+
+    /// Advances one control period under the leaves' latest command.
+    fn step_period(&mut self);
+
+    /// The episode is over whatever the tree does: the horizon, an absorbing state.
+    fn ended(&self) -> bool;
+
+    /// The scene plays on after the tree has finished, the arm holding its last command, until
+    /// [`Scene::ended`] (air hockey: every serve is played); else the episode ends with the tree.
+    fn plays_on(&self) -> bool {
+        false
+    }
+
+    /// The referee, once the episode is over: `tree_succeeded` says how the tree ended. It may
+    /// step the scene further (a goal's hold), calling `stepped` after each period.
+    fn judge(&mut self, tree_succeeded: bool, stepped: &mut dyn FnMut(&Self)) -> Verdict;
+
+    /// Every movable object's final centre, by name.
+    fn final_positions(&self) -> Vec<(String, [f64; 3])>;
+
+    /// Constraint kinds violated so far (none by default).
+    fn violations(&self) -> Vec<&'static str> {
+        Vec::new()
+    }
+
+    /// How each served puck ended (air hockey; none by default).
+    fn serves(&self) -> Vec<ServeOutcome> {
+        Vec::new()
+    }
+
+    /// Starts keeping a trace for plots.
+    fn record_trace(&mut self);
+
+    /// The trace kept so far.
+    fn trace(&self) -> Option<&Self::Trace>;
+}
