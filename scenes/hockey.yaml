@@ -19,8 +19,13 @@ rim_restitution: 0.79
 mallet_restitution: 0.43
 control_hz: 50
 horizon: 500                      # control periods (per serve in play)
-sim: { dt_s: 0.001 }
-pd: {}                            # the challenge's gains (control/pd.rs defaults)
+sim: { dt_s: 0.001, gravity: [0.0, 0.0, -9.81], contact_frequency_hz: 300.0, contact_damping_ratio: 10.0, solver_iterations: 4 }
+pd:                               # the challenge's joint PD, cubic interpolation and limiter
+  kp: [960.0, 480.0, 240.0]
+  kd: [60.0, 20.0, 4.0]
+  acceleration_limits: [6.283185307179586, 6.283185307179586, 8.377580409572781]   # 2π, 2π, 8π/3 rad/s²
+  limit_fraction: 0.9
+  rejoin_rad_s: 60.0
 hit_x: [-0.7, -0.2]               # hit start: puck x range and largest |y|, m
 hit_y: 0.39105
 defend_x: [0.29, 0.65]            # defend start: x range, largest |y|, speed range, heading, spin

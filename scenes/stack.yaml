@@ -16,8 +16,16 @@ robot:
     closing_axis: [0.0, 1.0, 0.0]
     finger_samples_m: [0.032, 0.039, 0.0455]   # each open finger spans 32–46 mm from the centre
     finger_half_width_m: 0.005
-  osc: {}                           # robosuite's OSC_POSITION gains (control/osc.rs defaults)
-  gripper: {}
+  osc:                              # robosuite's OSC_POSITION gains (control/osc.rs documents each)
+    kp: 150.0
+    damping_ratio: 1.0
+    kp_orientation: 150.0
+    kp_null: 10.0
+    max_step_m: 0.05                # a full-scale command asks for 5 cm
+    torque_limits: [80.0, 80.0, 40.0, 40.0, 9.0, 9.0, 9.0]   # the URDF's effort limits
+    singularity_damping: 0.0
+    max_yaw_rate: 1.5
+  gripper: { squeeze_n: 10.0, kp_open: 2000.0, max_force_n: 20.0 }
 tables:
   table: { centre: [0.0, 0.0], top_z: 0.8, half: [0.4, 0.4, 0.025], friction: 1.0 }
 placement:
@@ -46,4 +54,4 @@ goal:
   hold_s: 0.5
 control_hz: 20
 horizon: 1000
-sim: { dt_s: 0.002 }
+sim: { dt_s: 0.002, gravity: [0.0, 0.0, -9.81], contact_frequency_hz: 300.0, contact_damping_ratio: 10.0, solver_iterations: 4 }

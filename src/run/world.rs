@@ -329,7 +329,7 @@ impl WorldDoc {
             let message = with_suggestion(&inner);
             // An unknown key is reported where it is written.
             let field = match unknown_name(&inner) {
-                Some(k) if inner.starts_with("unknown field") => {
+                Some(k) if inner.starts_with("unknown field") && !path.ends_with(k) => {
                     if path.is_empty() {
                         k.to_owned()
                     } else {

@@ -1,0 +1,189 @@
+//! Every numeric field of the shipped scenes, set to NaN, ±inf, 0 and a negative value through
+//! `--world`: a non-finite value is always a load error naming the field, and no value panics
+//! or hangs — a scene that loads builds and steps three control periods.
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::path::Path;
+
+use arbor::run::world::WorldDoc;
+use arbor::task::Scene;
+use serde_yaml::Value;
+
+/// Every numeric leaf as (override key, its YAML value with the leaf replaced by `bad`): map
+/// entries by their dotted key, list elements as the whole list with one element replaced.
+fn numeric_overrides(v: &Value, key: &str, bad: &str, out: &mut Vec<(String, String)>) {
+    match v {
+        Value::Mapping(m) => {
+            for (k, x) in m {
+                let k = k.as_str().unwrap();
+                let key = if key.is_empty() {
+                    k.to_owned()
+                } else {
+                    format!("{key}.{k}")
+                };
+                numeric_overrides(x, &key, bad, out);
+            }
+        }
+        Value::Sequence(s) => {
+            for (i, x) in s.iter().enumerate() {
+                if x.is_number() {
+                    let items: Vec<String> = s
+                        .iter()
+                        .enumerate()
+                        .map(|(j, y)| {
+                            if i == j {
+                                bad.to_owned()
+                            } else {
+                                serde_yaml::to_string(y).unwrap().trim().to_owned()
+                            }
+                        })
+                        .collect();
+                    out.push((format!("{key}[{i}]"), format!("{key}=[{}]", items.join(", "))));
+                } else {
+                    // Lists of maps or lists (a region's two ranges).
+                    let mut inner = Vec::new();
+                    numeric_overrides(x, "", bad, &mut inner);
+                    for (field, set) in inner {
+                        let (_, value) = set.split_once('=').unwrap();
+                        let items: Vec<String> = s
+                            .iter()
+                            .enumerate()
+                            .map(|(j, y)| {
+                                if i == j {
+                                    value.to_owned()
+                                } else {
+                                    serde_yaml::to_string(y).unwrap().trim().replace('\n', " ")
+                                }
+                            })
+                            .collect();
+                        out.push((format!("{key}[{i}].{field}"), format!("{key}=[{}]", items.join(", "))));
+                    }
+                }
+            }
+        }
+        Value::Number(_) => out.push((key.to_owned(), format!("{key}={bad}"))),
+        _ => {}
+    }
+}
+
+/// The value of `x` with a nested list flattened into YAML flow style.
+fn tries(tree: &str) -> (arbor::bt::Plan, Vec<(String, String, &'static str)>) {
+    let (plan, _) = arbor::run::plan_tree(Path::new(tree)).unwrap_or_else(|e| panic!("{e}"));
+    let default = if plan.task.as_deref() == Some("hockey") {
+        arbor::run::default_hockey_scene()
+    } else {
+        arbor::run::default_arm_scene()
+    };
+    let doc = WorldDoc::read(&plan, Some(&default), &[]).unwrap();
+    let mut all = Vec::new();
+    for bad in [".nan", ".inf", "-.inf", "0", "-1.5"] {
+        let mut o = Vec::new();
+        numeric_overrides(&doc.value, "", bad, &mut o);
+        all.extend(o.into_iter().map(|(f, s)| (f, s, bad)));
+    }
+    (plan, all)
+}
+
+fn check<S: Scene>(
+    tree: &str,
+    load: &dyn Fn(&arbor::bt::Plan, &[String]) -> Result<(S::Config, std::sync::Arc<arbor::robot::Model>), String>,
+) {
+    let (plan, all) = tries(tree);
+    assert!(all.len() > 100, "{tree}: only {} tries", all.len());
+    let mut problems = Vec::new();
+    for (field, set, bad) in &all {
+        let r = catch_unwind(AssertUnwindSafe(|| match load(&plan, std::slice::from_ref(set)) {
+            Err(e) => Err(e),
+            Ok((config, model)) => {
+                let mut env = S::build(&config, model, 1).map_err(|e| e.to_string())?;
+                for _ in 0..3 {
+                    env.step_period();
+                }
+                Ok(())
+            }
+        }));
+        let root = field.split(['.', '[']).next().unwrap_or_default();
+        match r {
+            Err(_) => problems.push(format!("{set}: panicked")),
+            Ok(Ok(())) if bad.contains("nan") || bad.contains("inf") => {
+                problems.push(format!("{set}: a non-finite value was accepted"))
+            }
+            Ok(Err(e)) if (bad.contains("nan") || bad.contains("inf")) && !e.contains(root) => {
+                problems.push(format!("{set}: the error does not name `{root}`: {e}"))
+            }
+            _ => {}
+        }
+    }
+    assert!(problems.is_empty(), "{tree}:\n{}", problems.join("\n"));
+    eprintln!("{tree}: {} values tried", all.len());
+}
+
+#[test]
+fn no_value_of_an_arm_scene_field_panics_and_none_non_finite_is_accepted() {
+    for tree in ["trees/stack.yaml", "trees/pick_place_bin.yaml", "trees/place.yaml"] {
+        check::<arbor::task::ArmEnv>(tree, &|plan, o| {
+            let c = arbor::run::arm_scene(plan, o).map_err(|e| e.to_string())?;
+            let m = c.load_model().map_err(|e| e.to_string())?;
+            Ok((c, m))
+        });
+    }
+}
+
+#[test]
+fn no_value_of_a_hockey_scene_field_panics_and_none_non_finite_is_accepted() {
+    check::<arbor::task::HockeyEnv>("trees/hockey_play.yaml", &|plan, o| {
+        let c = arbor::run::hockey_scene(plan, o).map_err(|e| e.to_string())?;
+        let m = c.load_model(Path::new("")).map_err(|e| e.to_string())?;
+        Ok((c, m))
+    });
+}
+
+/// The values the issue found panicking in a worker thread or hanging are load errors.
+#[test]
+fn the_values_that_used_to_panic_or_hang_are_load_errors() {
+    let cases = [
+        ("trees/stack.yaml", "robot.gripper.max_force_n=-5", "world.robot.gripper.max_force_n"),
+        ("trees/stack.yaml", "sim.dt_s=0", "world.sim.dt_s"),
+        ("trees/hockey_hit.yaml", "pd.limit_fraction=-1", "world.pd.limit_fraction"),
+        ("trees/hockey_defend.yaml", "defend_speed=[3, 1]", "reversed"),
+    ];
+    for (tree, set, want) in cases {
+        let e = match arbor::run::load(Path::new(tree), &[set.to_string()]) {
+            Ok(_) => panic!("{tree} --world {set} loaded"),
+            Err(e) => e.to_string(),
+        };
+        assert!(e.contains(want) && e.contains("(set by --world)"), "{set}: {e}");
+    }
+}
+
+/// A scene file's own mistakes are reported in the scene file, at the line, with a suggestion.
+#[test]
+fn a_scene_file_error_names_the_scene_file_line_and_a_suggestion() {
+    let dir = std::env::temp_dir().join(format!("arbor-scene-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = dir.join("s.yaml");
+    let stack = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/stack.yaml");
+    std::fs::write(
+        &scene,
+        format!(
+            "scene: {}\nobjects:\n  cubeA:\n    mass_kgg: 0.1\n",
+            stack.display()
+        ),
+    )
+    .unwrap();
+    let tree = dir.join("t.yaml");
+    std::fs::write(
+        &tree,
+        "version: 1\ntask: stack\nworld: { scene: s.yaml }\nblackboard: { source: cubeA, target: cubeB }\ntree:\n  always_success: {}\n",
+    )
+    .unwrap();
+    let e = match arbor::run::load(&tree, &[]) {
+        Ok(_) => panic!("loaded"),
+        Err(e) => e.to_string(),
+    };
+    assert!(
+        e.contains(&format!("{}:4:5: `objects.cubeA.mass_kgg`: unknown field `mass_kgg`", scene.display()))
+            && e.ends_with("did you mean `mass_kg`?"),
+        "{e}"
+    );
+}
