@@ -27,7 +27,9 @@ fn tree_plan() -> arbor::bt::Plan {
 }
 
 fn bench(c: &mut Criterion) {
-    let config = arbor::run::arm_setup(tree_plan(), &[]).expect("scene loads").config;
+    let config = arbor::run::arm_setup(tree_plan(), &[])
+        .expect("scene loads")
+        .config;
     let model = config.load_model().expect("robot loads");
     let mut env = config.build(model, 1).expect("scene");
     let mut g = c.benchmark_group("policy");

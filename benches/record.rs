@@ -42,8 +42,7 @@ fn bench(c: &mut Criterion) {
     for (kind, keep) in kinds("stack") {
         g.bench_function(kind, |b| {
             b.iter(|| {
-                episode(plan, registry, config, model.clone(), 0, 5, keep.clone())
-                    .expect("episode")
+                episode(plan, registry, config, model.clone(), 0, 5, keep.clone()).expect("episode")
             })
         });
     }
@@ -61,8 +60,7 @@ fn bench(c: &mut Criterion) {
     for (kind, keep) in kinds("hockey") {
         g.bench_function(kind, |b| {
             b.iter(|| {
-                episode(plan, registry, config, model.clone(), 0, 3, keep.clone())
-                    .expect("episode")
+                episode(plan, registry, config, model.clone(), 0, 3, keep.clone()).expect("episode")
             })
         });
     }

@@ -36,7 +36,8 @@ fn main() {
                 .ticks
         })
     } else {
-        let s = arbor::run::load_hockey(Path::new("trees/hockey_hit.yaml"), &[]).expect("tree loads");
+        let s =
+            arbor::run::load_hockey(Path::new("trees/hockey_hit.yaml"), &[]).expect("tree loads");
         Box::new(move |keep| {
             episode(&s.plan, &s.registry, &s.config, s.model.clone(), 0, 3, keep)
                 .expect("episode")

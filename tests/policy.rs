@@ -197,8 +197,13 @@ fn a_refused_action_hands_over_to_the_scripted_fallback() {
             "version: 1\ntask: stack\ninclude: [../../../trees/pick.yaml]\ntree:\n  fallback:\n    - policy: {{ model: {garbage}, observation: \"ee_to_cubeA, gripper_fingers\" }}\n    - subtree: pick\n      object: cubeA\n"
         );
         let plan = plan_tree(&registry, "tests/fixtures/onnx/guarded.yaml", &src).unwrap();
-        let lift = "goal={condition: {all: [{holding: {object: cubeA}}, {lifted: {object: cubeA}}]}}";
-        let s = arm_setup(plan.clone(), &[lift, "robot.osc={kp: 1500, kp_orientation: 1500}"]).unwrap();
+        let lift =
+            "goal={condition: {all: [{holding: {object: cubeA}}, {lifted: {object: cubeA}}]}}";
+        let s = arm_setup(
+            plan.clone(),
+            &[lift, "robot.osc={kp: 1500, kp_orientation: 1500}"],
+        )
+        .unwrap();
         let e = s.episode(0, Keep::default(), 0).unwrap();
         assert_eq!(
             e.actions_refused, 1,

@@ -38,7 +38,10 @@ fn numeric_overrides(v: &Value, key: &str, bad: &str, out: &mut Vec<(String, Str
                             }
                         })
                         .collect();
-                    out.push((format!("{key}[{i}]"), format!("{key}=[{}]", items.join(", "))));
+                    out.push((
+                        format!("{key}[{i}]"),
+                        format!("{key}=[{}]", items.join(", ")),
+                    ));
                 } else {
                     // Lists of maps or lists (a region's two ranges).
                     let mut inner = Vec::new();
@@ -56,7 +59,10 @@ fn numeric_overrides(v: &Value, key: &str, bad: &str, out: &mut Vec<(String, Str
                                 }
                             })
                             .collect();
-                        out.push((format!("{key}[{i}].{field}"), format!("{key}=[{}]", items.join(", "))));
+                        out.push((
+                            format!("{key}[{i}].{field}"),
+                            format!("{key}=[{}]", items.join(", ")),
+                        ));
                     }
                 }
             }
@@ -86,20 +92,25 @@ fn tries(tree: &str) -> (arbor::bt::Plan, Vec<(String, String, &'static str)>) {
 
 fn check<S: Scene>(
     tree: &str,
-    load: &dyn Fn(&arbor::bt::Plan, &[String]) -> Result<(S::Config, std::sync::Arc<arbor::robot::Model>), String>,
+    load: &dyn Fn(
+        &arbor::bt::Plan,
+        &[String],
+    ) -> Result<(S::Config, std::sync::Arc<arbor::robot::Model>), String>,
 ) {
     let (plan, all) = tries(tree);
     assert!(all.len() > 100, "{tree}: only {} tries", all.len());
     let mut problems = Vec::new();
     for (field, set, bad) in &all {
-        let r = catch_unwind(AssertUnwindSafe(|| match load(&plan, std::slice::from_ref(set)) {
-            Err(e) => Err(e),
-            Ok((config, model)) => {
-                let mut env = S::build(&config, model, 1).map_err(|e| e.to_string())?;
-                for _ in 0..3 {
-                    env.step_period();
+        let r = catch_unwind(AssertUnwindSafe(|| {
+            match load(&plan, std::slice::from_ref(set)) {
+                Err(e) => Err(e),
+                Ok((config, model)) => {
+                    let mut env = S::build(&config, model, 1).map_err(|e| e.to_string())?;
+                    for _ in 0..3 {
+                        env.step_period();
+                    }
+                    Ok(())
                 }
-                Ok(())
             }
         }));
         let root = field.split(['.', '[']).next().unwrap_or_default();
@@ -120,7 +131,11 @@ fn check<S: Scene>(
 
 #[test]
 fn no_value_of_an_arm_scene_field_panics_and_none_non_finite_is_accepted() {
-    for tree in ["trees/stack.yaml", "trees/pick_place_bin.yaml", "trees/place.yaml"] {
+    for tree in [
+        "trees/stack.yaml",
+        "trees/pick_place_bin.yaml",
+        "trees/place.yaml",
+    ] {
         check::<arbor::task::ArmEnv>(tree, &|plan, o| {
             let c = arbor::run::arm_scene(plan, o).map_err(|e| e.to_string())?;
             let m = c.load_model().map_err(|e| e.to_string())?;
@@ -142,17 +157,32 @@ fn no_value_of_a_hockey_scene_field_panics_and_none_non_finite_is_accepted() {
 #[test]
 fn the_values_that_used_to_panic_or_hang_are_load_errors() {
     let cases = [
-        ("trees/stack.yaml", "robot.gripper.max_force_n=-5", "world.robot.gripper.max_force_n"),
+        (
+            "trees/stack.yaml",
+            "robot.gripper.max_force_n=-5",
+            "world.robot.gripper.max_force_n",
+        ),
         ("trees/stack.yaml", "sim.dt_s=0", "world.sim.dt_s"),
-        ("trees/hockey_hit.yaml", "pd.limit_fraction=-1", "world.pd.limit_fraction"),
-        ("trees/hockey_defend.yaml", "defend_speed=[3, 1]", "reversed"),
+        (
+            "trees/hockey_hit.yaml",
+            "pd.limit_fraction=-1",
+            "world.pd.limit_fraction",
+        ),
+        (
+            "trees/hockey_defend.yaml",
+            "defend_speed=[3, 1]",
+            "reversed",
+        ),
     ];
     for (tree, set, want) in cases {
         let e = match arbor::run::load(Path::new(tree), &[set.to_string()]) {
             Ok(_) => panic!("{tree} --world {set} loaded"),
             Err(e) => e.to_string(),
         };
-        assert!(e.contains(want) && e.contains("(set by --world)"), "{set}: {e}");
+        assert!(
+            e.contains(want) && e.contains("(set by --world)"),
+            "{set}: {e}"
+        );
     }
 }
 
@@ -182,8 +212,10 @@ fn a_scene_file_error_names_the_scene_file_line_and_a_suggestion() {
         Err(e) => e.to_string(),
     };
     assert!(
-        e.contains(&format!("{}:4:5: `objects.cubeA.mass_kgg`: unknown field `mass_kgg`", scene.display()))
-            && e.ends_with("did you mean `mass_kg`?"),
+        e.contains(&format!(
+            "{}:4:5: `objects.cubeA.mass_kgg`: unknown field `mass_kgg`",
+            scene.display()
+        )) && e.ends_with("did you mean `mass_kg`?"),
         "{e}"
     );
 }

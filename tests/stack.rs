@@ -136,7 +136,9 @@ fn conditions_read_the_scene() {
 /// trees/stack_demo.yaml goes back to pick a cube it is holding and fails.
 #[test]
 fn the_reactive_expert_takes_over_from_any_state() {
-    let eps = load("trees/stack_reactive.yaml", &[]).episodes(2, 3, 2).unwrap();
+    let eps = load("trees/stack_reactive.yaml", &[])
+        .episodes(2, 3, 2)
+        .unwrap();
     assert!(
         eps.iter().all(|e| e.success && stacked(e)),
         "from the table"
@@ -163,7 +165,11 @@ fn swapping_source_and_target_scores_the_other_stack() {
     let s = load("trees/stack_reverse.yaml", &[]);
     let eps = s.episodes(3, 4, 2).unwrap();
     let ok: Vec<&Episode> = eps.iter().filter(|e| e.success).collect();
-    assert!(ok.len() >= 3, "{:?}", eps.iter().map(|e| &e.failed).collect::<Vec<_>>());
+    assert!(
+        ok.len() >= 3,
+        "{:?}",
+        eps.iter().map(|e| &e.failed).collect::<Vec<_>>()
+    );
     for e in ok {
         assert!(on(e, "cubeB", "cubeA", 0.045, 0.02), "cubeB on cubeA");
     }
@@ -176,7 +182,13 @@ fn a_failure_names_the_false_goal_condition() {
     let registry = arbor::skills::arm_registry();
     let src = "version: 1\ntask: stack\nblackboard: { source: cubeA, target: cubeB }\ntree:\n  always_success: {}\n";
     let plan = Loader::new(&registry).plan_str("idle.yaml", src).unwrap();
-    let e = arm_setup(plan, &[]).unwrap().episode(0, Keep::default(), 1).unwrap();
+    let e = arm_setup(plan, &[])
+        .unwrap()
+        .episode(0, Keep::default(), 1)
+        .unwrap();
     assert!(!e.success);
-    assert_eq!(e.failed.as_deref(), Some("on_top(cubeA, on: cubeB) is false"));
+    assert_eq!(
+        e.failed.as_deref(),
+        Some("on_top(cubeA, on: cubeB) is false")
+    );
 }

@@ -48,7 +48,10 @@ impl PdGains {
         c.positive_all("acceleration_limits", &self.acceleration_limits);
         c.fraction("limit_fraction", self.limit_fraction);
         if self.limit_fraction == 0.0 {
-            c.fail("limit_fraction", "0 leaves the joints no range: give a fraction in (0, 1]");
+            c.fail(
+                "limit_fraction",
+                "0 leaves the joints no range: give a fraction in (0, 1]",
+            );
         }
         c.positive("rejoin_rad_s", self.rejoin_rad_s);
     }

@@ -2,14 +2,18 @@
 //! many in parallel on every core, with per-subtask statistics. The command line is a thin layer
 //! over this.
 
+mod logs;
 mod report;
+mod session;
 mod task;
 pub mod world;
 
+pub use logs::{diff, load_errors_json, read_tick_log, replay, validate};
 pub use report::{Report, report, serve_name};
+pub use session::{DatasetFormat, RunError, RunOutcome, RunPlan, execute, leaf_labels, run_scene};
 pub use task::{
-    Loaded, Reg, Setup, WORLDS, arm_scene, default_arm_scene, default_hockey_scene, hockey_scene,
-    arm_setup, load, load_arm, load_hockey, load_plan, plan_tree, registry_for, task_of,
+    Loaded, Reg, Setup, WORLDS, arm_scene, arm_setup, default_arm_scene, default_hockey_scene,
+    hockey_scene, load, load_arm, load_hockey, load_plan, plan_tree, registry_for, task_of,
 };
 
 use std::sync::atomic::{AtomicUsize, Ordering};

@@ -172,7 +172,10 @@ pub fn load_arm(file: &Path, overrides: &[&str]) -> Result<Setup<ArmEnv>, LoadEr
     let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
     match load(file, &o)? {
         Loaded::Arm(s) => Ok(s),
-        _ => Err(file_error(file, "not a tree of an arm scene (`task: stack`)".into())),
+        _ => Err(file_error(
+            file,
+            "not a tree of an arm scene (`task: stack`)".into(),
+        )),
     }
 }
 
@@ -181,7 +184,10 @@ pub fn load_hockey(file: &Path, overrides: &[&str]) -> Result<Setup<HockeyEnv>, 
     let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
     match load(file, &o)? {
         Loaded::Hockey(s) => Ok(s),
-        _ => Err(file_error(file, "not a tree of the air-hockey scene (`task: hockey`)".into())),
+        _ => Err(file_error(
+            file,
+            "not a tree of the air-hockey scene (`task: hockey`)".into(),
+        )),
     }
 }
 
@@ -247,7 +253,12 @@ where
     S: Scene + crate::bt::Context + crate::learn::PolicyScene,
 {
     /// Runs episode `index` of a run seeded `seed`, keeping what `keep` asks.
-    pub fn episode(&self, index: usize, keep: super::Keep, seed: u64) -> Result<super::Episode<S::Trace>, String> {
+    pub fn episode(
+        &self,
+        index: usize,
+        keep: super::Keep,
+        seed: u64,
+    ) -> Result<super::Episode<S::Trace>, String> {
         super::episode(
             &self.plan,
             &self.registry,
@@ -283,7 +294,11 @@ where
 
     /// Builds the scene of episode `index` of a run seeded `seed`, without a tree.
     pub fn scene(&self, index: usize, seed: u64) -> Result<S, String> {
-        S::build(&self.config, self.model.clone(), super::episode_seed(seed, index))
-            .map_err(|e| e.to_string())
+        S::build(
+            &self.config,
+            self.model.clone(),
+            super::episode_seed(seed, index),
+        )
+        .map_err(|e| e.to_string())
     }
 }

@@ -57,7 +57,10 @@ fn merge(base: &mut Value, over: Value, path: &str, origins: &mut HashMap<String
             for (k, v) in o {
                 let seg = match &k {
                     Value::String(s) => s.clone(),
-                    other => serde_yaml::to_string(other).unwrap_or_default().trim().to_owned(),
+                    other => serde_yaml::to_string(other)
+                        .unwrap_or_default()
+                        .trim()
+                        .to_owned(),
                 };
                 let p = if path.is_empty() {
                     seg
@@ -127,7 +130,11 @@ impl WorldDoc {
         if let Some(s) = scene {
             doc.load_scene(&s, 0, (&tree, plan.world_location("scene")))?;
         }
-        let at = &plan.docs.first().map(|d| d.world_at.clone()).unwrap_or_default();
+        let at = &plan
+            .docs
+            .first()
+            .map(|d| d.world_at.clone())
+            .unwrap_or_default();
         merge(&mut doc.value, world, "", &mut doc.origins);
         for (k, (line, col)) in at {
             if k != "scene" && !k.starts_with("scene/") {
@@ -165,8 +172,12 @@ impl WorldDoc {
                 path.display()
             )));
         }
-        let src = std::fs::read_to_string(path)
-            .map_err(|e| named(format!("cannot read the scene file {}: {e}", path.display())))?;
+        let src = std::fs::read_to_string(path).map_err(|e| {
+            named(format!(
+                "cannot read the scene file {}: {e}",
+                path.display()
+            ))
+        })?;
         let at = |line: usize, col: usize, message: String| {
             LoadErrors(vec![LoadError {
                 location: Location {
@@ -195,15 +206,27 @@ impl WorldDoc {
             at(l, c, format!("YAML error: {e}"))
         })?;
         let Some(map) = value.as_mapping_mut() else {
-            return Err(at(1, 1, "a scene file is a map of the scene's parameters".into()));
+            return Err(at(
+                1,
+                1,
+                "a scene file is a map of the scene's parameters".into(),
+            ));
         };
         if let Some(base) = map.remove("scene") {
             let Value::String(b) = base else {
                 let (l, c) = positions.get("scene").copied().unwrap_or((1, 1));
-                return Err(at(l, c, "`scene` expects the path of a base scene file".into()));
+                return Err(at(
+                    l,
+                    c,
+                    "`scene` expects the path of a base scene file".into(),
+                ));
             };
             let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-            self.load_scene(&dir.join(b), depth + 1, (&file, positions.get("scene").copied()))?;
+            self.load_scene(
+                &dir.join(b),
+                depth + 1,
+                (&file, positions.get("scene").copied()),
+            )?;
         }
         merge(&mut self.value, value, "", &mut self.origins);
         for (k, (l, c)) in positions {
@@ -245,7 +268,8 @@ impl WorldDoc {
             }
             merge(&mut self.value, over, "", &mut self.origins);
             let under = format!("{path}/");
-            self.origins.retain(|k, _| *k != path && !k.starts_with(&under));
+            self.origins
+                .retain(|k, _| *k != path && !k.starts_with(&under));
             self.origins.insert(path, Origin::Flag);
         }
         Ok(())

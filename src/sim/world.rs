@@ -44,13 +44,19 @@ impl SimParams {
     pub fn check(&self, c: &mut crate::util::Checker) {
         c.positive("dt_s", self.dt_s);
         if self.dt_s > 0.1 {
-            c.fail("dt_s", format!("{} s is not a physics step: give at most 0.1 s", self.dt_s));
+            c.fail(
+                "dt_s",
+                format!("{} s is not a physics step: give at most 0.1 s", self.dt_s),
+            );
         }
         c.finite_all("gravity", &self.gravity);
         c.positive("contact_frequency_hz", self.contact_frequency_hz);
         c.non_negative("contact_damping_ratio", self.contact_damping_ratio);
         if !(1..=100).contains(&self.solver_iterations) {
-            c.fail("solver_iterations", format!("{} must be from 1 to 100", self.solver_iterations));
+            c.fail(
+                "solver_iterations",
+                format!("{} must be from 1 to 100", self.solver_iterations),
+            );
         }
     }
 }

@@ -75,7 +75,10 @@ struct Lifted(Input<String>, Input<f64>);
 
 impl Leaf<ArmEnv> for Lifted {
     fn on_running(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
-        match (read_str(&self.0, cx.bb, "lifted: `object`"), self.1.get(cx.bb)) {
+        match (
+            read_str(&self.0, cx.bb, "lifted: `object`"),
+            self.1.get(cx.bb),
+        ) {
             (Some(o), Ok(h)) => Status::from_bool(cx.ctx.lifted(&o, h)),
             _ => Status::Failure,
         }
@@ -86,7 +89,10 @@ struct Upright(Input<String>, Input<f64>);
 
 impl Leaf<ArmEnv> for Upright {
     fn on_running(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
-        match (read_str(&self.0, cx.bb, "upright: `object`"), self.1.get(cx.bb)) {
+        match (
+            read_str(&self.0, cx.bb, "upright: `object`"),
+            self.1.get(cx.bb),
+        ) {
             (Some(o), Ok(t)) => Status::from_bool(cx.ctx.upright(&o, t)),
             _ => Status::Failure,
         }
@@ -148,22 +154,39 @@ pub(super) fn register(r: &mut Registry<ArmEnv>) -> Result<(), RegistryError> {
         Arc::new(|a| Ok(Box::new(OnTop(a.input("object")?, a.input("on")?)))),
     )?;
     r.register(
-        KindSpec::condition("in_region", "succeeds while `object`'s centre is inside the scene's region `region`")
-            .input::<String>("object", "object name")
-            .input::<String>("region", "a region of the scene (`regions:`, or a bin's name)"),
+        KindSpec::condition(
+            "in_region",
+            "succeeds while `object`'s centre is inside the scene's region `region`",
+        )
+        .input::<String>("object", "object name")
+        .input::<String>(
+            "region",
+            "a region of the scene (`regions:`, or a bin's name)",
+        ),
         Arc::new(|a| Ok(Box::new(InRegion(a.input("object")?, a.input("region")?)))),
     )?;
     r.register(
-        KindSpec::condition("lifted", "succeeds while `object`'s centre is `height` above where it rests on the table")
-            .input::<String>("object", "object name")
-            .input_or::<f64>("height", 0.05, "height above its resting height, m"),
+        KindSpec::condition(
+            "lifted",
+            "succeeds while `object`'s centre is `height` above where it rests on the table",
+        )
+        .input::<String>("object", "object name")
+        .input_or::<f64>("height", 0.05, "height above its resting height, m"),
         Arc::new(|a| Ok(Box::new(Lifted(a.input("object")?, a.input("height")?)))),
     )?;
     r.register(
-        KindSpec::condition("upright", "succeeds while `object`'s z axis is within `tolerance_rad` of the vertical")
-            .input::<String>("object", "object name")
-            .input_or::<f64>("tolerance_rad", 0.1, "largest tilt, rad"),
-        Arc::new(|a| Ok(Box::new(Upright(a.input("object")?, a.input("tolerance_rad")?)))),
+        KindSpec::condition(
+            "upright",
+            "succeeds while `object`'s z axis is within `tolerance_rad` of the vertical",
+        )
+        .input::<String>("object", "object name")
+        .input_or::<f64>("tolerance_rad", 0.1, "largest tilt, rad"),
+        Arc::new(|a| {
+            Ok(Box::new(Upright(
+                a.input("object")?,
+                a.input("tolerance_rad")?,
+            )))
+        }),
     )?;
     r.register(
         KindSpec::condition(

@@ -342,7 +342,10 @@ impl ArmEnv {
 
     /// The named region of the scene.
     pub fn region(&self, name: &str) -> Option<Region> {
-        self.regions.iter().find(|(n, _)| n == name).map(|(_, r)| *r)
+        self.regions
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, r)| *r)
     }
 
     /// True if the object's centre is inside the named region.
@@ -556,7 +559,11 @@ impl super::Scene for ArmEnv {
     type Config = super::ArmScene;
     type Trace = Trace;
 
-    fn build(config: &super::ArmScene, model: Arc<Model>, seed: u64) -> Result<Self, super::TaskError> {
+    fn build(
+        config: &super::ArmScene,
+        model: Arc<Model>,
+        seed: u64,
+    ) -> Result<Self, super::TaskError> {
         config.build(model, seed)
     }
 

@@ -95,7 +95,10 @@ impl TryFrom<ShapeSpec> for Shape {
             s.cylinder.map(Shape::Cylinder),
             s.capsule.map(Shape::Capsule),
         ];
-        one_of(all, "`box: [hx, hy, hz]`, `sphere: r`, `cylinder: [r, half_height]` or `capsule: [r, half_height]`")
+        one_of(
+            all,
+            "`box: [hx, hy, hz]`, `sphere: r`, `cylinder: [r, half_height]` or `capsule: [r, half_height]`",
+        )
     }
 }
 
@@ -461,18 +464,28 @@ impl ArmScene {
             });
         }
         let p = &self.placement;
-        let table_half = self.tables.0.first().map_or(f64::INFINITY, |(_, t)| t.half[0].min(t.half[1]));
+        let table_half = self
+            .tables
+            .0
+            .first()
+            .map_or(f64::INFINITY, |(_, t)| t.half[0].min(t.half[1]));
         c.under("placement", |c| {
             c.non_negative("range_m", p.range_m);
             if p.range_m.is_finite() && p.range_m >= table_half {
                 c.fail(
                     "range_m",
-                    format!("{} m must be in [0, {table_half}) (on the table)", p.range_m),
+                    format!(
+                        "{} m must be in [0, {table_half}) (on the table)",
+                        p.range_m
+                    ),
                 );
             }
             c.non_negative("min_separation_m", p.min_separation_m);
             if p.attempts == 0 || p.attempts > 1_000_000 {
-                c.fail("attempts", format!("{} must be from 1 to 1000000", p.attempts));
+                c.fail(
+                    "attempts",
+                    format!("{} must be from 1 to 1000000", p.attempts),
+                );
             }
             c.non_negative("drop_m", p.drop_m);
         });
@@ -533,7 +546,10 @@ impl ArmScene {
             c.under("shape", |c| self.clutter.shape.check(c));
             c.positive("mass_kg", self.clutter.mass_kg);
             if self.clutter.count > 100 {
-                c.fail("count", format!("{} bricks: at most 100", self.clutter.count));
+                c.fail(
+                    "count",
+                    format!("{} bricks: at most 100", self.clutter.count),
+                );
             }
         });
         for (name, f) in self.fixtures.iter() {
@@ -569,7 +585,10 @@ impl ArmScene {
         if let Some(h) = &self.start.in_hand
             && !self.objects.iter().any(|(n, _)| n == h)
         {
-            c.fail("start.in_hand", format!("`{h}` is not an object of the scene"));
+            c.fail(
+                "start.in_hand",
+                format!("`{h}` is not an object of the scene"),
+            );
         }
         c.under("goal", |c| {
             c.non_negative("hold_s", self.goal.hold_s);
@@ -584,7 +603,10 @@ impl ArmScene {
             if n < 1.0 {
                 c.fail(
                     "control_hz",
-                    format!("{} Hz is not a rate slower than the physics", self.control_hz),
+                    format!(
+                        "{} Hz is not a rate slower than the physics",
+                        self.control_hz
+                    ),
                 );
             } else if n > MAX_SUBSTEPS {
                 c.fail(
@@ -603,12 +625,18 @@ impl ArmScene {
             let region_names = self.region_names();
             for o in objs.iter().filter(|o| !o.starts_with('{')) {
                 if !names.contains(o) {
-                    c.fail("goal.condition", format!("`{o}` is not an object of the scene"));
+                    c.fail(
+                        "goal.condition",
+                        format!("`{o}` is not an object of the scene"),
+                    );
                 }
             }
             for r in regions.iter().filter(|o| !o.starts_with('{')) {
                 if !region_names.contains(r) {
-                    c.fail("goal.condition", format!("`{r}` is not a region of the scene"));
+                    c.fail(
+                        "goal.condition",
+                        format!("`{r}` is not a region of the scene"),
+                    );
                 }
             }
         }
@@ -624,7 +652,10 @@ impl ArmScene {
     pub fn build(&self, model: Arc<Model>, seed: u64) -> Result<ArmEnv, TaskError> {
         if let Err(e) = self.check() {
             return Err(TaskError::Config(
-                e.iter().map(|e| e.to_string()).collect::<Vec<_>>().join("; "),
+                e.iter()
+                    .map(|e| e.to_string())
+                    .collect::<Vec<_>>()
+                    .join("; "),
             ));
         }
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -690,8 +721,11 @@ impl ArmScene {
                         ("y-", [cx, cy - iy - w / 2.0], [ix, w / 2.0, h / 2.0]),
                     ];
                     for (side, [x, y], half) in walls {
-                        let id =
-                            world.add_fixed_box(&Isometry3::translation(x, y, wz), half, t0.friction);
+                        let id = world.add_fixed_box(
+                            &Isometry3::translation(x, y, wz),
+                            half,
+                            t0.friction,
+                        );
                         let wall = format!("{name}_wall{side}");
                         world.name_object(id, &wall);
                         world.set_object_colour(id, [0.55, 0.45, 0.3, 1.0]);
@@ -744,7 +778,11 @@ impl ArmScene {
                 let (_, x, y, _) = find(&b.object).expect("checked: placed before");
                 let a = rng.random_range(0.0..TAU);
                 let (s, co) = a.sin_cos();
-                (x + b.distance_m * co, y + b.distance_m * s, top + half[2] + rules.drop_m)
+                (
+                    x + b.distance_m * co,
+                    y + b.distance_m * s,
+                    top + half[2] + rules.drop_m,
+                )
             } else if let Some([x, y]) = pl.at {
                 (x, y, top + half[2] + rules.drop_m)
             } else {
@@ -757,8 +795,7 @@ impl ArmScene {
                 };
                 let far = |p: (f64, f64)| {
                     placed.iter().all(|q| {
-                        ((p.0 - q.1).powi(2) + (p.1 - q.2).powi(2)).sqrt()
-                            >= rules.min_separation_m
+                        ((p.0 - q.1).powi(2) + (p.1 - q.2).powi(2)).sqrt() >= rules.min_separation_m
                     })
                 };
                 let mut chosen = None;
@@ -773,7 +810,11 @@ impl ArmScene {
                 (x, y, top + half[2] + rules.drop_m)
             };
             let [y0, y1] = pl.yaw.unwrap_or([0.0, TAU]);
-            let yaw = if y1 > y0 { rng.random_range(y0..y1) } else { y0 };
+            let yaw = if y1 > y0 {
+                rng.random_range(y0..y1)
+            } else {
+                y0
+            };
             placed.push((name.clone(), x, y, z + half[2] - rules.drop_m));
             sizes.insert(name.clone(), half);
             if self.start.in_hand.as_deref() == Some(name.as_str()) {
@@ -807,10 +848,9 @@ impl ArmScene {
         }
         // In hand, the fingers start just closed on the object so the squeeze holds it at once.
         let f0 = match &in_hand {
-            Some(o) => {
-                ((rb.hand.open_gap_m - 2.0 * o.shape.half()[1]) / rb.fingers.len().max(1) as f64)
-                    .max(0.0)
-            }
+            Some(o) => ((rb.hand.open_gap_m - 2.0 * o.shape.half()[1])
+                / rb.fingers.len().max(1) as f64)
+                .max(0.0),
             None => 0.0,
         };
         for name in &rb.fingers {
@@ -868,8 +908,8 @@ impl ArmScene {
             trace: None,
             kinematics: std::sync::OnceLock::new(),
         };
-        env.closing_in_tool =
-            (env.osc.tool().offset.inverse() * closing).rotation * Vector3::from(rb.hand.closing_axis);
+        env.closing_in_tool = (env.osc.tool().offset.inverse() * closing).rotation
+            * Vector3::from(rb.hand.closing_axis);
         if let Some(o) = in_hand {
             // The object between the open pads at the grip point, yaw aligned with the fingers;
             // close and let the squeeze settle before the episode's first tick.
@@ -881,7 +921,9 @@ impl ArmScene {
                 env.osc.tool(),
             );
             let at = Isometry3::from_parts(Translation3::from(g), pose.rotation);
-            let id = env.world.add_shape(&at, o.shape.body(), Some(o.mass_kg), o.friction);
+            let id = env
+                .world
+                .add_shape(&at, o.shape.body(), Some(o.mass_kg), o.friction);
             env.world.name_object(id, &name);
             if let Some(c) = o.colour {
                 env.world.set_object_colour(id, rgba(c));

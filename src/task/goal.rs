@@ -174,10 +174,7 @@ impl fmt::Display for Condition {
 }
 
 /// Resolves one name: `{key}` is looked up, anything else is itself.
-fn resolve_name(
-    name: &str,
-    lookup: &dyn Fn(&str) -> Option<String>,
-) -> Result<String, String> {
+fn resolve_name(name: &str, lookup: &dyn Fn(&str) -> Option<String>) -> Result<String, String> {
     match name.strip_prefix('{').and_then(|n| n.strip_suffix('}')) {
         Some(key) => lookup(key).ok_or_else(|| {
             format!("`{name}`: the tree's blackboard has no string `{key}` to name an object")

@@ -224,7 +224,10 @@ impl HockeyConfig {
         c.positive_all("table_size", &self.table_size);
         c.positive("goal_width", self.goal_width);
         if self.goal_width.is_finite() && self.goal_width >= self.table_size[1] {
-            c.fail("goal_width", format!("{} m is not narrower than the table", self.goal_width));
+            c.fail(
+                "goal_width",
+                format!("{} m is not narrower than the table", self.goal_width),
+            );
         }
         c.positive("rim_thickness", self.rim_thickness);
         c.positive("puck_radius", self.puck_radius);
@@ -239,7 +242,11 @@ impl HockeyConfig {
             if n > super::arm_scene::MAX_SUBSTEPS {
                 c.fail(
                     "control_hz",
-                    format!("{} Hz takes {n} physics steps a period: at most {}", self.control_hz, super::arm_scene::MAX_SUBSTEPS),
+                    format!(
+                        "{} Hz takes {n} physics steps a period: at most {}",
+                        self.control_hz,
+                        super::arm_scene::MAX_SUBSTEPS
+                    ),
                 );
             }
         }
@@ -278,7 +285,10 @@ impl HockeyConfig {
     pub fn build(&self, model: Arc<Model>, seed: u64) -> Result<HockeyEnv, TaskError> {
         if let Err(e) = self.check() {
             return Err(TaskError::Config(
-                e.iter().map(|e| e.to_string()).collect::<Vec<_>>().join("; "),
+                e.iter()
+                    .map(|e| e.to_string())
+                    .collect::<Vec<_>>()
+                    .join("; "),
             ));
         }
         if model.dof() != 3 {

@@ -17,12 +17,12 @@ pub use arm_scene::{
     RegionSpec, Shape, Start, Table,
 };
 pub use goal::{Condition, Goal};
-pub use named::Named;
-pub use scene::{Scene, Verdict};
 pub use hockey::{
     HockeyCommand, HockeyConfig, HockeyEnv, HockeyTask, HockeyTrace, ServeOutcome, VIOLATION_KINDS,
 };
+pub use named::Named;
 pub use puck::{PuckModel, PuckState};
+pub use scene::{Scene, Verdict};
 
 /// What recordings and tick logs read of a scene, whatever its task: the world, the robot, the
 /// tool's target, and hashes of what the leaves observe and of what they command.

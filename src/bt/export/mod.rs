@@ -3,10 +3,12 @@
 
 mod btcpp;
 mod dot;
+mod manifest;
 mod show;
 
 pub use btcpp::{XmlFlavor, btcpp_xml};
 pub use dot::dot;
+pub use manifest::{manifest_json, manifest_text};
 pub use show::show;
 
 use super::plan::PlanNode;

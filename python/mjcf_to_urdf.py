@@ -1,0 +1,747 @@
+"""Writes a URDF for arbor from a robosuite robot model and its gripper model (MJCF).
+
+Run: python3 python/mjcf_to_urdf.py ROBOT [--robosuite PATH] [--out FILE]   (numpy only)
+ROBOT is a key of ROBOTS below; the URDF goes to robots/ROBOT.urdf unless --out says otherwise.
+PATH is robosuite's package directory (the one holding models/assets/); by default the installed
+robosuite package, found without importing it. robosuite's files are read, never copied.
+
+What is read: the bodies of the robot's worldbody and of the gripper's, the gripper's bodies
+appended to the robot's hand body (robosuite's eef_name, `right_hand`) as robosuite's
+ManipulatorModel.add_gripper does; body pos/quat; hinge and slide joints (axis, range, damping;
+damping 0.1 where the file has none, robosuite's RobotModel default); inertials (pos, quat,
+diaginertia or fullinertia); geoms that collide (contype or conaffinity non-zero, after the
+file's default classes): box, sphere, capsule, cylinder, and meshes (see below); motor actuators'
+ctrlrange (arm joint effort) and position actuators' ctrlrange and forcerange (finger travel and
+effort). MuJoCo quaternions (w, x, y, z) become URDF roll-pitch-yaw, inertias full tensors.
+
+Conventions, as robots/sawyer.urdf's:
+- Links are robosuite's body names. A root link `base`, a fixed `base_mount` to the arm's first
+  body, one revolute joint per arm hinge, the hand body on a fixed `<hand>_mount`, then
+  `gripper_base` (the gripper's root body) on a fixed `gripper_mount`, and `grip_point` (the
+  gripper's `eef` body, where robosuite's grip_site is: between the fingertip pads) on a fixed
+  `grip_point_mount`, massless. Bodies without a joint other than those fold into their parent's
+  link (their masses and collision shapes join it).
+- `gripper_base` is the gripper's root body turned about its z so that its +y is the fingers'
+  closing axis with the first finger (robosuite's left one) on +y; it closes toward -y. For the
+  Sawyer that turn is 0; for the Panda it is +90 degrees (robosuite's `right_gripper` has its
+  fingers on its x axis), which makes gripper_base parallel to `right_hand`. grip_point keeps
+  robosuite's eef orientation.
+- Fingers: one prismatic joint each, q = 0 fully open and positive closing (MuJoCo's ranges,
+  which run the other way for one finger, are flipped and shifted), q from 0 to the travel: the
+  part of the joint range that the finger's position actuator can command.
+Departures from the MJCF, each for a reason:
+- Finger inertias from a box: robosuite's mass and centre of mass (the finger body and its tip
+  body together), the rotational inertia of a solid box, the box bounding the finger's collision
+  shapes. robosuite's 0.005-0.01 kg m^2 placeholders are about 10^3 times a finger's.
+- Cylinders become capsules of the same radius and length (smoother contacts), except where a
+  robot's entry asks for the cylinder's bounding box.
+- Collision meshes (arbor's loader takes primitives only) become primitives fitted to the mesh,
+  where a robot's entry asks (`mesh_fit`): boxes in the mesh's own axes or capsules along one of
+  them, each bounding its piece of the mesh, the mesh split by planes chosen to make the shapes
+  small. They cover the mesh; they are not the mesh. Meshes not named there are dropped.
+- Placeholder bodies (no joint, mass 1e-4 kg or less) lose their mass; their collision shapes stay.
+- Velocity limits come from the robot's entry (MJCF has none): the maker's data sheet.
+Ignored: visual geoms, sites, cameras, sensors, armature, friction loss, contact parameters
+(friction, solref, condim), joint `pos` other than 0 and bodies' euler/axisangle (both refused),
+and robosuite's mount (the pedestal is not part of the robot: the scene places the base).
+"""
+import argparse
+import importlib.util
+import math
+import os
+import re
+import struct
+import sys
+import xml.etree.ElementTree as ET
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+# Per robot: the MJCF files (under robosuite/models/assets/), the hand body the gripper mounts on,
+# the finger pad geoms (left, right: the gripper class's `_important_geoms` fingerpads), velocity
+# limits, and the departures particular to it.
+ROBOTS = {
+    "panda": dict(
+        robot="robots/panda/robot.xml",
+        gripper="grippers/panda_gripper.xml",
+        hand="right_hand",
+        pads=("finger1_pad_collision", "finger2_pad_collision"),
+        # Franka Emika Panda data sheet, rad/s; finger: franka_description's hand, m/s.
+        velocity=(2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61),
+        finger_velocity=0.2,
+        # robosuite's Panda collides with meshes only, but for the finger pads.
+        mesh_fit={
+            "link0_collision": ("capsule", 2), "link1_collision": ("capsule", 2),
+            "link2_collision": ("capsule", 2), "link3_collision": ("capsule", 2),
+            "link4_collision": ("capsule", 2), "link5_collision": ("capsule", 2),
+            "link6_collision": ("capsule", 2), "link7_collision": ("capsule", 1),
+            "hand_collision": ("box", 2),
+            "finger1_collision": ("box", 2), "finger2_collision": ("box", 2),
+        },
+    ),
+    "sawyer": dict(
+        robot="robots/sawyer/robot.xml",
+        gripper="grippers/rethink_gripper.xml",
+        hand="right_hand",
+        pads=("l_fingerpad_g0", "r_fingerpad_g0"),
+        # Rethink's Sawyer URDF (intera), rad/s.
+        velocity=(1.74, 1.328, 1.957, 1.957, 3.485, 3.485, 4.545),
+        finger_velocity=0.2,
+        # What robots/sawyer.urdf (python/make_sawyer_urdf.py) chose by hand, kept so that this
+        # reproduces it: no head (the display, 1.58 kg on right_l0); the knuckle boxes g1 lie inside
+        # the gripper base's box and the fingertip boxes duplicate the pads; the gripper base's
+        # cylinder as its bounding box and its inertia (a 3e-8 kg m^2 placeholder) from that box;
+        # the fingers' centre of mass and inertia box picked by hand.
+        drop_bodies=("head",),
+        drop_geoms=("l_finger_g1", "r_finger_g1", "l_fingertip_g0", "r_fingertip_g0"),
+        box_geoms=("gripper_base_col",),
+        inertia_from_box=("gripper_base",),
+        finger_inertial={"com": (0.0, 0.011, 0.05), "box": (0.01, 0.0135, 0.075)},
+    ),
+}
+
+PLACEHOLDER_MASS = 1e-4
+
+
+# ---------------------------------------------------------------------------------------------
+# Rotations and transforms (4x4 matrices).
+
+def quat_to_matrix(w, x, y, z):
+    n = math.sqrt(w * w + x * x + y * y + z * z)
+    w, x, y, z = w / n, x / n, y / n, z / n
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+    ])
+
+
+def rpy_to_matrix(r, p, y):
+    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
+    rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
+    ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
+    rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
+    return rz @ ry @ rx
+
+
+def matrix_to_rpy(m):
+    # URDF: R = Rz(yaw) Ry(pitch) Rx(roll).
+    sp = -m[2, 0]
+    if abs(sp) < 1 - 1e-12:
+        p = math.asin(sp)
+        r = math.atan2(m[2, 1], m[2, 2])
+        y = math.atan2(m[1, 0], m[0, 0])
+    else:
+        p = math.copysign(math.pi / 2, sp)
+        r = 0.0
+        y = math.atan2(-m[0, 1], m[1, 1])
+    assert np.abs(rpy_to_matrix(r, p, y) - m).max() < 1e-9
+    return r, p, y
+
+
+def tf(pos=(0, 0, 0), rot=None):
+    t = np.eye(4)
+    t[:3, 3] = pos
+    if rot is not None:
+        t[:3, :3] = rot
+    return t
+
+
+def rot_z(a):
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+
+
+def clean(v):
+    """Rounds away float noise (1e-15) so that zeros print as 0."""
+    v = np.array(v, dtype=float)
+    v[np.abs(v) < 1e-12] = 0.0
+    return v
+
+
+# ---------------------------------------------------------------------------------------------
+# MJCF reading.
+
+def numbers(s):
+    return [float(x) for x in s.split()]
+
+
+class Mjcf:
+    """One MJCF file: its default classes and its bodies."""
+
+    def __init__(self, path):
+        self.path = path
+        self.root = ET.parse(path).getroot()
+        comp = self.root.find("compiler")
+        self.angle = comp.get("angle", "degree") if comp is not None else "degree"
+        self.defaults = {}
+        for d in self.root.findall("default"):
+            self._read_defaults(d, {})
+
+    def _read_defaults(self, el, inherited):
+        cur = {tag: dict(a) for tag, a in inherited.items()}
+        for child in el:
+            if child.tag != "default":
+                cur.setdefault(child.tag, {}).update(child.attrib)
+        self.defaults[el.get("class", "main")] = cur
+        for child in el:
+            if child.tag == "default":
+                self._read_defaults(child, cur)
+
+    def attrs(self, el, childclass):
+        cls = el.get("class", childclass)
+        out = dict(self.defaults.get("main", {}).get(el.tag, {}))
+        out.update(self.defaults.get(cls, {}).get(el.tag, {}))
+        out.update(el.attrib)
+        return out
+
+    def bodies(self):
+        return [self._body(b, "main") for b in self.root.find("worldbody").findall("body")]
+
+    def _body(self, el, childclass):
+        childclass = el.get("childclass", childclass)
+        for bad in ("euler", "axisangle", "xyaxes", "zaxis"):
+            if bad in el.attrib:
+                raise SystemExit(f"{self.path}: body {el.get('name')}: {bad} is not supported (quat only)")
+        body = dict(
+            name=el.get("name"), file=self,
+            tf=tf(numbers(el.get("pos", "0 0 0")), quat_to_matrix(*numbers(el.get("quat", "1 0 0 0")))),
+            inertial=None, joints=[], geoms=[], children=[])
+        for child in el:
+            if child.tag == "inertial":
+                a = child.attrib
+                rot = quat_to_matrix(*numbers(a.get("quat", "1 0 0 0")))
+                if "fullinertia" in a:
+                    xx, yy, zz, xy, xz, yz = numbers(a["fullinertia"])
+                    inertia = np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
+                else:
+                    inertia = np.diag(numbers(a["diaginertia"]))
+                body["inertial"] = (float(a["mass"]), np.array(numbers(a.get("pos", "0 0 0"))),
+                                    rot @ inertia @ rot.T)
+            elif child.tag == "joint":
+                a = self.attrs(child, childclass)
+                if np.abs(numbers(a.get("pos", "0 0 0"))).max() > 0:
+                    raise SystemExit(f"{self.path}: joint {a.get('name')}: pos other than 0 is not supported")
+                kind = a.get("type", "hinge")
+                if kind not in ("hinge", "slide"):
+                    raise SystemExit(f"{self.path}: joint {a.get('name')}: type {kind} is not supported")
+                rng = numbers(a["range"]) if "range" in a else None
+                if rng and kind == "hinge" and self.angle == "degree":
+                    rng = [math.radians(x) for x in rng]
+                body["joints"].append(dict(
+                    name=a["name"], kind=kind, axis=np.array(numbers(a.get("axis", "0 0 1"))),
+                    range=rng, damping=float(a["damping"]) if "damping" in a else None))
+            elif child.tag == "geom":
+                a = self.attrs(child, childclass)
+                if int(a.get("contype", "1")) == 0 and int(a.get("conaffinity", "1")) == 0:
+                    continue  # visual
+                body["geoms"].append(a)
+            elif child.tag == "body":
+                body["children"].append(self._body(child, childclass))
+        if body["inertial"] is None and body["geoms"]:
+            raise SystemExit(f"{self.path}: body {body['name']} has collision geoms but no inertial "
+                             "(MuJoCo would infer one from the geoms; not supported)")
+        return body
+
+    def actuators(self):
+        out = {}
+        act = self.root.find("actuator")
+        for a in (act if act is not None else []):
+            out[a.get("joint")] = dict(kind=a.tag, ctrlrange=numbers(a.get("ctrlrange", "0 0")),
+                                       forcerange=numbers(a.get("forcerange")) if "forcerange" in a.attrib else None)
+        return out
+
+
+def walk(body, parent_tf=np.eye(4)):
+    """Yields (body, pose in the frame of the tree's root) with every joint at 0."""
+    t = parent_tf @ body["tf"]
+    yield body, t
+    for c in body["children"]:
+        yield from walk(c, t)
+
+
+# ---------------------------------------------------------------------------------------------
+# Meshes: binary or ASCII STL, and primitives bounding them.
+
+def load_stl(path):
+    data = open(path, "rb").read()
+    if len(data) >= 84:
+        n = struct.unpack("<I", data[80:84])[0]
+        if len(data) == 84 + 50 * n:
+            rec = np.frombuffer(data[84:], dtype=np.dtype([("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")]), count=n)
+            return rec["v"].astype(float)
+    verts = [float(x) for x in re.findall(rb"vertex\s+(\S+)\s+(\S+)\s+(\S+)", data) for x in x]
+    return np.array(verts).reshape(-1, 3, 3)
+
+
+def clip_points(tris, axis, c, side):
+    """The vertices of the part of a closed mesh on one side of the plane x[axis] = c, with the
+    points where its edges cross the plane: their convex hull is that part's."""
+    v = tris.reshape(-1, 3)
+    keep = v[(v[:, axis] - c) * side >= 0]
+    a = np.concatenate([tris[:, 0], tris[:, 1], tris[:, 2]])
+    b = np.concatenate([tris[:, 1], tris[:, 2], tris[:, 0]])
+    da, db = a[:, axis] - c, b[:, axis] - c
+    cross = da * db < 0
+    t = (da[cross] / (da[cross] - db[cross]))[:, None]
+    return np.unique(np.concatenate([keep, a[cross] + t * (b[cross] - a[cross])]), axis=0)
+
+
+def bounding_box(p):
+    lo, hi = p.min(0), p.max(0)
+    return dict(kind="box", tf=tf((lo + hi) / 2), size=hi - lo, volume=float(np.prod(hi - lo)))
+
+
+def hull_2d(q):
+    """Points of the convex hull of 2-D points: the extreme one in each of 720 directions (the
+    circle through them is checked against all points by the caller)."""
+    ang = np.linspace(0, 2 * math.pi, 720, endpoint=False)
+    d = np.stack([np.cos(ang), np.sin(ang)])
+    return q[np.unique(np.argmax(q @ d, axis=0))]
+
+
+def enclosing_circle(q):
+    """The smallest circle enclosing 2-D points (Welzl, iteratively), as (centre, radius)."""
+    q = hull_2d(q)
+    q = q[np.random.default_rng(0).permutation(len(q))]
+
+    def circle2(a, b):
+        c = (a + b) / 2
+        return c, np.linalg.norm(a - c)
+
+    def circle3(a, b, c):
+        d = 2 * (a[0] * (b[1] - c[1]) + b[0] * (c[1] - a[1]) + c[0] * (a[1] - b[1]))
+        if abs(d) < 1e-18:
+            pairs = [circle2(a, b), circle2(a, c), circle2(b, c)]
+            return max(pairs, key=lambda x: x[1])
+        sa, sb, sc = a @ a, b @ b, c @ c
+        ux = (sa * (b[1] - c[1]) + sb * (c[1] - a[1]) + sc * (a[1] - b[1])) / d
+        uy = (sa * (c[0] - b[0]) + sb * (a[0] - c[0]) + sc * (b[0] - a[0])) / d
+        u = np.array([ux, uy])
+        return u, np.linalg.norm(a - u)
+
+    def outside(p, c, r):
+        return np.linalg.norm(p - c) > r * (1 + 1e-12) + 1e-15
+
+    c, r = q[0], 0.0
+    for i in range(1, len(q)):
+        if outside(q[i], c, r):
+            c, r = q[i], 0.0
+            for j in range(i):
+                if outside(q[j], c, r):
+                    c, r = circle2(q[i], q[j])
+                    for k in range(j):
+                        if outside(q[k], c, r):
+                            c, r = circle3(q[i], q[j], q[k])
+    return c, r
+
+
+def bounding_capsule(p):
+    """The smallest capsule bounding the points along x, y or z: its axis through the centre of
+    the points' smallest enclosing circle across it, radius and ends just enough."""
+    best = None
+    for k in range(3):
+        rest = [i for i in range(3) if i != k]
+        q = p[:, rest]
+        centre, _ = enclosing_circle(q)
+        r2 = ((q - centre) ** 2).sum(1)
+        radius = math.sqrt(r2.max())
+        s = np.sqrt(np.maximum(radius * radius - r2, 0))
+        t = p[:, k]
+        lo, hi = (t + s).min(), (t - s).max()
+        if hi < lo:
+            lo = hi = (lo + hi) / 2
+        length = hi - lo
+        volume = math.pi * radius * radius * length + 4 / 3 * math.pi * radius ** 3
+        if best is None or volume < best["volume"] - 1e-12:
+            pos = np.zeros(3)
+            pos[rest] = centre
+            pos[k] = (lo + hi) / 2
+            # Capsules run along z: turn z onto axis k.
+            rot = [np.array([[0, 0, 1], [0, 1, 0], [-1, 0, 0]]), np.array([[1, 0, 0], [0, 0, 1], [0, -1, 0]]), np.eye(3)][k]
+            best = dict(kind="capsule", tf=tf(pos, rot), radius=radius, length=length, volume=volume)
+    return best
+
+
+def fit_mesh(tris, kind, pieces):
+    """Bounds the mesh by one shape, or by two: the mesh cut by the plane across one of its axes
+    that makes the two bounding shapes' volumes least."""
+    fit = bounding_box if kind == "box" else bounding_capsule
+    pts = np.unique(tris.reshape(-1, 3), axis=0)
+    if pieces == 1:
+        return [fit(pts)]
+    assert pieces == 2, "one or two pieces"
+    best = None
+    lo, hi = pts.min(0), pts.max(0)
+    for axis in range(3):
+        for c in np.linspace(lo[axis], hi[axis], 32)[1:-1]:
+            a, b = fit(clip_points(tris, axis, c, -1)), fit(clip_points(tris, axis, c, +1))
+            if best is None or a["volume"] + b["volume"] < best[0]:
+                best = (a["volume"] + b["volume"], [a, b])
+    return best[1]
+
+
+# ---------------------------------------------------------------------------------------------
+# Mass properties.
+
+def combine(parts):
+    """(mass, com, inertia about com) of a list of them, all in one frame."""
+    m = sum(p[0] for p in parts)
+    if m <= 0:
+        return 0.0, np.zeros(3), np.zeros((3, 3))
+    com = sum(p[0] * p[1] for p in parts) / m
+    inertia = np.zeros((3, 3))
+    for mi, ci, ii in parts:
+        d = ci - com
+        inertia += ii + mi * (d @ d * np.eye(3) - np.outer(d, d))
+    return m, com, inertia
+
+
+def box_inertia(m, size):
+    sx, sy, sz = size
+    return np.diag([m / 12 * (sy * sy + sz * sz), m / 12 * (sx * sx + sz * sz), m / 12 * (sx * sx + sy * sy)])
+
+
+def shape_corners(s):
+    """Points bounding a collision shape, in its link's frame."""
+    t = s["tf"]
+    if s["kind"] == "box":
+        h = np.array(s["size"]) / 2
+    elif s["kind"] == "sphere":
+        h = np.full(3, s["radius"])
+    else:
+        h = np.array([s["radius"], s["radius"], s["length"] / 2 + s["radius"]])
+    c = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)]) * h
+    return c @ t[:3, :3].T + t[:3, 3]
+
+
+# ---------------------------------------------------------------------------------------------
+# The conversion.
+
+def geom_shapes(geom, body_file, link_tf, opts, assets):
+    """Collision shapes of one geom, in its link's frame."""
+    name = geom.get("name", "")
+    if name in opts.get("drop_geoms", ()):
+        return []
+    kind = geom.get("type", "sphere")
+    size = numbers(geom.get("size", "0 0 0"))
+    g = tf(numbers(geom.get("pos", "0 0 0")), quat_to_matrix(*numbers(geom.get("quat", "1 0 0 0"))))
+    if "fromto" in geom:
+        a, b = np.array(numbers(geom["fromto"])[:3]), np.array(numbers(geom["fromto"])[3:])
+        z = (b - a) / np.linalg.norm(b - a)
+        x = np.cross(z, [1, 0, 0] if abs(z[0]) < 0.9 else [0, 1, 0])
+        x /= np.linalg.norm(x)
+        g = tf((a + b) / 2, np.column_stack([x, np.cross(z, x), z]))
+        size = [size[0], np.linalg.norm(b - a) / 2]
+    t = link_tf @ g
+    if kind == "sphere":
+        return [dict(kind="sphere", tf=t, radius=size[0])]
+    if kind == "box":
+        return [dict(kind="box", tf=t, size=2 * np.array(size[:3]))]
+    if kind in ("capsule", "cylinder"):
+        if kind == "cylinder" and name in opts.get("box_geoms", ()):
+            return [dict(kind="box", tf=t, size=np.array([2 * size[0], 2 * size[0], 2 * size[1]]))]
+        return [dict(kind="capsule", tf=t, radius=size[0], length=2 * size[1])]
+    if kind == "mesh":
+        if name not in opts.get("mesh_fit", {}):
+            return []
+        shape_kind, pieces = opts["mesh_fit"][name]
+        mesh = next(m for m in body_file.root.find("asset").findall("mesh") if m.get("name") == geom["mesh"])
+        path = os.path.join(os.path.dirname(body_file.path), mesh.get("file"))
+        scale = np.array(numbers(mesh.get("scale", "1 1 1")))
+        out = []
+        for s in fit_mesh(load_stl(path) * scale, shape_kind, pieces):
+            s = dict(s, tf=t @ s["tf"], mesh=name)
+            out.append(s)
+        return out
+    raise SystemExit(f"geom {name}: type {kind} is not supported")
+
+
+def canonical(shape):
+    """Writes boxes turned by a signed permutation as axis-aligned ones, spheres unturned, and
+    capsules by the least rotation that takes z onto their axis."""
+    t = shape["tf"].copy()
+    r = t[:3, :3]
+    if shape["kind"] == "sphere":
+        t[:3, :3] = np.eye(3)
+    elif shape["kind"] == "box" and np.all(np.isclose(np.abs(r), np.round(np.abs(r)), atol=1e-6)):
+        perm = np.abs(np.round(r))
+        shape = dict(shape, size=perm @ np.array(shape["size"]))
+        t[:3, :3] = np.eye(3)
+    elif shape["kind"] == "capsule":
+        z = r[:, 2] / np.linalg.norm(r[:, 2])
+        if z[2] < 0:
+            z = -z
+        v = np.cross([0, 0, 1], z)
+        s, c = np.linalg.norm(v), z[2]
+        if s < 1e-12:
+            t[:3, :3] = np.eye(3)
+        else:
+            k = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+            t[:3, :3] = np.eye(3) + k + k @ k * ((1 - c) / (s * s))
+    return dict(shape, tf=t)
+
+
+class Link:
+    def __init__(self, name):
+        self.name = name
+        self.masses = []
+        self.shapes = []
+        self.inertial = None  # (mass, com, inertia) once settled
+
+
+def convert(robot_name, robosuite_dir):
+    opts = ROBOTS[robot_name]
+    assets = os.path.join(robosuite_dir, "models", "assets")
+    arm = Mjcf(os.path.join(assets, opts["robot"]))
+    grip = Mjcf(os.path.join(assets, opts["gripper"]))
+    if arm.angle != "radian":
+        raise SystemExit(f"{arm.path}: compiler angle {arm.angle}; robosuite's robots use radian")
+    actuators = {**arm.actuators(), **grip.actuators()}
+    (root,) = arm.bodies()
+    gripper_root, = grip.bodies()
+    hand = next(b for b, _ in walk(root) if b["name"] == opts["hand"])
+    hand["children"].append(gripper_root)
+    eef = next(b for b, _ in walk(gripper_root) if b["name"] == "eef")
+
+    # The fingers: bodies of the gripper with a slide joint, in the order of the pads.
+    poses = dict((b["name"], (b, t)) for b, t in walk(gripper_root, np.linalg.inv(gripper_root["tf"])))
+    fingers = []
+    for pad in opts["pads"]:
+        holder = next(b for b, _ in walk(gripper_root) if any(g.get("name") == pad for g in b["geoms"]))
+        finger = next(b for b, _ in walk(gripper_root) if b["joints"] and any(holder is d for d, _ in walk(b)))
+        (j,) = finger["joints"]
+        assert j["kind"] == "slide", finger["name"]
+        act = actuators[j["name"]]
+        lo, hi = max(j["range"][0], act["ctrlrange"][0]), min(j["range"][1], act["ctrlrange"][1])
+        geom = next(g for g in holder["geoms"] if g.get("name") == pad)
+        # Pad centre in the gripper root's frame as a function of q, and the pad's half-size.
+        holder_in_finger = next(t for d, t in walk(finger, np.linalg.inv(finger["tf"])) if d is holder)
+        pad_tf = holder_in_finger @ tf(numbers(geom.get("pos", "0 0 0")), quat_to_matrix(*numbers(geom.get("quat", "1 0 0 0"))))
+        fingers.append(dict(body=finger, joint=j, lo=lo, hi=hi, pad_tf=pad_tf,
+                            pad_half=np.array(numbers(geom["size"])), actuator=act))
+
+    def pad_centre(f, q):
+        t = poses[f["body"]["name"]][1] @ tf(f["joint"]["axis"] * q) @ f["pad_tf"]
+        return t[:3, 3], t[:3, :3]
+
+    def half_along(f, rot, u):
+        return float(np.abs(rot.T @ u) @ f["pad_half"])
+
+    mids = [pad_centre(f, (f["lo"] + f["hi"]) / 2)[0] for f in fingers]
+    for i, f in enumerate(fingers):
+        other = mids[1 - i]
+        d = [np.linalg.norm(pad_centre(f, q)[0] - other) for q in (f["lo"], f["hi"])]
+        f["open"], f["closed"] = (f["lo"], f["hi"]) if d[0] > d[1] else (f["hi"], f["lo"])
+        f["travel"] = abs(f["closed"] - f["open"])
+
+    def gap(which):
+        (c0, r0), (c1, r1) = (pad_centre(f, f[which]) for f in fingers)
+        u = (c0 - c1) / np.linalg.norm(c0 - c1) if which == "open" else closing
+        return float((c0 - c1) @ u - half_along(fingers[0], r0, u) - half_along(fingers[1], r1, u))
+
+    c0, c1 = pad_centre(fingers[0], fingers[0]["open"])[0], pad_centre(fingers[1], fingers[1]["open"])[0]
+    closing = (c0 - c1) / np.linalg.norm(c0 - c1)
+    assert abs(closing[2]) < 1e-6, "the fingers must close across the gripper's z"
+    theta = math.atan2(closing[1], closing[0]) - math.pi / 2
+    quarter = round(theta / (math.pi / 2)) * math.pi / 2
+    if abs(theta - quarter) < 1e-4:
+        theta = quarter
+    turn = tf(rot=rot_z(theta))  # gripper_base in the gripper root's frame
+    untwist = np.linalg.inv(turn)
+    gripper_info = dict(theta=theta, open_gap=gap("open"), closed_gap=gap("closed"),
+                        fingers=fingers, closing_in_root=closing)
+
+    links, joints = [], []
+    finger_of = {id(f["body"]): f for f in fingers}
+    arm_joints = []
+
+    def new_link(name):
+        link = Link(name)
+        links.append(link)
+        return link
+
+    def add_body(body, link, t):
+        """Folds the body's mass and collision shapes into `link` at pose t (body in link)."""
+        if body["inertial"] is not None:
+            m, com, inertia = body["inertial"]
+            if m > PLACEHOLDER_MASS:
+                r = t[:3, :3]
+                link.masses.append((m, r @ com + t[:3, 3], r @ inertia @ r.T))
+        for g in body["geoms"]:
+            link.shapes.extend(geom_shapes(g, body["file"], t, opts, assets))
+
+    def visit(body, parent_link, t, depth):
+        name = body["name"]
+        if name in opts.get("drop_bodies", ()):
+            assert not any(b["joints"] for b, _ in walk(body)), name
+            return
+        if body["joints"]:
+            (j,) = body["joints"]
+            link = new_link(name)
+            if id(body) in finger_of:
+                f = finger_of[id(body)]
+                axis = j["axis"] / np.linalg.norm(j["axis"])
+                origin = t @ tf(axis * f["open"])
+                joints.append(dict(name=j["name"], type="prismatic", parent=parent_link.name, child=name,
+                                   tf=origin, axis=axis * math.copysign(1, f["closed"] - f["open"]),
+                                   lower=0.0, upper=f["travel"],
+                                   effort=max(abs(x) for x in f["actuator"]["forcerange"]),
+                                   velocity=opts["finger_velocity"], damping=j["damping"] or 0.0))
+            else:
+                act = actuators[j["name"]]
+                assert act["kind"] == "motor", j["name"]
+                arm_joints.append(j["name"])
+                joints.append(dict(name=j["name"], type="revolute" if j["kind"] == "hinge" else "prismatic",
+                                   parent=parent_link.name, child=name, tf=t, axis=j["axis"],
+                                   lower=j["range"][0], upper=j["range"][1],
+                                   effort=max(abs(x) for x in act["ctrlrange"]),
+                                   velocity=opts["velocity"][len(arm_joints) - 1],
+                                   damping=0.1 if j["damping"] is None else j["damping"]))
+            t_here = np.eye(4)
+        elif depth == 0:
+            link, t_here = new_link("base"), np.eye(4)
+        elif depth == 1 or body is hand or body is gripper_root or body is eef:
+            lname, jname, t_joint = name, f"{name}_mount", t
+            if depth == 1:
+                jname = "base_mount"
+            if body is gripper_root:
+                lname, jname, t_joint = "gripper_base", "gripper_mount", t @ turn
+            if body is eef:
+                lname, jname = "grip_point", "grip_point_mount"
+                if body["inertial"] and body["inertial"][0] > 0:
+                    raise SystemExit("the gripper's eef body has mass; grip_point must be massless")
+            link = new_link(lname)
+            joints.append(dict(name=jname, type="fixed", parent=parent_link.name, child=lname, tf=t_joint))
+            t_here = untwist if body is gripper_root else np.eye(4)
+        else:
+            link, t_here = parent_link, t
+        add_body(body, link, t_here)
+        for c in body["children"]:
+            visit(c, link, t_here @ c["tf"], depth + 1)
+
+    visit(root, None, root["tf"], 0)
+
+    # Settle mass properties, with the departures.
+    by_name = {l.name: l for l in links}
+    for link in links:
+        link.shapes = [canonical(s) for s in link.shapes]
+        link.inertial = combine(link.masses)
+    boxed = set(opts.get("inertia_from_box", ()))
+    for i, f in enumerate(fingers):
+        link = by_name[f["body"]["name"]]
+        m, com, _ = link.inertial
+        over = opts.get("finger_inertial")
+        if over:
+            side = 1 if i == 0 else -1
+            com = np.array(over["com"]) * np.array([1, side, 1])
+            link.inertial = (m, com, box_inertia(m, over["box"]))
+        else:
+            boxed.add(link.name)
+    for name in boxed:
+        link = by_name[name]
+        pts = np.concatenate([shape_corners(s) for s in link.shapes])
+        m, com, _ = link.inertial
+        link.inertial = (m, com, box_inertia(m, pts.max(0) - pts.min(0)))
+    info = dict(gripper_info, arm_joints=arm_joints, links=links, joints=joints,
+                finger_joints=[f["joint"]["name"] for f in fingers])
+    return info
+
+
+# ---------------------------------------------------------------------------------------------
+# Writing.
+
+def fmt(x):
+    return f"{float(x):.9g}"
+
+
+def origin(t):
+    r, p, y = matrix_to_rpy(t[:3, :3])
+    x = clean(t[:3, 3])
+    r, p, y = clean([r, p, y])
+    return f'<origin xyz="{fmt(x[0])} {fmt(x[1])} {fmt(x[2])}" rpy="{r:.12g} {p:.12g} {y:.12g}"/>'
+
+
+def link_xml(link):
+    m, com, i = link.inertial
+    body = ""
+    if m > 0:
+        i = clean(i)
+        body += (f'<inertial>{origin(tf(com))}<mass value="{fmt(m)}"/>'
+                 f'<inertia ixx="{fmt(i[0,0])}" ixy="{fmt(i[0,1])}" ixz="{fmt(i[0,2])}" iyy="{fmt(i[1,1])}" iyz="{fmt(i[1,2])}" izz="{fmt(i[2,2])}"/></inertial>')
+    for s in link.shapes:
+        if s["kind"] == "box":
+            g = f'<box size="{" ".join(fmt(x) for x in s["size"])}"/>'
+        elif s["kind"] == "sphere":
+            g = f'<sphere radius="{fmt(s["radius"])}"/>'
+        else:
+            g = f'<capsule radius="{fmt(s["radius"])}" length="{fmt(s["length"])}"/>'
+        body += f'<collision>{origin(s["tf"])}<geometry>{g}</geometry></collision>'
+    return f'  <link name="{link.name}">{body}</link>' if body else f'  <link name="{link.name}"/>'
+
+
+def joint_xml(j):
+    out = f'  <joint name="{j["name"]}" type="{j["type"]}"><parent link="{j["parent"]}"/><child link="{j["child"]}"/>{origin(j["tf"])}'
+    if j["type"] != "fixed":
+        a = clean(j["axis"])
+        out += (f'<axis xyz="{fmt(a[0])} {fmt(a[1])} {fmt(a[2])}"/>'
+                f'<limit lower="{fmt(j["lower"])}" upper="{fmt(j["upper"])}" effort="{fmt(j["effort"])}" velocity="{fmt(j["velocity"])}"/>'
+                f'<dynamics damping="{fmt(j["damping"])}"/>')
+    return out + "</joint>"
+
+
+def robosuite_version(path):
+    m = re.search(r'__version__\s*=\s*"([^"]+)"', open(os.path.join(path, "__init__.py")).read())
+    return m.group(1) if m else "unknown"
+
+
+def write(robot_name, info, robosuite_dir, out):
+    opts = ROBOTS[robot_name]
+    lines = ['<?xml version="1.0"?>',
+             f'<!-- Generated by python/mjcf_to_urdf.py {robot_name} from robosuite {robosuite_version(robosuite_dir)}\'s '
+             f'{opts["robot"]} and {opts["gripper"]}. -->',
+             f'<robot name="{robot_name}">']
+    joint_to = {j["child"]: j for j in info["joints"]}
+    for link in info["links"]:
+        lines.append(link_xml(link))
+        if link.name in joint_to:
+            lines.append(joint_xml(joint_to[link.name]))
+    lines.append("</robot>")
+    with open(out + ".tmp", "w") as f:
+        f.write("\n".join(lines) + "\n")
+    os.replace(out + ".tmp", out)
+
+
+def summary(robot_name, info):
+    f0, f1 = info["fingers"]
+    mass = sum(l.inertial[0] for l in info["links"])
+    print(f"{robot_name}: arm joints {info['arm_joints']}")
+    print(f"  finger joints {info['finger_joints']}, travel {f0['travel']:.6g} / {f1['travel']:.6g} m")
+    print(f"  pad gap open {info['open_gap']:.6g} m, fully closed {info['closed_gap']:.6g} m")
+    print(f"  gripper_base is the gripper root turned {math.degrees(info['theta']):.6g} deg about z; closes along its y")
+    print(f"  total mass {mass:.6g} kg; effort limits "
+          f"{[j['effort'] for j in info['joints'] if j['name'] in info['arm_joints']]}")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("robot", choices=sorted(ROBOTS))
+    ap.add_argument("--robosuite", help="robosuite's package directory (default: the installed one)")
+    ap.add_argument("--out", help="URDF to write (default robots/ROBOT.urdf)")
+    args = ap.parse_args()
+    path = args.robosuite
+    if path is None:
+        spec = importlib.util.find_spec("robosuite")
+        if spec is None or not spec.submodule_search_locations:
+            sys.exit("robosuite is not installed here; pass --robosuite PATH (its package directory)")
+        path = list(spec.submodule_search_locations)[0]
+    out = args.out or os.path.join(HERE, "..", "robots", f"{args.robot}.urdf")
+    info = convert(args.robot, path)
+    write(args.robot, info, path, out)
+    summary(args.robot, info)
+    print("wrote", os.path.normpath(out))
+
+
+if __name__ == "__main__":
+    main()

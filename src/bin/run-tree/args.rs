@@ -1,0 +1,215 @@
+//! `run-tree`'s arguments, as clap reads them, and the run plan they resolve to.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use arbor::bt::Plan;
+use arbor::run::RunPlan;
+use clap::{Parser, Subcommand, ValueEnum};
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "run-tree",
+    version,
+    about = "Load, check, show, export and run arbor behaviour trees"
+)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+#[command(
+    after_help = "Exit codes: 0 success, 1 the task failed, 2 usage or input error.\nLogs: set RUST_LOG (e.g. RUST_LOG=arbor::bt=trace prints every status change)."
+)]
+pub(crate) struct Cli {
+    #[command(subcommand)]
+    pub(crate) command: Option<Command>,
+    #[command(flatten)]
+    pub(crate) run: RunArgs,
+}
+
+#[derive(clap::Args, Debug)]
+pub(crate) struct RunArgs {
+    /// Tree file to run.
+    #[arg(required = true)]
+    pub(crate) tree: Option<PathBuf>,
+    /// Episodes to run (world tasks), in parallel on all cores.
+    #[arg(long, default_value_t = 1)]
+    pub(crate) episodes: usize,
+    /// Seed of the run; episode i uses a seed derived from it and i.
+    #[arg(long, default_value_t = 0)]
+    pub(crate) seed: u64,
+    /// Run only episode i of the run (reproduces it alone).
+    #[arg(long, value_name = "I")]
+    pub(crate) episode: Option<usize>,
+    /// Threads for parallel episodes (default: all cores).
+    #[arg(long)]
+    pub(crate) threads: Option<usize>,
+    /// Stop after this many ticks if the root is still running (engine-only trees).
+    #[arg(long, default_value_t = 100_000)]
+    pub(crate) max_ticks: u64,
+    /// Write every status change of the first episode as JSON lines (tick, t_s, node, from, to).
+    #[arg(long, value_name = "FILE")]
+    pub(crate) tick_log: Option<PathBuf>,
+    /// Write every status change of the first episode as a Groot2 .btlog file.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) btlog: Option<PathBuf>,
+    /// Override a field of the tree's world (its scene file and `world:`), e.g.
+    /// `--world placement.range_m=0.15` or `--world robot.osc.kp=300` (the value is YAML;
+    /// `key=~` removes it). Repeatable.
+    #[arg(long = "world", value_name = "KEY=VALUE")]
+    pub(crate) world: Vec<String>,
+    /// Write PNG plots of the first episode (or of --episode I) into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub(crate) plot: Option<PathBuf>,
+    /// Write the run's result as JSON to this file ("-" for stdout).
+    #[arg(long, value_name = "FILE")]
+    pub(crate) json: Option<PathBuf>,
+    /// Write a 3-D MCAP recording (Foxglove, Lichtblick) of chosen episodes into this folder,
+    /// one `episode_<i>.mcap` each: episode 0 (or --episode I) unless --mcap-episodes or
+    /// --mcap-failed choose.
+    #[arg(long, value_name = "DIR")]
+    pub(crate) mcap: Option<PathBuf>,
+    /// Write a Rerun `.rrd` recording of the same episodes into this folder (a build with
+    /// `--features rerun`).
+    #[arg(long, value_name = "DIR")]
+    pub(crate) rrd: Option<PathBuf>,
+    /// Episodes to record with --mcap or --rrd, e.g. `0,5`.
+    #[arg(long, value_name = "LIST", value_delimiter = ',')]
+    pub(crate) mcap_episodes: Vec<usize>,
+    /// Record the failed episodes with --mcap or --rrd.
+    #[arg(long)]
+    pub(crate) mcap_failed: bool,
+    /// Record a demonstration dataset into this folder: per control step the scene's
+    /// observation features, the action and the leaf that acted; only successful episodes
+    /// unless --record-all.
+    #[arg(long, value_name = "DIR")]
+    pub(crate) record: Option<PathBuf>,
+    /// Dataset format for --record: a LeRobot v3.0 dataset folder, or one .npz file.
+    #[arg(long, value_enum, default_value_t = DatasetFormat::Lerobot)]
+    pub(crate) format: DatasetFormat,
+    /// Keep failed episodes in the --record dataset too.
+    #[arg(long)]
+    pub(crate) record_all: bool,
+    /// DAgger: label --record frames with this (scripted) tree's action, ticked in shadow on
+    /// the same scene, while the run's tree commands the robot.
+    #[arg(long, value_name = "TREE")]
+    pub(crate) expert: Option<PathBuf>,
+    /// DAgger's β with --expert: the probability, each control period, that the expert's command
+    /// drives the robot instead of the run's tree (drawn from the episode's seed). Frames are
+    /// labelled with the expert's action either way.
+    #[arg(long, value_name = "BETA", default_value_t = 0.0, value_parser = parse_beta)]
+    pub(crate) expert_mix: f64,
+}
+
+fn parse_beta(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(b) if (0.0..=1.0).contains(&b) => Ok(b),
+        Ok(b) => Err(format!(
+            "{b} is not a probability: give a number from 0 to 1"
+        )),
+        Err(_) => Err(format!(
+            "`{s}` is not a number: give a probability from 0 to 1"
+        )),
+    }
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum DatasetFormat {
+    /// LeRobot v3.0: meta/info.json, data/chunk-000/file-000.parquet, meta/episodes, tasks, stats.
+    Lerobot,
+    /// One .npz of the same columns (the --record path is the file).
+    Npz,
+}
+
+#[derive(Subcommand, Debug)]
+pub(crate) enum Command {
+    /// Check tree files; print every error found.
+    Validate {
+        /// Tree files.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Print the result as JSON on stdout.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Print a tree, subtrees expanded, one node a line with its ports.
+    Show {
+        /// Tree file.
+        file: PathBuf,
+        /// Print Graphviz dot instead of text.
+        #[arg(long)]
+        dot: bool,
+        /// Write to this file instead of stdout.
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<PathBuf>,
+    },
+    /// List every registered node kind with its ports.
+    Nodes {
+        /// Print the manifest as JSON.
+        #[arg(long)]
+        json: bool,
+        /// The world whose leaves to list (none, stack).
+        #[arg(long, default_value = "stack")]
+        task: String,
+    },
+    /// Run a tick log's episode again from its header (tree, seed, episode, --world) and say
+    /// whether it is identical, tick by tick; exit 1 if not.
+    Replay {
+        /// A tick log written by `--tick-log`.
+        log: PathBuf,
+    },
+    /// Report the first tick, node and quantity where two tick logs part ways; exit 1 if they do.
+    Diff {
+        /// First log.
+        a: PathBuf,
+        /// Second log.
+        b: PathBuf,
+    },
+    /// Write a tree in another tool's format.
+    Export {
+        /// Tree file.
+        file: PathBuf,
+        /// Target format.
+        #[arg(long, value_enum)]
+        to: ExportFormat,
+        /// Write to this file instead of stdout.
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<PathBuf>,
+    },
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub(crate) enum ExportFormat {
+    /// BehaviorTree.CPP 4 XML (opens in Groot2).
+    Btcpp,
+}
+
+impl RunArgs {
+    /// The run plan these arguments ask for; `expert` is the checked `--expert` tree.
+    pub(crate) fn run_plan(&self, file: &Path, expert: Option<Arc<Plan>>) -> RunPlan {
+        let args = self;
+        RunPlan {
+            tree: file.to_path_buf(),
+            seed: args.seed,
+            episodes: args.episodes,
+            episode: args.episode,
+            threads: args
+                .threads
+                .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
+            world: args.world.clone(),
+            max_ticks: args.max_ticks,
+            tick_log: args.tick_log.clone(),
+            btlog: args.btlog.clone(),
+            plot: args.plot.clone(),
+            mcap: args.mcap.clone(),
+            rrd: args.rrd.clone(),
+            mcap_episodes: args.mcap_episodes.clone(),
+            mcap_failed: args.mcap_failed,
+            record: args.record.clone(),
+            format: match args.format {
+                DatasetFormat::Lerobot => arbor::run::DatasetFormat::Lerobot,
+                DatasetFormat::Npz => arbor::run::DatasetFormat::Npz,
+            },
+            record_all: args.record_all,
+            expert,
+            expert_mix: args.expert_mix,
+        }
+    }
+}

@@ -1,0 +1,262 @@
+//! `run-tree`: load behaviour trees from YAML, check, show and export them, and run them in
+//! their world (an arm scene, the air-hockey table, or the engine's clock alone). Arguments
+//! become a run plan and one library call (`arbor::run::execute`); no control logic lives here.
+//!
+//! Exit codes: 0 success, 1 the task failed, 2 usage or input error.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context as _, Result};
+use clap::Parser;
+
+mod args;
+use args::{Cli, Command, ExportFormat, RunArgs};
+
+use arbor::bt::export::{XmlFlavor, btcpp_xml, dot, manifest_json, manifest_text, show};
+use arbor::bt::{LoadErrors, Plan};
+use arbor::io::write_atomic;
+use arbor::run::{Reg, plan_tree, registry_for};
+use arbor::with_reg;
+
+/// An input error (exit 2) that has already been printed in full.
+#[derive(Debug)]
+struct Reported;
+impl std::fmt::Display for Reported {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("input error")
+    }
+}
+impl std::error::Error for Reported {}
+
+fn print_errors(e: &LoadErrors) {
+    for err in e.iter() {
+        eprintln!("error: {err}");
+    }
+}
+
+/// `println!` that ends the program quietly when stdout is closed (`run-tree … | head`) rather
+/// than panicking on the broken pipe.
+macro_rules! out {
+    ($($arg:tt)*) => { emit(format_args!($($arg)*), true) };
+}
+
+fn emit(text: std::fmt::Arguments<'_>, newline: bool) {
+    use std::io::Write;
+    let mut stdout = std::io::stdout().lock();
+    let written = stdout.write_fmt(text).and_then(|()| {
+        if newline {
+            stdout.write_all(b"\n")
+        } else {
+            Ok(())
+        }
+    });
+    if let Err(e) = written {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("error: cannot write to stdout: {e}");
+        std::process::exit(2);
+    }
+}
+
+fn output(path: Option<&Path>, text: &str) -> Result<()> {
+    match path {
+        Some(p) if p != Path::new("-") => write_atomic(p, text.as_bytes())
+            .with_context(|| format!("cannot write {}", p.display())),
+        _ => {
+            emit(format_args!("{text}"), false);
+            Ok(())
+        }
+    }
+}
+
+fn plan(file: &Path) -> Result<(Plan, Reg)> {
+    plan_tree(file).map_err(|e| {
+        print_errors(&e);
+        Reported.into()
+    })
+}
+
+fn validate(files: &[PathBuf], json: bool) -> Result<bool> {
+    let mut report = Vec::new();
+    for f in files {
+        let result = arbor::run::validate(f);
+        match &result {
+            Ok(n) if !json => out!("ok: {} ({n} nodes)", f.display()),
+            Err(e) if !json => print_errors(e),
+            _ => {}
+        }
+        let errors = result
+            .as_ref()
+            .err()
+            .map(arbor::run::load_errors_json)
+            .unwrap_or_default();
+        report.push(serde_json::json!({"file": f.display().to_string(), "ok": result.is_ok(), "errors": errors}));
+    }
+    if json {
+        out!(
+            "{}",
+            serde_json::to_string_pretty(&serde_json::json!({"files": report}))?
+        );
+    }
+    if report.iter().all(|r| r["ok"] == true) {
+        Ok(true)
+    } else {
+        Err(Reported.into())
+    }
+}
+
+fn nodes(json: bool, task: &str) -> Result<()> {
+    let reg = registry_for(Some(task)).map_err(anyhow::Error::msg)?;
+    let kinds: Vec<arbor::bt::KindSpec> = with_reg!(&reg, r => r.kinds().cloned().collect());
+    if json {
+        out!("{}", serde_json::to_string_pretty(&manifest_json(&kinds))?);
+    } else {
+        emit(format_args!("{}", manifest_text(&kinds)), false);
+    }
+    Ok(())
+}
+
+fn print_divergence(d: &Option<arbor::record::Divergence>, a: &Path, b: &Path) -> bool {
+    match d {
+        None => out!("identical: {} and {}", a.display(), b.display()),
+        Some(d) => out!(
+            "part ways at tick {} (t = {:.3} s): {}   [a = {}, b = {}]",
+            d.tick,
+            d.t_s,
+            d.what,
+            a.display(),
+            b.display()
+        ),
+    }
+    d.is_none()
+}
+
+/// `run-tree diff A B`.
+fn diff(a: &Path, b: &Path) -> Result<bool> {
+    let (la, lb, d) = arbor::run::diff(a, b)?;
+    if la.header != lb.header {
+        out!("note: different runs: a {:?}, b {:?}", la.header, lb.header);
+    }
+    Ok(print_divergence(&d, a, b))
+}
+
+/// `run-tree replay LOG`: the same run again, its log compared with the recorded one.
+fn replay(log: &Path) -> Result<bool> {
+    let (recorded, replayed, d) = arbor::run::replay(log)?;
+    let h = &recorded.header;
+    out!(
+        "replayed {} (tree {}, seed {}, episode {}, {} ticks)",
+        log.display(),
+        h.tree,
+        h.seed,
+        h.episode,
+        replayed.ticks.len()
+    );
+    Ok(print_divergence(&d, log, Path::new("replay")))
+}
+
+fn progress_bar(n: usize) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(n as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} episodes, {msg} [{elapsed_precise} < {eta}]",
+        )
+        .expect("template"),
+    );
+    bar
+}
+
+fn tick_bar(bar: &indicatif::ProgressBar, ok: &std::sync::atomic::AtomicUsize, success: bool) {
+    if success {
+        ok.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    }
+    bar.set_message(format!(
+        "{} succeeded",
+        ok.load(std::sync::atomic::Ordering::Relaxed)
+    ));
+    bar.inc(1);
+}
+
+/// Arguments → a run plan → one library call → the report → an exit code.
+fn run(args: &RunArgs) -> Result<bool> {
+    let file = args.tree.as_deref().expect("clap requires a tree");
+    let (plan, reg) = plan(file)?;
+    // The registry again for a .btlog's header; the loaded one moves into the setup.
+    let header_reg = registry_for(plan.task.as_deref()).map_err(anyhow::Error::msg)?;
+    let loaded = arbor::run::load_plan(plan, reg, &args.world).map_err(|e| {
+        print_errors(&e);
+        anyhow::Error::from(Reported)
+    })?;
+    let expert = match &args.expert {
+        Some(x) => Some(std::sync::Arc::new(self::plan(x)?.0)),
+        None => None,
+    };
+    let run = args.run_plan(file, expert);
+    let bar = progress_bar(if args.episode.is_some() {
+        1
+    } else {
+        args.episodes
+    });
+    let ok = std::sync::atomic::AtomicUsize::new(0);
+    let outcome = arbor::run::execute(&loaded, &header_reg, &run, &|s| tick_bar(&bar, &ok, s))?;
+    bar.finish_and_clear();
+    for n in &outcome.notes {
+        out!("{n}");
+    }
+    emit(format_args!("{}", outcome.report.text), false);
+    if let Some(p) = &args.json {
+        let pretty = serde_json::to_string_pretty(&outcome.report.json)?;
+        output(Some(p), &format!("{pretty}\n"))?;
+    }
+    Ok(outcome.report.all_succeeded)
+}
+
+fn main() -> ExitCode {
+    tracing_subscriber::fmt()
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_default_env()
+                // tract warns of every opset above 18, which PyTorch exports by default and tract runs.
+                .unwrap_or_else(|_| "warn,tract_onnx=error".into()),
+        )
+        .with_writer(std::io::stderr)
+        .init();
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Some(Command::Validate { files, json }) => validate(files, *json),
+        Some(Command::Show {
+            file,
+            dot: as_dot,
+            output: out,
+        }) => plan(file)
+            .and_then(|(p, _)| output(out.as_deref(), &if *as_dot { dot(&p) } else { show(&p) }))
+            .map(|_| true),
+        Some(Command::Nodes { json, task }) => nodes(*json, task).map(|_| true),
+        Some(Command::Replay { log }) => replay(log),
+        Some(Command::Diff { a, b }) => diff(a, b),
+        Some(Command::Export {
+            file,
+            to: ExportFormat::Btcpp,
+            output: out,
+        }) => plan(file)
+            .and_then(|(p, reg)| {
+                output(
+                    out.as_deref(),
+                    &with_reg!(&reg, r => btcpp_xml(&p, r, XmlFlavor::Export)),
+                )
+            })
+            .map(|_| true),
+        None => run(&cli.run),
+    };
+    match result {
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => ExitCode::from(1),
+        Err(e) => {
+            if e.downcast_ref::<Reported>().is_none() {
+                eprintln!("error: {e:#}");
+            }
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,336 @@
+//! A whole run as `run-tree` makes it, callable from anywhere: a [`RunPlan`] (what to run and
+//! what to keep) over a loaded tree → the episodes in parallel, the demonstration dataset, the
+//! tick logs, the plot and the recordings of chosen episodes (each rerun alone, bit for bit),
+//! and the report. Trees without a world run on the engine's clock.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use super::{Episode, Keep, Loaded, Reg, Report, Setup};
+use crate::bt::export::{XmlFlavor, btcpp_xml};
+use crate::bt::{Context, ManualClock, Plan, Registry, Status};
+use crate::io::write_atomic;
+use crate::learn::PolicyScene;
+use crate::plot::PlotScene;
+use crate::task::Scene;
+
+/// Dataset format for recorded demonstrations.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum DatasetFormat {
+    /// A LeRobot v3.0 dataset folder.
+    #[default]
+    Lerobot,
+    /// One `.npz` of the same columns.
+    Npz,
+}
+
+/// What to run and what to keep.
+#[derive(Clone, Debug, Default)]
+pub struct RunPlan {
+    /// The tree file, as named (for reports and tick-log headers).
+    pub tree: PathBuf,
+    /// The run's seed.
+    pub seed: u64,
+    /// Episodes `0..episodes`, unless `episode` picks one.
+    pub episodes: usize,
+    /// Only this episode of the run.
+    pub episode: Option<usize>,
+    /// Threads for parallel episodes.
+    pub threads: usize,
+    /// The `--world` overrides (recorded in tick-log headers).
+    pub world: Vec<String>,
+    /// Ticks after which an engine-only tree is stopped.
+    pub max_ticks: u64,
+    /// Write the first episode's status changes as JSON lines here.
+    pub tick_log: Option<PathBuf>,
+    /// … and as a Groot2 `.btlog` here.
+    pub btlog: Option<PathBuf>,
+    /// Plot the first episode into this folder.
+    pub plot: Option<PathBuf>,
+    /// MCAP recordings into this folder.
+    pub mcap: Option<PathBuf>,
+    /// Rerun recordings into this folder.
+    pub rrd: Option<PathBuf>,
+    /// Episodes to record (default: the first).
+    pub mcap_episodes: Vec<usize>,
+    /// Record the failed episodes.
+    pub mcap_failed: bool,
+    /// Record a demonstration dataset here.
+    pub record: Option<PathBuf>,
+    /// Its format.
+    pub format: DatasetFormat,
+    /// Keep failed episodes in the dataset too.
+    pub record_all: bool,
+    /// DAgger: the tree whose actions label the frames.
+    pub expert: Option<Arc<Plan>>,
+    /// DAgger's β.
+    pub expert_mix: f64,
+}
+
+/// Why a run stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// The plan asks for something the tree cannot give (exit 2).
+    #[error("{0}")]
+    Input(String),
+    /// An episode could not run, or an output could not be written.
+    #[error("{0}")]
+    Failed(String),
+}
+
+/// What a run produced.
+#[derive(Clone, Debug)]
+pub struct RunOutcome {
+    /// The report.
+    pub report: Report,
+    /// One line per file written (dataset, plot, recordings), for the user.
+    pub notes: Vec<String>,
+}
+
+fn failed(e: impl std::fmt::Display) -> RunError {
+    RunError::Failed(e.to_string())
+}
+
+fn write(path: &Path, bytes: &[u8]) -> Result<(), RunError> {
+    write_atomic(path, bytes).map_err(|e| failed(format!("cannot write {}: {e}", path.display())))
+}
+
+/// Leaves labelled by their last three path segments: `pick/sequence[1]/descend`.
+pub fn leaf_labels(plan: &Plan) -> Vec<String> {
+    plan.nodes
+        .iter()
+        .map(|n| {
+            let mut parts: Vec<&str> = n.path.rsplit('/').take(3).collect();
+            parts.reverse();
+            parts.join("/")
+        })
+        .collect()
+}
+
+fn write_tick_logs(
+    run: &RunPlan,
+    plan: &Plan,
+    reg: &Reg,
+    rec: &crate::bt::TickRecorder,
+    hashes: &[crate::record::TickHashes],
+    episode: usize,
+) -> Result<(), RunError> {
+    let paths: Vec<String> = plan.nodes.iter().map(|n| n.path.clone()).collect();
+    if let Some(p) = &run.tick_log {
+        let header = crate::record::TickLogHeader {
+            arbor_tick_log: crate::record::TICK_LOG_VERSION,
+            tree: run.tree.display().to_string(),
+            seed: run.seed,
+            episode,
+            world: run.world.clone(),
+        };
+        let text = crate::record::tick_log_jsonl(&header, &rec.transitions, hashes, &paths);
+        write(p, text.as_bytes())?;
+    }
+    if let Some(p) = &run.btlog {
+        let xml = crate::with_reg!(reg, r => btcpp_xml(plan, r, XmlFlavor::LogHeader));
+        let start = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_micros() as i64);
+        write(p, &rec.to_btlog(&xml, start))?;
+    }
+    Ok(())
+}
+
+/// Runs a loaded tree as `run` asks; `progress` is told each finished episode's success.
+/// `reg` is the tree's registry (for the Groot2 header of a `.btlog`).
+pub fn execute(
+    loaded: &Loaded,
+    reg: &Reg,
+    run: &RunPlan,
+    progress: &(dyn Fn(bool) + Sync),
+) -> Result<RunOutcome, RunError> {
+    match loaded {
+        Loaded::Clock(plan, r) => run_clock(plan, r, reg, run),
+        Loaded::Arm(s) => run_scene(s, reg, run, progress),
+        Loaded::Hockey(s) => run_scene(s, reg, run, progress),
+    }
+}
+
+/// An engine-only tree on a clock advancing one control period a tick.
+fn run_clock(
+    plan: &Plan,
+    registry: &Registry<ManualClock>,
+    reg: &Reg,
+    run: &RunPlan,
+) -> Result<RunOutcome, RunError> {
+    if run.record.is_some() || run.expert.is_some() {
+        return Err(RunError::Input(format!(
+            "{}: --record and --expert need a scene to observe; the tree has no `task:`",
+            run.tree.display()
+        )));
+    }
+    let mut tree = plan.build(registry).map_err(failed)?;
+    if run.tick_log.is_some() || run.btlog.is_some() {
+        tree.record_ticks();
+    }
+    let dt = 1.0 / plan.rate_hz;
+    let mut clock = ManualClock::default();
+    let mut status = Status::Running;
+    while status == Status::Running && tree.ticks() < run.max_ticks {
+        status = tree.tick(&mut clock);
+        clock.advance(dt);
+    }
+    if status == Status::Running {
+        tree.halt(&mut clock);
+    }
+    if let Some(rec) = tree.take_recorder() {
+        write_tick_logs(run, plan, reg, &rec, &[], 0)?;
+    }
+    let outcome = if status == Status::Running {
+        "running (max ticks reached)".to_owned()
+    } else {
+        status.to_string()
+    };
+    let json = serde_json::json!({"tree": run.tree.display().to_string(), "status": outcome, "ticks": tree.ticks(), "sim_s": clock.t_s});
+    let text = format!(
+        "{}: {outcome} after {} ticks ({:.3} s of context time)\n",
+        run.tree.display(),
+        tree.ticks(),
+        clock.t_s
+    );
+    Ok(RunOutcome {
+        report: Report {
+            text,
+            json,
+            all_succeeded: status == Status::Success,
+        },
+        notes: Vec::new(),
+    })
+}
+
+/// Seeded episodes of a scene (or one alone) in parallel; then the first one again keeping
+/// its trace and tick log when a plot or tick log is asked for (same seed, same episode, bit
+/// for bit), the dataset, the recordings of the chosen episodes, and the report.
+pub fn run_scene<S>(
+    setup: &Setup<S>,
+    reg: &Reg,
+    run: &RunPlan,
+    progress: &(dyn Fn(bool) + Sync),
+) -> Result<RunOutcome, RunError>
+where
+    S: Scene + Context + PolicyScene + PlotScene,
+    S::Trace: Send,
+{
+    let plan = &setup.plan;
+    if let Some(x) = &run.expert
+        && x.task != plan.task
+    {
+        return Err(RunError::Input(format!(
+            "--expert {}: its task {:?} is not the run's {:?}",
+            x.file.display(),
+            x.task,
+            plan.task
+        )));
+    }
+    if run.expert.is_some() && run.record.is_none() {
+        return Err(RunError::Input(
+            "--expert labels a dataset: give --record DIR too".into(),
+        ));
+    }
+    if run.expert_mix > 0.0 && run.expert.is_none() {
+        return Err(RunError::Input(
+            "--expert-mix mixes in the expert's command: give --expert TREE too".into(),
+        ));
+    }
+    let episode = |i: usize, keep: Keep| setup.episode(i, keep, run.seed).map_err(failed);
+    let threads = run.threads.max(1);
+    let t0 = std::time::Instant::now();
+    let keep_ticks = run.tick_log.is_some() || run.btlog.is_some();
+    let main_keep = Keep {
+        frames: run.record.is_some(),
+        expert: run.expert.clone(),
+        expert_mix: run.expert_mix,
+        ..Keep::default()
+    };
+    let mut episodes: Vec<Episode<S::Trace>> = match run.episode {
+        Some(i) => vec![episode(i, main_keep.clone())?],
+        None => super::in_parallel(
+            run.episodes,
+            threads,
+            &|i| setup.episode(i, main_keep.clone(), run.seed),
+            &|e| progress(e.success),
+        )
+        .map_err(failed)?,
+    };
+    let wall_s = t0.elapsed().as_secs_f64();
+    let mut notes = Vec::new();
+    if let Some(dir) = &run.record {
+        let env = setup.scene(0, run.seed).map_err(failed)?;
+        let spec =
+            crate::learn::dataset_spec(&env, 1.0 / env.control_period_s(), &setup.model.name)
+                .map_err(failed)?;
+        let kept: Vec<_> = episodes
+            .iter_mut()
+            .filter(|e| e.success || run.record_all)
+            .filter_map(|e| e.frames.take())
+            .collect();
+        let frames: usize = kept.iter().map(|e| e.len()).sum();
+        match run.format {
+            DatasetFormat::Lerobot => crate::record::dataset::write_lerobot(dir, &spec, &kept),
+            DatasetFormat::Npz => crate::record::dataset::write_npz(dir, &spec, &kept),
+        }
+        .map_err(|e| failed(format!("cannot write the dataset {}: {e}", dir.display())))?;
+        notes.push(format!(
+            "dataset: {} ({} episodes, {frames} frames)",
+            dir.display(),
+            kept.len()
+        ));
+    }
+    let first = episodes.first().map_or(0, |e| e.index);
+    if keep_ticks || run.plot.is_some() {
+        let keep = Keep {
+            trace: run.plot.is_some(),
+            ticks: keep_ticks,
+            ..Keep::default()
+        };
+        let e = episode(first, keep)?;
+        if let Some(rec) = &e.tick_log {
+            write_tick_logs(run, plan, reg, rec, &e.tick_hashes, e.index)?;
+        }
+        if let Some(dir) = &run.plot {
+            let path = S::plot(&e, &setup.config, &leaf_labels(plan), dir)
+                .map_err(|err| failed(format!("cannot plot into {}: {err}", dir.display())))?;
+            notes.push(format!("plot: {}", path.display()));
+        }
+    }
+    if run.mcap.is_some() || run.rrd.is_some() {
+        // Episodes are deterministic: each chosen one runs again, recording.
+        let mut chosen: Vec<usize> = run.mcap_episodes.clone();
+        if run.mcap_failed {
+            chosen.extend(episodes.iter().filter(|e| !e.success).map(|e| e.index));
+        }
+        if chosen.is_empty() && !run.mcap_failed {
+            chosen.push(first);
+        }
+        chosen.sort_unstable();
+        chosen.dedup();
+        for dir in [&run.mcap, &run.rrd].into_iter().flatten() {
+            std::fs::create_dir_all(dir)
+                .map_err(|e| failed(format!("cannot create {}: {e}", dir.display())))?;
+        }
+        for i in chosen {
+            let keep = Keep {
+                mcap: run
+                    .mcap
+                    .as_ref()
+                    .map(|d| d.join(format!("episode_{i}.mcap"))),
+                rrd: run.rrd.as_ref().map(|d| d.join(format!("episode_{i}.rrd"))),
+                ..Keep::default()
+            };
+            let e = episode(i, keep)?;
+            notes.extend(
+                e.recordings
+                    .iter()
+                    .map(|p| format!("recording: {}", p.display())),
+            );
+        }
+    }
+    let report = super::report(&run.tree, run.seed, plan, &episodes, threads, wall_s);
+    Ok(RunOutcome { report, notes })
+}
