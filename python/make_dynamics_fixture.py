@@ -1,12 +1,16 @@
-"""Golden kinematics and dynamics of robots/sawyer.urdf from Pinocchio, an independent
+"""Golden kinematics and dynamics of a robot's URDF from Pinocchio, an independent
 implementation, for tests/robot_dynamics.rs.
 
-Not part of CI. Run: pip install pin numpy && python3 python/make_dynamics_fixture.py
-Writes tests/fixtures/sawyer_pinocchio.json: for 12 seeded random configurations (q within the
-joint limits, random velocities and accelerations), the grip point's world pose and 6 x n Jacobian
-(LOCAL_WORLD_ALIGNED: linear rows then angular, world axes, about the grip point), the mass matrix
-(CRBA), gravity torques, and RNEA torques. The base is placed where the stacking scene puts it.
+Not part of CI. Run: pip install pin numpy && python3 python/make_dynamics_fixture.py [ROBOT] [--out FILE]
+ROBOT is sawyer (the default) or panda. Writes tests/fixtures/ROBOT_pinocchio.json from
+robots/ROBOT.urdf: for 12 seeded random configurations (q within the joint limits, random
+velocities and accelerations), the grip point's world pose and 6 x n Jacobian (LOCAL_WORLD_ALIGNED:
+linear rows then angular, world axes, about the grip point), the mass matrix (CRBA), gravity
+torques, and RNEA torques. The base is placed where the stacking scene puts it: robosuite's Stack
+puts both robots' bases at (-0.56, 0, 0.912) (base_xpos_offset["table"] of a 0.8 m table, on the
+Rethink mount), the table top at z = 0.8 with its centre at the origin.
 """
+import argparse
 import json
 import os
 
@@ -14,12 +18,17 @@ import numpy as np
 import pinocchio as pin
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-URDF = os.path.join(HERE, "..", "robots", "sawyer.urdf")
-OUT = os.path.join(HERE, "..", "tests", "fixtures", "sawyer_pinocchio.json")
-BASE = [-0.56, 0.0, 0.912]
+BASES = {"sawyer": [-0.56, 0.0, 0.912], "panda": [-0.56, 0.0, 0.912]}
 
 
 def main():
+    ap = argparse.ArgumentParser(description="Pinocchio golden dynamics for tests/robot_dynamics.rs")
+    ap.add_argument("robot", nargs="?", default="sawyer", choices=sorted(BASES))
+    ap.add_argument("--out", help="default tests/fixtures/ROBOT_pinocchio.json")
+    args = ap.parse_args()
+    URDF = os.path.join(HERE, "..", "robots", f"{args.robot}.urdf")
+    OUT = args.out or os.path.join(HERE, "..", "tests", "fixtures", f"{args.robot}_pinocchio.json")
+    BASE = BASES[args.robot]
     # urdfdom has no capsule; collisions do not enter the dynamics, so read them as cylinders.
     with open(URDF) as f:
         xml = f.read().replace("<capsule ", "<cylinder ")
@@ -56,11 +65,11 @@ def main():
         })
     doc = {
         "generator": f"python/make_dynamics_fixture.py, pinocchio {pin.__version__}",
-        "urdf": "robots/sawyer.urdf", "base_translation": BASE, "gravity": [0, 0, -9.81],
+        "urdf": f"robots/{args.robot}.urdf", "base_translation": BASE, "gravity": [0, 0, -9.81],
         "joints": [model.names[j] for j in range(1, model.njoints)],
         "cases": cases,
     }
-    os.makedirs(os.path.dirname(OUT), exist_ok=True)
+    os.makedirs(os.path.dirname(os.path.abspath(OUT)), exist_ok=True)
     with open(OUT + ".tmp", "w") as f:
         json.dump(doc, f, indent=1)
     os.replace(OUT + ".tmp", OUT)

@@ -37,10 +37,16 @@ Departures from the MJCF, each for a reason:
   robot's entry asks for the cylinder's bounding box.
 - Collision meshes (arbor's loader takes primitives only) become primitives fitted to the mesh,
   where a robot's entry asks (`mesh_fit`): boxes in the mesh's own axes or capsules along one of
-  them, each bounding its piece of the mesh, the mesh split by planes chosen to make the shapes
-  small. They cover the mesh; they are not the mesh. Meshes not named there are dropped.
+  them, each bounding its piece of the mesh (one piece, or two: the mesh cut by the plane across
+  one of its axes that makes the two shapes' volumes least). They cover the mesh, more than it;
+  they are not the mesh. Meshes not named there are dropped. (robosuite's Panda collides through
+  meshes everywhere but at the finger pads; without this its arm, hand and fingers would have no
+  shape at all.)
 - Placeholder bodies (no joint, mass 1e-4 kg or less) lose their mass; their collision shapes stay.
 - Velocity limits come from the robot's entry (MJCF has none): the maker's data sheet.
+Kept as robosuite has them though they are not a real arm's: every mass and inertia but the
+fingers' (the Panda's links carry round placeholders, e.g. 0.3 kg m^2 on a 3 kg link, and its
+gripper body 0.09 kg m^2 at 0.17 m out), because robosuite's controllers and physics run on them.
 Ignored: visual geoms, sites, cameras, sensors, armature, friction loss, contact parameters
 (friction, solref, condim), joint `pos` other than 0 and bodies' euler/axisangle (both refused),
 and robosuite's mount (the pedestal is not part of the robot: the scene places the base).
@@ -70,15 +76,10 @@ ROBOTS = {
         # Franka Emika Panda data sheet, rad/s; finger: franka_description's hand, m/s.
         velocity=(2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61),
         finger_velocity=0.2,
-        # robosuite's Panda collides with meshes only, but for the finger pads.
-        mesh_fit={
-            "link0_collision": ("capsule", 2), "link1_collision": ("capsule", 2),
-            "link2_collision": ("capsule", 2), "link3_collision": ("capsule", 2),
-            "link4_collision": ("capsule", 2), "link5_collision": ("capsule", 2),
-            "link6_collision": ("capsule", 2), "link7_collision": ("capsule", 1),
-            "hand_collision": ("box", 2),
-            "finger1_collision": ("box", 2), "finger2_collision": ("box", 2),
-        },
+        # robosuite's Panda collides with meshes only, but for the finger pads. Two boxes bound
+        # each mesh more tightly than one or two capsules (1.2-2.1 times its volume, against 1.8-3.6).
+        mesh_fit={name: ("box", 2) for name in
+                  [f"link{i}_collision" for i in range(8)] + ["hand_collision", "finger1_collision", "finger2_collision"]},
     ),
     "sawyer": dict(
         robot="robots/sawyer/robot.xml",
@@ -419,7 +420,7 @@ def shape_corners(s):
 # ---------------------------------------------------------------------------------------------
 # The conversion.
 
-def geom_shapes(geom, body_file, link_tf, opts, assets):
+def geom_shapes(geom, body_file, link_tf, opts):
     """Collision shapes of one geom, in its link's frame."""
     name = geom.get("name", "")
     if name in opts.get("drop_geoms", ()):
@@ -570,7 +571,7 @@ def convert(robot_name, robosuite_dir):
                 r = t[:3, :3]
                 link.masses.append((m, r @ com + t[:3, 3], r @ inertia @ r.T))
         for g in body["geoms"]:
-            link.shapes.extend(geom_shapes(g, body["file"], t, opts, assets))
+            link.shapes.extend(geom_shapes(g, body["file"], t, opts))
 
     def visit(body, parent_link, t, depth):
         name = body["name"]

@@ -269,8 +269,14 @@ fn a_tree_that_fails_exits_1() {
 }
 
 #[test]
-fn the_readme_documents_every_registered_node_kind() {
-    let readme = std::fs::read_to_string("README.md").unwrap();
+fn the_docs_document_every_registered_node_kind() {
+    let mut readme = std::fs::read_to_string("README.md").unwrap();
+    for f in std::fs::read_dir("docs").unwrap() {
+        let p = f.unwrap().path();
+        if p.extension().is_some_and(|e| e == "md") {
+            readme.push_str(&std::fs::read_to_string(p).unwrap());
+        }
+    }
     for task in ["stack", "hockey"] {
         let o = run_tree(&["nodes", "--json", "--task", task]);
         let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
@@ -278,7 +284,7 @@ fn the_readme_documents_every_registered_node_kind() {
             let name = n["name"].as_str().unwrap();
             assert!(
                 readme.contains(&format!("| `{name}` (")),
-                "README's node reference lacks `{name}` ({task})"
+                "the node reference (docs/) lacks `{name}` ({task})"
             );
         }
     }

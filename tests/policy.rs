@@ -198,7 +198,7 @@ fn a_refused_action_hands_over_to_the_scripted_fallback() {
         );
         let plan = plan_tree(&registry, "tests/fixtures/onnx/guarded.yaml", &src).unwrap();
         let lift =
-            "goal={condition: {all: [{holding: {object: cubeA}}, {lifted: {object: cubeA}}]}}";
+            "goal={condition: {all: [{holding: {object: cubeA}}, {lifted: {object: cubeA}}]}, hold_s: 0}";
         let s = arm_setup(
             plan.clone(),
             &[lift, "robot.osc={kp: 1500, kp_orientation: 1500}"],

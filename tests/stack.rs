@@ -99,7 +99,7 @@ fn picking_lifts_the_cube_off_the_table() {
 #[test]
 fn grasp_fails_when_it_closes_on_nothing() {
     let registry = arbor::skills::arm_registry();
-    let src = "version: 1\ntask: stack\ntree:\n  grasp: { object: cubeA }\n";
+    let src = "version: 1\ntask: stack\nblackboard: { source: cubeA, target: cubeB }\ntree:\n  grasp: { object: cubeA }\n";
     let plan = Loader::new(&registry)
         .plan_str("grasp_air.yaml", src)
         .unwrap();
@@ -116,7 +116,7 @@ fn grasp_fails_when_it_closes_on_nothing() {
 #[test]
 fn conditions_read_the_scene() {
     let registry = arbor::skills::arm_registry();
-    let src = "version: 1\ntask: stack\ntree:\n  sequence:\n    - inverter: { holding: { object: cubeA } }\n    - inverter: { on_top: { object: cubeA, on: cubeB } }\n    - inverter: { gripper_closed_for: { ticks: 1 } }\n    - inverter: { lifted: { object: cubeA } }\n    - upright: { object: cubeB }\n    - inverter: { in_region: { object: cubeA, region: far } }\n";
+    let src = "version: 1\ntask: stack\nblackboard: { source: cubeA, target: cubeB }\ntree:\n  sequence:\n    - inverter: { holding: { object: cubeA } }\n    - inverter: { on_top: { object: cubeA, on: cubeB } }\n    - inverter: { gripper_closed_for: { ticks: 1 } }\n    - inverter: { lifted: { object: cubeA } }\n    - upright: { object: cubeB }\n    - inverter: { in_region: { object: cubeA, region: far } }\n";
     let plan = Loader::new(&registry).plan_str("conds.yaml", src).unwrap();
     let s = arm_setup(
         plan,

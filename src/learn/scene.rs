@@ -114,7 +114,7 @@ pub enum ArmFeature {
     Grip,
     /// `grip_height`: the grip point above the table top, m.
     GripHeight,
-    /// `gripper_fingers`: both finger joints, m (0 open, 0.023 closed).
+    /// `gripper_fingers`: both finger joints, m (0 open, positive closing).
     Fingers,
     /// `misalignment_<object>`: how far the fingers are from closing square to its faces, rad.
     Misalignment(String),

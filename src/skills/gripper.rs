@@ -3,7 +3,7 @@
 //! | leaf | Success | Failure | Running |
 //! | --- | --- | --- | --- |
 //! | grasp | both pads touch the object and the fingers have stopped | the fingers closed on nothing (pad gap below the object's size) | closing |
-//! | ungrasp | the pads are open | — | opening |
+//! | ungrasp | the pads are open (within `margin` of the open gap) | — | opening |
 
 use std::sync::Arc;
 
@@ -37,13 +37,16 @@ impl Leaf<ArmEnv> for Grasp {
     }
 }
 
-struct Ungrasp;
+struct Ungrasp(Input<f64>);
 
 impl Leaf<ArmEnv> for Ungrasp {
     fn on_running(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
         cx.ctx.set_motion([0.0; 3]);
         cx.ctx.set_grip(-1.0);
-        if cx.ctx.finger_gap() > 0.058 {
+        let Ok(margin) = self.0.get(cx.bb) else {
+            return Status::Failure;
+        };
+        if cx.ctx.finger_gap() > cx.ctx.open_gap() - margin {
             Status::Success
         } else {
             Status::Running
@@ -65,8 +68,12 @@ pub(super) fn register(r: &mut Registry<ArmEnv>) -> Result<(), RegistryError> {
         }),
     )?;
     r.register(
-        KindSpec::action("ungrasp", "opens the gripper, holding the arm still"),
-        Arc::new(|_| Ok(Box::new(Ungrasp))),
+        KindSpec::action("ungrasp", "opens the gripper, holding the arm still").input_or::<f64>(
+            "margin",
+            0.0016,
+            "the pads count as open within this of their open gap, m",
+        ),
+        Arc::new(|a| Ok(Box::new(Ungrasp(a.input("margin")?)))),
     )?;
     Ok(())
 }

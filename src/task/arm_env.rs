@@ -385,6 +385,11 @@ impl ArmEnv {
         self.kinematics().fingers.clone()
     }
 
+    /// Gap between the pads with the fingers open, m (the hand's `open_gap_m`).
+    pub fn open_gap(&self) -> f64 {
+        self.hand.open_gap_m
+    }
+
     /// Gap between the pads, m (the hand's `open_gap_m` when open).
     pub fn finger_gap(&self) -> f64 {
         self.hand.open_gap_m - self.fingers().iter().sum::<f64>()

@@ -202,10 +202,13 @@ fn run(args: &RunArgs) -> Result<bool> {
     let ok = std::sync::atomic::AtomicUsize::new(0);
     let outcome = arbor::run::execute(&loaded, &header_reg, &run, &|s| tick_bar(&bar, &ok, s))?;
     bar.finish_and_clear();
-    for n in &outcome.notes {
-        out!("{n}");
+    // `--json -` makes stdout the JSON's alone.
+    if args.json.as_deref() != Some(Path::new("-")) {
+        for n in &outcome.notes {
+            out!("{n}");
+        }
+        emit(format_args!("{}", outcome.report.text), false);
     }
-    emit(format_args!("{}", outcome.report.text), false);
     if let Some(p) = &args.json {
         let pretty = serde_json::to_string_pretty(&outcome.report.json)?;
         output(Some(p), &format!("{pretty}\n"))?;
