@@ -109,7 +109,8 @@ pub fn plot_episode(
 
         // Finger gap.
         let mut c = panel(&panels[2], "gap between the pads, m", 50, text);
-        let mut ch = c.build_cartesian_2d(0.0..t_end, 0.0..0.065)?;
+        let top = tr.gap.iter().copied().fold(0.0_f64, f64::max).max(0.01) * 1.1;
+        let mut ch = c.build_cartesian_2d(0.0..t_end, 0.0..top)?;
         if text {
             ch.configure_mesh().x_desc("t, s").draw()?;
         }

@@ -87,11 +87,25 @@ fn vector(v: &serde_json::Value) -> Vec<f64> {
 
 #[test]
 fn kinematics_and_dynamics_match_pinocchio() {
-    let m = sawyer();
-    let fixture: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string("tests/fixtures/sawyer_pinocchio.json").unwrap(),
-    )
-    .unwrap();
+    against_pinocchio(&sawyer(), "tests/fixtures/sawyer_pinocchio.json");
+}
+
+/// The Panda, generated from robosuite's MJCF by python/mjcf_to_urdf.py, against Pinocchio
+/// reading the same URDF (tests/fixtures/panda_pinocchio.json).
+#[test]
+fn the_panda_matches_pinocchio() {
+    let m = Model::from_urdf(Path::new("robots/panda.urdf")).expect("panda.urdf loads");
+    let joints: Vec<&str> = m.bodies.iter().map(|b| b.joint.as_str()).collect();
+    assert_eq!(
+        joints,
+        ["joint1", "joint2", "joint3", "joint4", "joint5", "joint6", "joint7", "finger_joint1", "finger_joint2"]
+    );
+    against_pinocchio(&m, "tests/fixtures/panda_pinocchio.json");
+}
+
+fn against_pinocchio(m: &Model, fixture: &str) {
+    let fixture: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(fixture).unwrap()).unwrap();
     // Pinocchio's joint order, mapped onto ours by name.
     let names: Vec<String> = serde_json::from_value(fixture["joints"].clone()).unwrap();
     let idx: Vec<usize> = names
