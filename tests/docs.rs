@@ -31,7 +31,10 @@ fn the_scene_docs_examples_run() {
     let s = arbor::run::load_arm(&tree, &[]).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(s.config.placement.range_m, 0.15);
     assert_eq!(s.config.robot.osc.kp, 1500.0);
-    assert_eq!(s.config.robot.osc.kp_orientation, 150.0, "the rest of osc: is the scene's");
+    assert_eq!(
+        s.config.robot.osc.kp_orientation, 150.0,
+        "the rest of osc: is the scene's"
+    );
     // The goal block is the stacking scene's goal.
     let goal: serde_yaml::Value = serde_yaml::from_str(&blocks[1]).unwrap();
     let scene: serde_yaml::Value =
@@ -44,6 +47,9 @@ fn the_scene_docs_examples_run() {
         ("trees/hockey_defend.yaml", "defend_speed=[3, 1]"),
     ] {
         let e = load_error(tree, set);
-        assert!(doc.contains(&e), "docs/scenes.md lacks the error line:\n{e}");
+        assert!(
+            doc.contains(&e),
+            "docs/scenes.md lacks the error line:\n{e}"
+        );
     }
 }

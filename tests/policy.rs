@@ -197,8 +197,7 @@ fn a_refused_action_hands_over_to_the_scripted_fallback() {
             "version: 1\ntask: stack\ninclude: [../../../trees/pick.yaml]\ntree:\n  fallback:\n    - policy: {{ model: {garbage}, observation: \"ee_to_cubeA, gripper_fingers\" }}\n    - subtree: pick\n      object: cubeA\n"
         );
         let plan = plan_tree(&registry, "tests/fixtures/onnx/guarded.yaml", &src).unwrap();
-        let lift =
-            "goal={condition: {all: [{holding: {object: cubeA}}, {lifted: {object: cubeA}}]}, hold_s: 0}";
+        let lift = "goal={condition: {all: [{holding: {object: cubeA}}, {lifted: {object: cubeA}}]}, hold_s: 0}";
         let s = arm_setup(
             plan.clone(),
             &[lift, "robot.osc={kp: 1500, kp_orientation: 1500}"],

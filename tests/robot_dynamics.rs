@@ -98,7 +98,17 @@ fn the_panda_matches_pinocchio() {
     let joints: Vec<&str> = m.bodies.iter().map(|b| b.joint.as_str()).collect();
     assert_eq!(
         joints,
-        ["joint1", "joint2", "joint3", "joint4", "joint5", "joint6", "joint7", "finger_joint1", "finger_joint2"]
+        [
+            "joint1",
+            "joint2",
+            "joint3",
+            "joint4",
+            "joint5",
+            "joint6",
+            "joint7",
+            "finger_joint1",
+            "finger_joint2"
+        ]
     );
     against_pinocchio(&m, "tests/fixtures/panda_pinocchio.json");
 }

@@ -1,0 +1,265 @@
+//! `defend`: wait on the catch line and meet the incoming puck head-on at the catching speed
+//! (or swing onto its line with a sideways slide), then hold it in the own half.
+
+use crate::bt::{Input, Leaf, LeafContext, Status};
+use crate::task::{HockeyEnv, PuckState};
+
+use super::V2;
+use super::path::*;
+
+pub(super) struct Defend {
+    /// Catch line: the puck is met near this x (m), between `x_min` and `x_max`.
+    pub(super) x_catch: Input<f64>,
+    pub(super) path: Path,
+    /// The predicted contact time of the catch being executed.
+    pub(super) contact: Option<f64>,
+    /// The puck velocity and time the plan was made from.
+    pub(super) planned_from: (V2, f64),
+    /// The puck path the plan was made for, in absolute time.
+    pub(super) expected: Vec<PuckState>,
+}
+
+/// Where and when the mallet meets the predicted puck, and how it moves then.
+pub(super) struct Catch {
+    /// Contact time, s.
+    pub(super) t: f64,
+    /// Mallet centre at contact and its velocity.
+    pub(super) at: V2,
+    pub(super) vel: V2,
+}
+
+/// The catch's timing: the mallet waits at rest on the puck's line, accelerates along it for
+/// `accel_s` to the catching velocity, and is `LEAD` s into that velocity at the contact.
+pub(super) const LEAD: f64 = 0.03;
+/// How long the catching velocity is held after the contact, s.
+pub(super) const HOLD: f64 = 0.03;
+pub(super) const SLACK: f64 = 0.0;
+/// Speeds across the puck's line a swing may have at the contact, m/s, in order of preference.
+pub(super) const SLIDES: [f64; 5] = [0.0, 0.3, -0.3, 0.6, -0.6];
+/// How long the mallet brakes from the catching velocity after the contact (at 8 m/s²), s.
+pub(super) fn brake_s(vel: &V2) -> f64 {
+    (vel.norm() / 8.0).max(0.025)
+}
+pub(super) fn accel_s(vel: &V2) -> f64 {
+    (vel.norm() / 8.0).max(0.04)
+}
+pub(super) fn wait_point(c: &Catch) -> V2 {
+    c.at - c.vel * (LEAD + accel_s(&c.vel) / 2.0)
+}
+
+impl Defend {
+    /// Picks the first predicted puck state, from the catch line back toward the own goal,
+    /// where the mallet can be waiting on the puck's line in time, everything inside the
+    /// workspace.
+    pub(super) fn choose(
+        &self,
+        env: &HockeyEnv,
+        x_catch: f64,
+    ) -> (Vec<PuckState>, Option<(Catch, Path)>) {
+        let now = env.now();
+        let p = env.puck_position();
+        let v = env.puck_velocity();
+        let path = env.puck_model().predict(p, v, 0.002, 3.0);
+        let r = env.contact_distance();
+        let e = env.config().mallet_restitution;
+        let (ref_p, ref_v) = env.mallet_reference();
+        // Up to the puck's return into the opponent's half, where the task ends.
+        let until = path
+            .iter()
+            .position(|s| s.p.x > 0.0 && s.v.x > 0.0)
+            .unwrap_or(path.len());
+        for s in path[..until]
+            .iter()
+            .step_by(10)
+            .filter(|s| s.p.x <= x_catch && s.p.x >= -0.8)
+        {
+            let speed = s.v.norm();
+            if speed < 0.05 {
+                break;
+            }
+            let d = s.v / speed;
+            // Moving with the puck at e/(1+e) of its speed stops it: (1+e)·u_m − e·u_p = 0.
+            let vel = d * (speed * e / (1.0 + e));
+            let mut c = Catch {
+                t: now + s.t,
+                at: s.p + d * r,
+                vel,
+            };
+            // A puck running along a side rim is met as squarely as the workspace allows: the
+            // glancing part of its speed is caught again afterwards, slower.
+            let (_, y_max) = env.workspace();
+            let y_c = c.at.y.clamp(-y_max, y_max);
+            if (y_c - c.at.y).abs() < 0.02 {
+                c.at.y = y_c;
+            }
+            let w = wait_point(&c);
+            let stop = c.at + vel * (HOLD + 0.5 * brake_s(&vel));
+            if !inside(env, &c.at, 0.0) || !inside(env, &w, 0.0) || !inside(env, &stop, 0.0) {
+                continue;
+            }
+            let t_go = c.t - LEAD - accel_s(&vel);
+            let need = move_time((w - ref_p).norm(), ref_v.norm());
+            // A plan must keep clear of the predicted puck until its catch begins.
+            let clear_of_puck = |plan: &Path| {
+                path.iter()
+                    .step_by(5)
+                    .take_while(|q| now + q.t < c.t - LEAD)
+                    .all(|q| {
+                        plan.sample(now + q.t)
+                            .is_none_or(|(m, _)| (m - q.p).norm() > r + 0.015)
+                    })
+            };
+            // Straight moves that would cross the puck are ruled out before the costly
+            // feasibility stretch (inverse kinematics along the path).
+            let mut quick = Path::default();
+            quick.push(now, now + need, ref_p, ref_v, w, V2::zeros());
+            if now + need + SLACK <= t_go && clear_of_puck(&quick) {
+                if let Some(plan) = Self::plan(env, &c).filter(|p| clear_of_puck(p)) {
+                    return (path, Some((c, plan)));
+                }
+            }
+            // No time to wait on the line: swing onto it. The contact is frictionless, so only
+            // the mallet's speed along the puck's line must match; it may also slide across the
+            // line, which lets it come in from the side.
+            let t_in = c.t - LEAD - now;
+            if t_in <= 0.1 {
+                continue;
+            }
+            let across = V2::new(-d.y, d.x);
+            for slide in SLIDES {
+                let u = vel + across * slide;
+                let start = c.at - u * LEAD;
+                let stop = c.at + u * (HOLD + 0.5 * brake_s(&u));
+                if !inside(env, &start, 0.0) || !inside(env, &stop, 0.0) {
+                    continue;
+                }
+                let mut plan = Path::default();
+                plan.push(now, now + t_in, ref_p, ref_v, start, u);
+                if !within_reach(&plan.segments[0]) || !clear_of_puck(&plan) {
+                    continue;
+                }
+                plan.segments.clear();
+                let t_end = push_feasible(env, &mut plan, now, t_in, ref_p, ref_v, start, u);
+                if t_end > c.t - LEAD + 1e-9 || !clear_of_puck(&plan) {
+                    continue;
+                }
+                let t_after = c.t + HOLD;
+                let after = c.at + u * HOLD;
+                plan.push(c.t - LEAD, t_after, start, u, after, u);
+                let ta = brake_s(&u);
+                plan.push(
+                    t_after,
+                    t_after + ta,
+                    after,
+                    u,
+                    after + u * (0.5 * ta),
+                    V2::zeros(),
+                );
+                let c = Catch { vel: u, ..c };
+                return (path, Some((c, plan)));
+            }
+        }
+        (path, None)
+    }
+
+    /// True if the observed puck velocity at `now` is not the one the plan expected.
+    pub(super) fn departed(&self, now: f64, v: &V2) -> bool {
+        let i = self.expected.partition_point(|s| s.t < now);
+        self.expected
+            .get(i)
+            .or(self.expected.last())
+            .is_some_and(|s| (s.v - v).norm() > 0.15)
+    }
+
+    /// The mallet path of a catch, if the mallet can be waiting in time.
+    pub(super) fn plan(env: &HockeyEnv, c: &Catch) -> Option<Path> {
+        let now = env.now();
+        let (ref_p, ref_v) = env.mallet_reference();
+        let ta = accel_s(&c.vel);
+        let w = wait_point(c);
+        let t_go = c.t - LEAD - ta;
+        let mut path = Path::default();
+        let t = move_time((w - ref_p).norm(), ref_v.norm());
+        let t_w = push_feasible(env, &mut path, now, t, ref_p, ref_v, w, V2::zeros());
+        if t_w + SLACK > t_go {
+            return None;
+        }
+        path.push(t_w, t_go, w, V2::zeros(), w, V2::zeros());
+        let start = c.at - c.vel * LEAD;
+        path.push(t_go, c.t - LEAD, w, V2::zeros(), start, c.vel);
+        // Through the contact at the catching velocity, then to rest.
+        let t_after = c.t + HOLD;
+        let after = c.at + c.vel * HOLD;
+        path.push(c.t - LEAD, t_after, start, c.vel, after, c.vel);
+        // Braking after the contact may be harder: the aim no longer matters.
+        let tb = brake_s(&c.vel);
+        let stop = after + c.vel * (0.5 * tb);
+        path.push(t_after, t_after + tb, after, c.vel, stop, V2::zeros());
+        Some(path)
+    }
+}
+
+impl Leaf<HockeyEnv> for Defend {
+    fn on_start(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
+        self.contact = None;
+        self.path = Path::default();
+        self.planned_from = (V2::zeros(), f64::NEG_INFINITY);
+        self.expected.clear();
+        self.on_running(cx)
+    }
+
+    fn on_running(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
+        let Ok(x_catch) = self.x_catch.get(cx.bb) else {
+            return Status::Failure;
+        };
+        let env = &mut *cx.ctx;
+        let now = env.now();
+        let p = env.puck_position();
+        let v = env.puck_velocity();
+        if v.norm() < 0.1 && p.x < 0.0 {
+            return Status::Success;
+        }
+        if p.x > 0.0 && v.x > 0.0 {
+            return Status::Failure;
+        }
+        // Re-plan until the catch begins (0.14 s before the contact), not during it, unless
+        // the puck has left the path the catch was planned for (an unforeseen bounce).
+        let off_course = self
+            .contact
+            .is_some_and(|t| now < t - 0.02 && self.departed(now, &v));
+        let committed = !off_course
+            && self
+                .contact
+                .is_some_and(|t| now >= t - 0.14 && now <= t + 0.3);
+        // A new plan when the puck's motion changed (a bounce, a touch) or every 0.1 s.
+        let changed = (v - self.planned_from.0).norm() > 0.03 || now - self.planned_from.1 > 0.1;
+        if !committed && changed {
+            self.planned_from = (v, now);
+            let (predicted, choice) = self.choose(env, x_catch);
+            self.expected = predicted
+                .into_iter()
+                .map(|s| PuckState { t: now + s.t, ..s })
+                .collect();
+            match choice {
+                Some((c, path)) => {
+                    self.path = path;
+                    self.contact = Some(c.t);
+                }
+                None if self.path.segments.is_empty() || now > self.path.end() || off_course => {
+                    // Nothing catchable: stand where the puck will cross the goal mouth.
+                    let cross = self
+                        .expected
+                        .iter()
+                        .find(|s| s.p.x <= -0.85 && s.v.x < 0.0)
+                        .map_or(p.y, |s| s.p.y);
+                    let y = cross.clamp(-0.12, 0.12);
+                    self.path = move_to(env, V2::new(-0.85, y));
+                    self.contact = None;
+                }
+                None => {}
+            }
+        }
+        follow(env, &self.path);
+        Status::Running
+    }
+}

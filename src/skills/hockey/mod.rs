@@ -1,0 +1,129 @@
+//! Air-hockey leaves: `hit`, `defend`, `ready` and the conditions `puck_in_own_half`,
+//! `puck_approaching`, `puck_slow`. Each plans a mallet path on the table from the reference
+//! last commanded (so leaves hand over without a jump), re-plans from the observed puck every
+//! tick, and commands the point of its path one control period ahead through the scene's IK.
+//!
+//! | leaf | Success | Failure | Running |
+//! | --- | --- | --- | --- |
+//! | hit | the puck leaves the strike moving toward the opponent's end | the strike ended and the puck did not | approaching, striking |
+//! | defend | the puck is slow (< 0.1 m/s) in the own half | the puck escaped into the opponent's half | waiting, catching |
+//! | ready | the mallet is home and still | — | moving |
+//! | puck_in_own_half | puck centre x < 0 | otherwise | — |
+//! | puck_approaching | puck moving toward the own goal faster than `speed` | otherwise | — |
+//! | puck_slow | puck slower than `speed` | otherwise | — |
+
+use std::sync::Arc;
+
+use nalgebra::Vector2;
+
+use crate::bt::{KindSpec, Registry, RegistryError};
+use crate::task::HockeyEnv;
+
+mod defend;
+mod hit;
+mod path;
+mod ready;
+
+use defend::*;
+use hit::*;
+use path::*;
+use ready::*;
+
+type V2 = Vector2<f64>;
+
+/// Registers the air-hockey leaves.
+pub fn register_hockey(r: &mut Registry<HockeyEnv>) -> Result<(), RegistryError> {
+    r.register(
+        KindSpec::action("hit", "strikes the puck into the opponent's goal, banking off a side rim if the direct line has no room")
+            .input_or::<f64>("speed", 1.2, "largest mallet speed at contact, m/s"),
+        Arc::new(|a| {
+            Ok(Box::new(Hit {
+                speed: a.input("speed")?,
+                path: Path::default(),
+                planned_at: V2::zeros(),
+                contact_t: 0.0,
+                phase: HitPhase::Approach,
+            }))
+        }),
+    )?;
+    r.register(
+        KindSpec::action(
+            "defend",
+            "meets the incoming puck on its predicted path and moves with it to take its speed out",
+        )
+        .input_or::<f64>("x_catch", -0.3, "the puck is met at or behind this x, m"),
+        Arc::new(|a| {
+            Ok(Box::new(Defend {
+                expected: Vec::new(),
+                x_catch: a.input("x_catch")?,
+                path: Path::default(),
+                contact: None,
+                planned_from: (V2::zeros(), f64::NEG_INFINITY),
+            }))
+        }),
+    )?;
+    r.register(
+        KindSpec::action(
+            "ready",
+            "returns the mallet to its home point and waits there",
+        ),
+        Arc::new(|_| {
+            Ok(Box::new(Ready {
+                path: Path::default(),
+            }))
+        }),
+    )?;
+    r.register(
+        KindSpec::condition(
+            "puck_in_own_half",
+            "succeeds while a puck in play is in the robot's half",
+        ),
+        Arc::new(|_| Ok(Box::new(InOwnHalf))),
+    )?;
+    r.register(
+        KindSpec::condition(
+            "puck_approaching",
+            "succeeds while the puck moves toward the robot's goal faster than `speed`",
+        )
+        .input_or::<f64>("speed", 0.1, "m/s"),
+        Arc::new(|a| Ok(Box::new(Approaching(a.input("speed")?)))),
+    )?;
+    r.register(
+        KindSpec::condition(
+            "puck_slow",
+            "succeeds while the puck is slower than `speed`",
+        )
+        .input_or::<f64>("speed", 0.3, "m/s"),
+        Arc::new(|a| Ok(Box::new(Slow(a.input("speed")?)))),
+    )?;
+    super::policy::register(r, false)?;
+    Ok(())
+}
+
+/// A registry with the built-in nodes and every air-hockey leaf.
+pub fn hockey_registry() -> Registry<HockeyEnv> {
+    let mut r = Registry::new();
+    register_hockey(&mut r).expect("hockey leaves have distinct names");
+    r
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hermite_meets_its_ends() {
+        let s = Segment {
+            t0: 1.0,
+            t1: 1.5,
+            p0: V2::new(0.0, 0.0),
+            v0: V2::new(1.0, 0.0),
+            p1: V2::new(0.3, 0.2),
+            v1: V2::new(0.0, -1.0),
+        };
+        let (p, v) = s.sample(1.0);
+        assert!((p - s.p0).norm() < 1e-12 && (v - s.v0).norm() < 1e-12);
+        let (p, v) = s.sample(1.5);
+        assert!((p - s.p1).norm() < 1e-12 && (v - s.v1).norm() < 1e-12);
+    }
+}

@@ -1,0 +1,187 @@
+//! Mallet paths on the table: cubic Hermite segments in time, their feasibility under the
+//! arm's reach, moves from the last commanded reference, and following a path one control
+//! period ahead through the scene's IK.
+
+use crate::task::HockeyEnv;
+
+use super::V2;
+
+/// A cubic Hermite segment of the mallet path between two times.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Segment {
+    pub(super) t0: f64,
+    pub(super) t1: f64,
+    pub(super) p0: V2,
+    pub(super) v0: V2,
+    pub(super) p1: V2,
+    pub(super) v1: V2,
+}
+
+impl Segment {
+    pub(super) fn sample(&self, t: f64) -> (V2, V2) {
+        let h = (self.t1 - self.t0).max(1e-9);
+        let s = ((t - self.t0) / h).clamp(0.0, 1.0);
+        let (s2, s3) = (s * s, s * s * s);
+        let p = self.p0 * (2.0 * s3 - 3.0 * s2 + 1.0)
+            + self.v0 * h * (s3 - 2.0 * s2 + s)
+            + self.p1 * (-2.0 * s3 + 3.0 * s2)
+            + self.v1 * h * (s3 - s2);
+        let v = (self.p0 * (6.0 * s2 - 6.0 * s)
+            + self.v0 * h * (3.0 * s2 - 4.0 * s + 1.0)
+            + self.p1 * (-6.0 * s2 + 6.0 * s)
+            + self.v1 * h * (3.0 * s2 - 2.0 * s))
+            / h;
+        (p, v)
+    }
+}
+
+/// A mallet path: segments in time order; before the first and after the last it holds.
+#[derive(Clone, Debug, Default)]
+pub(super) struct Path {
+    pub(super) segments: Vec<Segment>,
+}
+
+impl Path {
+    pub(super) fn sample(&self, t: f64) -> Option<(V2, V2)> {
+        let first = self.segments.first()?;
+        if t <= first.t0 {
+            return Some(first.sample(first.t0));
+        }
+        for s in &self.segments {
+            if t <= s.t1 {
+                return Some(s.sample(t));
+            }
+        }
+        let last = self.segments.last()?;
+        Some((last.p1, V2::zeros()))
+    }
+
+    pub(super) fn end(&self) -> f64 {
+        self.segments.last().map_or(0.0, |s| s.t1)
+    }
+
+    pub(super) fn push(&mut self, t0: f64, t1: f64, p0: V2, v0: V2, p1: V2, v1: V2) {
+        self.segments.push(Segment {
+            t0,
+            t1,
+            p0,
+            v0,
+            p1,
+            v1,
+        });
+    }
+}
+
+/// How many times slower the path between `t0` and `t1` must run for its joint velocities and
+/// accelerations (through IK, by finite differences) to stay within `fraction` of the limits.
+pub(super) fn time_scale(env: &HockeyEnv, path: &Path, t0: f64, t1: f64, fraction: f64) -> f64 {
+    let (vl, al) = env.joint_rate_limits();
+    let dt = 0.01;
+    let n = ((t1 - t0) / dt).ceil().max(2.0) as usize;
+    let mut qs: Vec<Vec<f64>> = Vec::with_capacity(n + 1);
+    for k in 0..=n {
+        let t = t0 + (t1 - t0) * k as f64 / n as f64;
+        let Some((p, _)) = path.sample(t) else {
+            return 1.0;
+        };
+        let q = env.mallet_ik(&p, qs.last().map(Vec::as_slice));
+        qs.push(q);
+    }
+    let h = (t1 - t0) / n as f64;
+    let mut k: f64 = 1.0;
+    for i in 1..qs.len() {
+        for j in 0..vl.len() {
+            let v = (qs[i][j] - qs[i - 1][j]) / h;
+            k = k.max(v.abs() / (fraction * vl[j]));
+            if i + 1 < qs.len() {
+                let a = (qs[i + 1][j] - 2.0 * qs[i][j] + qs[i - 1][j]) / (h * h);
+                k = k.max((a.abs() / (fraction * al[j])).sqrt());
+            }
+        }
+    }
+    k
+}
+
+/// Cruise speed of repositioning moves, m/s, and the time a move of `d` metres from `v0` takes.
+/// (A rest-to-rest cubic over `d` in time T peaks at 1.5 d/T and accelerates at 6 d/T².)
+pub(super) const CRUISE: f64 = 2.0;
+pub(super) const ACCEL: f64 = 8.0;
+pub(super) fn move_time(d: f64, v0: f64) -> f64 {
+    (1.5 * d / CRUISE)
+        .max((6.0 * d / ACCEL).sqrt())
+        .max(2.4 * v0 / ACCEL)
+        .max(0.15)
+}
+
+/// Adds a segment from (p0, v0) at `t0` to (p1, v1), lasting at least `t`, stretched until the
+/// joints can follow it within 85 % of their limits. Returns its end time.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn push_feasible(
+    env: &HockeyEnv,
+    path: &mut Path,
+    t0: f64,
+    t: f64,
+    p0: V2,
+    v0: V2,
+    p1: V2,
+    v1: V2,
+) -> f64 {
+    let mut t = t;
+    for _ in 0..3 {
+        let mut one = Path::default();
+        one.push(t0, t0 + t, p0, v0, p1, v1);
+        let k = time_scale(env, &one, t0, t0 + t, 0.85);
+        if k <= 1.0 {
+            break;
+        }
+        t *= k * 1.05;
+    }
+    path.push(t0, t0 + t, p0, v0, p1, v1);
+    t0 + t
+}
+
+/// A move from the current reference to `to` at rest, starting now.
+pub(super) fn move_to(env: &HockeyEnv, to: V2) -> Path {
+    let (p, v) = env.mallet_reference();
+    let now = env.now();
+    let mut path = Path::default();
+    let t = move_time((to - p).norm(), v.norm());
+    push_feasible(env, &mut path, now, t, p, v, to, V2::zeros());
+    path
+}
+
+/// Commands the path's point one control period ahead.
+pub(super) fn follow(env: &mut HockeyEnv, path: &Path) {
+    let t = env.now() + env.control_dt_s();
+    if let Some((p, v)) = path.sample(t) {
+        env.command_mallet(p, v);
+    }
+}
+
+pub(super) fn inside(env: &HockeyEnv, p: &V2, margin: f64) -> bool {
+    let ([x_min, x_max], y_max) = env.workspace();
+    p.x >= x_min + margin && p.x <= x_max - margin && p.y.abs() <= y_max - margin
+}
+
+/// Largest mallet acceleration and speed worth a feasibility check, m/s² and m/s: well above
+/// what the arm reaches anywhere on the table (about 8 m/s² and 2 m/s), so nothing feasible is
+/// ruled out.
+pub(super) const REACH_ACCEL: f64 = 25.0;
+pub(super) const REACH_SPEED: f64 = 3.0;
+
+/// A cheap necessary test for a segment: its end accelerations and mid-point speed in reach.
+pub(super) fn within_reach(s: &Segment) -> bool {
+    let h = (s.t1 - s.t0).max(1e-9);
+    let dp = s.p1 - s.p0;
+    let a0 = (dp * 6.0 - s.v0 * (4.0 * h) - s.v1 * (2.0 * h)) / (h * h);
+    let a1 = (-dp * 6.0 + s.v0 * (2.0 * h) + s.v1 * (4.0 * h)) / (h * h);
+    let (_, v_mid) = s.sample(0.5 * (s.t0 + s.t1));
+    a0.norm() <= REACH_ACCEL && a1.norm() <= REACH_ACCEL && v_mid.norm() <= REACH_SPEED
+}
+
+/// Distance from `c` to the segment a–b.
+pub(super) fn segment_distance(a: &V2, b: &V2, c: &V2) -> f64 {
+    let ab = b - a;
+    let s = ((c - a).dot(&ab) / ab.norm_squared().max(1e-12)).clamp(0.0, 1.0);
+    (a + ab * s - c).norm()
+}

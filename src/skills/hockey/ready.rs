@@ -1,0 +1,56 @@
+//! `ready`: the mallet back home, and the conditions on the puck (`puck_in_own_half`,
+//! `puck_approaching`, `puck_slow`).
+
+use crate::bt::{Input, Leaf, LeafContext, Status};
+use crate::task::HockeyEnv;
+
+use super::path::*;
+
+pub(super) struct Ready {
+    pub(super) path: Path,
+}
+
+impl Leaf<HockeyEnv> for Ready {
+    fn on_start(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
+        let home = cx.ctx.home();
+        self.path = move_to(cx.ctx, home);
+        self.on_running(cx)
+    }
+
+    fn on_running(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
+        let env = &mut *cx.ctx;
+        follow(env, &self.path);
+        let home = env.home();
+        if env.now() > self.path.end()
+            && (env.mallet_position() - home).norm() < 0.01
+            && env.mallet_velocity().norm() < 0.05
+        {
+            Status::Success
+        } else {
+            Status::Running
+        }
+    }
+}
+
+pub(super) struct InOwnHalf;
+impl Leaf<HockeyEnv> for InOwnHalf {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
+        Status::from_bool(cx.ctx.puck_in_play() && cx.ctx.puck_position().x < 0.0)
+    }
+}
+
+pub(super) struct Approaching(pub(super) Input<f64>);
+impl Leaf<HockeyEnv> for Approaching {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
+        let s = self.0.get(cx.bb).unwrap_or(f64::INFINITY);
+        Status::from_bool(cx.ctx.puck_in_play() && cx.ctx.puck_velocity().x < -s)
+    }
+}
+
+pub(super) struct Slow(pub(super) Input<f64>);
+impl Leaf<HockeyEnv> for Slow {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
+        let s = self.0.get(cx.bb).unwrap_or(0.0);
+        Status::from_bool(cx.ctx.puck_in_play() && cx.ctx.puck_velocity().norm() < s)
+    }
+}
