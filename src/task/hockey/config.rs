@@ -1,0 +1,308 @@
+//! The air-hockey scene's parameters, as `scenes/hockey.yaml` writes them, their checks, and
+//! building the scene of a seed: the table with its rims and goal mouths, the puck, the arm.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use nalgebra::{Isometry3, Vector2, Vector3};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use super::super::TaskError;
+use super::super::puck::PuckModel;
+use crate::control::{JointPd, PdGains};
+use crate::robot::{Model, PositionIk};
+use crate::sim::{SimParams, World};
+
+use super::HockeyEnv;
+
+/// Which air-hockey task an episode is.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HockeyTask {
+    /// A puck at rest in the own half; success: it ends in the opponent's goal.
+    #[default]
+    Hit,
+    /// A puck coming toward the own goal; success: it ends stopped in the own half.
+    Defend,
+    /// `serves` pucks from the defend distribution, one after another.
+    Play,
+}
+
+/// The air-hockey scene's parameters. Defaults are the reference's.
+#[derive(Clone, Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct HockeyConfig {
+    /// The task. Default `hit`.
+    pub task: HockeyTask,
+    /// Pucks served in a `play` episode. Default 5.
+    pub serves: usize,
+    /// Robot description. Default `robots/planar_3dof.urdf`.
+    pub robot: String,
+    /// Base position, m. Default (−1.51, 0, −0.1).
+    pub robot_base: [f64; 3],
+    /// Start joints, rad. Default [−1.1557, 1.3002, 1.4428] (the mallet at (−0.86, 0)).
+    pub q0: [f64; 3],
+    /// The mallet frame. Default `mallet`.
+    pub mallet_frame: String,
+    /// Mallet radius, m. Default 0.04815.
+    pub mallet_radius: f64,
+    /// Playing area, m. Default 1.948 × 1.038.
+    pub table_size: [f64; 2],
+    /// Goal width, m. Default 0.25.
+    pub goal_width: f64,
+    /// Rim thickness, m. Default 0.045.
+    pub rim_thickness: f64,
+    /// Puck radius, m. Default 0.03165.
+    pub puck_radius: f64,
+    /// Puck mass, kg. Default 0.01.
+    pub puck_mass: f64,
+    /// Decay of the puck's x, y and spin velocity, 1/s. Default [0.2125, 0.2562, 0.4].
+    pub puck_damping: [f64; 3],
+    /// Rim restitution. Default 0.79.
+    pub rim_restitution: f64,
+    /// Mallet–puck restitution. Default 0.43 (the challenge's MuJoCo contact, measured).
+    pub mallet_restitution: f64,
+    /// Control rate, Hz. Default 50.
+    pub control_hz: f64,
+    /// Longest episode (per serve in `play`), control periods. Default 500.
+    pub horizon: u64,
+    /// Physics; the step defaults to 1 ms here.
+    pub sim: SimParams,
+    /// Joint controller.
+    pub pd: PdGains,
+    /// Hit start: puck x range and largest |y|, m. Default [−0.7, −0.2] and 0.39105.
+    pub hit_x: [f64; 2],
+    /// Largest |y| of a hit start, m.
+    pub hit_y: f64,
+    /// Defend start: puck x range, m. Default [0.29, 0.65].
+    pub defend_x: [f64; 2],
+    /// Largest |y| of a defend start, m. Default 0.4.
+    pub defend_y: f64,
+    /// Defend start speed range, m/s. Default [1, 3].
+    pub defend_speed: [f64; 2],
+    /// Largest heading off straight at the own goal, rad. Default 0.5.
+    pub defend_heading: f64,
+    /// Largest spin, rad/s. Default 10.
+    pub defend_spin: f64,
+}
+
+impl Default for HockeyConfig {
+    fn default() -> Self {
+        HockeyConfig {
+            task: HockeyTask::Hit,
+            serves: 5,
+            robot: "robots/planar_3dof.urdf".into(),
+            robot_base: [-1.51, 0.0, -0.1],
+            q0: [-1.1557, 1.3002, 1.4428],
+            mallet_frame: "mallet".into(),
+            mallet_radius: 0.04815,
+            table_size: [1.948, 1.038],
+            goal_width: 0.25,
+            rim_thickness: 0.045,
+            puck_radius: 0.03165,
+            puck_mass: 0.01,
+            puck_damping: [0.2125, 0.2562, 0.4],
+            rim_restitution: 0.79,
+            mallet_restitution: 0.43,
+            control_hz: 50.0,
+            horizon: 500,
+            sim: SimParams {
+                dt_s: 0.001,
+                ..SimParams::default()
+            },
+            pd: PdGains::default(),
+            hit_x: [-0.7, -0.2],
+            hit_y: 0.39105,
+            defend_x: [0.29, 0.65],
+            defend_y: 0.4,
+            defend_speed: [1.0, 3.0],
+            defend_heading: 0.5,
+            defend_spin: 10.0,
+        }
+    }
+}
+
+impl HockeyConfig {
+    /// Checks every value; each failure names its field's path.
+    pub fn check(&self) -> Result<(), Vec<crate::util::FieldError>> {
+        let mut c = crate::util::Checker::new("");
+        if self.task == HockeyTask::Play && (self.serves == 0 || self.serves > 10_000) {
+            c.fail("serves", format!("{} serves: give 1 to 10000", self.serves));
+        }
+        c.finite_all("robot_base", &self.robot_base);
+        c.finite_all("q0", &self.q0);
+        c.positive("mallet_radius", self.mallet_radius);
+        c.positive_all("table_size", &self.table_size);
+        c.positive("goal_width", self.goal_width);
+        if self.goal_width.is_finite() && self.goal_width >= self.table_size[1] {
+            c.fail(
+                "goal_width",
+                format!("{} m is not narrower than the table", self.goal_width),
+            );
+        }
+        c.positive("rim_thickness", self.rim_thickness);
+        c.positive("puck_radius", self.puck_radius);
+        c.positive("puck_mass", self.puck_mass);
+        c.non_negative_all("puck_damping", &self.puck_damping);
+        c.fraction("rim_restitution", self.rim_restitution);
+        c.fraction("mallet_restitution", self.mallet_restitution);
+        c.positive("control_hz", self.control_hz);
+        c.under("sim", |c| self.sim.check(c));
+        if self.control_hz > 0.0 && self.control_hz.is_finite() && self.sim.dt_s > 0.0 {
+            let n = (1.0 / (self.control_hz * self.sim.dt_s)).round();
+            if n > super::super::arm_scene::MAX_SUBSTEPS {
+                c.fail(
+                    "control_hz",
+                    format!(
+                        "{} Hz takes {n} physics steps a period: at most {}",
+                        self.control_hz,
+                        super::super::arm_scene::MAX_SUBSTEPS
+                    ),
+                );
+            }
+        }
+        c.under("pd", |c| self.pd.check(c));
+        c.range("hit_x", self.hit_x);
+        c.non_negative("hit_y", self.hit_y);
+        c.range("defend_x", self.defend_x);
+        c.non_negative("defend_y", self.defend_y);
+        if c.range("defend_speed", self.defend_speed) && self.defend_speed[0] < 0.0 {
+            c.fail("defend_speed", "a speed is not negative");
+        }
+        c.non_negative("defend_heading", self.defend_heading);
+        c.non_negative("defend_spin", self.defend_spin);
+        c.finish()
+    }
+
+    /// Loads the robot model, resolving its path against `root`.
+    pub fn load_model(&self, root: &Path) -> Result<Arc<Model>, TaskError> {
+        Ok(Arc::new(Model::from_urdf(&root.join(&self.robot))?))
+    }
+
+    fn puck_model(&self) -> PuckModel {
+        PuckModel {
+            damping: [self.puck_damping[0], self.puck_damping[1]],
+            restitution: self.rim_restitution,
+            bound: [
+                self.table_size[0] / 2.0 - self.puck_radius,
+                self.table_size[1] / 2.0 - self.puck_radius,
+            ],
+            goal_half: self.goal_width / 2.0,
+            radius: self.puck_radius,
+        }
+    }
+
+    /// Builds the scene of `seed`.
+    pub fn build(&self, model: Arc<Model>, seed: u64) -> Result<HockeyEnv, TaskError> {
+        if let Err(e) = self.check() {
+            return Err(TaskError::Config(
+                e.iter()
+                    .map(|e| e.to_string())
+                    .collect::<Vec<_>>()
+                    .join("; "),
+            ));
+        }
+        if model.dof() != 3 {
+            return Err(TaskError::Config(format!(
+                "air hockey needs a 3-joint planar arm; `{}` has {} joints",
+                self.robot,
+                model.dof()
+            )));
+        }
+        let mallet = model
+            .frame(&self.mallet_frame)
+            .ok_or_else(|| {
+                TaskError::Config(format!(
+                    "robot `{}` has no frame `{}`",
+                    self.robot, self.mallet_frame
+                ))
+            })?
+            .clone();
+        let substeps = (1.0 / (self.control_hz * self.sim.dt_s)).round().max(1.0) as usize;
+        let mut world = World::new(&self.sim);
+        let (lx, ly) = (self.table_size[0] / 2.0, self.table_size[1] / 2.0);
+        let t = self.rim_thickness;
+        let h = 0.02;
+        let rim = |w: &mut World, x: f64, y: f64, hx: f64, hy: f64| {
+            let id = w.add_rim(
+                &Isometry3::translation(x, y, h),
+                [hx, hy, h],
+                self.rim_restitution,
+            );
+            w.name_object(id, &format!("rim{}", id.0));
+        };
+        // Long sides, then each end in two pieces around its goal mouth.
+        rim(&mut world, 0.0, ly + t / 2.0, lx + t, t / 2.0);
+        rim(&mut world, 0.0, -ly - t / 2.0, lx + t, t / 2.0);
+        let g = self.goal_width / 2.0;
+        let piece = (ly - g) / 2.0;
+        for sx in [-1.0, 1.0] {
+            for sy in [-1.0, 1.0] {
+                rim(
+                    &mut world,
+                    sx * (lx + t / 2.0),
+                    sy * (g + piece),
+                    t / 2.0,
+                    piece,
+                );
+            }
+        }
+        let puck = world.add_puck(
+            &Vector3::new(0.0, 0.0, 0.01),
+            self.puck_radius,
+            self.puck_mass,
+            0.0,
+            self.puck_damping,
+        );
+        world.name_object(puck, "puck");
+        let base =
+            Isometry3::translation(self.robot_base[0], self.robot_base[1], self.robot_base[2]);
+        let robot = world.add_robot(model.clone(), &base, &self.q0, 0.0);
+        world.set_robot_restitution(robot, self.mallet_restitution);
+        let pd = JointPd::new(&model, self.pd.clone(), &self.q0, 1.0 / self.control_hz)?;
+        let f = self.pd.limit_fraction;
+        let ik = PositionIk {
+            frame: mallet.clone(),
+            axes: vec![0, 1],
+            rest: self.q0.to_vec(),
+            lower: model.bodies.iter().map(|b| f * b.limits.lower).collect(),
+            upper: model.bodies.iter().map(|b| f * b.limits.upper).collect(),
+        };
+        let home3 = model
+            .frame_pose(&model.forward(&base, &self.q0), &mallet)
+            .translation
+            .vector;
+        let home = Vector2::new(home3.x, home3.y);
+        let mut env = HockeyEnv {
+            world,
+            model,
+            robot,
+            base,
+            pd,
+            ik,
+            mallet,
+            puck,
+            puck_model: self.puck_model(),
+            config: self.clone(),
+            substeps,
+            ticks: 0,
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            violated: [false; 3],
+            violation_steps: [0; 3],
+            mallet_ref: (home, Vector2::zeros()),
+            home,
+            serve_tick: 0,
+            crossed: false,
+            outcomes: Vec::new(),
+            pause: None,
+            ended: false,
+            trace: None,
+            commands_refused: 0,
+            actions_refused: 0,
+            commanded: false,
+        };
+        env.serve();
+        Ok(env)
+    }
+}

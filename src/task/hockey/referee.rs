@@ -1,0 +1,162 @@
+//! The air-hockey referee: the challenge's constraint accounting (joint positions and
+//! velocities inside 95 % of their limits, the mallet inside the table) and each serve's
+//! outcome (scored, conceded, stopped in the own half, other), and the task's success.
+
+use nalgebra::Vector3;
+
+use super::{HockeyEnv, HockeyTask};
+
+/// The constraint kinds the challenge counts, in report order.
+pub const VIOLATION_KINDS: [&str; 3] = ["joint_position", "joint_velocity", "ee_position"];
+
+/// How a served puck ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ServeOutcome {
+    /// In the opponent's goal.
+    Scored,
+    /// In the own goal.
+    Conceded,
+    /// Stopped in the own half by the defend rule.
+    Stopped,
+    /// Anything else (out, stuck, time).
+    Other,
+}
+
+impl HockeyEnv {
+    pub(super) fn check_constraints(&mut self) {
+        let s = self.world.robot_state(self.robot);
+        let mut now = [false; 3];
+        for (i, b) in self.model.bodies.iter().enumerate() {
+            let mid = 0.5 * (b.limits.lower + b.limits.upper);
+            let half = 0.5 * (b.limits.upper - b.limits.lower);
+            now[0] |= (s.q[i] - mid).abs() > 0.95 * half;
+            now[1] |= s.qd[i].abs() > 0.95 * b.limits.velocity;
+        }
+        let m = self.mallet_pose(&s.q);
+        let lx = self.config.table_size[0] / 2.0;
+        let x_min = -lx + self.config.mallet_radius;
+        let y_max = self.config.table_size[1] / 2.0 - self.config.mallet_radius;
+        now[2] = m.x < x_min || m.y.abs() > y_max || m.z.abs() > 0.02;
+        for k in 0..3 {
+            if now[k] {
+                self.violated[k] = true;
+                self.violation_steps[k] += 1;
+            }
+        }
+    }
+
+    /// Decides whether the current serve is over (the challenge's absorbing states) and, in
+    /// `play`, serves the next puck after a pause.
+    pub(super) fn referee(&mut self) {
+        if self.ended {
+            return;
+        }
+        if let Some(left) = self.pause {
+            if left == 0 {
+                self.serve();
+            } else {
+                self.pause = Some(left - 1);
+            }
+            return;
+        }
+        let p = self.puck_position();
+        let v = self.puck_velocity();
+        let (lx, ly) = (
+            self.config.table_size[0] / 2.0,
+            self.config.table_size[1] / 2.0,
+        );
+        let goal = self.config.goal_width / 2.0;
+        let out = p.x.abs() > lx || p.y.abs() > ly;
+        if p.x > 0.0 {
+            self.crossed = true;
+        }
+        let elapsed = self.ticks - self.serve_tick;
+        let slow = v.norm() < 0.1;
+        let over = out
+            || elapsed >= self.config.horizon
+            || match self.config.task {
+                // Back on the robot's side after crossing: the hit has failed.
+                HockeyTask::Hit => p.x > 0.0 && v.x < 0.0,
+                HockeyTask::Defend => (p.x > 0.0 && v.x > 0.0) || slow,
+                // A stopped puck stays in play (the tree hits it) unless out of reach.
+                HockeyTask::Play => p.x > 0.0 && slow,
+            };
+        let outcome = over.then(|| {
+            if out && p.x > lx && p.y.abs() < goal {
+                ServeOutcome::Scored
+            } else if out && p.x < -lx && p.y.abs() < goal {
+                ServeOutcome::Conceded
+            } else if self.config.task == HockeyTask::Defend && self.stopped_in_own_half() {
+                ServeOutcome::Stopped
+            } else {
+                ServeOutcome::Other
+            }
+        });
+        if let Some(o) = outcome {
+            self.outcomes.push(o);
+            let more =
+                self.config.task == HockeyTask::Play && self.outcomes.len() < self.config.serves;
+            if more {
+                // Park the puck out of play (beyond the opponent's end) during the pause.
+                self.world.set_object_state(
+                    self.puck,
+                    &Vector3::new(lx + 1.0, 0.0, 0.01),
+                    &Vector3::zeros(),
+                    &Vector3::zeros(),
+                );
+                self.pause = Some(self.config.control_hz as u64);
+            } else {
+                self.ended = true;
+            }
+        }
+    }
+
+    fn stopped_in_own_half(&self) -> bool {
+        let p = self.puck_position();
+        let v = self.puck_velocity();
+        -0.8 < p.x && p.x <= -0.2 && v.x < 0.1
+    }
+
+    /// True once the episode is over (every serve finished).
+    pub fn ended(&self) -> bool {
+        self.ended
+    }
+
+    /// True while a puck is in play (not between serves).
+    pub fn puck_in_play(&self) -> bool {
+        self.pause.is_none() && !self.ended
+    }
+
+    /// The outcome of every finished serve.
+    pub fn outcomes(&self) -> &[ServeOutcome] {
+        &self.outcomes
+    }
+
+    /// Whether each constraint kind was violated this episode ([`VIOLATION_KINDS`] order).
+    pub fn violations(&self) -> [bool; 3] {
+        self.violated
+    }
+
+    /// Control periods spent violating each kind.
+    pub fn violation_steps(&self) -> [u64; 3] {
+        self.violation_steps
+    }
+
+    /// Non-finite commands refused.
+    pub fn commands_refused(&self) -> u64 {
+        self.commands_refused
+    }
+
+    /// The task's success: hit — the (last) puck is in the opponent's goal; defend — it ended
+    /// stopped in the own half; play — no serve conceded and at least one scored.
+    pub fn success(&self) -> bool {
+        match self.config.task {
+            HockeyTask::Hit => self.outcomes.last() == Some(&ServeOutcome::Scored),
+            HockeyTask::Defend => self.outcomes.last() == Some(&ServeOutcome::Stopped),
+            HockeyTask::Play => {
+                !self.outcomes.contains(&ServeOutcome::Conceded)
+                    && self.outcomes.contains(&ServeOutcome::Scored)
+            }
+        }
+    }
+}
