@@ -2,6 +2,7 @@
 //! [`Plan`]. serde_yaml (pinned; archived upstream) deserialises; a span-aware saphyr pass runs
 //! first to guard the limits and to give every value a line and column.
 
+mod check;
 pub(crate) mod parse;
 pub(crate) mod spans;
 
@@ -10,7 +11,7 @@ pub use spans::Limits;
 
 /// `a`/`an` and a short description of a YAML value, for "found …" in messages.
 pub fn describe_value(v: &serde_yaml::Value) -> String {
-    parse::describe(v)
+    check::describe(v)
 }
 
 /// Where each entry of a YAML document starts (line, column, from 1), by its path of keys and

@@ -1,20 +1,19 @@
-//! serde_yaml's value of a tree file → [`TreeDoc`], checking every node against the registry's
-//! declarations. Errors are collected, not returned at the first, and each is located through
-//! the span map.
+//! serde_yaml's value of a tree file → [`TreeDoc`]: the header, blackboard, includes, subtrees
+//! and the node tree, each node's shape read here and its ports checked in `check.rs`. Errors
+//! are collected, not returned at the first, and each is located through the span map.
 
 use std::path::PathBuf;
 use std::sync::Arc;
 
 use serde_yaml::Value as Y;
 
+use super::check::{describe, infer};
 use super::spans::{SpanMap, join};
 use crate::bt::doc::{
     BlackboardEntry, CallDoc, NodeDoc, ParamDoc, ParamValue, SubtreeDoc, TreeDoc,
 };
 use crate::bt::error::{LoadError, Location};
-use crate::bt::nodes::Parallel;
-use crate::bt::registry::{Direction, KindSpec, NodeClass, PortSpec, suggest};
-use crate::bt::value::{Value, ValueType};
+use crate::bt::registry::{KindSpec, NodeClass, PortSpec, suggest};
 
 /// The format version this build reads.
 pub const FORMAT_VERSION: i64 = 1;
@@ -46,77 +45,10 @@ impl<C> Kinds for crate::bt::Registry<C> {
 }
 
 pub(crate) struct Parser<'a> {
-    file: Arc<PathBuf>,
-    spans: &'a SpanMap,
-    kinds: &'a dyn Kinds,
+    pub(super) file: Arc<PathBuf>,
+    pub(super) spans: &'a SpanMap,
+    pub(super) kinds: &'a dyn Kinds,
     pub(crate) errors: Vec<LoadError>,
-}
-
-/// `a`/`an` and a short description of a YAML value, for "found …" in messages.
-pub(crate) fn describe(v: &Y) -> String {
-    match v {
-        Y::Null => "nothing (null)".into(),
-        Y::Bool(b) => format!("a bool `{b}`"),
-        Y::Number(n) if n.is_i64() || n.is_u64() => format!("an integer `{n}`"),
-        Y::Number(n) => format!("a float `{n}`"),
-        Y::String(s) => format!("a string `{s}`"),
-        Y::Sequence(_) => "a list".into(),
-        Y::Mapping(_) => "a map".into(),
-        Y::Tagged(t) => format!("a value tagged `{}`", t.tag),
-    }
-}
-
-fn article(t: ValueType) -> &'static str {
-    match t {
-        ValueType::Int => "an integer",
-        ValueType::Bool => "a bool",
-        ValueType::Float => "a float",
-        ValueType::Str => "a string",
-        ValueType::Vec3 => "a vec3 (a list of 3 numbers)",
-        ValueType::List => "a list of numbers",
-    }
-}
-
-fn numbers(v: &Y) -> Option<Vec<f64>> {
-    match v {
-        Y::Sequence(s) => s.iter().map(|x| x.as_f64()).collect(),
-        _ => None,
-    }
-}
-
-/// Converts a YAML literal to a port of type `ty`.
-fn literal(v: &Y, ty: ValueType) -> Option<Value> {
-    Some(match ty {
-        ValueType::Bool => Value::Bool(v.as_bool()?),
-        ValueType::Int => Value::Int(v.as_i64()?),
-        ValueType::Float => Value::Float(v.as_f64()?),
-        ValueType::Str => Value::Str(v.as_str()?.to_owned()),
-        ValueType::Vec3 => match numbers(v)?.as_slice() {
-            [a, b, c] => Value::Vec3([*a, *b, *c]),
-            _ => return None,
-        },
-        ValueType::List => Value::List(numbers(v)?),
-    })
-}
-
-/// The type a YAML literal has where no port declares one (blackboard, subtree remaps): a list
-/// of three numbers is a vec3.
-fn infer(v: &Y) -> Option<Value> {
-    Some(match v {
-        Y::Bool(b) => Value::Bool(*b),
-        Y::Number(n) if n.is_i64() => Value::Int(n.as_i64()?),
-        Y::Number(n) => Value::Float(n.as_f64()?),
-        Y::String(s) => Value::Str(s.clone()),
-        Y::Sequence(_) => {
-            let l = numbers(v)?;
-            if l.len() == 3 {
-                Value::Vec3([l[0], l[1], l[2]])
-            } else {
-                Value::List(l)
-            }
-        }
-        _ => return None,
-    })
 }
 
 /// `{key}` → `Some(Ok(key))`; a braced string that is not a key → `Some(Err(..))`.
@@ -134,7 +66,7 @@ pub(crate) fn reference(s: &str) -> Option<Result<&str, String>> {
 }
 
 /// A flow map `{key: null}` is what an unquoted `{key}` becomes in YAML.
-fn unquoted_ref(v: &Y) -> Option<String> {
+pub(super) fn unquoted_ref(v: &Y) -> Option<String> {
     let m = v.as_mapping()?;
     if m.len() != 1 {
         return None;
@@ -153,7 +85,7 @@ impl<'a> Parser<'a> {
         }
     }
 
-    fn loc_value(&self, ypath: &str) -> Location {
+    pub(super) fn loc_value(&self, ypath: &str) -> Location {
         let p = self.spans.value(ypath);
         Location {
             file: self.file.clone(),
@@ -162,7 +94,7 @@ impl<'a> Parser<'a> {
         }
     }
 
-    fn loc_key(&self, ypath: &str) -> Location {
+    pub(super) fn loc_key(&self, ypath: &str) -> Location {
         let p = self.spans.key(ypath);
         Location {
             file: self.file.clone(),
@@ -171,7 +103,7 @@ impl<'a> Parser<'a> {
         }
     }
 
-    fn err(&mut self, location: Location, node_path: Option<&str>, message: String) {
+    pub(super) fn err(&mut self, location: Location, node_path: Option<&str>, message: String) {
         self.errors.push(LoadError {
             location,
             node_path: node_path.map(str::to_owned),
@@ -179,7 +111,7 @@ impl<'a> Parser<'a> {
         });
     }
 
-    fn keys_of<'v>(
+    pub(super) fn keys_of<'v>(
         &mut self,
         m: &'v serde_yaml::Mapping,
         ypath: &str,
@@ -436,7 +368,7 @@ impl<'a> Parser<'a> {
 
     /// Parses a node at YAML path `yp`. `prefix` is the node path up to (not including) this
     /// node's label; `index` its place among its parent's children.
-    fn node(&mut self, v: &Y, yp: &str, prefix: &str) -> Option<NodeDoc> {
+    pub(super) fn node(&mut self, v: &Y, yp: &str, prefix: &str) -> Option<NodeDoc> {
         let (kind, body, kind_yp): (&str, Option<&Y>, String) = match v {
             Y::String(s) => (s.as_str(), None, yp.to_owned()),
             Y::Mapping(m) => {
@@ -645,202 +577,6 @@ impl<'a> Parser<'a> {
             }
         }
         Some(node)
-    }
-
-    /// Checks the literal parameters of built-in control nodes and decorators against their
-    /// children.
-    fn check_structure(&mut self, node: &NodeDoc, path: &str) {
-        let lit = |name: &str| {
-            node.params
-                .iter()
-                .find(|p| p.name == name)
-                .and_then(|p| match &p.value {
-                    ParamValue::Literal(v) => Some(v.clone()),
-                    ParamValue::Ref(_) => None,
-                })
-        };
-        let n = node.children.len();
-        let kind = node.kind.as_str();
-        let message = match (kind, lit("n"), lit("seconds")) {
-            ("parallel", ..) => ["success", "failure"].iter().find_map(|name| match lit(name) {
-                Some(Value::Int(t)) => {
-                    let r = Parallel::resolve(t, n);
-                    (r < 1 || r > n as i64).then(|| format!("parallel `{name}: {t}` needs between 1 and {n} children to decide (it has {n}); use -1 for all"))
-                }
-                _ => None,
-            }),
-            ("retry" | "repeat", Some(Value::Int(v)), _) if v < -1 => Some(format!("`{kind}` `n: {v}` must be -1 (forever) or a count of 0 or more")),
-            ("timeout" | "delay", _, Some(Value::Float(v))) if !(v.is_finite() && v >= 0.0) => {
-                Some(format!("`{kind}` `seconds: {v}` must be a finite number of 0 or more"))
-            }
-            _ => None,
-        };
-        if let Some(m) = message {
-            self.err(node.location.clone(), Some(path), m);
-        }
-    }
-
-    fn check_required(
-        &mut self,
-        spec: &KindSpec,
-        node: &mut NodeDoc,
-        location: &Location,
-        path: &str,
-        attempted: &[String],
-    ) {
-        for p in &spec.ports {
-            if node.params.iter().any(|q| q.name == p.name) {
-                continue;
-            }
-            if attempted.contains(&p.name) {
-                // Given but rejected, and already reported.
-                continue;
-            }
-            match &p.default {
-                Some(d) => node.params.push(ParamDoc {
-                    name: p.name.clone(),
-                    value: ParamValue::Literal(d.clone()),
-                    location: location.clone(),
-                }),
-                None => {
-                    let dir = if p.direction == Direction::Out {
-                        "output port"
-                    } else {
-                        "parameter"
-                    };
-                    self.err(
-                        location.clone(),
-                        Some(path),
-                        format!(
-                            "missing {dir} `{}` of `{}` ({}: {})",
-                            p.name, spec.name, p.ty, p.description
-                        ),
-                    );
-                }
-            }
-        }
-    }
-
-    /// Parses the parameters in `m`; returns the names given or meant (a typo's suggestion), so
-    /// a bad parameter is not reported a second time as missing.
-    fn params(
-        &mut self,
-        spec: &KindSpec,
-        m: &serde_yaml::Mapping,
-        yp: &str,
-        path: &str,
-        node: &mut NodeDoc,
-        structural: &[&str],
-    ) -> Vec<String> {
-        let mut attempted = Vec::new();
-        for (k, v) in self.keys_of(m, yp, Some(path)) {
-            if structural.contains(&k) {
-                continue;
-            }
-            let pyp = join(yp, k);
-            let Some(port) = spec.find_port(k) else {
-                let l = self.loc_key(&pyp);
-                let names: Vec<&str> = spec
-                    .ports
-                    .iter()
-                    .map(|p| p.name.as_str())
-                    .chain(structural.iter().copied())
-                    .collect();
-                let meant = suggest(k, names.iter().copied());
-                attempted.extend(meant.map(str::to_owned));
-                let hint = meant
-                    .map(|s| format!("; did you mean `{s}`?"))
-                    .unwrap_or_default();
-                let expected = if names.is_empty() {
-                    format!("`{}` takes no parameters", spec.name)
-                } else {
-                    format!("expected one of: {}", names.join(", "))
-                };
-                self.err(
-                    l,
-                    Some(path),
-                    format!(
-                        "unknown parameter `{k}` of `{}`{hint} ({expected})",
-                        spec.name
-                    ),
-                );
-                continue;
-            };
-            let location = self.loc_value(&pyp);
-            attempted.push(k.to_owned());
-            if let Some(value) = self.param_value(spec, port, v, &location, path) {
-                node.params.push(ParamDoc {
-                    name: k.to_owned(),
-                    value,
-                    location,
-                });
-            }
-        }
-        attempted
-    }
-
-    fn param_value(
-        &mut self,
-        spec: &KindSpec,
-        port: &PortSpec,
-        v: &Y,
-        location: &Location,
-        path: &str,
-    ) -> Option<ParamValue> {
-        let what = format!("`{}` of `{}`", port.name, spec.name);
-        if let Some(s) = v.as_str() {
-            match reference(s) {
-                Some(Ok(key)) if port.literal_only => {
-                    self.err(
-                        location.clone(),
-                        Some(path),
-                        format!(
-                            "parameter {what} takes a literal {}, not the reference `{{{key}}}`",
-                            port.ty
-                        ),
-                    );
-                    return None;
-                }
-                Some(Ok(key)) => return Some(ParamValue::Ref(key.to_owned())),
-                Some(Err(m)) => {
-                    self.err(location.clone(), Some(path), m);
-                    return None;
-                }
-                None => {}
-            }
-        }
-        if port.direction == Direction::Out {
-            let hint = unquoted_ref(v)
-                .map(|r| format!(" (quote it: {r})"))
-                .unwrap_or_default();
-            self.err(
-                location.clone(),
-                Some(path),
-                format!(
-                    "output port {what} expects a `{{key}}` reference to write; found {}{hint}",
-                    describe(v)
-                ),
-            );
-            return None;
-        }
-        match literal(v, port.ty) {
-            Some(val) => Some(ParamValue::Literal(val)),
-            None => {
-                let hint = unquoted_ref(v)
-                    .map(|r| format!("; an unquoted {{key}} is a YAML map, quote it: {r}"))
-                    .unwrap_or_default();
-                self.err(
-                    location.clone(),
-                    Some(path),
-                    format!(
-                        "parameter {what} expects {}; found {}{hint}",
-                        article(port.ty),
-                        describe(v)
-                    ),
-                );
-                None
-            }
-        }
     }
 
     fn call(&mut self, m: &serde_yaml::Mapping, yp: &str, prefix: &str) -> Option<NodeDoc> {
