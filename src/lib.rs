@@ -9,7 +9,6 @@ pub mod bt;
 pub mod control;
 pub mod io;
 pub mod learn;
-pub mod plot;
 pub mod record;
 pub mod robot;
 pub mod run;

@@ -152,6 +152,11 @@ impl Osc {
         &self.gains
     }
 
+    /// Model indices of the joints it drives, base to tool.
+    pub fn joints(&self) -> &[usize] {
+        &self.joints
+    }
+
     /// The tool frame.
     pub fn tool(&self) -> &Frame {
         &self.tool

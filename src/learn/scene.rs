@@ -198,7 +198,16 @@ impl PolicyScene for ArmEnv {
                 } else {
                     &s.qd
                 };
-                out.extend(v.iter().take(7).map(|&x| x as f32));
+                // Declared seven wide (seed 001's arms); the arm's own joints, base to tool.
+                let arm = self.osc.joints();
+                if arm.len() != 7 {
+                    return Err(format!(
+                        "`{}` is seven joints wide and this arm drives {}",
+                        if matches!(f, ArmFeature::JointPositions) { "joint_positions" } else { "joint_velocities" },
+                        arm.len()
+                    ));
+                }
+                out.extend(arm.iter().map(|&i| v[i] as f32));
             }
         }
         Ok(())

@@ -1,8 +1,11 @@
-//! Running episodes of a tree in a world: one episode (a fresh scene and tree from a seed), or
-//! many in parallel on every core, with per-subtask statistics. The command line is a thin layer
-//! over this.
+//! Running a tree in its world: reading the world (scene files, `world:`, overrides) into a
+//! checked scene (`world`, `task`); one generic episode over the scene contract (a fresh scene
+//! and tree from a seed, ticked, then judged) or many in parallel on every core, with per-subtask
+//! statistics; a whole run as `run-tree` makes it (`session`); reports, plots, validate, replay
+//! and diff. The command line is a thin layer over this.
 
 mod logs;
+pub mod plot;
 mod report;
 mod session;
 mod task;

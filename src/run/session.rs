@@ -11,7 +11,7 @@ use crate::bt::export::{XmlFlavor, btcpp_xml};
 use crate::bt::{Context, ManualClock, Plan, Registry, Status};
 use crate::io::write_atomic;
 use crate::learn::PolicyScene;
-use crate::plot::PlotScene;
+use super::plot::PlotScene;
 use crate::task::Scene;
 
 /// Dataset format for recorded demonstrations.

@@ -1,7 +1,10 @@
-//! The leaves that act on an arm scene: seed 001's scripted primitives (prime, descend, grasp,
-//! ascend, ungrasp) and conditions (holding, gripper_closed_for, on_top). Each primitive is a
-//! closed-loop feedback policy on the current observation, so it can act from any state a
-//! learned policy leaves behind, and fails when its goal becomes impossible.
+//! The leaves, over the scenes: on an arm scene seed 001's scripted primitives (prime, descend,
+//! grasp, ascend, ungrasp) and the conditions (holding, gripper_closed_for, on_top, over,
+//! descended, in_region, lifted, upright — the same tests a scene's goal is written from); on the
+//! air-hockey scene hit, defend, ready and the puck conditions; the learned `policy` leaf on both.
+//! Each primitive is a closed-loop feedback policy on the current observation, so it can act from
+//! any state a learned policy leaves behind, and fails when its goal becomes impossible. This is
+//! where the engine's `Context` is implemented for the scenes.
 
 mod conditions;
 mod gripper;

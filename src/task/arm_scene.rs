@@ -16,7 +16,7 @@ use rand_chacha::ChaCha8Rng;
 use super::TaskError;
 use super::arm_env::{ArmCommand, ArmEnv, Hand, Region};
 use super::goal::Goal;
-use super::named::Named;
+use super::named::{Named, one_of};
 use crate::control::{Gripper, GripperGains, Osc, OscGains};
 use crate::robot::Model;
 use crate::sim::{BodyShape, SimParams, World};
@@ -99,16 +99,6 @@ impl TryFrom<ShapeSpec> for Shape {
             all,
             "`box: [hx, hy, hz]`, `sphere: r`, `cylinder: [r, half_height]` or `capsule: [r, half_height]`",
         )
-    }
-}
-
-/// The one value given, or an error naming what may be given.
-pub(crate) fn one_of<T, const N: usize>(all: [Option<T>; N], what: &str) -> Result<T, String> {
-    let mut given = all.into_iter().flatten();
-    match (given.next(), given.next()) {
-        (Some(v), None) => Ok(v),
-        (None, _) => Err(format!("give one of {what}")),
-        (Some(_), Some(_)) => Err(format!("give only one of {what}")),
     }
 }
 

@@ -70,7 +70,7 @@ struct ConditionSpec {
 impl TryFrom<ConditionSpec> for Condition {
     type Error = String;
     fn try_from(s: ConditionSpec) -> Result<Condition, String> {
-        super::arm_scene::one_of(
+        super::named::one_of(
             [
                 s.on_top.map(|a| Condition::OnTop {
                     object: a.object,

@@ -1,6 +1,7 @@
-//! An ordered map of named entries, as a scene file writes its objects, tables and fixtures:
-//! `objects: { cubeB: {...}, cubeA: {...} }`. The order is the file's, because it is the order
-//! in which placements draw from the episode's random stream.
+//! How a scene file's maps are read: an ordered map of named entries, as a scene file writes
+//! its objects, tables and fixtures (`objects: { cubeB: {...}, cubeA: {...} }`; the order is the
+//! file's, because it is the order in which placements draw from the episode's random stream),
+//! and the one-key maps that stand for a choice (`shape: { box: [...] }`).
 
 use serde::de::{Deserialize, Deserializer, MapAccess, Visitor};
 
@@ -59,3 +60,14 @@ impl<'de, T: Deserialize<'de>> Deserialize<'de> for Named<T> {
         d.deserialize_map(V(std::marker::PhantomData))
     }
 }
+
+/// The one value given, or an error naming what may be given.
+pub(crate) fn one_of<T, const N: usize>(all: [Option<T>; N], what: &str) -> Result<T, String> {
+    let mut given = all.into_iter().flatten();
+    match (given.next(), given.next()) {
+        (Some(v), None) => Ok(v),
+        (None, _) => Err(format!("give one of {what}")),
+        (Some(_), Some(_)) => Err(format!("give only one of {what}")),
+    }
+}
+
