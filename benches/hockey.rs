@@ -49,10 +49,10 @@ fn bench(c: &mut Criterion) {
         let plan = Loader::new(&registry)
             .plan(Path::new(tree))
             .expect("tree loads");
-        let cfg = HockeyConfig {
-            task,
-            ..HockeyConfig::default()
-        };
+        let cfg = arbor::run::load_hockey(Path::new(tree), &[])
+            .expect("tree loads")
+            .config;
+        assert_eq!(cfg.task, task);
         let mut i = 0;
         g.bench_function(name, |b| {
             b.iter(|| {

@@ -30,13 +30,8 @@ fn bench(c: &mut Criterion) {
         ]
     };
 
-    let registry = arbor::skills::arm_registry();
-    let plan = Loader::new(&registry)
-        .plan(Path::new("trees/stack.yaml"))
-        .expect("stack tree loads");
-    let config: StackConfig =
-        serde_yaml::from_value(plan.world.clone().expect("world")).expect("world config");
-    let model = config.load_model(Path::new(".")).expect("robot loads");
+    let s = arbor::run::load_arm(Path::new("trees/stack.yaml"), &[]).expect("stack tree loads");
+    let (plan, registry, config, model) = (&s.plan, &s.registry, &s.config, s.model.clone());
     let mut g = c.benchmark_group("record_stack_episode");
     g.sample_size(10);
     for (kind, keep) in kinds("stack") {
@@ -48,13 +43,9 @@ fn bench(c: &mut Criterion) {
     }
     g.finish();
 
-    let registry = arbor::skills::hockey_registry();
-    let plan = Loader::new(&registry)
-        .plan(Path::new("trees/hockey_hit.yaml"))
+    let h = arbor::run::load_hockey(Path::new("trees/hockey_hit.yaml"), &[])
         .expect("hockey tree loads");
-    let config: HockeyConfig =
-        serde_yaml::from_value(plan.world.clone().expect("world")).expect("world config");
-    let model = config.load_model(Path::new(".")).expect("robot loads");
+    let (plan, registry, config, model) = (&h.plan, &h.registry, &h.config, h.model.clone());
     let mut g = c.benchmark_group("record_hockey_hit_episode");
     g.sample_size(20);
     for (kind, keep) in kinds("hockey") {

@@ -203,7 +203,11 @@ impl PolicyScene for ArmEnv {
                 if arm.len() != 7 {
                     return Err(format!(
                         "`{}` is seven joints wide and this arm drives {}",
-                        if matches!(f, ArmFeature::JointPositions) { "joint_positions" } else { "joint_velocities" },
+                        if matches!(f, ArmFeature::JointPositions) {
+                            "joint_positions"
+                        } else {
+                            "joint_velocities"
+                        },
                         arm.len()
                     ));
                 }

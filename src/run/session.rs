@@ -6,12 +6,12 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use super::plot::PlotScene;
 use super::{Episode, Keep, Loaded, Reg, Report, Setup};
 use crate::bt::export::{XmlFlavor, btcpp_xml};
 use crate::bt::{Context, ManualClock, Plan, Registry, Status};
 use crate::io::write_atomic;
 use crate::learn::PolicyScene;
-use super::plot::PlotScene;
 use crate::task::Scene;
 
 /// Dataset format for recorded demonstrations.

@@ -70,4 +70,3 @@ pub(crate) fn one_of<T, const N: usize>(all: [Option<T>; N], what: &str) -> Resu
         (Some(_), Some(_)) => Err(format!("give only one of {what}")),
     }
 }
-
