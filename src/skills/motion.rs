@@ -4,8 +4,8 @@
 //!
 //! | leaf | Success | Failure | Running |
 //! | --- | --- | --- | --- |
-//! | prime | within `tolerance` of the point `height` above the object | the object is unknown | otherwise |
-//! | descend | within `tolerance` of the object's centre (+ stacking offset) | the object is unknown | otherwise |
+//! | prime | within `tolerance` of the point `height` above the object | the object is unknown, or the `carrying` object is no longer held | otherwise |
+//! | descend | within `tolerance` of the object's centre (+ stacking offset) | the object is unknown, or the `carrying` object is no longer held | otherwise |
 //! | ascend | at `height` above the table | `holding` was given and is no longer held | otherwise |
 
 use std::sync::Arc;
@@ -45,6 +45,13 @@ pub(crate) fn drive(env: &mut ArmEnv, target: &Vector3<f64>) -> f64 {
     drive_with(env, target, f64::INFINITY, 1.0)
 }
 
+/// True if an object is being carried (`carrying` not empty) and the pads no longer hold it:
+/// driving the grip point to where a dropped cube's centre should be sends the arm after the
+/// cube (seen: a cube squeezed out of the fingers on a tower, the arm then flailing 2 m up).
+fn dropped(env: &ArmEnv, carrying: &str) -> bool {
+    !carrying.is_empty() && !env.holding(carrying)
+}
+
 /// Where the grip point must go for the point `carried` is at (the grip point itself when
 /// nothing is carried) to reach `goal`: a grasped cube is rarely centred on the grip point.
 fn grip_target(env: &ArmEnv, goal: Vector3<f64>, carrying: &str) -> Vector3<f64> {
@@ -77,6 +84,9 @@ impl Leaf<ArmEnv> for Prime {
         let Some(p) = cx.ctx.object_position(&name) else {
             return Status::Failure;
         };
+        if dropped(cx.ctx, &carry) {
+            return Status::Failure;
+        }
         if carry.is_empty() {
             cx.ctx.align_fingers_with(&name);
         }
@@ -137,6 +147,9 @@ impl Leaf<ArmEnv> for Descend {
         let Some(target) = descend_target(cx.ctx, &name, &carry) else {
             return Status::Failure;
         };
+        if dropped(cx.ctx, &carry) {
+            return Status::Failure;
+        }
         if carry.is_empty() {
             cx.ctx.align_fingers_with(&name);
         }
