@@ -120,7 +120,8 @@ fn conditions_read_the_scene() {
     let plan = Loader::new(&registry).plan_str("conds.yaml", src).unwrap();
     let s = arm_setup(
         plan,
-        &["regions={far: {centre: [0.3, 0.3, 0.9], half: [0.05, 0.05, 0.05]}}"],
+        // `under` is marked on the table beneath the cubes: a mark is drawn, never collided with.
+        &["regions={far: {centre: [0.3, 0.3, 0.9], half: [0.05, 0.05, 0.05]}, under: {centre: [0.0, 0.0, 0.8], half: [0.2, 0.2, 0.0], mark: true}}"],
     )
     .unwrap();
     let e = s.episode(0, Keep::default(), 1).unwrap();
@@ -129,6 +130,17 @@ fn conditions_read_the_scene() {
         arbor::bt::Status::Success,
         "at the start nothing is held, stacked, closed or lifted, cubeB stands upright and cubeA is not in the far corner"
     );
+    // The cubes rest on the table, not on the mark 1 mm above it: cubeA's centre at 0.82 m.
+    let a = e
+        .final_positions
+        .iter()
+        .find(|(n, _)| n == "cubeA")
+        .unwrap()
+        .1;
+    assert!((a[2] - 0.82).abs() < 0.0005, "cubeA at {a:?}");
+    let env = s.scene(0, 1).unwrap();
+    let bodies = arbor::task::SceneView::world(&env).bodies_view();
+    assert!(bodies.iter().any(|b| b.name == "under_mark"));
 }
 
 /// The reactive expert (trees/stack_reactive.yaml) chooses from the scene, not from how far it

@@ -318,6 +318,14 @@ impl World {
         self.insert_object(rb, c, None)
     }
 
+    /// A marker: a fixed box that nothing collides with (a sensor), drawn by viewers, e.g. a
+    /// target region marked on a table.
+    pub fn add_marker(&mut self, at: &Isometry3<f64>, half: [f64; 3]) -> ObjectId {
+        let c =
+            ColliderBuilder::cuboid(half[0] as f32, half[1] as f32, half[2] as f32).sensor(true);
+        self.insert_object(RigidBodyBuilder::fixed().pose(pose(at)).build(), c, None)
+    }
+
     /// Gives an object a colour for viewers (RGBA, 0–1).
     pub fn set_object_colour(&mut self, id: ObjectId, rgba: [f64; 4]) {
         self.objects[id.0].colour = Some(rgba);

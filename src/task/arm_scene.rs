@@ -319,6 +319,13 @@ pub struct RegionSpec {
     pub centre: [f64; 3],
     /// Half extents, m.
     pub half: [f64; 3],
+    /// Mark it on the table for viewers: a 1 mm patch of its footprint on the first table's top,
+    /// which nothing collides with. Default false.
+    #[serde(default)]
+    pub mark: bool,
+    /// The mark's colour, RGB in [0, 1]. Default a pale yellow.
+    #[serde(default)]
+    pub colour: Option<[f64; 3]>,
 }
 
 /// Where an episode starts.
@@ -565,6 +572,11 @@ impl ArmScene {
             c.under(&format!("regions.{name}"), |c| {
                 c.finite_all("centre", &r.centre);
                 c.non_negative_all("half", &r.half);
+                if let Some(col) = r.colour {
+                    for (k, x) in col.iter().enumerate() {
+                        c.fraction(&format!("colour[{k}]"), *x);
+                    }
+                }
             });
         }
         if let Some(f) = &self.focus
@@ -677,6 +689,12 @@ impl ArmScene {
                 )
             })
             .collect();
+        for (name, r) in self.regions.iter().filter(|(_, r)| r.mark) {
+            let at = Isometry3::translation(r.centre[0], r.centre[1], top + 0.0005);
+            let id = world.add_marker(&at, [r.half[0], r.half[1], 0.0005]);
+            world.name_object(id, &format!("{name}_mark"));
+            world.set_object_colour(id, rgba(r.colour.unwrap_or([0.95, 0.9, 0.4])));
+        }
         for (name, f) in self.fixtures.iter() {
             match f {
                 Fixture::Box(BoxFixture { at, half, yaw }) => {
