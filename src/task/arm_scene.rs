@@ -34,6 +34,9 @@ pub struct ArmRobot {
     pub urdf: PathBuf,
     /// Base position, world frame, m.
     pub base: [f64; 3],
+    /// Base orientation as roll, pitch, yaw about the world's x, y, z, rad. Default upright.
+    #[serde(default)]
+    pub base_rpy: [f64; 3],
     /// The joints the OSC drives, base to tool.
     pub arm_joints: Vec<String>,
     /// The frame the OSC moves (the grip point).
@@ -429,6 +432,7 @@ impl ArmScene {
         let r = &self.robot;
         c.under("robot", |c| {
             c.finite_all("base", &r.base);
+            c.finite_all("base_rpy", &r.base_rpy);
             c.finite_all("q0", &r.q0);
             if r.q0.len() != r.arm_joints.len() {
                 c.fail(
@@ -844,7 +848,11 @@ impl ArmScene {
         }
 
         let rb = &self.robot;
-        let base = Isometry3::translation(rb.base[0], rb.base[1], rb.base[2]);
+        let [roll, pitch, yaw] = rb.base_rpy;
+        let base = Isometry3::from_parts(
+            Translation3::new(rb.base[0], rb.base[1], rb.base[2]),
+            UnitQuaternion::from_euler_angles(roll, pitch, yaw),
+        );
         let joint = |n: &str| {
             model.joint_index(n).ok_or_else(|| {
                 TaskError::Config(format!("robot `{}` has no joint `{n}`", model.name))
