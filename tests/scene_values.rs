@@ -219,3 +219,40 @@ fn a_scene_file_error_names_the_scene_file_line_and_a_suggestion() {
         "{e}"
     );
 }
+
+/// `run-tree validate` checks a scene file on its own, every field, at its line.
+#[test]
+fn a_scene_file_validates_on_its_own() {
+    for s in [
+        "scenes/stack.yaml",
+        "scenes/hockey.yaml",
+        "scenes/tower3.yaml",
+        "scenes/bin.yaml",
+    ] {
+        assert_eq!(
+            arbor::run::validate(Path::new(s)).map_err(|e| e.to_string()),
+            Ok(0),
+            "{s}"
+        );
+    }
+    let dir = std::env::temp_dir().join(format!("arbor-scene-only-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.yaml");
+    let stack = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/stack.yaml");
+    std::fs::write(
+        &bad,
+        format!(
+            "scene: {}\nobjects:\n  cubeA:\n    mass_kg: -1\n",
+            stack.display()
+        ),
+    )
+    .unwrap();
+    let e = arbor::run::validate(&bad).unwrap_err().to_string();
+    assert_eq!(
+        e,
+        format!(
+            "{}:4:5: `objects.cubeA.mass_kg`: -1 must be greater than 0",
+            bad.display()
+        )
+    );
+}

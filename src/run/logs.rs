@@ -9,7 +9,12 @@ use crate::bt::LoadErrors;
 use crate::record::{Divergence, TickLog};
 
 /// Checks a tree file and its world (the scene files, every value); the node count if sound.
+/// A scene file (one without `tree:`) is checked as a scene: every field, its base scenes and
+/// its robot; its goal's blackboard keys are left for a tree to give. Its count is 0.
 pub fn validate(file: &Path) -> Result<usize, LoadErrors> {
+    if let Some(kind) = scene_kind(file) {
+        return validate_scene(file, kind).map(|()| 0);
+    }
     let (plan, reg) = plan_tree(file)?;
     let n = plan.nodes.len();
     load_plan(plan, reg, &[])?;
@@ -69,4 +74,64 @@ pub fn replay(log: &Path) -> Result<(TickLog, TickLog, Option<Divergence>), RunE
     let _ = std::fs::remove_file(&again);
     let d = crate::record::first_divergence(&recorded, &replayed);
     Ok((recorded, replayed, d))
+}
+
+/// `Some("stack")` or `Some("hockey")` for a scene file (a map without `tree:`), by its keys.
+fn scene_kind(file: &Path) -> Option<&'static str> {
+    let src = std::fs::read_to_string(file).ok()?;
+    if src.len() > 1 << 20 {
+        return None;
+    }
+    let v: serde_yaml::Value = serde_yaml::from_str(&src).ok()?;
+    let m = v.as_mapping()?;
+    if m.contains_key("tree") || m.contains_key("version") {
+        return None;
+    }
+    let hockey = ["puck_radius", "table_size", "mallet_frame", "serves"];
+    Some(if hockey.iter().any(|k| m.contains_key(*k)) {
+        "hockey"
+    } else {
+        "stack"
+    })
+}
+
+/// Checks a scene file through a tree that names it and does nothing.
+fn validate_scene(file: &Path, kind: &str) -> Result<(), LoadErrors> {
+    // The check tree has no folder, so the scene's path stays as the user gave it.
+    let src = format!(
+        "version: 1\ntask: {kind}\nworld: {{ scene: {:?} }}\ntree:\n  always_success: {{}}\n",
+        file.display().to_string()
+    );
+    let reg = registry_for(Some(kind)).map_err(|m| {
+        LoadErrors(vec![crate::bt::LoadError {
+            location: crate::bt::Location::file(std::sync::Arc::new(file.to_path_buf())),
+            node_path: None,
+            message: m,
+        }])
+    })?;
+    let plan =
+        crate::with_reg!(&reg, r => crate::bt::Loader::new(r).plan_str("scene-check.yaml", &src))?;
+    match kind {
+        "hockey" => {
+            let c = super::hockey_scene(&plan, &[])?;
+            c.load_model(Path::new(""))
+                .map_err(|e| model_error(file, e))?;
+        }
+        _ => {
+            let mut doc = super::world::WorldDoc::read(&plan, None, &[])?;
+            doc.resolve_path("robot/urdf");
+            let scene: crate::task::ArmScene = doc.parse()?;
+            scene.check().map_err(|e| doc.field_errors(e))?;
+            scene.load_model().map_err(|e| model_error(file, e))?;
+        }
+    }
+    Ok(())
+}
+
+fn model_error(file: &Path, e: impl std::fmt::Display) -> LoadErrors {
+    LoadErrors(vec![crate::bt::LoadError {
+        location: crate::bt::Location::file(std::sync::Arc::new(file.to_path_buf())),
+        node_path: None,
+        message: format!("loading the robot: {e}"),
+    }])
 }

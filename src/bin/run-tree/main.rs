@@ -83,6 +83,7 @@ fn validate(files: &[PathBuf], json: bool) -> Result<bool> {
     for f in files {
         let result = arbor::run::validate(f);
         match &result {
+            Ok(0) if !json => out!("ok: {} (scene)", f.display()),
             Ok(n) if !json => out!("ok: {} ({n} nodes)", f.display()),
             Err(e) if !json => print_errors(e),
             _ => {}
