@@ -53,3 +53,22 @@ fn the_scene_docs_examples_run() {
         );
     }
 }
+
+/// The README's tree and scene are the shipped files, as parsed.
+#[test]
+fn the_readme_shows_the_shipped_files() {
+    let readme = std::fs::read_to_string("README.md").unwrap();
+    for block in yaml_blocks(&readme) {
+        let name = block
+            .lines()
+            .next()
+            .and_then(|l| l.strip_prefix("# "))
+            .and_then(|l| l.split(':').next())
+            .unwrap()
+            .to_owned();
+        let shown: serde_yaml::Value = serde_yaml::from_str(&block).unwrap();
+        let file: serde_yaml::Value =
+            serde_yaml::from_str(&std::fs::read_to_string(&name).unwrap()).unwrap();
+        assert_eq!(shown, file, "README's {name}");
+    }
+}
