@@ -4,6 +4,7 @@
 robot:
   urdf: ../robots/sawyer.urdf
   base: [-0.56, 0.0, 0.912]
+  base_rpy: [0.0, 0.0, 0.0]
   arm_joints: [right_j0, right_j1, right_j2, right_j3, right_j4, right_j5, right_j6]
   tool_frame: grip_point
   fingers: [l_finger_joint, r_finger_joint]
