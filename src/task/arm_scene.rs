@@ -391,6 +391,9 @@ fn default_horizon() -> u64 {
     1000
 }
 
+/// Longest episode a scene may ask for, control periods (a week at 20 Hz): a run must end.
+pub const MAX_HORIZON: u64 = 12_096_000;
+
 /// Most physics steps a control period may take: a slower control rate than this would stall
 /// a run between ticks.
 pub const MAX_SUBSTEPS: f64 = 10_000.0;
@@ -603,6 +606,12 @@ impl ArmScene {
             }
         });
         c.positive("control_hz", self.control_hz);
+        if self.horizon > MAX_HORIZON {
+            c.fail(
+                "horizon",
+                format!("{} control periods: at most {MAX_HORIZON}", self.horizon),
+            );
+        }
         c.under("sim", |c| self.sim.check(c));
         if self.control_hz > 0.0 && self.sim.dt_s > 0.0 && self.control_hz.is_finite() {
             let n = (1.0 / self.control_hz / self.sim.dt_s).round();

@@ -148,6 +148,16 @@ impl HockeyConfig {
         c.fraction("rim_restitution", self.rim_restitution);
         c.fraction("mallet_restitution", self.mallet_restitution);
         c.positive("control_hz", self.control_hz);
+        if self.horizon > super::super::arm_scene::MAX_HORIZON {
+            c.fail(
+                "horizon",
+                format!(
+                    "{} control periods: at most {}",
+                    self.horizon,
+                    super::super::arm_scene::MAX_HORIZON
+                ),
+            );
+        }
         c.under("sim", |c| self.sim.check(c));
         if self.control_hz > 0.0 && self.control_hz.is_finite() && self.sim.dt_s > 0.0 {
             let n = (1.0 / (self.control_hz * self.sim.dt_s)).round();
