@@ -665,17 +665,11 @@ impl ArmScene {
 
     /// Builds the scene for one seed: the same seed gives the same scene, bit for bit.
     pub fn build(&self, model: Arc<Model>, seed: u64) -> Result<ArmEnv, TaskError> {
-        if let Err(e) = self.check() {
-            return Err(TaskError::Config(
-                e.iter()
-                    .map(|e| e.to_string())
-                    .collect::<Vec<_>>()
-                    .join("; "),
-            ));
-        }
+        self.check().map_err(TaskError::Fields)?;
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let mut world = World::new(&self.sim);
-        let (first_table, t0) = &self.tables.0[0];
+        // Placements and heights are relative to the first table.
+        let (_, t0) = &self.tables.0[0];
         let top = t0.top_z;
         let centre = t0.centre;
         let mut fixed = HashMap::new();
@@ -687,7 +681,6 @@ impl ArmScene {
                 t.friction,
             );
             world.name_object(id, name);
-            let _ = first_table;
         }
         let mut regions: Vec<(String, Region)> = self
             .regions

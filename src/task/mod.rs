@@ -66,15 +66,10 @@ pub enum TaskError {
     /// The controller.
     #[error(transparent)]
     Control(#[from] crate::control::ControlError),
-    /// A scene parameter out of range.
-    #[error("scene parameter `{name}`: {message}")]
-    Param {
-        /// Which.
-        name: &'static str,
-        /// What is wrong.
-        message: String,
-    },
     /// The robot does not fit the scene.
     #[error("{0}")]
     Config(String),
+    /// Values of the scene's config out of range, each naming its field.
+    #[error("{}", .0.iter().map(ToString::to_string).collect::<Vec<_>>().join("; "))]
+    Fields(Vec<crate::util::FieldError>),
 }

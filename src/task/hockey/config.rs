@@ -205,14 +205,7 @@ impl HockeyConfig {
 
     /// Builds the scene of `seed`.
     pub fn build(&self, model: Arc<Model>, seed: u64) -> Result<HockeyEnv, TaskError> {
-        if let Err(e) = self.check() {
-            return Err(TaskError::Config(
-                e.iter()
-                    .map(|e| e.to_string())
-                    .collect::<Vec<_>>()
-                    .join("; "),
-            ));
-        }
+        self.check().map_err(TaskError::Fields)?;
         if model.dof() != 3 {
             return Err(TaskError::Config(format!(
                 "air hockey needs a 3-joint planar arm; `{}` has {} joints",
