@@ -56,7 +56,6 @@ pub fn replay(log: &Path) -> Result<(TickLog, TickLog, Option<Divergence>), RunE
     let tree = PathBuf::from(&h.tree);
     let context = |e: String| RunError::Failed(format!("replaying {}: {e}", log.display()));
     let (plan, reg) = plan_tree(&tree).map_err(|e| context(e.to_string()))?;
-    let header_reg = registry_for(plan.task.as_deref()).map_err(context)?;
     let loaded = load_plan(plan, reg, &h.world).map_err(|e| context(e.to_string()))?;
     let run = RunPlan {
         tree,
@@ -69,7 +68,7 @@ pub fn replay(log: &Path) -> Result<(TickLog, TickLog, Option<Divergence>), RunE
         tick_log: Some(again.clone()),
         ..RunPlan::default()
     };
-    execute(&loaded, &header_reg, &run, &|_| {}).map_err(|e| context(e.to_string()))?;
+    execute(&loaded, &run, &|_| {}).map_err(|e| context(e.to_string()))?;
     let replayed = read_tick_log(&again)?;
     let _ = std::fs::remove_file(&again);
     let d = crate::record::first_divergence(&recorded, &replayed);

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use super::plot::PlotScene;
-use super::{Episode, Keep, Loaded, Reg, Report, Setup};
+use super::{Episode, Keep, Loaded, Report, Setup};
 use crate::bt::export::{XmlFlavor, btcpp_xml};
 use crate::bt::{Context, ManualClock, Plan, Registry, Status};
 use crate::io::write_atomic;
@@ -107,10 +107,10 @@ pub fn leaf_labels(plan: &Plan) -> Vec<String> {
         .collect()
 }
 
-fn write_tick_logs(
+fn write_tick_logs<C>(
     run: &RunPlan,
     plan: &Plan,
-    reg: &Reg,
+    registry: &Registry<C>,
     rec: &crate::bt::TickRecorder,
     hashes: &[crate::record::TickHashes],
     episode: usize,
@@ -128,7 +128,7 @@ fn write_tick_logs(
         write(p, text.as_bytes())?;
     }
     if let Some(p) = &run.btlog {
-        let xml = crate::with_reg!(reg, r => btcpp_xml(plan, r, XmlFlavor::LogHeader));
+        let xml = btcpp_xml(plan, registry, XmlFlavor::LogHeader);
         let start = std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)
             .map_or(0, |d| d.as_micros() as i64);
@@ -138,17 +138,15 @@ fn write_tick_logs(
 }
 
 /// Runs a loaded tree as `run` asks; `progress` is told each finished episode's success.
-/// `reg` is the tree's registry (for the Groot2 header of a `.btlog`).
 pub fn execute(
     loaded: &Loaded,
-    reg: &Reg,
     run: &RunPlan,
     progress: &(dyn Fn(bool) + Sync),
 ) -> Result<RunOutcome, RunError> {
     match loaded {
-        Loaded::Clock(plan, r) => run_clock(plan, r, reg, run),
-        Loaded::Arm(s) => run_scene(s, reg, run, progress),
-        Loaded::Hockey(s) => run_scene(s, reg, run, progress),
+        Loaded::Clock(plan, r) => run_clock(plan, r, run),
+        Loaded::Arm(s) => run_scene(s, run, progress),
+        Loaded::Hockey(s) => run_scene(s, run, progress),
     }
 }
 
@@ -156,7 +154,6 @@ pub fn execute(
 fn run_clock(
     plan: &Plan,
     registry: &Registry<ManualClock>,
-    reg: &Reg,
     run: &RunPlan,
 ) -> Result<RunOutcome, RunError> {
     if run.record.is_some() || run.expert.is_some() {
@@ -180,7 +177,7 @@ fn run_clock(
         tree.halt(&mut clock);
     }
     if let Some(rec) = tree.take_recorder() {
-        write_tick_logs(run, plan, reg, &rec, &[], 0)?;
+        write_tick_logs(run, plan, registry, &rec, &[], 0)?;
     }
     let outcome = if status == Status::Running {
         "running (max ticks reached)".to_owned()
@@ -209,7 +206,6 @@ fn run_clock(
 /// for bit), the dataset, the recordings of the chosen episodes, and the report.
 pub fn run_scene<S>(
     setup: &Setup<S>,
-    reg: &Reg,
     run: &RunPlan,
     progress: &(dyn Fn(bool) + Sync),
 ) -> Result<RunOutcome, RunError>
@@ -291,7 +287,7 @@ where
         };
         let e = episode(first, keep)?;
         if let Some(rec) = &e.tick_log {
-            write_tick_logs(run, plan, reg, rec, &e.tick_hashes, e.index)?;
+            write_tick_logs(run, plan, &setup.registry, rec, &e.tick_hashes, e.index)?;
         }
         if let Some(dir) = &run.plot {
             let path = S::plot(&e, &setup.config, &leaf_labels(plan), dir)

@@ -184,8 +184,6 @@ fn tick_bar(bar: &indicatif::ProgressBar, ok: &std::sync::atomic::AtomicUsize, s
 fn run(args: &RunArgs) -> Result<bool> {
     let file = args.tree.as_deref().expect("clap requires a tree");
     let (plan, reg) = plan(file)?;
-    // The registry again for a .btlog's header; the loaded one moves into the setup.
-    let header_reg = registry_for(plan.task.as_deref()).map_err(anyhow::Error::msg)?;
     let loaded = arbor::run::load_plan(plan, reg, &args.world).map_err(|e| {
         print_errors(&e);
         anyhow::Error::from(Reported)
@@ -201,7 +199,7 @@ fn run(args: &RunArgs) -> Result<bool> {
         args.episodes
     });
     let ok = std::sync::atomic::AtomicUsize::new(0);
-    let outcome = arbor::run::execute(&loaded, &header_reg, &run, &|s| tick_bar(&bar, &ok, s))?;
+    let outcome = arbor::run::execute(&loaded, &run, &|s| tick_bar(&bar, &ok, s))?;
     bar.finish_and_clear();
     // `--json -` makes stdout the JSON's alone.
     if args.json.as_deref() != Some(Path::new("-")) {
