@@ -4,6 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
+use super::task::{file_error, model_error, read_arm_scene};
 use super::{RunError, RunPlan, execute, load_plan, plan_tree, registry_for};
 use crate::bt::LoadErrors;
 use crate::record::{Divergence, TickLog};
@@ -101,13 +102,7 @@ fn validate_scene(file: &Path, kind: &str) -> Result<(), LoadErrors> {
         "version: 1\ntask: {kind}\nworld: {{ scene: {:?} }}\ntree:\n  always_success: {{}}\n",
         file.display().to_string()
     );
-    let reg = registry_for(Some(kind)).map_err(|m| {
-        LoadErrors(vec![crate::bt::LoadError {
-            location: crate::bt::Location::file(std::sync::Arc::new(file.to_path_buf())),
-            node_path: None,
-            message: m,
-        }])
-    })?;
+    let reg = registry_for(Some(kind)).map_err(|m| file_error(file, m))?;
     let plan =
         crate::with_reg!(&reg, r => crate::bt::Loader::new(r).plan_str("scene-check.yaml", &src))?;
     match kind {
@@ -117,20 +112,9 @@ fn validate_scene(file: &Path, kind: &str) -> Result<(), LoadErrors> {
                 .map_err(|e| model_error(file, e))?;
         }
         _ => {
-            let mut doc = super::world::WorldDoc::read(&plan, None, &[])?;
-            doc.resolve_path("robot/urdf");
-            let scene: crate::task::ArmScene = doc.parse()?;
-            scene.check().map_err(|e| doc.field_errors(e))?;
+            let (_, scene) = read_arm_scene(&plan, None, &[])?;
             scene.load_model().map_err(|e| model_error(file, e))?;
         }
     }
     Ok(())
-}
-
-fn model_error(file: &Path, e: impl std::fmt::Display) -> LoadErrors {
-    LoadErrors(vec![crate::bt::LoadError {
-        location: crate::bt::Location::file(std::sync::Arc::new(file.to_path_buf())),
-        node_path: None,
-        message: format!("loading the robot: {e}"),
-    }])
 }

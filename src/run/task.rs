@@ -68,7 +68,7 @@ pub fn task_of(path: &Path) -> Option<String> {
     v.get("task")?.as_str().map(str::to_owned)
 }
 
-fn file_error(file: &Path, message: String) -> LoadErrors {
+pub(super) fn file_error(file: &Path, message: String) -> LoadErrors {
     LoadErrors(vec![LoadError {
         location: Location::file(Arc::new(file.to_path_buf())),
         node_path: None,
@@ -117,38 +117,30 @@ fn blackboard_string(plan: &Plan, key: &str) -> Option<String> {
         })
 }
 
+/// Reads and checks the arm scene `plan`'s world names (or `default`), with the overrides; the
+/// goal's blackboard keys are left unresolved. The document comes back for locating errors.
+pub(super) fn read_arm_scene(
+    plan: &Plan,
+    default: Option<&Path>,
+    overrides: &[String],
+) -> Result<(WorldDoc, ArmScene), LoadErrors> {
+    let mut doc = WorldDoc::read(plan, default, overrides)?;
+    doc.resolve_path("robot/urdf");
+    let scene: ArmScene = doc.parse()?;
+    scene.check().map_err(|e| doc.field_errors(e))?;
+    Ok((doc, scene))
+}
+
 /// Reads an arm scene for `plan`: the scene files, the overrides, the checks, the goal's keys.
 pub fn arm_scene(plan: &Plan, overrides: &[String]) -> Result<ArmScene, LoadErrors> {
-    let mut doc = WorldDoc::read(plan, Some(&default_arm_scene()), overrides)?;
-    doc.resolve_path("robot/urdf");
-    let mut scene: ArmScene = doc.parse()?;
-    scene.check().map_err(|e| doc.field_errors(e))?;
+    let (doc, mut scene) = read_arm_scene(plan, Some(&default_arm_scene()), overrides)?;
     if let Some(c) = &scene.goal.condition {
         let resolved = c
             .resolve(&|k| blackboard_string(plan, k))
             .map_err(|m| LoadErrors(vec![doc.error("goal.condition", &m)]))?;
-        let (mut objects, mut regions) = (Vec::new(), Vec::new());
-        resolved.names(&mut objects, &mut regions);
-        let (known, known_regions) = (scene.object_names(), scene.region_names());
-        let mut errors = Vec::new();
-        for o in objects.iter().filter(|o| !known.contains(o)) {
-            errors.push(doc.error(
-                "goal.condition",
-                &format!(
-                    "`{o}` is not an object of the scene (it has {})",
-                    known.join(", ")
-                ),
-            ));
-        }
-        for r in regions.iter().filter(|r| !known_regions.contains(r)) {
-            errors.push(doc.error(
-                "goal.condition",
-                &format!("`{r}` is not a region of the scene"),
-            ));
-        }
-        if !errors.is_empty() {
-            return Err(LoadErrors(errors));
-        }
+        let mut check = crate::util::Checker::new("");
+        scene.check_goal_names(&resolved, &mut check);
+        check.finish().map_err(|e| doc.field_errors(e))?;
         scene.goal.condition = Some(resolved);
     }
     Ok(scene)
@@ -163,8 +155,8 @@ pub fn hockey_scene(plan: &Plan, overrides: &[String]) -> Result<HockeyConfig, L
     Ok(config)
 }
 
-fn model_error(plan: &Plan, e: impl std::fmt::Display) -> LoadErrors {
-    file_error(&plan.file, format!("loading the robot: {e}"))
+pub(super) fn model_error(file: &Path, e: impl std::fmt::Display) -> LoadErrors {
+    file_error(file, format!("loading the robot: {e}"))
 }
 
 /// Loads an arm tree (`task: stack`) and its scene; an error if the tree is of another world.
@@ -196,7 +188,9 @@ pub fn load_hockey(file: &Path, overrides: &[&str]) -> Result<Setup<HockeyEnv>, 
 pub fn arm_setup(plan: Plan, overrides: &[&str]) -> Result<Setup<ArmEnv>, LoadErrors> {
     let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
     let config = arm_scene(&plan, &o)?;
-    let model = config.load_model().map_err(|e| model_error(&plan, e))?;
+    let model = config
+        .load_model()
+        .map_err(|e| model_error(&plan.file, e))?;
     Ok(Setup {
         plan,
         registry: crate::skills::arm_registry(),
@@ -225,7 +219,9 @@ pub fn load_plan(plan: Plan, reg: Reg, overrides: &[String]) -> Result<Loaded, L
         }
         Reg::Arm(registry) => {
             let config = arm_scene(&plan, overrides)?;
-            let model = config.load_model().map_err(|e| model_error(&plan, e))?;
+            let model = config
+                .load_model()
+                .map_err(|e| model_error(&plan.file, e))?;
             Loaded::Arm(Setup {
                 plan,
                 registry,
@@ -237,7 +233,7 @@ pub fn load_plan(plan: Plan, reg: Reg, overrides: &[String]) -> Result<Loaded, L
             let config = hockey_scene(&plan, overrides)?;
             let model = config
                 .load_model(Path::new(""))
-                .map_err(|e| model_error(&plan, e))?;
+                .map_err(|e| model_error(&plan.file, e))?;
             Loaded::Hockey(Setup {
                 plan,
                 registry,

@@ -634,28 +634,38 @@ impl ArmScene {
             }
         }
         if let Some(g) = self.goal.condition.as_ref() {
-            // Names not written as blackboard keys can be checked now.
-            let (mut objs, mut regions) = (Vec::new(), Vec::new());
-            g.names(&mut objs, &mut regions);
-            let region_names = self.region_names();
-            for o in objs.iter().filter(|o| !o.starts_with('{')) {
-                if !names.contains(o) {
-                    c.fail(
-                        "goal.condition",
-                        format!("`{o}` is not an object of the scene"),
-                    );
-                }
-            }
-            for r in regions.iter().filter(|o| !o.starts_with('{')) {
-                if !region_names.contains(r) {
-                    c.fail(
-                        "goal.condition",
-                        format!("`{r}` is not a region of the scene"),
-                    );
-                }
-            }
+            self.check_goal_names(g, &mut c);
         }
         c.finish()
+    }
+
+    /// Checks that the objects and regions `goal` names are the scene's; names still written
+    /// as blackboard keys (`{source}`) are left for when a tree resolves them.
+    pub fn check_goal_names(&self, goal: &super::Condition, c: &mut Checker) {
+        let (mut objects, mut regions) = (Vec::new(), Vec::new());
+        goal.names(&mut objects, &mut regions);
+        let (known, known_regions) = (self.object_names(), self.region_names());
+        for o in objects
+            .iter()
+            .filter(|o| !o.starts_with('{') && !known.contains(o))
+        {
+            c.fail(
+                "goal.condition",
+                format!(
+                    "`{o}` is not an object of the scene (it has {})",
+                    known.join(", ")
+                ),
+            );
+        }
+        for r in regions
+            .iter()
+            .filter(|r| !r.starts_with('{') && !known_regions.contains(r))
+        {
+            c.fail(
+                "goal.condition",
+                format!("`{r}` is not a region of the scene"),
+            );
+        }
     }
 
     /// Loads the robot description.
