@@ -644,6 +644,11 @@ impl ArmScene {
     pub fn check_goal_names(&self, goal: &super::Condition, c: &mut Checker) {
         let (mut objects, mut regions) = (Vec::new(), Vec::new());
         goal.names(&mut objects, &mut regions);
+        // A name the goal reads twice (`source` in `on_top` and in `holding`) is one error.
+        for names in [&mut objects, &mut regions] {
+            names.sort();
+            names.dedup();
+        }
         let (known, known_regions) = (self.object_names(), self.region_names());
         for o in objects
             .iter()
