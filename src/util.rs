@@ -121,6 +121,13 @@ impl Checker {
         }
     }
 
+    /// Every component of `v` must be a fraction, in [0, 1].
+    pub fn fraction_all(&mut self, field: &str, v: &[f64]) {
+        for (i, x) in v.iter().enumerate() {
+            self.fraction(&format!("{field}[{i}]"), *x);
+        }
+    }
+
     /// `v` must be finite and within [lo, hi].
     pub fn within(&mut self, field: &str, v: f64, lo: f64, hi: f64) {
         if self.finite(field, v) && !(lo..=hi).contains(&v) {

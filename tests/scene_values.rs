@@ -135,6 +135,8 @@ fn no_value_of_an_arm_scene_field_panics_and_none_non_finite_is_accepted() {
         "trees/stack.yaml",
         "trees/pick_place_bin.yaml",
         "trees/place.yaml",
+        "trees/stack_clutter.yaml",
+        "trees/stack_panda.yaml",
     ] {
         check::<arbor::task::ArmEnv>(tree, &|plan, o| {
             let c = arbor::run::arm_scene(plan, o).map_err(|e| e.to_string())?;

@@ -312,8 +312,9 @@ impl WorldDoc {
 
     /// An error about the field at dotted `field` (`robot.osc.kp`), at the place that wrote it.
     pub fn error(&self, field: &str, message: &str) -> LoadError {
-        let slash = slash_path(field);
-        let (location, name) = match self.origin(&slash) {
+        let origin = self.origin(&slash_path(field));
+        let flag = matches!(origin, Some(Origin::Flag));
+        let (location, name) = match origin {
             Some(Origin::File(f, line, col)) => {
                 let name = if f == self.tree {
                     format!("world.{field}")
@@ -322,10 +323,10 @@ impl WorldDoc {
                 };
                 (Location { file: f, line, col }, name)
             }
-            Some(Origin::Flag) => (Location::file(self.tree.clone()), format!("world.{field}")),
-            None => (Location::file(self.tree.clone()), format!("world.{field}")),
+            Some(Origin::Flag) | None => {
+                (Location::file(self.tree.clone()), format!("world.{field}"))
+            }
         };
-        let flag = matches!(self.origin(&slash), Some(Origin::Flag));
         let mut message = if field.is_empty() {
             format!("`world`: {message}")
         } else {

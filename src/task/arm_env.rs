@@ -210,7 +210,7 @@ impl ArmEnv {
         let p = self.object_pose(name)?;
         let ax = p.rotation * Vector3::x();
         let face = ax.y.atan2(ax.x);
-        let closing = tool * self.closing_axis_in_tool();
+        let closing = tool * self.closing_in_tool;
         let now = closing.y.atan2(closing.x);
         let quarter = std::f64::consts::FRAC_PI_2;
         let d = (face - now).rem_euclid(quarter);
@@ -229,8 +229,8 @@ impl ArmEnv {
         };
         let k = self.kinematics();
         let (q, poses, tool) = (&k.q, &k.poses, &k.tool);
-        let goal_axis = self.osc.goal_rotation() * self.closing_axis_in_tool();
-        let axis = tool.rotation * self.closing_axis_in_tool();
+        let goal_axis = self.osc.goal_rotation() * self.closing_in_tool;
+        let axis = tool.rotation * self.closing_in_tool;
         let goal_yaw = goal_axis.y.atan2(goal_axis.x);
         // How far the tool lags its yaw goal now.
         let lag = {
@@ -306,11 +306,6 @@ impl ArmEnv {
         let tool = self.kinematics().tool.rotation;
         self.face_yaw_error(name, &tool)
             .map_or(f64::INFINITY, f64::abs)
-    }
-
-    /// The fingers' closing axis in the tool frame.
-    fn closing_axis_in_tool(&self) -> Vector3<f64> {
-        self.closing_in_tool
     }
 
     /// The OSC's position goal.

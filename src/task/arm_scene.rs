@@ -500,9 +500,7 @@ impl ArmScene {
                 c.positive("mass_kg", o.mass_kg);
                 c.non_negative("friction", o.friction);
                 if let Some(col) = o.colour {
-                    for (k, x) in col.iter().enumerate() {
-                        c.fraction(&format!("colour[{k}]"), *x);
-                    }
+                    c.fraction_all("colour", &col);
                 }
                 let pl = &o.placement;
                 c.under("placement", |c| {
@@ -549,6 +547,9 @@ impl ArmScene {
         c.under("clutter", |c| {
             c.under("shape", |c| self.clutter.shape.check(c));
             c.positive("mass_kg", self.clutter.mass_kg);
+            if let Some(col) = self.clutter.colour {
+                c.fraction_all("colour", &col);
+            }
             if self.clutter.count > 100 {
                 c.fail(
                     "count",
@@ -580,9 +581,7 @@ impl ArmScene {
                 c.finite_all("centre", &r.centre);
                 c.non_negative_all("half", &r.half);
                 if let Some(col) = r.colour {
-                    for (k, x) in col.iter().enumerate() {
-                        c.fraction(&format!("colour[{k}]"), *x);
-                    }
+                    c.fraction_all("colour", &col);
                 }
             });
         }
