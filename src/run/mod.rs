@@ -505,37 +505,3 @@ pub fn in_parallel<T: Send>(
     all.sort_by_key(|(i, _)| *i);
     all.into_iter().map(|(_, r)| r).collect()
 }
-
-/// Runs episodes `0..episodes` of a run seeded `seed` on `threads` threads.
-#[allow(clippy::too_many_arguments)]
-pub fn episodes<S>(
-    plan: &Plan,
-    registry: &Registry<S>,
-    config: &S::Config,
-    model: Arc<Model>,
-    seed: u64,
-    episodes: usize,
-    threads: usize,
-    progress: &(dyn Fn(&Episode<S::Trace>) + Sync),
-) -> Result<Vec<Episode<S::Trace>>, String>
-where
-    S: Scene + Context + PolicyScene,
-    S::Trace: Send,
-{
-    in_parallel(
-        episodes,
-        threads,
-        &|i| {
-            episode(
-                plan,
-                registry,
-                config,
-                model.clone(),
-                i,
-                episode_seed(seed, i),
-                Keep::default(),
-            )
-        },
-        progress,
-    )
-}

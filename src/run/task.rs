@@ -276,14 +276,10 @@ where
     where
         S::Trace: Send,
     {
-        super::episodes(
-            &self.plan,
-            &self.registry,
-            &self.config,
-            self.model.clone(),
-            seed,
+        super::in_parallel(
             n,
             threads,
+            &|i| self.episode(i, super::Keep::default(), seed),
             &|_| {},
         )
     }
