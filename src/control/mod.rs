@@ -1,14 +1,17 @@
 //! Control laws: a command plus the robot's measured joint state in, joint torques out.
-//! Operational-space control of a tool point and a force-limited parallel gripper. Knows
+//! Operational-space control of a tool point and a force-limited parallel gripper; the joint
+//! PD chain with its safety filter below every leaf (`safety`). Knows
 //! nothing of Rapier or of trees: state comes as joint vectors, the model gives the maths.
 
 mod gripper;
 mod osc;
 mod pd;
+mod safety;
 
 pub use gripper::{Gripper, GripperGains};
 pub use osc::{Osc, OscGains};
 pub use pd::{JointPd, PdGains};
+pub use safety::{SafetyBox, SafetyFilter};
 
 /// Why a controller cannot be built for a model.
 #[derive(Debug, thiserror::Error)]

@@ -7,6 +7,7 @@
 use nalgebra::DVector;
 
 use super::ControlError;
+use super::safety::SafetyFilter;
 use crate::robot::{Model, Poses};
 
 /// PD gains and limits of the joint controller.
@@ -116,6 +117,10 @@ pub struct JointPd {
     ref_qdd: Vec<f64>,
     /// Physics steps in which the limiter changed the cubic, per joint.
     limited_steps: u64,
+    /// Keeps the reference viable (see [`SafetyFilter`]), if the arm has one.
+    safety: Option<SafetyFilter>,
+    /// The limiter's candidate reference for the coming step.
+    next: [Vec<f64>; 3],
 }
 
 impl JointPd {
@@ -169,9 +174,26 @@ impl JointPd {
             t_s: 0.0,
             ref_q: q0.to_vec(),
             ref_qd: zeros.clone(),
-            ref_qdd: zeros,
+            ref_qdd: zeros.clone(),
             limited_steps: 0,
+            safety: None,
+            next: [zeros.clone(), zeros.clone(), zeros],
         })
+    }
+
+    /// Puts a safety filter between the limiter and the PD.
+    pub fn with_safety(mut self, mut filter: SafetyFilter) -> JointPd {
+        // It brakes as hard as, and no further than, the limiter allows.
+        filter.acc = self.bounds.iter().map(|b| b.acceleration).collect();
+        filter.lower = self.bounds.iter().map(|b| b.lower).collect();
+        filter.upper = self.bounds.iter().map(|b| b.upper).collect();
+        self.safety = Some(filter);
+        self
+    }
+
+    /// The safety filter, if any (its intervention count).
+    pub fn safety(&self) -> Option<&SafetyFilter> {
+        self.safety.as_ref()
     }
 
     /// Sets the joint positions and velocities to reach at the end of the coming control
@@ -257,12 +279,28 @@ impl JointPd {
             let a = (v - vr) / dt_s;
             let qn = (qr + 0.5 * (vr + v) * dt_s).clamp(b.lower, b.upper);
             limited |= (a - want).abs() > 1e-6 * (1.0 + want.abs());
-            self.ref_q[i] = qn;
-            self.ref_qd[i] = v;
-            self.ref_qdd[i] = a;
+            self.next[0][i] = qn;
+            self.next[1][i] = v;
+            self.next[2][i] = a;
         }
         if limited {
             self.limited_steps += 1;
+        }
+        let take = match self.safety.as_mut() {
+            None => true,
+            Some(f) => {
+                let ok = f.viable(model, &self.next[0], &self.next[1]);
+                if !ok {
+                    f.interventions += 1;
+                    f.brake(&mut self.ref_q, &mut self.ref_qd, &mut self.ref_qdd, dt_s);
+                }
+                ok
+            }
+        };
+        if take {
+            self.ref_q.copy_from_slice(&self.next[0]);
+            self.ref_qd.copy_from_slice(&self.next[1]);
+            self.ref_qdd.copy_from_slice(&self.next[2]);
         }
         let m = model.mass_matrix(poses);
         let qdd = DVector::from_column_slice(&self.ref_qdd);

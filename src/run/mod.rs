@@ -12,14 +12,14 @@ mod task;
 pub mod world;
 
 pub use logs::{diff, load_errors_json, read_tick_log, replay, validate};
-pub use report::{Report, report, serve_name};
+pub use report::{Report, Summary, percent, report, serve_name};
 pub use session::{DatasetFormat, RunError, RunOutcome, RunPlan, execute, leaf_labels, run_scene};
 pub use task::{
     Loaded, Reg, Setup, WORLDS, arm_scene, arm_setup, default_arm_scene, default_hockey_scene,
     hockey_scene, load, load_arm, load_hockey, load_plan, plan_tree, registry_for, task_of,
 };
 
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
 use crate::bt::{Context, Tree};
@@ -62,6 +62,68 @@ pub struct Keep {
     /// robot instead of the episode's tree (the mixture policy β·expert + (1 − β)·learner).
     /// Drawn from the episode's seed; 0 leaves the learner in charge throughout.
     pub expert_mix: f64,
+    /// Once set (Ctrl-C, SIGTERM), the episode stops at its next control period with
+    /// [`EpisodeError::Interrupted`] and writes nothing.
+    pub stop: Option<Arc<AtomicBool>>,
+}
+
+/// Why an episode gave no result.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum EpisodeError {
+    /// It could not run: its scene did not build, a recording could not be written.
+    #[error("{0}")]
+    Failed(String),
+    /// Something inside it (a leaf, the physics, a recorder) panicked; the message and where.
+    #[error("panicked: {0}")]
+    Panicked(String),
+    /// The run was asked to stop before it finished.
+    #[error("interrupted")]
+    Interrupted,
+}
+
+impl From<String> for EpisodeError {
+    fn from(s: String) -> Self {
+        EpisodeError::Failed(s)
+    }
+}
+
+thread_local! {
+    /// Set while this thread runs an episode under [`isolated`]: its panics are caught and
+    /// reported, so the hook keeps them off stderr and records where they happened.
+    static ISOLATED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    static PANIC_AT: std::cell::RefCell<Option<String>> = const { std::cell::RefCell::new(None) };
+}
+
+/// Runs `f`, turning a panic inside it into [`EpisodeError::Panicked`] with the panic's message
+/// and location, so one episode never takes the others down.
+pub fn isolated<T>(f: impl FnOnce() -> Result<T, EpisodeError>) -> Result<T, EpisodeError> {
+    static HOOK: std::sync::Once = std::sync::Once::new();
+    HOOK.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if ISOLATED.with(|c| c.get()) {
+                let at = info
+                    .location()
+                    .map(|l| format!(" at {}:{}", l.file(), l.line()))
+                    .unwrap_or_default();
+                PANIC_AT.with(|p| *p.borrow_mut() = Some(at));
+            } else {
+                previous(info);
+            }
+        }));
+    });
+    let was = ISOLATED.with(|c| c.replace(true));
+    let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f));
+    ISOLATED.with(|c| c.set(was));
+    r.unwrap_or_else(|payload| {
+        let message = payload
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "a panic without a message".into());
+        let at = PANIC_AT.with(|p| p.borrow_mut().take()).unwrap_or_default();
+        Err(EpisodeError::Panicked(format!("{message}{at}")))
+    })
 }
 
 /// How one episode ended; `T` is the task's plot trace.
@@ -106,6 +168,8 @@ pub struct Episode<T = Trace> {
     pub frames: Option<EpisodeFrames>,
     /// Learned actions the guard refused.
     pub actions_refused: u64,
+    /// The scene's named measurements (see `Scene::diagnostics`).
+    pub diagnostics: Vec<(&'static str, f64)>,
 }
 
 /// Observes the tree for both statistics and, optionally, the full tick log.
@@ -412,7 +476,7 @@ pub fn episode<S>(
     index: usize,
     seed: u64,
     keep: Keep,
-) -> Result<Episode<S::Trace>, String>
+) -> Result<Episode<S::Trace>, EpisodeError>
 where
     S: Scene + Context + PolicyScene,
 {
@@ -420,10 +484,14 @@ where
     if keep.trace {
         env.record_trace();
     }
+    let stop = keep.stop.clone();
     let mut ticking = Ticking::new(plan, registry, keep, &env, seed)?;
     ticking.stepped(&env);
     let mut status = Status::Running;
-    while !env.ended() {
+    while !env.ended() && env.fault().is_none() {
+        if stop.as_ref().is_some_and(|s| s.load(Ordering::Relaxed)) {
+            return Err(EpisodeError::Interrupted);
+        }
         if status == Status::Running {
             status = ticking.tick(&mut env);
         } else if env.plays_on() {
@@ -434,10 +502,18 @@ where
         env.step_period();
         ticking.stepped(&env);
     }
-    let verdict = env.judge(status == Status::Success, &mut |env| {
-        ticking.stepped(env);
-        ticking.idle();
-    });
+    let verdict = match env.fault() {
+        // Nothing after a blow-up is physics: no hold, no referee.
+        Some(why) => crate::task::Verdict {
+            success: false,
+            detail: why.to_owned(),
+            failed: Some(why.to_owned()),
+        },
+        None => env.judge(status == Status::Success, &mut |env| {
+            ticking.stepped(env);
+            ticking.idle();
+        }),
+    };
     let f = ticking.finish(&mut env, status)?;
     let success = verdict.success;
     Ok(Episode {
@@ -460,6 +536,7 @@ where
         active_leaf: f.active_leaf,
         frames: stamped(f.dataset, index, seed, success),
         actions_refused: env.actions_refused(),
+        diagnostics: env.diagnostics(),
     })
 }
 
@@ -471,37 +548,64 @@ fn deepest_running<E>(tree: &Tree<E>, leaves: &[usize]) -> Option<usize> {
         .find(|&i| tree.state(i) == crate::bt::NodeState::Running)
 }
 
-/// Runs `run(i)` for episodes `0..episodes` on `threads` threads; `progress` is called after
-/// each. Results come back in index order and do not depend on the thread count.
+/// What a batch of episodes gave.
+#[derive(Debug)]
+pub struct Batch<T> {
+    /// The episodes that finished, in index order.
+    pub done: Vec<T>,
+    /// The episodes that gave no result (index, why), in index order; interrupted ones are left
+    /// out.
+    pub errors: Vec<(usize, EpisodeError)>,
+    /// The batch was stopped before every episode had run.
+    pub partial: bool,
+}
+
+/// Runs `run(i)` for episodes `0..episodes` on `threads` threads, each [`isolated`] from the
+/// others; `progress` is called after each (`None` for one that gave no result). Once `stop`
+/// is set no episode starts. Results come back in index order and do not depend on the thread
+/// count.
 pub fn in_parallel<T: Send>(
     episodes: usize,
     threads: usize,
-    run: &(dyn Fn(usize) -> Result<T, String> + Sync),
-    progress: &(dyn Fn(&T) + Sync),
-) -> Result<Vec<T>, String> {
+    run: &(dyn Fn(usize) -> Result<T, EpisodeError> + Sync),
+    progress: &(dyn Fn(Option<&T>) + Sync),
+    stop: Option<&AtomicBool>,
+) -> Batch<T> {
     let next = AtomicUsize::new(0);
-    let results: Mutex<Vec<(usize, Result<T, String>)>> = Mutex::new(Vec::with_capacity(episodes));
+    let results: Mutex<Vec<(usize, Result<T, EpisodeError>)>> =
+        Mutex::new(Vec::with_capacity(episodes));
+    let stopped = || stop.is_some_and(|s| s.load(Ordering::Relaxed));
     std::thread::scope(|s| {
         for _ in 0..threads.max(1) {
             s.spawn(|| {
                 loop {
                     let i = next.fetch_add(1, Ordering::Relaxed);
-                    if i >= episodes {
+                    if i >= episodes || stopped() {
                         break;
                     }
-                    let r = run(i);
-                    if let Ok(e) = &r {
-                        progress(e);
-                    }
-                    results
-                        .lock()
-                        .expect("no thread panics holding the lock")
-                        .push((i, r));
+                    let r = isolated(|| run(i));
+                    progress(r.as_ref().ok());
+                    // A panic was caught above: the lock is never poisoned.
+                    let mut all = results.lock().unwrap_or_else(|p| p.into_inner());
+                    all.push((i, r));
                 }
             });
         }
     });
-    let mut all = results.into_inner().expect("threads joined");
+    let mut all = results.into_inner().unwrap_or_else(|p| p.into_inner());
     all.sort_by_key(|(i, _)| *i);
-    all.into_iter().map(|(_, r)| r).collect()
+    let mut batch = Batch {
+        done: Vec::with_capacity(all.len()),
+        errors: Vec::new(),
+        partial: false,
+    };
+    for (i, r) in all {
+        match r {
+            Ok(t) => batch.done.push(t),
+            Err(EpisodeError::Interrupted) => batch.partial = true,
+            Err(e) => batch.errors.push((i, e)),
+        }
+    }
+    batch.partial |= batch.done.len() + batch.errors.len() < episodes;
+    batch
 }

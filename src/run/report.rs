@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::Episode;
+use super::{Episode, EpisodeError, episode_seed};
 use crate::bt::Plan;
 use crate::task::{ServeOutcome, VIOLATION_KINDS};
 
@@ -31,16 +31,46 @@ pub fn serve_name(o: ServeOutcome) -> &'static str {
     }
 }
 
+/// What a run was asked for beyond the episodes it finished.
+#[derive(Clone, Copy, Debug)]
+pub struct Summary<'a> {
+    /// Episodes asked for.
+    pub requested: usize,
+    /// Episodes that gave no result (index, why): each counts as a failure.
+    pub errors: &'a [(usize, EpisodeError)],
+    /// The run was stopped early: the report covers the finished episodes only.
+    pub partial: bool,
+}
+
+/// `k` of `n` as a percentage with one decimal, with as many more as it takes never to show a
+/// rate that is not perfect as 100 % (9,998 of 10,000 is 99.98 %), nor one above nothing as 0 %.
+pub fn percent(k: usize, n: usize) -> String {
+    let p = 100.0 * k as f64 / n.max(1) as f64;
+    let mut digits = 1;
+    while digits < 9 {
+        let s = format!("{p:.digits$}");
+        let shown: f64 = s.parse().unwrap_or(p);
+        if (k < n && shown >= 100.0) || (k > 0 && shown <= 0.0) {
+            digits += 1;
+        } else {
+            return s;
+        }
+    }
+    format!("{p:.digits$}")
+}
+
 /// Reports episodes of `tree` (run with `seed` on `threads` threads in `wall_s` s).
 pub fn report<T>(
     tree: &Path,
     seed: u64,
     plan: &Plan,
     episodes: &[Episode<T>],
+    summary: &Summary<'_>,
     threads: usize,
     wall_s: f64,
 ) -> Report {
-    let n = episodes.len();
+    // An episode that gave no result is one that failed.
+    let n = episodes.len() + summary.errors.len();
     let successes = episodes.iter().filter(|e| e.success).count();
     let mut subtasks: BTreeMap<usize, [u64; 2]> = BTreeMap::new();
     for e in episodes {
@@ -50,15 +80,32 @@ pub fn report<T>(
             entry[1] += *s as u64;
         }
     }
-    let mean_sim = episodes.iter().map(|e| e.sim_s).sum::<f64>() / n.max(1) as f64;
+    let mean_sim = episodes.iter().map(|e| e.sim_s).sum::<f64>() / episodes.len().max(1) as f64;
     let ticks: u64 = episodes.iter().map(|e| e.ticks).sum();
-    let rate = 100.0 * successes as f64 / n.max(1) as f64;
+    let rate = percent(successes, n);
     let mut text = String::new();
     let _ = writeln!(
         text,
-        "{}: {successes}/{n} episodes succeeded ({rate:.1} %), seed {seed}",
+        "{}: {successes}/{n} episodes succeeded ({rate} %), seed {seed}",
         tree.display()
     );
+    if summary.partial {
+        let _ = writeln!(
+            text,
+            "partial: stopped after {n} of {} episodes; the numbers cover those",
+            summary.requested
+        );
+    }
+    if !summary.errors.is_empty() {
+        let _ = writeln!(
+            text,
+            "errors: {} episodes gave no result and count as failed",
+            summary.errors.len()
+        );
+        for (i, e) in summary.errors.iter().take(5) {
+            let _ = writeln!(text, "  episode {i} (seed {}): {e}", episode_seed(seed, *i));
+        }
+    }
     let _ = writeln!(
         text,
         "{:<60} {:>9} {:>10}",
@@ -148,7 +195,40 @@ pub fn report<T>(
             "episode": e.index, "seed": e.seed, "status": e.status.to_string(), "goal": e.failed, "detail": e.goal_detail,
         })).collect::<Vec<_>>(),
         "actions_refused": refused,
+        "partial": summary.partial,
+        "episodes_requested": summary.requested,
+        "errors": summary.errors.iter().map(|(i, e)| serde_json::json!({
+            "episode": i, "seed": episode_seed(seed, *i), "message": e.to_string(),
+        })).collect::<Vec<_>>(),
     });
+    // Each diagnostic's largest value over the run, the episode it came from, and how many
+    // episodes had it above zero.
+    let mut worst: BTreeMap<&str, (f64, usize, usize)> = BTreeMap::new();
+    for e in episodes {
+        for (k, v) in &e.diagnostics {
+            let w = worst.entry(k).or_insert((f64::NEG_INFINITY, e.index, 0));
+            if *v > w.0 {
+                (w.0, w.1) = (*v, e.index);
+            }
+            w.2 += usize::from(*v > 0.0);
+        }
+    }
+    for (k, (v, i, nonzero)) in &worst {
+        let _ = writeln!(
+            text,
+            "{k}: largest {v:.4} (episode {i}), above zero in {nonzero} episodes"
+        );
+    }
+    json["diagnostics"] = worst
+        .iter()
+        .map(|(k, (v, i, nz))| {
+            (
+                k.to_string(),
+                serde_json::json!({"max": v, "episode": i, "episodes_above_zero": nz}),
+            )
+        })
+        .collect::<serde_json::Map<_, _>>()
+        .into();
     if hockey {
         json["violations"] = serde_json::json!(violations);
         json["violating_episodes"] = serde_json::json!(
@@ -163,6 +243,6 @@ pub fn report<T>(
     Report {
         text,
         json,
-        all_succeeded: successes == n,
+        all_succeeded: successes == n && !summary.partial,
     }
 }

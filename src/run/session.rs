@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use super::plot::PlotScene;
-use super::{Episode, Keep, Loaded, Report, Setup};
+use super::{Batch, Episode, EpisodeError, Keep, Loaded, Report, Setup, isolated};
 use crate::bt::export::{XmlFlavor, btcpp_xml};
 use crate::bt::{Context, ManualClock, Plan, Registry, Status};
 use crate::io::write_atomic;
@@ -65,6 +65,9 @@ pub struct RunPlan {
     pub expert: Option<Arc<Plan>>,
     /// DAgger's β.
     pub expert_mix: f64,
+    /// Set from outside (Ctrl-C, SIGTERM) to stop the run: no episode starts, the running ones
+    /// end unfinished, and the report covers those that finished, marked partial.
+    pub stop: Option<Arc<std::sync::atomic::AtomicBool>>,
 }
 
 /// Why a run stopped.
@@ -234,7 +237,15 @@ where
             "--expert-mix mixes in the expert's command: give --expert TREE too".into(),
         ));
     }
-    let episode = |i: usize, keep: Keep| setup.episode(i, keep, run.seed).map_err(failed);
+    // Reruns of chosen episodes (plot, tick log, recordings): the same episode again, so an
+    // error now is an output's (or the run was stopped), and ends the run.
+    let episode = |i: usize, keep: Keep| {
+        let keep = Keep {
+            stop: run.stop.clone(),
+            ..keep
+        };
+        isolated(|| setup.episode(i, keep, run.seed)).map_err(failed)
+    };
     let threads = run.threads.max(1);
     let t0 = std::time::Instant::now();
     let keep_ticks = run.tick_log.is_some() || run.btlog.is_some();
@@ -242,20 +253,64 @@ where
         frames: run.record.is_some(),
         expert: run.expert.clone(),
         expert_mix: run.expert_mix,
+        stop: run.stop.clone(),
         ..Keep::default()
     };
-    let mut episodes: Vec<Episode<S::Trace>> = match run.episode {
-        Some(i) => vec![episode(i, main_keep.clone())?],
-        None => super::in_parallel(
+    let (requested, batch) = match run.episode {
+        Some(i) => {
+            let r = isolated(|| setup.episode(i, main_keep.clone(), run.seed));
+            progress(r.as_ref().is_ok_and(|e| e.success));
+            let mut b = Batch {
+                done: Vec::new(),
+                errors: Vec::new(),
+                partial: false,
+            };
+            match r {
+                Ok(e) => b.done.push(e),
+                Err(EpisodeError::Interrupted) => b.partial = true,
+                Err(e) => b.errors.push((i, e)),
+            }
+            (1, b)
+        }
+        None => (
             run.episodes,
-            threads,
-            &|i| setup.episode(i, main_keep.clone(), run.seed),
-            &|e| progress(e.success),
-        )
-        .map_err(failed)?,
+            super::in_parallel(
+                run.episodes,
+                threads,
+                &|i| setup.episode(i, main_keep.clone(), run.seed),
+                &|e| progress(e.is_some_and(|e| e.success)),
+                run.stop.as_deref(),
+            ),
+        ),
     };
     let wall_s = t0.elapsed().as_secs_f64();
     let mut notes = Vec::new();
+    let Batch {
+        done: mut episodes,
+        errors,
+        partial,
+    } = batch;
+    let report = |episodes: &[Episode<S::Trace>]| {
+        let summary = super::report::Summary {
+            requested,
+            errors: &errors,
+            partial,
+        };
+        super::report(
+            &run.tree, run.seed, plan, episodes, &summary, threads, wall_s,
+        )
+    };
+    if partial {
+        // Stopped: report what finished; write nothing that would stand for the whole run.
+        notes.push(format!(
+            "interrupted: {} of {requested} episodes finished; no dataset, plot or recording written",
+            episodes.len()
+        ));
+        return Ok(RunOutcome {
+            report: report(&episodes),
+            notes,
+        });
+    }
     if let Some(dir) = &run.record {
         let env = setup.scene(0, run.seed).map_err(failed)?;
         let spec =
@@ -279,7 +334,7 @@ where
         ));
     }
     let first = episodes.first().map_or(0, |e| e.index);
-    if keep_ticks || run.plot.is_some() {
+    if (keep_ticks || run.plot.is_some()) && !episodes.is_empty() {
         let keep = Keep {
             trace: run.plot.is_some(),
             ticks: keep_ticks,
@@ -301,7 +356,7 @@ where
         if run.mcap_failed {
             chosen.extend(episodes.iter().filter(|e| !e.success).map(|e| e.index));
         }
-        if chosen.is_empty() && !run.mcap_failed {
+        if chosen.is_empty() && !run.mcap_failed && !episodes.is_empty() {
             chosen.push(first);
         }
         chosen.sort_unstable();
@@ -327,6 +382,8 @@ where
             );
         }
     }
-    let report = super::report(&run.tree, run.seed, plan, &episodes, threads, wall_s);
-    Ok(RunOutcome { report, notes })
+    Ok(RunOutcome {
+        report: report(&episodes),
+        notes,
+    })
 }

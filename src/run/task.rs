@@ -254,7 +254,7 @@ where
         index: usize,
         keep: super::Keep,
         seed: u64,
-    ) -> Result<super::Episode<S::Trace>, String> {
+    ) -> Result<super::Episode<S::Trace>, super::EpisodeError> {
         super::episode(
             &self.plan,
             &self.registry,
@@ -266,7 +266,8 @@ where
         )
     }
 
-    /// Runs episodes `0..n` of a run seeded `seed` on `threads` threads.
+    /// Runs episodes `0..n` of a run seeded `seed` on `threads` threads; an error if any
+    /// episode gave no result (the first one's, with its index).
     pub fn episodes(
         &self,
         seed: u64,
@@ -276,12 +277,17 @@ where
     where
         S::Trace: Send,
     {
-        super::in_parallel(
+        let batch = super::in_parallel(
             n,
             threads,
             &|i| self.episode(i, super::Keep::default(), seed),
             &|_| {},
-        )
+            None,
+        );
+        match batch.errors.first() {
+            Some((i, e)) => Err(format!("episode {i}: {e}")),
+            None => Ok(batch.done),
+        }
     }
 
     /// Builds the scene of episode `index` of a run seeded `seed`, without a tree.

@@ -9,4 +9,4 @@ mod world;
 
 pub use robot::RobotState;
 pub use view::{BodyView, ShapeView};
-pub use world::{BodyShape, ObjectId, RobotId, SimParams, World};
+pub use world::{BLOW_UP, BlowUp, BodyShape, ObjectId, RobotId, SimParams, World};

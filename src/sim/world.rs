@@ -93,6 +93,24 @@ pub enum BodyShape {
     Capsule(f64, f64),
 }
 
+/// Bounds no body of a sound simulation here comes near (a puck is served at 3 m/s at most, an
+/// arm's links move at a few m/s): beyond them, or not finite, the physics has blown up.
+pub struct BlowUp {
+    /// Distance from the world origin, m.
+    pub distance_m: f64,
+    /// Linear speed, m/s.
+    pub speed_m_s: f64,
+    /// Angular speed, rad/s.
+    pub spin_rad_s: f64,
+}
+
+/// The bounds [`World::blow_up`] checks.
+pub const BLOW_UP: BlowUp = BlowUp {
+    distance_m: 1.0e3,
+    speed_m_s: 100.0,
+    spin_rad_s: 1.0e3,
+};
+
 /// A Rapier world stepped at a fixed dt.
 pub struct World {
     pub(crate) params: SimParams,
@@ -429,6 +447,39 @@ impl World {
                     .map(|d| d.distance as f64)
             })
             .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The first body whose state is not finite or beyond what any scene here reaches (a
+    /// numerical blow-up), described; `None` while every body is sound.
+    pub fn blow_up(&self) -> Option<String> {
+        let objects = self.objects.iter().map(|o| (o.body, o.name.as_str()));
+        let links = self.robots.iter().flat_map(|r| {
+            r.links
+                .iter()
+                .zip(&r.model.bodies)
+                .map(|(h, b)| (*h, b.name.as_str()))
+        });
+        for (h, name) in objects.chain(links) {
+            let rb = &self.bodies[h];
+            let p = pose64(rb.position()).translation.vector;
+            let (v, w) = (vec64(rb.linvel()), vec64(rb.angvel()));
+            let bad =
+                |x: &Vector3<f64>, max: f64| !(x.iter().all(|c| c.is_finite()) && x.norm() <= max);
+            let what = if bad(&p, BLOW_UP.distance_m) {
+                format!("position ({:.3e}, {:.3e}, {:.3e}) m", p.x, p.y, p.z)
+            } else if bad(&v, BLOW_UP.speed_m_s) {
+                format!("velocity {:.3e} m/s", v.norm())
+            } else if bad(&w, BLOW_UP.spin_rad_s) {
+                format!("angular velocity {:.3e} rad/s", w.norm())
+            } else {
+                continue;
+            };
+            return Some(format!(
+                "numerical blow-up: body {name} {what} at t = {:.3} s",
+                self.time_s()
+            ));
+        }
+        None
     }
 
     /// True if any collision shape of robot link `body` (model body index) touches `object`.

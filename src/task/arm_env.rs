@@ -60,6 +60,9 @@ pub struct ArmEnv {
     /// The forward kinematics of the current physics state, computed on first use after a
     /// step: every leaf and observation of a tick reads the same.
     pub(crate) kinematics: std::sync::OnceLock<Kinematics>,
+    /// Why the simulation can no longer be trusted (a blow-up, a non-finite command), once it
+    /// happened: the world is stepped no further.
+    pub(crate) fault: Option<String>,
 }
 
 /// A box-shaped region of the world: centre and half extents, m.
@@ -437,6 +440,18 @@ impl ArmEnv {
 
     /// Advances one control period under the current command.
     pub fn step(&mut self) {
+        if self.fault.is_some() {
+            return;
+        }
+        let c = self.command;
+        if !c.delta.iter().chain([&c.grip]).all(|x| x.is_finite()) {
+            self.fault = Some(format!(
+                "non-finite command {:?} at t = {:.3} s",
+                c,
+                self.now()
+            ));
+            return;
+        }
         let grip = self.grip_position();
         self.forget_kinematics();
         let delta = self.command.delta;
@@ -450,6 +465,16 @@ impl ArmEnv {
         for _ in 0..self.substeps {
             self.osc.advance(self.world.dt_s());
             let s = self.world.robot_state(self.robot);
+            if !s.q.iter().chain(&s.qd).all(|x| x.is_finite()) {
+                // Never hand a controller a state that is not a number.
+                self.fault = self.world.blow_up().or_else(|| {
+                    Some(format!(
+                        "numerical blow-up: joint state not finite at t = {:.3} s",
+                        self.now()
+                    ))
+                });
+                break;
+            }
             let poses = self.model.forward(&self.base, &s.q);
             // One Newton–Euler pass serves the OSC and the fingers' compensation.
             let bias = self
@@ -465,6 +490,9 @@ impl ArmEnv {
             self.world.step();
         }
         self.ticks += 1;
+        if self.fault.is_none() {
+            self.fault = self.world.blow_up();
+        }
         if self.trace.is_some() {
             self.record();
         }
@@ -587,6 +615,10 @@ impl super::Scene for ArmEnv {
         self.ticks >= self.horizon
     }
 
+    fn fault(&self) -> Option<&str> {
+        self.fault.as_deref()
+    }
+
     fn judge(&mut self, tree_succeeded: bool, stepped: &mut dyn FnMut(&Self)) -> super::Verdict {
         let goal = self.goal.clone();
         let Some(cond) = goal.condition else {
@@ -616,6 +648,10 @@ impl super::Scene for ArmEnv {
             for _ in 0..periods {
                 self.step();
                 stepped(self);
+                if let Some(f) = &self.fault {
+                    failed = Some(f.clone());
+                    break;
+                }
                 if failed.is_none()
                     && let Some(c) = cond.why_not(self)
                 {

@@ -939,6 +939,7 @@ impl ArmScene {
             table_top_z: top,
             trace: None,
             kinematics: std::sync::OnceLock::new(),
+            fault: None,
         };
         env.closing_in_tool = (env.osc.tool().offset.inverse() * closing).rotation
             * Vector3::from(rb.hand.closing_axis);

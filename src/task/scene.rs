@@ -46,6 +46,11 @@ pub trait Scene: SceneView + Sized + Send + 'static {
     /// The episode is over whatever the tree does: the horizon, an absorbing state.
     fn ended(&self) -> bool;
 
+    /// Why the episode cannot go on (a numerical blow-up: a state or command not finite, a
+    /// body beyond [`crate::sim::BLOW_UP`]), once it happened; the runner ends the episode as a
+    /// failure with this reason, and the scene steps no further.
+    fn fault(&self) -> Option<&str>;
+
     /// The scene plays on after the tree has finished, the arm holding its last command, until
     /// [`Scene::ended`] (air hockey: every serve is played); else the episode ends with the tree.
     fn plays_on(&self) -> bool {
@@ -61,6 +66,12 @@ pub trait Scene: SceneView + Sized + Send + 'static {
 
     /// Constraint kinds violated so far (none by default).
     fn violations(&self) -> Vec<&'static str> {
+        Vec::new()
+    }
+
+    /// Named measurements of the episode for the report (each reported as its largest over a
+    /// run), e.g. the worst tracking error; none by default.
+    fn diagnostics(&self) -> Vec<(&'static str, f64)> {
         Vec::new()
     }
 

@@ -210,6 +210,7 @@ impl RunArgs {
             record_all: args.record_all,
             expert,
             expert_mix: args.expert_mix,
+            stop: None,
         }
     }
 }

@@ -2,7 +2,8 @@
 //! their world (an arm scene, the air-hockey table, or the engine's clock alone). Arguments
 //! become a run plan and one library call (`arbor::run::execute`); no control logic lives here.
 //!
-//! Exit codes: 0 success, 1 the task failed, 2 usage or input error.
+//! Exit codes: 0 success, 1 the task failed (or an episode gave no result), 2 usage or input
+//! error, 130 stopped by Ctrl-C or SIGTERM (the partial report is still written).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -192,7 +193,8 @@ fn run(args: &RunArgs) -> Result<bool> {
         Some(x) => Some(std::sync::Arc::new(self::plan(x)?.0)),
         None => None,
     };
-    let run = args.run_plan(file, expert);
+    let mut run = args.run_plan(file, expert);
+    run.stop = Some(stop_on_signal());
     let bar = progress_bar(if args.episode.is_some() {
         1
     } else {
@@ -212,7 +214,38 @@ fn run(args: &RunArgs) -> Result<bool> {
         let pretty = serde_json::to_string_pretty(&outcome.report.json)?;
         output(Some(p), &format!("{pretty}\n"))?;
     }
+    if outcome.report.json["partial"] == true {
+        return Err(Stopped.into());
+    }
     Ok(outcome.report.all_succeeded)
+}
+
+/// A run stopped by a signal (exit 130), its partial report written.
+#[derive(Debug)]
+struct Stopped;
+impl std::fmt::Display for Stopped {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("stopped by a signal; the report covers the episodes that finished")
+    }
+}
+impl std::error::Error for Stopped {}
+
+/// A flag the first Ctrl-C or SIGTERM sets (the run winds down and reports); a second one
+/// ends the program at once.
+fn stop_on_signal() -> std::sync::Arc<std::sync::atomic::AtomicBool> {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let stop = std::sync::Arc::new(AtomicBool::new(false));
+    let flag = stop.clone();
+    let installed = ctrlc::set_handler(move || {
+        if flag.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+        eprintln!("stopping: finishing the report of the episodes done so far (again to quit now)");
+    });
+    if let Err(e) = installed {
+        tracing::warn!("no Ctrl-C handling: {e}");
+    }
+    stop
 }
 
 fn main() -> ExitCode {
@@ -254,6 +287,10 @@ fn main() -> ExitCode {
     match result {
         Ok(true) => ExitCode::SUCCESS,
         Ok(false) => ExitCode::from(1),
+        Err(e) if e.downcast_ref::<Stopped>().is_some() => {
+            eprintln!("{e}");
+            ExitCode::from(130)
+        }
         Err(e) => {
             if e.downcast_ref::<Reported>().is_none() {
                 eprintln!("error: {e:#}");

@@ -10,7 +10,7 @@ use rand_chacha::ChaCha8Rng;
 
 use super::super::TaskError;
 use super::super::puck::PuckModel;
-use crate::control::{JointPd, PdGains};
+use crate::control::{JointPd, PdGains, SafetyBox, SafetyFilter};
 use crate::robot::{Model, PositionIk};
 use crate::sim::{SimParams, World};
 
@@ -27,6 +27,28 @@ pub enum HockeyTask {
     Defend,
     /// `serves` pucks from the defend distribution, one after another.
     Play,
+}
+
+/// The safety filter of the arm's joint control chain (`control::SafetyFilter`): the mallet's
+/// reference stays inside the challenge's table bound less `margin_m`, and the joints inside the
+/// limiter's bounds, whatever the leaves command.
+#[derive(Clone, Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Safety {
+    /// On (default) or off (to measure what it changes).
+    pub filter: bool,
+    /// The tracking error allowed between the reference and the measured mallet, m. Default
+    /// 0.01 (the worst measured is under half of it, docs/safety.md).
+    pub margin_m: f64,
+}
+
+impl Default for Safety {
+    fn default() -> Self {
+        Safety {
+            filter: true,
+            margin_m: 0.01,
+        }
+    }
 }
 
 /// The air-hockey scene's parameters. Defaults are the reference's.
@@ -71,6 +93,8 @@ pub struct HockeyConfig {
     pub sim: SimParams,
     /// Joint controller.
     pub pd: PdGains,
+    /// The safety filter between the limiter and the PD.
+    pub safety: Safety,
     /// Hit start: puck x range and largest |y|, m. Default [−0.7, −0.2] and 0.39105.
     pub hit_x: [f64; 2],
     /// Largest |y| of a hit start, m.
@@ -112,6 +136,7 @@ impl Default for HockeyConfig {
                 ..SimParams::default()
             },
             pd: PdGains::default(),
+            safety: Safety::default(),
             hit_x: [-0.7, -0.2],
             hit_y: 0.39105,
             defend_x: [0.29, 0.65],
@@ -133,6 +158,15 @@ impl HockeyConfig {
         c.finite_all("robot_base", &self.robot_base);
         c.finite_all("q0", &self.q0);
         c.positive("mallet_radius", self.mallet_radius);
+        c.non_negative("safety.margin_m", self.safety.margin_m);
+        if self.safety.margin_m.is_finite()
+            && self.safety.margin_m >= self.table_size[1] / 2.0 - self.mallet_radius
+        {
+            c.fail(
+                "safety.margin_m",
+                "leaves the mallet no room: give less than half the table's width less the mallet's radius",
+            );
+        }
         c.positive_all("table_size", &self.table_size);
         c.positive("goal_width", self.goal_width);
         if self.goal_width.is_finite() && self.goal_width >= self.table_size[1] {
@@ -263,7 +297,19 @@ impl HockeyConfig {
             Isometry3::translation(self.robot_base[0], self.robot_base[1], self.robot_base[2]);
         let robot = world.add_robot(model.clone(), &base, &self.q0, 0.0);
         world.set_robot_restitution(robot, self.mallet_restitution);
-        let pd = JointPd::new(&model, self.pd.clone(), &self.q0, 1.0 / self.control_hz)?;
+        let mut pd = JointPd::new(&model, self.pd.clone(), &self.q0, 1.0 / self.control_hz)?;
+        if self.safety.filter {
+            // The challenge's end-effector bound: the mallet centre inside the rims.
+            let lx = self.table_size[0] / 2.0;
+            let y = self.table_size[1] / 2.0 - self.mallet_radius;
+            let b = SafetyBox {
+                frame: mallet.clone(),
+                lo: [-lx + self.mallet_radius, -y],
+                hi: [f64::INFINITY, y],
+                margin_m: self.safety.margin_m,
+            };
+            pd = pd.with_safety(SafetyFilter::new(&model, base, &b));
+        }
         let f = self.pd.limit_fraction;
         let ik = PositionIk {
             frame: mallet.clone(),
@@ -304,6 +350,8 @@ impl HockeyConfig {
             commands_refused: 0,
             actions_refused: 0,
             commanded: false,
+            fault: None,
+            worst_tracking_m: 0.0,
         };
         env.serve();
         Ok(env)

@@ -87,6 +87,11 @@ pub struct HockeyEnv {
     pub(crate) actions_refused: u64,
     /// A command was set since the last step.
     commanded: bool,
+    /// Why the simulation can no longer be trusted, once it happened (see `Scene::fault`).
+    fault: Option<String>,
+    /// Largest distance between the measured mallet and the reference's, m: what the safety
+    /// filter's margin must cover.
+    worst_tracking_m: f64,
 }
 
 /// Deceleration the mallet is allowed for stopping before a workspace bound, m/s² (the arm
@@ -313,6 +318,12 @@ impl HockeyEnv {
         self.commanded = true;
         if !ok {
             self.commands_refused += 1;
+            if self.fault.is_none() && !q.iter().chain(qd).all(|x| x.is_finite()) {
+                self.fault = Some(format!(
+                    "non-finite joint command q={q:?} q̇={qd:?} at t = {:.3} s",
+                    self.now()
+                ));
+            }
         }
         ok
     }
@@ -355,6 +366,9 @@ impl HockeyEnv {
 
     /// Advances one control period.
     pub fn step(&mut self) {
+        if self.fault.is_some() {
+            return;
+        }
         if !std::mem::take(&mut self.commanded) {
             // Nobody commanded this period (the tree has finished): come to rest.
             self.pd.stop();
@@ -363,7 +377,26 @@ impl HockeyEnv {
         let dt = self.world.dt_s();
         for _ in 0..self.substeps {
             let s = self.world.robot_state(self.robot);
+            if !s.q.iter().chain(&s.qd).all(|x| x.is_finite()) {
+                // Never hand the controller a state that is not a number.
+                self.fault = self.world.blow_up().or_else(|| {
+                    Some(format!(
+                        "numerical blow-up: joint state not finite at t = {:.3} s",
+                        self.now()
+                    ))
+                });
+                return;
+            }
             let poses = self.model.forward(&self.base, &s.q);
+            let measured = self
+                .model
+                .frame_pose(&poses, &self.mallet)
+                .translation
+                .vector;
+            let reference = self.mallet_pose(self.pd.reference().0);
+            self.worst_tracking_m = self
+                .worst_tracking_m
+                .max((measured - reference).xy().norm());
             let bias = self
                 .model
                 .bias_torques(&poses, &s.qd, &crate::robot::GRAVITY);
@@ -372,6 +405,10 @@ impl HockeyEnv {
             self.world.step();
         }
         self.ticks += 1;
+        self.fault = self.world.blow_up();
+        if self.fault.is_some() {
+            return;
+        }
         self.check_constraints();
         self.referee();
         if self.trace.is_some() {
@@ -460,6 +497,20 @@ impl super::Scene for HockeyEnv {
 
     fn ended(&self) -> bool {
         self.ended
+    }
+
+    fn fault(&self) -> Option<&str> {
+        self.fault.as_deref()
+    }
+
+    fn diagnostics(&self) -> Vec<(&'static str, f64)> {
+        vec![
+            ("tracking_error_max_m", self.worst_tracking_m),
+            (
+                "safety_interventions",
+                self.pd.safety().map_or(0.0, |f| f.interventions() as f64),
+            ),
+        ]
     }
 
     fn plays_on(&self) -> bool {
