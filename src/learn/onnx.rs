@@ -186,6 +186,27 @@ fn check_width(
     })
 }
 
+/// Runs tract on a model from the user's files: a malformed one can trip one of tract's own
+/// assertions (GatherNd's index check, when the model runs), which must come back as this
+/// model's error rather than end the run.
+fn guarded<T>(
+    path: &Path,
+    doing: &str,
+    f: impl FnOnce() -> Result<T, PolicyError>,
+) -> Result<T, PolicyError> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).unwrap_or_else(|panic| {
+        let why = panic
+            .downcast_ref::<&str>()
+            .map(|s| (*s).to_owned())
+            .or_else(|| panic.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "no message".into());
+        Err(PolicyError::Tract {
+            path: path.to_owned(),
+            detail: format!("tract failed {doing} (it panicked: {why})"),
+        })
+    })
+}
+
 impl OnnxPolicy {
     /// Loads `path` for an observation of `inputs` floats (`observation` names it in messages)
     /// and an action of `outputs` floats.
@@ -284,41 +305,43 @@ impl OnnxPolicy {
             path: p(),
             detail: format!("{e:#}"),
         };
-        let parsed = onnx.parse(&proto, dir.to_str()).map_err(tract_err)?;
-        if !parsed.unresolved_inputs.is_empty() {
-            return Err(PolicyError::Tract {
-                path: p(),
-                detail: format!("unresolved inputs {:?}", parsed.unresolved_inputs),
-            });
-        }
-        let mut model = parsed
-            .model
-            .with_input_fact(0, f32::fact([1, inputs]).into())
-            .map_err(tract_err)?;
-        // Only the first output is the action.
-        let first = model.output_outlets().map_err(tract_err)?[0];
-        model.select_output_outlets(&[first]).map_err(tract_err)?;
-        let typed = model.into_typed().map_err(tract_err)?;
-        let out = typed.output_fact(0).map_err(tract_err)?;
-        let out_dims: Vec<String> = out.shape.iter().map(|d| d.to_string()).collect();
-        if out.datum_type != f32::datum_type()
-            || out
-                .shape
-                .as_concrete()
-                .is_none_or(|s| s.iter().product::<usize>() != outputs)
-        {
-            return Err(PolicyError::Contract {
-                path: p(),
-                message: format!(
-                    "{} returns [{}] {:?} for one observation but {action} has {outputs}",
-                    path.display(),
-                    out_dims.join(", "),
-                    out.datum_type
-                ),
-            });
-        }
-        let optimised = typed.into_optimized().map_err(tract_err)?;
-        let plan = SimplePlan::new(optimised).map_err(tract_err)?;
+        let plan = guarded(path, "loading the model", || {
+            let parsed = onnx.parse(&proto, dir.to_str()).map_err(tract_err)?;
+            if !parsed.unresolved_inputs.is_empty() {
+                return Err(PolicyError::Tract {
+                    path: p(),
+                    detail: format!("unresolved inputs {:?}", parsed.unresolved_inputs),
+                });
+            }
+            let mut model = parsed
+                .model
+                .with_input_fact(0, f32::fact([1, inputs]).into())
+                .map_err(tract_err)?;
+            // Only the first output is the action.
+            let first = model.output_outlets().map_err(tract_err)?[0];
+            model.select_output_outlets(&[first]).map_err(tract_err)?;
+            let typed = model.into_typed().map_err(tract_err)?;
+            let out = typed.output_fact(0).map_err(tract_err)?;
+            let out_dims: Vec<String> = out.shape.iter().map(|d| d.to_string()).collect();
+            if out.datum_type != f32::datum_type()
+                || out
+                    .shape
+                    .as_concrete()
+                    .is_none_or(|s| s.iter().product::<usize>() != outputs)
+            {
+                return Err(PolicyError::Contract {
+                    path: p(),
+                    message: format!(
+                        "{} returns [{}] {:?} for one observation but {action} has {outputs}",
+                        path.display(),
+                        out_dims.join(", "),
+                        out.datum_type
+                    ),
+                });
+            }
+            let optimised = typed.into_optimized().map_err(tract_err)?;
+            SimplePlan::new(optimised).map_err(tract_err)
+        })?;
         let norm = read_norm(path, inputs, outputs)?;
         Ok(OnnxPolicy {
             path: p(),
@@ -441,10 +464,11 @@ impl PolicySession {
                 }
             }
         }
-        let out = self
-            .state
-            .run(tvec![TValue::from_const(self.input.clone())])
-            .map_err(err)?;
+        let input = self.input.clone();
+        let state = &mut self.state;
+        let out = guarded(&p.path, "running the model", || {
+            state.run(tvec![TValue::from_const(input)]).map_err(err)
+        })?;
         clear_upper_vector_state();
         let plain = out[0].try_as_plain_ram().map_err(err)?;
         let y = plain.as_slice::<f32>().map_err(err)?;

@@ -31,6 +31,7 @@ pub fn positions(
 }
 
 use std::collections::HashSet;
+use std::io::Read as _;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -127,8 +128,24 @@ impl<'r, C: Context + 'static> Loader<'r, C> {
                 ),
             ));
         }
-        let bytes = std::fs::read(file.as_path())
+        // A device or a pipe (`/dev/zero`) has no length to check first: the read is bounded.
+        let mut bytes = Vec::new();
+        std::fs::File::open(file.as_path())
+            .and_then(|f| {
+                f.take(self.limits.max_bytes as u64 + 1)
+                    .read_to_end(&mut bytes)
+            })
             .map_err(|e| file_error(file, at, format!("cannot read {what}: {e}")))?;
+        if bytes.len() > self.limits.max_bytes {
+            return Err(file_error(
+                file,
+                at,
+                format!(
+                    "{what} has more than {} bytes, the limit for tree files",
+                    self.limits.max_bytes
+                ),
+            ));
+        }
         String::from_utf8(bytes).map_err(|e| {
             file_error(
                 file,

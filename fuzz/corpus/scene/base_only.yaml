@@ -1,0 +1,3 @@
+scene: stack.yaml
+--world
+placement.range_m=0.1

@@ -1,0 +1,35 @@
+# Seed 002's air-hockey scene: the Air Hockey Challenge's 3-DoF task (shared/reference/air-hockey.md).
+# World frame = table frame (centre of the playing area, x toward the opponent). The referee
+# (hit: into the opponent's goal; defend: stopped in the own half; play: several serves) and
+# the challenge's constraint accounting are the `task:`'s. docs/scenes.md is the reference.
+task: hit                         # hit | defend | play
+serves: 5                         # pucks served in a play episode
+robot: ../robots/planar_3dof.urdf
+robot_base: [-1.51, 0.0, -0.1]
+q0: [-1.1557, 1.3002, 1.4428]     # the mallet at (-0.86, 0)
+mallet_frame: mallet
+mallet_radius: 0.04815
+table_size: [1.948, 1.038]
+goal_width: 0.25
+rim_thickness: 0.045
+puck_radius: 0.03165
+puck_mass: 0.01
+puck_damping: [0.2125, 0.2562, 0.4]   # decay of x, y and spin velocity, 1/s
+rim_restitution: 0.79
+mallet_restitution: 0.43
+control_hz: 50
+horizon: 500                      # control periods (per serve in play)
+sim: { dt_s: 0.001, gravity: [0.0, 0.0, -9.81], contact_frequency_hz: 300.0, contact_damping_ratio: 10.0, solver_iterations: 4 }
+pd:                               # the challenge's joint PD, cubic interpolation and limiter
+  kp: [960.0, 480.0, 240.0]
+  kd: [60.0, 20.0, 4.0]
+  acceleration_limits: [6.283185307179586, 6.283185307179586, 8.377580409572781]   # 2π, 2π, 8π/3 rad/s²
+  limit_fraction: 0.9
+  rejoin_rad_s: 60.0
+hit_x: [-0.7, -0.2]               # hit start: puck x range and largest |y|, m
+hit_y: 0.39105
+defend_x: [0.29, 0.65]            # defend start: x range, largest |y|, speed range, heading, spin
+defend_y: 0.4
+defend_speed: [1.0, 3.0]
+defend_heading: 0.5
+defend_spin: 10.0

@@ -1,0 +1,2 @@
+scene: hockey.yaml
+serves: 3

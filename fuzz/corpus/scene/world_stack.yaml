@@ -1,0 +1,62 @@
+# Seed 001's stacking scene: robosuite's Stack with a Sawyer (shared/reference/stack-robosuite.md).
+# The red cubeA is picked and stacked on the green cubeB. Trees name this file from `world:`
+# (`scene: ../scenes/stack.yaml`) and may override any field; docs/scenes.md is the reference.
+robot:
+  urdf: ../robots/sawyer.urdf
+  base: [-0.56, 0.0, 0.912]
+  base_rpy: [0.0, 0.0, 0.0]
+  arm_joints: [right_j0, right_j1, right_j2, right_j3, right_j4, right_j5, right_j6]
+  tool_frame: grip_point
+  fingers: [l_finger_joint, r_finger_joint]
+  q0: [0.0, -1.18, 0.0, 2.18, 0.0, 0.57, -1.57]
+  q0_noise_rad: 0.02
+  friction: 1.0
+  hand:
+    open_gap_m: 0.0596              # pads 59.6 mm apart open, 13.6 mm fully closed
+    closing_frame: gripper_base     # the fingers close along this frame's y
+    closing_axis: [0.0, 1.0, 0.0]
+    finger_samples_m: [0.032, 0.039, 0.0455]   # each open finger spans 32–46 mm from the centre
+    finger_half_width_m: 0.005
+  osc:                              # robosuite's OSC_POSITION gains (control/osc.rs documents each)
+    kp: 150.0
+    damping_ratio: 1.0
+    kp_orientation: 150.0
+    kp_null: 10.0
+    max_step_m: 0.05                # a full-scale command asks for 5 cm
+    torque_limits: [80.0, 80.0, 40.0, 40.0, 9.0, 9.0, 9.0]   # the URDF's effort limits
+    singularity_damping: 0.0
+    max_yaw_rate: 1.5
+  gripper: { squeeze_n: 10.0, kp_open: 2000.0, max_force_n: 20.0 }
+tables:
+  table: { centre: [0.0, 0.0], top_z: 0.8, half: [0.4, 0.4, 0.025], friction: 1.0 }
+placement:
+  range_m: 0.08                     # robosuite's ±0.08 m; seed 001 used ±0.15 m
+  min_separation_m: 0.0637
+  attempts: 1000
+  drop_m: 0.01
+objects:                            # placed in this order
+  cubeB:
+    shape: { box: [0.025, 0.025, 0.025] }
+    mass_kg: 0.125
+    friction: 1.0
+    colour: [0.15, 0.65, 0.2]
+  cubeA:
+    shape: { box: [0.02, 0.02, 0.02] }
+    mass_kg: 0.064
+    friction: 1.0
+    colour: [0.85, 0.15, 0.15]
+focus: cubeA
+goal:
+  # cubeA (the tree's `source`) rests on cubeB (`target`), released, and still does 0.5 s later.
+  condition:
+    all:
+      - on_top: { object: "{source}", on: "{target}" }
+      - not: { holding: { object: "{source}" } }
+  hold_s: 0.5
+control_hz: 20
+horizon: 1000
+sim: { dt_s: 0.002, gravity: [0.0, 0.0, -9.81], contact_frequency_hz: 300.0, contact_damping_ratio: 10.0, solver_iterations: 4 }
+--world
+placement.range_m=0.15
+robot.osc.kp=1500
+horizon=300

@@ -1,0 +1,3 @@
+version: 1
+tree:
+  retry: always_failure

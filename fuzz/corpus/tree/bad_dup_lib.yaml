@@ -1,0 +1,4 @@
+version: 1
+subtrees:
+  pick:
+    always_failure

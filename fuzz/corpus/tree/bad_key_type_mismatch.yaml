@@ -1,0 +1,5 @@
+version: 1
+blackboard:
+  delay_s: fast
+tree:
+  wait: {seconds: "{delay_s}"}

@@ -1,0 +1,5 @@
+version: 1
+tree:
+  retry:
+    n: "{attempts}"
+    child: always_failure

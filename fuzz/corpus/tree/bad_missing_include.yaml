@@ -1,0 +1,5 @@
+version: 1
+include:
+  - no_such_file.yaml
+tree:
+  always_success

@@ -1,0 +1,5 @@
+version: 1
+tree:
+  sequence:
+    - wait:
+        seconds: soon

@@ -1,0 +1,5 @@
+version: 1
+tree:
+  sequence:
+    - always_success
+   - always_failure

@@ -1,0 +1,4 @@
+version: 1
+tree:
+  wait:
+    secnds: 1.0

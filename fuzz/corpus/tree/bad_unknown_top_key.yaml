@@ -1,0 +1,3 @@
+version: 1
+tre:
+  always_success

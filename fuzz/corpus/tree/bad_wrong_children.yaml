@@ -1,0 +1,4 @@
+version: 1
+tree:
+  if_then_else:
+    - always_success

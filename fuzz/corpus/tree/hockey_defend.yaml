@@ -1,0 +1,9 @@
+# Seed 002's defend task: meet the incoming puck and take its speed out, in the own half.
+version: 1
+task: hockey
+rate_hz: 50
+world: { scene: ../scenes/hockey.yaml, task: defend }
+tree:
+  sequence:
+    - defend: { x_catch: -0.3 }
+    - ready: {}

@@ -1,0 +1,4 @@
+version: 1
+include: [fuzz.yaml]
+tree:
+  always_success: {}

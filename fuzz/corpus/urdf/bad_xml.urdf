@@ -1,0 +1,3 @@
+<robot name="r">
+  <link name="a">
+</robot>
