@@ -7,6 +7,9 @@ use std::path::Path;
 
 use arbor::task::{HockeyConfig, HockeyTask};
 
+mod claim;
+use claim::min_successes;
+
 fn config(task: HockeyTask) -> HockeyConfig {
     HockeyConfig {
         task,
@@ -16,7 +19,10 @@ fn config(task: HockeyTask) -> HockeyConfig {
 
 #[test]
 fn controller_tracks_a_feasible_joint_trajectory() {
-    let cfg = config(HockeyTask::Hit);
+    // The PD chain alone: this path takes the mallet toward the home rim, where the safety
+    // filter (tested below) would brake it.
+    let mut cfg = config(HockeyTask::Hit);
+    cfg.safety.filter = false;
     let model = cfg
         .load_model(Path::new(env!("CARGO_MANIFEST_DIR")))
         .unwrap();
@@ -240,13 +246,16 @@ fn impossible_commands_never_take_the_arm_past_the_limits() {
             );
         }
     }
-    // The joint kinds never trip; joint commands bypass the mallet's workspace, so the mallet
-    // leaving the table is counted (the counter sees what the challenge's would).
-    assert_eq!(env.violations(), [false, false, true]);
+    // Joint commands bypass the mallet's workspace, but not the safety filter below them: no
+    // kind trips, the mallet included.
+    assert_eq!(env.violations(), [false, false, false]);
     assert!(env.controller().limited_steps() > 0);
-    // A non-finite command is refused and counted.
+    assert!(env.controller().safety().unwrap().interventions() > 0);
+    // A non-finite command is refused and counted, and ends the episode as a fault.
     assert!(!env.set_joint_command(&[f64::NAN, 0.0, 0.0], &[0.0; 3]));
     assert_eq!(env.commands_refused(), 1);
+    let why = arbor::task::Scene::fault(&env).unwrap();
+    assert!(why.starts_with("non-finite joint command"), "{why}");
 }
 
 #[test]
@@ -289,7 +298,8 @@ fn run(tree: &str, seed: u64, n: usize) -> Vec<arbor::run::Episode<arbor::task::
 fn seeded_hits_score_without_violations() {
     let eps = run("trees/hockey_hit.yaml", 3, 10);
     let scored = eps.iter().filter(|e| e.success).count();
-    assert!(scored >= 9, "{scored}/10 scored");
+    // The README's 100 %.
+    assert!(scored >= min_successes(1.0, 10), "{scored}/10 scored");
     assert!(eps.iter().all(|e| e.violations.is_empty()));
     // Scored means through the opponent's goal mouth.
     for e in eps.iter().filter(|e| e.success) {
@@ -302,7 +312,8 @@ fn seeded_hits_score_without_violations() {
 fn seeded_defends_stop_the_puck_in_the_own_half_without_violations() {
     let eps = run("trees/hockey_defend.yaml", 3, 10);
     let stopped = eps.iter().filter(|e| e.success).count();
-    assert!(stopped >= 7, "{stopped}/10 stopped");
+    // The README's 93.0 %.
+    assert!(stopped >= min_successes(0.93, 10), "{stopped}/10 stopped");
     assert!(eps.iter().all(|e| e.violations.is_empty()));
     for e in eps.iter().filter(|e| e.success) {
         let [x, _, _] = e.final_positions[0].1;
@@ -319,6 +330,63 @@ fn the_same_seed_gives_the_same_hockey_episode() {
         assert_eq!(
             x.final_positions[0].1.map(f64::to_bits),
             y.final_positions[0].1.map(f64::to_bits)
+        );
+    }
+}
+
+/// The safety filter's argument (docs/safety.md) needs the feed-forward of any reference the
+/// limiter and the filter allow — every acceleration within its bound, every velocity within
+/// 90 % of its limit, anywhere in the joint box — to fit inside the torque limits with room
+/// for the PD's correction. Checked on a grid over the box, velocities at their corners.
+#[test]
+fn every_allowed_reference_leaves_torque_for_tracking() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let model = arbor::robot::Model::from_urdf(&root.join("robots/planar_3dof.urdf")).unwrap();
+    let c = HockeyConfig::default();
+    let f = c.pd.limit_fraction;
+    let acc: Vec<f64> = c.pd.acceleration_limits.iter().map(|a| f * a).collect();
+    let base = nalgebra::Isometry3::translation(c.robot_base[0], c.robot_base[1], c.robot_base[2]);
+    let mut worst = [0.0f64; 3];
+    let steps = 12;
+    let at = |lo: f64, hi: f64, k: usize| lo + (hi - lo) * k as f64 / steps as f64;
+    for i in 0..=steps {
+        for j in 0..=steps {
+            for k in 0..=steps {
+                let b = &model.bodies;
+                let q = [
+                    f * at(b[0].limits.lower, b[0].limits.upper, i),
+                    f * at(b[1].limits.lower, b[1].limits.upper, j),
+                    f * at(b[2].limits.lower, b[2].limits.upper, k),
+                ];
+                let poses = model.forward(&base, &q);
+                let m = model.mass_matrix(&poses);
+                for corner in 0..8 {
+                    let qd: Vec<f64> = (0..3)
+                        .map(|n| {
+                            let s = if corner >> n & 1 == 1 { 1.0 } else { -1.0 };
+                            s * f * b[n].limits.velocity
+                        })
+                        .collect();
+                    let bias = model.bias_torques(&poses, &qd, &arbor::robot::GRAVITY);
+                    for r in 0..3 {
+                        let inertial: f64 = (0..3).map(|s| m[(r, s)].abs() * acc[s]).sum();
+                        worst[r] = worst[r].max(inertial + bias[r].abs());
+                    }
+                }
+            }
+        }
+    }
+    for r in 0..3 {
+        let limit = model.bodies[r].limits.effort;
+        // At most half the limit: the other half is the PD's.
+        assert!(
+            worst[r] < 0.5 * limit,
+            "joint {r}: feed-forward up to {:.1} N m of {limit}",
+            worst[r]
+        );
+        eprintln!(
+            "joint {r}: feed-forward at most {:.1} N m of {limit} N m",
+            worst[r]
         );
     }
 }

@@ -12,6 +12,9 @@ use arbor::learn::{GuardTrip, OnnxPolicy, PolicyError, guard};
 use arbor::run::{Keep, arm_setup, load_arm, load_hockey};
 use arbor::task::ArmEnv;
 
+mod claim;
+use claim::min_successes;
+
 const FIX: &str = "tests/fixtures/onnx";
 
 fn cases(path: &str) -> (Vec<Vec<f32>>, Vec<Vec<f32>>) {
@@ -238,7 +241,8 @@ fn the_committed_policies_stack_the_cube() {
         assert_eq!(e.actions_refused, 0);
         lifted += usize::from(e.success);
     }
-    assert!(lifted >= 3, "{lifted}/4 stacked");
+    // The README's 99.0 %.
+    assert!(lifted >= min_successes(0.99, 4), "{lifted}/4 stacked");
 }
 
 /// The learned hit leaf runs in the air-hockey scene through the PD chain: it strikes the puck
@@ -253,7 +257,8 @@ fn the_committed_hit_policy_scores() {
         assert_eq!(e.actions_refused, 0);
         scored += usize::from(e.success);
     }
-    assert!(scored >= 3, "{scored}/6 scored");
+    // The README's 81.0 %.
+    assert!(scored >= min_successes(0.81, 6), "{scored}/6 scored");
 }
 
 #[test]

@@ -7,6 +7,9 @@ use arbor::bt::Loader;
 use arbor::run::{Episode, Keep, Setup, arm_setup, load_arm};
 use arbor::task::ArmEnv;
 
+mod claim;
+use claim::min_successes;
+
 fn load(tree: &str, world: &[&str]) -> Setup<ArmEnv> {
     load_arm(Path::new(tree), world).unwrap_or_else(|e| panic!("{e}"))
 }
@@ -31,12 +34,11 @@ fn stacked(e: &Episode) -> bool {
 #[test]
 fn the_scripted_tree_stacks_cube_a_on_cube_b() {
     let s = load("trees/stack.yaml", &[]);
-    // Eight seeded scenes must give at least seven stacks (the README has the measured rate),
-    // and every reported success must be a stack.
+    // The README's 99.9 % asks for all eight, and every reported success must be a stack.
     let eps = s.episodes(7, 8, 2).unwrap();
     let ok: Vec<&Episode> = eps.iter().filter(|e| e.success).collect();
     assert!(
-        ok.len() >= 7,
+        ok.len() >= min_successes(0.999, 8),
         "only {} of 8 stacked: {:?}",
         ok.len(),
         eps.iter().map(|e| &e.failed).collect::<Vec<_>>()
@@ -78,8 +80,9 @@ fn placing_from_a_start_with_the_cube_in_hand() {
     let s = load("trees/place.yaml", &[]);
     let eps = s.episodes(3, 3, 2).unwrap();
     let ok = eps.iter().filter(|e| e.success && stacked(e)).count();
+    // docs/results.md: 99.9 % from the cube in hand.
     assert!(
-        ok >= 2,
+        ok >= min_successes(0.999, 3),
         "only {ok} of 3 placed: {:?}",
         eps.iter().map(|e| &e.failed).collect::<Vec<_>>()
     );
@@ -93,7 +96,8 @@ fn picking_lifts_the_cube_off_the_table() {
         // Held at least 5 cm above its resting height of 0.82 m.
         assert!(position(e, "cubeA")[2] > 0.87, "{:?}", position(e, "cubeA"));
     }
-    assert!(eps.iter().filter(|e| e.success).count() >= 2);
+    // docs/results.md: 99.9 % of picks lift the cube.
+    assert!(eps.iter().filter(|e| e.success).count() >= min_successes(0.999, 3));
 }
 
 #[test]
@@ -177,8 +181,9 @@ fn swapping_source_and_target_scores_the_other_stack() {
     let s = load("trees/stack_reverse.yaml", &[]);
     let eps = s.episodes(3, 4, 2).unwrap();
     let ok: Vec<&Episode> = eps.iter().filter(|e| e.success).collect();
+    // The README's 99.4 %.
     assert!(
-        ok.len() >= 3,
+        ok.len() >= min_successes(0.994, 4),
         "{:?}",
         eps.iter().map(|e| &e.failed).collect::<Vec<_>>()
     );

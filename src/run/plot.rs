@@ -14,7 +14,8 @@ const FONTS: [&str; 2] = [
     "/usr/share/fonts/TTF/DejaVuSans.ttf",
 ];
 
-fn register_font() -> bool {
+/// Registers DejaVu Sans as `sans-serif` for plotters, once; false if the system has no copy.
+pub fn register_font() -> bool {
     static ONCE: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     *ONCE.get_or_init(|| {
         FONTS

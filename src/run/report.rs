@@ -246,3 +246,19 @@ pub fn report<T>(
         all_succeeded: successes == n && !summary.partial,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::percent;
+
+    #[test]
+    fn a_rate_short_of_perfect_never_shows_as_perfect() {
+        assert_eq!(percent(9_998, 10_000), "99.98");
+        assert_eq!(percent(999_999, 1_000_000), "99.9999");
+        assert_eq!(percent(10_000, 10_000), "100.0");
+        assert_eq!(percent(1, 10_000), "0.01");
+        assert_eq!(percent(0, 8), "0.0");
+        assert_eq!(percent(7, 8), "87.5");
+        assert_eq!(percent(0, 0), "0.0");
+    }
+}

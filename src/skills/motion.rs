@@ -55,12 +55,33 @@ fn dropped(env: &ArmEnv, carrying: &str) -> bool {
 /// Where the grip point must go for the point `carried` is at (the grip point itself when
 /// nothing is carried) to reach `goal`: a grasped cube is rarely centred on the grip point.
 fn grip_target(env: &ArmEnv, goal: Vector3<f64>, carrying: &str) -> Vector3<f64> {
-    match env
-        .object_position(carrying)
+    goal - carried_offset(env, carrying).unwrap_or_default()
+}
+
+/// The carried object's centre relative to the grip point, if one is carried.
+fn carried_offset(env: &ArmEnv, carrying: &str) -> Option<Vector3<f64>> {
+    env.object_position(carrying)
         .filter(|_| !carrying.is_empty())
-    {
-        Some(c) => env.grip_position() + (goal - c),
-        None => goal,
+        .map(|c| c - env.grip_position())
+}
+
+/// What a moving leaf believes of a point it watches (an object at rest, a carried object's
+/// offset in the hand): observations smoothed with a time constant, from the first one of the
+/// activation on, when the sensor is noisy (an exact one is taken as it is, so the leaf agrees
+/// with the stateless conditions `over` and `descended`). Under noise it averages the noise down
+/// instead of chasing it (5 mm per axis becomes about 1.5 mm at 0.2 s, 20 Hz).
+#[derive(Default)]
+struct Belief(Option<Vector3<f64>>);
+
+impl Belief {
+    fn update(&mut self, seen: Vector3<f64>, smoothing_s: f64, period_s: f64) -> Vector3<f64> {
+        let alpha = period_s / (smoothing_s.max(0.0) + period_s);
+        let b = match self.0 {
+            Some(m) => m + (seen - m) * alpha,
+            None => seen,
+        };
+        self.0 = Some(b);
+        b
     }
 }
 
@@ -69,19 +90,28 @@ struct Prime {
     height: Input<f64>,
     carrying: Input<String>,
     tolerance: Input<f64>,
+    smoothing: Input<f64>,
+    object: Belief,
+    offset: Belief,
 }
 
 impl Leaf<ArmEnv> for Prime {
+    fn on_start(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
+        (self.object, self.offset) = (Belief::default(), Belief::default());
+        self.on_running(cx)
+    }
+
     fn on_running(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
-        let (Some(name), Some(carry), Ok(h), Ok(tol)) = (
+        let (Some(name), Some(carry), Ok(h), Ok(tol), Ok(tau)) = (
             read_str(&self.above, cx.bb, "prime: `above`"),
             read_str(&self.carrying, cx.bb, "prime: `carrying`"),
             self.height.get(cx.bb),
             self.tolerance.get(cx.bb),
+            self.smoothing.get(cx.bb),
         ) else {
             return Status::Failure;
         };
-        let Some(p) = cx.ctx.object_position(&name) else {
+        let Some(seen) = cx.ctx.object_position(&name) else {
             return Status::Failure;
         };
         if dropped(cx.ctx, &carry) {
@@ -90,7 +120,16 @@ impl Leaf<ArmEnv> for Prime {
         if carry.is_empty() {
             cx.ctx.align_fingers_with(&name);
         }
-        let target = grip_target(cx.ctx, p + Vector3::new(0.0, 0.0, h), &carry);
+        let dt = cx.ctx.control_dt_s();
+        // An exact sensor is trusted as it is; a noisy one is smoothed.
+        let tau = if cx.ctx.observation_noise_m() > 0.0 {
+            tau
+        } else {
+            0.0
+        };
+        let p = self.object.update(seen, tau, dt);
+        let offset = carried_offset(cx.ctx, &carry).map(|o| self.offset.update(o, tau, dt));
+        let target = p + Vector3::new(0.0, 0.0, h) - offset.unwrap_or_default();
         let d = drive(cx.ctx, &target);
         if d < tol {
             Status::Success
@@ -137,19 +176,44 @@ impl DescendPorts {
     }
 }
 
-struct Descend(DescendPorts);
+struct Descend {
+    ports: DescendPorts,
+    smoothing: Input<f64>,
+    object: Belief,
+    offset: Belief,
+}
 
 impl Leaf<ArmEnv> for Descend {
+    fn on_start(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
+        (self.object, self.offset) = (Belief::default(), Belief::default());
+        self.on_running(cx)
+    }
+
     fn on_running(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
-        let Some((name, carry, tol)) = self.0.read(cx.bb, "descend") else {
+        let (Some((name, carry, tol)), Ok(tau)) =
+            (self.ports.read(cx.bb, "descend"), self.smoothing.get(cx.bb))
+        else {
             return Status::Failure;
         };
-        let Some(target) = descend_target(cx.ctx, &name, &carry) else {
+        let (Some(seen), Some(goal)) = (
+            cx.ctx.object_position(&name),
+            descend_goal(cx.ctx, &name, &carry),
+        ) else {
             return Status::Failure;
         };
         if dropped(cx.ctx, &carry) {
             return Status::Failure;
         }
+        let dt = cx.ctx.control_dt_s();
+        // An exact sensor is trusted as it is; a noisy one is smoothed.
+        let tau = if cx.ctx.observation_noise_m() > 0.0 {
+            tau
+        } else {
+            0.0
+        };
+        let p = self.object.update(seen, tau, dt);
+        let offset = carried_offset(cx.ctx, &carry).map(|o| self.offset.update(o, tau, dt));
+        let target = goal - seen + p - offset.unwrap_or_default();
         if carry.is_empty() {
             cx.ctx.align_fingers_with(&name);
         }
@@ -168,17 +232,23 @@ impl Leaf<ArmEnv> for Descend {
 /// the object's centre, or, carrying a cube, to where that cube's bottom is 3 mm above the top
 /// face, so it drops flat. `None` if an object is unknown.
 pub(crate) fn descend_target(env: &ArmEnv, onto: &str, carrying: &str) -> Option<Vector3<f64>> {
+    Some(grip_target(
+        env,
+        descend_goal(env, onto, carrying)?,
+        carrying,
+    ))
+}
+
+/// Where the carried object's centre (or the grip point) goes: the object's centre, or 3 mm
+/// clear above its top face for a carried one.
+fn descend_goal(env: &ArmEnv, onto: &str, carrying: &str) -> Option<Vector3<f64>> {
     let p = env.object_position(onto)?;
     let h = env.object_half(onto)?;
     let offset = match env.object_half(carrying) {
         Some(c) if !carrying.is_empty() => h[2] + c[2] + 0.003,
         _ => 0.0,
     };
-    Some(grip_target(
-        env,
-        p + Vector3::new(0.0, 0.0, offset),
-        carrying,
-    ))
+    Some(p + Vector3::new(0.0, 0.0, offset))
 }
 
 struct Ascend {
@@ -213,6 +283,10 @@ impl Leaf<ArmEnv> for Ascend {
     }
 }
 
+/// The default time constant with which `prime` and `descend` smooth what they observe, s.
+const SMOOTHING_S: f64 = 0.2;
+const SMOOTHING_DOC: &str = "time constant with which the observed object (and a carried one's place in the hand) is smoothed when the scene's observations are noisy, s (0: each observation as it is)";
+
 pub(super) fn register(r: &mut Registry<ArmEnv>) -> Result<(), RegistryError> {
     r.register(
         KindSpec::action("prime", "moves the grip point to `height` above an object")
@@ -223,19 +297,31 @@ pub(super) fn register(r: &mut Registry<ArmEnv>) -> Result<(), RegistryError> {
                 String::new(),
                 "the object held: bring its centre, not the grip point, above (empty: none)",
             )
-            .input_or::<f64>("tolerance", 0.01, "distance that counts as arrived, m"),
+            .input_or::<f64>("tolerance", 0.01, "distance that counts as arrived, m")
+            .input_or::<f64>("smoothing", SMOOTHING_S, SMOOTHING_DOC),
         Arc::new(|a| {
             Ok(Box::new(Prime {
                 above: a.input("above")?,
                 height: a.input("height")?,
                 carrying: a.input("carrying")?,
                 tolerance: a.input("tolerance")?,
+                smoothing: a.input("smoothing")?,
+                object: Belief::default(),
+                offset: Belief::default(),
             }))
         }),
     )?;
     r.register(
-        DescendPorts::declare(KindSpec::action("descend", "moves the grip point onto an object's centre, or onto its top face with a carried object")),
-        Arc::new(|a| Ok(Box::new(Descend(DescendPorts::new(a)?)))),
+        DescendPorts::declare(KindSpec::action("descend", "moves the grip point onto an object's centre, or onto its top face with a carried object"))
+            .input_or::<f64>("smoothing", SMOOTHING_S, SMOOTHING_DOC),
+        Arc::new(|a| {
+            Ok(Box::new(Descend {
+                ports: DescendPorts::new(a)?,
+                smoothing: a.input("smoothing")?,
+                object: Belief::default(),
+                offset: Belief::default(),
+            }))
+        }),
     )?;
     r.register(
         KindSpec::action("ascend", "raises the grip point to `height` above the table; with `holding`, fails if that object is dropped")

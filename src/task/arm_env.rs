@@ -63,6 +63,12 @@ pub struct ArmEnv {
     /// Why the simulation can no longer be trusted (a blow-up, a non-finite command), once it
     /// happened: the world is stepped no further.
     pub(crate) fault: Option<String>,
+    /// The scene's faults, if any is on.
+    pub(crate) faults: Option<super::FaultState>,
+    /// The command the controllers last acted on (what a lost command leaves in place).
+    pub(crate) applied: ArmCommand,
+    /// The referee is looking: poses are the truth, not what the leaves observe.
+    pub(crate) judging: bool,
 }
 
 /// A box-shaped region of the world: centre and half extents, m.
@@ -321,9 +327,42 @@ impl ArmEnv {
         self.sizes.get(name).copied()
     }
 
-    /// A named object's pose.
+    /// A named object's pose as the leaves and policies observe it: the truth, unless the
+    /// scene's faults add noise or latency (the referee always sees the truth).
     pub fn object_pose(&self, name: &str) -> Option<Isometry3<f64>> {
+        if let Some(f) = &self.faults
+            && !self.judging
+            && f.faults.perturbs_observations()
+            && let Some(i) = self.movable.iter().position(|n| n == name)
+            && let Some(p) = f.observed.get(i)
+        {
+            return Some(*p);
+        }
+        self.true_pose(name)
+    }
+
+    /// The standard deviation of the observed object positions, m (the sensor's specification:
+    /// the scene's `faults.obs_noise_m`, 0 for an exact one).
+    pub fn observation_noise_m(&self) -> f64 {
+        self.faults.as_ref().map_or(0.0, |f| f.faults.obs_noise_m)
+    }
+
+    /// A named object's true pose.
+    pub fn true_pose(&self, name: &str) -> Option<Isometry3<f64>> {
         self.objects.get(name).map(|id| self.world.object_pose(*id))
+    }
+
+    /// Hands this period's true poses of the movable objects to the faults' observer.
+    pub(crate) fn observe(&mut self) {
+        let truth: Vec<Isometry3<f64>> = self
+            .movable
+            .iter()
+            .filter_map(|n| self.objects.get(n).map(|id| self.world.object_pose(*id)))
+            .collect();
+        if let Some(f) = self.faults.as_mut() {
+            let n = truth.len();
+            f.observe(truth, n);
+        }
     }
 
     /// A named object's centre.
@@ -443,7 +482,12 @@ impl ArmEnv {
         if self.fault.is_some() {
             return;
         }
+        if self.faults.as_ref().is_some_and(|f| f.drop_now) {
+            // This period's command is lost: the controllers act on the last one.
+            self.command = self.applied;
+        }
         let c = self.command;
+        self.applied = c;
         if !c.delta.iter().chain([&c.grip]).all(|x| x.is_finite()) {
             self.fault = Some(format!(
                 "non-finite command {:?} at t = {:.3} s",
@@ -464,7 +508,7 @@ impl ArmEnv {
         };
         for _ in 0..self.substeps {
             self.osc.advance(self.world.dt_s());
-            let s = self.world.robot_state(self.robot);
+            let mut s = self.world.robot_state(self.robot);
             if !s.q.iter().chain(&s.qd).all(|x| x.is_finite()) {
                 // Never hand a controller a state that is not a number.
                 self.fault = self.world.blow_up().or_else(|| {
@@ -474,6 +518,14 @@ impl ArmEnv {
                     ))
                 });
                 break;
+            }
+            if let Some(f) = self.faults.as_mut() {
+                // Encoder noise on the arm's joints (the fingers are prismatic, read apart).
+                let mut q: Vec<f64> = self.osc.joints().iter().map(|&i| s.q[i]).collect();
+                f.add_joint_noise(&mut q);
+                for (k, &i) in self.osc.joints().iter().enumerate() {
+                    s.q[i] = q[k];
+                }
             }
             let poses = self.model.forward(&self.base, &s.q);
             // One Newton–Euler pass serves the OSC and the fingers' compensation.
@@ -486,12 +538,20 @@ impl ArmEnv {
                 tau[f] = bias[f];
             }
             self.gripper.add_torques(&s.q, &mut tau);
+            if let Some(f) = &self.faults {
+                for t in tau.iter_mut() {
+                    *t *= f.faults.torque_scale;
+                }
+            }
             self.world.set_joint_torques(self.robot, &tau);
             self.world.step();
         }
         self.ticks += 1;
         if self.fault.is_none() {
             self.fault = self.world.blow_up();
+        }
+        if self.faults.is_some() {
+            self.observe();
         }
         if self.trace.is_some() {
             self.record();
@@ -543,7 +603,8 @@ impl ArmEnv {
         let hs: Vec<[f64; 3]> = names
             .iter()
             .map(|n| {
-                self.object_position(n)
+                self.true_pose(n)
+                    .map(|p| p.translation.vector)
                     .map_or([f64::NAN; 3], |p| [p.x, p.y, p.z])
             })
             .collect();
@@ -620,6 +681,7 @@ impl super::Scene for ArmEnv {
     }
 
     fn judge(&mut self, tree_succeeded: bool, stepped: &mut dyn FnMut(&Self)) -> super::Verdict {
+        self.judging = true;
         let goal = self.goal.clone();
         let Some(cond) = goal.condition else {
             return super::Verdict {
@@ -675,7 +737,10 @@ impl super::Scene for ArmEnv {
     fn final_positions(&self) -> Vec<(String, [f64; 3])> {
         self.object_names()
             .into_iter()
-            .filter_map(|name| self.object_position(&name).map(|p| (name, [p.x, p.y, p.z])))
+            .filter_map(|name| {
+                let p = self.true_pose(&name)?.translation.vector;
+                Some((name, [p.x, p.y, p.z]))
+            })
             .collect()
     }
 

@@ -381,6 +381,9 @@ pub struct ArmScene {
     /// Physics.
     #[serde(default)]
     pub sim: SimParams,
+    /// Faults, each off by default.
+    #[serde(default)]
+    pub faults: super::Faults,
 }
 
 fn default_hz() -> f64 {
@@ -585,6 +588,7 @@ impl ArmScene {
                 }
             });
         }
+        self.faults.check(&mut c);
         if let Some(f) = &self.focus
             && !names.contains(f)
         {
@@ -681,6 +685,8 @@ impl ArmScene {
     pub fn build(&self, model: Arc<Model>, seed: u64) -> Result<ArmEnv, TaskError> {
         self.check().map_err(TaskError::Fields)?;
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut faults = super::FaultState::new(&self.faults, seed);
+        let (mass_scale, friction_scale) = (self.faults.mass_scale, self.faults.friction_scale);
         let mut world = World::new(&self.sim);
         // Placements and heights are relative to the first table.
         let (_, t0) = &self.tables.0[0];
@@ -854,7 +860,9 @@ impl ArmScene {
                 Translation3::new(x, y, z),
                 UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw),
             );
-            let id = world.add_shape(&pose, o.shape.body(), Some(o.mass_kg), o.friction);
+            let mass = o.mass_kg * faults.scale(mass_scale);
+            let friction = o.friction * faults.scale(friction_scale);
+            let id = world.add_shape(&pose, o.shape.body(), Some(mass), friction);
             world.name_object(id, name);
             if let Some(c) = o.colour {
                 world.set_object_colour(id, rgba(c));
@@ -940,6 +948,12 @@ impl ArmScene {
             trace: None,
             kinematics: std::sync::OnceLock::new(),
             fault: None,
+            faults: None,
+            applied: ArmCommand {
+                delta: [0.0; 3],
+                grip: -1.0,
+            },
+            judging: false,
         };
         env.closing_in_tool = (env.osc.tool().offset.inverse() * closing).rotation
             * Vector3::from(rb.hand.closing_axis);
@@ -954,9 +968,11 @@ impl ArmScene {
                 env.osc.tool(),
             );
             let at = Isometry3::from_parts(Translation3::from(g), pose.rotation);
+            let mass = o.mass_kg * faults.scale(mass_scale);
+            let friction = o.friction * faults.scale(friction_scale);
             let id = env
                 .world
-                .add_shape(&at, o.shape.body(), Some(o.mass_kg), o.friction);
+                .add_shape(&at, o.shape.body(), Some(mass), friction);
             env.world.name_object(id, &name);
             if let Some(c) = o.colour {
                 env.world.set_object_colour(id, rgba(c));
@@ -970,6 +986,12 @@ impl ArmScene {
                 env.step();
             }
             env.ticks = 0;
+        }
+        if self.faults.any() {
+            // Faults act from the first tick, on a scene that has settled without them.
+            env.faults = Some(faults);
+            env.applied = env.command;
+            env.observe();
         }
         Ok(env)
     }

@@ -1,10 +1,12 @@
 //! Scenes and their rules: a scene file's contents as typed, checked configuration, the
 //! environment that joins world, controllers and task and steps one control period, and the
-//! referees (the goal condition from the file, constraint accounting). Knows nothing of trees,
+//! referees (the goal condition from the file, constraint accounting), and faults as settings.
+//! Knows nothing of trees,
 //! leaves, recorders or runners.
 
 mod arm_env;
 mod arm_scene;
+mod faults;
 mod goal;
 mod hockey;
 mod named;
@@ -16,6 +18,7 @@ pub use arm_scene::{
     ArmRobot, ArmScene, Beside, Bin, Clutter, Fixture, Object, Placement, PlacementRules,
     RegionSpec, Shape, Start, Table,
 };
+pub use faults::{FaultState, Faults};
 pub use goal::{Condition, Goal};
 pub use hockey::{
     HockeyCommand, HockeyConfig, HockeyEnv, HockeyTask, HockeyTrace, ServeOutcome, VIOLATION_KINDS,

@@ -95,6 +95,8 @@ pub struct HockeyConfig {
     pub pd: PdGains,
     /// The safety filter between the limiter and the PD.
     pub safety: Safety,
+    /// Faults, each off by default.
+    pub faults: crate::task::Faults,
     /// Hit start: puck x range and largest |y|, m. Default [−0.7, −0.2] and 0.39105.
     pub hit_x: [f64; 2],
     /// Largest |y| of a hit start, m.
@@ -137,6 +139,7 @@ impl Default for HockeyConfig {
             },
             pd: PdGains::default(),
             safety: Safety::default(),
+            faults: crate::task::Faults::default(),
             hit_x: [-0.7, -0.2],
             hit_y: 0.39105,
             defend_x: [0.29, 0.65],
@@ -159,6 +162,7 @@ impl HockeyConfig {
         c.finite_all("q0", &self.q0);
         c.positive("mallet_radius", self.mallet_radius);
         c.non_negative("safety.margin_m", self.safety.margin_m);
+        self.faults.check(&mut c);
         if self.safety.margin_m.is_finite()
             && self.safety.margin_m >= self.table_size[1] / 2.0 - self.mallet_radius
         {
@@ -285,10 +289,11 @@ impl HockeyConfig {
                 );
             }
         }
+        let mut faults = crate::task::FaultState::new(&self.faults, seed);
         let puck = world.add_puck(
             &Vector3::new(0.0, 0.0, 0.01),
             self.puck_radius,
-            self.puck_mass,
+            self.puck_mass * faults.scale(self.faults.mass_scale),
             0.0,
             self.puck_damping,
         );
@@ -352,8 +357,10 @@ impl HockeyConfig {
             commanded: false,
             fault: None,
             worst_tracking_m: 0.0,
+            faults: self.faults.any().then_some(faults),
         };
         env.serve();
+        env.observe();
         Ok(env)
     }
 }

@@ -89,6 +89,8 @@ pub struct HockeyEnv {
     commanded: bool,
     /// Why the simulation can no longer be trusted, once it happened (see `Scene::fault`).
     fault: Option<String>,
+    /// The scene's faults, if any is on.
+    faults: Option<crate::task::FaultState>,
     /// Largest distance between the measured mallet and the reference's, m: what the safety
     /// filter's margin must cover.
     worst_tracking_m: f64,
@@ -121,7 +123,12 @@ impl HockeyEnv {
             HockeyTask::Defend | HockeyTask::Play => {
                 let x = self.rng.random_range(c.defend_x[0]..=c.defend_x[1]);
                 let y = self.rng.random_range(-c.defend_y..=c.defend_y);
-                let speed = self.rng.random_range(c.defend_speed[0]..=c.defend_speed[1]);
+                let mut speed = self.rng.random_range(c.defend_speed[0]..=c.defend_speed[1]);
+                if let Some(f) = self.faults.as_mut()
+                    && f.faults.puck_speed_noise > 0.0
+                {
+                    speed *= (1.0 + f.faults.puck_speed_noise * f.normal()).max(0.0);
+                }
                 let a = self.rng.random_range(-c.defend_heading..=c.defend_heading);
                 let w = self.rng.random_range(-c.defend_spin..=c.defend_spin);
                 (
@@ -167,14 +174,55 @@ impl HockeyEnv {
         &self.puck_model
     }
 
-    /// Puck centre on the table, m.
+    /// Puck centre on the table as the leaves and policies observe it, m: the truth unless the
+    /// scene's faults add noise or latency.
     pub fn puck_position(&self) -> Vector2<f64> {
+        match self.observed_puck() {
+            Some(o) => Vector2::new(o[0].translation.x, o[0].translation.y),
+            None => self.true_puck_position(),
+        }
+    }
+
+    /// The standard deviation of the observed puck position, m (the sensor's specification:
+    /// the scene's `faults.obs_noise_m`, 0 for an exact one).
+    pub fn observation_noise_m(&self) -> f64 {
+        self.faults.as_ref().map_or(0.0, |f| f.faults.obs_noise_m)
+    }
+
+    /// Puck velocity as observed, m/s (latency only: the noise is on the position).
+    pub fn puck_velocity(&self) -> Vector2<f64> {
+        match self.observed_puck() {
+            Some(o) => Vector2::new(o[1].translation.x, o[1].translation.y),
+            None => self.true_puck_velocity(),
+        }
+    }
+
+    fn observed_puck(&self) -> Option<&[Isometry3<f64>]> {
+        let f = self.faults.as_ref()?;
+        (f.faults.perturbs_observations() && f.observed.len() == 2).then_some(&f.observed[..])
+    }
+
+    /// Hands this period's true puck state to the faults' observer.
+    fn observe(&mut self) {
+        let (p, v) = (self.true_puck_position(), self.true_puck_velocity());
+        if let Some(f) = self.faults.as_mut() {
+            // The velocity rides in a pose's translation so it is delayed with the position.
+            let truth = vec![
+                Isometry3::translation(p.x, p.y, 0.01),
+                Isometry3::translation(v.x, v.y, 0.0),
+            ];
+            f.observe(truth, 1);
+        }
+    }
+
+    /// Puck centre on the table, m, true.
+    pub fn true_puck_position(&self) -> Vector2<f64> {
         let p = self.world.object_pose(self.puck).translation.vector;
         Vector2::new(p.x, p.y)
     }
 
-    /// Puck velocity, m/s.
-    pub fn puck_velocity(&self) -> Vector2<f64> {
+    /// Puck velocity, m/s, true.
+    pub fn true_puck_velocity(&self) -> Vector2<f64> {
         let (v, _) = self.world.object_velocity(self.puck);
         Vector2::new(v.x, v.y)
     }
@@ -314,8 +362,12 @@ impl HockeyEnv {
     /// Commands joint positions and velocities for the end of the coming control period. A
     /// non-finite command is refused and counted; the last one is held.
     pub fn set_joint_command(&mut self, q: &[f64], qd: &[f64]) -> bool {
-        let ok = self.pd.set_command(q, qd);
         self.commanded = true;
+        if self.faults.as_ref().is_some_and(|f| f.drop_now) {
+            // Lost on the way: the controller keeps the last command.
+            return true;
+        }
+        let ok = self.pd.set_command(q, qd);
         if !ok {
             self.commands_refused += 1;
             if self.fault.is_none() && !q.iter().chain(qd).all(|x| x.is_finite()) {
@@ -376,7 +428,7 @@ impl HockeyEnv {
         }
         let dt = self.world.dt_s();
         for _ in 0..self.substeps {
-            let s = self.world.robot_state(self.robot);
+            let mut s = self.world.robot_state(self.robot);
             if !s.q.iter().chain(&s.qd).all(|x| x.is_finite()) {
                 // Never hand the controller a state that is not a number.
                 self.fault = self.world.blow_up().or_else(|| {
@@ -397,10 +449,20 @@ impl HockeyEnv {
             self.worst_tracking_m = self
                 .worst_tracking_m
                 .max((measured - reference).xy().norm());
+            let poses = match self.faults.as_mut() {
+                Some(f) if f.faults.joint_noise_rad > 0.0 => {
+                    f.add_joint_noise(&mut s.q);
+                    self.model.forward(&self.base, &s.q)
+                }
+                _ => poses,
+            };
             let bias = self
                 .model
                 .bias_torques(&poses, &s.qd, &crate::robot::GRAVITY);
-            let tau = self.pd.torques(&self.model, &poses, &s.q, &s.qd, &bias, dt);
+            let mut tau = self.pd.torques(&self.model, &poses, &s.q, &s.qd, &bias, dt);
+            if let Some(f) = &self.faults {
+                tau *= f.faults.torque_scale;
+            }
             self.world.set_joint_torques(self.robot, tau.as_slice());
             self.world.step();
         }
@@ -408,6 +470,9 @@ impl HockeyEnv {
         self.fault = self.world.blow_up();
         if self.fault.is_some() {
             return;
+        }
+        if self.faults.is_some() {
+            self.observe();
         }
         self.check_constraints();
         self.referee();
@@ -435,7 +500,7 @@ impl HockeyEnv {
 
     fn record(&mut self) {
         let t = self.world.time_s();
-        let p = self.puck_position();
+        let p = self.true_puck_position();
         let m = self.mallet_position();
         let r = self.mallet_ref.0;
         let s = self.world.robot_state(self.robot);
@@ -518,8 +583,8 @@ impl super::Scene for HockeyEnv {
     }
 
     fn judge(&mut self, _tree_succeeded: bool, _stepped: &mut dyn FnMut(&Self)) -> super::Verdict {
-        let p = self.puck_position();
-        let v = self.puck_velocity();
+        let p = self.true_puck_position();
+        let v = self.true_puck_velocity();
         let detail = format!(
             "puck=({:.3}, {:.3}) v=({:.2}, {:.2}) serves={:?}",
             p.x, p.y, v.x, v.y, self.outcomes
@@ -538,7 +603,7 @@ impl super::Scene for HockeyEnv {
     }
 
     fn final_positions(&self) -> Vec<(String, [f64; 3])> {
-        let p = self.puck_position();
+        let p = self.true_puck_position();
         vec![("puck".into(), [p.x, p.y, 0.0])]
     }
 

@@ -59,8 +59,8 @@ impl HockeyEnv {
             }
             return;
         }
-        let p = self.puck_position();
-        let v = self.puck_velocity();
+        let p = self.true_puck_position();
+        let v = self.true_puck_velocity();
         let (lx, ly) = (
             self.config.table_size[0] / 2.0,
             self.config.table_size[1] / 2.0,
@@ -112,8 +112,8 @@ impl HockeyEnv {
     }
 
     fn stopped_in_own_half(&self) -> bool {
-        let p = self.puck_position();
-        let v = self.puck_velocity();
+        let p = self.true_puck_position();
+        let v = self.true_puck_velocity();
         -0.8 < p.x && p.x <= -0.2 && v.x < 0.1
     }
 
