@@ -449,6 +449,21 @@ impl World {
             .fold(f64::INFINITY, f64::min)
     }
 
+    /// The robot's joint state, or why it cannot be trusted (not finite: the blow-up named):
+    /// what a controller is handed, so that it is never handed a NaN.
+    pub fn sound_robot_state(&self, id: RobotId) -> Result<super::RobotState, String> {
+        let s = self.robot_state(id);
+        if s.q.iter().chain(&s.qd).all(|x| x.is_finite()) {
+            return Ok(s);
+        }
+        Err(self.blow_up().unwrap_or_else(|| {
+            format!(
+                "numerical blow-up: joint state not finite at t = {:.3} s",
+                self.time_s()
+            )
+        }))
+    }
+
     /// The first body whose state is not finite or beyond what any scene here reaches (a
     /// numerical blow-up), described; `None` while every body is sound.
     pub fn blow_up(&self) -> Option<String> {

@@ -85,19 +85,48 @@ impl Belief {
     }
 }
 
+/// A moving leaf's beliefs: of the object it goes to, and of the carried one's offset in the
+/// hand.
+#[derive(Default)]
+struct Beliefs {
+    object: Belief,
+    offset: Belief,
+}
+
+impl Beliefs {
+    /// Takes in this period's observations; gives the believed object centre and carried
+    /// offset (none carried: `None`). An exact sensor is trusted as it is; a noisy one smoothed.
+    fn update(
+        &mut self,
+        env: &ArmEnv,
+        seen: Vector3<f64>,
+        carrying: &str,
+        smoothing_s: f64,
+    ) -> (Vector3<f64>, Option<Vector3<f64>>) {
+        let dt = env.control_dt_s();
+        let tau = if env.observation_noise_m() > 0.0 {
+            smoothing_s
+        } else {
+            0.0
+        };
+        let p = self.object.update(seen, tau, dt);
+        let offset = carried_offset(env, carrying).map(|o| self.offset.update(o, tau, dt));
+        (p, offset)
+    }
+}
+
 struct Prime {
     above: Input<String>,
     height: Input<f64>,
     carrying: Input<String>,
     tolerance: Input<f64>,
     smoothing: Input<f64>,
-    object: Belief,
-    offset: Belief,
+    belief: Beliefs,
 }
 
 impl Leaf<ArmEnv> for Prime {
     fn on_start(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
-        (self.object, self.offset) = (Belief::default(), Belief::default());
+        self.belief = Beliefs::default();
         self.on_running(cx)
     }
 
@@ -120,15 +149,7 @@ impl Leaf<ArmEnv> for Prime {
         if carry.is_empty() {
             cx.ctx.align_fingers_with(&name);
         }
-        let dt = cx.ctx.control_dt_s();
-        // An exact sensor is trusted as it is; a noisy one is smoothed.
-        let tau = if cx.ctx.observation_noise_m() > 0.0 {
-            tau
-        } else {
-            0.0
-        };
-        let p = self.object.update(seen, tau, dt);
-        let offset = carried_offset(cx.ctx, &carry).map(|o| self.offset.update(o, tau, dt));
+        let (p, offset) = self.belief.update(cx.ctx, seen, &carry, tau);
         let target = p + Vector3::new(0.0, 0.0, h) - offset.unwrap_or_default();
         let d = drive(cx.ctx, &target);
         if d < tol {
@@ -179,13 +200,12 @@ impl DescendPorts {
 struct Descend {
     ports: DescendPorts,
     smoothing: Input<f64>,
-    object: Belief,
-    offset: Belief,
+    belief: Beliefs,
 }
 
 impl Leaf<ArmEnv> for Descend {
     fn on_start(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
-        (self.object, self.offset) = (Belief::default(), Belief::default());
+        self.belief = Beliefs::default();
         self.on_running(cx)
     }
 
@@ -204,15 +224,7 @@ impl Leaf<ArmEnv> for Descend {
         if dropped(cx.ctx, &carry) {
             return Status::Failure;
         }
-        let dt = cx.ctx.control_dt_s();
-        // An exact sensor is trusted as it is; a noisy one is smoothed.
-        let tau = if cx.ctx.observation_noise_m() > 0.0 {
-            tau
-        } else {
-            0.0
-        };
-        let p = self.object.update(seen, tau, dt);
-        let offset = carried_offset(cx.ctx, &carry).map(|o| self.offset.update(o, tau, dt));
+        let (p, offset) = self.belief.update(cx.ctx, seen, &carry, tau);
         let target = goal - seen + p - offset.unwrap_or_default();
         if carry.is_empty() {
             cx.ctx.align_fingers_with(&name);
@@ -306,8 +318,7 @@ pub(super) fn register(r: &mut Registry<ArmEnv>) -> Result<(), RegistryError> {
                 carrying: a.input("carrying")?,
                 tolerance: a.input("tolerance")?,
                 smoothing: a.input("smoothing")?,
-                object: Belief::default(),
-                offset: Belief::default(),
+                belief: Beliefs::default(),
             }))
         }),
     )?;
@@ -318,8 +329,7 @@ pub(super) fn register(r: &mut Registry<ArmEnv>) -> Result<(), RegistryError> {
             Ok(Box::new(Descend {
                 ports: DescendPorts::new(a)?,
                 smoothing: a.input("smoothing")?,
-                object: Belief::default(),
-                offset: Belief::default(),
+                belief: Beliefs::default(),
             }))
         }),
     )?;

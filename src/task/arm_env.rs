@@ -508,17 +508,13 @@ impl ArmEnv {
         };
         for _ in 0..self.substeps {
             self.osc.advance(self.world.dt_s());
-            let mut s = self.world.robot_state(self.robot);
-            if !s.q.iter().chain(&s.qd).all(|x| x.is_finite()) {
-                // Never hand a controller a state that is not a number.
-                self.fault = self.world.blow_up().or_else(|| {
-                    Some(format!(
-                        "numerical blow-up: joint state not finite at t = {:.3} s",
-                        self.now()
-                    ))
-                });
-                break;
-            }
+            let mut s = match self.world.sound_robot_state(self.robot) {
+                Ok(s) => s,
+                Err(why) => {
+                    self.fault = Some(why);
+                    break;
+                }
+            };
             if let Some(f) = self.faults.as_mut() {
                 // Encoder noise on the arm's joints (the fingers are prismatic, read apart).
                 let mut q: Vec<f64> = self.osc.joints().iter().map(|&i| s.q[i]).collect();

@@ -428,17 +428,13 @@ impl HockeyEnv {
         }
         let dt = self.world.dt_s();
         for _ in 0..self.substeps {
-            let mut s = self.world.robot_state(self.robot);
-            if !s.q.iter().chain(&s.qd).all(|x| x.is_finite()) {
-                // Never hand the controller a state that is not a number.
-                self.fault = self.world.blow_up().or_else(|| {
-                    Some(format!(
-                        "numerical blow-up: joint state not finite at t = {:.3} s",
-                        self.now()
-                    ))
-                });
-                return;
-            }
+            let mut s = match self.world.sound_robot_state(self.robot) {
+                Ok(s) => s,
+                Err(why) => {
+                    self.fault = Some(why);
+                    return;
+                }
+            };
             let poses = self.model.forward(&self.base, &s.q);
             let measured = self
                 .model
