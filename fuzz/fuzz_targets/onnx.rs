@@ -31,7 +31,8 @@ fn take<'a>(data: &mut &'a [u8]) -> &'a [u8] {
 fuzz_target!(init: {
     // The loader catches a panic inside tract and returns it as the model's error; libFuzzer's
     // hook would abort first. A panic that escapes still fails the input (libfuzzer-sys aborts).
-    drop(std::panic::take_hook());
+    // The message only: symbolising a backtrace (RUST_BACKTRACE) keeps ~170 MB of debug info.
+    std::panic::set_hook(Box::new(|info| eprintln!("{info}")));
 }, |data: &[u8]| {
     let [inputs, outputs, flags, ref rest @ ..] = *data else {
         return;

@@ -54,7 +54,26 @@ pub fn put(path: &Path, bytes: &[u8]) {
 
 /// The allocation limit, as libFuzzer's `-malloc_limit_mb=256`, which only a sanitizer's
 /// allocator enforces: this one holds in a build without one (`-s none`), too.
+/// `ARBOR_FUZZ_MALLOC_LIMIT_MB` lowers it, to find what grows the memory.
 pub const MALLOC_LIMIT: usize = 256 << 20;
+
+fn limit() -> usize {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    // 0: not read yet. Reading the variable allocates, so it is read with the limit at its most.
+    static LIMIT: AtomicUsize = AtomicUsize::new(0);
+    match LIMIT.load(Ordering::Relaxed) {
+        0 => {
+            LIMIT.store(MALLOC_LIMIT, Ordering::Relaxed);
+            let mb = std::env::var("ARBOR_FUZZ_MALLOC_LIMIT_MB")
+                .ok()
+                .and_then(|v| v.parse::<usize>().ok())
+                .map_or(MALLOC_LIMIT, |mb| (mb << 20).min(MALLOC_LIMIT));
+            LIMIT.store(mb, Ordering::Relaxed);
+            mb
+        }
+        l => l,
+    }
+}
 
 /// The system allocator, aborting (a crash libFuzzer saves) on any single allocation over
 /// [`MALLOC_LIMIT`]: a loader must refuse such input before it asks for the memory.
@@ -68,7 +87,8 @@ fn too_big(size: usize) -> ! {
     let mut w = &mut buf[..];
     let _ = write!(
         w,
-        "\n==arbor-fuzz== malloc({size}) over the limit of {MALLOC_LIMIT} bytes\n"
+        "\n==arbor-fuzz== malloc({size}) over the limit of {} bytes\n",
+        limit()
     );
     let n = 96 - w.len();
     let _ = std::io::stderr().write_all(&buf[..n]);
@@ -78,19 +98,19 @@ fn too_big(size: usize) -> ! {
 // SAFETY: forwards to the system allocator unchanged; only refuses sizes first.
 unsafe impl std::alloc::GlobalAlloc for Limited {
     unsafe fn alloc(&self, l: std::alloc::Layout) -> *mut u8 {
-        if l.size() > MALLOC_LIMIT {
+        if l.size() > limit() {
             too_big(l.size());
         }
         unsafe { std::alloc::System.alloc(l) }
     }
     unsafe fn alloc_zeroed(&self, l: std::alloc::Layout) -> *mut u8 {
-        if l.size() > MALLOC_LIMIT {
+        if l.size() > limit() {
             too_big(l.size());
         }
         unsafe { std::alloc::System.alloc_zeroed(l) }
     }
     unsafe fn realloc(&self, p: *mut u8, l: std::alloc::Layout, new: usize) -> *mut u8 {
-        if new > MALLOC_LIMIT {
+        if new > limit() {
             too_big(new);
         }
         unsafe { std::alloc::System.realloc(p, l, new) }

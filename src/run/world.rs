@@ -8,6 +8,7 @@
 //! paths in a field (a robot's URDF) are taken relative to the file that wrote the field.
 
 use std::collections::HashMap;
+use std::io::Read as _;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -172,12 +173,16 @@ impl WorldDoc {
                 path.display()
             )));
         }
-        let src = std::fs::read_to_string(path).map_err(|e| {
-            named(format!(
-                "cannot read the scene file {}: {e}",
-                path.display()
-            ))
-        })?;
+        // Read no more than the limit and one byte: a device (`/dev/zero`) never ends.
+        let mut src = String::new();
+        std::fs::File::open(path)
+            .and_then(|f| f.take(MAX_SCENE_BYTES as u64 + 1).read_to_string(&mut src))
+            .map_err(|e| {
+                named(format!(
+                    "cannot read the scene file {}: {e}",
+                    path.display()
+                ))
+            })?;
         let at = |line: usize, col: usize, message: String| {
             LoadErrors(vec![LoadError {
                 location: Location {
@@ -194,8 +199,7 @@ impl WorldDoc {
                 0,
                 0,
                 format!(
-                    "scene file is {} bytes; scene files are limited to {MAX_SCENE_BYTES}",
-                    src.len()
+                    "scene file has more than {MAX_SCENE_BYTES} bytes, the limit for scene files"
                 ),
             ));
         }
