@@ -129,6 +129,8 @@ def main():
     for p in sorted(glob.glob(os.path.join(ROOT, "tests", "bad", "*.yaml"))):
         write("tree", "bad_" + os.path.basename(p), read(p))
     write("tree", "self_include.yaml", "version: 1\ninclude: [fuzz.yaml]\ntree:\n  always_success: {}\n")
+    # The regressions (tests/fuzz_regressions.rs), so the fuzzer starts from them.
+    write("tree", "include_dev_zero.yaml", "version: 1\ninclude: [/dev/zero]\ntree:\n  always_success: {}\n")
 
     overrides = {
         "stack.yaml": ["placement.range_m=0.15", "robot.osc.kp=1500", "horizon=300"],
@@ -144,6 +146,7 @@ def main():
             write("scene", "world_" + name, src.rstrip("\n") + "\n--world\n" + "\n".join(overrides[name]) + "\n")
     write("scene", "base_only.yaml", "scene: stack.yaml\n--world\nplacement.range_m=0.1\n")
     write("scene", "hockey_base.yaml", "scene: hockey.yaml\nserves: 3\n")
+    write("scene", "scene_dev_zero.yaml", "scene: /dev/zero\n")
 
     for p in sorted(glob.glob(os.path.join(ROOT, "robots", "*.urdf")) + glob.glob(os.path.join(ROOT, "tests", "urdf", "*.urdf"))):
         write("urdf", os.path.basename(p), read(p))
@@ -164,6 +167,10 @@ def main():
     write("onnx", "tiny_torchscript", frame(5, 4, read(fx + "tiny_torchscript.onnx"), None, None))
     write("onnx", "tiny_torchscript_norm", frame(5, 4, read(fx + "tiny_torchscript.onnx"), None,
           b'{"observation":{"mean":[0,0,0,0,0],"std":[1,0,2,1,1]},"action":{"mean":[1,2,3,4],"std":[1,1,0,1]}}'))
+    unknown = bytearray(read(fx + "huge.onnx"))  # its graph output renamed: no node makes it
+    at = unknown.find(b"b\x18\n\x06action")
+    unknown[at + 9] = ord("M")
+    write("onnx", "output_unknown", frame(5, 4, bytes(unknown), None, None))
     for f in ["nan.onnx", "huge.onnx", "unsupported.onnx", "truncated.onnx", "not_onnx.onnx", "no_sidecar.onnx"]:
         write("onnx", f[:-5], frame(5, 4, read(fx + f), None, None))
 

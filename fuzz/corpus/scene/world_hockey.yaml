@@ -26,6 +26,9 @@ pd:                               # the challenge's joint PD, cubic interpolatio
   acceleration_limits: [6.283185307179586, 6.283185307179586, 8.377580409572781]   # 2π, 2π, 8π/3 rad/s²
   limit_fraction: 0.9
   rejoin_rad_s: 60.0
+safety:                           # the filter below every leaf: the mallet's reference stays this far inside the table bound
+  filter: true
+  margin_m: 0.01
 hit_x: [-0.7, -0.2]               # hit start: puck x range and largest |y|, m
 hit_y: 0.39105
 defend_x: [0.29, 0.65]            # defend start: x range, largest |y|, speed range, heading, spin

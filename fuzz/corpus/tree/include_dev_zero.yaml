@@ -1,0 +1,4 @@
+version: 1
+include: [/dev/zero]
+tree:
+  always_success: {}
