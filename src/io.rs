@@ -1,7 +1,30 @@
-//! Writing output files whole or not at all.
+//! Writing output files whole or not at all; reading input files no larger than a limit.
 
-use std::io::Write;
+use std::io::{Read, Write};
 use std::path::Path;
+
+/// Reads a file of at most `limit` bytes; a larger one is an `InvalidData` error saying so. The
+/// read itself stops one byte past the limit: a device such as `/dev/zero` reports no size and
+/// would otherwise be read until memory ran out.
+pub fn read_limited(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)?
+        .take(limit + 1)
+        .read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > limit {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("has more than {limit} bytes, the limit for this kind of file"),
+        ));
+    }
+    Ok(bytes)
+}
+
+/// [`read_limited`] of a UTF-8 text file.
+pub fn read_text_limited(path: &Path, limit: u64) -> std::io::Result<String> {
+    String::from_utf8(read_limited(path, limit)?)
+        .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e))
+}
 
 /// Writes `bytes` to `path` through a temporary file in the same directory and a rename, so a
 /// reader never sees a half-written file and a failed write leaves no file behind. The data is

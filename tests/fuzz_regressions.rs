@@ -137,7 +137,7 @@ fn a_transpose_of_an_axis_that_is_not_there_is_an_error() {
     let mut onnx =
         std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("models/hit.onnx")).unwrap();
     let at = onnx
-        .windows(9)
+        .windows(8)
         .position(|w| w == b"perm@\x01@\x00")
         .expect("hit.onnx transposes with perm [1, 0]");
     onnx[at + 5] = 41;
@@ -146,4 +146,28 @@ fn a_transpose_of_an_axis_that_is_not_there_is_an_error() {
         e.contains("hit.onnx: tract failed loading the model (it panicked: "),
         "{e}"
     );
+}
+
+/// The same for a robot description: `robot: {urdf: /dev/zero}` was read until memory ran out.
+#[cfg(unix)]
+#[test]
+fn a_urdf_that_never_ends_is_refused_at_the_size_limit() {
+    let e = arbor::robot::load_urdf(Path::new("/dev/zero"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("/dev/zero") && e.contains("has more than 16777216 bytes"),
+        "{e}"
+    );
+}
+
+/// And for a policy's model file.
+#[cfg(unix)]
+#[test]
+fn a_model_that_never_ends_is_refused_at_the_size_limit() {
+    let e = match arbor::learn::OnnxPolicy::load(Path::new("/dev/zero"), 5, "o", 4, "a") {
+        Ok(_) => panic!("/dev/zero is no model"),
+        Err(e) => e.to_string(),
+    };
+    assert!(e.contains("has more than 268435456 bytes"), "{e}");
 }

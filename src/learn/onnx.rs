@@ -219,8 +219,9 @@ impl OnnxPolicy {
     ) -> Result<OnnxPolicy, PolicyError> {
         let start = Instant::now();
         let p = || path.to_owned();
-        let bytes =
-            std::fs::read(path).map_err(|source| PolicyError::Read { path: p(), source })?;
+        // Policies here are kilobytes; external weights (`.onnx.data`) are read by tract apart.
+        let bytes = crate::io::read_limited(path, 256 << 20)
+            .map_err(|source| PolicyError::Read { path: p(), source })?;
         if bytes.is_empty() {
             return Err(PolicyError::Empty { path: p() });
         }
@@ -390,7 +391,7 @@ impl OnnxPolicy {
 
 fn read_norm(model: &Path, inputs: usize, outputs: usize) -> Result<Norm, PolicyError> {
     let path = model.with_extension("norm.json");
-    let text = match std::fs::read_to_string(&path) {
+    let text = match crate::io::read_text_limited(&path, 1 << 20) {
         Ok(t) => t,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Norm::default()),
         Err(e) => {

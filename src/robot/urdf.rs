@@ -12,12 +12,16 @@ use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 use super::error::UrdfError;
 use super::model::{Body, Frame, JointKind, JointLimits, MassProps, Model, Shape, ShapeKind};
 
+/// The largest URDF file read, bytes (the Panda's is 30 kB).
+pub const MAX_URDF_BYTES: u64 = 16 << 20;
+
 /// Reads and checks a URDF file.
 pub fn load_urdf(path: &Path) -> Result<Model, UrdfError> {
-    let src = std::fs::read_to_string(path).map_err(|source| UrdfError::Read {
-        file: path.to_path_buf(),
-        source,
-    })?;
+    let src =
+        crate::io::read_text_limited(path, MAX_URDF_BYTES).map_err(|source| UrdfError::Read {
+            file: path.to_path_buf(),
+            source,
+        })?;
     parse_urdf(path, &src)
 }
 
