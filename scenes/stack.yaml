@@ -56,3 +56,13 @@ goal:
 control_hz: 20
 horizon: 1000
 sim: { dt_s: 0.002, gravity: [0.0, 0.0, -9.81], contact_frequency_hz: 300.0, contact_damping_ratio: 10.0, solver_iterations: 4 }
+faults:                           # each off by default; docs/scenes.md#faults
+  obs_noise_m: 0.0                # Gaussian noise on the object positions leaves and policies observe, m
+  obs_noise_rad: 0.0              # ... and on their orientations, rad
+  joint_noise_rad: 0.0            # encoder noise on the joints the controllers measure, rad
+  latency_periods: 0              # objects observed this many control periods late
+  drop_rate: 0.0                  # fraction of control periods whose command is lost
+  torque_scale: 1.0               # every joint torque times this
+  mass_scale: [1.0, 1.0]          # each object's mass times a factor drawn from this range per episode
+  friction_scale: [1.0, 1.0]      # each object's friction times a factor drawn per episode
+  seed: 0                         # mixed into the faults' own stream

@@ -80,9 +80,9 @@ fn placing_from_a_start_with_the_cube_in_hand() {
     let s = load("trees/place.yaml", &[]);
     let eps = s.episodes(3, 3, 2).unwrap();
     let ok = eps.iter().filter(|e| e.success && stacked(e)).count();
-    // docs/results.md: 99.9 % from the cube in hand.
+    // docs/results.md: 100.0 % from the cube in hand.
     assert!(
-        ok >= min_successes(0.999, 3),
+        ok >= min_successes(1.0, 3),
         "only {ok} of 3 placed: {:?}",
         eps.iter().map(|e| &e.failed).collect::<Vec<_>>()
     );
@@ -96,8 +96,8 @@ fn picking_lifts_the_cube_off_the_table() {
         // Held at least 5 cm above its resting height of 0.82 m.
         assert!(position(e, "cubeA")[2] > 0.87, "{:?}", position(e, "cubeA"));
     }
-    // docs/results.md: 99.9 % of picks lift the cube.
-    assert!(eps.iter().filter(|e| e.success).count() >= min_successes(0.999, 3));
+    // docs/results.md: 99.8 % of picks lift the cube.
+    assert!(eps.iter().filter(|e| e.success).count() >= min_successes(0.998, 3));
 }
 
 #[test]
