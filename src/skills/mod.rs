@@ -46,6 +46,39 @@ pub fn arm_registry() -> Registry<ArmEnv> {
     r
 }
 
+/// What a leaf believes of a point it watches (an object at rest, a carried object's offset in
+/// the hand, a puck at rest): observations smoothed with a time constant, from the first one of
+/// the activation on. Leaves smooth only when the scene's sensor is noisy (an exact one is taken
+/// as it is, so a leaf agrees with the stateless conditions `over` and `descended`); under noise
+/// it averages the noise down instead of chasing it (5 mm per axis becomes about 1.5 mm at
+/// 0.2 s, 20 Hz).
+pub(crate) struct Belief<V>(pub(crate) Option<V>);
+
+impl<V> Default for Belief<V> {
+    fn default() -> Self {
+        Belief(None)
+    }
+}
+
+impl<V> Belief<V>
+where
+    V: Copy
+        + std::ops::Add<Output = V>
+        + std::ops::Sub<Output = V>
+        + std::ops::Mul<f64, Output = V>,
+{
+    /// Takes in one observation; gives the belief.
+    pub(crate) fn update(&mut self, seen: V, smoothing_s: f64, period_s: f64) -> V {
+        let alpha = period_s / (smoothing_s.max(0.0) + period_s);
+        let b = match self.0 {
+            Some(m) => m + (seen - m) * alpha,
+            None => seen,
+        };
+        self.0 = Some(b);
+        b
+    }
+}
+
 /// Reads a string port, logging and returning `None` if it cannot be read.
 pub(crate) fn read_str(
     p: &crate::bt::Input<String>,

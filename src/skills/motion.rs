@@ -12,7 +12,7 @@ use std::sync::Arc;
 
 use nalgebra::Vector3;
 
-use super::read_str;
+use super::{Belief, read_str};
 use crate::bt::{
     Blackboard, Input, KindSpec, Leaf, LeafArgs, LeafContext, Registry, RegistryError, Status,
 };
@@ -65,32 +65,12 @@ fn carried_offset(env: &ArmEnv, carrying: &str) -> Option<Vector3<f64>> {
         .map(|c| c - env.grip_position())
 }
 
-/// What a moving leaf believes of a point it watches (an object at rest, a carried object's
-/// offset in the hand): observations smoothed with a time constant, from the first one of the
-/// activation on, when the sensor is noisy (an exact one is taken as it is, so the leaf agrees
-/// with the stateless conditions `over` and `descended`). Under noise it averages the noise down
-/// instead of chasing it (5 mm per axis becomes about 1.5 mm at 0.2 s, 20 Hz).
-#[derive(Default)]
-struct Belief(Option<Vector3<f64>>);
-
-impl Belief {
-    fn update(&mut self, seen: Vector3<f64>, smoothing_s: f64, period_s: f64) -> Vector3<f64> {
-        let alpha = period_s / (smoothing_s.max(0.0) + period_s);
-        let b = match self.0 {
-            Some(m) => m + (seen - m) * alpha,
-            None => seen,
-        };
-        self.0 = Some(b);
-        b
-    }
-}
-
 /// A moving leaf's beliefs: of the object it goes to, and of the carried one's offset in the
 /// hand.
 #[derive(Default)]
 struct Beliefs {
-    object: Belief,
-    offset: Belief,
+    object: Belief<Vector3<f64>>,
+    offset: Belief<Vector3<f64>>,
 }
 
 impl Beliefs {

@@ -6,6 +6,7 @@ use crate::task::HockeyEnv;
 
 use super::V2;
 use super::path::*;
+use crate::skills::Belief;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) enum HitPhase {
@@ -22,7 +23,7 @@ pub(super) struct Hit {
     pub(super) phase: HitPhase,
     /// Where the puck is believed to be: observations smoothed when the sensor is noisy, so
     /// that noise neither moves the aim nor counts as the puck moving.
-    pub(super) belief: Option<V2>,
+    pub(super) belief: Belief<V2>,
 }
 
 /// Time constant of the puck belief under a noisy sensor, s.
@@ -32,7 +33,7 @@ impl Hit {
     /// Plans a strike through the puck toward the opponent's goal (directly, or banked off a
     /// side rim when the direct line has no room behind the puck). None: no strike fits.
     pub(super) fn plan(&mut self, env: &HockeyEnv, v_max: f64) -> Option<()> {
-        let p = self.belief.unwrap_or_else(|| env.puck_position());
+        let p = self.belief.0.unwrap_or_else(|| env.puck_position());
         let c = env.config();
         let (lx, ly) = (c.table_size[0] / 2.0, c.table_size[1] / 2.0);
         let bank = 2.0 * (ly - c.puck_radius);
@@ -117,10 +118,8 @@ impl Hit {
         if env.observation_noise_m() == 0.0 {
             return seen;
         }
-        let alpha = env.control_dt_s() / (PUCK_SMOOTHING_S + env.control_dt_s());
-        let b = self.belief.map_or(seen, |b| b + (seen - b) * alpha);
-        self.belief = Some(b);
-        b
+        self.belief
+            .update(seen, PUCK_SMOOTHING_S, env.control_dt_s())
     }
 }
 
@@ -129,7 +128,7 @@ impl Leaf<HockeyEnv> for Hit {
         let Ok(v) = self.speed.get(cx.bb) else {
             return Status::Failure;
         };
-        self.belief = None;
+        self.belief = Belief::default();
         self.believe(cx.ctx);
         if self.plan(cx.ctx, v).is_none() {
             return Status::Failure;

@@ -43,7 +43,7 @@ pub fn register_hockey(r: &mut Registry<HockeyEnv>) -> Result<(), RegistryError>
                 planned_at: V2::zeros(),
                 contact_t: 0.0,
                 phase: HitPhase::Approach,
-                belief: None,
+                belief: crate::skills::Belief::default(),
             }))
         }),
     )?;
