@@ -594,18 +594,25 @@ pub fn in_parallel<T: Send>(
     });
     let mut all = results.into_inner().unwrap_or_else(|p| p.into_inner());
     all.sort_by_key(|(i, _)| *i);
-    let mut batch = Batch {
-        done: Vec::with_capacity(all.len()),
-        errors: Vec::new(),
-        partial: false,
-    };
-    for (i, r) in all {
-        match r {
-            Ok(t) => batch.done.push(t),
-            Err(EpisodeError::Interrupted) => batch.partial = true,
-            Err(e) => batch.errors.push((i, e)),
+    Batch::sorted(all, episodes)
+}
+
+impl<T> Batch<T> {
+    /// The batch of `requested` episodes from the results of those that ran, in index order.
+    pub fn sorted(all: Vec<(usize, Result<T, EpisodeError>)>, requested: usize) -> Batch<T> {
+        let mut batch = Batch {
+            done: Vec::with_capacity(all.len()),
+            errors: Vec::new(),
+            partial: false,
+        };
+        for (i, r) in all {
+            match r {
+                Ok(t) => batch.done.push(t),
+                Err(EpisodeError::Interrupted) => batch.partial = true,
+                Err(e) => batch.errors.push((i, e)),
+            }
         }
+        batch.partial |= batch.done.len() + batch.errors.len() < requested;
+        batch
     }
-    batch.partial |= batch.done.len() + batch.errors.len() < episodes;
-    batch
 }

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use super::plot::PlotScene;
-use super::{Batch, Episode, EpisodeError, Keep, Loaded, Report, Setup, isolated};
+use super::{Batch, Episode, Keep, Loaded, Report, Setup, isolated};
 use crate::bt::export::{XmlFlavor, btcpp_xml};
 use crate::bt::{Context, ManualClock, Plan, Registry, Status};
 use crate::io::write_atomic;
@@ -260,17 +260,7 @@ where
         Some(i) => {
             let r = isolated(|| setup.episode(i, main_keep.clone(), run.seed));
             progress(r.as_ref().is_ok_and(|e| e.success));
-            let mut b = Batch {
-                done: Vec::new(),
-                errors: Vec::new(),
-                partial: false,
-            };
-            match r {
-                Ok(e) => b.done.push(e),
-                Err(EpisodeError::Interrupted) => b.partial = true,
-                Err(e) => b.errors.push((i, e)),
-            }
-            (1, b)
+            (1, Batch::sorted(vec![(i, r)], 1))
         }
         None => (
             run.episodes,
