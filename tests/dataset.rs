@@ -1,10 +1,11 @@
 //! `run-tree --record`: a LeRobot v3.0 dataset (or `.npz`) opened by an independent reader,
-//! python/check_dataset.py with pyarrow and numpy, as LeRobot opens it. A Python with both is
-//! found on PATH or made once in target/ci-python from python/requirements-ci.txt.
+//! python/check_dataset.py with pyarrow and numpy, as LeRobot opens it, in the venv of
+//! tests/pyenv.
+
+mod pyenv;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use std::sync::OnceLock;
 
 fn run_tree(args: &[&str]) -> std::process::Output {
     let out = Command::new(env!("CARGO_BIN_EXE_run-tree"))
@@ -19,50 +20,7 @@ fn run_tree(args: &[&str]) -> std::process::Output {
     out
 }
 
-fn imports(python: &Path) -> bool {
-    Command::new(python)
-        .args(["-c", "import pyarrow, numpy"])
-        .output()
-        .is_ok_and(|o| o.status.success())
-}
-
-/// A Python that imports pyarrow and numpy.
-fn python() -> &'static Path {
-    static PY: OnceLock<PathBuf> = OnceLock::new();
-    PY.get_or_init(|| {
-        let system = PathBuf::from("python3");
-        if imports(&system) {
-            return system;
-        }
-        let venv = Path::new(env!("CARGO_TARGET_TMPDIR")).join("../ci-python");
-        let py = venv.join("bin/python");
-        if !imports(&py) {
-            let ok = Command::new("python3")
-                .args(["-m", "venv"])
-                .arg(&venv)
-                .status()
-                .is_ok_and(|s| s.success());
-            assert!(ok, "cannot create a venv at {}", venv.display());
-            let out = Command::new(&py)
-                .args([
-                    "-m",
-                    "pip",
-                    "install",
-                    "-q",
-                    "-r",
-                    "python/requirements-ci.txt",
-                ])
-                .output()
-                .expect("pip runs");
-            assert!(
-                out.status.success(),
-                "pip install -r python/requirements-ci.txt: {}",
-                String::from_utf8_lossy(&out.stderr)
-            );
-        }
-        py
-    })
-}
+use pyenv::python;
 
 fn check(path: &Path) -> serde_json::Value {
     let out = Command::new(python())

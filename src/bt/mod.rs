@@ -23,7 +23,7 @@ pub mod yaml;
 
 pub use blackboard::{Blackboard, Input, Output, PortError, SlotId};
 pub use context::{Context, ManualClock};
-pub use doc::TreeDoc;
+pub use doc::{ParamValue, TreeDoc};
 pub use error::{LoadError, LoadErrors, Location};
 pub use leaf::{Leaf, LeafContext};
 pub use log::{Observer, OutcomeCounter, TickRecorder, Transition};

@@ -317,6 +317,9 @@ pub enum RegistryError {
     /// The name is taken by a built-in or an earlier registration.
     #[error("node kind `{0}` is already registered")]
     Duplicate(String),
+    /// No leaf kind of that name is registered.
+    #[error("no leaf kind `{0}` is registered")]
+    Unknown(String),
     /// The name is not `snake_case` ASCII.
     #[error("node kind `{0}` is not a snake_case name")]
     BadName(String),
@@ -359,6 +362,18 @@ impl<C> Registry<C> {
         self.builders.insert(spec.name.clone(), build);
         self.kinds.insert(spec.name.clone(), spec);
         Ok(())
+    }
+
+    /// Gives a registered kind another constructor, its declaration unchanged (an embedding
+    /// attaching what a leaf talks to, e.g. the agent of `agent` leaves).
+    pub fn rebind(&mut self, name: &str, build: LeafBuilder<C>) -> Result<(), RegistryError> {
+        match self.builders.get_mut(name) {
+            Some(b) => {
+                *b = build;
+                Ok(())
+            }
+            None => Err(RegistryError::Unknown(name.to_owned())),
+        }
     }
 
     /// The declaration of a kind.

@@ -1,11 +1,14 @@
 //! What learned leaves need besides the tree: the observation and action registry shared with
 //! dataset recording (`scene`), ONNX policies loaded and checked with tract (`onnx`), and the
-//! guard every learned action passes before it reaches the controller.
+//! guard every learned action passes before it reaches the controller; the rewards a leaf is
+//! trained on in its tree (`reward`).
 
 mod onnx;
+mod reward;
 mod scene;
 
 pub use onnx::{Norm, OnnxPolicy, PolicyError, PolicySession, Stats};
+pub use reward::{HIT_PENALTY, LIFT_M, Reward, RewardScene, STACK_C};
 pub use scene::{
     ArmFeature, GuardTrip, HockeyFeature, PolicyScene, dataset_spec, guard, parse_features,
 };

@@ -39,6 +39,12 @@ pub trait PolicyScene: Context + Sized + 'static {
     /// the command's own range: the command saturates, the guard catches garbage.
     fn action_bounds() -> &'static [(f32, f32)];
 
+    /// Per action component, the command's own range (what an agent's action space is):
+    /// beyond it the command saturates. The guard's bounds by default.
+    fn action_range() -> &'static [(f32, f32)] {
+        Self::action_bounds()
+    }
+
     /// The command last set, as an action vector (what a recording stores as `action`).
     fn action(&self) -> Vec<f32>;
 
@@ -237,6 +243,11 @@ impl PolicyScene for ArmEnv {
 
     fn action_bounds() -> &'static [(f32, f32)] {
         &[(-1.5, 1.5); 4]
+    }
+
+    fn action_range() -> &'static [(f32, f32)] {
+        // The OSC clamps each component of the motion and the gripper's command to ±1.
+        &[(-1.0, 1.0); 4]
     }
 
     fn action(&self) -> Vec<f32> {

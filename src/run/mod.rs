@@ -4,6 +4,7 @@
 //! statistics; a whole run as `run-tree` makes it (`session`); reports, plots, validate, replay
 //! and diff. The command line is a thin layer over this.
 
+pub mod env;
 mod logs;
 pub mod plot;
 mod report;
@@ -11,8 +12,11 @@ mod session;
 mod task;
 pub mod world;
 
+pub use env::{AgentEnv, Ending, EnvError, EnvSpec, EpisodeEnd, StepOut};
 pub use logs::{diff, load_errors_json, read_tick_log, replay, validate};
-pub use report::{Report, Summary, percent, report, serve_name};
+pub use report::{
+    FAILURES_LISTED, Report, Summary, from_json, merge, percent, report, serve_name, shard_range,
+};
 pub use session::{DatasetFormat, RunError, RunOutcome, RunPlan, execute, leaf_labels, run_scene};
 pub use task::{
     Loaded, Reg, Setup, WORLDS, arm_scene, arm_setup, default_arm_scene, default_hockey_scene,
@@ -480,6 +484,34 @@ pub fn episode<S>(
 where
     S: Scene + Context + PolicyScene,
 {
+    episode_ending(
+        plan,
+        registry,
+        config,
+        model,
+        index,
+        seed,
+        keep,
+        &mut |_| {},
+    )
+}
+
+/// [`episode`], showing `end` the scene once it has been judged (what an environment reads its
+/// last reward and observation from).
+#[allow(clippy::too_many_arguments)]
+pub fn episode_ending<S>(
+    plan: &Plan,
+    registry: &Registry<S>,
+    config: &S::Config,
+    model: Arc<Model>,
+    index: usize,
+    seed: u64,
+    keep: Keep,
+    end: &mut dyn FnMut(&S),
+) -> Result<Episode<S::Trace>, EpisodeError>
+where
+    S: Scene + Context + PolicyScene,
+{
     let mut env = S::build(config, model, seed).map_err(|e| e.to_string())?;
     if keep.trace {
         env.record_trace();
@@ -514,6 +546,7 @@ where
             ticking.idle();
         }),
     };
+    end(&env);
     let f = ticking.finish(&mut env, status)?;
     let success = verdict.success;
     Ok(Episode {

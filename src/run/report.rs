@@ -80,59 +80,14 @@ pub fn report<T>(
             entry[1] += *s as u64;
         }
     }
-    let mean_sim = episodes.iter().map(|e| e.sim_s).sum::<f64>() / episodes.len().max(1) as f64;
+    let sim_ns: u64 = episodes.iter().map(|e| sim_ns(e.sim_s)).sum();
     let ticks: u64 = episodes.iter().map(|e| e.ticks).sum();
-    let rate = percent(successes, n);
-    let mut text = String::new();
-    let _ = writeln!(
-        text,
-        "{}: {successes}/{n} episodes succeeded ({rate} %), seed {seed}",
-        tree.display()
-    );
-    if summary.partial {
-        let _ = writeln!(
-            text,
-            "partial: stopped after {n} of {} episodes; the numbers cover those",
-            summary.requested
-        );
-    }
-    if !summary.errors.is_empty() {
-        let _ = writeln!(
-            text,
-            "errors: {} episodes gave no result and count as failed",
-            summary.errors.len()
-        );
-        for (i, e) in summary.errors.iter().take(5) {
-            let _ = writeln!(text, "  episode {i} (seed {}): {e}", episode_seed(seed, *i));
-        }
-    }
-    let _ = writeln!(
-        text,
-        "{:<60} {:>9} {:>10}",
-        "subtask (leaf)", "attempts", "successes"
-    );
-    for (node, [a, s]) in &subtasks {
-        let _ = writeln!(text, "{:<60} {a:>9} {s:>10}", plan.nodes[*node].path);
-    }
-    let _ = writeln!(
-        text,
-        "mean simulated episode {mean_sim:.2} s; wall {wall_s:.2} s on {threads} threads ({:.2} episodes/s, {:.0} control steps/s)",
-        n as f64 / wall_s,
-        ticks as f64 / wall_s
-    );
     let refused: u64 = episodes.iter().map(|e| e.actions_refused).sum();
-    if plan.nodes.iter().any(|n| n.kind == "policy") {
-        let _ = writeln!(
-            text,
-            "learned actions refused by the guard: {refused} (in {} episodes)",
-            episodes.iter().filter(|e| e.actions_refused > 0).count()
-        );
-    }
-    // The goal conditions that failed, most common first.
+    // The goal conditions that failed; times into a hold differ episode to episode, so they
+    // are grouped by the condition.
     let mut why: BTreeMap<String, usize> = BTreeMap::new();
     for e in episodes.iter().filter(|e| !e.success) {
         let reason = e.failed.clone().unwrap_or_else(|| "unknown".into());
-        // Times into a hold differ episode to episode; group by the condition.
         let key = reason
             .split(" became false")
             .next()
@@ -140,69 +95,37 @@ pub fn report<T>(
             .to_owned();
         *why.entry(key).or_default() += 1;
     }
-    if !why.is_empty() {
-        let mut v: Vec<_> = why.iter().collect();
-        v.sort_by(|a, b| b.1.cmp(a.1).then(a.0.cmp(b.0)));
-        for (reason, k) in v.iter().take(5) {
-            let _ = writeln!(text, "failed: {k} × {reason}");
-        }
-    }
     let hockey = plan.task.as_deref() == Some("hockey");
-    let violations: BTreeMap<&str, usize> = VIOLATION_KINDS
-        .iter()
-        .map(|k| {
-            (
-                *k,
-                episodes.iter().filter(|e| e.violations.contains(k)).count(),
-            )
-        })
-        .collect();
-    let mut serves: BTreeMap<&str, usize> = ["scored", "conceded", "stopped", "other"]
-        .into_iter()
-        .map(|k| (k, 0))
-        .collect();
-    for o in episodes.iter().flat_map(|e| &e.serves) {
-        *serves.entry(serve_name(*o)).or_default() += 1;
-    }
-    let join = |m: &BTreeMap<&str, usize>| {
-        m.iter()
-            .map(|(k, n)| format!("{k} {n}"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    if hockey {
-        let _ = writeln!(
-            text,
-            "constraint violations (episodes): {}",
-            join(&violations)
-        );
-        let _ = writeln!(text, "serves: {}", join(&serves));
-    }
     let subs: serde_json::Map<String, serde_json::Value> = subtasks
         .iter()
         .map(|(node, [a, s])| {
             (
                 plan.nodes[*node].path.clone(),
-                serde_json::json!({"attempts": a, "successes": s}),
+                serde_json::json!({"node": node, "attempts": a, "successes": s}),
             )
         })
         .collect();
     let mut json = serde_json::json!({
         "tree": tree.display().to_string(), "episodes": n, "seed": seed, "successes": successes,
-        "success_rate": successes as f64 / n.max(1) as f64, "subtasks": subs, "sim_s": mean_sim, "wall_s": wall_s,
+        "success_rate": successes as f64 / n.max(1) as f64, "subtasks": subs,
+        "sim_s": sim_ns as f64 / 1e9 / episodes.len().max(1) as f64,
+        "sim_ns_total": sim_ns, "control_steps": ticks, "threads": threads, "wall_s": wall_s,
         "failed_episodes": episodes.iter().filter(|e| !e.success).map(|e| e.index).collect::<Vec<_>>(),
-        "failures": episodes.iter().filter(|e| !e.success).take(50).map(|e| serde_json::json!({
+        "failures": episodes.iter().filter(|e| !e.success).take(FAILURES_LISTED).map(|e| serde_json::json!({
             "episode": e.index, "seed": e.seed, "status": e.status.to_string(), "goal": e.failed, "detail": e.goal_detail,
         })).collect::<Vec<_>>(),
+        "failure_reasons": why,
+        "learned": plan.nodes.iter().any(|n| n.kind == "policy" || n.kind == "agent"),
         "actions_refused": refused,
+        "refusing_episodes": episodes.iter().filter(|e| e.actions_refused > 0).count(),
         "partial": summary.partial,
         "episodes_requested": summary.requested,
         "errors": summary.errors.iter().map(|(i, e)| serde_json::json!({
             "episode": i, "seed": episode_seed(seed, *i), "message": e.to_string(),
         })).collect::<Vec<_>>(),
     });
-    // Each diagnostic's largest value over the run, the episode it came from, and how many
-    // episodes had it above zero.
+    // Each diagnostic's largest value over the run, the episode it came from (the first, on a
+    // tie), and how many episodes had it above zero.
     let mut worst: BTreeMap<&str, (f64, usize, usize)> = BTreeMap::new();
     for e in episodes {
         for (k, v) in &e.diagnostics {
@@ -212,12 +135,6 @@ pub fn report<T>(
             }
             w.2 += usize::from(*v > 0.0);
         }
-    }
-    for (k, (v, i, nonzero)) in &worst {
-        let _ = writeln!(
-            text,
-            "{k}: largest {v:.4} (episode {i}), above zero in {nonzero} episodes"
-        );
     }
     json["diagnostics"] = worst
         .iter()
@@ -230,6 +147,22 @@ pub fn report<T>(
         .collect::<serde_json::Map<_, _>>()
         .into();
     if hockey {
+        let violations: BTreeMap<&str, usize> = VIOLATION_KINDS
+            .iter()
+            .map(|k| {
+                (
+                    *k,
+                    episodes.iter().filter(|e| e.violations.contains(k)).count(),
+                )
+            })
+            .collect();
+        let mut serves: BTreeMap<&str, usize> = ["scored", "conceded", "stopped", "other"]
+            .into_iter()
+            .map(|k| (k, 0))
+            .collect();
+        for o in episodes.iter().flat_map(|e| &e.serves) {
+            *serves.entry(serve_name(*o)).or_default() += 1;
+        }
         json["violations"] = serde_json::json!(violations);
         json["violating_episodes"] = serde_json::json!(
             episodes
@@ -240,11 +173,305 @@ pub fn report<T>(
         );
         json["serves"] = serde_json::json!(serves);
     }
+    from_json(json)
+}
+
+/// Failed episodes a report describes one by one (all are listed by index).
+pub const FAILURES_LISTED: usize = 50;
+
+/// An episode's simulated time in whole nanoseconds: sums of these are exact, so a run's mean
+/// does not depend on the order its episodes are added in (shards merged give the whole run's).
+fn sim_ns(sim_s: f64) -> u64 {
+    (sim_s * 1e9).round() as u64
+}
+
+/// The report of a run's JSON: the table is drawn from it alone, so a merged report reads as
+/// the whole run's.
+pub fn from_json(json: serde_json::Value) -> Report {
+    let text = render(&json);
+    let n = json["episodes"].as_u64().unwrap_or(0);
+    let all_succeeded = json["successes"].as_u64() == Some(n) && json["partial"] != true;
     Report {
         text,
         json,
-        all_succeeded: successes == n && !summary.partial,
+        all_succeeded,
     }
+}
+
+/// The table `run-tree` prints, from a report's JSON.
+fn render(json: &serde_json::Value) -> String {
+    let u = |k: &str| json[k].as_u64().unwrap_or(0);
+    let n = u("episodes") as usize;
+    let successes = u("successes") as usize;
+    let wall_s = json["wall_s"].as_f64().unwrap_or(0.0);
+    let mut text = String::new();
+    let _ = writeln!(
+        text,
+        "{}: {successes}/{n} episodes succeeded ({} %), seed {}",
+        json["tree"].as_str().unwrap_or(""),
+        percent(successes, n),
+        u("seed")
+    );
+    if let Some(s) = json.get("shard") {
+        let _ = writeln!(
+            text,
+            "shard {} of {}: episodes {} to {}",
+            s["index"].as_u64().unwrap_or(0) + 1,
+            s["of"],
+            s["first"],
+            s["end"].as_u64().unwrap_or(0).saturating_sub(1)
+        );
+    }
+    if json["partial"] == true {
+        let _ = writeln!(
+            text,
+            "partial: stopped after {n} of {} episodes; the numbers cover those",
+            u("episodes_requested")
+        );
+    }
+    let errors = json["errors"].as_array().map(Vec::as_slice).unwrap_or(&[]);
+    if !errors.is_empty() {
+        let _ = writeln!(
+            text,
+            "errors: {} episodes gave no result and count as failed",
+            errors.len()
+        );
+        for e in errors.iter().take(5) {
+            let _ = writeln!(
+                text,
+                "  episode {} (seed {}): {}",
+                e["episode"],
+                e["seed"],
+                e["message"].as_str().unwrap_or("")
+            );
+        }
+    }
+    let _ = writeln!(
+        text,
+        "{:<60} {:>9} {:>10}",
+        "subtask (leaf)", "attempts", "successes"
+    );
+    let mut subs: Vec<(&String, &serde_json::Value)> = json["subtasks"]
+        .as_object()
+        .map(|m| m.iter().collect())
+        .unwrap_or_default();
+    subs.sort_by_key(|(_, v)| v["node"].as_u64());
+    for (path, v) in subs {
+        let _ = writeln!(
+            text,
+            "{path:<60} {:>9} {:>10}",
+            v["attempts"], v["successes"]
+        );
+    }
+    let _ = writeln!(
+        text,
+        "mean simulated episode {:.2} s; wall {wall_s:.2} s on {} threads ({:.2} episodes/s, {:.0} control steps/s)",
+        json["sim_s"].as_f64().unwrap_or(0.0),
+        u("threads"),
+        n as f64 / wall_s,
+        u("control_steps") as f64 / wall_s
+    );
+    if json["learned"] == true {
+        let _ = writeln!(
+            text,
+            "learned actions refused by the guard: {} (in {} episodes)",
+            u("actions_refused"),
+            u("refusing_episodes")
+        );
+    }
+    let mut why: Vec<(&String, u64)> = json["failure_reasons"]
+        .as_object()
+        .map(|m| {
+            m.iter()
+                .map(|(k, v)| (k, v.as_u64().unwrap_or(0)))
+                .collect()
+        })
+        .unwrap_or_default();
+    why.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(b.0)));
+    for (reason, k) in why.iter().take(5) {
+        let _ = writeln!(text, "failed: {k} × {reason}");
+    }
+    let counts = |k: &str| {
+        json[k]
+            .as_object()
+            .map(|m| {
+                m.iter()
+                    .map(|(k, n)| format!("{k} {n}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            })
+            .unwrap_or_default()
+    };
+    if json.get("violations").is_some() {
+        let _ = writeln!(
+            text,
+            "constraint violations (episodes): {}",
+            counts("violations")
+        );
+        let _ = writeln!(text, "serves: {}", counts("serves"));
+    }
+    if let Some(d) = json["diagnostics"].as_object() {
+        for (k, v) in d {
+            let _ = writeln!(
+                text,
+                "{k}: largest {:.4} (episode {}), above zero in {} episodes",
+                v["max"].as_f64().unwrap_or(0.0),
+                v["episode"],
+                v["episodes_above_zero"]
+            );
+        }
+    }
+    text
+}
+
+/// The episodes `first..end` that shard `index` of `of` runs out of `episodes`: contiguous
+/// blocks, their sizes differing by at most one.
+pub fn shard_range(index: usize, of: usize, episodes: usize) -> std::ops::Range<usize> {
+    let of = of.max(1);
+    (index * episodes / of)..((index + 1) * episodes / of)
+}
+
+/// Joins the reports of every shard of one run (`run-tree --shard K/N`) into the report that
+/// run gives whole: the same successes, subtasks, failed episodes, failures, errors,
+/// diagnostics, violations and serves, and the same mean simulated time (summed exactly). The
+/// wall time is the longest shard's (shards run side by side) and the threads are summed.
+pub fn merge(shards: &[serde_json::Value]) -> Result<Report, String> {
+    use serde_json::{Map, Value, json};
+    let first = shards.first().ok_or("no reports to merge")?;
+    let of = first["shard"]["of"]
+        .as_u64()
+        .ok_or("report 1 is not a shard's (it has no `shard`: run with --shard K/N)")?;
+    let mut seen = vec![false; of as usize];
+    for (i, s) in shards.iter().enumerate() {
+        let sh = &s["shard"];
+        let (Some(k), Some(n)) = (sh["index"].as_u64(), sh["of"].as_u64()) else {
+            return Err(format!(
+                "report {} is not a shard's (it has no `shard`)",
+                i + 1
+            ));
+        };
+        let same = [
+            ("tree", &s["tree"], &first["tree"]),
+            ("seed", &s["seed"], &first["seed"]),
+            (
+                "episode count",
+                &sh["episodes_total"],
+                &first["shard"]["episodes_total"],
+            ),
+        ];
+        for (what, a, b) in same {
+            if a != b {
+                return Err(format!(
+                    "report {} is of another run: its {what} is {a}, report 1's is {b}",
+                    i + 1
+                ));
+            }
+        }
+        if n != of {
+            return Err(format!(
+                "report {} is shard {}/{n}, report 1 is of {of} shards",
+                i + 1,
+                k + 1
+            ));
+        }
+        if k >= of || std::mem::replace(&mut seen[k as usize], true) {
+            return Err(format!("report {} repeats shard {}/{of}", i + 1, k + 1));
+        }
+    }
+    if let Some(k) = seen.iter().position(|s| !s) {
+        return Err(format!("shard {}/{of} is missing", k + 1));
+    }
+    let sum = |key: &str| -> u64 { shards.iter().map(|s| s[key].as_u64().unwrap_or(0)).sum() };
+    let by_episode = |key: &str| -> Vec<Value> {
+        let mut all: Vec<Value> = shards
+            .iter()
+            .flat_map(|s| s[key].as_array().cloned().unwrap_or_default())
+            .collect();
+        all.sort_by_key(|v| v.get("episode").unwrap_or(v).as_u64());
+        all
+    };
+    let counts = |key: &str| -> Option<Value> {
+        let mut m: BTreeMap<String, u64> = BTreeMap::new();
+        let mut any = false;
+        for s in shards {
+            if let Some(o) = s[key].as_object() {
+                any = true;
+                for (k, v) in o {
+                    *m.entry(k.clone()).or_default() += v.as_u64().unwrap_or(0);
+                }
+            }
+        }
+        any.then(|| json!(m))
+    };
+    let n = sum("episodes");
+    let successes = sum("successes");
+    let errors = by_episode("errors");
+    let finished = n - errors.len() as u64;
+    let sim_ns = sum("sim_ns_total");
+    let mut subtasks = Map::new();
+    for s in shards {
+        for (path, v) in s["subtasks"].as_object().into_iter().flatten() {
+            let e = subtasks
+                .entry(path.clone())
+                .or_insert_with(|| json!({"node": v["node"], "attempts": 0, "successes": 0}));
+            for k in ["attempts", "successes"] {
+                e[k] = json!(e[k].as_u64().unwrap_or(0) + v[k].as_u64().unwrap_or(0));
+            }
+        }
+    }
+    let mut diagnostics = Map::new();
+    for s in shards {
+        for (k, v) in s["diagnostics"].as_object().into_iter().flatten() {
+            let Some(e) = diagnostics.get_mut(k) else {
+                diagnostics.insert(k.clone(), v.clone());
+                continue;
+            };
+            let (max, ep) = (v["max"].as_f64(), v["episode"].as_u64());
+            let (emax, eep) = (e["max"].as_f64(), e["episode"].as_u64());
+            let above = e["episodes_above_zero"].as_u64().unwrap_or(0)
+                + v["episodes_above_zero"].as_u64().unwrap_or(0);
+            // The whole run keeps the first episode with the largest value.
+            if max > emax || (max == emax && ep < eep) {
+                e["max"] = v["max"].clone();
+                e["episode"] = v["episode"].clone();
+            }
+            e["episodes_above_zero"] = json!(above);
+        }
+    }
+    let mut failed: Vec<u64> = shards
+        .iter()
+        .flat_map(|s| s["failed_episodes"].as_array().cloned().unwrap_or_default())
+        .filter_map(|v| v.as_u64())
+        .collect();
+    failed.sort_unstable();
+    let mut failures = by_episode("failures");
+    failures.truncate(FAILURES_LISTED);
+    let wall_s = shards
+        .iter()
+        .filter_map(|s| s["wall_s"].as_f64())
+        .fold(0.0, f64::max);
+    let mut json = json!({
+        "tree": first["tree"], "episodes": n, "seed": first["seed"], "successes": successes,
+        "success_rate": successes as f64 / n.max(1) as f64, "subtasks": subtasks,
+        "sim_s": sim_ns as f64 / 1e9 / finished.max(1) as f64,
+        "sim_ns_total": sim_ns, "control_steps": sum("control_steps"), "threads": sum("threads"), "wall_s": wall_s,
+        "failed_episodes": failed,
+        "failures": failures,
+        "failure_reasons": counts("failure_reasons").unwrap_or(json!({})),
+        "learned": shards.iter().any(|s| s["learned"] == true),
+        "actions_refused": sum("actions_refused"),
+        "refusing_episodes": sum("refusing_episodes"),
+        "partial": shards.iter().any(|s| s["partial"] == true),
+        "episodes_requested": sum("episodes_requested"),
+        "errors": errors,
+        "diagnostics": diagnostics,
+    });
+    if let Some(v) = counts("violations") {
+        json["violations"] = v;
+        json["violating_episodes"] = json!(by_episode("violating_episodes"));
+        json["serves"] = counts("serves").unwrap_or(json!({}));
+    }
+    Ok(from_json(json))
 }
 
 #[cfg(test)]

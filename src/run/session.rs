@@ -33,6 +33,9 @@ pub struct RunPlan {
     pub seed: u64,
     /// Episodes `0..episodes`, unless `episode` picks one.
     pub episodes: usize,
+    /// Only shard `K` of `N` (0-based) of those episodes: a contiguous block, each episode with
+    /// the seed it has in the whole run; `run::merge` joins the shards' reports.
+    pub shard: Option<(usize, usize)>,
     /// Only this episode of the run.
     pub episode: Option<usize>,
     /// Threads for parallel episodes.
@@ -217,6 +220,18 @@ where
     S::Trace: Send,
 {
     let plan = &setup.plan;
+    if let Some(n) = plan.nodes.iter().find(|n| {
+        n.kind == "agent"
+            && !n.params.iter().any(|p| {
+                p.name == "model"
+                    && matches!(&p.written, crate::bt::ParamValue::Literal(crate::bt::Value::Str(m)) if !m.is_empty())
+            })
+    }) {
+        return Err(RunError::Input(format!(
+            "{}: the `agent` leaf {} has no agent here: it is filled from Python (arbor.make_env); give it `model:` to run an exported policy in its place",
+            n.location, n.path
+        )));
+    }
     if let Some(x) = &run.expert
         && x.task != plan.task
     {
@@ -256,22 +271,30 @@ where
         stop: run.stop.clone(),
         ..Keep::default()
     };
+    let range = match run.shard {
+        Some((k, n)) => super::shard_range(k, n, run.episodes),
+        None => 0..run.episodes,
+    };
     let (requested, batch) = match run.episode {
         Some(i) => {
             let r = isolated(|| setup.episode(i, main_keep.clone(), run.seed));
             progress(r.as_ref().is_ok_and(|e| e.success));
             (1, Batch::sorted(vec![(i, r)], 1))
         }
-        None => (
-            run.episodes,
-            super::in_parallel(
-                run.episodes,
+        None => {
+            let start = range.start;
+            let mut batch = super::in_parallel(
+                range.len(),
                 threads,
-                &|i| setup.episode(i, main_keep.clone(), run.seed),
+                &|j| setup.episode(start + j, main_keep.clone(), run.seed),
                 &|e| progress(e.is_some_and(|e| e.success)),
                 run.stop.as_deref(),
-            ),
-        ),
+            );
+            for (i, _) in &mut batch.errors {
+                *i += start;
+            }
+            (range.len(), batch)
+        }
     };
     let wall_s = t0.elapsed().as_secs_f64();
     let mut notes = Vec::new();
@@ -286,9 +309,18 @@ where
             errors: &errors,
             partial,
         };
-        super::report(
+        let r = super::report(
             &run.tree, run.seed, plan, episodes, &summary, threads, wall_s,
-        )
+        );
+        match run.shard {
+            Some((k, n)) if run.episode.is_none() => {
+                let mut json = r.json;
+                json["shard"] = serde_json::json!({"index": k, "of": n, "first": range.start,
+                    "end": range.end, "episodes_total": run.episodes});
+                super::from_json(json)
+            }
+            _ => r,
+        }
     };
     if partial {
         // Stopped: report what finished; write nothing that would stand for the whole run.

@@ -6,6 +6,7 @@
 //! any state a learned policy leaves behind, and fails when its goal becomes impossible. This is
 //! where the engine's `Context` is implemented for the scenes.
 
+pub mod agent;
 mod conditions;
 mod gripper;
 mod hockey;
@@ -36,6 +37,7 @@ pub fn register_arm(r: &mut Registry<ArmEnv>) -> Result<(), RegistryError> {
     gripper::register(r)?;
     conditions::register(r)?;
     policy::register(r, true)?;
+    agent::register(r)?;
     Ok(())
 }
 

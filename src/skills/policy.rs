@@ -57,7 +57,7 @@ where
     }
 }
 
-fn literal_str(a: &LeafArgs<'_>, port: &str) -> Result<Option<String>, String> {
+pub(super) fn literal_str(a: &LeafArgs<'_>, port: &str) -> Result<Option<String>, String> {
     match a.literal(port)? {
         Some(Value::Str(s)) => Ok(Some(s.clone())),
         Some(other) => Err(format!("`{port}` must be a string, not {other}")),
@@ -134,6 +134,18 @@ where
     }))
 }
 
+/// A `policy` leaf's constructor, with its own cache of loaded models (the `agent` leaf runs
+/// its model through one).
+pub(super) fn builder<S: PolicyScene>(
+    with_align: bool,
+) -> impl Fn(&LeafArgs<'_>) -> Result<Box<dyn Leaf<S>>, String> + Send + Sync + 'static
+where
+    S::Feature: Send,
+{
+    let cache: Cache = Arc::default();
+    move |a| build::<S>(a, &cache, with_align)
+}
+
 /// Registers `policy` for scene `S`; `align` adds the arm's port that keeps the fingers square
 /// to an object while the policy moves the grip point.
 pub(crate) fn register<S: PolicyScene>(
@@ -143,7 +155,6 @@ pub(crate) fn register<S: PolicyScene>(
 where
     S::Feature: Send,
 {
-    let cache: Cache = Arc::default();
     let mut spec = KindSpec::action(
         "policy",
         "a learned ONNX policy: observation features in, the scene's action out, guarded",
@@ -163,5 +174,5 @@ where
             "keep the fingers square to this object's faces (empty: hold the current yaw)",
         );
     }
-    r.register(spec, Arc::new(move |a| build::<S>(a, &cache, with_align)))
+    r.register(spec, Arc::new(builder::<S>(with_align)))
 }

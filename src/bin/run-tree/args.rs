@@ -96,6 +96,25 @@ pub(crate) struct RunArgs {
     /// labelled with the expert's action either way.
     #[arg(long, value_name = "BETA", default_value_t = 0.0, value_parser = parse_beta)]
     pub(crate) expert_mix: f64,
+    /// Run only shard K of N (`--shard 1/4`, counting from 1) of the --episodes: a contiguous
+    /// block of them, each with the seed it has in the whole run; `run-tree merge` joins the
+    /// shards' --json reports into the whole run's.
+    #[arg(long, value_name = "K/N", value_parser = parse_shard, conflicts_with = "episode")]
+    pub(crate) shard: Option<(usize, usize)>,
+}
+
+/// `K/N`, counting from 1, as the 0-based shard and the count.
+fn parse_shard(s: &str) -> Result<(usize, usize), String> {
+    let bad = || format!("`{s}` is not a shard: give K/N with 1 ≤ K ≤ N, e.g. 2/4");
+    let (k, n) = s.split_once('/').ok_or_else(bad)?;
+    let (k, n): (usize, usize) = (
+        k.trim().parse().map_err(|_| bad())?,
+        n.trim().parse().map_err(|_| bad())?,
+    );
+    if k == 0 || k > n {
+        return Err(bad());
+    }
+    Ok((k - 1, n))
 }
 
 fn parse_beta(s: &str) -> Result<f64, String> {
@@ -162,6 +181,17 @@ pub(crate) enum Command {
         /// Second log.
         b: PathBuf,
     },
+    /// Join the --json reports of every shard of one run (`--shard K/N`) into the report of the
+    /// whole run: the same successes, subtasks, failed episodes and mean simulated time; the
+    /// wall time is the longest shard's. Exit 1 if an episode failed, as the run would.
+    Merge {
+        /// The shards' reports, in any order.
+        #[arg(required = true)]
+        reports: Vec<PathBuf>,
+        /// Write the merged JSON here ("-" for stdout); the table goes to stdout either way.
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<PathBuf>,
+    },
     /// Write a tree in another tool's format.
     Export {
         /// Tree file.
@@ -190,6 +220,7 @@ impl RunArgs {
             seed: args.seed,
             episodes: args.episodes,
             episode: args.episode,
+            shard: args.shard,
             threads: args
                 .threads
                 .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),

@@ -220,6 +220,27 @@ fn run(args: &RunArgs) -> Result<bool> {
     Ok(outcome.report.all_succeeded)
 }
 
+/// `run-tree merge`: the shards' reports joined into the whole run's.
+fn merge(reports: &[PathBuf], out: Option<&Path>) -> Result<bool> {
+    let mut all = Vec::with_capacity(reports.len());
+    for p in reports {
+        let text = arbor::io::read_text_limited(p, 256 << 20)
+            .with_context(|| format!("cannot read {}", p.display()))?;
+        let v: serde_json::Value = serde_json::from_str(&text)
+            .with_context(|| format!("{} is not a run-tree --json report", p.display()))?;
+        all.push(v);
+    }
+    let report = arbor::run::merge(&all).map_err(|e| anyhow::anyhow!("merge: {e}"))?;
+    if out != Some(Path::new("-")) {
+        emit(format_args!("{}", report.text), false);
+    }
+    if let Some(p) = out {
+        let pretty = serde_json::to_string_pretty(&report.json)?;
+        output(Some(p), &format!("{pretty}\n"))?;
+    }
+    Ok(report.all_succeeded)
+}
+
 /// A run stopped by a signal (exit 130), its partial report written.
 #[derive(Debug)]
 struct Stopped;
@@ -270,6 +291,7 @@ fn main() -> ExitCode {
         Some(Command::Nodes { json, task }) => nodes(*json, task).map(|_| true),
         Some(Command::Replay { log }) => replay(log),
         Some(Command::Diff { a, b }) => diff(a, b),
+        Some(Command::Merge { reports, output }) => merge(reports, output.as_deref()),
         Some(Command::Export {
             file,
             to: ExportFormat::Btcpp,

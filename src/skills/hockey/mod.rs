@@ -98,6 +98,7 @@ pub fn register_hockey(r: &mut Registry<HockeyEnv>) -> Result<(), RegistryError>
         Arc::new(|a| Ok(Box::new(Slow(a.input("speed")?)))),
     )?;
     super::policy::register(r, false)?;
+    super::agent::register(r)?;
     Ok(())
 }
 

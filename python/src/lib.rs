@@ -1,0 +1,550 @@
+//! `arbor._arbor`: the Rust side of the `arbor` Python package. It owns only the crossing:
+//! paths and settings in, reports as JSON text, observations as float32 bytes (numpy reads them
+//! without a copy per element), and located load errors as `arbor.TreeError`. Every run and
+//! every step happens in the `arbor` crate with the GIL released.
+
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+use arbor::bt::LoadErrors;
+use arbor::learn::Reward;
+use arbor::run::{AgentEnv, EnvError, RunPlan, StepOut};
+use pyo3::create_exception;
+use pyo3::exceptions::{PyException, PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyBytes, PyDict, PyList};
+
+create_exception!(
+    _arbor,
+    TreeError,
+    PyException,
+    "A tree or scene file did not load; `errors` lists each with file, line, column and message."
+);
+create_exception!(
+    _arbor,
+    EpisodeError,
+    PyRuntimeError,
+    "An episode could not run: its scene did not build, or something inside it panicked."
+);
+
+fn tree_error(py: Python<'_>, e: &LoadErrors) -> PyErr {
+    let text = e
+        .iter()
+        .map(|x| x.to_string())
+        .collect::<Vec<_>>()
+        .join("\n");
+    let errors = serde_json::to_string(&arbor::run::load_errors_json(e)).unwrap_or_default();
+    let err = TreeError::new_err(text);
+    let value = err.value(py);
+    let _ = value.setattr("errors_json", errors);
+    err
+}
+
+fn env_error(py: Python<'_>, e: EnvError) -> PyErr {
+    match e {
+        EnvError::Load(l) => tree_error(py, &l),
+        EnvError::Usage(m) => PyValueError::new_err(m),
+        EnvError::Episode(x) => EpisodeError::new_err(x.to_string()),
+    }
+}
+
+/// Checks a tree (or scene) file; the number of nodes (0 for a scene).
+#[pyfunction]
+fn validate(py: Python<'_>, path: PathBuf) -> PyResult<usize> {
+    py.detach(|| arbor::run::validate(&path))
+        .map_err(|e| tree_error(py, &e))
+}
+
+/// Runs `episodes` of a tree; the report as run-tree's `--json` writes it.
+#[pyfunction]
+#[pyo3(signature = (path, episodes=1, seed=0, world=Vec::new(), threads=None, shard=None, episode=None, name=None))]
+fn run(
+    py: Python<'_>,
+    path: PathBuf,
+    episodes: usize,
+    seed: u64,
+    world: Vec<String>,
+    threads: Option<usize>,
+    shard: Option<(usize, usize)>,
+    episode: Option<usize>,
+    name: Option<PathBuf>,
+) -> PyResult<String> {
+    if let Some((k, n)) = shard
+        && (n == 0 || k >= n)
+    {
+        return Err(PyValueError::new_err(format!(
+            "shard ({k}, {n}) is not a shard: give (K, N) with 0 ≤ K < N"
+        )));
+    }
+    let (plan, reg) = py
+        .detach(|| arbor::run::plan_tree(&path))
+        .map_err(|e| tree_error(py, &e))?;
+    let loaded = py
+        .detach(|| arbor::run::load_plan(plan, reg, &world))
+        .map_err(|e| tree_error(py, &e))?;
+    let run = RunPlan {
+        tree: name.unwrap_or_else(|| path.clone()),
+        seed,
+        episodes,
+        episode,
+        shard,
+        threads: threads
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
+        world,
+        max_ticks: 100_000,
+        ..RunPlan::default()
+    };
+    let outcome = py
+        .detach(|| arbor::run::execute(&loaded, &run, &|_| {}))
+        .map_err(|e| EpisodeError::new_err(e.to_string()))?;
+    Ok(outcome.report.json.to_string())
+}
+
+/// Joins shard reports (JSON text each) into the whole run's report (JSON text).
+#[pyfunction]
+fn merge(reports: Vec<String>) -> PyResult<String> {
+    let mut all = Vec::with_capacity(reports.len());
+    for (i, r) in reports.iter().enumerate() {
+        all.push(
+            serde_json::from_str(r)
+                .map_err(|e| PyValueError::new_err(format!("report {}: {e}", i + 1)))?,
+        );
+    }
+    let merged = arbor::run::merge(&all).map_err(PyValueError::new_err)?;
+    Ok(merged.json.to_string())
+}
+
+/// A loaded tree: its expanded nodes and its text listing.
+#[pyclass(module = "arbor._arbor", frozen)]
+struct Tree {
+    plan: arbor::bt::Plan,
+}
+
+#[pymethods]
+impl Tree {
+    /// The tree, subtrees expanded, one node a line with its ports (`run-tree show`).
+    fn show(&self) -> String {
+        arbor::bt::export::show(&self.plan)
+    }
+
+    /// Every node in pre-order: path, kind, class, file, line, column, ports and children.
+    fn nodes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        let out = PyList::empty(py);
+        for n in &self.plan.nodes {
+            let d = PyDict::new(py);
+            d.set_item("path", &n.path)?;
+            d.set_item("kind", &n.kind)?;
+            d.set_item("label", &n.label)?;
+            d.set_item("class", n.class.as_str())?;
+            d.set_item("file", n.location.file.display().to_string())?;
+            d.set_item("line", n.location.line)?;
+            d.set_item("column", n.location.col)?;
+            let ports = PyDict::new(py);
+            for p in &n.params {
+                ports.set_item(&p.name, p.written.to_string())?;
+            }
+            d.set_item("ports", ports)?;
+            d.set_item("children", n.children.clone())?;
+            out.append(d)?;
+        }
+        Ok(out)
+    }
+
+    /// The `task:` the tree names (None for an engine-only tree).
+    #[getter]
+    fn task(&self) -> Option<String> {
+        self.plan.task.clone()
+    }
+
+    /// The file it was read from.
+    #[getter]
+    fn file(&self) -> String {
+        self.plan.file.display().to_string()
+    }
+
+    fn __len__(&self) -> usize {
+        self.plan.nodes.len()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "<arbor.Tree {} ({} nodes)>",
+            self.plan.file.display(),
+            self.plan.nodes.len()
+        )
+    }
+}
+
+/// Loads and checks a tree file.
+#[pyfunction]
+fn load(py: Python<'_>, path: PathBuf) -> PyResult<Tree> {
+    let (plan, _) = py
+        .detach(|| arbor::run::plan_tree(&path))
+        .map_err(|e| tree_error(py, &e))?;
+    Ok(Tree { plan })
+}
+
+fn parse_reward(reward: &str) -> PyResult<Reward> {
+    Reward::parse(reward).map_err(PyValueError::new_err)
+}
+
+fn obs_bytes<'py>(py: Python<'py>, obs: &[f32]) -> Bound<'py, PyBytes> {
+    let mut b = Vec::with_capacity(obs.len() * 4);
+    for x in obs {
+        b.extend_from_slice(&x.to_le_bytes());
+    }
+    PyBytes::new(py, &b)
+}
+
+fn info<'py>(py: Python<'py>, s: &StepOut) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("subtask", s.subtask.clone())?;
+    d.set_item("goal", s.goal)?;
+    d.set_item("violations", s.violations.clone())?;
+    d.set_item("t_s", s.t_s)?;
+    if let Some(e) = &s.end {
+        let end = PyDict::new(py);
+        end.set_item(
+            "ending",
+            match e.ending {
+                arbor::run::Ending::Tree => "tree",
+                arbor::run::Ending::Goal => "goal",
+                arbor::run::Ending::Horizon => "horizon",
+                arbor::run::Ending::Fault => "fault",
+            },
+        )?;
+        end.set_item("success", e.success)?;
+        end.set_item("status", e.status.to_string())?;
+        end.set_item("failed", e.failed.clone())?;
+        end.set_item("ticks", e.ticks)?;
+        end.set_item("sim_s", e.sim_s)?;
+        end.set_item("actions_refused", e.actions_refused)?;
+        d.set_item("episode", end)?;
+        d.set_item("is_success", e.success)?;
+    }
+    Ok(d)
+}
+
+fn spec_dict<'py>(py: Python<'py>, env: &AgentEnv) -> PyResult<Bound<'py, PyDict>> {
+    let s = env.spec();
+    let d = PyDict::new(py);
+    d.set_item("task", &s.task)?;
+    d.set_item("observation", s.observation.clone())?;
+    d.set_item("action", s.action.clone())?;
+    d.set_item(
+        "action_low",
+        s.action_range.iter().map(|r| r.0).collect::<Vec<_>>(),
+    )?;
+    d.set_item(
+        "action_high",
+        s.action_range.iter().map(|r| r.1).collect::<Vec<_>>(),
+    )?;
+    d.set_item("agents", s.agents.clone())?;
+    d.set_item("control_period_s", s.control_period_s)?;
+    Ok(d)
+}
+
+fn open_env(path: &Path, world: &[String], reward: Reward) -> Result<AgentEnv, EnvError> {
+    AgentEnv::open(path, world, reward)
+}
+
+/// One environment: a tree whose `agent` leaves the caller fills.
+#[pyclass(module = "arbor._arbor")]
+struct Env {
+    env: Mutex<AgentEnv>,
+}
+
+fn locked<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    // An environment's calls never panic while holding it; a poisoned lock still holds a
+    // consistent environment (the episode thread owns the scene).
+    m.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+#[pymethods]
+impl Env {
+    #[new]
+    #[pyo3(signature = (path, reward="goal", world=Vec::new()))]
+    fn new(py: Python<'_>, path: PathBuf, reward: &str, world: Vec<String>) -> PyResult<Env> {
+        let reward = parse_reward(reward)?;
+        let env = py
+            .detach(|| open_env(&path, &world, reward))
+            .map_err(|e| env_error(py, e))?;
+        Ok(Env {
+            env: Mutex::new(env),
+        })
+    }
+
+    /// What it observes and commands.
+    fn spec<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        spec_dict(py, &locked(&self.env))
+    }
+
+    /// Episode `index` of a run seeded `seed`; (observation bytes, info).
+    fn reset<'py>(
+        &self,
+        py: Python<'py>,
+        seed: u64,
+        index: usize,
+    ) -> PyResult<(Bound<'py, PyBytes>, Bound<'py, PyDict>)> {
+        let s = py
+            .detach(|| locked(&self.env).reset(seed, index))
+            .map_err(|e| env_error(py, e))?;
+        Ok((obs_bytes(py, &s.obs), info(py, &s)?))
+    }
+
+    /// (observation bytes, reward, terminated, truncated, info).
+    #[allow(clippy::type_complexity)]
+    fn step<'py>(
+        &self,
+        py: Python<'py>,
+        action: Vec<f32>,
+    ) -> PyResult<(Bound<'py, PyBytes>, f64, bool, bool, Bound<'py, PyDict>)> {
+        let s = py
+            .detach(|| locked(&self.env).step(&action))
+            .map_err(|e| env_error(py, e))?;
+        Ok((
+            obs_bytes(py, &s.obs),
+            s.reward,
+            s.terminated,
+            s.truncated,
+            info(py, &s)?,
+        ))
+    }
+}
+
+/// Environments stepped side by side, each on its own thread, auto-reset: environment `i`'s
+/// `k`-th episode is episode `k · n + i` of the run seeded `seed`.
+#[pyclass(module = "arbor._arbor")]
+struct VecEnv {
+    inner: Mutex<Envs>,
+    num_envs: usize,
+}
+
+struct Envs {
+    envs: Vec<AgentEnv>,
+    seed: u64,
+    /// Per environment, the episodes it has started.
+    started: Vec<usize>,
+}
+
+impl Envs {
+    fn index(&self, i: usize) -> usize {
+        (self.started[i] - 1) * self.envs.len() + i
+    }
+}
+
+#[pymethods]
+impl VecEnv {
+    #[new]
+    #[pyo3(signature = (path, num_envs, seed=0, reward="goal", world=Vec::new()))]
+    fn new(
+        py: Python<'_>,
+        path: PathBuf,
+        num_envs: usize,
+        seed: u64,
+        reward: &str,
+        world: Vec<String>,
+    ) -> PyResult<VecEnv> {
+        if num_envs == 0 {
+            return Err(PyValueError::new_err("num_envs must be at least 1"));
+        }
+        let reward = parse_reward(reward)?;
+        let envs = py
+            .detach(|| {
+                (0..num_envs)
+                    .map(|_| open_env(&path, &world, reward.clone()))
+                    .collect::<Result<Vec<_>, _>>()
+            })
+            .map_err(|e| env_error(py, e))?;
+        Ok(VecEnv {
+            inner: Mutex::new(Envs {
+                envs,
+                seed,
+                started: vec![0; num_envs],
+            }),
+            num_envs,
+        })
+    }
+
+    fn spec<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        spec_dict(py, &locked(&self.inner).envs[0])
+    }
+
+    #[getter]
+    fn num_envs(&self) -> usize {
+        self.num_envs
+    }
+
+    /// Starts every environment's next episode, from the seed given (or the one it has);
+    /// (observations bytes, infos).
+    #[pyo3(signature = (seed=None))]
+    fn reset<'py>(
+        &self,
+        py: Python<'py>,
+        seed: Option<u64>,
+    ) -> PyResult<(Bound<'py, PyBytes>, Vec<Bound<'py, PyDict>>)> {
+        let mut guard = locked(&self.inner);
+        let this = &mut *guard;
+        if let Some(s) = seed {
+            this.seed = s;
+            this.started.iter_mut().for_each(|k| *k = 0);
+        }
+        for k in &mut this.started {
+            *k += 1;
+        }
+        let jobs: Vec<(usize, u64)> = (0..this.envs.len())
+            .map(|i| (this.index(i), this.seed))
+            .collect();
+        let envs = &mut this.envs;
+        let outs = py
+            .detach(|| {
+                std::thread::scope(|s| {
+                    let hs: Vec<_> = envs
+                        .iter_mut()
+                        .zip(&jobs)
+                        .map(|(e, &(i, seed))| s.spawn(move || e.reset(seed, i)))
+                        .collect();
+                    hs.into_iter()
+                        .map(|h| h.join().expect("an environment's reset panicked"))
+                        .collect::<Result<Vec<_>, _>>()
+                })
+            })
+            .map_err(|e| env_error(py, e))?;
+        let obs: Vec<f32> = outs.iter().flat_map(|o| o.obs.iter().copied()).collect();
+        let infos = outs.iter().map(|o| info(py, o)).collect::<PyResult<_>>()?;
+        Ok((obs_bytes(py, &obs), infos))
+    }
+
+    /// Steps every environment with its row of `actions` (float32 bytes, n × action width);
+    /// an environment whose episode ended starts its next one, its last observation in
+    /// `info["terminal_observation"]` (bytes). (observations, rewards, terminated, truncated,
+    /// infos).
+    #[allow(clippy::type_complexity)]
+    fn step<'py>(
+        &self,
+        py: Python<'py>,
+        actions: &[u8],
+    ) -> PyResult<(
+        Bound<'py, PyBytes>,
+        Vec<f64>,
+        Vec<bool>,
+        Vec<bool>,
+        Vec<Bound<'py, PyDict>>,
+    )> {
+        let mut guard = locked(&self.inner);
+        let this = &mut *guard;
+        let n = this.envs.len();
+        let width = this.envs[0].spec().action.len();
+        if actions.len() != n * width * 4 {
+            return Err(PyValueError::new_err(format!(
+                "actions must be {n} × {width} float32 ({} bytes), not {} bytes",
+                n * width * 4,
+                actions.len()
+            )));
+        }
+        let a: Vec<f32> = actions
+            .chunks_exact(4)
+            .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+            .collect();
+        let seed = this.seed;
+        let next: Vec<usize> = (0..n).map(|i| this.started[i] * n + i).collect();
+        let envs = &mut this.envs;
+        let outs = py
+            .detach(|| {
+                std::thread::scope(|s| {
+                    let hs: Vec<_> = envs
+                        .iter_mut()
+                        .zip(a.chunks_exact(width))
+                        .zip(&next)
+                        .map(|((e, act), &k)| {
+                            s.spawn(move || -> Result<(StepOut, Option<StepOut>), EnvError> {
+                                let out = e.step(act)?;
+                                let reset = if out.terminated || out.truncated {
+                                    Some(e.reset(seed, k)?)
+                                } else {
+                                    None
+                                };
+                                Ok((out, reset))
+                            })
+                        })
+                        .collect();
+                    hs.into_iter()
+                        .map(|h| h.join().expect("an environment's step panicked"))
+                        .collect::<Result<Vec<_>, _>>()
+                })
+            })
+            .map_err(|e| env_error(py, e))?;
+        let mut obs = Vec::with_capacity(n * this.envs[0].spec().observation.len());
+        let (mut rewards, mut terms, mut truncs, mut infos) = (vec![], vec![], vec![], vec![]);
+        for (i, (out, reset)) in outs.iter().enumerate() {
+            let d = info(py, out)?;
+            rewards.push(out.reward);
+            terms.push(out.terminated);
+            truncs.push(out.truncated);
+            match reset {
+                Some(r) => {
+                    this.started[i] += 1;
+                    d.set_item("terminal_observation", obs_bytes(py, &out.obs))?;
+                    d.set_item("reset_info", info(py, r)?)?;
+                    obs.extend_from_slice(&r.obs);
+                }
+                None => obs.extend_from_slice(&out.obs),
+            }
+            infos.push(d);
+        }
+        Ok((obs_bytes(py, &obs), rewards, terms, truncs, infos))
+    }
+}
+
+/// An ONNX policy run by tract as a `policy` leaf runs it (its `.norm.json` applied): what a
+/// policy trained in an agent's slot does once exported, checked from Python.
+#[pyclass(module = "arbor._arbor")]
+struct Policy {
+    session: Mutex<arbor::learn::PolicySession>,
+}
+
+#[pymethods]
+impl Policy {
+    #[new]
+    fn new(py: Python<'_>, path: PathBuf, inputs: usize, outputs: usize) -> PyResult<Policy> {
+        let load = || -> Result<arbor::learn::PolicySession, arbor::learn::PolicyError> {
+            let p = std::sync::Arc::new(arbor::learn::OnnxPolicy::load(
+                &path,
+                inputs,
+                &format!("an observation of {inputs}"),
+                outputs,
+                &format!("an action of {outputs}"),
+            )?);
+            p.session()
+        };
+        let session = py
+            .detach(load)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(Policy {
+            session: Mutex::new(session),
+        })
+    }
+
+    /// The action for one observation.
+    fn act(&self, obs: Vec<f32>) -> PyResult<Vec<f32>> {
+        locked(&self.session)
+            .run(&obs)
+            .map(<[f32]>::to_vec)
+            .map_err(|e| EpisodeError::new_err(e.to_string()))
+    }
+}
+
+#[pymodule]
+fn _arbor(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("TreeError", m.py().get_type::<TreeError>())?;
+    m.add("EpisodeError", m.py().get_type::<EpisodeError>())?;
+    m.add_function(wrap_pyfunction!(validate, m)?)?;
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(merge, m)?)?;
+    m.add_function(wrap_pyfunction!(load, m)?)?;
+    m.add_class::<Tree>()?;
+    m.add_class::<Env>()?;
+    m.add_class::<VecEnv>()?;
+    m.add_class::<Policy>()?;
+    Ok(())
+}

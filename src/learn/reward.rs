@@ -1,0 +1,134 @@
+//! Rewards for training a leaf in its tree (`arbor.make_env`): the goal (sparse), seed 001's
+//! shaped stacking reward (its section 3.1.1) and seed 002's hit reward with its constraint
+//! penalty. Each is read off the true state, as the referee sees it, never the noisy sensor.
+//!
+//! A reward is written as a value of a state, `value(s)`; the reward of the step from `s` to
+//! `s'` is `value(s')`, except for the hit reward, which the paper writes over both states:
+//! `value(s) + value(s') + C`, with `C` = −9000 if a constraint was violated in between.
+
+use crate::task::{ArmEnv, HockeyEnv, Scene};
+
+/// A reward, as `make_env(reward=…)` names it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Reward {
+    /// 1 while the scene's goal holds (at the end: the referee's verdict), else 0.
+    Goal,
+    /// Seed 001 §3.1.1: max(r_reach, r_lift, r_stack, r_dist) for `object` onto `on`.
+    Stack {
+        /// The brick picked (cubeA).
+        object: String,
+        /// The brick it goes on (cubeB).
+        on: String,
+    },
+    /// Seed 002: the mallet's x ahead of the puck's at both ends of the step, −9000 for a
+    /// violated constraint.
+    Hit,
+}
+
+/// Seed 001's shaping constants: c1 for reaching, c2 for aligning, c3 for the distance term.
+pub const STACK_C: [f64; 3] = [1.2, 1.0, 10.0];
+
+/// Seed 002's constraint penalty.
+pub const HIT_PENALTY: f64 = -9000.0;
+
+/// Height the picked brick's bottom must clear above the table to count as lifted (robosuite's
+/// Stack: 4 cm).
+pub const LIFT_M: f64 = 0.04;
+
+impl Reward {
+    /// Parses `goal`, `stack` (cubeA onto cubeB), `stack:OBJECT:ON` or `hit`.
+    pub fn parse(s: &str) -> Result<Reward, String> {
+        let parts: Vec<&str> = s.split(':').collect();
+        match parts.as_slice() {
+            ["goal"] => Ok(Reward::Goal),
+            ["hit"] => Ok(Reward::Hit),
+            ["stack"] => Ok(Reward::Stack {
+                object: "cubeA".into(),
+                on: "cubeB".into(),
+            }),
+            ["stack", a, b] if !a.is_empty() && !b.is_empty() => Ok(Reward::Stack {
+                object: (*a).into(),
+                on: (*b).into(),
+            }),
+            _ => Err(format!(
+                "reward `{s}` is not one of: goal, stack, stack:OBJECT:ON, hit"
+            )),
+        }
+    }
+
+    /// The hit reward sums both ends of a step.
+    pub fn over_both_states(&self) -> bool {
+        *self == Reward::Hit
+    }
+}
+
+/// A scene a reward can be read off.
+pub trait RewardScene: Scene {
+    /// The scene's goal holds now (true state).
+    fn goal_holds(&self) -> bool;
+
+    /// The reward's value of the state now; an error if the reward does not fit the scene.
+    fn reward_value(&self, r: &Reward) -> Result<f64, String>;
+}
+
+fn shaped(x: f64, c: f64) -> f64 {
+    1.0 - (c * x).tanh()
+}
+
+impl RewardScene for ArmEnv {
+    fn goal_holds(&self) -> bool {
+        self.goal.condition.as_ref().is_some_and(|c| c.holds(self))
+    }
+
+    fn reward_value(&self, r: &Reward) -> Result<f64, String> {
+        match r {
+            Reward::Goal => Ok(f64::from(u8::from(self.goal_holds()))),
+            Reward::Hit => Err("the hit reward is the air-hockey table's".into()),
+            Reward::Stack { object, on } => {
+                let pose = |n: &str| {
+                    self.true_pose(n)
+                        .map(|p| p.translation.vector)
+                        .ok_or_else(|| {
+                            format!("the stack reward's `{n}` is not an object of the scene")
+                        })
+                };
+                let (a, b) = (pose(object)?, pose(on)?);
+                let half = self.object_half(object).unwrap_or([0.0; 3]);
+                let grip = self.grip_position();
+                let [c1, c2, c3] = STACK_C;
+                let grasping = self.holding(object);
+                let r_reach =
+                    0.25 * shaped((grip - a).norm(), c1) + if grasping { 0.25 } else { 0.0 };
+                let lifted = a.z - half[2] > self.table_top_z() + LIFT_M;
+                let r_lift = if lifted {
+                    let d = (a.xy() - b.xy()).norm();
+                    1.0 + 0.5 * shaped(d, c2)
+                } else {
+                    0.0
+                };
+                let r_stack = if self.on_top(object, on) && !grasping {
+                    2.0
+                } else {
+                    0.0
+                };
+                let r_dist =
+                    0.01 * shaped((grip - a).norm(), c3) + 0.005 * shaped((grip - b).norm(), c3);
+                Ok(r_reach.max(r_lift).max(r_stack).max(r_dist))
+            }
+        }
+    }
+}
+
+impl RewardScene for HockeyEnv {
+    fn goal_holds(&self) -> bool {
+        self.success()
+    }
+
+    fn reward_value(&self, r: &Reward) -> Result<f64, String> {
+        match r {
+            Reward::Goal => Ok(f64::from(u8::from(self.goal_holds()))),
+            Reward::Hit => Ok(self.mallet_position().x - self.true_puck_position().x),
+            Reward::Stack { .. } => Err("the stack reward is an arm scene's".into()),
+        }
+    }
+}

@@ -1,0 +1,124 @@
+//! The `agent` leaf: the slot an outside agent fills (a Python policy being trained through
+//! `arbor.make_env`). It declares its observation features as `policy` does and commands the
+//! scene's action through the same guard; each tick it hands its observation to the agent
+//! attached to the registry ([`attach`]) and acts on the action that comes back. With no agent
+//! attached (`run-tree`), the leaf runs its `model` as a `policy` leaf would, so the policy
+//! trained in the slot runs in the same tree once exported.
+//!
+//! | leaf | Success | Failure | Running |
+//! | --- | --- | --- | --- |
+//! | agent | — | the agent went away, the guard refused its action, the observation cannot be made, or no agent and no `model` | otherwise: it acts until a condition or decorator above it ends it |
+
+use std::sync::Arc;
+
+use crate::bt::{
+    KindSpec, Leaf, LeafArgs, LeafBuilder, LeafContext, Registry, RegistryError, Status,
+};
+use crate::learn::{PolicyScene, guard, parse_features};
+
+/// An agent that acts in `agent` leaves: given the scene and the leaf's observation, the action
+/// to command, or `None` when it has gone away (the leaf then fails).
+pub trait Agent<S>: Send + Sync {
+    /// The action for the observation `obs` the leaf at `path` made in `scene`.
+    fn act(&self, scene: &S, path: &str, obs: &[f32]) -> Option<Vec<f32>>;
+}
+
+struct Slot<S: PolicyScene> {
+    features: Vec<S::Feature>,
+    obs: Vec<f32>,
+    agent: Arc<dyn Agent<S>>,
+    path: String,
+}
+
+impl<S: PolicyScene> Leaf<S> for Slot<S>
+where
+    S::Feature: Send,
+{
+    fn on_running(&mut self, cx: &mut LeafContext<'_, S>) -> Status {
+        self.obs.clear();
+        for f in &self.features {
+            if let Err(e) = cx.ctx.observe(f, &mut self.obs) {
+                tracing::warn!(leaf = %self.path, "agent: {e}");
+                return Status::Failure;
+            }
+        }
+        let Some(a) = self.agent.act(cx.ctx, &self.path, &self.obs) else {
+            return Status::Failure;
+        };
+        if let Err(trip) = guard(&a, S::action_bounds()) {
+            tracing::debug!(leaf = %self.path, ?trip, "agent: action refused");
+            cx.ctx.refuse_action();
+            return Status::Failure;
+        }
+        cx.ctx.act(&a);
+        Status::Running
+    }
+}
+
+/// A leaf that has no agent and no model to act: it fails on its first tick, saying so.
+struct Unfilled(String);
+
+impl<S> Leaf<S> for Unfilled {
+    fn on_running(&mut self, _cx: &mut LeafContext<'_, S>) -> Status {
+        tracing::error!(leaf = %self.0, "agent: no agent is attached and the leaf names no `model`");
+        Status::Failure
+    }
+}
+
+fn spec() -> KindSpec {
+    KindSpec::action(
+        "agent",
+        "the slot an outside agent fills (arbor.make_env); without one, its `model` acts as `policy`",
+    )
+    .input::<String>(
+        "observation",
+        "feature names, comma-separated, in the order the agent takes them",
+    )
+    .input_or::<String>(
+        "model",
+        String::new(),
+        "ONNX file run in the slot when no agent is attached (run-tree), relative to this tree file",
+    )
+}
+
+/// The observation features an `agent` leaf's arguments declare, with their component names.
+pub fn declared<S: PolicyScene>(
+    a: &LeafArgs<'_>,
+) -> Result<(Vec<S::Feature>, Vec<String>), String> {
+    let observation = super::policy::literal_str(a, "observation")?.unwrap_or_default();
+    parse_features::<S>(&observation).map_err(|e| format!("`observation`: {e}"))
+}
+
+/// Registers `agent` for scene `S`, filled by its model (or by nothing) until [`attach`].
+pub(crate) fn register<S: PolicyScene>(r: &mut Registry<S>) -> Result<(), RegistryError>
+where
+    S::Feature: Send,
+{
+    let policy = super::policy::builder::<S>(false);
+    let build: LeafBuilder<S> = Arc::new(move |a: &LeafArgs<'_>| {
+        declared::<S>(a)?;
+        match super::policy::literal_str(a, "model")?.filter(|m| !m.is_empty()) {
+            Some(_) => policy(a),
+            None => Ok(Box::new(Unfilled(a.path().to_owned())) as Box<dyn Leaf<S>>),
+        }
+    });
+    r.register(spec(), build)
+}
+
+/// Makes `agent` leaves of trees built from `r` act through `agent` instead of their model.
+pub fn attach<S: PolicyScene>(r: &mut Registry<S>, agent: Arc<dyn Agent<S>>)
+where
+    S::Feature: Send,
+{
+    let build: LeafBuilder<S> = Arc::new(move |a: &LeafArgs<'_>| {
+        let (features, names) = declared::<S>(a)?;
+        Ok(Box::new(Slot::<S> {
+            features,
+            obs: Vec::with_capacity(names.len()),
+            agent: agent.clone(),
+            path: a.path().to_owned(),
+        }) as Box<dyn Leaf<S>>)
+    });
+    r.rebind("agent", build)
+        .expect("every scene registry registers `agent`");
+}
