@@ -543,3 +543,138 @@ fn a_bad_world_override_is_blamed_on_the_flag() {
         "{err}"
     );
 }
+
+/// A report without what a merge cannot reproduce (the wall time; the threads are summed).
+fn comparable(mut v: serde_json::Value) -> serde_json::Value {
+    let m = v.as_object_mut().unwrap();
+    m.remove("wall_s");
+    m.remove("threads");
+    v
+}
+
+fn json_of(path: &std::path::Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+#[test]
+fn shards_merge_into_exactly_the_whole_runs_report() {
+    // Stacking with clutter fails now and then: the failures, their reasons and the subtask
+    // counts must come out of the merge as the whole run has them.
+    let tree = "trees/stack_reverse.yaml";
+    let whole = tmp("whole.json");
+    let o = run_tree(&[
+        tree,
+        "--episodes",
+        "9",
+        "--seed",
+        "4",
+        "--json",
+        whole.to_str().unwrap(),
+    ]);
+    assert!(
+        matches!(o.status.code(), Some(0) | Some(1)),
+        "{}",
+        text(&o.stderr)
+    );
+    let mut parts = Vec::new();
+    for k in ["3/3", "1/3", "2/3"] {
+        let p = tmp(&format!("shard{}.json", &k[..1]));
+        let o = run_tree(&[
+            tree,
+            "--episodes",
+            "9",
+            "--seed",
+            "4",
+            "--shard",
+            k,
+            "--threads",
+            "1",
+            "--json",
+            p.to_str().unwrap(),
+        ]);
+        assert!(
+            matches!(o.status.code(), Some(0) | Some(1)),
+            "{}",
+            text(&o.stderr)
+        );
+        assert!(text(&o.stdout).contains(&format!("shard {} of 3", &k[..1])));
+        parts.push(p);
+    }
+    let shard = json_of(&parts[1]);
+    assert_eq!(shard["episodes"], 3);
+    assert_eq!(
+        (
+            shard["shard"]["first"].as_u64(),
+            shard["shard"]["end"].as_u64()
+        ),
+        (Some(0), Some(3))
+    );
+    let merged = tmp("merged.json");
+    let mut args = vec!["merge"];
+    args.extend(parts.iter().map(|p| p.to_str().unwrap()));
+    args.extend(["-o", merged.to_str().unwrap()]);
+    let o = run_tree(&args);
+    let w = json_of(&whole);
+    assert_eq!(
+        o.status.code(),
+        Some(if w["successes"] == w["episodes"] {
+            0
+        } else {
+            1
+        }),
+        "{}",
+        text(&o.stderr)
+    );
+    assert_eq!(comparable(json_of(&merged)), comparable(w));
+    // The table reads as the whole run's.
+    assert!(text(&o.stdout).starts_with(&format!("{tree}: ")));
+
+    // A shard missing, or a report of another run, is refused saying which.
+    let o = run_tree(&[
+        "merge",
+        parts[0].to_str().unwrap(),
+        parts[1].to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o.stderr).contains("shard 2/3 is missing"),
+        "{}",
+        text(&o.stderr)
+    );
+    let o = run_tree(&["merge", whole.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o.stderr).contains("not a shard's"),
+        "{}",
+        text(&o.stderr)
+    );
+    let o = run_tree(&[tree, "--episodes", "9", "--shard", "4/3"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o.stderr).contains("is not a shard"),
+        "{}",
+        text(&o.stderr)
+    );
+}
+
+#[test]
+fn an_agent_leaf_without_a_model_is_refused_with_its_place() {
+    let tree = tmp("agent.yaml");
+    std::fs::write(
+        &tree,
+        "version: 1\ntask: stack\nrate_hz: 20\nworld: { start: { in_hand: cubeA } }\nblackboard: { source: cubeA, target: cubeB }\ntree:\n  agent:\n    observation: ee_to_cubeB\n",
+    )
+    .unwrap();
+    let o = run_tree(&["validate", tree.to_str().unwrap()]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "a slot for Python is a valid tree: {}",
+        text(&o.stderr)
+    );
+    let o = run_tree(&[tree.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = text(&o.stderr);
+    assert!(e.contains(&format!("{}:7:3", tree.display())), "{e}");
+    assert!(e.contains("arbor.make_env"), "{e}");
+}
