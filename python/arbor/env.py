@@ -9,7 +9,7 @@ does the rest.
 * ``terminated``: the tree finished (Success or Failure), the goal held at the agent's turn, or
   the physics faulted; ``truncated``: the scene's horizon.
 * ``info``: ``subtask`` (the agent leaf's path), ``goal`` (the goal holds now), ``violations``
-  (constraint kinds so far), ``t_s``; at the end ``episode`` (ending, success, status, failed,
+  (constraint kinds so far), ``t_s``; at the end ``outcome`` (ending, success, status, failed,
   ticks, sim_s) and ``is_success``.
 * ``reset(seed=s)`` is episode 0 of ``run-tree --seed s``; later ``reset()`` calls are its
   episodes 1, 2, …; ``options={"episode": i}`` picks episode i. The same actions give the same

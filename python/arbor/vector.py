@@ -3,13 +3,14 @@
 :class:`TreeVecEnv` is a :class:`gymnasium.vector.VectorEnv` (autoreset ``SAME_STEP``: an
 environment whose episode ended has started its next one, and its last observation is in
 ``infos["final_obs"]``). :func:`sb3` wraps it as a Stable-Baselines3 ``VecEnv`` (per-environment
-info dicts with ``terminal_observation``). Environment ``i``'s ``k``-th episode is episode
+info dicts with ``terminal_observation``, and Monitor's ``episode`` statistics). Environment ``i``'s ``k``-th episode is episode
 ``k · num_envs + i`` of ``run-tree --seed seed``.
 """
 
 from __future__ import annotations
 
 import os
+import time
 from typing import Any, Dict, List, Optional
 
 import gymnasium as gym
@@ -90,7 +91,7 @@ class TreeVecEnv(gym.vector.VectorEnv):
             out[k] = np.array(values, dtype=object if k == "subtask" else None)
             out["_" + k] = present
         out["violations"] = [d.get("violations", []) for d in infos]
-        out["episode"] = [d.get("episode") for d in infos]
+        out["outcome"] = [d.get("outcome") for d in infos]
         return out
 
     def close_extras(self, **kwargs):
@@ -107,10 +108,15 @@ def sb3(venv: TreeVecEnv):
             super().__init__(inner.num_envs, inner.single_observation_space, inner.single_action_space)
             self._actions = None
             self._seed = None
+            self._returns = np.zeros(inner.num_envs)
+            self._lengths = np.zeros(inner.num_envs, dtype=int)
+            self._t0 = time.time()
 
         def reset(self):
             obs, _ = self.inner.reset(seed=self._seed)
             self._seed = None
+            self._returns[:] = 0
+            self._lengths[:] = 0
             return obs
 
         def step_async(self, actions):
@@ -118,8 +124,15 @@ def sb3(venv: TreeVecEnv):
 
         def step_wait(self):
             obs, rewards, terminated, truncated, infos = self.inner.step_raw(self._actions)
-            for d, tr, te in zip(infos, truncated, terminated):
+            self._returns += rewards
+            self._lengths += 1
+            for i, (d, tr, te) in enumerate(zip(infos, truncated, terminated)):
                 d["TimeLimit.truncated"] = bool(tr and not te)
+                if tr or te:
+                    # What SB3's Monitor records, so its logger reports returns and lengths.
+                    d["episode"] = {"r": float(self._returns[i]), "l": int(self._lengths[i]),
+                                    "t": round(time.time() - self._t0, 6)}
+                    self._returns[i], self._lengths[i] = 0.0, 0
             return obs, rewards.astype(np.float32), terminated | truncated, infos
 
         def seed(self, seed=None):

@@ -219,7 +219,7 @@ fn info<'py>(py: Python<'py>, s: &StepOut) -> PyResult<Bound<'py, PyDict>> {
         end.set_item("ticks", e.ticks)?;
         end.set_item("sim_s", e.sim_s)?;
         end.set_item("actions_refused", e.actions_refused)?;
-        d.set_item("episode", end)?;
+        d.set_item("outcome", end)?;
         d.set_item("is_success", e.success)?;
     }
     Ok(d)

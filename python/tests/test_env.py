@@ -47,7 +47,7 @@ def test_the_exported_model_in_the_slot_is_run_trees_episode_bit_for_bit():
     for seed in (3, 4):
         steps, info = play(env, model.act, seed)
         cli = arbor.run(PLACE, episodes=1, seed=seed)
-        end = info["episode"]
+        end = info["outcome"]
         assert end["success"] == (cli["successes"] == 1)
         assert end["sim_s"] == pytest.approx(cli["sim_s"], abs=1e-9)
         assert end["ticks"] == cli["control_steps"]
@@ -95,7 +95,7 @@ def test_placing_by_hand_ends_with_the_goal_and_the_stack_reward():
     steps, info = play(env, lambda o: np.clip(place(o), -1, 1), seed=2)
     _, reward, terminated, truncated = steps[-1]
     assert terminated and not truncated
-    assert info["episode"]["success"] and info["is_success"]
+    assert info["outcome"]["success"] and info["is_success"]
     assert reward == pytest.approx(2.0)
     # Before the release the reward was r_lift's or r_reach's (cube held), below 2.
     assert all(r < 2.0 for _, r, _, _ in steps[1:-1])
@@ -106,7 +106,7 @@ def test_the_sparse_reward_is_the_goal():
     model = arbor.Policy("models/place.onnx", 5, 4)
     steps, info = play(env, model.act, seed=3)
     rewards = [r for _, r, _, _ in steps[1:]]
-    assert rewards[-1] == float(info["episode"]["success"])
+    assert rewards[-1] == float(info["outcome"]["success"])
     assert all(r == 0.0 for r in rewards[:-1])
 
 
@@ -115,7 +115,7 @@ def test_doing_nothing_is_truncated_at_the_horizon():
     steps, info = play(env, lambda o: np.array([0, 0, 0, 1], dtype=np.float32), seed=0)
     _, _, terminated, truncated = steps[-1]
     assert truncated and not terminated
-    assert info["episode"]["ending"] == "horizon"
+    assert info["outcome"]["ending"] == "horizon"
     assert len(steps) - 1 == 200, "one agent turn a control period, for the 200 of the horizon"
 
 

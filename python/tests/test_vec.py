@@ -74,3 +74,8 @@ def test_sb3_wrapper_when_stable_baselines3_is_there():
     obs = v.reset()
     obs, rew, done, infos = v.step(np.zeros((2, 4), dtype=np.float32))
     assert obs.shape == (2, 5) and len(infos) == 2
+    for _ in range(199):
+        obs, rew, done, infos = v.step(np.zeros((2, 4), dtype=np.float32))
+    assert done.all(), "the 200-period horizon"
+    assert infos[0]["TimeLimit.truncated"] and infos[0]["episode"]["l"] == 200
+    assert "terminal_observation" in infos[1]

@@ -4,7 +4,8 @@
 //!
 //! A reward is written as a value of a state, `value(s)`; the reward of the step from `s` to
 //! `s'` is `value(s')`, except for the hit reward, which the paper writes over both states:
-//! `value(s) + value(s') + C`, with `C` = −9000 if a constraint was violated in between.
+//! `value(s) + value(s') + C`, with `C` = −9000 if a constraint was violated during the step
+//! (at any physics step of it: every step spent in violation is penalised, not only the first).
 
 use crate::task::{ArmEnv, HockeyEnv, Scene};
 
@@ -69,6 +70,12 @@ pub trait RewardScene: Scene {
 
     /// The reward's value of the state now; an error if the reward does not fit the scene.
     fn reward_value(&self, r: &Reward) -> Result<f64, String>;
+
+    /// Constraint checks failed so far (each physics step counts one per kind violated): a step
+    /// during which it grew was a step in violation (seed 002's C). None by default.
+    fn violating_checks(&self) -> u64 {
+        0
+    }
 }
 
 fn shaped(x: f64, c: f64) -> f64 {
@@ -122,6 +129,10 @@ impl RewardScene for ArmEnv {
 impl RewardScene for HockeyEnv {
     fn goal_holds(&self) -> bool {
         self.success()
+    }
+
+    fn violating_checks(&self) -> u64 {
+        self.violation_steps().iter().sum()
     }
 
     fn reward_value(&self, r: &Reward) -> Result<f64, String> {

@@ -115,6 +115,8 @@ struct Seen {
     value: f64,
     goal: bool,
     violations: Vec<&'static str>,
+    /// Constraint checks failed so far ([`RewardScene::violating_checks`]).
+    violating: u64,
     t_s: f64,
 }
 
@@ -139,6 +141,7 @@ fn seen<S: RewardScene>(scene: &S, reward: &Reward, obs: Vec<f32>) -> Seen {
         value: scene.reward_value(reward).unwrap_or(f64::NAN),
         goal: scene.goal_holds(),
         violations: scene.violations(),
+        violating: scene.violating_checks(),
         t_s: scene.time_s(),
     }
 }
@@ -178,8 +181,9 @@ pub struct AgentEnv {
     actions: SyncSender<Option<Vec<f32>>>,
     stop: Arc<AtomicBool>,
     phase: Phase,
-    /// The last turn's value and violation count (the hit reward spans both ends of a step).
-    last: (f64, usize),
+    /// The last turn's value and failed constraint checks (the hit reward spans both ends of a
+    /// step).
+    last: (f64, u64),
     last_obs: Vec<f32>,
     thread: Option<std::thread::JoinHandle<()>>,
 }
@@ -459,13 +463,13 @@ impl AgentEnv {
 
     /// The step's reward from the state it ended in.
     fn reward_to(&mut self, s: &Seen, stepped: bool) -> f64 {
-        let (last, violated) = self.last;
-        self.last = (s.value, s.violations.len());
+        let (last, violating) = self.last;
+        self.last = (s.value, s.violating);
         if !stepped {
             return 0.0;
         }
         if self.reward.over_both_states() {
-            let penalty = if s.violations.len() > violated {
+            let penalty = if s.violating > violating {
                 crate::learn::HIT_PENALTY
             } else {
                 0.0
