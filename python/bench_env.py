@@ -86,6 +86,29 @@ def robosuite_subproc(steps, n=2):
     return rate
 
 
+def arbor_control_steps(steps):
+    """Control steps a second of the scripted stack on one thread (the OSC, the gripper and 25
+    physics steps each, the tree's tick included): run-tree's own count over its wall time."""
+    import arbor
+
+    r = arbor.run("trees/stack.yaml", episodes=max(1, steps // 90), seed=0, threads=1)
+    return r["control_steps"] / r["wall_s"]
+
+
+def mujoco_control_steps(steps):
+    """The 25 mj_step of robosuite's Stack scene a control period, bare (no controller)."""
+    import mujoco
+
+    env = robosuite_env().env
+    env.reset()
+    model, data = env.sim.model._model, env.sim.data._data
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        for _ in range(25):
+            mujoco.mj_step(model, data)
+    return steps / (time.perf_counter() - t0)
+
+
 def main():
     p = argparse.ArgumentParser()
     p.add_argument("--steps", type=int, default=3000)
@@ -97,15 +120,17 @@ def main():
         ("arbor VecEnv, 2 envs", arbor_vec, 2),
         ("robosuite GymWrapper, 1 env", robosuite_single, 1),
         ("robosuite SubprocVecEnv, 2 envs", robosuite_subproc, 2),
+        ("arbor control step (scripted stack, 1 thread)", arbor_control_steps, 1),
+        ("MuJoCo, 25 mj_step of robosuite's Stack", mujoco_control_steps, 1),
     ]
     best = {}
     # Interleaved rounds, the best of each: this shared machine's speed drifts over minutes.
     for r in range(a.rounds):
         for name, fn, cores in rows:
-            rate = fn(a.steps if "arbor" in name else a.steps // 4)
+            rate = fn(a.steps if "arbor" in name or "MuJoCo" in name else a.steps // 4)
             print(json.dumps({"round": r, "setup": name, "env_steps_per_s": round(rate, 1)}), flush=True)
             best[name] = max(best.get(name, 0.0), rate)
-    print("\n| setup | env steps / s | per core |\n| --- | --- | --- |")
+    print("\n| setup | steps / s | per core |\n| --- | --- | --- |")
     for name, _, cores in rows:
         print(f"| {name} | {best[name]:,.0f} | {best[name] / cores:,.0f} |")
     rs, ar = best["robosuite GymWrapper, 1 env"], best["arbor, 1 env"]

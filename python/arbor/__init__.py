@@ -50,16 +50,21 @@ def _errors(e: BaseException) -> List[Dict[str, Any]]:
     return json.loads(raw) if raw else []
 
 
+def _reraise(call, *args, **kwargs):
+    """Calls the extension, raising its TreeError as :class:`TreeError` with ``errors`` filled in."""
+    try:
+        return call(*args, **kwargs)
+    except _arbor.TreeError as e:
+        err = TreeError(str(e))
+        err.errors = _errors(e)
+        raise err from None
+
+
 def _located(fn):
-    """Re-raises the extension's TreeError as :class:`TreeError` with ``errors`` filled in."""
+    """:func:`_reraise` around a whole function."""
 
     def wrapper(*args, **kwargs):
-        try:
-            return fn(*args, **kwargs)
-        except _arbor.TreeError as e:
-            err = TreeError(str(e))
-            err.errors = _errors(e)
-            raise err from None
+        return _reraise(fn, *args, **kwargs)
 
     wrapper.__name__ = fn.__name__
     wrapper.__doc__ = fn.__doc__

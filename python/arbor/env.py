@@ -24,18 +24,7 @@ from typing import Any, Dict, Optional, Tuple
 import gymnasium as gym
 import numpy as np
 
-from . import _arbor, world_overrides, _errors
-
-
-def _wrap_load(fn, *args, **kwargs):
-    from . import TreeError
-
-    try:
-        return fn(*args, **kwargs)
-    except _arbor.TreeError as e:
-        err = TreeError(str(e))
-        err.errors = _errors(e)
-        raise err from None
+from . import _arbor, _reraise, world_overrides
 
 
 def _spaces(spec: Dict[str, Any]) -> Tuple[gym.spaces.Box, gym.spaces.Box]:
@@ -58,7 +47,7 @@ class TreeEnv(gym.Env):
         super().__init__()
         self.path = os.fspath(path)
         self.reward_name = reward
-        self._env = _wrap_load(_arbor.Env, self.path, reward=reward, world=world_overrides(world))
+        self._env = _reraise(_arbor.Env, self.path, reward=reward, world=world_overrides(world))
         self.spec_dict: Dict[str, Any] = dict(self._env.spec())
         self.observation_space, self.action_space = _spaces(self.spec_dict)
         self._seed = 0 if seed is None else int(seed)

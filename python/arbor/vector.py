@@ -16,8 +16,8 @@ from typing import Any, Dict, List, Optional
 import gymnasium as gym
 import numpy as np
 
-from . import _arbor, world_overrides
-from .env import _spaces, _wrap_load
+from . import _arbor, _reraise, world_overrides
+from .env import _spaces
 
 
 def _as_infos(infos: List[Dict[str, Any]], n: int, width: int) -> List[Dict[str, Any]]:
@@ -34,7 +34,7 @@ class TreeVecEnv(gym.vector.VectorEnv):
 
     def __init__(self, path, num_envs: int, seed: int = 0, reward: str = "goal", world=None):
         self.path = os.fspath(path)
-        self._vec = _wrap_load(
+        self._vec = _reraise(
             _arbor.VecEnv, self.path, num_envs, seed=seed, reward=reward, world=world_overrides(world)
         )
         self.num_envs = num_envs

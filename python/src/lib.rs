@@ -327,6 +327,30 @@ struct Envs {
     started: Vec<usize>,
 }
 
+/// Runs `f` on every environment at once, one thread each (their episodes run on threads of
+/// their own; these only hand over and wait), the results in order.
+fn each_env<T: Send>(
+    envs: &mut [AgentEnv],
+    f: impl Fn(usize, &mut AgentEnv) -> Result<T, EnvError> + Sync,
+) -> Result<Vec<T>, EnvError> {
+    std::thread::scope(|s| {
+        let f = &f;
+        let handles: Vec<_> = envs
+            .iter_mut()
+            .enumerate()
+            .map(|(i, e)| s.spawn(move || f(i, e)))
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| {
+                h.join().unwrap_or_else(|_| {
+                    Err(EnvError::Usage("an environment's call panicked".into()))
+                })
+            })
+            .collect()
+    })
+}
+
 impl Envs {
     fn index(&self, i: usize) -> usize {
         (self.started[i] - 1) * self.envs.len() + i
@@ -395,20 +419,8 @@ impl VecEnv {
         let jobs: Vec<(usize, u64)> = (0..this.envs.len())
             .map(|i| (this.index(i), this.seed))
             .collect();
-        let envs = &mut this.envs;
         let outs = py
-            .detach(|| {
-                std::thread::scope(|s| {
-                    let hs: Vec<_> = envs
-                        .iter_mut()
-                        .zip(&jobs)
-                        .map(|(e, &(i, seed))| s.spawn(move || e.reset(seed, i)))
-                        .collect();
-                    hs.into_iter()
-                        .map(|h| h.join().expect("an environment's reset panicked"))
-                        .collect::<Result<Vec<_>, _>>()
-                })
-            })
+            .detach(|| each_env(&mut this.envs, |i, e| e.reset(jobs[i].1, jobs[i].0)))
             .map_err(|e| env_error(py, e))?;
         let obs: Vec<f32> = outs.iter().flat_map(|o| o.obs.iter().copied()).collect();
         let infos = outs.iter().map(|o| info(py, o)).collect::<PyResult<_>>()?;
@@ -448,29 +460,16 @@ impl VecEnv {
             .collect();
         let seed = this.seed;
         let next: Vec<usize> = (0..n).map(|i| this.started[i] * n + i).collect();
-        let envs = &mut this.envs;
         let outs = py
             .detach(|| {
-                std::thread::scope(|s| {
-                    let hs: Vec<_> = envs
-                        .iter_mut()
-                        .zip(a.chunks_exact(width))
-                        .zip(&next)
-                        .map(|((e, act), &k)| {
-                            s.spawn(move || -> Result<(StepOut, Option<StepOut>), EnvError> {
-                                let out = e.step(act)?;
-                                let reset = if out.terminated || out.truncated {
-                                    Some(e.reset(seed, k)?)
-                                } else {
-                                    None
-                                };
-                                Ok((out, reset))
-                            })
-                        })
-                        .collect();
-                    hs.into_iter()
-                        .map(|h| h.join().expect("an environment's step panicked"))
-                        .collect::<Result<Vec<_>, _>>()
+                each_env(&mut this.envs, |i, e| {
+                    let out = e.step(&a[i * width..(i + 1) * width])?;
+                    let reset = if out.terminated || out.truncated {
+                        Some(e.reset(seed, next[i])?)
+                    } else {
+                        None
+                    };
+                    Ok((out, reset))
                 })
             })
             .map_err(|e| env_error(py, e))?;
