@@ -6,7 +6,7 @@ environment and Stable-Baselines3's SubprocVecEnv with two. Random actions in th
 episodes reset as they end. Not part of CI.
 
     pip install ./python robosuite==1.5.2 mujoco==3.3.7 stable-baselines3
-    python python/bench_env.py [--steps 3000] [--rounds 3]
+    python python/examples/bench_env.py [--steps 3000] [--rounds 3]
 
 Prints one JSON line per measurement and a table; env steps per wall second (the vector rows
 count every environment's step) and per CPU core used.
@@ -114,7 +114,7 @@ def main():
     p.add_argument("--steps", type=int, default=3000)
     p.add_argument("--rounds", type=int, default=3)
     a = p.parse_args()
-    os.chdir(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+    os.chdir(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
     rows = [
         ("arbor, 1 env", arbor_single, 1),
         ("arbor VecEnv, 2 envs", arbor_vec, 2),
