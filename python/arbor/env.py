@@ -13,7 +13,8 @@ does the rest.
   ticks, sim_s) and ``is_success``.
 * ``reset(seed=s)`` is episode 0 of ``run-tree --seed s``; later ``reset()`` calls are its
   episodes 1, 2, …; ``options={"episode": i}`` picks episode i. The same actions give the same
-  episode, bit for bit.
+  episode, bit for bit. An episode that ends before the tree ticks the agent (a scripted pick
+  that failed) is passed over for the next; ``info["skipped"]`` lists those.
 """
 
 from __future__ import annotations
@@ -25,6 +26,13 @@ import gymnasium as gym
 import numpy as np
 
 from . import _arbor, _reraise, world_overrides
+
+
+_MAX_SKIPPED = 100
+
+
+def arbor_error(message):
+    return _arbor.EpisodeError(message)
 
 
 def _spaces(spec: Dict[str, Any]) -> Tuple[gym.spaces.Box, gym.spaces.Box]:
@@ -69,9 +77,18 @@ class TreeEnv(gym.Env):
             self._seed, self._next = int(seed), 0
         if options and "episode" in options:
             self._next = int(options["episode"])
-        obs, info = self._env.reset(self._seed, self._next)
-        info["episode_index"], info["seed"] = self._next, self._seed
-        self._next += 1
+        skipped = []
+        for _ in range(_MAX_SKIPPED):
+            obs, info = self._env.reset(self._seed, self._next)
+            info["episode_index"], info["seed"] = self._next, self._seed
+            self._next += 1
+            if "outcome" not in info:
+                break
+            # Over before the tree ticked the agent (a scripted part failed): nothing to act on.
+            skipped.append(info["episode_index"])
+        else:
+            raise arbor_error(f"{_MAX_SKIPPED} episodes in a row ended before the tree ticked an agent leaf")
+        info["skipped"] = skipped
         return np.frombuffer(obs, dtype=np.float32).copy(), info
 
     def step(self, action):

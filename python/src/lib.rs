@@ -313,7 +313,8 @@ impl Env {
 }
 
 /// Environments stepped side by side, each on its own thread, auto-reset: environment `i`'s
-/// `k`-th episode is episode `k · n + i` of the run seeded `seed`.
+/// `k`-th episode is episode `k · n + i` of the run seeded `seed` (an episode that ends before
+/// its tree ticks an agent leaf is passed over).
 #[pyclass(module = "arbor._arbor")]
 struct VecEnv {
     inner: Mutex<Envs>,
@@ -351,10 +352,28 @@ fn each_env<T: Send>(
     })
 }
 
-impl Envs {
-    fn index(&self, i: usize) -> usize {
-        (self.started[i] - 1) * self.envs.len() + i
+/// Episodes in a row a vector environment passes over when each ends before its tree ticks an
+/// agent leaf (a scripted pick that failed: there is nothing for the agent to do).
+const MAX_SKIPPED: usize = 100;
+
+/// Starts environment `i` of `n` on its `k`-th episode (episode k·n + i of the run), or the
+/// first after it that reaches an agent's turn; the start and how many episodes it took.
+fn start(
+    e: &mut AgentEnv,
+    seed: u64,
+    k: usize,
+    i: usize,
+    n: usize,
+) -> Result<(StepOut, usize), EnvError> {
+    for taken in 1..=MAX_SKIPPED {
+        let out = e.reset(seed, (k + taken - 1) * n + i)?;
+        if out.end.is_none() {
+            return Ok((out, taken));
+        }
     }
+    Err(EnvError::Usage(format!(
+        "{MAX_SKIPPED} episodes in a row ended before the tree ticked an agent leaf"
+    )))
 }
 
 #[pymethods]
@@ -413,15 +432,14 @@ impl VecEnv {
             this.seed = s;
             this.started.iter_mut().for_each(|k| *k = 0);
         }
-        for k in &mut this.started {
-            *k += 1;
-        }
-        let jobs: Vec<(usize, u64)> = (0..this.envs.len())
-            .map(|i| (this.index(i), this.seed))
-            .collect();
+        let (seed, n, started) = (this.seed, this.envs.len(), this.started.clone());
         let outs = py
-            .detach(|| each_env(&mut this.envs, |i, e| e.reset(jobs[i].1, jobs[i].0)))
+            .detach(|| each_env(&mut this.envs, |i, e| start(e, seed, started[i], i, n)))
             .map_err(|e| env_error(py, e))?;
+        for (k, (_, taken)) in this.started.iter_mut().zip(&outs) {
+            *k += taken;
+        }
+        let outs: Vec<StepOut> = outs.into_iter().map(|(o, _)| o).collect();
         let obs: Vec<f32> = outs.iter().flat_map(|o| o.obs.iter().copied()).collect();
         let infos = outs.iter().map(|o| info(py, o)).collect::<PyResult<_>>()?;
         Ok((obs_bytes(py, &obs), infos))
@@ -459,13 +477,13 @@ impl VecEnv {
             .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
             .collect();
         let seed = this.seed;
-        let next: Vec<usize> = (0..n).map(|i| this.started[i] * n + i).collect();
+        let started = this.started.clone();
         let outs = py
             .detach(|| {
                 each_env(&mut this.envs, |i, e| {
                     let out = e.step(&a[i * width..(i + 1) * width])?;
                     let reset = if out.terminated || out.truncated {
-                        Some(e.reset(seed, next[i])?)
+                        Some(start(e, seed, started[i], i, n)?)
                     } else {
                         None
                     };
@@ -481,8 +499,8 @@ impl VecEnv {
             terms.push(out.terminated);
             truncs.push(out.truncated);
             match reset {
-                Some(r) => {
-                    this.started[i] += 1;
+                Some((r, taken)) => {
+                    this.started[i] += taken;
                     d.set_item("terminal_observation", obs_bytes(py, &out.obs))?;
                     d.set_item("reset_info", info(py, r)?)?;
                     obs.extend_from_slice(&r.obs);

@@ -150,3 +150,18 @@ def test_misuse_is_a_clear_error():
         arbor.make_env(PLACE, reward="hit")
     with pytest.raises(ValueError, match="no `agent` leaf"):
         arbor.make_env("trees/stack.yaml")
+
+
+def test_an_episode_over_before_the_agents_turn_is_passed_over(tmp_path):
+    """A scripted part that fails ends the episode before the agent acts: reset moves on."""
+    tree = tmp_path / "fail_first.yaml"
+    tree.write_text(
+        "version: 1\ntask: stack\nrate_hz: 20\n"
+        "world: { scene: %s, start: { in_hand: cubeA } }\n"
+        "blackboard: { source: cubeA, target: cubeB }\n"
+        "tree:\n  sequence:\n    - wait: { seconds: 0.1 }\n    - always_failure: {}\n"
+        "    - agent: { observation: ee_to_cubeB }\n" % (str(__import__("pathlib").Path("scenes/stack.yaml").resolve()))
+    )
+    env = arbor.make_env(tree)
+    with pytest.raises(arbor.EpisodeError, match="before the tree ticked an agent"):
+        env.reset(seed=0)
