@@ -1,0 +1,88 @@
+//! `run::AgentEnv`, the stepping an outside agent drives (what `arbor.make_env` wraps), from
+//! Rust: an agent that acts as the slot's model gives the episode `run-tree` runs; the episode
+//! ends as the tree and the horizon say; calls out of order are errors.
+
+use std::path::Path;
+
+use arbor::learn::{OnnxPolicy, Reward};
+use arbor::run::{AgentEnv, Ending, EnvError};
+
+const PLACE: &str = "trees/place_agent.yaml";
+
+fn open(reward: Reward) -> AgentEnv {
+    AgentEnv::open(Path::new(PLACE), &[], reward).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn the_slots_model_as_the_agent_gives_run_trees_episode() {
+    let setup = arbor::run::load_arm(Path::new(PLACE), &[]).unwrap();
+    let model = std::sync::Arc::new(
+        OnnxPolicy::load(Path::new("models/place.onnx"), 5, "obs", 4, "action").unwrap(),
+    );
+    let mut policy = model.session().unwrap();
+    let mut env = open(Reward::Goal);
+    for index in [0, 5] {
+        let mut out = env.reset(7, index).unwrap();
+        let mut turns = 0;
+        while out.end.is_none() {
+            let a = policy.run(&out.obs).unwrap().to_vec();
+            out = env.step(&a).unwrap();
+            turns += 1;
+        }
+        let end = out.end.unwrap();
+        let e = setup
+            .episode(index, arbor::run::Keep::default(), 7)
+            .unwrap();
+        assert_eq!(end.success, e.success, "episode {index}");
+        assert_eq!(end.ticks, e.ticks, "episode {index}");
+        assert_eq!(end.sim_s.to_bits(), e.sim_s.to_bits(), "episode {index}");
+        assert_eq!(end.status, e.status);
+        assert!(turns > 0);
+        // The sparse reward of the last step is the referee's verdict.
+        if end.ending == Ending::Tree {
+            assert_eq!(out.reward, f64::from(u8::from(e.success)));
+        }
+    }
+}
+
+#[test]
+fn holding_still_is_truncated_at_the_horizon_with_one_turn_a_period() {
+    let mut env = open(Reward::Goal);
+    env.reset(0, 0).unwrap();
+    let mut steps = 0;
+    let end = loop {
+        let out = env.step(&[0.0, 0.0, 0.0, 1.0]).unwrap();
+        steps += 1;
+        if let Some(end) = out.end {
+            assert!(out.truncated && !out.terminated);
+            break end;
+        }
+    };
+    assert_eq!(end.ending, Ending::Horizon);
+    // The tree file's horizon is 200 control periods; the agent acts in every one.
+    assert_eq!((steps, end.ticks), (200, 200));
+}
+
+#[test]
+fn calls_out_of_order_and_bad_actions_are_errors() {
+    let mut env = open(Reward::Goal);
+    assert!(matches!(env.step(&[0.0; 4]), Err(EnvError::Usage(m)) if m.contains("reset")));
+    env.reset(0, 0).unwrap();
+    assert!(
+        matches!(env.step(&[0.0; 3]), Err(EnvError::Usage(m)) if m.contains("[dx, dy, dz, grip]"))
+    );
+    // A reset in the middle of an episode abandons it cleanly and starts the next.
+    let a = env.reset(0, 1).unwrap();
+    let b = env.reset(0, 1).unwrap();
+    assert_eq!(a.obs, b.obs);
+    match AgentEnv::open(Path::new("trees/stack.yaml"), &[], Reward::Goal) {
+        Err(EnvError::Usage(m)) => assert!(m.contains("no `agent` leaf"), "{m}"),
+        Err(e) => panic!("{e}"),
+        Ok(_) => panic!("a tree without an agent leaf made an environment"),
+    }
+    match AgentEnv::open(Path::new(PLACE), &[], Reward::Hit) {
+        Err(EnvError::Usage(m)) => assert!(m.contains("hit reward"), "{m}"),
+        Err(e) => panic!("{e}"),
+        Ok(_) => panic!("the hit reward fitted an arm scene"),
+    }
+}
