@@ -10,6 +10,15 @@ fn run_tree(args: &[&str]) -> Output {
         .expect("run-tree runs")
 }
 
+/// The run ended as a run does (0: every episode succeeded, 1: one failed), not with an error.
+fn ran(o: &Output) {
+    assert!(
+        matches!(o.status.code(), Some(0) | Some(1)),
+        "{}",
+        text(&o.stderr)
+    );
+}
+
 fn text(b: &[u8]) -> String {
     String::from_utf8_lossy(b).into_owned()
 }
@@ -302,11 +311,7 @@ fn run_tree_runs_hockey_episodes_and_reports_violations() {
         "--json",
         out.to_str().unwrap(),
     ]);
-    assert!(
-        matches!(o.status.code(), Some(0) | Some(1)),
-        "{}",
-        text(&o.stderr)
-    );
+    ran(&o);
     assert!(text(&o.stdout).contains("constraint violations (episodes)"));
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
@@ -333,11 +338,7 @@ fn run_tree_runs_stacking_episodes_and_writes_json() {
         "--json",
         out.to_str().unwrap(),
     ]);
-    assert!(
-        matches!(o.status.code(), Some(0) | Some(1)),
-        "{}",
-        text(&o.stderr)
-    );
+    ran(&o);
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     for key in [
@@ -363,11 +364,7 @@ fn run_tree_runs_stacking_episodes_and_writes_json() {
 fn plot_writes_a_png_of_the_episode() {
     let dir = tmp("plots");
     let o = run_tree(&["trees/stack.yaml", "--plot", dir.to_str().unwrap()]);
-    assert!(
-        matches!(o.status.code(), Some(0) | Some(1)),
-        "{}",
-        text(&o.stderr)
-    );
+    ran(&o);
     let png = std::fs::read(dir.join("episode_0.png")).unwrap();
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     // IHDR: width and height, big-endian, after the 8-byte signature and the chunk header.
@@ -571,11 +568,7 @@ fn shards_merge_into_exactly_the_whole_runs_report() {
         "--json",
         whole.to_str().unwrap(),
     ]);
-    assert!(
-        matches!(o.status.code(), Some(0) | Some(1)),
-        "{}",
-        text(&o.stderr)
-    );
+    ran(&o);
     let mut parts = Vec::new();
     for k in ["3/3", "1/3", "2/3"] {
         let p = tmp(&format!("shard{}.json", &k[..1]));
@@ -592,11 +585,7 @@ fn shards_merge_into_exactly_the_whole_runs_report() {
             "--json",
             p.to_str().unwrap(),
         ]);
-        assert!(
-            matches!(o.status.code(), Some(0) | Some(1)),
-            "{}",
-            text(&o.stderr)
-        );
+        ran(&o);
         assert!(text(&o.stdout).contains(&format!("shard {} of 3", &k[..1])));
         parts.push(p);
     }

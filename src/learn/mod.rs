@@ -10,5 +10,6 @@ mod scene;
 pub use onnx::{Norm, OnnxPolicy, PolicyError, PolicySession, Stats};
 pub use reward::{HIT_PENALTY, LIFT_M, Reward, RewardScene, STACK_C};
 pub use scene::{
-    ArmFeature, GuardTrip, HockeyFeature, PolicyScene, dataset_spec, guard, parse_features,
+    ArmFeature, GuardTrip, HockeyFeature, PolicyScene, dataset_spec, guard, observe_all,
+    parse_features,
 };

@@ -81,6 +81,17 @@ pub fn dataset_spec<S: PolicyScene>(
     })
 }
 
+/// The observation of `features` now, into `out` (cleared first); the first feature that
+/// cannot be made is the error.
+pub fn observe_all<S: PolicyScene>(
+    scene: &S,
+    features: &[S::Feature],
+    out: &mut Vec<f32>,
+) -> Result<(), String> {
+    out.clear();
+    features.iter().try_for_each(|f| scene.observe(f, out))
+}
+
 /// Parses every feature of a comma- or space-separated list, with the total width.
 pub fn parse_features<S: PolicyScene>(
     list: &str,

@@ -18,7 +18,7 @@ use std::sync::{Arc, Mutex};
 
 use super::{EpisodeError, Keep, Loaded, Setup, episode_seed, isolated};
 use crate::bt::{Context, LoadErrors, ParamValue, Plan, Status, Value};
-use crate::learn::{PolicyScene, Reward, RewardScene, parse_features};
+use crate::learn::{PolicyScene, Reward, RewardScene, observe_all, parse_features};
 use crate::skills::agent::{Agent, attach};
 use crate::task::Scene;
 
@@ -200,6 +200,11 @@ fn agent_observation(plan: &Plan, node: usize) -> Option<&str> {
         })
 }
 
+/// The episode's thread ended (it only does when the environment goes).
+fn gone() -> EnvError {
+    EnvError::Usage("the episode thread has gone".into())
+}
+
 fn usage(plan: &Plan, m: String) -> EnvError {
     EnvError::Usage(format!("{}: {m}", plan.file.display()))
 }
@@ -288,11 +293,9 @@ fn serve<S>(
                 keep,
                 &mut |scene: &S| {
                     let mut obs = Vec::new();
-                    for f in &features {
-                        if scene.observe(f, &mut obs).is_err() {
-                            obs.clear();
-                            break;
-                        }
+                    if observe_all(scene, &features, &mut obs).is_err() {
+                        // Refilled from the last turn's observation by `next`.
+                        obs.clear();
                     }
                     end = Some((seen(scene, &reward, obs), scene.fault().is_some()));
                 },
@@ -405,7 +408,7 @@ impl AgentEnv {
                     Ok(Msg::Turn(..)) => {
                         let _ = self.actions.send(None);
                     }
-                    Err(_) => return Err(EnvError::Usage("the episode thread has gone".into())),
+                    Err(_) => return Err(gone()),
                 }
             }
         }
@@ -428,7 +431,7 @@ impl AgentEnv {
                 seed: episode_seed(seed, index),
                 stop: self.stop.clone(),
             })
-            .map_err(|_| EnvError::Usage("the episode thread has gone".into()))?;
+            .map_err(|_| gone())?;
         let out = self.next(false)?;
         Ok(StepOut { reward: 0.0, ..out })
     }
@@ -457,7 +460,7 @@ impl AgentEnv {
         }
         self.actions
             .send(Some(action.to_vec()))
-            .map_err(|_| EnvError::Usage("the episode thread has gone".into()))?;
+            .map_err(|_| gone())?;
         self.next(true)
     }
 
@@ -481,18 +484,17 @@ impl AgentEnv {
     }
 
     fn next(&mut self, stepped: bool) -> Result<StepOut, EnvError> {
-        let msg = self
-            .msgs
-            .recv()
-            .map_err(|_| EnvError::Usage("the episode thread has gone".into()))?;
+        let msg = self.msgs.recv().map_err(|_| gone())?;
         match msg {
             Msg::Turn(path, s) => {
                 let reward = self.reward_to(&s, stepped);
                 self.phase = Phase::Turn;
                 self.last_obs.clone_from(&s.obs);
-                if s.goal && stepped {
+                // The goal holding at an agent's turn ends the episode there (not at a reset's
+                // first turn: nothing has been done yet).
+                let end = if s.goal && stepped {
                     self.abandon()?;
-                    let end = EpisodeEnd {
+                    Some(EpisodeEnd {
                         ending: Ending::Goal,
                         success: true,
                         status: Status::Running,
@@ -500,29 +502,20 @@ impl AgentEnv {
                         ticks: (s.t_s / self.spec.control_period_s).round() as u64,
                         sim_s: s.t_s,
                         actions_refused: 0,
-                    };
-                    return Ok(StepOut {
-                        obs: s.obs,
-                        reward,
-                        terminated: true,
-                        truncated: false,
-                        subtask: Some(path),
-                        goal: true,
-                        violations: s.violations,
-                        t_s: s.t_s,
-                        end: Some(end),
-                    });
-                }
+                    })
+                } else {
+                    None
+                };
                 Ok(StepOut {
                     obs: s.obs,
                     reward,
-                    terminated: false,
+                    terminated: end.is_some(),
                     truncated: false,
                     subtask: Some(path),
                     goal: s.goal,
                     violations: s.violations,
                     t_s: s.t_s,
-                    end: None,
+                    end,
                 })
             }
             Msg::Done(r) => {

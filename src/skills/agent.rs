@@ -14,7 +14,7 @@ use std::sync::Arc;
 use crate::bt::{
     KindSpec, Leaf, LeafArgs, LeafBuilder, LeafContext, Registry, RegistryError, Status,
 };
-use crate::learn::{PolicyScene, guard, parse_features};
+use crate::learn::{PolicyScene, observe_all, parse_features};
 
 /// An agent that acts in `agent` leaves: given the scene and the leaf's observation, the action
 /// to command, or `None` when it has gone away (the leaf then fails).
@@ -35,23 +35,14 @@ where
     S::Feature: Send,
 {
     fn on_running(&mut self, cx: &mut LeafContext<'_, S>) -> Status {
-        self.obs.clear();
-        for f in &self.features {
-            if let Err(e) = cx.ctx.observe(f, &mut self.obs) {
-                tracing::warn!(leaf = %self.path, "agent: {e}");
-                return Status::Failure;
-            }
+        if let Err(e) = observe_all(cx.ctx, &self.features, &mut self.obs) {
+            tracing::warn!(leaf = %self.path, "agent: {e}");
+            return Status::Failure;
         }
         let Some(a) = self.agent.act(cx.ctx, &self.path, &self.obs) else {
             return Status::Failure;
         };
-        if let Err(trip) = guard(&a, S::action_bounds()) {
-            tracing::debug!(leaf = %self.path, ?trip, "agent: action refused");
-            cx.ctx.refuse_action();
-            return Status::Failure;
-        }
-        cx.ctx.act(&a);
-        Status::Running
+        super::policy::command(cx.ctx, &a, &self.path, "agent")
     }
 }
 

@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 use crate::bt::{KindSpec, Leaf, LeafArgs, LeafContext, Registry, RegistryError, Status, Value};
-use crate::learn::{OnnxPolicy, PolicyScene, PolicySession, guard, parse_features};
+use crate::learn::{OnnxPolicy, PolicyScene, PolicySession, guard, observe_all, parse_features};
 
 /// Models already loaded, by resolved path and observation width.
 type Cache = Arc<Mutex<HashMap<(PathBuf, usize), Arc<OnnxPolicy>>>>;
@@ -30,12 +30,9 @@ where
     S::Feature: Send,
 {
     fn on_running(&mut self, cx: &mut LeafContext<'_, S>) -> Status {
-        self.obs.clear();
-        for f in self.features.iter() {
-            if let Err(e) = cx.ctx.observe(f, &mut self.obs) {
-                tracing::warn!(leaf = %self.path, "policy: {e}");
-                return Status::Failure;
-            }
+        if let Err(e) = observe_all(cx.ctx, &self.features, &mut self.obs) {
+            tracing::warn!(leaf = %self.path, "policy: {e}");
+            return Status::Failure;
         }
         if let Some(o) = &self.align {
             cx.ctx.hold_orientation(o);
@@ -47,14 +44,20 @@ where
                 return Status::Failure;
             }
         };
-        if let Err(trip) = guard(a, S::action_bounds()) {
-            tracing::debug!(leaf = %self.path, ?trip, "policy: action refused");
-            cx.ctx.refuse_action();
-            return Status::Failure;
-        }
-        cx.ctx.act(a);
-        Status::Running
+        command(cx.ctx, a, &self.path, "policy")
     }
+}
+
+/// A learned action through the guard: commanded (Running), or refused and counted (Failure).
+/// Every learned leaf (`policy`, `agent`) acts through this.
+pub(super) fn command<S: PolicyScene>(scene: &mut S, a: &[f32], leaf: &str, kind: &str) -> Status {
+    if let Err(trip) = guard(a, S::action_bounds()) {
+        tracing::debug!(leaf, ?trip, "{kind}: action refused");
+        scene.refuse_action();
+        return Status::Failure;
+    }
+    scene.act(a);
+    Status::Running
 }
 
 pub(super) fn literal_str(a: &LeafArgs<'_>, port: &str) -> Result<Option<String>, String> {
