@@ -8,7 +8,7 @@
 //! | in_region | `object`'s centre is inside the scene's region `region` | otherwise |
 //! | lifted | `object`'s centre is `height` above where it rests on the table | otherwise |
 //! | upright | `object`'s z axis is within `tolerance_rad` of the vertical | otherwise |
-//! | over | the grip point is within `tolerance` of the object's vertical axis, above its centre | otherwise |
+//! | over | the grip point (or the `carrying` object's centre) is within `tolerance` of the object's vertical axis, above its centre | otherwise |
 //! | descended | the grip point is within `tolerance` of where `descend` onto `onto` (carrying `carrying`) ends | otherwise |
 //!
 //! `over` and `descended` let a tree choose a primitive from the state alone (a reactive expert,
@@ -99,23 +99,38 @@ impl Leaf<ArmEnv> for Upright {
     }
 }
 
-/// Horizontal and vertical offset of the grip point from an object's centre.
-fn grip_offset(env: &ArmEnv, object: &str) -> Option<(f64, f64)> {
-    let d = env.grip_position() - env.object_position(object)?;
+/// Horizontal and vertical offset from an object's centre of the carried object's centre, or
+/// of the grip point when `carrying` is empty.
+fn offset_over(env: &ArmEnv, object: &str, carrying: &str) -> Option<(f64, f64)> {
+    let from = if carrying.is_empty() {
+        env.grip_position()
+    } else {
+        env.object_position(carrying)?
+    };
+    let d = from - env.object_position(object)?;
     Some(((d.x * d.x + d.y * d.y).sqrt(), d.z))
 }
 
-struct Over(Input<String>, Input<f64>);
+struct Over {
+    object: Input<String>,
+    carrying: Input<String>,
+    tolerance: Input<f64>,
+}
 
 impl Leaf<ArmEnv> for Over {
     fn on_running(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
-        let (Some(o), Ok(tol)) = (
-            read_str(&self.0, cx.bb, "over: `object`"),
-            self.1.get(cx.bb),
+        let (Some(o), Some(carry), Ok(tol)) = (
+            read_str(&self.object, cx.bb, "over: `object`"),
+            read_str(&self.carrying, cx.bb, "over: `carrying`"),
+            self.tolerance.get(cx.bb),
         ) else {
             return Status::Failure;
         };
-        Status::from_bool(grip_offset(cx.ctx, &o).is_some_and(|(xy, z)| xy < tol && z > 0.0))
+        // A held cube sits where the grasp left it, often a centimetre off the grip point:
+        // what must be over the target is the cube.
+        Status::from_bool(
+            offset_over(cx.ctx, &o, &carry).is_some_and(|(xy, z)| xy < tol && z > 0.0),
+        )
     }
 }
 
@@ -191,11 +206,22 @@ pub(super) fn register(r: &mut Registry<ArmEnv>) -> Result<(), RegistryError> {
     r.register(
         KindSpec::condition(
             "over",
-            "succeeds while the grip point is within `tolerance` of the object's vertical axis, above its centre",
+            "succeeds while the grip point (or the carried object's centre) is within `tolerance` of the object's vertical axis, above its centre",
         )
         .input::<String>("object", "object name")
+        .input_or::<String>(
+            "carrying",
+            String::new(),
+            "the object held, whose centre must be over it (empty: the grip point)",
+        )
         .input_or::<f64>("tolerance", 0.01, "horizontal distance that counts as over it, m"),
-        Arc::new(|a| Ok(Box::new(Over(a.input("object")?, a.input("tolerance")?)))),
+        Arc::new(|a| {
+            Ok(Box::new(Over {
+                object: a.input("object")?,
+                carrying: a.input("carrying")?,
+                tolerance: a.input("tolerance")?,
+            }))
+        }),
     )?;
     r.register(
         DescendPorts::declare(KindSpec::condition(
