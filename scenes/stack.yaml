@@ -55,7 +55,9 @@ goal:
   hold_s: 0.5
 control_hz: 20
 horizon: 1000
-sim: { dt_s: 0.002, gravity: [0.0, 0.0, -9.81], contact_frequency_hz: 300.0, contact_damping_ratio: 10.0, solver_iterations: 4 }
+# 5 ms steps of 2 substeps (2.5 ms of integration; robosuite's MuJoCo steps 2 ms): 3.2x the
+# control steps of 2 ms x 4, with every arm task's 1,000-episode rate kept (docs/performance.md).
+sim: { dt_s: 0.005, gravity: [0.0, 0.0, -9.81], contact_frequency_hz: 300.0, contact_damping_ratio: 10.0, solver_iterations: 2 }
 faults:                           # each off by default; docs/scenes.md#faults
   obs_noise_m: 0.0                # Gaussian noise on the object positions leaves and policies observe, m
   obs_noise_rad: 0.0              # ... and on their orientations, rad

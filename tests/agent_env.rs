@@ -1,6 +1,7 @@
 //! `run::AgentEnv`, the stepping an outside agent drives (what `arbor.make_env` wraps), from
 //! Rust: an agent that acts as the slot's model gives the episode `run-tree` runs; the episode
-//! ends as the tree and the horizon say; calls out of order are errors.
+//! ends as the tree and the horizon say; calls out of order are errors; a step sent and received
+//! in halves is the whole step.
 
 use std::path::Path;
 
@@ -75,6 +76,19 @@ fn calls_out_of_order_and_bad_actions_are_errors() {
     let a = env.reset(0, 1).unwrap();
     let b = env.reset(0, 1).unwrap();
     assert_eq!(a.obs, b.obs);
+    // A step in halves (what a vector environment does): one action on its way at a time, and
+    // the same step as a whole one; a reset with an action on its way still starts clean.
+    assert!(matches!(env.receive(), Err(EnvError::Usage(m)) if m.contains("send one first")));
+    env.send(&[0.5, 0.0, -0.2, 1.0]).unwrap();
+    assert!(
+        matches!(env.send(&[0.0; 4]), Err(EnvError::Usage(m)) if m.contains("already on its way"))
+    );
+    let halves = env.receive().unwrap();
+    env.reset(0, 1).unwrap();
+    let whole = env.step(&[0.5, 0.0, -0.2, 1.0]).unwrap();
+    assert_eq!(halves.obs, whole.obs);
+    env.send(&[0.0; 4]).unwrap();
+    assert_eq!(env.reset(0, 1).unwrap().obs, a.obs);
     match AgentEnv::open(Path::new("trees/stack.yaml"), &[], Reward::Goal) {
         Err(EnvError::Usage(m)) => assert!(m.contains("no `agent` leaf"), "{m}"),
         Err(e) => panic!("{e}"),

@@ -241,8 +241,8 @@ fn the_committed_policies_stack_the_cube() {
         assert_eq!(e.actions_refused, 0);
         lifted += usize::from(e.success);
     }
-    // The README's 99.0 %.
-    assert!(lifted >= min_successes(0.99, 4), "{lifted}/4 stacked");
+    // The README's 99.3 %.
+    assert!(lifted >= min_successes(0.993, 4), "{lifted}/4 stacked");
 }
 
 /// The learned hit leaf runs in the air-hockey scene through the PD chain: it strikes the puck

@@ -34,7 +34,7 @@ fn stacked(e: &Episode) -> bool {
 #[test]
 fn the_scripted_tree_stacks_cube_a_on_cube_b() {
     let s = load("trees/stack.yaml", &[]);
-    // The README's 99.9 % asks for all eight, and every reported success must be a stack.
+    // The README's 100.0 % asks for all eight, and every reported success must be a stack.
     let eps = s.episodes(7, 8, 2).unwrap();
     let ok: Vec<&Episode> = eps.iter().filter(|e| e.success).collect();
     assert!(
@@ -96,8 +96,8 @@ fn picking_lifts_the_cube_off_the_table() {
         // Held at least 5 cm above its resting height of 0.82 m.
         assert!(position(e, "cubeA")[2] > 0.87, "{:?}", position(e, "cubeA"));
     }
-    // docs/results.md: 99.8 % of picks lift the cube.
-    assert!(eps.iter().filter(|e| e.success).count() >= min_successes(0.998, 3));
+    // docs/results.md: 99.7 % of picks lift the cube.
+    assert!(eps.iter().filter(|e| e.success).count() >= min_successes(0.997, 3));
 }
 
 #[test]
@@ -181,9 +181,9 @@ fn swapping_source_and_target_scores_the_other_stack() {
     let s = load("trees/stack_reverse.yaml", &[]);
     let eps = s.episodes(3, 4, 2).unwrap();
     let ok: Vec<&Episode> = eps.iter().filter(|e| e.success).collect();
-    // The README's 99.4 %.
+    // The README's 99.9 %.
     assert!(
-        ok.len() >= min_successes(0.994, 4),
+        ok.len() >= min_successes(0.999, 4),
         "{:?}",
         eps.iter().map(|e| &e.failed).collect::<Vec<_>>()
     );

@@ -479,16 +479,28 @@ impl VecEnv {
         let seed = this.seed;
         let started = this.started.clone();
         let outs = py
-            .detach(|| {
-                each_env(&mut this.envs, |i, e| {
-                    let out = e.step(&a[i * width..(i + 1) * width])?;
-                    let reset = if out.terminated || out.truncated {
-                        Some(start(e, seed, started[i], i, n)?)
-                    } else {
-                        None
-                    };
-                    Ok((out, reset))
-                })
+            .detach(|| -> Result<Vec<_>, EnvError> {
+                // Every episode runs on its own thread: hand each its action, then wait for
+                // each, so they step at once with no thread spawned per step.
+                for (i, e) in this.envs.iter_mut().enumerate() {
+                    e.send(&a[i * width..(i + 1) * width])?;
+                }
+                let steps: Vec<StepOut> = this
+                    .envs
+                    .iter_mut()
+                    .map(AgentEnv::receive)
+                    .collect::<Result<_, _>>()?;
+                let ended: Vec<bool> = steps.iter().map(|o| o.terminated || o.truncated).collect();
+                let resets = if ended.contains(&true) {
+                    each_env(&mut this.envs, |i, e| {
+                        ended[i]
+                            .then(|| start(e, seed, started[i], i, n))
+                            .transpose()
+                    })?
+                } else {
+                    (0..n).map(|_| None).collect()
+                };
+                Ok(steps.into_iter().zip(resets).collect())
             })
             .map_err(|e| env_error(py, e))?;
         let mut obs = Vec::with_capacity(n * this.envs[0].spec().observation.len());

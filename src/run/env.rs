@@ -168,6 +168,8 @@ enum Phase {
     Fresh,
     /// An agent leaf waits for its action.
     Turn,
+    /// The action is sent and the episode runs on to its next turn or its end.
+    Sent,
     /// The episode is over.
     Over,
 }
@@ -398,6 +400,14 @@ impl AgentEnv {
 
     /// Ends the running episode, if any, and waits until its thread has let it go.
     fn abandon(&mut self) -> Result<(), EnvError> {
+        if self.phase == Phase::Sent {
+            // The step under way ends first, at a turn (abandoned below) or at the end.
+            match self.msgs.recv() {
+                Ok(Msg::Turn(..)) => self.phase = Phase::Turn,
+                Ok(Msg::Done(_)) => self.phase = Phase::Over,
+                Err(_) => return Err(gone()),
+            }
+        }
         if self.phase == Phase::Turn {
             self.stop.store(true, Ordering::Relaxed);
             // The leaf waits for its action: `None` makes it fail, the stop ends the episode.
@@ -438,11 +448,24 @@ impl AgentEnv {
 
     /// Commands `action` in the waiting agent leaf and runs to the next agent turn or the end.
     pub fn step(&mut self, action: &[f32]) -> Result<StepOut, EnvError> {
+        self.send(action)?;
+        self.receive()
+    }
+
+    /// The first half of [`AgentEnv::step`]: hands `action` to the waiting leaf and returns at
+    /// once while the episode runs on its thread. Many environments stepped as `send` to each,
+    /// then [`AgentEnv::receive`] from each, run at once without a thread per call.
+    pub fn send(&mut self, action: &[f32]) -> Result<(), EnvError> {
         match self.phase {
             Phase::Turn => {}
             Phase::Fresh => {
                 return Err(EnvError::Usage(
                     "step before reset: call reset first".into(),
+                ));
+            }
+            Phase::Sent => {
+                return Err(EnvError::Usage(
+                    "an action is already on its way: receive its step first".into(),
                 ));
             }
             Phase::Over => {
@@ -461,6 +484,17 @@ impl AgentEnv {
         self.actions
             .send(Some(action.to_vec()))
             .map_err(|_| gone())?;
+        self.phase = Phase::Sent;
+        Ok(())
+    }
+
+    /// The second half of [`AgentEnv::step`]: waits for the step [`AgentEnv::send`] began.
+    pub fn receive(&mut self) -> Result<StepOut, EnvError> {
+        if self.phase != Phase::Sent {
+            return Err(EnvError::Usage(
+                "no action is on its way: send one first".into(),
+            ));
+        }
         self.next(true)
     }
 

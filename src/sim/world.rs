@@ -23,7 +23,8 @@ pub struct SimParams {
     /// Damping ratio of contacts. Default 10 (Rapier's).
     pub contact_damping_ratio: f64,
     /// Solver iterations (Rapier substeps) a step. Default 4 (Rapier's): 8 halved the speed and
-    /// stacked no better (99.7 % against 99.6 % over 1,000 episodes).
+    /// stacked no better (99.7 % against 99.6 % over 1,000 episodes). The stacking scene steps
+    /// 5 ms in 2, every arm task's rate kept (docs/performance.md).
     pub solver_iterations: usize,
 }
 
