@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""DAgger for trees/stack_learned.yaml: roll out the learned leaves, label every state they
+"""DAgger for a learned stacking tree (trees/stack_learned.yaml; trees/stack_cloned.yaml with
+`--tree`): roll out the learned leaves, label every state they
 visit with the scripted expert's action (trees/stack_demo.yaml ticked in shadow on the same
 scene, so the label is the closed-loop primitive's command from that very state), aggregate with
 the demonstrations, retrain both policies; N rounds.
@@ -21,6 +22,9 @@ RUN_TREE = os.environ.get("ARBOR_RUN_TREE", os.path.join(ROOT, "target", "releas
 PICK_OBS = "ee_to_cubeA,gripper_fingers,grip_height"
 PLACE_OBS = "ee_to_cubeB,gripper_fingers"
 EXPERT = "trees/stack_demo.yaml"
+TREE = "trees/stack_learned.yaml"
+# train_bc's --action for the pick and the place (arm: seed 001's heads).
+ACTIONS = ("arm", "arm")
 
 
 def sh(cmd, **kw):
@@ -33,18 +37,29 @@ def sh(cmd, **kw):
 def train(data, out_dir, episodes=None, hidden="32"):
     """Trains pick and place on `data` (a list of recordings) into out_dir; returns its tree."""
     os.makedirs(out_dir, exist_ok=True)
-    for name, sub, obs, beta in [("pick", "/pick", PICK_OBS, 2.0), ("place", "/place/", PLACE_OBS, 8.0)]:
+    jobs = [("pick", "/pick", PICK_OBS, 2.0, ACTIONS[0]), ("place", "/place/", PLACE_OBS, 8.0, ACTIONS[1])]
+    for name, sub, obs, beta, action in jobs:
         cmd = [sys.executable, "python/train_bc.py", "--data", *data, "--subtask", sub,
                "--observation", obs, "--out", os.path.join(out_dir, f"{name}.onnx"),
-               "--epochs", "20", "--min-steps", "4000", "--beta", str(beta), "--hidden", hidden]
+               "--epochs", "20", "--min-steps", "4000", "--beta", str(beta), "--hidden", hidden,
+               "--action", action]
         if episodes is not None:
             cmd += ["--episodes", str(episodes)]
         r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
         if r.returncode != 0:
             sys.exit(f"train_bc failed:\n{r.stderr}")
-    tree = open(os.path.join(ROOT, "trees", "stack_learned.yaml")).read().replace("../models/", "")
-    tree = tree.replace("ee_to_cubeA, gripper_fingers, grip_height", PICK_OBS.replace(",", ", "))
-    path = os.path.join(out_dir, "stack_learned.yaml")
+    # The tree with its models here and its scene where it is.
+    src = open(os.path.join(ROOT, TREE)).read()
+    tree = src.replace("../scenes/", os.path.join(os.path.abspath(ROOT), "scenes") + "/")
+    models = [line.split("../models/")[1].strip() for line in src.splitlines() if "../models/" in line]
+    for old, new in zip(models, ["pick.onnx", "place.onnx"]):
+        tree = tree.replace("../models/" + old, new)
+    # The policies' observations as trained: the pick's names cubeA, the place's cubeB.
+    for line in src.splitlines():
+        if "observation:" in line:
+            obs = PICK_OBS if "cubeA" in line else PLACE_OBS
+            tree = tree.replace(line, line.split("observation:")[0] + "observation: " + obs.replace(",", ", "))
+    path = os.path.join(out_dir, os.path.basename(TREE))
     open(path, "w").write(tree)
     return path
 
@@ -71,7 +86,7 @@ def dagger(demos, out_dir, rounds, rollouts, demo_episodes=None, seed=1000, hidd
 
 
 def main():
-    global PICK_OBS, EXPERT
+    global PICK_OBS, PLACE_OBS, EXPERT, TREE, ACTIONS
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--demos", required=True, help="a recording of trees/stack_demo.yaml")
     ap.add_argument("--demo-episodes", type=int, default=None, help="use only the first N demonstrations")
@@ -81,6 +96,12 @@ def main():
     ap.add_argument("--out", default=None, help="copy the final models here (e.g. models)")
     ap.add_argument("--eval", type=int, default=200, help="episodes to evaluate the final tree on")
     ap.add_argument("--pick-observation", default=None, help="the pick policy's features")
+    ap.add_argument("--place-observation", default=None, help="the place policy's features")
+    ap.add_argument("--tree", default=TREE, help="the learned tree: its models are the pick's, then the place's")
+    ap.add_argument("--pick-action", default="arm", help="train_bc's --action for the pick (arm_yaw: the wrist too)")
+    ap.add_argument("--place-action", default="arm", help="train_bc's --action for the place")
+    ap.add_argument("--hidden", default="32", help="hidden layer sizes of both policies")
+    ap.add_argument("--seed", type=int, default=1000, help="round r's rollouts use seed + r")
     ap.add_argument("--expert", default=EXPERT,
                     help="the labelling tree (trees/stack_reactive.yaml: chooses from the state alone)")
     ap.add_argument("--mix", type=float, default=0.0,
@@ -88,8 +109,11 @@ def main():
     args = ap.parse_args()
     if args.pick_observation:
         PICK_OBS = args.pick_observation
-    EXPERT = args.expert
-    tree = dagger(args.demos, args.work, args.rounds, args.rollouts, args.demo_episodes, mix=args.mix)
+    if args.place_observation:
+        PLACE_OBS = args.place_observation
+    EXPERT, TREE, ACTIONS = args.expert, args.tree, (args.pick_action, args.place_action)
+    tree = dagger(args.demos, args.work, args.rounds, args.rollouts, args.demo_episodes,
+                  seed=args.seed, hidden=args.hidden, mix=args.mix)
     rate = evaluate(tree, args.eval)
     print(json.dumps({"tree": tree, "success_rate": rate}))
     if args.out:

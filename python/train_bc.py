@@ -7,9 +7,13 @@ subtask label (the acting leaf's path) contains `--subtask`, and fits seed 001's
 hidden layer of 32 ReLU units, a linear (dx, dy, dz) head and a tanh gripper head, trained on
     MSE(dx) + lambda * BCE_beta(g)
 where BCE_beta weights the "open" targets by beta, so a gripper that fails to open costs more.
-Other sizes by `--hidden 64,64`. Observations are standardised with stats written beside the
+Other sizes by `--hidden 64,64`. `--action arm_bounded` bounds every head by tanh to the
+controller's ±1 (where the OSC saturates), so a policy cannot extrapolate into the guard;
+`--action arm_yaw` does too and fits the whole of the expert's command, the wrist's turn (dyaw)
+as well. Observations are standardised with stats written beside the
 model (`<model>.norm.json`, which the policy leaf reads). Exports with `torch.onnx.export`: the
-dynamo exporter (default, weights in a `.onnx.data` sidecar) or `--exporter torchscript`.
+dynamo exporter (default, weights in a `.onnx.data` sidecar) or `--exporter torchscript`; the
+exporter's provenance (stack traces with this machine's paths, node doc strings) is stripped.
 
     python python/train_bc.py --data /tmp/demos --subtask /pick/ \
         --observation ee_to_cubeA,gripper_fingers --out models/pick.onnx
@@ -48,7 +52,29 @@ def load_frames(path):
     return cols, tasks
 
 
-def select(paths, subtask, features, max_episodes):
+def strip_provenance(path):
+    """Drops what the exporter records of the machine that ran it: each node's doc string and
+    the `pkg.torch.onnx.*` metadata (stack traces with file paths, class hierarchies)."""
+    import onnx
+
+    m = onnx.load(path, load_external_data=False)
+    m.doc_string = ""
+    for g in [m.graph] + [f for f in m.functions]:
+        for n in g.node:
+            n.doc_string = ""
+            keep = [p for p in n.metadata_props if not p.key.startswith("pkg.torch")]
+            del n.metadata_props[:]
+            n.metadata_props.extend(keep)
+    keep = [p for p in m.metadata_props if not p.key.startswith("pkg.torch")]
+    del m.metadata_props[:]
+    m.metadata_props.extend(keep)
+    onnx.save(m, path)
+
+
+ACTION_WIDTH = {"arm": 4, "arm_bounded": 4, "arm_yaw": 5, "linear": None}
+
+
+def select(paths, subtask, features, max_episodes, action_width=None):
     xs, ys, n_eps = [], [], 0
     for k, path in enumerate(paths):
         cols, tasks = load_frames(path)
@@ -67,7 +93,7 @@ def select(paths, subtask, features, max_episodes):
         widths = [p.shape[1] for p in parts]
         x = np.concatenate(parts, axis=1)
         xs.append(x[mask])
-        ys.append(cols["action"][mask])
+        ys.append(cols["action"][mask][:, :action_width])
     if not xs or sum(len(x) for x in xs) == 0:
         sys.exit(f"no frames with subtask containing {subtask!r}")
     return np.concatenate(xs).astype(np.float32), np.concatenate(ys).astype(np.float32), n_eps, widths
@@ -91,8 +117,12 @@ def main():
                     help="use only the first N episodes of the first --data recording")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--exporter", choices=["dynamo", "torchscript"], default="dynamo")
-    ap.add_argument("--action", default="arm", choices=["arm", "linear"],
-                    help="arm: (dx, dy, dz) linear + tanh gripper with BCE; linear: all outputs MSE")
+    ap.add_argument("--action", default="arm", choices=["arm", "arm_bounded", "arm_yaw", "linear"],
+                    help="arm: (dx, dy, dz) linear + tanh gripper with BCE; arm_bounded: every head "
+                         "tanh-bounded to the controller's range; arm_yaw: the same and dyaw; "
+                         "linear: all outputs MSE")
+    ap.add_argument("--yaw-weight", type=float, default=1.0,
+                    help="arm_yaw: weight of the wrist's turn in the loss, beside the motion's")
     ap.add_argument("--residual", default=None,
                     help="an observation feature as wide as the action (mallet_reference): the net "
                          "learns the change from it, and the exported model adds it back")
@@ -104,7 +134,8 @@ def main():
     torch.manual_seed(args.seed)
     np.random.seed(args.seed)
     features = [f for f in args.observation.replace(" ", ",").split(",") if f]
-    x, y, n_eps, widths = select(args.data, args.subtask, features, args.episodes)
+    x, y, n_eps, widths = select(args.data, args.subtask, features, args.episodes,
+                                 ACTION_WIDTH[args.action])
     mean, std = x.mean(0), x.std(0)
     # A floor of 5 mm (or 5 mrad): a feature nearly constant in the demonstrations (closed
     # fingers while placing) must not turn a millimetre of difference into a huge input.
@@ -143,7 +174,18 @@ def main():
             out = self.body(obs)
             return torch.cat([out[:, :3], torch.tanh(out[:, 3:4])], dim=1)
 
-    model = ArmPolicy(body) if args.action == "arm" else body
+    class BoundedArmPolicy(nn.Module):
+        """Every head in the controller's ±1: motion, gripper and the wrist's turn."""
+
+        def __init__(self, body):
+            super().__init__()
+            self.body = body
+
+        def forward(self, obs):
+            return torch.tanh(self.body(obs))
+
+    model = {"arm": ArmPolicy, "arm_bounded": BoundedArmPolicy, "arm_yaw": BoundedArmPolicy}.get(
+        args.action, lambda b: b)(body)
     train_model = model
     opt = torch.optim.Adam(model.parameters(), lr=args.lr)
     sched = torch.optim.lr_scheduler.CosineAnnealingLR(opt, T_max=args.epochs)
@@ -159,8 +201,10 @@ def main():
             idx = perm[i:i + args.batch]
             out = model(X[idx])
             t = Y[idx]
-            if args.action == "arm":
+            if args.action in ("arm", "arm_bounded", "arm_yaw"):
                 mse = ((out[:, :3] - t[:, :3]) ** 2).mean()
+                if args.action == "arm_yaw":
+                    mse = mse + args.yaw_weight * ((out[:, 4] - t[:, 4]) ** 2).mean()
                 p = ((out[:, 3] + 1) / 2).clamp(1e-6, 1 - 1e-6)
                 closed = (t[:, 3] > 0).float()
                 bce = -(closed * torch.log(p) + args.beta * (1 - closed) * torch.log(1 - p)).mean()
@@ -217,6 +261,7 @@ def main():
             os.replace(tmp + ".data", args.out + ".data")
         elif os.path.exists(args.out + ".data"):
             os.remove(args.out + ".data")
+        strip_provenance(tmp)
         os.replace(tmp, args.out)
     norm = {"observation": {"mean": mean.tolist(), "std": std.tolist()}}
     if act_mean is not None:

@@ -80,12 +80,18 @@ fn both_exporters_load_and_match_onnxruntime() {
 
 #[test]
 fn committed_models_match_onnxruntime_with_their_normalisation() {
-    for (name, inputs) in [("pick", 6), ("place", 5), ("hit", 12)] {
+    for (name, inputs, outputs) in [
+        ("pick", 6, 4),
+        ("place", 5, 4),
+        ("hit", 12, 4),
+        ("pick_cloned", 10, 5),
+        ("place_cloned", 5, 4),
+    ] {
         let p = OnnxPolicy::load(
             Path::new(&format!("models/{name}.onnx")),
             inputs,
             "obs",
-            4,
+            outputs,
             "act",
         )
         .unwrap_or_else(|e| panic!("{e}"));
@@ -269,4 +275,118 @@ fn an_observation_of_the_wrong_width_is_an_error_not_a_panic() {
     assert!(e.contains("3 values") && e.contains("takes 5"), "{e}");
     // The session still runs a right-sized observation after the refusal.
     assert!(s.run(&[0.0; 5]).is_ok());
+}
+
+#[test]
+fn the_action_port_declares_the_wrist_turn_or_says_what_fits() {
+    let registry = arbor::skills::arm_registry();
+    let tree = |extra: &str| {
+        format!(
+            "version: 1\ntask: stack\ntree:\n  policy:\n    model: tiny_torchscript.onnx\n    observation: ee_to_cubeA, gripper_fingers\n{extra}"
+        )
+    };
+    let e = plan_tree(&registry, "tests/fixtures/onnx/act.yaml", &tree("    action: dx, dy\n"))
+        .unwrap_err();
+    assert!(e.starts_with("tests/fixtures/onnx/act.yaml:4:"), "{e}");
+    assert!(
+        e.contains("`action` [dx, dy] is not an action of this scene: give [dx, dy, dz, grip] or [dx, dy, dz, grip, dyaw]"),
+        "{e}"
+    );
+    let e = plan_tree(
+        &registry,
+        "tests/fixtures/onnx/act.yaml",
+        &tree("    action: dx, dy, dz, grip, dyaw\n    align: cubeA\n"),
+    )
+    .unwrap_err();
+    assert!(
+        e.contains("`align: cubeA` and the action's [dyaw] both turn the wrist"),
+        "{e}"
+    );
+    // The 4-wide fixture is not a 5-wide action: the model's contract is checked as before.
+    let e = plan_tree(
+        &registry,
+        "tests/fixtures/onnx/act.yaml",
+        &tree("    action: dx, dy, dz, grip, dyaw\n"),
+    )
+    .unwrap_err();
+    assert!(e.contains("action [dx, dy, dz, grip, dyaw]"), "{e}");
+}
+
+/// The wrist's turn as an action: dyaw is the share of the most the OSC turns its yaw goal in a
+/// control period (1.5 rad/s × 50 ms = 0.075 rad), so six periods at +1 turn the last wrist
+/// joint (vertical when the gripper points down) by about 0.45 rad, six at −1 turn it back, and
+/// six at 0.5 turn it half as far; the gripper holds the cube all the while. The stacking
+/// trees' OSC gains (the scene's defaults follow a turn more slowly).
+#[test]
+fn dyaw_turns_the_wrist_at_the_osc_yaw_rate() {
+    use arbor::learn::Reward;
+    use arbor::run::AgentEnv;
+    let dir = std::env::temp_dir().join(format!("arbor-dyaw-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("turn.yaml");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/stack.yaml");
+    std::fs::write(
+        &file,
+        format!(
+            "version: 1\ntask: stack\nworld: {{ scene: {}, start: {{ in_hand: cubeA }}, horizon: 60, robot: {{ osc: {{ kp: 1500, kp_orientation: 1500 }} }} }}\nblackboard: {{ source: cubeA, target: cubeB }}\ntree:\n  agent: {{ observation: joint_positions, action: \"dx, dy, dz, grip, dyaw\" }}\n",
+            scene.display()
+        ),
+    )
+    .unwrap();
+    let mut env = AgentEnv::open(&file, &[], Reward::Goal).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(env.spec().action, ["dx", "dy", "dz", "grip", "dyaw"]);
+    let mut out = env.reset(0, 0).unwrap();
+    let q6 = |obs: &[f32]| f64::from(obs[6]);
+    let start = q6(&out.obs);
+    let mut turn = |dyaw: f32, out: &mut arbor::run::StepOut| {
+        let before = q6(&out.obs);
+        for _ in 0..6 {
+            *out = env.step(&[0.0, 0.0, 0.0, 1.0, dyaw]).unwrap();
+            }
+        // Still periods let the joint settle on its goal.
+        for _ in 0..6 {
+            *out = env.step(&[0.0, 0.0, 0.0, 1.0, 0.0]).unwrap();
+        }
+        q6(&out.obs) - before
+    };
+    let full = turn(1.0, &mut out);
+    assert!((full.abs() - 0.45).abs() < 0.05, "+1 for 6 periods turned {full} rad");
+    let back = turn(-1.0, &mut out);
+    assert!((back + full).abs() < 0.05, "-1 turned {back} after {full}");
+    assert!((q6(&out.obs) - start).abs() < 0.05);
+    let half = turn(0.5, &mut out);
+    assert!((half / full - 0.5).abs() < 0.1, "0.5 turned {half}, 1 turned {full}");
+    assert!(out.end.is_none(), "the cube is still held: {:?}", out.end);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A committed model says nothing of the machine that trained it: no exporter stack traces,
+/// no file paths (python/train_bc.py strips them at export).
+#[test]
+fn committed_models_carry_no_trace_of_the_training_machine() {
+    let mut seen = 0;
+    for entry in std::fs::read_dir("models").unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "onnx") {
+            continue;
+        }
+        let bytes = std::fs::read(&path).unwrap();
+        let text = String::from_utf8_lossy(&bytes);
+        for trace in ["stack_trace", "site-packages", ".py\"", "/home/", "/root/", "/work/"] {
+            assert!(!text.contains(trace), "{} holds `{trace}`", path.display());
+        }
+        seen += 1;
+    }
+    assert!(seen >= 3, "{seen} models");
+}
+
+/// The cloned leaves alone, like for like with seed 001 (±0.15 m, the wrist's turn learned):
+/// the README's 96.3 % (seed 1) stacks in most of a small batch, and never through the guard.
+#[test]
+fn the_cloned_policies_stack_at_seed_001s_range() {
+    let s = load_arm(Path::new("trees/stack_cloned.yaml"), &[]).unwrap();
+    let eps = s.episodes(11, 6, 2).unwrap();
+    let stacked = eps.iter().filter(|e| e.success).count();
+    assert!(stacked >= min_successes(0.963, 6), "{stacked}/6 stacked");
+    assert!(eps.iter().all(|e| e.actions_refused == 0));
 }

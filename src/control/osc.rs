@@ -203,6 +203,11 @@ impl Osc {
         self.yaw
     }
 
+    /// The yaw the goal has turned to so far, rad.
+    pub fn yaw_now(&self) -> f64 {
+        self.yaw_now
+    }
+
     /// The orientation asked for (the goal turns toward it at `max_yaw_rate`).
     pub fn goal_rotation(&self) -> UnitQuaternion<f64> {
         self.goal_rotation

@@ -35,6 +35,13 @@ pub trait PolicyScene: Context + Sized + 'static {
     /// Names of the action's components.
     fn action_names() -> &'static [&'static str];
 
+    /// How many of the action's leading components a learned leaf returns unless its `action`
+    /// port names more (the arm: dx, dy, dz, grip, and dyaw only when the leaf turns the wrist).
+    /// All of them by default.
+    fn default_action_width() -> usize {
+        Self::action_names().len()
+    }
+
     /// Per action component, the range outside which the guard refuses the action. Wider than
     /// the command's own range: the command saturates, the guard catches garbage.
     fn action_bounds() -> &'static [(f32, f32)];
@@ -52,7 +59,8 @@ pub trait PolicyScene: Context + Sized + 'static {
     /// arm's fingers square to a cube's faces); nothing by default.
     fn hold_orientation(&mut self, _object: &str) {}
 
-    /// Commands an action the guard has passed.
+    /// Commands an action the guard has passed: the first `a.len()` components of
+    /// [`PolicyScene::action_names`], at least [`PolicyScene::default_action_width`].
     fn act(&mut self, a: &[f32]);
 
     /// Counts an action the guard refused.
@@ -79,6 +87,29 @@ pub fn dataset_spec<S: PolicyScene>(
         features,
         action: S::action_names().iter().map(|s| s.to_string()).collect(),
     })
+}
+
+/// The width of the action an `action` port declares: the scene's action components, in order,
+/// from the first to at least the default width (empty: the default). An error names what the
+/// scene offers.
+pub fn parse_action<S: PolicyScene>(list: &str) -> Result<usize, String> {
+    let names = S::action_names();
+    let default = S::default_action_width();
+    let given: Vec<&str> = list.split([',', ' ']).filter(|s| !s.is_empty()).collect();
+    if given.is_empty() {
+        return Ok(default);
+    }
+    let offered = (default..=names.len())
+        .map(|k| format!("[{}]", names[..k].join(", ")))
+        .collect::<Vec<_>>()
+        .join(" or ");
+    if given.len() < default || given.len() > names.len() || given != names[..given.len()] {
+        return Err(format!(
+            "`action` [{}] is not an action of this scene: give {offered}",
+            given.join(", ")
+        ));
+    }
+    Ok(given.len())
 }
 
 /// The observation of `features` now, into `out` (cleared first); the first feature that
@@ -135,13 +166,20 @@ pub enum ArmFeature {
     Fingers,
     /// `misalignment_<object>`: how far the fingers are from closing square to its faces, rad.
     Misalignment(String),
+    /// `face_yaw_<object>`: sin 4θ and cos 4θ of the turn θ about the vertical that squares
+    /// the fingers to its nearest faces. Signed, so it says which way to turn, and continuous
+    /// where θ jumps from π/4 to −π/4 (a cube has four faces: 4θ is the angle of a full turn).
+    FaceYaw(String),
+    /// `goal_face_yaw_<object>`: the same for the OSC's orientation goal, the yaw last asked
+    /// for: what is left to command, where `face_yaw_` is what the tool still lags.
+    GoalFaceYaw(String),
     /// `joint_positions`: the seven arm joints, rad.
     JointPositions,
     /// `joint_velocities`: the seven arm joints, rad/s.
     JointVelocities,
 }
 
-const ARM_FEATURES: &str = "ee_to_<object>, <object>_position, misalignment_<object>, grip_position, grip_height, gripper_fingers, joint_positions, joint_velocities";
+const ARM_FEATURES: &str = "ee_to_<object>, <object>_position, misalignment_<object>, face_yaw_<object>, goal_face_yaw_<object>, grip_position, grip_height, gripper_fingers, joint_positions, joint_velocities";
 
 impl PolicyScene for ArmEnv {
     type Feature = ArmFeature;
@@ -165,6 +203,10 @@ impl PolicyScene for ArmEnv {
             ArmFeature::GripHeight
         } else if let Some(o) = name.strip_prefix("misalignment_").filter(|o| !o.is_empty()) {
             ArmFeature::Misalignment(o.to_owned())
+        } else if let Some(o) = name.strip_prefix("goal_face_yaw_").filter(|o| !o.is_empty()) {
+            ArmFeature::GoalFaceYaw(o.to_owned())
+        } else if let Some(o) = name.strip_prefix("face_yaw_").filter(|o| !o.is_empty()) {
+            ArmFeature::FaceYaw(o.to_owned())
         } else if let Some(o) = name.strip_suffix("_position").filter(|o| !o.is_empty()) {
             ArmFeature::Position(o.to_owned())
         } else {
@@ -182,6 +224,9 @@ impl PolicyScene for ArmEnv {
         let comps = match &f {
             ArmFeature::Fingers => vec![format!("{name}.left"), format!("{name}.right")],
             ArmFeature::GripHeight | ArmFeature::Misalignment(_) => vec![name.to_owned()],
+            ArmFeature::FaceYaw(_) | ArmFeature::GoalFaceYaw(_) => {
+                vec![format!("{name}.sin4"), format!("{name}.cos4")]
+            }
             ArmFeature::JointPositions | ArmFeature::JointVelocities => indexed(name, 7),
             _ => xyz(name),
         };
@@ -203,6 +248,12 @@ impl PolicyScene for ArmEnv {
             ArmFeature::Misalignment(o) => {
                 object(o)?;
                 out.push(self.finger_misalignment(o) as f32)
+            }
+            ArmFeature::FaceYaw(o) | ArmFeature::GoalFaceYaw(o) => {
+                object(o)?;
+                let goal = matches!(f, ArmFeature::GoalFaceYaw(_));
+                let (s, c) = (4.0 * self.finger_yaw_to(o, goal)).sin_cos();
+                out.extend([s as f32, c as f32]);
             }
             ArmFeature::GripHeight => {
                 out.push((self.grip_position().z - self.table_top_z()) as f32)
@@ -240,6 +291,8 @@ impl PolicyScene for ArmEnv {
         v.extend(["gripper_fingers", "grip_position", "grip_height"].map(String::from));
         v.extend(objects.iter().map(|o| format!("{o}_position")));
         v.extend(objects.iter().map(|o| format!("misalignment_{o}")));
+        v.extend(objects.iter().map(|o| format!("face_yaw_{o}")));
+        v.extend(objects.iter().map(|o| format!("goal_face_yaw_{o}")));
         v.extend(["joint_positions", "joint_velocities"].map(String::from));
         v
     }
@@ -249,23 +302,36 @@ impl PolicyScene for ArmEnv {
     }
 
     fn action_names() -> &'static [&'static str] {
-        &["dx", "dy", "dz", "grip"]
+        &["dx", "dy", "dz", "grip", "dyaw"]
+    }
+
+    fn default_action_width() -> usize {
+        4
     }
 
     fn action_bounds() -> &'static [(f32, f32)] {
-        &[(-1.5, 1.5); 4]
+        &[(-1.5, 1.5); 5]
     }
 
     fn action_range() -> &'static [(f32, f32)] {
-        // The OSC clamps each component of the motion and the gripper's command to ±1.
-        &[(-1.0, 1.0); 4]
+        // The OSC clamps each component of the motion, the gripper's command and the wrist's
+        // turn to ±1.
+        &[(-1.0, 1.0); 5]
     }
 
     fn action(&self) -> Vec<f32> {
-        // As the OSC applies it: scripted leaves command the whole error, the OSC clamps.
+        // As the OSC applies it: scripted leaves command the whole error, the OSC clamps. The
+        // wrist's turn is what is left of the yaw asked for, in full turns of this period.
         let c = self.command();
         let d = |x: f64| x.clamp(-1.0, 1.0) as f32;
-        vec![d(c.delta[0]), d(c.delta[1]), d(c.delta[2]), d(c.grip)]
+        let dyaw = (self.osc.yaw() - self.osc.yaw_now()) / self.max_yaw_step();
+        vec![
+            d(c.delta[0]),
+            d(c.delta[1]),
+            d(c.delta[2]),
+            d(c.grip),
+            d(dyaw),
+        ]
     }
 
     fn act(&mut self, a: &[f32]) {
@@ -274,6 +340,12 @@ impl PolicyScene for ArmEnv {
             delta: [d(0), d(1), d(2)],
             grip: d(3),
         });
+        if a.len() > 4 {
+            // Turns the yaw goal by that share of the most it can turn in a period: what a
+            // scripted leaf's yaw asked for does through the OSC's rate limit.
+            let yaw = self.osc.yaw_now() + d(4) * self.max_yaw_step();
+            self.osc.set_yaw(yaw);
+        }
     }
 
     fn refuse_action(&mut self) {

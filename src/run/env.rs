@@ -18,7 +18,7 @@ use std::sync::{Arc, Mutex};
 
 use super::{EpisodeError, Keep, Loaded, Setup, episode_seed, isolated};
 use crate::bt::{Context, LoadErrors, ParamValue, Plan, Status, Value};
-use crate::learn::{PolicyScene, Reward, RewardScene, observe_all, parse_features};
+use crate::learn::{PolicyScene, Reward, RewardScene, observe_all, parse_action, parse_features};
 use crate::skills::agent::{Agent, attach};
 use crate::task::Scene;
 
@@ -190,12 +190,12 @@ pub struct AgentEnv {
     thread: Option<std::thread::JoinHandle<()>>,
 }
 
-/// The observation an `agent` node declares, as written.
-fn agent_observation(plan: &Plan, node: usize) -> Option<&str> {
+/// A string port of an `agent` node, as written in the file.
+fn agent_param<'a>(plan: &'a Plan, node: usize, port: &str) -> Option<&'a str> {
     plan.nodes[node]
         .params
         .iter()
-        .find(|p| p.name == "observation")
+        .find(|p| p.name == port)
         .and_then(|p| match &p.written {
             ParamValue::Literal(Value::Str(s)) => Some(s.as_str()),
             _ => None,
@@ -227,7 +227,7 @@ fn spec_of<S: PolicyScene>(
     };
     let mut spec: Option<(Vec<String>, Vec<S::Feature>)> = None;
     for &i in &agents {
-        let written = agent_observation(plan, i).ok_or_else(|| {
+        let written = agent_param(plan, i, "observation").ok_or_else(|| {
             usage(
                 plan,
                 format!(
@@ -255,12 +255,31 @@ fn spec_of<S: PolicyScene>(
         }
     }
     let (observation, features) = spec.expect("one agent at least");
+    let mut width = None;
+    for &i in &agents {
+        let w = parse_action::<S>(agent_param(plan, i, "action").unwrap_or_default())
+            .map_err(|m| usage(plan, format!("{}: {m}", plan.nodes[i].path)))?;
+        if width.is_some_and(|v| v != w) {
+            return Err(usage(
+                plan,
+                format!(
+                    "the agent leaves command actions of different widths ({} and {}); one agent needs one action",
+                    plan.nodes[first].path, plan.nodes[i].path
+                ),
+            ));
+        }
+        width = Some(w);
+    }
+    let width = width.unwrap_or_else(S::default_action_width);
     Ok((
         EnvSpec {
             task: plan.task.clone().unwrap_or_default(),
             observation,
-            action: S::action_names().iter().map(|s| s.to_string()).collect(),
-            action_range: S::action_range().to_vec(),
+            action: S::action_names()[..width]
+                .iter()
+                .map(|s| s.to_string())
+                .collect(),
+            action_range: S::action_range()[..width].to_vec(),
             agents: agents.iter().map(|&i| plan.nodes[i].path.clone()).collect(),
             control_period_s: setup_period_s,
         },

@@ -56,8 +56,8 @@ impl<S> Leaf<S> for Unfilled {
     }
 }
 
-fn spec() -> KindSpec {
-    KindSpec::action(
+fn spec<S: PolicyScene>() -> KindSpec {
+    let spec = KindSpec::action(
         "agent",
         "the slot an outside agent fills (arbor.make_env); without one, its `model` acts as `policy`",
     )
@@ -69,7 +69,8 @@ fn spec() -> KindSpec {
         "model",
         String::new(),
         "ONNX file run in the slot when no agent is attached (run-tree), relative to this tree file",
-    )
+    );
+    super::policy::action_port::<S>(spec)
 }
 
 /// The observation features an `agent` leaf's arguments declare, with their component names.
@@ -77,6 +78,7 @@ pub fn declared<S: PolicyScene>(
     a: &LeafArgs<'_>,
 ) -> Result<(Vec<S::Feature>, Vec<String>), String> {
     let observation = super::policy::literal_str(a, "observation")?.unwrap_or_default();
+    super::policy::declared_action::<S>(a)?;
     parse_features::<S>(&observation).map_err(|e| format!("`observation`: {e}"))
 }
 
@@ -93,7 +95,7 @@ where
             None => Ok(Box::new(Unfilled(a.path().to_owned())) as Box<dyn Leaf<S>>),
         }
     });
-    r.register(spec(), build)
+    r.register(spec::<S>(), build)
 }
 
 /// Makes `agent` leaves of trees built from `r` act through `agent` instead of their model.

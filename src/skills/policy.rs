@@ -12,10 +12,12 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 use crate::bt::{KindSpec, Leaf, LeafArgs, LeafContext, Registry, RegistryError, Status, Value};
-use crate::learn::{OnnxPolicy, PolicyScene, PolicySession, guard, observe_all, parse_features};
+use crate::learn::{
+    OnnxPolicy, PolicyScene, PolicySession, guard, observe_all, parse_action, parse_features,
+};
 
-/// Models already loaded, by resolved path and observation width.
-type Cache = Arc<Mutex<HashMap<(PathBuf, usize), Arc<OnnxPolicy>>>>;
+/// Models already loaded, by resolved path, observation width and action width.
+type Cache = Arc<Mutex<HashMap<(PathBuf, usize, usize), Arc<OnnxPolicy>>>>;
 
 struct Policy<S: PolicyScene> {
     features: Arc<Vec<S::Feature>>,
@@ -97,8 +99,20 @@ where
         .filter(|s| !s.is_empty())
         .collect();
     let declared = format!("observation [{}]", listed.join(", "));
+    let width = declared_action::<S>(a)?;
+    let align = if with_align {
+        literal_str(a, "align")?.filter(|s| !s.is_empty())
+    } else {
+        None
+    };
+    if let Some(o) = align.as_ref().filter(|_| width > S::default_action_width()) {
+        return Err(format!(
+            "`align: {o}` and the action's [{}] both turn the wrist: give one",
+            S::action_names()[S::default_action_width()..width].join(", ")
+        ));
+    }
     let path = resolve(a.file(), &model);
-    let key = (path.clone(), names.len());
+    let key = (path.clone(), names.len(), width);
     let policy = {
         let mut c = cache
             .lock()
@@ -106,7 +120,7 @@ where
         match c.get(&key) {
             Some(p) => p.clone(),
             None => {
-                let actions = S::action_names();
+                let actions = &S::action_names()[..width];
                 let p = Arc::new(
                     OnnxPolicy::load(
                         &path,
@@ -123,11 +137,6 @@ where
             }
         }
     };
-    let align = if with_align {
-        literal_str(a, "align")?.filter(|s| !s.is_empty())
-    } else {
-        None
-    };
     Ok(Box::new(Policy::<S> {
         features: Arc::new(features),
         session: policy.session().map_err(|e| e.to_string())?,
@@ -135,6 +144,29 @@ where
         align,
         path: a.path().to_owned(),
     }))
+}
+
+/// The action width a learned leaf's `action` port declares (absent: the scene's default).
+pub(super) fn declared_action<S: PolicyScene>(a: &LeafArgs<'_>) -> Result<usize, String> {
+    let list = literal_str(a, "action")?.unwrap_or_default();
+    parse_action::<S>(&list)
+}
+
+/// The `action` port of the learned leaves.
+pub(super) fn action_port<S: PolicyScene>(spec: KindSpec) -> KindSpec {
+    let names = S::action_names();
+    let default = S::default_action_width();
+    let doc = if default == names.len() {
+        format!("the action's components, [{}]", names.join(", "))
+    } else {
+        format!(
+            "the action's components, [{}] by default; [{}] also commands {}",
+            names[..default].join(", "),
+            names.join(", "),
+            names[default..].join(", ")
+        )
+    };
+    spec.input_or::<String>("action", String::new(), &doc)
 }
 
 /// A `policy` leaf's constructor, with its own cache of loaded models (the `agent` leaf runs
@@ -170,6 +202,7 @@ where
         "observation",
         "feature names, comma-separated, in the order the model takes them",
     );
+    spec = action_port::<S>(spec);
     if with_align {
         spec = spec.input_or::<String>(
             "align",

@@ -310,6 +310,23 @@ impl ArmEnv {
         room
     }
 
+    /// The turn (rad, in [−π/4, π/4)) about the vertical that would now square the fingers to
+    /// the named object's nearest faces, from the tool as it is or (`goal`) from the orientation
+    /// the OSC was last asked for; 0 for an unknown object.
+    pub fn finger_yaw_to(&self, name: &str, goal: bool) -> f64 {
+        let from = if goal {
+            self.osc.goal_rotation()
+        } else {
+            self.kinematics().tool.rotation
+        };
+        self.face_yaw_error(name, &from).unwrap_or(0.0)
+    }
+
+    /// The most the yaw goal turns in a control period, rad (the OSC's yaw-rate limit).
+    pub fn max_yaw_step(&self) -> f64 {
+        self.osc.gains().max_yaw_rate * self.control_dt_s()
+    }
+
     /// How far (rad) the fingers now are from closing across a face of the named object.
     pub fn finger_misalignment(&self, name: &str) -> f64 {
         let tool = self.kinematics().tool.rotation;
