@@ -1,5 +1,6 @@
 //! PNG plots of one episode, to look at what the controller did: the grip point against its
-//! goal (x, y, z), the object heights, the finger gap, and a timeline of the leaf that ran.
+//! goal (x, y, z), the object heights, the finger gap, and a timeline of the leaf that ran with
+//! the goal condition's truth beside it. Every line is named in a legend.
 //! Text uses DejaVu Sans from the system if present (plots are drawn without labels otherwise).
 
 use std::path::Path;
@@ -66,15 +67,21 @@ pub fn plot_episode(
         if text {
             ch.configure_mesh().x_desc("t, s").draw()?;
         }
-        for i in 0..3 {
-            ch.draw_series(LineSeries::new(series(i, false), colors[i].stroke_width(2)))?;
+        for (i, axis) in ["x", "y", "z"].into_iter().enumerate() {
+            let col = colors[i];
+            ch.draw_series(LineSeries::new(series(i, false), col.stroke_width(2)))?
+                .label(format!("grip point {axis}"))
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
             ch.draw_series(DashedLineSeries::new(
                 series(i, true),
                 6,
                 4,
                 colors[i].mix(0.6).into(),
-            ))?;
+            ))?
+            .label(format!("OSC goal {axis}"))
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 8, y)], col.mix(0.6)));
         }
+        legend(&mut ch, SeriesLabelPosition::MiddleRight, text)?;
 
         // Object heights.
         let mut c = panel(
@@ -100,13 +107,17 @@ pub fn plot_episode(
             } else if tr.names[k] == "cubeB" {
                 GREEN
             } else {
-                BLACK
+                let (r, g, b) = Palette99::pick(k + 2).rgb();
+                RGBColor(r, g, b)
             };
             ch.draw_series(LineSeries::new(
                 tr.t_s.iter().copied().zip(ps.iter().map(|p| p[2])),
                 col.stroke_width(2),
-            ))?;
+            ))?
+            .label(tr.names[k].clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
         }
+        legend(&mut ch, SeriesLabelPosition::UpperRight, text)?;
 
         // Finger gap.
         let mut c = panel(&panels[2], "gap between the pads, m", 50, text);
@@ -118,14 +129,40 @@ pub fn plot_episode(
         ch.draw_series(LineSeries::new(
             tr.t_s.iter().copied().zip(tr.gap.iter().copied()),
             BLACK.stroke_width(2),
-        ))?;
+        ))?
+        .label("gap between the finger pads")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+        legend(&mut ch, SeriesLabelPosition::UpperRight, text)?;
 
-        leaf_timeline(&panels[3], e, &tr.t_s, leaf_names, text)?;
+        let goal = (!tr.goal_text.is_empty()).then(|| (tr.goal_text.as_str(), &tr.goal_holds[..]));
+        leaf_timeline(&panels[3], e, &tr.t_s, leaf_names, goal, text)?;
         Ok(())
     })
 }
 
 type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
+type Chart<'a, 'b> = ChartContext<
+    'a,
+    BitMapBackend<'b>,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// The chart's legend at `at`, when text can be drawn.
+fn legend<'a, 'b: 'a>(
+    ch: &mut Chart<'a, 'b>,
+    at: SeriesLabelPosition,
+    text: bool,
+) -> DrawResult<()> {
+    if text {
+        ch.configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.4))
+            .label_font(("sans-serif", 14))
+            .position(at)
+            .draw()?;
+    }
+    Ok(())
+}
 
 /// A 1400 × 1000 white canvas split into 2 × 2 panels, drawn by `draw` (given the panels and
 /// whether text can be drawn) and written as `dir/episode_<index>.png`.
@@ -165,43 +202,80 @@ fn panel<'a, 'b>(
     c
 }
 
-/// A timeline of the leaf running at each control period, one row a leaf.
+/// A timeline of the leaf running at each control period, one row a leaf, each label on its
+/// row; with `goal` (its text and its truth each period), a top row black where it holds.
 fn leaf_timeline<T>(
     area: &Area<'_>,
     e: &Episode<T>,
     t_s: &[f64],
     leaf_names: &[String],
+    goal: Option<(&str, &[bool])>,
     text: bool,
 ) -> DrawResult<()> {
     let t_end = t_s.last().copied().unwrap_or(1.0).max(1e-3);
     let mut leaves: Vec<usize> = e.active_leaf.iter().flatten().copied().collect();
     leaves.sort_unstable();
     leaves.dedup();
-    let mut c = panel(area, "leaf running", 150, text);
-    let rows = leaves.len().max(1) as f64;
-    let mut ch = c.build_cartesian_2d(0.0..t_end, 0.0..rows)?;
+    let mut names: Vec<String> = leaves
+        .iter()
+        .map(|i| leaf_names.get(*i).cloned().unwrap_or_default())
+        .collect();
+    if goal.is_some() {
+        names.push("goal holds".into());
+    }
+    let caption = match goal {
+        Some((g, _)) => format!("leaf running; goal: {}", shorten(g, 70)),
+        None => "leaf running".into(),
+    };
+    let mut c = panel(area, caption, 150, text);
+    // Row r is centred on y = r, so its label (at the integer) sits on it.
+    let rows = names.len().max(1);
+    let mut ch = c.build_cartesian_2d(0.0..t_end, -0.5..(rows as f64 - 0.5))?;
     if text {
-        let names: Vec<String> = leaves
-            .iter()
-            .map(|i| leaf_names.get(*i).cloned().unwrap_or_default())
-            .collect();
         ch.configure_mesh()
-            .y_labels(leaves.len() + 1)
-            .y_label_formatter(&|y| names.get(y.floor() as usize).cloned().unwrap_or_default())
+            .y_labels(2 * rows + 1)
+            .y_label_formatter(&|y| {
+                let r = y.round();
+                if (y - r).abs() < 1e-6 && r >= 0.0 {
+                    names.get(r as usize).cloned().unwrap_or_default()
+                } else {
+                    String::new()
+                }
+            })
+            .disable_y_mesh()
             .x_desc("t, s")
             .draw()?;
     }
     let dt = t_s.get(1).map_or(0.05, |t1| t1 - t_s[0]);
+    let bar = |t: f64, row: usize| [(t, row as f64 - 0.35), (t + dt, row as f64 + 0.35)];
     for (k, leaf) in e.active_leaf.iter().enumerate() {
         if let Some(row) = leaf.and_then(|l| leaves.iter().position(|x| *x == l)) {
             let t = t_s.get(k).copied().unwrap_or(0.0);
             ch.draw_series(std::iter::once(Rectangle::new(
-                [(t, row as f64 + 0.15), (t + dt, row as f64 + 0.85)],
+                bar(t, row),
                 Palette99::pick(row).filled(),
             )))?;
         }
     }
+    if let Some((_, holds)) = goal {
+        let row = leaves.len();
+        for (k, &h) in holds.iter().enumerate() {
+            if h {
+                let t = t_s.get(k).copied().unwrap_or(0.0);
+                ch.draw_series(std::iter::once(Rectangle::new(bar(t, row), BLACK.filled())))?;
+            }
+        }
+    }
     Ok(())
+}
+
+/// `s` cut to `n` characters with an ellipsis.
+fn shorten(s: &str, n: usize) -> String {
+    if s.chars().count() <= n {
+        s.to_owned()
+    } else {
+        format!("{}…", s.chars().take(n - 1).collect::<String>())
+    }
 }
 
 /// Encodes an RGB buffer as `dir/episode_<index>.png`, written whole (temp file and rename).
@@ -264,18 +338,26 @@ pub fn plot_hockey(
                 GREEN.stroke_width(5),
             ))?;
         }
+        let pink = RGBColor(255, 150, 190);
         ch.draw_series(LineSeries::new(
             tr.mallet_ref.iter().map(|p| (p[0], p[1])),
-            RGBColor(255, 150, 190).stroke_width(1),
-        ))?;
+            pink.stroke_width(1),
+        ))?
+        .label("mallet reference")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], pink.stroke_width(2)));
         ch.draw_series(LineSeries::new(
             tr.mallet.iter().map(|p| (p[0], p[1])),
             RED.stroke_width(2),
-        ))?;
+        ))?
+        .label("mallet (dot: start)")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED.stroke_width(2)));
         ch.draw_series(LineSeries::new(
             tr.puck.iter().map(|p| (p[0], p[1])),
             BLUE.stroke_width(2),
-        ))?;
+        ))?
+        .label("puck (dot: start)")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE.stroke_width(2)));
+        legend(&mut ch, SeriesLabelPosition::LowerRight, text)?;
         if let (Some(p), Some(m)) = (tr.puck.first(), tr.mallet.first()) {
             ch.draw_series([
                 Circle::new((p[0], p[1]), 5, BLUE.filled()),
@@ -322,13 +404,17 @@ pub fn plot_hockey(
                         colors[i].mix(0.5).into(),
                     ))?;
                 }
+                let col = colors[i];
                 ch.draw_series(LineSeries::new(
                     tr.t_s.iter().copied().zip(series.iter().map(|q| q[i])),
-                    colors[i].stroke_width(2),
-                ))?;
+                    col.stroke_width(2),
+                ))?
+                .label(format!("joint {}", i + 1))
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
             }
+            legend(&mut ch, SeriesLabelPosition::LowerRight, text)?;
         }
-        leaf_timeline(&panels[3], e, &tr.t_s, leaf_names, text)?;
+        leaf_timeline(&panels[3], e, &tr.t_s, leaf_names, None, text)?;
         Ok(())
     })
 }

@@ -143,6 +143,10 @@ pub struct Trace {
     /// Distance from the arm (every link but the fingers) and from each finger to the focus
     /// object, m.
     pub clearance: Vec<[f64; 3]>,
+    /// Whether the scene's goal condition holds (its hold aside), each period.
+    pub goal_holds: Vec<bool>,
+    /// The goal condition as written, for the plot's legend (empty: the scene has none).
+    pub goal_text: String,
 }
 
 impl ArmEnv {
@@ -577,6 +581,12 @@ impl ArmEnv {
         self.trace = Some(Trace {
             objects: vec![Vec::new(); names.len()],
             names,
+            goal_text: self
+                .goal
+                .condition
+                .as_ref()
+                .map(ToString::to_string)
+                .unwrap_or_default(),
             ..Trace::default()
         });
         self.record();
@@ -621,7 +631,9 @@ impl ArmEnv {
                     .map_or([f64::NAN; 3], |p| [p.x, p.y, p.z])
             })
             .collect();
+        let holds = self.goal.condition.as_ref().is_some_and(|c| c.holds(self));
         if let Some(tr) = self.trace.as_mut() {
+            tr.goal_holds.push(holds);
             tr.t_s.push(t);
             tr.grip.push([g.x, g.y, g.z]);
             tr.goal.push([goal.x, goal.y, goal.z]);
