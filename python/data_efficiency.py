@@ -101,9 +101,10 @@ def plot_one(results, sizes, episodes, png, tree):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(7, 5))
-    for key, label, style, colour in [("bc", "cloning", "o-", "tab:blue"),
-                                      ("dagger", "DAgger (half demonstrations, half rollouts, 2 rounds)",
-                                       "s--", "tab:green")]:
+    for key, label, style, colour in [
+            ("bc", "cloning", "o-", "tab:blue"),
+            ("dagger", "DAgger labelled by trees/stack_demo.yaml (a sequence)", "s--", "tab:green"),
+            ("dagger_rx", "DAgger labelled by trees/stack_reactive.yaml (reactive)", "^:", "tab:orange")]:
         xs = [n for n in sizes if f"{key}/{n}" in results]
         if xs:
             ax.plot(xs, [100 * results[f"{key}/{n}"]["success_rate"] for n in xs], style,

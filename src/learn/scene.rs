@@ -21,6 +21,12 @@ pub trait PolicyScene: Context + Sized + 'static {
     /// Puts back a command state taken by [`PolicyScene::command_state`].
     fn restore_command(&mut self, c: &Self::Command);
 
+    /// The command state an expert ticked in shadow starts its tick from, given its own last
+    /// one: that, unless part of it is a goal the learner's state must set (the arm's yaw).
+    fn shadow_command(&self, own: &Self::Command) -> Self::Command {
+        own.clone()
+    }
+
     /// Parses a feature name into its evaluator and its component names (`ee_to_cubeA.x`, …);
     /// an error lists what the scene offers.
     fn feature(name: &str) -> Result<(Self::Feature, Vec<String>), String>;
@@ -192,6 +198,14 @@ impl PolicyScene for ArmEnv {
     fn restore_command(&mut self, c: &(ArmCommand, f64)) {
         self.set_command(c.0);
         self.osc.set_yaw(c.1);
+    }
+
+    fn shadow_command(&self, own: &(ArmCommand, f64)) -> (ArmCommand, f64) {
+        // The yaw goal is where the wrist is being turned to, and the learner has turned it:
+        // the expert's turn (its dyaw label) is from there, as the learner observes it
+        // (`goal_face_yaw_`), not from the yaw the expert last asked for. That one can sit a
+        // face pair away, and the labels then turned the wrist +1 and −1 in alternate periods.
+        (own.0, self.osc.yaw())
     }
 
     fn feature(name: &str) -> Result<(ArmFeature, Vec<String>), String> {

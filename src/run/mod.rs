@@ -336,7 +336,8 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
                         // The expert acts on its own last command, the learner on its.
                         let learner = env.command_state();
                         if let Some(c) = x.command.as_ref() {
-                            env.restore_command(c);
+                            let c = env.shadow_command(c);
+                            env.restore_command(&c);
                         }
                         let st = x.tree.tick(env);
                         let a = env.action();
