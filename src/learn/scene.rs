@@ -203,8 +203,8 @@ impl PolicyScene for ArmEnv {
     fn shadow_command(&self, own: &(ArmCommand, f64)) -> (ArmCommand, f64) {
         // The yaw goal is where the wrist is being turned to, and the learner has turned it:
         // the expert's turn (its dyaw label) is from there, as the learner observes it
-        // (`goal_face_yaw_`), not from the yaw the expert last asked for. That one can sit a
-        // face pair away, and the labels then turned the wrist +1 and −1 in alternate periods.
+        // (`goal_face_yaw_`), not from the yaw the expert last asked for, which can sit a face
+        // pair away from the learner's.
         (own.0, self.osc.yaw())
     }
 
