@@ -1,6 +1,7 @@
 """make_env: a tree with an agent leaf as a Gymnasium environment."""
 
 import math
+import pathlib
 
 import numpy as np
 import pytest
@@ -165,3 +166,30 @@ def test_an_episode_over_before_the_agents_turn_is_passed_over(tmp_path):
     env = arbor.make_env(tree)
     with pytest.raises(arbor.EpisodeError, match="before the tree ticked an agent"):
         env.reset(seed=0)
+
+
+def test_an_agent_that_turns_the_wrist_has_a_five_wide_action(tmp_path):
+    # The shipped trees keep seed 001's (dx, dy, dz, grip); `action:` adds the wrist's turn.
+    assert arbor.make_env(PLACE, reward="goal").action_space.shape == (4,)
+    tree = tmp_path / "turn.yaml"
+    scene = (pathlib.Path.cwd() / "scenes" / "stack.yaml").as_posix()
+    tree.write_text(
+        "version: 1\ntask: stack\n"
+        f"world: {{ scene: {scene}, start: {{ in_hand: cubeA }}, horizon: 20,"
+        " robot: { osc: { kp: 1500, kp_orientation: 1500 } } }\n"
+        "blackboard: { source: cubeA, target: cubeB }\n"
+        'tree:\n  agent: { observation: "joint_positions", action: "dx, dy, dz, grip, dyaw" }\n'
+    )
+    env = arbor.make_env(str(tree), reward="goal")
+    assert env.action_space.shape == (5,)
+    assert np.all(env.action_space.low == -1) and np.all(env.action_space.high == 1)
+    obs, _ = env.reset(seed=0)
+    start = obs[6]
+    for _ in range(6):
+        obs, *_ = env.step(np.array([0, 0, 0, 1, 1], dtype=np.float32))
+    for _ in range(6):
+        obs, *_ = env.step(np.array([0, 0, 0, 1, 0], dtype=np.float32))
+    # Six periods at full turn: 6 × 1.5 rad/s × 50 ms = 0.45 rad of the last wrist joint.
+    assert abs(abs(obs[6] - start) - 0.45) < 0.05
+    with pytest.raises(ValueError, match="dyaw"):
+        env.step(np.zeros(4, dtype=np.float32))
