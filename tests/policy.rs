@@ -285,8 +285,12 @@ fn the_action_port_declares_the_wrist_turn_or_says_what_fits() {
             "version: 1\ntask: stack\ntree:\n  policy:\n    model: tiny_torchscript.onnx\n    observation: ee_to_cubeA, gripper_fingers\n{extra}"
         )
     };
-    let e = plan_tree(&registry, "tests/fixtures/onnx/act.yaml", &tree("    action: dx, dy\n"))
-        .unwrap_err();
+    let e = plan_tree(
+        &registry,
+        "tests/fixtures/onnx/act.yaml",
+        &tree("    action: dx, dy\n"),
+    )
+    .unwrap_err();
     assert!(e.starts_with("tests/fixtures/onnx/act.yaml:4:"), "{e}");
     assert!(
         e.contains("`action` [dx, dy] is not an action of this scene: give [dx, dy, dz, grip] or [dx, dy, dz, grip, dyaw]"),
@@ -342,7 +346,7 @@ fn dyaw_turns_the_wrist_at_the_osc_yaw_rate() {
         let before = q6(&out.obs);
         for _ in 0..6 {
             *out = env.step(&[0.0, 0.0, 0.0, 1.0, dyaw]).unwrap();
-            }
+        }
         // Still periods let the joint settle on its goal.
         for _ in 0..6 {
             *out = env.step(&[0.0, 0.0, 0.0, 1.0, 0.0]).unwrap();
@@ -350,12 +354,18 @@ fn dyaw_turns_the_wrist_at_the_osc_yaw_rate() {
         q6(&out.obs) - before
     };
     let full = turn(1.0, &mut out);
-    assert!((full.abs() - 0.45).abs() < 0.05, "+1 for 6 periods turned {full} rad");
+    assert!(
+        (full.abs() - 0.45).abs() < 0.05,
+        "+1 for 6 periods turned {full} rad"
+    );
     let back = turn(-1.0, &mut out);
     assert!((back + full).abs() < 0.05, "-1 turned {back} after {full}");
     assert!((q6(&out.obs) - start).abs() < 0.05);
     let half = turn(0.5, &mut out);
-    assert!((half / full - 0.5).abs() < 0.1, "0.5 turned {half}, 1 turned {full}");
+    assert!(
+        (half / full - 0.5).abs() < 0.1,
+        "0.5 turned {half}, 1 turned {full}"
+    );
     assert!(out.end.is_none(), "the cube is still held: {:?}", out.end);
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -372,7 +382,14 @@ fn committed_models_carry_no_trace_of_the_training_machine() {
         }
         let bytes = std::fs::read(&path).unwrap();
         let text = String::from_utf8_lossy(&bytes);
-        for trace in ["stack_trace", "site-packages", ".py\"", "/home/", "/root/", "/work/"] {
+        for trace in [
+            "stack_trace",
+            "site-packages",
+            ".py\"",
+            "/home/",
+            "/root/",
+            "/work/",
+        ] {
             assert!(!text.contains(trace), "{} holds `{trace}`", path.display());
         }
         seen += 1;

@@ -230,11 +230,29 @@ fn the_trace_shows_the_goal_condition_over_time() {
     let tr = e.trace.as_ref().unwrap();
     assert_eq!(tr.goal_holds.len(), tr.t_s.len());
     assert!(!tr.goal_holds[0], "at the start cubeA is on the table");
-    let first = tr.goal_holds.iter().position(|&h| h).expect("the goal held");
-    assert!(tr.goal_holds[first..].iter().all(|&h| h), "and held to the end");
+    let first = tr
+        .goal_holds
+        .iter()
+        .position(|&h| h)
+        .expect("the goal held");
+    assert!(
+        tr.goal_holds[first..].iter().all(|&h| h),
+        "and held to the end"
+    );
     // cubeA is on cubeB when the goal first holds: a cube's height (5 cm) above where it rested.
     let a = tr.names.iter().position(|n| n == "cubeA").unwrap();
-    let rest = tr.objects[a].iter().map(|p| p[2]).fold(f64::INFINITY, f64::min);
-    assert!(tr.objects[a][first][2] > rest + 0.045, "{} vs {rest}", tr.objects[a][first][2]);
-    assert!(tr.goal_text.contains("cubeA") && tr.goal_text.contains("cubeB"), "{}", tr.goal_text);
+    let rest = tr.objects[a]
+        .iter()
+        .map(|p| p[2])
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        tr.objects[a][first][2] > rest + 0.045,
+        "{} vs {rest}",
+        tr.objects[a][first][2]
+    );
+    assert!(
+        tr.goal_text.contains("cubeA") && tr.goal_text.contains("cubeB"),
+        "{}",
+        tr.goal_text
+    );
 }

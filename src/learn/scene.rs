@@ -217,7 +217,10 @@ impl PolicyScene for ArmEnv {
             ArmFeature::GripHeight
         } else if let Some(o) = name.strip_prefix("misalignment_").filter(|o| !o.is_empty()) {
             ArmFeature::Misalignment(o.to_owned())
-        } else if let Some(o) = name.strip_prefix("goal_face_yaw_").filter(|o| !o.is_empty()) {
+        } else if let Some(o) = name
+            .strip_prefix("goal_face_yaw_")
+            .filter(|o| !o.is_empty())
+        {
             ArmFeature::GoalFaceYaw(o.to_owned())
         } else if let Some(o) = name.strip_prefix("face_yaw_").filter(|o| !o.is_empty()) {
             ArmFeature::FaceYaw(o.to_owned())

@@ -71,7 +71,9 @@ pub fn plot_episode(
             let col = colors[i];
             ch.draw_series(LineSeries::new(series(i, false), col.stroke_width(2)))?
                 .label(format!("grip point {axis}"))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2))
+                });
             ch.draw_series(DashedLineSeries::new(
                 series(i, true),
                 6,
@@ -410,7 +412,9 @@ pub fn plot_hockey(
                     col.stroke_width(2),
                 ))?
                 .label(format!("joint {}", i + 1))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2))
+                });
             }
             legend(&mut ch, SeriesLabelPosition::LowerRight, text)?;
         }
