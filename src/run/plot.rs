@@ -71,9 +71,7 @@ pub fn plot_episode(
             let col = colors[i];
             ch.draw_series(LineSeries::new(series(i, false), col.stroke_width(2)))?
                 .label(format!("grip point {axis}"))
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2))
-                });
+                .legend(key(col.stroke_width(2), 20));
             ch.draw_series(DashedLineSeries::new(
                 series(i, true),
                 6,
@@ -81,7 +79,7 @@ pub fn plot_episode(
                 colors[i].mix(0.6).into(),
             ))?
             .label(format!("OSC goal {axis}"))
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 8, y)], col.mix(0.6)));
+            .legend(key(col.mix(0.6).into(), 8));
         }
         legend(&mut ch, SeriesLabelPosition::MiddleRight, text)?;
 
@@ -117,7 +115,7 @@ pub fn plot_episode(
                 col.stroke_width(2),
             ))?
             .label(tr.names[k].clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
+            .legend(key(col.stroke_width(2), 20));
         }
         legend(&mut ch, SeriesLabelPosition::UpperRight, text)?;
 
@@ -133,7 +131,7 @@ pub fn plot_episode(
             BLACK.stroke_width(2),
         ))?
         .label("gap between the finger pads")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+        .legend(key(BLACK.stroke_width(2), 20));
         legend(&mut ch, SeriesLabelPosition::UpperRight, text)?;
 
         let goal = (!tr.goal_text.is_empty()).then(|| (tr.goal_text.as_str(), &tr.goal_holds[..]));
@@ -148,6 +146,11 @@ type Chart<'a, 'b> = ChartContext<
     BitMapBackend<'b>,
     Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
 >;
+
+/// A legend key: a line `len` px long drawn in `style`.
+fn key(style: ShapeStyle, len: i32) -> impl Fn((i32, i32)) -> PathElement<(i32, i32)> {
+    move |(x, y)| PathElement::new(vec![(x, y), (x + len, y)], style)
+}
 
 /// The chart's legend at `at`, when text can be drawn.
 fn legend<'a, 'b: 'a>(
@@ -346,19 +349,19 @@ pub fn plot_hockey(
             pink.stroke_width(1),
         ))?
         .label("mallet reference")
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], pink.stroke_width(2)));
+        .legend(key(pink.stroke_width(2), 20));
         ch.draw_series(LineSeries::new(
             tr.mallet.iter().map(|p| (p[0], p[1])),
             RED.stroke_width(2),
         ))?
         .label("mallet (dot: start)")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED.stroke_width(2)));
+        .legend(key(RED.stroke_width(2), 20));
         ch.draw_series(LineSeries::new(
             tr.puck.iter().map(|p| (p[0], p[1])),
             BLUE.stroke_width(2),
         ))?
         .label("puck (dot: start)")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE.stroke_width(2)));
+        .legend(key(BLUE.stroke_width(2), 20));
         legend(&mut ch, SeriesLabelPosition::LowerRight, text)?;
         if let (Some(p), Some(m)) = (tr.puck.first(), tr.mallet.first()) {
             ch.draw_series([
@@ -412,9 +415,7 @@ pub fn plot_hockey(
                     col.stroke_width(2),
                 ))?
                 .label(format!("joint {}", i + 1))
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2))
-                });
+                .legend(key(col.stroke_width(2), 20));
             }
             legend(&mut ch, SeriesLabelPosition::LowerRight, text)?;
         }
