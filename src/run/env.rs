@@ -211,7 +211,7 @@ fn usage(plan: &Plan, m: String) -> EnvError {
     EnvError::Usage(format!("{}: {m}", plan.file.display()))
 }
 
-/// The spec of a tree's agent leaves: one observation width for all of them.
+/// The spec of a tree's agent leaves: one observation and one action for all of them.
 fn spec_of<S: PolicyScene>(
     plan: &Plan,
     setup_period_s: f64,
@@ -225,7 +225,9 @@ fn spec_of<S: PolicyScene>(
             "the tree has no `agent` leaf for the agent to fill (an `agent` leaf with `observation:`)".into(),
         ));
     };
-    let mut spec: Option<(Vec<String>, Vec<S::Feature>)> = None;
+    // One agent fills every agent leaf: each must observe the same features and command the
+    // same action.
+    let mut spec: Option<(Vec<String>, Vec<S::Feature>, usize)> = None;
     for &i in &agents {
         let written = agent_param(plan, i, "observation").ok_or_else(|| {
             usage(
@@ -237,9 +239,11 @@ fn spec_of<S: PolicyScene>(
             )
         })?;
         let (features, names) = parse_features::<S>(written).map_err(|m| usage(plan, m))?;
+        let width = parse_action::<S>(agent_param(plan, i, "action").unwrap_or_default())
+            .map_err(|m| usage(plan, format!("{}: {m}", plan.nodes[i].path)))?;
         match &spec {
-            None => spec = Some((names, features)),
-            Some((n, _)) if *n != names => {
+            None => spec = Some((names, features, width)),
+            Some((n, _, _)) if *n != names => {
                 return Err(usage(
                     plan,
                     format!(
@@ -251,26 +255,19 @@ fn spec_of<S: PolicyScene>(
                     ),
                 ));
             }
+            Some((_, _, w)) if *w != width => {
+                return Err(usage(
+                    plan,
+                    format!(
+                        "the agent leaves command actions of different widths ({} and {}); one agent needs one action",
+                        plan.nodes[first].path, plan.nodes[i].path
+                    ),
+                ));
+            }
             Some(_) => {}
         }
     }
-    let (observation, features) = spec.expect("one agent at least");
-    let mut width = None;
-    for &i in &agents {
-        let w = parse_action::<S>(agent_param(plan, i, "action").unwrap_or_default())
-            .map_err(|m| usage(plan, format!("{}: {m}", plan.nodes[i].path)))?;
-        if width.is_some_and(|v| v != w) {
-            return Err(usage(
-                plan,
-                format!(
-                    "the agent leaves command actions of different widths ({} and {}); one agent needs one action",
-                    plan.nodes[first].path, plan.nodes[i].path
-                ),
-            ));
-        }
-        width = Some(w);
-    }
-    let width = width.unwrap_or_else(S::default_action_width);
+    let (observation, features, width) = spec.expect("one agent at least");
     Ok((
         EnvSpec {
             task: plan.task.clone().unwrap_or_default(),
