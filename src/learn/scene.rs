@@ -95,13 +95,18 @@ pub fn dataset_spec<S: PolicyScene>(
     })
 }
 
+/// The names of a comma- or space-separated list, as a learned leaf's ports write them.
+pub fn list_items(list: &str) -> impl Iterator<Item = &str> {
+    list.split([',', ' ']).filter(|s| !s.is_empty())
+}
+
 /// The width of the action an `action` port declares: the scene's action components, in order,
 /// from the first to at least the default width (empty: the default). An error names what the
 /// scene offers.
 pub fn parse_action<S: PolicyScene>(list: &str) -> Result<usize, String> {
     let names = S::action_names();
     let default = S::default_action_width();
-    let given: Vec<&str> = list.split([',', ' ']).filter(|s| !s.is_empty()).collect();
+    let given: Vec<&str> = list_items(list).collect();
     if given.is_empty() {
         return Ok(default);
     }
@@ -135,7 +140,7 @@ pub fn parse_features<S: PolicyScene>(
 ) -> Result<(Vec<S::Feature>, Vec<String>), String> {
     let mut feats = Vec::new();
     let mut names = Vec::new();
-    for n in list.split([',', ' ']).filter(|s| !s.is_empty()) {
+    for n in list_items(list) {
         let (f, comps) = S::feature(n)?;
         feats.push(f);
         names.extend(comps);
@@ -357,7 +362,7 @@ impl PolicyScene for ArmEnv {
             delta: [d(0), d(1), d(2)],
             grip: d(3),
         });
-        if a.len() > 4 {
+        if a.len() > Self::default_action_width() {
             // Turns the yaw goal by that share of the most it can turn in a period: what a
             // scripted leaf's yaw asked for does through the OSC's rate limit.
             let yaw = self.osc.yaw_now() + d(4) * self.max_yaw_step();

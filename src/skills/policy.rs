@@ -13,7 +13,8 @@ use std::sync::{Arc, Mutex};
 
 use crate::bt::{KindSpec, Leaf, LeafArgs, LeafContext, Registry, RegistryError, Status, Value};
 use crate::learn::{
-    OnnxPolicy, PolicyScene, PolicySession, guard, observe_all, parse_action, parse_features,
+    OnnxPolicy, PolicyScene, PolicySession, guard, list_items, observe_all, parse_action,
+    parse_features,
 };
 
 /// Models already loaded, by resolved path, observation width and action width.
@@ -94,10 +95,7 @@ where
     let observation = literal_str(a, "observation")?.unwrap_or_default();
     let (features, names) =
         parse_features::<S>(&observation).map_err(|e| format!("`observation`: {e}"))?;
-    let listed: Vec<&str> = observation
-        .split([',', ' '])
-        .filter(|s| !s.is_empty())
-        .collect();
+    let listed: Vec<&str> = list_items(&observation).collect();
     let declared = format!("observation [{}]", listed.join(", "));
     let width = declared_action::<S>(a)?;
     let align = if with_align {
