@@ -26,7 +26,7 @@ fn bench(c: &mut Criterion) {
         g.bench_function(format!("control_step_{name}"), |b| {
             b.iter(|| {
                 env.step();
-                if env.ticks() % 40 == 0 {
+                if env.ticks().is_multiple_of(40) {
                     let d = env.command().delta;
                     env.set_command(ArmCommand {
                         delta: [-d[0], -d[1], -d[2]],
