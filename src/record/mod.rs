@@ -5,6 +5,7 @@
 //! [`crate::task::SceneView`].
 
 pub mod dataset;
+mod html;
 mod mcap;
 #[cfg(feature = "rerun")]
 mod rrd;
@@ -12,6 +13,7 @@ mod ticklog;
 
 use std::path::{Path, PathBuf};
 
+pub use html::HtmlRecorder;
 pub use mcap::{McapRecorder, TOPICS};
 #[cfg(feature = "rerun")]
 pub use rrd::RrdRecorder;
@@ -55,24 +57,30 @@ pub(crate) fn body_rgba(b: &crate::sim::BodyView) -> [f64; 4] {
     }
 }
 
-/// The recordings of one episode being made: MCAP and, with the `rerun` feature, `.rrd`.
+/// The recordings of one episode being made: MCAP, the HTML replay and, with the `rerun`
+/// feature, `.rrd`.
 pub struct EpisodeRecorder {
     mcap: Option<McapRecorder>,
+    html: Option<HtmlRecorder>,
     #[cfg(feature = "rerun")]
     rrd: Option<RrdRecorder>,
 }
 
 impl EpisodeRecorder {
-    /// Starts the recordings asked for, or `None` if none is.
+    /// Starts the recordings asked for, or `None` if none is. `title` names the episode in the
+    /// HTML replay.
     pub fn create(
         mcap: Option<&Path>,
         rrd: Option<&Path>,
+        html: Option<&Path>,
+        title: &str,
         scene: &dyn crate::task::SceneView,
     ) -> Result<Option<EpisodeRecorder>, RecordError> {
-        if mcap.is_none() && rrd.is_none() {
+        if mcap.is_none() && rrd.is_none() && html.is_none() {
             return Ok(None);
         }
         let mcap = mcap.map(|p| McapRecorder::create(p, scene)).transpose()?;
+        let html = html.map(|p| HtmlRecorder::create(p, title, scene));
         #[cfg(feature = "rerun")]
         let rrd = rrd.map(|p| RrdRecorder::create(p, scene)).transpose()?;
         #[cfg(not(feature = "rerun"))]
@@ -81,6 +89,7 @@ impl EpisodeRecorder {
         }
         Ok(Some(EpisodeRecorder {
             mcap,
+            html,
             #[cfg(feature = "rerun")]
             rrd,
         }))
@@ -90,6 +99,9 @@ impl EpisodeRecorder {
     pub fn step(&mut self, scene: &dyn crate::task::SceneView) {
         if let Some(m) = self.mcap.as_mut() {
             m.step(scene);
+        }
+        if let Some(h) = self.html.as_mut() {
+            h.step(scene);
         }
         #[cfg(feature = "rerun")]
         if let Some(r) = self.rrd.as_mut() {
@@ -102,6 +114,9 @@ impl EpisodeRecorder {
         if let Some(m) = self.mcap.as_mut() {
             m.tree_changes(changes, paths);
         }
+        if let Some(h) = self.html.as_mut() {
+            h.tree_changes(changes, paths);
+        }
         #[cfg(feature = "rerun")]
         if let Some(r) = self.rrd.as_mut() {
             r.tree_changes(changes, paths);
@@ -113,6 +128,9 @@ impl EpisodeRecorder {
         let mut out = Vec::new();
         if let Some(m) = self.mcap {
             out.push(m.finish()?);
+        }
+        if let Some(h) = self.html {
+            out.push(h.finish()?);
         }
         #[cfg(feature = "rerun")]
         if let Some(r) = self.rrd {

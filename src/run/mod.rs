@@ -56,6 +56,8 @@ pub struct Keep {
     pub mcap: Option<std::path::PathBuf>,
     /// Write a Rerun `.rrd` recording of the episode to this file (feature `rerun`).
     pub rrd: Option<std::path::PathBuf>,
+    /// Write the episode's HTML replay to this file.
+    pub html: Option<std::path::PathBuf>,
     /// Record a dataset frame per tick: the scene's recorded features, the action and the leaf
     /// that acted.
     pub frames: bool,
@@ -286,8 +288,15 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
             None
         };
         let n = tree.len();
-        let recorder = EpisodeRecorder::create(keep.mcap.as_deref(), keep.rrd.as_deref(), env)
-            .map_err(|e| e.to_string())?;
+        let title = format!("{}, episode seed {seed}", plan.file.display());
+        let recorder = EpisodeRecorder::create(
+            keep.mcap.as_deref(),
+            keep.rrd.as_deref(),
+            keep.html.as_deref(),
+            &title,
+            env,
+        )
+        .map_err(|e| e.to_string())?;
         tree.set_observer(Box::new(Watch {
             counter: OutcomeCounter::new(n),
             log: (keep.ticks || recorder.is_some()).then(TickRecorder::default),

@@ -54,6 +54,8 @@ pub struct RunPlan {
     pub mcap: Option<PathBuf>,
     /// Rerun recordings into this folder.
     pub rrd: Option<PathBuf>,
+    /// HTML replays into this folder.
+    pub html: Option<PathBuf>,
     /// Episodes to record (default: the first).
     pub mcap_episodes: Vec<usize>,
     /// Record the failed episodes.
@@ -372,7 +374,7 @@ where
             notes.push(format!("plot: {}", path.display()));
         }
     }
-    if run.mcap.is_some() || run.rrd.is_some() {
+    if run.mcap.is_some() || run.rrd.is_some() || run.html.is_some() {
         // Episodes are deterministic: each chosen one runs again, recording.
         let mut chosen: Vec<usize> = run.mcap_episodes.clone();
         if run.mcap_failed {
@@ -383,7 +385,7 @@ where
         }
         chosen.sort_unstable();
         chosen.dedup();
-        for dir in [&run.mcap, &run.rrd].into_iter().flatten() {
+        for dir in [&run.mcap, &run.rrd, &run.html].into_iter().flatten() {
             std::fs::create_dir_all(dir)
                 .map_err(|e| failed(format!("cannot create {}: {e}", dir.display())))?;
         }
@@ -394,6 +396,10 @@ where
                     .as_ref()
                     .map(|d| d.join(format!("episode_{i}.mcap"))),
                 rrd: run.rrd.as_ref().map(|d| d.join(format!("episode_{i}.rrd"))),
+                html: run
+                    .html
+                    .as_ref()
+                    .map(|d| d.join(format!("episode_{i}.html"))),
                 ..Keep::default()
             };
             let e = episode(i, keep)?;

@@ -70,10 +70,15 @@ pub(crate) struct RunArgs {
     /// `--features rerun`).
     #[arg(long, value_name = "DIR")]
     pub(crate) rrd: Option<PathBuf>,
-    /// Episodes to record with --mcap or --rrd, e.g. `0,5`.
+    /// Write an HTML replay of the same episodes into this folder, one self-contained
+    /// `episode_<i>.html` each (3-D bodies, playhead, the tree's states, the tool against its
+    /// target); `episode_0.html#t=2.5` opens paused at 2.5 s.
+    #[arg(long, value_name = "DIR")]
+    pub(crate) html: Option<PathBuf>,
+    /// Episodes to record with --mcap, --rrd or --html, e.g. `0,5`.
     #[arg(long, value_name = "LIST", value_delimiter = ',')]
     pub(crate) mcap_episodes: Vec<usize>,
-    /// Record the failed episodes with --mcap or --rrd.
+    /// Record the failed episodes with --mcap, --rrd or --html.
     #[arg(long)]
     pub(crate) mcap_failed: bool,
     /// Record a demonstration dataset into this folder: per control step the scene's
@@ -231,6 +236,7 @@ impl RunArgs {
             plot: args.plot.clone(),
             mcap: args.mcap.clone(),
             rrd: args.rrd.clone(),
+            html: args.html.clone(),
             mcap_episodes: args.mcap_episodes.clone(),
             mcap_failed: args.mcap_failed,
             record: args.record.clone(),
