@@ -9,6 +9,7 @@ pub mod bt;
 pub mod control;
 pub mod io;
 pub mod learn;
+pub mod live;
 pub mod record;
 pub mod robot;
 pub mod run;

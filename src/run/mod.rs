@@ -58,6 +58,10 @@ pub struct Keep {
     pub rrd: Option<std::path::PathBuf>,
     /// Write the episode's HTML replay to this file.
     pub html: Option<std::path::PathBuf>,
+    /// Serve the tree's statuses and blackboard to Groot2 while the episode runs.
+    pub groot: Option<Arc<crate::live::GrootServer>>,
+    /// Run at wall-clock speed: each control period takes its simulated time.
+    pub realtime: bool,
     /// Record a dataset frame per tick: the scene's recorded features, the action and the leaf
     /// that acted.
     pub frames: bool,
@@ -182,6 +186,7 @@ pub struct Episode<T = Trace> {
 struct Watch {
     counter: OutcomeCounter,
     log: Option<TickRecorder>,
+    groot: Option<crate::live::GrootObserver>,
 }
 
 impl crate::bt::Observer for Watch {
@@ -197,6 +202,9 @@ impl crate::bt::Observer for Watch {
         self.counter.on_change(tick, t_s, node, path, from, to);
         if let Some(l) = self.log.as_mut() {
             l.on_change(tick, t_s, node, path, from, to);
+        }
+        if let Some(g) = self.groot.as_mut() {
+            g.on_change(tick, t_s, node, path, from, to);
         }
     }
 }
@@ -300,6 +308,7 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
         tree.set_observer(Box::new(Watch {
             counter: OutcomeCounter::new(n),
             log: (keep.ticks || recorder.is_some()).then(TickRecorder::default),
+            groot: keep.groot.as_ref().map(|g| g.observer()),
         }));
         let leaves = (0..n)
             .filter(|&i| {
@@ -402,6 +411,9 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
         }
         if self.keep.trace {
             self.active.push(deepest_running(&self.tree, &self.leaves));
+        }
+        if let Some(g) = &self.keep.groot {
+            g.publish_blackboard(self.tree.blackboard());
         }
         s
     }
@@ -527,6 +539,7 @@ where
         env.record_trace();
     }
     let stop = keep.stop.clone();
+    let realtime = keep.realtime.then(std::time::Instant::now);
     let mut ticking = Ticking::new(plan, registry, keep, &env, seed)?;
     ticking.stepped(&env);
     let mut status = Status::Running;
@@ -543,6 +556,11 @@ where
         }
         env.step_period();
         ticking.stepped(&env);
+        if let Some(t0) = realtime {
+            // Simulated time, kept in step with the wall clock: a person watches it happen.
+            let due = t0 + std::time::Duration::from_secs_f64(env.time_s().max(0.0));
+            std::thread::sleep(due.saturating_duration_since(std::time::Instant::now()));
+        }
     }
     let verdict = match env.fault() {
         // Nothing after a blow-up is physics: no hold, no referee.

@@ -56,6 +56,11 @@ pub struct RunPlan {
     pub rrd: Option<PathBuf>,
     /// HTML replays into this folder.
     pub html: Option<PathBuf>,
+    /// Serve Groot2's live monitoring on this port (0: any free one) while episodes run, one
+    /// at a time.
+    pub groot: Option<u16>,
+    /// Run each episode at wall-clock speed.
+    pub realtime: bool,
     /// Episodes to record (default: the first).
     pub mcap_episodes: Vec<usize>,
     /// Record the failed episodes.
@@ -164,9 +169,9 @@ fn run_clock(
     registry: &Registry<ManualClock>,
     run: &RunPlan,
 ) -> Result<RunOutcome, RunError> {
-    if run.record.is_some() || run.expert.is_some() {
+    if run.record.is_some() || run.expert.is_some() || run.groot.is_some() {
         return Err(RunError::Input(format!(
-            "{}: --record and --expert need a scene to observe; the tree has no `task:`",
+            "{}: --record, --expert and --groot need a scene to run in; the tree has no `task:`",
             run.tree.display()
         )));
     }
@@ -263,10 +268,32 @@ where
         };
         isolated(|| setup.episode(i, keep, run.seed)).map_err(failed)
     };
-    let threads = run.threads.max(1);
+    let groot = match run.groot {
+        Some(port) => {
+            let xml = btcpp_xml(plan, &setup.registry, XmlFlavor::LogHeader);
+            let server = crate::live::GrootServer::start(port, xml, plan.nodes.len())
+                .map_err(|e| RunError::Input(e.to_string()))?;
+            tracing::info!(
+                target: "arbor::live",
+                "Groot2: {} on port {}",
+                run.tree.display(),
+                server.port()
+            );
+            Some(Arc::new(server))
+        }
+        None => None,
+    };
+    // One tree at a time is what a monitor can watch.
+    let threads = if groot.is_some() {
+        1
+    } else {
+        run.threads.max(1)
+    };
     let t0 = std::time::Instant::now();
     let keep_ticks = run.tick_log.is_some() || run.btlog.is_some();
     let main_keep = Keep {
+        groot,
+        realtime: run.realtime,
         frames: run.record.is_some(),
         expert: run.expert.clone(),
         expert_mix: run.expert_mix,

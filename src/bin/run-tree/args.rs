@@ -75,6 +75,15 @@ pub(crate) struct RunArgs {
     /// target); `episode_0.html#t=2.5` opens paused at 2.5 s.
     #[arg(long, value_name = "DIR")]
     pub(crate) html: Option<PathBuf>,
+    /// Serve Groot2's live monitoring (BehaviorTree.CPP's Groot2 publisher protocol, ZeroMQ
+    /// REP) on this port while the episodes run, one at a time: the tree, every node's status,
+    /// the blackboard. `--groot` alone: port 1667, BT.CPP's default.
+    #[arg(long, value_name = "PORT", num_args = 0..=1, default_missing_value = "1667")]
+    pub(crate) groot: Option<u16>,
+    /// Run each episode at wall-clock speed (a control period takes its simulated time), so
+    /// a person can watch it live.
+    #[arg(long)]
+    pub(crate) realtime: bool,
     /// Episodes to record with --mcap, --rrd or --html, e.g. `0,5`.
     #[arg(long, value_name = "LIST", value_delimiter = ',')]
     pub(crate) mcap_episodes: Vec<usize>,
@@ -237,6 +246,8 @@ impl RunArgs {
             mcap: args.mcap.clone(),
             rrd: args.rrd.clone(),
             html: args.html.clone(),
+            groot: args.groot,
+            realtime: args.realtime,
             mcap_episodes: args.mcap_episodes.clone(),
             mcap_failed: args.mcap_failed,
             record: args.record.clone(),

@@ -274,7 +274,8 @@ fn main() -> ExitCode {
         .with_env_filter(
             tracing_subscriber::EnvFilter::try_from_default_env()
                 // tract warns of every opset above 18, which PyTorch exports by default and tract runs.
-                .unwrap_or_else(|_| "warn,tract_onnx=error".into()),
+                // The live servers say where they listen.
+                .unwrap_or_else(|_| "warn,tract_onnx=error,arbor::live=info".into()),
         )
         .with_writer(std::io::stderr)
         .init();
