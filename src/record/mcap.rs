@@ -14,7 +14,7 @@ use foxglove::{Channel, Context, McapWriter, McapWriterHandle, RawChannel, Schem
 use nalgebra::Isometry3;
 
 use super::{RecordError, body_rgba};
-use crate::bt::Transition;
+use crate::bt::{NodeState, Transition};
 use crate::sim::{BodyView, ShapeView};
 use crate::task::SceneView;
 
@@ -49,11 +49,9 @@ const JOINT_STATE_SCHEMA: &str = r#"{"title":"JointState","type":"object","prope
 "velocity":{"type":"array","items":{"type":"number"}},
 "effort":{"type":"array","items":{"type":"number"}}}}"#;
 
-/// One episode's MCAP recording in progress.
-pub struct McapRecorder {
-    path: PathBuf,
-    _context: Arc<Context>,
-    handle: Option<McapWriterHandle<Cursor<Vec<u8>>>>,
+/// The topics of a recording, as channels on a logging context: what an MCAP file holds and
+/// what the live Foxglove stream serves.
+pub(crate) struct Topics {
     tf: Channel<FrameTransforms>,
     scene: Channel<SceneUpdate>,
     joints: Arc<RawChannel>,
@@ -63,10 +61,115 @@ pub struct McapRecorder {
     bodies: Vec<BodyView>,
     poses: Vec<Isometry3<f64>>,
     joint_names: Vec<String>,
+}
+
+impl Topics {
+    /// Every topic of [`TOPICS`] on `context`, for the bodies of `scene`.
+    pub(crate) fn new(
+        context: &Arc<Context>,
+        scene: &dyn SceneView,
+    ) -> Result<Topics, foxglove::FoxgloveError> {
+        let joints = context
+            .channel_builder("/joint_states")
+            .message_encoding("json")
+            .schema(Schema::new(
+                "JointState",
+                "jsonschema",
+                JOINT_STATE_SCHEMA.as_bytes(),
+            ))
+            .build_raw()?;
+        let world = scene.world();
+        let model = world.robot_model(scene.robot());
+        Ok(Topics {
+            tf: context.channel_builder("/tf").build(),
+            scene: context.channel_builder("/scene").build(),
+            joints,
+            target: context.channel_builder("/tool/target").build(),
+            actual: context.channel_builder("/tool/actual").build(),
+            tree: context.channel_builder("/tree").build(),
+            bodies: world.bodies_view(),
+            poses: Vec::new(),
+            joint_names: model.bodies.iter().map(|b| b.joint.clone()).collect(),
+        })
+    }
+
+    /// The bodies' shapes, stamped `ns`.
+    pub(crate) fn log_shapes(&self, ns: u64) {
+        let update = SceneUpdate {
+            deletions: Vec::new(),
+            entities: self.bodies.iter().map(entity).collect(),
+        };
+        self.scene.log_with_time(&update, ns);
+    }
+
+    /// The scene as it is now, stamped `ns`.
+    pub(crate) fn log_step(&mut self, scene: &dyn SceneView, ns: u64) {
+        let world = scene.world();
+        let t = ns as f64 * 1e-9;
+        world.body_poses(&mut self.poses);
+        let transforms = self
+            .bodies
+            .iter()
+            .zip(&self.poses)
+            .map(|(b, p)| FrameTransform {
+                timestamp: stamp(t),
+                parent_frame_id: "world".into(),
+                child_frame_id: b.name.clone(),
+                translation: v3(&p.translation.vector),
+                rotation: quat(p),
+            })
+            .collect();
+        self.tf.log_with_time(&FrameTransforms { transforms }, ns);
+        let robot = scene.robot();
+        let s = world.robot_state(robot);
+        let js = serde_json::json!({
+            "name": self.joint_names,
+            "position": s.q,
+            "velocity": s.qd,
+            "effort": world.joint_torques(robot),
+        });
+        self.joints.log_with_meta(
+            js.to_string().as_bytes(),
+            foxglove::PartialMetadata::with_log_time(ns),
+        );
+        let (target, actual) = scene.target_and_actual();
+        for (ch, p) in [(&self.target, target), (&self.actual, actual)] {
+            ch.log_with_time(
+                &PoseInFrame {
+                    timestamp: stamp(t),
+                    frame_id: "world".into(),
+                    pose: pose(&Isometry3::translation(p.x, p.y, p.z)),
+                },
+                ns,
+            );
+        }
+    }
+
+    /// One status change of the tree, stamped `ns`.
+    pub(crate) fn log_change(&self, path: &str, from: NodeState, to: NodeState, ns: u64) {
+        let msg = Log {
+            timestamp: stamp(ns as f64 * 1e-9),
+            level: foxglove::messages::log::Level::Info as i32,
+            message: format!("{path}: {} -> {}", from.as_str(), to.as_str()),
+            name: "tree".into(),
+            file: String::new(),
+            line: 0,
+        };
+        self.tree.log_with_time(&msg, ns);
+    }
+}
+
+/// One episode's MCAP recording in progress.
+pub struct McapRecorder {
+    path: PathBuf,
+    _context: Arc<Context>,
+    handle: Option<McapWriterHandle<Cursor<Vec<u8>>>>,
+    topics: Topics,
     steps: u64,
 }
 
-fn nanos(t_s: f64) -> u64 {
+/// Nanoseconds of a time in seconds (negative: 0).
+pub(crate) fn nanos(t_s: f64) -> u64 {
     (t_s.max(0.0) * 1e9).round() as u64
 }
 
@@ -186,105 +289,29 @@ impl McapRecorder {
             .context(&context)
             .create(Cursor::new(Vec::new()))
             .map_err(err)?;
-        let joints = context
-            .channel_builder("/joint_states")
-            .message_encoding("json")
-            .schema(Schema::new(
-                "JointState",
-                "jsonschema",
-                JOINT_STATE_SCHEMA.as_bytes(),
-            ))
-            .build_raw()
-            .map_err(err)?;
-        let world = scene.world();
-        let bodies = world.bodies_view();
-        let model = world.robot_model(scene.robot());
-        let joint_names = model.bodies.iter().map(|b| b.joint.clone()).collect();
-        let rec = McapRecorder {
+        let topics = Topics::new(&context, scene).map_err(err)?;
+        topics.log_shapes(0);
+        Ok(McapRecorder {
             path: path.to_path_buf(),
-            tf: context.channel_builder("/tf").build(),
-            scene: context.channel_builder("/scene").build(),
-            joints,
-            target: context.channel_builder("/tool/target").build(),
-            actual: context.channel_builder("/tool/actual").build(),
-            tree: context.channel_builder("/tree").build(),
             _context: context,
             handle: Some(handle),
-            bodies,
-            poses: Vec::new(),
-            joint_names,
+            topics,
             steps: 0,
-        };
-        let update = SceneUpdate {
-            deletions: Vec::new(),
-            entities: rec.bodies.iter().map(entity).collect(),
-        };
-        rec.scene.log_with_time(&update, 0u64);
-        Ok(rec)
+        })
     }
 
     /// Records the scene as it is now, at its simulated time.
     pub fn step(&mut self, scene: &dyn SceneView) {
-        let world = scene.world();
-        let t = world.time_s();
-        let ns = nanos(t);
-        world.body_poses(&mut self.poses);
-        let transforms = self
-            .bodies
-            .iter()
-            .zip(&self.poses)
-            .map(|(b, p)| FrameTransform {
-                timestamp: stamp(t),
-                parent_frame_id: "world".into(),
-                child_frame_id: b.name.clone(),
-                translation: v3(&p.translation.vector),
-                rotation: quat(p),
-            })
-            .collect();
-        self.tf.log_with_time(&FrameTransforms { transforms }, ns);
-        let robot = scene.robot();
-        let s = world.robot_state(robot);
-        let js = serde_json::json!({
-            "name": self.joint_names,
-            "position": s.q,
-            "velocity": s.qd,
-            "effort": world.joint_torques(robot),
-        });
-        self.joints.log_with_meta(
-            js.to_string().as_bytes(),
-            foxglove::PartialMetadata::with_log_time(ns),
-        );
-        let (target, actual) = scene.target_and_actual();
-        for (ch, p) in [(&self.target, target), (&self.actual, actual)] {
-            ch.log_with_time(
-                &PoseInFrame {
-                    timestamp: stamp(t),
-                    frame_id: "world".into(),
-                    pose: pose(&Isometry3::translation(p.x, p.y, p.z)),
-                },
-                ns,
-            );
-        }
+        let ns = nanos(scene.world().time_s());
+        self.topics.log_step(scene, ns);
         self.steps += 1;
     }
 
     /// Records the tree's status changes (node paths in `paths`), each at its own time.
     pub fn tree_changes(&mut self, changes: &[Transition], paths: &[String]) {
         for c in changes {
-            let msg = Log {
-                timestamp: stamp(c.t_s),
-                level: foxglove::messages::log::Level::Info as i32,
-                message: format!(
-                    "{}: {} -> {}",
-                    paths[c.node as usize],
-                    c.from.as_str(),
-                    c.to.as_str()
-                ),
-                name: "tree".into(),
-                file: String::new(),
-                line: 0,
-            };
-            self.tree.log_with_time(&msg, nanos(c.t_s));
+            self.topics
+                .log_change(&paths[c.node as usize], c.from, c.to, nanos(c.t_s));
         }
     }
 

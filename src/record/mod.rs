@@ -15,6 +15,7 @@ use std::path::{Path, PathBuf};
 
 pub use html::HtmlRecorder;
 pub use mcap::{McapRecorder, TOPICS};
+pub(crate) use mcap::{Topics, nanos};
 #[cfg(feature = "rerun")]
 pub use rrd::RrdRecorder;
 pub use ticklog::{

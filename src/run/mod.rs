@@ -60,6 +60,8 @@ pub struct Keep {
     pub html: Option<std::path::PathBuf>,
     /// Serve the tree's statuses and blackboard to Groot2 while the episode runs.
     pub groot: Option<Arc<crate::live::GrootServer>>,
+    /// Stream the episode to Foxglove while it runs.
+    pub live: Option<Arc<crate::live::FoxgloveLive>>,
     /// Run at wall-clock speed: each control period takes its simulated time.
     pub realtime: bool,
     /// Record a dataset frame per tick: the scene's recorded features, the action and the leaf
@@ -187,6 +189,7 @@ struct Watch {
     counter: OutcomeCounter,
     log: Option<TickRecorder>,
     groot: Option<crate::live::GrootObserver>,
+    live: Option<crate::live::FoxgloveObserver>,
 }
 
 impl crate::bt::Observer for Watch {
@@ -205,6 +208,9 @@ impl crate::bt::Observer for Watch {
         }
         if let Some(g) = self.groot.as_mut() {
             g.on_change(tick, t_s, node, path, from, to);
+        }
+        if let Some(l) = self.live.as_mut() {
+            l.on_change(tick, t_s, node, path, from, to);
         }
     }
 }
@@ -309,6 +315,10 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
             counter: OutcomeCounter::new(n),
             log: (keep.ticks || recorder.is_some()).then(TickRecorder::default),
             groot: keep.groot.as_ref().map(|g| g.observer()),
+            live: keep.live.as_ref().map(|l| {
+                l.begin(env);
+                l.observer()
+            }),
         }));
         let leaves = (0..n)
             .filter(|&i| {
@@ -422,6 +432,9 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
     fn stepped(&mut self, env: &E) {
         if let Some(r) = self.recorder.as_mut() {
             r.step(env);
+        }
+        if let Some(l) = &self.keep.live {
+            l.step(env);
         }
     }
 

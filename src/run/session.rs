@@ -59,6 +59,8 @@ pub struct RunPlan {
     /// Serve Groot2's live monitoring on this port (0: any free one) while episodes run, one
     /// at a time.
     pub groot: Option<u16>,
+    /// Stream each episode to Foxglove on this port (0: any free one), at wall-clock speed.
+    pub live: Option<u16>,
     /// Run each episode at wall-clock speed.
     pub realtime: bool,
     /// Episodes to record (default: the first).
@@ -169,9 +171,9 @@ fn run_clock(
     registry: &Registry<ManualClock>,
     run: &RunPlan,
 ) -> Result<RunOutcome, RunError> {
-    if run.record.is_some() || run.expert.is_some() || run.groot.is_some() {
+    if run.record.is_some() || run.expert.is_some() || run.groot.is_some() || run.live.is_some() {
         return Err(RunError::Input(format!(
-            "{}: --record, --expert and --groot need a scene to run in; the tree has no `task:`",
+            "{}: --record, --expert, --groot and --live need a scene to run in; the tree has no `task:`",
             run.tree.display()
         )));
     }
@@ -272,7 +274,7 @@ where
         Some(port) => {
             let xml = btcpp_xml(plan, &setup.registry, XmlFlavor::LogHeader);
             let server = crate::live::GrootServer::start(port, xml, plan.nodes.len())
-                .map_err(|e| RunError::Input(e.to_string()))?;
+                .map_err(|e| RunError::Input(format!("--groot: {e}")))?;
             tracing::info!(
                 target: "arbor::live",
                 "Groot2: {} on port {}",
@@ -283,17 +285,30 @@ where
         }
         None => None,
     };
-    // One tree at a time is what a monitor can watch.
-    let threads = if groot.is_some() {
-        1
-    } else {
-        run.threads.max(1)
+    let live = match run.live {
+        Some(port) => {
+            let name = format!("arbor: {}", run.tree.display());
+            let server = crate::live::FoxgloveLive::start(port, &name)
+                .map_err(|e| RunError::Input(format!("--live: {e}")))?;
+            tracing::info!(
+                target: "arbor::live",
+                "Foxglove: {} on ws://0.0.0.0:{}",
+                run.tree.display(),
+                server.port()
+            );
+            Some(Arc::new(server))
+        }
+        None => None,
     };
+    // One episode at a time is what a person can watch.
+    let watched = groot.is_some() || live.is_some();
+    let threads = if watched { 1 } else { run.threads.max(1) };
     let t0 = std::time::Instant::now();
     let keep_ticks = run.tick_log.is_some() || run.btlog.is_some();
     let main_keep = Keep {
         groot,
-        realtime: run.realtime,
+        realtime: run.realtime || live.is_some(),
+        live,
         frames: run.record.is_some(),
         expert: run.expert.clone(),
         expert_mix: run.expert_mix,

@@ -80,6 +80,11 @@ pub(crate) struct RunArgs {
     /// the blackboard. `--groot` alone: port 1667, BT.CPP's default.
     #[arg(long, value_name = "PORT", num_args = 0..=1, default_missing_value = "1667")]
     pub(crate) groot: Option<u16>,
+    /// Stream the episodes over the Foxglove WebSocket protocol on this port while they run,
+    /// at wall-clock speed, one at a time: the topics of --mcap (open in Foxglove: Open
+    /// connection → Foxglove WebSocket, ws://HOST:PORT). `--live` alone: port 8765.
+    #[arg(long, value_name = "PORT", num_args = 0..=1, default_missing_value = "8765")]
+    pub(crate) live: Option<u16>,
     /// Run each episode at wall-clock speed (a control period takes its simulated time), so
     /// a person can watch it live.
     #[arg(long)]
@@ -247,6 +252,7 @@ impl RunArgs {
             rrd: args.rrd.clone(),
             html: args.html.clone(),
             groot: args.groot,
+            live: args.live,
             realtime: args.realtime,
             mcap_episodes: args.mcap_episodes.clone(),
             mcap_failed: args.mcap_failed,
