@@ -243,23 +243,100 @@ fn running_writes_a_jsonl_tick_log_and_a_groot2_btlog() {
         (1..=13).collect::<Vec<u16>>(),
         "one uid per node instance"
     );
-    let records = &b[23 + n + 8..];
-    assert_eq!(
-        records.len(),
-        9 * lines.len(),
-        "one 9-byte record per change"
+    let path_of: std::collections::HashMap<u16, String> = doc
+        .descendants()
+        .filter_map(|e| {
+            Some((
+                e.attribute("_uid")?.parse().ok()?,
+                e.attribute("_fullpath")?.to_string(),
+            ))
+        })
+        .collect();
+    let records: Vec<(u64, String, &str)> = b[23 + n + 8..]
+        .chunks(9)
+        .map(|r| {
+            let mut t = [0u8; 8];
+            t[..6].copy_from_slice(&r[..6]);
+            let uid = u16::from_le_bytes([r[6], r[7]]);
+            let status = ["idle", "running", "success", "failure"][r[8] as usize];
+            (u64::from_le_bytes(t), path_of[&uid].clone(), status)
+        })
+        .collect();
+    assert!(
+        records.windows(2).all(|w| w[0].0 <= w[1].0),
+        "records in time order"
     );
-    let mut last_us = 0u64;
-    for (r, l) in records.chunks(9).zip(&lines) {
-        let mut t = [0u8; 8];
-        t[..6].copy_from_slice(&r[..6]);
-        let us = u64::from_le_bytes(t);
-        assert!(us >= last_us, "records in time order");
-        last_us = us;
-        assert_eq!(us, (l["t_s"].as_f64().unwrap() * 1e6).round() as u64);
-        let status = ["idle", "running", "success", "failure"][r[8] as usize];
-        assert_eq!(status, l["to"]);
+    let below = |parent: &str, p: &str| {
+        p.len() > parent.len()
+            && p.starts_with(parent)
+            && matches!(&p[parent.len()..parent.len() + 1], "/" | "[")
+    };
+    let is_control = |p: &str| path_of.values().any(|q| below(p, q));
+    // BehaviorTree.CPP's order: a control node is running before its children change in that
+    // tick, and never jumps from idle to done; each record changes its node's status.
+    let mut state: std::collections::HashMap<&str, &str> = std::collections::HashMap::new();
+    for (i, (us, p, to)) in records.iter().enumerate() {
+        let from = state.insert(p.as_str(), to).unwrap_or("idle");
+        assert_ne!(from, *to, "record {i}: {p} to {to} twice");
+        if is_control(p) {
+            assert!(
+                !(from == "idle" && (*to == "success" || *to == "failure")),
+                "record {i}: {p} {from} -> {to}"
+            );
+        }
+        if from == "idle" && *to == "running" {
+            let earlier_child = records[..i].iter().any(|(u, q, _)| u == us && below(p, q));
+            assert!(
+                !earlier_child,
+                "record {i}: {p} starts after one of its children in its tick"
+            );
+        }
     }
+    // The root succeeds, then returns to idle, as BT.CPP's tree does when it finishes.
+    let n_rec = records.len();
+    let root = path_of[&1].as_str();
+    assert_eq!(
+        (records[n_rec - 1].1.as_str(), records[n_rec - 1].2),
+        (root, "idle")
+    );
+    assert_eq!(records[n_rec - 2].2, "success");
+    // Every change of the tick log is in the file, at its time; what is added is a control
+    // node's running and the root's idle.
+    let mut logged: Vec<(u64, String, String)> = lines
+        .iter()
+        .map(|l| {
+            let us = (l["t_s"].as_f64().unwrap() * 1e6).round() as u64;
+            (
+                us,
+                l["node"].as_str().unwrap().to_string(),
+                l["to"].as_str().unwrap().to_string(),
+            )
+        })
+        .collect();
+    let mut got: Vec<(u64, String, String)> = records
+        .iter()
+        .map(|(u, p, t)| (*u, p.clone(), t.to_string()))
+        .collect();
+    let added: Vec<_> = {
+        let mut rest = got.clone();
+        for l in &logged {
+            let k = rest
+                .iter()
+                .position(|g| g == l)
+                .unwrap_or_else(|| panic!("{l:?} is not in the .btlog"));
+            rest.remove(k);
+        }
+        rest
+    };
+    assert!(
+        added
+            .iter()
+            .all(|(_, p, t)| (t == "running" && is_control(p)) || (p == root && t == "idle")),
+        "only a control node's running and the root's idle are added: {added:?}"
+    );
+    logged.sort();
+    got.sort();
+    assert_eq!(got.len(), logged.len() + added.len());
 }
 
 #[test]

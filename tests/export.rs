@@ -71,3 +71,40 @@ fn models_declare_every_custom_leaf_with_its_ports() {
         "each instance has its own tree in a log header"
     );
 }
+
+#[test]
+fn a_constant_duration_and_the_initial_blackboard_reach_btcpp() {
+    // `pause` is 0.25 s from the blackboard in one call, a literal 0.5 s in the other call of a
+    // second subtree; `kept` is written by a node, so it is not a constant.
+    let src = "blackboard: {settle_s: 0.25, name: cubeA}\ntree:\n  sequence:\n    - subtree: w\n      pause: \"{settle_s}\"\n    - subtree: twice\n      p: 0.5\n    - subtree: twice\n      p: 1.5\nsubtrees:\n  w:\n    wait: { seconds: \"{pause}\" }\n  twice:\n    wait: { seconds: \"{p}\" }\n";
+    let (plan, _) = common::tree(src);
+    let xml = btcpp_xml(&plan, &common::registry(), XmlFlavor::Export);
+    let doc = roxmltree::Document::parse(&xml).unwrap();
+    let sleep_in = |tree: &str| {
+        doc.descendants()
+            .find(|n| n.has_tag_name("BehaviorTree") && n.attribute("ID") == Some(tree))
+            .and_then(|t| t.descendants().find(|n| n.has_tag_name("Sleep")))
+            .and_then(|s| s.attribute("msec"))
+            .map(str::to_owned)
+    };
+    // 0.25 s is 250 ms, as BT.CPP's Sleep reads it.
+    assert_eq!(sleep_in("w").as_deref(), Some("250"));
+    // A definition shared by calls with different values keeps the key.
+    assert_eq!(sleep_in("twice").as_deref(), Some("{p}"));
+    // The initial blackboard is set by a Script before the tree, in BT.CPP's script syntax.
+    let main = doc
+        .descendants()
+        .find(|n| n.has_tag_name("BehaviorTree") && n.attribute("ID") == Some("MainTree"))
+        .unwrap();
+    let first = main.first_element_child().unwrap();
+    assert!(first.has_tag_name("Sequence"));
+    let script = first.first_element_child().unwrap();
+    assert!(script.has_tag_name("Script"));
+    assert_eq!(
+        script.attribute("code"),
+        Some("settle_s:=0.25; name:='cubeA'")
+    );
+    // The log header keeps arbor's nodes one for one (its _uids are their indices): no Script.
+    let log = btcpp_xml(&plan, &common::registry(), XmlFlavor::LogHeader);
+    assert!(!log.contains("<Script"));
+}

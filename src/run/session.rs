@@ -147,7 +147,9 @@ fn write_tick_logs<C>(
         let start = std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)
             .map_or(0, |d| d.as_micros() as i64);
-        write(p, &rec.to_btlog(&xml, start))?;
+        let children: Vec<Vec<u32>> = plan.nodes.iter().map(|n| n.children.clone()).collect();
+        let shape = crate::bt::TreeShape::from_children(&children);
+        write(p, &rec.to_btlog(&xml, start, &shape))?;
     }
     Ok(())
 }

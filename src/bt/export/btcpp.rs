@@ -3,12 +3,20 @@
 //! tools open arbor's trees. Built-in kinds map to BT.CPP's own nodes and parameter names
 //! (`retry n` → `RetryUntilSuccessful num_attempts`, `timeout seconds` → `Timeout msec`, …).
 //! Subtree definitions no tree calls are not written.
+//!
+//! Two things BT.CPP holds differently are carried over: a duration read from the blackboard
+//! (`wait: { seconds: "{pause}" }`, seconds in arbor, `Sleep msec` in BT.CPP) is written as the
+//! literal milliseconds when its key is constant — set in `blackboard:` (or a literal remap) and
+//! written by no node — and the `blackboard:` initial values are set by a `Script` node that runs
+//! first (the main tree becomes `Sequence[Script, root]`; the log-header flavour, whose `_uid`s
+//! must be arbor's node indices, has no Script).
 
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
 
+use crate::bt::blackboard::Source;
 use crate::bt::doc::ParamValue;
-use crate::bt::plan::{Plan, PlanNode};
+use crate::bt::plan::{Plan, PlanNode, PlanParam};
 use crate::bt::registry::{Direction, NodeClass, Registry};
 use crate::bt::value::Value;
 
@@ -85,6 +93,9 @@ struct Writer<'a, C> {
     out: String,
     /// Subtree instances still to write, in pre-order.
     pending: Vec<u32>,
+    /// How many instances the tree being written stands for: an export writes a subtree
+    /// definition once for all of them.
+    instances: usize,
 }
 
 impl<C> Writer<'_, C> {
@@ -115,14 +126,19 @@ impl<C> Writer<'_, C> {
             for p in &n.params {
                 let (name, scale) =
                     builtin_attr(&n.kind, &p.name).unwrap_or((p.name.as_str(), 1.0));
-                let v = match (&p.written, scale) {
-                    (ParamValue::Literal(Value::Float(x)), s) if s != 1.0 => {
+                let literal = match (&p.written, scale) {
+                    (ParamValue::Ref(_), s) if s != 1.0 => self.constant(p),
+                    (ParamValue::Literal(v), _) => Some(v.clone()),
+                    _ => None,
+                };
+                let v = match (literal, scale) {
+                    (Some(Value::Float(x)), s) if s != 1.0 => {
                         format!("{}", (x * s).round() as i64)
                     }
-                    (ParamValue::Literal(Value::Int(x)), s) if s != 1.0 => {
-                        format!("{}", (*x as f64 * s).round() as i64)
+                    (Some(Value::Int(x)), s) if s != 1.0 => {
+                        format!("{}", (x as f64 * s).round() as i64)
                     }
-                    (w, _) => attr_value(w),
+                    _ => attr_value(&p.written),
                 };
                 let _ = write!(attrs, " {}=\"{}\"", name, esc(&v));
             }
@@ -145,12 +161,74 @@ impl<C> Writer<'_, C> {
         let _ = writeln!(self.out, "{pad}</{el}>");
     }
 
+    /// The value a `{key}` input reads throughout the run, if its slot has an initial value and
+    /// no node writes it.
+    fn constant(&self, p: &PlanParam) -> Option<Value> {
+        let Source::Slot(slot) = p.source else {
+            return None;
+        };
+        if self.instances > 1 {
+            // One definition for several calls: a key may hold something else in each.
+            return None;
+        }
+        let written = self.plan.nodes.iter().flat_map(|n| &n.params).any(|q| {
+            q.direction == Direction::Out && matches!(q.source, Source::Slot(s) if s == slot)
+        });
+        if written {
+            return None;
+        }
+        self.plan.slots.get(slot.index())?.init.clone()
+    }
+
+    /// `key:=value; …` for every root blackboard key with an initial value, in BT.CPP's script.
+    fn initial_script(&self) -> Option<String> {
+        let sets: Vec<String> = self
+            .plan
+            .slots
+            .iter()
+            .filter(|s| !s.name.contains(':'))
+            .filter_map(|s| {
+                let v = s.init.as_ref()?;
+                let lit = match v {
+                    Value::Str(x) => format!("'{}'", x.replace('\'', "")),
+                    Value::Bool(b) => b.to_string(),
+                    Value::Int(i) => i.to_string(),
+                    Value::Float(f) => format!("{f:?}"),
+                    // BT.CPP has no vector literal: the string its ports convert from.
+                    v => format!("'{}'", attr_value(&ParamValue::Literal(v.clone()))),
+                };
+                Some(format!("{}:={lit}", s.name))
+            })
+            .collect();
+        (!sets.is_empty()).then(|| sets.join("; "))
+    }
+
     fn tree(&mut self, id: &str, fullpath: Option<&str>, root: u32) {
         let fp = fullpath
             .map(|p| format!(" _fullpath=\"{}\"", esc(p)))
             .unwrap_or_default();
         let _ = writeln!(self.out, "  <BehaviorTree ID=\"{}\"{fp}>", esc(id));
-        self.node(root, 2);
+        self.instances = match (root, self.flavor) {
+            (0, _) | (_, XmlFlavor::LogHeader) => 1,
+            _ => self
+                .plan
+                .nodes
+                .iter()
+                .filter(|n| n.class == NodeClass::SubTree && n.label == id)
+                .count(),
+        };
+        let script = (root == 0 && self.flavor == XmlFlavor::Export)
+            .then(|| self.initial_script())
+            .flatten();
+        match script {
+            Some(code) => {
+                let _ = writeln!(self.out, "    <Sequence>");
+                let _ = writeln!(self.out, "      <Script code=\"{}\"/>", esc(&code));
+                self.node(root, 3);
+                let _ = writeln!(self.out, "    </Sequence>");
+            }
+            None => self.node(root, 2),
+        }
         let _ = writeln!(self.out, "  </BehaviorTree>");
     }
 }
@@ -163,6 +241,7 @@ pub fn btcpp_xml<C>(plan: &Plan, registry: &Registry<C>, flavor: XmlFlavor) -> S
         flavor,
         out: String::new(),
         pending: Vec::new(),
+        instances: 1,
     };
     w.out.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<root BTCPP_format=\"4\" main_tree_to_execute=\"MainTree\">\n");
     w.tree(
