@@ -1,0 +1,20 @@
+# The defend task with a learned catch: the `defend` leaf of trees/hockey_defend.yaml distilled
+# into a network (python/train_bc.py on its `defend` frames, as models/hit.onnx for the hit). Each
+# control period it reads the puck, the mallet and the mallet's last reference and commands the
+# next reference (position and velocity) through the same IK, interpolator, limiter, safety
+# filter and PD chain. Once the puck rests in the robot's half, the scripted `ready` takes the
+# mallet home, as in the scripted tree.
+version: 1
+task: hockey
+rate_hz: 50
+world: { scene: ../scenes/hockey.yaml, task: defend }
+tree:
+  sequence:
+    - reactive_fallback:
+        - reactive_sequence:
+            - puck_in_own_half: {}
+            - puck_slow: { speed: 0.1 }
+        - policy:
+            model: ../models/defend.onnx
+            observation: puck_position, puck_velocity, mallet_position, mallet_velocity, mallet_reference
+    - ready: {}
