@@ -100,7 +100,7 @@ fn escape_html(s: &str) -> String {
 impl HtmlRecorder {
     /// Starts the replay of an episode of `scene`, titled (the tree's file, the episode).
     pub fn create(path: &Path, title: &str, scene: &dyn SceneView) -> HtmlRecorder {
-        let mut rec = HtmlRecorder {
+        HtmlRecorder {
             path: path.to_path_buf(),
             title: title.to_string(),
             bodies: scene.world().bodies_view(),
@@ -111,10 +111,7 @@ impl HtmlRecorder {
             actual: Vec::new(),
             changes: Vec::new(),
             paths: Vec::new(),
-        };
-        // The first frame: the scene as the episode starts.
-        rec.step(scene);
-        rec
+        }
     }
 
     /// Records the scene as it is now, at its simulated time.
