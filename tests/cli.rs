@@ -206,18 +206,33 @@ fn running_writes_a_jsonl_tick_log_and_a_groot2_btlog() {
     assert_eq!(all[0]["arbor_tick_log"], 1);
     assert_eq!(all[0]["tree"], "trees/demo.yaml");
     let lines: Vec<&serde_json::Value> = all.iter().filter(|l| l.get("node").is_some()).collect();
-    // The first tick starts the warm-up wait; the last change is the root's success.
+    // The first tick starts the root, then each node down to the warm-up wait, in that order
+    // (BehaviorTree.CPP's: a control node runs before its children do); the last change is
+    // the root's success.
+    let starts: Vec<(&str, &str, &str, u64)> = lines[..4]
+        .iter()
+        .map(|l| {
+            (
+                l["node"].as_str().unwrap(),
+                l["from"].as_str().unwrap(),
+                l["to"].as_str().unwrap(),
+                l["tick"].as_u64().unwrap(),
+            )
+        })
+        .collect();
     assert_eq!(
-        lines[0]["node"],
-        "tree/sequence[0]/warm_up/sequence[0]/wait"
-    );
-    assert_eq!(
-        (
-            lines[0]["from"].as_str(),
-            lines[0]["to"].as_str(),
-            lines[0]["tick"].as_u64()
-        ),
-        (Some("idle"), Some("running"), Some(1))
+        starts,
+        [
+            ("tree/sequence", "idle", "running", 1),
+            ("tree/sequence[0]/warm_up", "idle", "running", 1),
+            ("tree/sequence[0]/warm_up/sequence", "idle", "running", 1),
+            (
+                "tree/sequence[0]/warm_up/sequence[0]/wait",
+                "idle",
+                "running",
+                1
+            ),
+        ]
     );
     let last = lines.last().unwrap();
     assert_eq!(
@@ -300,8 +315,7 @@ fn running_writes_a_jsonl_tick_log_and_a_groot2_btlog() {
         (root, "idle")
     );
     assert_eq!(records[n_rec - 2].2, "success");
-    // Every change of the tick log is in the file, at its time; what is added is a control
-    // node's running and the root's idle.
+    // Every change of the tick log is in the file, at its time, in its order.
     let mut logged: Vec<(u64, String, String)> = lines
         .iter()
         .map(|l| {
@@ -328,11 +342,10 @@ fn running_writes_a_jsonl_tick_log_and_a_groot2_btlog() {
         }
         rest
     };
-    assert!(
-        added
-            .iter()
-            .all(|(_, p, t)| (t == "running" && is_control(p)) || (p == root && t == "idle")),
-        "only a control node's running and the root's idle are added: {added:?}"
+    assert_eq!(
+        added,
+        [(records[n_rec - 1].0, root.to_string(), "idle".to_string())],
+        "the .btlog is the tick log and the root's return to idle"
     );
     logged.sort();
     got.sort();

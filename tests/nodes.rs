@@ -198,17 +198,19 @@ fn inverter_and_force_decorators() {
 
 #[test]
 fn retry_makes_exactly_n_attempts() {
+    // A child that fails in the tick it started: one attempt a tick (BT.CPP's rule, checked
+    // against BT.CPP itself in tests/btcpp.rs).
     let (st, ctx) = run(
         "tree:\n  retry:\n    n: 3\n    child:\n      script: {id: a, results: F}\n",
-        1,
+        3,
     );
-    assert_eq!(st, [F]);
+    assert_eq!(st, [R, R, F]);
     assert_eq!(ctx.count(start("a")), 3);
     let (st, ctx) = run(
         "tree:\n  retry:\n    n: 5\n    child:\n      script: {id: a, results: FFS}\n",
-        1,
+        3,
     );
-    assert_eq!(st, [S]);
+    assert_eq!(st, [R, R, S]);
     assert_eq!(ctx.count(start("a")), 3);
     // A child that fails after running is restarted within the same tick.
     let (st, ctx) = run(
@@ -231,17 +233,18 @@ fn retry_makes_exactly_n_attempts() {
 
 #[test]
 fn repeat_needs_n_successes_and_stops_at_the_first_failure() {
+    // A child that succeeds in the tick it started: one cycle a tick, as in BT.CPP.
     let (st, ctx) = run(
         "tree:\n  repeat:\n    n: 4\n    child:\n      script: {id: a, results: S}\n",
-        1,
+        4,
     );
-    assert_eq!(st, [S]);
+    assert_eq!(st, [R, R, R, S]);
     assert_eq!(ctx.count(start("a")), 4);
     let (st, ctx) = run(
         "tree:\n  repeat:\n    n: 4\n    child:\n      script: {id: a, results: SSF}\n",
-        1,
+        3,
     );
-    assert_eq!(st, [F]);
+    assert_eq!(st, [R, R, F]);
     assert_eq!(ctx.count(start("a")), 3);
     let (st, ctx) = run(
         "tree:\n  repeat:\n    n: -1\n    child:\n      script: {id: a, results: SSF}\n",
@@ -392,6 +395,8 @@ fn included_files_provide_subtrees() {
     let (_, mut t) = arbor::bt::Loader::new(&r)
         .load(&dir.join("main.yaml"))
         .unwrap();
-    assert_eq!(t.tick(&mut TestCtx::default()), S);
+    let mut ctx = TestCtx::default();
+    assert_eq!(t.tick(&mut ctx), R, "the first of two cycles");
+    assert_eq!(t.tick(&mut ctx), S);
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -59,7 +59,10 @@ fn status_changes_are_trace_events_with_the_node_path() {
     assert_eq!(
         got,
         [
+            // A control node runs before its children change, as in BehaviorTree.CPP.
+            ("tree/sequence", "idle", "running"),
             ("tree/sequence[0]/always_success", "idle", "success"),
+            ("tree/sequence[1]/inverter", "idle", "running"),
             (
                 "tree/sequence[1]/inverter/always_failure",
                 "idle",
@@ -71,10 +74,10 @@ fn status_changes_are_trace_events_with_the_node_path() {
                 "failure",
                 "idle"
             ),
-            ("tree/sequence[1]/inverter", "idle", "success"),
+            ("tree/sequence[1]/inverter", "running", "success"),
             ("tree/sequence[0]/always_success", "success", "idle"),
             ("tree/sequence[1]/inverter", "success", "idle"),
-            ("tree/sequence", "idle", "success"),
+            ("tree/sequence", "running", "success"),
         ]
     );
 }

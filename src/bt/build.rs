@@ -118,9 +118,16 @@ impl Plan {
             self.slots.iter().map(|s| s.name.clone()).collect(),
             self.slots.iter().map(|s| s.init.clone()).collect(),
         );
+        let timeouts = nodes
+            .iter()
+            .enumerate()
+            .filter(|(_, n)| matches!(n.body, Body::Control(Control::Timeout(_))))
+            .map(|(i, _)| i as u32)
+            .collect();
         Ok(Tree {
             nodes,
             children,
+            timeouts,
             paths: self.nodes.iter().map(|n| n.path.clone()).collect(),
             bb,
             observer: None,

@@ -88,7 +88,7 @@ impl TickRecorder {
     ///
     /// The changes are written in BT.CPP's order ([`btcpp_order`]), so Groot2 replays the file
     /// as it replays one of BT.CPP's own.
-    pub fn to_btlog(&self, xml: &str, start_unix_us: i64, shape: &TreeShape) -> Vec<u8> {
+    pub fn to_btlog(&self, xml: &str, start_unix_us: i64) -> Vec<u8> {
         const MAGIC: &[u8] = b"BTCPP4-FileLogger2";
         let mut out = Vec::with_capacity(MAGIC.len() + 13 + xml.len() + self.transitions.len() * 9);
         out.extend_from_slice(MAGIC);
@@ -96,7 +96,7 @@ impl TickRecorder {
         out.extend_from_slice(&(xml.len() as i32).to_le_bytes());
         out.extend_from_slice(xml.as_bytes());
         out.extend_from_slice(&start_unix_us.to_le_bytes());
-        for t in &btcpp_order(&self.transitions, shape) {
+        for t in &btcpp_order(&self.transitions) {
             let us = (t.t_s.max(0.0) * 1e6).round() as u64;
             out.extend_from_slice(&us.to_le_bytes()[..6]);
             out.extend_from_slice(&((t.node + 1) as u16).to_le_bytes());
@@ -106,101 +106,11 @@ impl TickRecorder {
     }
 }
 
-/// What [`btcpp_order`] needs of a tree: per node in pre-order, where its subtree ends (the
-/// pre-order index after its last descendant) and whether it is a control node (composite,
-/// decorator or subtree call) rather than a leaf.
-#[derive(Clone, Debug, Default)]
-pub struct TreeShape {
-    /// Exclusive end of each node's subtree in pre-order.
-    pub end: Vec<u32>,
-    /// True for a node with children.
-    pub control: Vec<bool>,
-}
-
-impl TreeShape {
-    /// The shape of a tree from each node's children (pre-order indices).
-    pub fn from_children(children: &[Vec<u32>]) -> TreeShape {
-        fn end_of(i: usize, children: &[Vec<u32>], end: &mut [u32]) -> u32 {
-            let mut e = i as u32 + 1;
-            for &c in &children[i] {
-                e = e.max(end_of(c as usize, children, end));
-            }
-            end[i] = e;
-            e
-        }
-        let mut end = vec![0; children.len()];
-        if !children.is_empty() {
-            end_of(0, children, &mut end);
-        }
-        TreeShape {
-            end,
-            control: children.iter().map(|c| !c.is_empty()).collect(),
-        }
-    }
-}
-
-/// The status changes as BehaviorTree.CPP reports them. A BT.CPP control node sets itself
-/// running before it ticks its children, so within a tick a parent's start comes before its
-/// children's changes, and a control node that finishes in the tick it started goes through
-/// running; arbor's engine reports a node's change when its tick returns (children first).
-/// And BT.CPP resets the root to idle once the tree has finished.
-pub fn btcpp_order(transitions: &[Transition], shape: &TreeShape) -> Vec<Transition> {
-    let mut out = Vec::with_capacity(transitions.len() + 8);
-    let mut start = 0;
-    while start < transitions.len() {
-        let tick = transitions[start].tick;
-        let stop = transitions[start..]
-            .iter()
-            .position(|t| t.tick != tick)
-            .map_or(transitions.len(), |n| start + n);
-        let mut group: Vec<Transition> = transitions[start..stop].to_vec();
-        // Starts of control nodes, innermost first as the engine reported them, each moved (or,
-        // for one that also finished, its running half inserted) before its first descendant's
-        // change: an outer node moved later lands before the inner ones.
-        let mut i = 0;
-        while i < group.len() {
-            let t = group[i];
-            let n = t.node as usize;
-            let is_start =
-                t.from == NodeState::Idle && shape.control.get(n).copied().unwrap_or(false);
-            let end = shape.end.get(n).copied().unwrap_or(t.node + 1);
-            let first_desc = group[..i]
-                .iter()
-                .position(|d| d.node > t.node && d.node < end);
-            match (is_start, first_desc) {
-                (true, Some(j)) => {
-                    if t.to == NodeState::Running {
-                        group.remove(i);
-                        group.insert(j, t);
-                    } else {
-                        group[i].from = NodeState::Running;
-                        group.insert(
-                            j,
-                            Transition {
-                                to: NodeState::Running,
-                                ..t
-                            },
-                        );
-                    }
-                }
-                (true, None) if t.to != NodeState::Running => {
-                    group[i].from = NodeState::Running;
-                    group.insert(
-                        i,
-                        Transition {
-                            to: NodeState::Running,
-                            ..t
-                        },
-                    );
-                    i += 1;
-                }
-                _ => {}
-            }
-            i += 1;
-        }
-        out.extend(group);
-        start = stop;
-    }
+/// The status changes as BehaviorTree.CPP's `FileLogger2` records them: the engine already
+/// reports them in BT.CPP's order (a control node's start before its children's changes), and
+/// BT.CPP then resets the root to idle once the tree has finished.
+pub fn btcpp_order(transitions: &[Transition]) -> Vec<Transition> {
+    let mut out = transitions.to_vec();
     if let Some(last) = transitions.iter().rev().find(|t| t.node == 0)
         && matches!(last.to, NodeState::Success | NodeState::Failure)
     {

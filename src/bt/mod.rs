@@ -26,7 +26,7 @@ pub use context::{Context, ManualClock};
 pub use doc::{ParamValue, TreeDoc};
 pub use error::{LoadError, LoadErrors, Location};
 pub use leaf::{Leaf, LeafContext};
-pub use log::{Observer, OutcomeCounter, TickRecorder, Transition, TreeShape, btcpp_order};
+pub use log::{Observer, OutcomeCounter, TickRecorder, Transition, btcpp_order};
 pub use plan::{Plan, PlanNode, PlanParam, SlotInfo};
 pub use registry::{
     Arity, Direction, KindSpec, LeafArgs, LeafBuilder, NodeClass, PortSpec, Registry,

@@ -34,6 +34,8 @@ pub struct Tree<C> {
     pub(crate) bb: Blackboard,
     pub(crate) observer: Option<Box<dyn Observer>>,
     pub(crate) ticks: u64,
+    /// Arena indices of the `timeout` nodes, whose expiry is handled before each tick.
+    pub(crate) timeouts: Vec<u32>,
 }
 
 struct Shared<'a, C> {
@@ -143,7 +145,14 @@ fn tick_at<C>(nodes: &mut [Node<C>], id: usize, sh: &mut Shared<'_, C>) -> Statu
                 leaf.on_start(&mut cx)
             }
         }
-        Body::Control(c) => tick_control(c, me.first, me.count, rest, id, sh),
+        Body::Control(c) => {
+            // A control node is running while it ticks its children, so its start is reported
+            // before theirs, as BehaviorTree.CPP reports it.
+            if c.runs_when_ticked() {
+                sh.set_state(&mut me.state, id, NodeState::Running);
+            }
+            tick_control(c, me.first, me.count, rest, id, sh)
+        }
     };
     sh.set_state(&mut me.state, id, status.into());
     status
@@ -227,8 +236,24 @@ impl<C: Context> Tree<C> {
     /// Ticks the root once. When the root finishes, the next tick starts a new activation.
     pub fn tick(&mut self, ctx: &mut C) -> Status {
         self.ticks += 1;
+        let timeouts = std::mem::take(&mut self.timeouts);
         let (nodes, mut sh) = self.shared(ctx);
-        tick_at(nodes, 0, &mut sh)
+        // A timeout whose time is up halts its child before anything else ticks, as
+        // BehaviorTree.CPP's timer does between ticks; the node fails when it is next ticked.
+        for &i in &timeouts {
+            let i = i as usize;
+            let (me, rest) = nodes[i..].split_first_mut().expect("arena index in range");
+            if let Body::Control(Control::Timeout(t)) = &me.body
+                && me.state == NodeState::Running
+                && t.expired(sh.now_s)
+            {
+                let mut kids = KidsAt::new(me.first, me.count, rest, i, &mut sh);
+                kids.halt(0);
+            }
+        }
+        let s = tick_at(nodes, 0, &mut sh);
+        self.timeouts = timeouts;
+        s
     }
 
     /// Halts every running node (their halt hooks run once each) and resets the tree to idle.

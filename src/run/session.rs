@@ -147,9 +147,7 @@ fn write_tick_logs<C>(
         let start = std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)
             .map_or(0, |d| d.as_micros() as i64);
-        let children: Vec<Vec<u32>> = plan.nodes.iter().map(|n| n.children.clone()).collect();
-        let shape = crate::bt::TreeShape::from_children(&children);
-        write(p, &rec.to_btlog(&xml, start, &shape))?;
+        write(p, &rec.to_btlog(&xml, start))?;
     }
     Ok(())
 }

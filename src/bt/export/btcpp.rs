@@ -142,6 +142,11 @@ impl<C> Writer<'_, C> {
                 };
                 let _ = write!(attrs, " {}=\"{}\"", name, esc(&v));
             }
+            if n.kind == "run_once" {
+                // arbor's run_once returns its child's result for the life of the tree; BT.CPP's
+                // returns Skipped unless told otherwise.
+                attrs.push_str(" then_skip=\"false\"");
+            }
         }
         if self.flavor == XmlFlavor::LogHeader {
             let _ = write!(attrs, " _uid=\"{}\" _fullpath=\"{}\"", id + 1, esc(&n.path));

@@ -21,7 +21,7 @@ impl Delay {
     pub(crate) fn tick(&mut self, kids: &mut impl Kids) -> Status {
         let now = kids.now_s();
         let start = *self.start_s.get_or_insert(now);
-        if now - start < self.delay_s {
+        if !super::reached(now, start + self.delay_s) {
             return Status::Running;
         }
         let s = kids.tick(0);

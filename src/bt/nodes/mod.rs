@@ -51,14 +51,27 @@ pub(crate) trait Kids {
     fn halt(&mut self, k: usize);
     /// The context's clock.
     fn now_s(&self) -> f64;
-    /// Halts every running child other than `keep`.
-    fn halt_running_except(&mut self, keep: usize) {
+    /// Halts every child other than `keep` and resets the finished ones to idle, as BT.CPP's
+    /// reactive nodes do when a child runs: an earlier child that succeeded starts afresh on
+    /// the next tick.
+    fn halt_except(&mut self, keep: usize) {
         for j in 0..self.len() {
-            if j != keep && self.state(j) == NodeState::Running {
+            if j != keep && self.state(j) != NodeState::Idle {
                 self.halt(j);
             }
         }
     }
+}
+
+/// Context time is a sum of control periods in floating point, so 0.1 s at 20 Hz can come to
+/// 0.09999999999999998: a deadline counts as reached within a nanosecond of it, far below any
+/// control period, so a duration of n periods takes n ticks as BT.CPP's millisecond timers do.
+pub(crate) const TIME_EPS_S: f64 = 1e-9;
+
+/// Whether `now_s` has reached `deadline_s` (within [`TIME_EPS_S`]).
+#[inline]
+pub(crate) fn reached(now_s: f64, deadline_s: f64) -> bool {
+    now_s >= deadline_s - TIME_EPS_S
 }
 
 /// The memory and rule of one built-in control node or decorator.
@@ -106,6 +119,13 @@ impl Control {
             Control::Delay(s) => s.tick(kids),
             Control::SubTree => kids.tick(0),
         }
+    }
+
+    /// Whether a tick makes it running while it ticks its children: every node but a RunOnce
+    /// that has its result already (BT.CPP's `RunOnce` answers at once).
+    #[inline]
+    pub(crate) fn runs_when_ticked(&self) -> bool {
+        !matches!(self, Control::RunOnce(s) if s.finished())
     }
 
     /// Forgets the memory of the current activation (on completion or halt).

@@ -6,7 +6,7 @@
 //! | --- | --- |
 //! | all succeed | Success |
 //! | child k fails | Failure (the running later child is halted once, by the engine) |
-//! | child k runs | Running (other running children halted) |
+//! | child k runs | Running (every other child halted, the finished ones reset to idle) |
 
 use super::Kids;
 use crate::bt::Status;
@@ -17,7 +17,7 @@ pub(crate) fn tick(kids: &mut impl Kids) -> Status {
             Status::Success => {}
             Status::Failure => return Status::Failure,
             Status::Running => {
-                kids.halt_running_except(k);
+                kids.halt_except(k);
                 return Status::Running;
             }
         }

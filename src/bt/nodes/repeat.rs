@@ -1,6 +1,8 @@
 //! Repeat: restarts a succeeded child until it has succeeded `n` times; the first failure fails
-//! it. A child that succeeds after running is restarted in the same tick; with `n: -1` (forever)
-//! a child that succeeds on its first tick makes the decorator yield Running.
+//! it. A child that succeeds after running is restarted in the same tick; a child that succeeds
+//! in the tick it started makes the decorator yield Running before the next cycle, as
+//! BehaviorTree.CPP's `Repeat` does, so a loop of instant children still lets the tree be
+//! interrupted between cycles.
 //!
 //! | child | returns |
 //! | --- | --- |
@@ -47,7 +49,7 @@ impl Repeat {
                             self.done = 0;
                             return Status::Success;
                         }
-                        None if fresh => return Status::Running,
+                        _ if fresh => return Status::Running,
                         _ => {}
                     }
                 }

@@ -1,7 +1,7 @@
 //! Retry (BehaviorTree.CPP `RetryUntilSuccessful`): restarts a failed child until it succeeds or
-//! `n` attempts have failed. A child that fails after running is restarted in the same tick;
-//! with `n: -1` (forever) a child that fails on its first tick makes the decorator yield
-//! Running, so one tick always ends.
+//! `n` attempts have failed. A child that fails after running is restarted in the same tick; a
+//! child that fails in the tick it started makes the decorator yield Running before the next
+//! attempt, as BehaviorTree.CPP's does, so one tick always ends.
 //!
 //! | child | returns |
 //! | --- | --- |
@@ -48,7 +48,7 @@ impl Retry {
                             self.failed = 0;
                             return Status::Failure;
                         }
-                        None if fresh => return Status::Running,
+                        _ if fresh => return Status::Running,
                         _ => {}
                     }
                 }

@@ -10,6 +10,11 @@ pub(crate) struct RunOnce {
 }
 
 impl RunOnce {
+    /// Whether it has a result to give without ticking its child (and without running).
+    pub(crate) fn finished(&self) -> bool {
+        self.result.is_some()
+    }
+
     pub(crate) fn tick(&mut self, kids: &mut impl Kids) -> Status {
         if let Some(s) = self.result {
             return s;

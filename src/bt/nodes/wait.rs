@@ -32,7 +32,7 @@ impl<C: Context> Leaf<C> for Wait {
     }
 
     fn on_running(&mut self, cx: &mut LeafContext<'_, C>) -> Status {
-        if cx.ctx.now_s() >= self.until_s {
+        if super::reached(cx.ctx.now_s(), self.until_s) {
             Status::Success
         } else {
             Status::Running
