@@ -107,6 +107,7 @@ impl Plan {
                 first: children.len() as u32,
                 count: n.children.len() as u32,
                 state: Default::default(),
+                keeps_result: n.class == NodeClass::Action,
             });
             let id = nodes.len() as u32 - 1;
             children.extend(n.children.iter().map(|c| c - id - 1));

@@ -23,6 +23,10 @@ pub(crate) struct Node<C> {
     pub(crate) first: u32,
     pub(crate) count: u32,
     pub(crate) state: NodeState,
+    /// An action leaf: once finished, ticking it again (without a reset in between) returns
+    /// its result without running it, as BT.CPP's `StatefulActionNode` does; a condition is
+    /// evaluated at every tick.
+    pub(crate) keeps_result: bool,
 }
 
 /// A behaviour tree ready to tick with a context of type `C`. Build one with
@@ -134,6 +138,8 @@ impl<C> Kids for KidsAt<'_, '_, C> {
 fn tick_at<C>(nodes: &mut [Node<C>], id: usize, sh: &mut Shared<'_, C>) -> Status {
     let (me, rest) = nodes.split_first_mut().expect("arena index in range");
     let status = match &mut me.body {
+        Body::Leaf(_) if me.keeps_result && me.state == NodeState::Success => Status::Success,
+        Body::Leaf(_) if me.keeps_result && me.state == NodeState::Failure => Status::Failure,
         Body::Leaf(leaf) => {
             let mut cx = LeafContext {
                 ctx: &mut *sh.ctx,
@@ -238,6 +244,10 @@ impl<C: Context> Tree<C> {
         self.ticks += 1;
         let timeouts = std::mem::take(&mut self.timeouts);
         let (nodes, mut sh) = self.shared(ctx);
+        // A finished root starts a new activation (BT.CPP resets it to idle when it finishes).
+        if matches!(nodes[0].state, NodeState::Success | NodeState::Failure) {
+            sh.set_state(&mut nodes[0].state, 0, NodeState::Idle);
+        }
         // A timeout whose time is up halts its child before anything else ticks, as
         // BehaviorTree.CPP's timer does between ticks; the node fails when it is next ticked.
         for &i in &timeouts {

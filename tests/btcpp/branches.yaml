@@ -22,3 +22,8 @@ tree:
         while_do_else:
           - always_failure
           - wait: { seconds: 0.2 }
+    - while_do_else:
+        # An action as the condition: once it has succeeded it keeps its result while the
+        # do-branch runs (BT.CPP's StatefulActionNode), it is not restarted each tick.
+        - wait: { seconds: 0.1 }
+        - wait: { seconds: 0.3 }

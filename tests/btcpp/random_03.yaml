@@ -1,4 +1,4 @@
-# Engine-only, random (tools/btcpp-check/random_trees.py 16 17, #3):
+# Engine-only, random (tools/btcpp-check/random_trees.py 32 17, #3):
 # checked against BehaviorTree.CPP by tests/btcpp.rs.
 version: 1
 rate_hz: 20
@@ -6,25 +6,25 @@ tree:
   sequence:
     - force_success:
         wait:
-          seconds: 0.2
-    - force_success:
-        reactive_fallback:
-          - force_success:
-              force_failure:
-                always_failure
-          - force_failure:
-              sequence:
-                - always_success
-          - always_success
+          seconds: 0.15
     - force_success:
         retry:
-          n: 3
+          n: 2
           child:
-            reactive_fallback:
-              - sequence:
-                  - force_failure:
-                      always_success
-                  - force_failure:
-                      always_failure
-              - wait:
-                  seconds: 0.2
+            always_success
+    - force_success:
+        force_failure:
+          run_once:
+            parallel:
+              success: -1
+              failure: 2
+              children:
+                - if_then_else:
+                    - always_success
+                    - always_failure
+                    - always_failure
+                - wait:
+                    seconds: 0.2
+    - force_success:
+        wait:
+          seconds: 0.1

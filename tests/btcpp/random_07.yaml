@@ -1,4 +1,4 @@
-# Engine-only, random (tools/btcpp-check/random_trees.py 16 17, #7):
+# Engine-only, random (tools/btcpp-check/random_trees.py 32 17, #7):
 # checked against BehaviorTree.CPP by tests/btcpp.rs.
 version: 1
 rate_hz: 20
@@ -13,8 +13,9 @@ tree:
                 seconds: 0.325
                 child:
                   if_then_else:
-                    - wait:
-                        seconds: 0.1
+                    - force_success:
+                        wait:
+                          seconds: 0.1
                     - wait:
                         seconds: 0.05
                     - wait:

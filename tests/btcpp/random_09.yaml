@@ -1,48 +1,56 @@
-# Engine-only, random (tools/btcpp-check/random_trees.py 16 17, #9):
+# Engine-only, random (tools/btcpp-check/random_trees.py 32 17, #9):
 # checked against BehaviorTree.CPP by tests/btcpp.rs.
 version: 1
 rate_hz: 20
 tree:
   sequence:
     - force_success:
-        reactive_fallback:
+        sequence:
+          - wait:
+              seconds: 0.2
+          - wait:
+              seconds: 0.15
           - fallback:
-              - while_do_else:
-                  - sequence:
-                      - always_failure
-                  - timeout:
-                      seconds: 0.225
-                      child:
-                        always_failure
-              - run_once:
-                  inverter:
-                    always_success
-    - force_success:
-        timeout:
-          seconds: 0.225
-          child:
-            keep_running_until_failure:
-              while_do_else:
-                - force_success:
-                    sequence:
-                      - always_failure
-                - timeout:
-                    seconds: 0.275
-                    child:
-                      always_success
-                - wait:
-                    seconds: 0.15
-    - force_success:
-        repeat:
-          n: 2
-          child:
-            fallback:
               - always_failure
-    - force_success:
-        retry:
-          n: 3
-          child:
-            repeat:
+              - reactive_sequence:
+                  - force_success:
+                      inverter:
+                        always_failure
+                  - force_success:
+                      fallback:
+                        - always_success
+                        - always_failure
+                        - always_failure
+                  - reactive_sequence:
+                      - sequence:
+                          - always_failure
+                          - fallback:
+                              - always_failure
+                              - always_success
+                              - always_success
+                          - force_success:
+                              always_failure
+                      - wait:
+                          seconds: 0.1
+              - while_do_else:
+                  - wait:
+                      seconds: 0.2
+                  - while_do_else:
+                      - wait:
+                          seconds: 0.15
+                      - wait:
+                          seconds: 0.15
+                  - repeat:
+                      n: 2
+                      child:
+                        wait:
+                          seconds: 0.05
+              - sequence:
+                  - retry:
+                      n: 3
+                      child:
+                        always_success
+          - repeat:
               n: 3
               child:
                 retry:
@@ -50,3 +58,11 @@ tree:
                   child:
                     wait:
                       seconds: 0.2
+    - force_success:
+        reactive_sequence:
+          - wait:
+              seconds: 0.1
+    - force_success:
+        sequence:
+          - wait:
+              seconds: 0.2

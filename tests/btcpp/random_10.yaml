@@ -1,4 +1,4 @@
-# Engine-only, random (tools/btcpp-check/random_trees.py 16 17, #10):
+# Engine-only, random (tools/btcpp-check/random_trees.py 32 17, #10):
 # checked against BehaviorTree.CPP by tests/btcpp.rs.
 version: 1
 rate_hz: 20
@@ -6,14 +6,7 @@ tree:
   sequence:
     - force_success:
         wait:
-          seconds: 0.1
-    - force_success:
-        reactive_fallback:
-          - always_success
-          - force_success:
-              always_failure
-          - wait:
-              seconds: 0.1
+          seconds: 0.05
     - force_success:
         delay:
           seconds: 0.175

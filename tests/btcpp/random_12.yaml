@@ -1,11 +1,14 @@
-# Engine-only, random (tools/btcpp-check/random_trees.py 16 17, #12):
+# Engine-only, random (tools/btcpp-check/random_trees.py 32 17, #12):
 # checked against BehaviorTree.CPP by tests/btcpp.rs.
 version: 1
 rate_hz: 20
 tree:
   sequence:
     - force_success:
-        always_success
+        fallback:
+          - always_success
+          - always_success
+          - always_success
     - force_success:
         parallel:
           success: -1
@@ -52,3 +55,7 @@ tree:
                               seconds: 0.2
                       - run_once:
                           always_failure
+    - force_success:
+        inverter:
+          force_success:
+            always_success

@@ -1,4 +1,4 @@
-# Engine-only, random (tools/btcpp-check/random_trees.py 16 17, #16):
+# Engine-only, random (tools/btcpp-check/random_trees.py 32 17, #16):
 # checked against BehaviorTree.CPP by tests/btcpp.rs.
 version: 1
 rate_hz: 20

@@ -124,6 +124,9 @@ int main(int argc, char** argv)
     tree.haltTree();
     log.in_tick = false;
   }
+  // FileLogger2's writer thread drains its queue every 10 ms; one destroyed before it has can
+  // drop the last changes (seen with one-tick trees), so give it time first.
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
   btlog.flush();
 
   std::ofstream out(argv[5]);

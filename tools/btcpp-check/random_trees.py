@@ -2,11 +2,12 @@
 """Writes tests/btcpp/random_NN.yaml: seeded random engine-only trees mixing every control node,
 for tools/btcpp-check/run.sh to run in BehaviorTree.CPP and tests/btcpp.rs to compare.
 
-Two rules keep them inside what both engines define the same way:
+Two rules keep them inside what BT.CPP defines:
 - a reactive node's children before its last finish in the tick they start (BT.CPP throws when
-  two children of one reactive node run), and so does a while_do_else's condition (a finished
-  action re-ticked as a condition keeps its status in BT.CPP; arbor restarts it);
-- waits are 1..4 control periods, so no timer is near a tick boundary of the driver.
+  two children of one reactive node run);
+- timeouts and delays end half a period off a tick, so no timer is near a tick of the driver;
+and one keeps them off the one difference arbor keeps on purpose (docs/trees.md): an
+if_then_else has its else branch.
 
 usage: python3 tools/btcpp-check/random_trees.py [COUNT] [SEED]
 """
@@ -49,9 +50,9 @@ def node(r, depth):
         return {k: {"success": r.choice([-1, 1, n]), "failure": r.choice([-1, 1, n]),
                     "children": [node(r, d) for _ in range(n)]}}
     if k == "if_then_else":
-        return {k: [node(r, d) for _ in range(r.randint(2, 3))]}
+        return {k: [node(r, d) for _ in range(3)]}
     if k == "while_do_else":
-        return {k: [instant(r, 2)] + [node(r, d) for _ in range(r.randint(1, 2))]}
+        return {k: [node(r, d) for _ in range(r.randint(2, 3))]}
     if k in ("retry", "repeat"):
         return {k: {"n": r.randint(1, 3), "child": node(r, d)}}
     if k in ("timeout", "delay"):
@@ -87,7 +88,7 @@ def dump(v, ind):
 
 
 def main():
-    count = int(sys.argv[1]) if len(sys.argv) > 1 else 16
+    count = int(sys.argv[1]) if len(sys.argv) > 1 else 32
     seed = int(sys.argv[2]) if len(sys.argv) > 2 else 17
     out = Path(__file__).resolve().parents[2] / "tests" / "btcpp"
     r = random.Random(seed)
