@@ -390,3 +390,88 @@ fn every_allowed_reference_leaves_torque_for_tracking() {
         );
     }
 }
+
+#[test]
+fn mallet_ik_reaches_the_workspace_from_any_posture() {
+    // Seeds from the home posture and the corners of the joint box (where a learned leaf may
+    // leave the command); targets wherever in the commanded workspace a posture inside the
+    // bounds puts the mallet, so each is reachable. Each solution puts the mallet on its
+    // target by the model's forward kinematics (checked against Pinocchio elsewhere).
+    let (cfg, env) = scene(HockeyTask::Hit, 1);
+    let model = env.model().clone();
+    let frame = model.frame(&cfg.mallet_frame).unwrap().clone();
+    let base =
+        nalgebra::Isometry3::translation(cfg.robot_base[0], cfg.robot_base[1], cfg.robot_base[2]);
+    let mallet_at = |q: &[f64]| {
+        let p = model
+            .frame_pose(&model.forward(&base, q), &frame)
+            .translation
+            .vector;
+        nalgebra::Vector2::new(p.x, p.y)
+    };
+    let f = cfg.pd.limit_fraction;
+    let bound = |i: usize, s: f64| {
+        let b = &model.bodies[i].limits;
+        f * (b.lower + (b.upper - b.lower) * s)
+    };
+    let mut seeds: Vec<Vec<f64>> = vec![cfg.q0.to_vec()];
+    for corner in 0..8 {
+        seeds.push((0..3).map(|i| bound(i, (corner >> i & 1) as f64)).collect());
+    }
+    let ([x_min, x_max], y_max) = env.workspace();
+    let mut targets = Vec::new();
+    for k in 0..9usize.pow(3) {
+        let q: Vec<f64> = (0..3)
+            .map(|i| {
+                bound(
+                    i,
+                    0.05 + 0.9 * ((k / 9usize.pow(i as u32)) % 9) as f64 / 8.0,
+                )
+            })
+            .collect();
+        let p = mallet_at(&q);
+        if p.x >= x_min && p.x <= x_max && p.y.abs() <= y_max {
+            targets.push(p);
+        }
+    }
+    assert!(targets.len() > 50, "{} targets", targets.len());
+    let mut worst: f64 = 0.0;
+    for seed in &seeds {
+        for p in &targets {
+            let q = env.mallet_ik(p, Some(seed));
+            let miss = (mallet_at(&q) - p).norm();
+            // A millimetre: at full stretch (the singular posture) the descent is slow.
+            assert!(miss < 1e-3, "from {seed:?} to {p:?}: {miss} m off");
+            worst = worst.max(miss);
+        }
+    }
+    eprintln!("worst IK miss {worst:.2e} m");
+}
+
+#[test]
+fn a_reference_past_the_reach_is_the_nearest_point_the_arm_reaches() {
+    // The workspace box's far corner is past the arm's stretch (by about 10 cm). A command
+    // there leaves a reference the arm can follow: the point its IK answer puts the mallet,
+    // from which every later move is planned.
+    let (_, mut env) = scene(HockeyTask::Hit, 1);
+    let ([_, x_max], y_max) = env.workspace();
+    let corner = nalgebra::Vector2::new(x_max, -y_max);
+    let (reach, miss) = env.mallet_reach(&corner);
+    assert!(miss > 0.05, "the corner is {miss} m out of reach");
+    for _ in 0..100 {
+        env.command_mallet(corner, nalgebra::Vector2::zeros());
+        env.step();
+    }
+    let (r, _) = env.mallet_reference();
+    let off = (corner - r).norm();
+    assert!(
+        off < miss + 0.005,
+        "reference {r:?} {off} m from the corner, the nearest reach {reach:?} {miss} m"
+    );
+    assert!(
+        env.mallet_reach(&r).1 < 1e-4,
+        "reference {r:?} out of reach"
+    );
+    // And the arm is there.
+    assert!((env.mallet_position() - r).norm() < 0.01);
+}

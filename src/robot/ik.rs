@@ -31,22 +31,16 @@ pub struct IkSolution {
     pub residual: f64,
 }
 
-impl PositionIk {
-    fn error(
-        &self,
-        model: &Model,
-        base: &Isometry3<f64>,
-        q: &[f64],
-        target: &Vector3<f64>,
-    ) -> DVector<f64> {
-        let p = model
-            .frame_pose(&model.forward(base, q), &self.frame)
-            .translation
-            .vector;
-        DVector::from_iterator(self.axes.len(), self.axes.iter().map(|&a| target[a] - p[a]))
-    }
+/// Distance left above which full steps are taken not to have converged, m.
+const RESEED_M: f64 = 1e-4;
 
-    /// Solves from `seed` for the frame at `target` (only the selected axes count).
+impl PositionIk {
+    /// Solves from `seed` for the frame at `target` (only the selected axes count): full
+    /// Gauss–Newton steps, which converge from a seed near the answer (the last command). From
+    /// a seed far from it (a posture a learned leaf left, folded against the bounds) they can
+    /// cycle short of a reachable target; then it descends again with halved steps, from the
+    /// seed and from the rest posture, and keeps an answer at most half as far (an unreachable
+    /// target keeps the full steps' nearest point).
     pub fn solve(
         &self,
         model: &Model,
@@ -54,14 +48,48 @@ impl PositionIk {
         target: &Vector3<f64>,
         seed: &[f64],
     ) -> IkSolution {
+        let mut best = self.descend(model, base, target, seed, false);
+        if best.residual <= RESEED_M {
+            return best;
+        }
+        for from in [seed, &self.rest] {
+            let mut s = self.descend(model, base, target, from, true);
+            // Full steps from there take it to the posture the redundancy's pull settles on,
+            // the one the next solve (seeded with it) converges to: the solutions along a
+            // path stay continuous.
+            let polished = self.descend(model, base, target, &s.q, false);
+            if polished.residual <= s.residual.max(RESEED_M) {
+                s = polished;
+            }
+            if s.residual < 0.5 * best.residual {
+                best = s;
+            }
+            if best.residual <= RESEED_M {
+                break;
+            }
+        }
+        best
+    }
+
+    fn descend(
+        &self,
+        model: &Model,
+        base: &Isometry3<f64>,
+        target: &Vector3<f64>,
+        seed: &[f64],
+        line_search: bool,
+    ) -> IkSolution {
         let n = seed.len();
         let mut q = DVector::from_column_slice(seed);
         let rest = DVector::from_column_slice(&self.rest);
         let m = self.axes.len();
+        let distance = |poses: &super::Poses| {
+            let p = model.frame_pose(poses, &self.frame).translation.vector;
+            DVector::from_iterator(m, self.axes.iter().map(|&a| target[a] - p[a]))
+        };
+        let mut poses = model.forward(base, q.as_slice());
+        let mut e = distance(&poses);
         for _ in 0..40 {
-            let poses = model.forward(base, q.as_slice());
-            let p = model.frame_pose(&poses, &self.frame).translation.vector;
-            let e = DVector::from_iterator(m, self.axes.iter().map(|&a| target[a] - p[a]));
             let jf = model.frame_jacobian(&poses, &self.frame);
             let j = DMatrix::from_fn(m, n, |r, c| jf[(self.axes[r], c)]);
             // Damped pseudo-inverse: well defined at full stretch, exact away from it.
@@ -71,19 +99,45 @@ impl PositionIk {
             let null = DMatrix::identity(n, n) - &pinv * &j;
             // A full step to the target and, in the null space, to the rest posture: exact for
             // a linear map, a few iterations for the arm.
-            let dq = &pinv * &e + null * (&rest - &q);
-            q += &dq;
-            for i in 0..n {
-                q[i] = q[i].clamp(self.lower[i], self.upper[i]);
+            let task = &pinv * &e;
+            let dq = &task + null * (&rest - &q);
+            // The line search: the full step if the distance shrinks, else the step to the
+            // target alone, halved until it does; the pull toward rest waits while it would
+            // move the frame off the target.
+            let err = if line_search { e.norm() } else { f64::INFINITY };
+            let mut k = 0;
+            let (next, next_poses, next_e) = loop {
+                let step = match k {
+                    0 => dq.clone(),
+                    _ => &task * 0.5f64.powi(k - 1),
+                };
+                let mut c = &q + &step;
+                for i in 0..n {
+                    c[i] = c[i].clamp(self.lower[i], self.upper[i]);
+                }
+                let cp = model.forward(base, c.as_slice());
+                let ce = distance(&cp);
+                if ce.norm() <= err || k == 12 {
+                    break (c, cp, ce);
+                }
+                k += 1;
+            };
+            if next_e.norm() > err {
+                // No descent along the step: a minimum against the bounds.
+                break;
             }
-            if dq.amax() < 1e-9 {
+            let stuck = next == q;
+            q = next;
+            poses = next_poses;
+            e = next_e;
+            if dq.amax() < 1e-9 || stuck {
                 break;
             }
         }
-        let residual = self.error(model, base, q.as_slice(), target).norm();
+        let err = e.norm();
         IkSolution {
             q: q.iter().copied().collect(),
-            residual,
+            residual: err,
         }
     }
 

@@ -127,11 +127,14 @@ pub(super) fn push_feasible(
     v1: V2,
 ) -> f64 {
     let mut t = t;
-    for _ in 0..3 {
+    for i in 0..3 {
         let mut one = Path::default();
         one.push(t0, t0 + t, p0, v0, p1, v1);
         let k = time_scale(env, &one, t0, t0 + t, 0.85);
-        if k <= 1.0 {
+        // A stretch by k scales a smooth path's joint speeds and accelerations to within the
+        // limits; still twice over them, they are jumps between IK answers (a path past the
+        // reach), which no stretch removes: leave it to the limiter.
+        if k <= 1.0 || (i > 0 && k > 2.0) {
             break;
         }
         t *= k * 1.05;
@@ -146,7 +149,38 @@ pub(super) fn move_to(env: &HockeyEnv, to: V2) -> Path {
     let now = env.now();
     let mut path = Path::default();
     let t = move_time((to - p).norm(), v.norm());
-    push_feasible(env, &mut path, now, t, p, v, to, V2::zeros());
+    let mut direct = Path::default();
+    direct.push(now, now + t, p, v, to, V2::zeros());
+    let on_table = |q: &V2| inside(env, q, 0.0) && env.mallet_reach(q).1 < 1e-4;
+    if (0..=20).all(|k| {
+        direct
+            .sample(now + t * k as f64 / 20.0)
+            .is_some_and(|(q, _)| on_table(&q))
+    }) {
+        push_feasible(env, &mut path, now, t, p, v, to, V2::zeros());
+        return path;
+    }
+    // From a reference left moving fast or at full stretch (a learned leaf's last command)
+    // the direct cubic bulges off the table or out of reach, where no time stretch makes it
+    // feasible: brake along the motion first (constant deceleration at ACCEL, the stop kept
+    // on the table and in reach), then go at rest, a straight line however long it takes.
+    let tb = (v.norm() / ACCEL).max(0.05);
+    let ([x_min, x_max], y_max) = env.workspace();
+    let stop = p + v * (0.5 * tb);
+    let stop = V2::new(stop.x.clamp(x_min, x_max), stop.y.clamp(-y_max, y_max));
+    let (stop, _) = env.mallet_reach(&stop);
+    path.push(now, now + tb, p, v, stop, V2::zeros());
+    let t = move_time((to - stop).norm(), 0.0);
+    push_feasible(
+        env,
+        &mut path,
+        now + tb,
+        t,
+        stop,
+        V2::zeros(),
+        to,
+        V2::zeros(),
+    );
     path
 }
 

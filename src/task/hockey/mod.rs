@@ -289,6 +289,9 @@ impl HockeyEnv {
     /// Commands the mallet to be at `p` moving at `v` at the end of the coming control period,
     /// through inverse kinematics; the point is first kept inside [`HockeyEnv::workspace`].
     /// Returns the distance (m) by which the target was out of reach.
+    ///
+    /// The box's far corners are past the arm's reach: there the reference (what
+    /// [`HockeyEnv::mallet_reference`] returns) is the nearest point the arm reaches.
     pub fn command_mallet(&mut self, p: Vector2<f64>, v: Vector2<f64>) -> f64 {
         let ([x_min, x_max], y_max) = self.workspace();
         let (pc, v) = self.brake_before_bounds(p, v, [x_min, -y_max], [x_max, y_max]);
@@ -301,7 +304,16 @@ impl HockeyEnv {
             &seed,
         );
         self.set_joint_command(&sol.q, &qd);
-        self.mallet_ref = (pc, v);
+        // Out of reach (a corner of the box past the arm's stretch, where a learned leaf may
+        // send it), the reference is where the solution puts the mallet: paths planned from
+        // it then start where the arm can follow, not at a point no posture reaches.
+        let at = if sol.residual > 1e-4 {
+            let m = self.mallet_pose(&sol.q);
+            Vector2::new(m.x, m.y)
+        } else {
+            pc
+        };
+        self.mallet_ref = (at, v);
         sol.residual + (pc - p).norm()
     }
 
@@ -378,6 +390,19 @@ impl HockeyEnv {
             }
         }
         ok
+    }
+
+    /// The point nearest `p` the arm reaches (from the last command's joints), and how far
+    /// that is from `p`, m.
+    pub fn mallet_reach(&self, p: &Vector2<f64>) -> (Vector2<f64>, f64) {
+        let sol = self.ik.solve(
+            &self.model,
+            &self.base,
+            &Vector3::new(p.x, p.y, 0.0),
+            self.pd.command().0,
+        );
+        let m = self.mallet_pose(&sol.q);
+        (Vector2::new(m.x, m.y), sol.residual)
     }
 
     /// The joints that put the mallet at `p` (from the last command's joints).
