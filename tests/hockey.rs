@@ -475,3 +475,25 @@ fn a_reference_past_the_reach_is_the_nearest_point_the_arm_reaches() {
     // And the arm is there.
     assert!((env.mallet_position() - r).norm() < 0.01);
 }
+
+#[test]
+fn an_expert_in_shadow_plans_from_the_learner_s_reference() {
+    // DAgger: the scripted hockey leaves plan from the reference last commanded, so the
+    // expert's tick must start from the learner's, not from where its own last command went.
+    use arbor::learn::PolicyScene;
+    let (_, mut env) = scene(HockeyTask::Defend, 1);
+    let home = env.home();
+    env.command_mallet(
+        home + nalgebra::Vector2::new(0.1, 0.1),
+        nalgebra::Vector2::zeros(),
+    );
+    let expert_own = PolicyScene::command_state(&env);
+    env.command_mallet(
+        home + nalgebra::Vector2::new(0.1, -0.1),
+        nalgebra::Vector2::zeros(),
+    );
+    let learner = env.mallet_reference();
+    let start = PolicyScene::shadow_command(&env, &expert_own);
+    PolicyScene::restore_command(&mut env, &start);
+    assert_eq!(env.mallet_reference(), learner);
+}

@@ -420,6 +420,13 @@ impl PolicyScene for HockeyEnv {
         self.restore_command(c);
     }
 
+    fn shadow_command(&self, _own: &crate::task::HockeyCommand) -> crate::task::HockeyCommand {
+        // The scripted hockey leaves plan from the reference last commanded: in shadow they
+        // plan from the learner's, so a label is the expert's way on from where the learner
+        // took the mallet (a correction), not the next point of the expert's own path.
+        self.command_state()
+    }
+
     fn feature(name: &str) -> Result<(HockeyFeature, Vec<String>), String> {
         use HockeyFeature::*;
         let f = match name {
