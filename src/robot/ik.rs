@@ -71,6 +71,8 @@ impl PositionIk {
         best
     }
 
+    /// Up to 40 Gauss–Newton steps from `seed`; with `line_search` each must shrink the
+    /// distance (see [`PositionIk::solve`]).
     fn descend(
         &self,
         model: &Model,
