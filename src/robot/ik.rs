@@ -31,8 +31,9 @@ pub struct IkSolution {
     pub residual: f64,
 }
 
-/// Distance left above which full steps are taken not to have converged, m.
-const RESEED_M: f64 = 1e-4;
+/// Distance left within which a target counts as reached, m: beyond it full steps are taken
+/// not to have converged, and a target as out of reach.
+pub const REACHED_M: f64 = 1e-4;
 
 impl PositionIk {
     /// Solves from `seed` for the frame at `target` (only the selected axes count): full
@@ -49,7 +50,7 @@ impl PositionIk {
         seed: &[f64],
     ) -> IkSolution {
         let mut best = self.descend(model, base, target, seed, false);
-        if best.residual <= RESEED_M {
+        if best.residual <= REACHED_M {
             return best;
         }
         for from in [seed, &self.rest] {
@@ -58,13 +59,13 @@ impl PositionIk {
             // the one the next solve (seeded with it) converges to: the solutions along a
             // path stay continuous.
             let polished = self.descend(model, base, target, &s.q, false);
-            if polished.residual <= s.residual.max(RESEED_M) {
+            if polished.residual <= s.residual.max(REACHED_M) {
                 s = polished;
             }
             if s.residual < 0.5 * best.residual {
                 best = s;
             }
-            if best.residual <= RESEED_M {
+            if best.residual <= REACHED_M {
                 break;
             }
         }
@@ -136,10 +137,9 @@ impl PositionIk {
                 break;
             }
         }
-        let err = e.norm();
         IkSolution {
             q: q.iter().copied().collect(),
-            residual: err,
+            residual: e.norm(),
         }
     }
 

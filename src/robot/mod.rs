@@ -11,7 +11,7 @@ mod model;
 mod urdf;
 
 pub use error::UrdfError;
-pub use ik::{IkSolution, PositionIk};
+pub use ik::{IkSolution, PositionIk, REACHED_M};
 pub use kinematics::Poses;
 pub use model::{Body, Frame, JointKind, JointLimits, Model, Shape, ShapeKind};
 pub use urdf::{load_urdf, parse_urdf};

@@ -151,7 +151,7 @@ pub(super) fn move_to(env: &HockeyEnv, to: V2) -> Path {
     let t = move_time((to - p).norm(), v.norm());
     let mut direct = Path::default();
     direct.push(now, now + t, p, v, to, V2::zeros());
-    let on_table = |q: &V2| inside(env, q, 0.0) && env.mallet_reach(q).1 < 1e-4;
+    let on_table = |q: &V2| inside(env, q, 0.0) && env.reaches(q);
     if (0..=20).all(|k| {
         direct
             .sample(now + t * k as f64 / 20.0)

@@ -20,7 +20,7 @@ use rand_chacha::ChaCha8Rng;
 use super::TaskError;
 use super::puck::PuckModel;
 use crate::control::JointPd;
-use crate::robot::{Frame, Model, PositionIk};
+use crate::robot::{Frame, Model, PositionIk, REACHED_M};
 use crate::sim::{ObjectId, RobotId, World};
 
 /// What the plots of an air-hockey episode are drawn from, one entry a control period.
@@ -307,7 +307,7 @@ impl HockeyEnv {
         // Out of reach (a corner of the box past the arm's stretch, where a learned leaf may
         // send it), the reference is where the solution puts the mallet: paths planned from
         // it then start where the arm can follow, not at a point no posture reaches.
-        let at = if sol.residual > 1e-4 {
+        let at = if sol.residual > REACHED_M {
             let m = self.mallet_pose(&sol.q);
             Vector2::new(m.x, m.y)
         } else {
@@ -403,6 +403,11 @@ impl HockeyEnv {
         );
         let m = self.mallet_pose(&sol.q);
         (Vector2::new(m.x, m.y), sol.residual)
+    }
+
+    /// Whether the arm reaches `p` (from the last command's joints).
+    pub fn reaches(&self, p: &Vector2<f64>) -> bool {
+        self.mallet_reach(p).1 < REACHED_M
     }
 
     /// The joints that put the mallet at `p` (from the last command's joints).
