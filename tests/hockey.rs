@@ -322,6 +322,16 @@ fn seeded_defends_stop_the_puck_in_the_own_half_without_violations() {
 }
 
 #[test]
+fn the_reactive_defend_stops_the_puck_as_the_plain_one_does() {
+    // DAgger's expert plans every period; it must still be the expert it stands for.
+    let eps = run("trees/hockey_defend_reactive.yaml", 3, 10);
+    let stopped = eps.iter().filter(|e| e.success).count();
+    // 92.0 % on seed 0's 1,000 (docs/learned.md); the plain tree's 93 %.
+    assert!(stopped >= min_successes(0.92, 10), "{stopped}/10 stopped");
+    assert!(eps.iter().all(|e| e.violations.is_empty()));
+}
+
+#[test]
 fn the_same_seed_gives_the_same_hockey_episode() {
     let a = run("trees/hockey_defend.yaml", 9, 2);
     let b = run("trees/hockey_defend.yaml", 9, 2);

@@ -10,6 +10,10 @@ use super::path::*;
 pub(super) struct Defend {
     /// Catch line: the puck is met near this x (m), between `x_min` and `x_max`.
     pub(super) x_catch: Input<f64>,
+    /// Plan every period, and rejoin a kept plan from the reference last commanded, so that in
+    /// shadow the label is the way on from where the learner took the mallet, not the rest of
+    /// a plan the learner left.
+    pub(super) reactive: Input<bool>,
     pub(super) path: Path,
     /// The predicted contact time of the catch being executed.
     pub(super) contact: Option<f64>,
@@ -209,7 +213,8 @@ impl Leaf<HockeyEnv> for Defend {
     }
 
     fn on_running(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
-        let Ok(x_catch) = self.x_catch.get(cx.bb) else {
+        let (Ok(x_catch), Ok(reactive)) = (self.x_catch.get(cx.bb), self.reactive.get(cx.bb))
+        else {
             return Status::Failure;
         };
         let env = &mut *cx.ctx;
@@ -232,7 +237,9 @@ impl Leaf<HockeyEnv> for Defend {
                 .contact
                 .is_some_and(|t| now >= t - 0.14 && now <= t + 0.3);
         // A new plan when the puck's motion changed (a bounce, a touch) or every 0.1 s.
-        let changed = (v - self.planned_from.0).norm() > 0.03 || now - self.planned_from.1 > 0.1;
+        let changed =
+            reactive || (v - self.planned_from.0).norm() > 0.03 || now - self.planned_from.1 > 0.1;
+        let mut planned_now = false;
         if !committed && changed {
             self.planned_from = (v, now);
             let (predicted, choice) = self.choose(env, x_catch);
@@ -244,6 +251,7 @@ impl Leaf<HockeyEnv> for Defend {
                 Some((c, path)) => {
                     self.path = path;
                     self.contact = Some(c.t);
+                    planned_now = true;
                 }
                 None if self.path.segments.is_empty() || now > self.path.end() || off_course => {
                     // Nothing catchable: stand where the puck will cross the goal mouth.
@@ -255,11 +263,17 @@ impl Leaf<HockeyEnv> for Defend {
                     let y = cross.clamp(-0.12, 0.12);
                     self.path = move_to(env, V2::new(-0.85, y));
                     self.contact = None;
+                    planned_now = true;
                 }
                 None => {}
             }
         }
-        follow(env, &self.path);
+        if reactive && !planned_now {
+            let (ref_p, ref_v) = env.mallet_reference();
+            follow(env, &rejoin(&self.path, now, ref_p, ref_v));
+        } else {
+            follow(env, &self.path);
+        }
         Status::Running
     }
 }

@@ -52,11 +52,17 @@ pub fn register_hockey(r: &mut Registry<HockeyEnv>) -> Result<(), RegistryError>
             "defend",
             "meets the incoming puck on its predicted path and moves with it to take its speed out",
         )
-        .input_or::<f64>("x_catch", -0.3, "the puck is met at or behind this x, m"),
+        .input_or::<f64>("x_catch", -0.3, "the puck is met at or behind this x, m")
+        .input_or::<bool>(
+            "reactive",
+            false,
+            "plan every control period from the reference last commanded, and rejoin a kept plan from there (the DAgger expert: its action is a function of the state)",
+        ),
         Arc::new(|a| {
             Ok(Box::new(Defend {
                 expected: Vec::new(),
                 x_catch: a.input("x_catch")?,
+                reactive: a.input("reactive")?,
                 path: Path::default(),
                 contact: None,
                 planned_from: (V2::zeros(), f64::NEG_INFINITY),
@@ -127,5 +133,90 @@ mod tests {
         assert!((p - s.p0).norm() < 1e-12 && (v - s.v0).norm() < 1e-12);
         let (p, v) = s.sample(1.5);
         assert!((p - s.p1).norm() < 1e-12 && (v - s.v1).norm() < 1e-12);
+    }
+
+    fn two_segment_path() -> Path {
+        let mut path = Path::default();
+        path.push(
+            1.0,
+            1.3,
+            V2::new(0.0, 0.0),
+            V2::zeros(),
+            V2::new(0.2, 0.1),
+            V2::new(1.0, 0.5),
+        );
+        path.push(
+            1.3,
+            1.5,
+            V2::new(0.2, 0.1),
+            V2::new(1.0, 0.5),
+            V2::new(0.3, 0.1),
+            V2::zeros(),
+        );
+        path
+    }
+
+    #[test]
+    fn a_rejoin_from_a_point_of_the_path_is_the_path() {
+        // Within one segment the cubic through two of its states is the segment itself, so an
+        // expert rejoining its own plan follows that plan.
+        let path = two_segment_path();
+        let (p, v) = path.sample(1.05).unwrap();
+        let r = rejoin(&path, 1.05, p, v);
+        for k in 0..=50 {
+            let t = 1.05 + 0.01 * f64::from(k);
+            let (a, b) = (path.sample(t).unwrap(), r.sample(t).unwrap());
+            assert!(
+                (a.0 - b.0).norm() < 1e-12 && (a.1 - b.1).norm() < 1e-12,
+                "t {t}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_rejoin_from_off_the_path_starts_there_and_joins_it_at_a_followable_acceleration() {
+        let mut path = Path::default();
+        path.push(
+            1.0,
+            2.0,
+            V2::new(0.0, 0.0),
+            V2::zeros(),
+            V2::new(0.5, 0.2),
+            V2::new(0.4, 0.0),
+        );
+        path.push(
+            2.0,
+            2.3,
+            V2::new(0.5, 0.2),
+            V2::new(0.4, 0.0),
+            V2::new(0.55, 0.2),
+            V2::zeros(),
+        );
+        let (p, v) = (V2::new(0.05, -0.05), V2::new(0.0, 0.3));
+        let r = rejoin(&path, 1.1, p, v);
+        let (q, u) = r.sample(1.1).unwrap();
+        assert!((q - p).norm() < 1e-12 && (u - v).norm() < 1e-12);
+        // Relative to the path it starts at ACCEL at most (by finite differences).
+        let h = 1e-5;
+        let rel = |t: f64| r.sample(t).unwrap().1 - path.sample(t).unwrap().1;
+        let a0 = (rel(1.1 + h) - rel(1.1)) / h;
+        assert!(
+            a0.norm() <= ACCEL * 1.001,
+            "starts at {} m/s² off the path",
+            a0.norm()
+        );
+        let joined = r.segments[0].t1;
+        assert!(
+            joined > 1.1 + REJOIN_S,
+            "a 7 cm offset is not removed in three periods"
+        );
+        assert!(joined < 2.0);
+        for t in [joined, joined + 0.05, 2.0, 2.2, 2.5] {
+            let (a, b) = (path.sample(t).unwrap(), r.sample(t).unwrap());
+            assert!(
+                (a.0 - b.0).norm() < 1e-12 && (a.1 - b.1).norm() < 1e-12,
+                "t {t}"
+            );
+        }
     }
 }

@@ -192,6 +192,36 @@ pub(super) fn follow(env: &mut HockeyEnv, path: &Path) {
     }
 }
 
+/// The shortest a rejoin takes to reach the path it returns to, s: three control periods at
+/// 50 Hz.
+pub(super) const REJOIN_S: f64 = 0.06;
+
+/// `path` entered from (p, v) at `now`: a cubic onto the path's state some time later, then the
+/// path. The cubic is as long as it must be to start at no more than `ACCEL` relative to the
+/// path (at least `REJOIN_S`), so a rejoin from far off is a move the arm can follow, not a
+/// jump. From a point of the path itself it is the path again (to within a segment boundary).
+pub(super) fn rejoin(path: &Path, now: f64, p: V2, v: V2) -> Path {
+    let Some((q, u)) = path.sample(now) else {
+        return path.clone();
+    };
+    // A Hermite cubic that removes the offsets (e_p, e_v) in time T starts at
+    // (6 e_p + 4 e_v T) / T², so T solves ACCEL T² − 4 |e_v| T − 6 |e_p| = 0.
+    let (ep, ev) = ((p - q).norm(), (v - u).norm());
+    let tau =
+        ((4.0 * ev + (16.0 * ev * ev + 24.0 * ACCEL * ep).sqrt()) / (2.0 * ACCEL)).max(REJOIN_S);
+    let t1 = now + tau;
+    let Some((p1, v1)) = path.sample(t1) else {
+        return path.clone();
+    };
+    let mut out = Path::default();
+    out.push(now, t1, p, v, p1, v1);
+    for s in path.segments.iter().filter(|s| s.t1 > t1) {
+        let (q0, u0) = s.sample(s.t0.max(t1));
+        out.push(s.t0.max(t1), s.t1, q0, u0, s.p1, s.v1);
+    }
+    out
+}
+
 pub(super) fn inside(env: &HockeyEnv, p: &V2, margin: f64) -> bool {
     let ([x_min, x_max], y_max) = env.workspace();
     p.x >= x_min + margin && p.x <= x_max - margin && p.y.abs() <= y_max - margin
