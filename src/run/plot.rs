@@ -221,10 +221,11 @@ fn leaf_timeline<T>(
     let mut leaves: Vec<usize> = e.active_leaf.iter().flatten().copied().collect();
     leaves.sort_unstable();
     leaves.dedup();
-    let mut names: Vec<String> = leaves
+    let paths: Vec<String> = leaves
         .iter()
         .map(|i| leaf_names.get(*i).cloned().unwrap_or_default())
         .collect();
+    let mut names = row_labels(&paths, ROW_LABEL_CHARS);
     if goal.is_some() {
         names.push("goal holds".into());
     }
@@ -272,6 +273,61 @@ fn leaf_timeline<T>(
         }
     }
     Ok(())
+}
+
+/// Characters a leaf's row label may take: what fits the timeline's 150 px label area at the
+/// mesh font, so a label never spills into the panel beside it.
+const ROW_LABEL_CHARS: usize = 22;
+
+/// One label a leaf path: its named parts (subtree names and the leaf, without the composites'
+/// `sequence[2]` steps), as few trailing ones as tell its row from the others (`defend`,
+/// `pick/prime`), the path's steps too only where names do not; cut from the front to `n`
+/// characters if longer.
+fn row_labels(paths: &[String], n: usize) -> Vec<String> {
+    let full: Vec<Vec<&str>> = paths.iter().map(|p| p.split('/').collect()).collect();
+    let named: Vec<Vec<&str>> = full
+        .iter()
+        .map(|s| {
+            let last = s.len().saturating_sub(1);
+            (s.iter().enumerate())
+                .filter(|(i, seg)| *i == last || !seg.contains('['))
+                .map(|(_, seg)| *seg)
+                .collect()
+        })
+        .collect();
+    let tail = |s: &[&str], k: usize| s[s.len().saturating_sub(k)..].join("/");
+    // Each row its own fewest trailing parts that no other row ends in.
+    let shortest = |segments: &[Vec<&str>]| -> Option<Vec<String>> {
+        let labels: Vec<String> = (segments.iter().enumerate())
+            .map(|(i, s)| {
+                let k = (1..s.len())
+                    .find(|&k| {
+                        let mine = tail(s, k);
+                        (segments.iter().enumerate()).all(|(j, o)| j == i || tail(o, k) != mine)
+                    })
+                    .unwrap_or(s.len());
+                tail(s, k)
+            })
+            .collect();
+        let mut seen = labels.clone();
+        seen.sort_unstable();
+        seen.dedup();
+        (seen.len() == labels.len()).then_some(labels)
+    };
+    let labels = shortest(&named)
+        .or_else(|| shortest(&full))
+        .unwrap_or_else(|| paths.to_vec());
+    labels
+        .into_iter()
+        .map(|label| {
+            let len = label.chars().count();
+            if len <= n {
+                label
+            } else {
+                format!("…{}", label.chars().skip(len + 1 - n).collect::<String>())
+            }
+        })
+        .collect()
 }
 
 /// `s` cut to `n` characters with an ellipsis.
@@ -454,5 +510,50 @@ impl PlotScene for crate::task::HockeyEnv {
         dir: &Path,
     ) -> DrawResult<std::path::PathBuf> {
         plot_hockey(e, config, leaf_names, dir)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::row_labels;
+
+    fn owned(v: &[&str]) -> Vec<String> {
+        v.iter().map(|s| s.to_string()).collect()
+    }
+
+    #[test]
+    fn a_row_is_labelled_by_its_leaf_when_that_tells_the_rows_apart() {
+        let paths = owned(&[
+            "force_success/reactive_fallback[2]/ready",
+            "reactive_fallback[1]/reactive_sequence[2]/hit",
+            "reactive_fallback[0]/reactive_sequence[1]/defend",
+        ]);
+        assert_eq!(row_labels(&paths, 22), owned(&["ready", "hit", "defend"]));
+    }
+
+    #[test]
+    fn leaves_of_one_kind_in_two_subtrees_are_told_apart_by_the_subtree() {
+        let paths = owned(&[
+            "pick/sequence[0]/prime",
+            "pick/sequence[1]/descend",
+            "place/sequence[0]/prime",
+        ]);
+        assert_eq!(
+            row_labels(&paths, 22),
+            owned(&["pick/prime", "descend", "place/prime"])
+        );
+    }
+
+    #[test]
+    fn two_leaves_parted_only_by_their_step_keep_it_and_fit_the_label_area() {
+        let paths = owned(&[
+            "sequence[0]/move_to",
+            "sequence[3]/move_to",
+            "a_very_long_subtree_name_indeed/pick",
+        ]);
+        let labels = row_labels(&paths, 12);
+        assert_eq!(labels[0], "…[0]/move_to");
+        assert_eq!(labels[1], "…[3]/move_to");
+        assert!(labels.iter().all(|l| l.chars().count() <= 12));
     }
 }
