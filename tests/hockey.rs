@@ -308,27 +308,33 @@ fn seeded_hits_score_without_violations() {
     }
 }
 
-#[test]
-fn seeded_defends_stop_the_puck_in_the_own_half_without_violations() {
-    let eps = run("trees/hockey_defend.yaml", 3, 10);
+/// Ten seeded defends of `tree`: at least `rate` of them stopped, each where the defend rule
+/// says (in the own half, −0.8 < x ≤ −0.2), none breaking a constraint.
+fn assert_defends(tree: &str, rate: f64) {
+    let eps = run(tree, 3, 10);
     let stopped = eps.iter().filter(|e| e.success).count();
-    // The README's 93.0 %.
-    assert!(stopped >= min_successes(0.93, 10), "{stopped}/10 stopped");
+    assert!(
+        stopped >= min_successes(rate, 10),
+        "{tree}: {stopped}/10 stopped"
+    );
     assert!(eps.iter().all(|e| e.violations.is_empty()));
     for e in eps.iter().filter(|e| e.success) {
         let [x, _, _] = e.final_positions[0].1;
-        assert!(-0.8 < x && x <= -0.2, "stopped at x {x}");
+        assert!(-0.8 < x && x <= -0.2, "{tree}: stopped at x {x}");
     }
 }
 
 #[test]
+fn seeded_defends_stop_the_puck_in_the_own_half_without_violations() {
+    // The README's 93.0 %.
+    assert_defends("trees/hockey_defend.yaml", 0.93);
+}
+
+#[test]
 fn the_reactive_defend_stops_the_puck_as_the_plain_one_does() {
-    // DAgger's expert plans every period; it must still be the expert it stands for.
-    let eps = run("trees/hockey_defend_reactive.yaml", 3, 10);
-    let stopped = eps.iter().filter(|e| e.success).count();
-    // 92.0 % on seed 0's 1,000 (docs/learned.md); the plain tree's 93 %.
-    assert!(stopped >= min_successes(0.92, 10), "{stopped}/10 stopped");
-    assert!(eps.iter().all(|e| e.violations.is_empty()));
+    // DAgger's expert plans every period; it must still be the expert it stands for: 92.0 % on
+    // seed 0's 1,000 (docs/learned.md), the plain tree's 93 %.
+    assert_defends("trees/hockey_defend_reactive.yaml", 0.92);
 }
 
 #[test]

@@ -135,36 +135,19 @@ mod tests {
         assert!((p - s.p1).norm() < 1e-12 && (v - s.v1).norm() < 1e-12);
     }
 
-    fn two_segment_path() -> Path {
+    /// A path of Hermite segments (t0, t1, p0, v0, p1, v1).
+    fn path_of(segments: &[(f64, f64, [f64; 2], [f64; 2], [f64; 2], [f64; 2])]) -> Path {
         let mut path = Path::default();
-        path.push(
-            1.0,
-            1.3,
-            V2::new(0.0, 0.0),
-            V2::zeros(),
-            V2::new(0.2, 0.1),
-            V2::new(1.0, 0.5),
-        );
-        path.push(
-            1.3,
-            1.5,
-            V2::new(0.2, 0.1),
-            V2::new(1.0, 0.5),
-            V2::new(0.3, 0.1),
-            V2::zeros(),
-        );
+        let v2 = |a: [f64; 2]| V2::new(a[0], a[1]);
+        for &(t0, t1, p0, v0, p1, v1) in segments {
+            path.push(t0, t1, v2(p0), v2(v0), v2(p1), v2(v1));
+        }
         path
     }
 
-    #[test]
-    fn a_rejoin_from_a_point_of_the_path_is_the_path() {
-        // Within one segment the cubic through two of its states is the segment itself, so an
-        // expert rejoining its own plan follows that plan.
-        let path = two_segment_path();
-        let (p, v) = path.sample(1.05).unwrap();
-        let r = rejoin(&path, 1.05, p, v);
-        for k in 0..=50 {
-            let t = 1.05 + 0.01 * f64::from(k);
+    /// `r` is `path` (position and velocity) at each of `times`.
+    fn assert_on_path(r: &Path, path: &Path, times: impl IntoIterator<Item = f64>) {
+        for t in times {
             let (a, b) = (path.sample(t).unwrap(), r.sample(t).unwrap());
             assert!(
                 (a.0 - b.0).norm() < 1e-12 && (a.1 - b.1).norm() < 1e-12,
@@ -174,24 +157,24 @@ mod tests {
     }
 
     #[test]
+    fn a_rejoin_from_a_point_of_the_path_is_the_path() {
+        // Within one segment the cubic through two of its states is the segment itself, so an
+        // expert rejoining its own plan follows that plan.
+        let path = path_of(&[
+            (1.0, 1.3, [0.0, 0.0], [0.0, 0.0], [0.2, 0.1], [1.0, 0.5]),
+            (1.3, 1.5, [0.2, 0.1], [1.0, 0.5], [0.3, 0.1], [0.0, 0.0]),
+        ]);
+        let (p, v) = path.sample(1.05).unwrap();
+        let r = rejoin(&path, 1.05, p, v);
+        assert_on_path(&r, &path, (0..=50).map(|k| 1.05 + 0.01 * f64::from(k)));
+    }
+
+    #[test]
     fn a_rejoin_from_off_the_path_starts_there_and_joins_it_at_a_followable_acceleration() {
-        let mut path = Path::default();
-        path.push(
-            1.0,
-            2.0,
-            V2::new(0.0, 0.0),
-            V2::zeros(),
-            V2::new(0.5, 0.2),
-            V2::new(0.4, 0.0),
-        );
-        path.push(
-            2.0,
-            2.3,
-            V2::new(0.5, 0.2),
-            V2::new(0.4, 0.0),
-            V2::new(0.55, 0.2),
-            V2::zeros(),
-        );
+        let path = path_of(&[
+            (1.0, 2.0, [0.0, 0.0], [0.0, 0.0], [0.5, 0.2], [0.4, 0.0]),
+            (2.0, 2.3, [0.5, 0.2], [0.4, 0.0], [0.55, 0.2], [0.0, 0.0]),
+        ]);
         let (p, v) = (V2::new(0.05, -0.05), V2::new(0.0, 0.3));
         let r = rejoin(&path, 1.1, p, v);
         let (q, u) = r.sample(1.1).unwrap();
@@ -211,12 +194,6 @@ mod tests {
             "a 7 cm offset is not removed in three periods"
         );
         assert!(joined < 2.0);
-        for t in [joined, joined + 0.05, 2.0, 2.2, 2.5] {
-            let (a, b) = (path.sample(t).unwrap(), r.sample(t).unwrap());
-            assert!(
-                (a.0 - b.0).norm() < 1e-12 && (a.1 - b.1).norm() < 1e-12,
-                "t {t}"
-            );
-        }
+        assert_on_path(&r, &path, [joined, joined + 0.05, 2.0, 2.2, 2.5]);
     }
 }
