@@ -135,8 +135,10 @@ mod tests {
         assert!((p - s.p1).norm() < 1e-12 && (v - s.v1).norm() < 1e-12);
     }
 
-    /// A path of Hermite segments (t0, t1, p0, v0, p1, v1).
-    fn path_of(segments: &[(f64, f64, [f64; 2], [f64; 2], [f64; 2], [f64; 2])]) -> Path {
+    /// One Hermite segment: t0, t1, p0, v0, p1, v1.
+    type Spec = (f64, f64, [f64; 2], [f64; 2], [f64; 2], [f64; 2]);
+
+    fn path_of(segments: &[Spec]) -> Path {
         let mut path = Path::default();
         let v2 = |a: [f64; 2]| V2::new(a[0], a[1]);
         for &(t0, t1, p0, v0, p1, v1) in segments {
