@@ -1,0 +1,148 @@
+#!/usr/bin/env python3
+"""The learned air-hockey defend (models/defend.onnx), end to end: demonstrations of the scripted
+`defend` (trees/hockey_defend.yaml with its catch line at `--x-catch`), plain cloning, then
+DAgger rounds whose rollouts are labelled in shadow by the *reactive* defend
+(trees/hockey_defend_reactive.yaml, the same catch line), each round aggregated and retrained.
+Not part of CI (PyTorch).
+
+    python python/dagger_defend.py --work /tmp/defend --x-catch -0.6 \\
+        --demos 400:6000 401:24000@1 --rounds 2 --rollouts 2000 3000 --epochs 60 30 60 \\
+        --eval 2000 --out models/defend.onnx
+
+Every step is a `run-tree` or `train_bc.py` command, printed before it runs; the trees it
+writes (the expert with the catch line, the learned tree on each round's model) live in
+`--work`, beside the recordings and models. Prints one JSON line per round with its model and,
+with `--eval N`, its success on N episodes of `--eval-seed` (never trained on).
+"""
+
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+RUN_TREE = os.environ.get("ARBOR_RUN_TREE", os.path.join(ROOT, "target", "release", "run-tree"))
+# run-tree exits 1 when an episode failed: a result, not an error.
+TREE_OK = (0, 1)
+OBS = "puck_position,puck_velocity,mallet_position,mallet_velocity,mallet_reference"
+
+
+def run(cmd, ok=(0,)):
+    print("+ " + " ".join(cmd), file=sys.stderr, flush=True)
+    r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    if r.returncode not in ok:
+        sys.exit(f"{' '.join(cmd)} failed ({r.returncode}):\n{r.stderr[-4000:]}")
+    return r
+
+
+def tree_copy(src, dst, replace):
+    """`src` (a tree of trees/) rewritten into `dst` with its scene path made absolute and each
+    (old, new) of `replace` applied; refuses a replacement that matches nothing."""
+    text = open(os.path.join(ROOT, src)).read()
+    text = text.replace("../scenes/", os.path.join(ROOT, "scenes") + "/")
+    for old, new in replace:
+        if old not in text:
+            sys.exit(f"{src}: no `{old}` to replace")
+        text = text.replace(old, new)
+    with open(dst + ".tmp", "w") as f:
+        f.write(text)
+    os.replace(dst + ".tmp", dst)
+    return dst
+
+
+def train(data, out, epochs, a):
+    run([sys.executable, os.path.join(ROOT, "python", "train_bc.py"), "--data", *data,
+         "--subtask", "/defend", "--action", "linear", "--residual", "mallet_reference",
+         "--hidden", a.hidden, "--epochs", str(epochs), "--seed", str(a.train_seed),
+         "--out", out, "--observation", OBS])
+    return out
+
+
+def evaluate(tree, a):
+    out = tree + ".eval.json"
+    run([RUN_TREE, tree, "--episodes", str(a.eval), "--seed", str(a.eval_seed), "--json", out], TREE_OK)
+    return json.load(open(out))["success_rate"]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--work", required=True, help="folder for the trees, recordings and models")
+    ap.add_argument("--x-catch", type=float, default=-0.6, help="the experts' catch line, m")
+    ap.add_argument("--demos", nargs="+", default=["400:6000"],
+                    help="recordings of the scripted defend, each SEED:EPISODES, or "
+                         "SEED:EPISODES@R to join the data from round R on")
+    ap.add_argument("--rounds", type=int, default=2)
+    ap.add_argument("--rollouts", type=int, nargs="+", default=[2000],
+                    help="learner episodes labelled in round 1, 2, …; the last repeats")
+    ap.add_argument("--mix", type=float, default=0.3,
+                    help="β: each period of a rollout is driven by the expert with this probability")
+    ap.add_argument("--rollout-seed", type=int, default=600, help="round r's rollouts use seed + r - 1")
+    ap.add_argument("--hidden", default="256,256,256")
+    ap.add_argument("--epochs", type=int, nargs="+", default=[60],
+                    help="training epochs of round 0, 1, …; the last repeats")
+    ap.add_argument("--train-seed", type=int, default=0)
+    ap.add_argument("--eval", type=int, default=0, help="episodes to evaluate each round's model on")
+    ap.add_argument("--eval-seed", type=int, default=8000)
+    ap.add_argument("--out", default=None, help="copy the last round's model here (with .data, .norm.json)")
+    a = ap.parse_args()
+
+    os.makedirs(a.work, exist_ok=True)
+    w = os.path.abspath(a.work)
+    line = ("x_catch: -0.3", f"x_catch: {a.x_catch}")
+    expert = tree_copy("trees/hockey_defend.yaml", os.path.join(w, "expert.yaml"), [line])
+    shadow = tree_copy("trees/hockey_defend_reactive.yaml", os.path.join(w, "expert_reactive.yaml"), [line])
+    demos = []  # (first round, recording)
+    for spec in a.demos:
+        seed, _, rest = spec.partition(":")
+        episodes, _, joins = rest.partition("@")
+        if not (seed.isdigit() and episodes.isdigit() and (joins or "0").isdigit()):
+            sys.exit(f"--demos {spec}: expected SEED:EPISODES or SEED:EPISODES@ROUND, e.g. 401:24000@1")
+        rec = os.path.join(w, f"demos_{seed}")
+        if not os.path.exists(rec):
+            run([RUN_TREE, expert, "--episodes", episodes, "--seed", seed, "--record", rec], TREE_OK)
+        demos.append((int(joins or 0), rec))
+    rollouts = []
+    for r in range(a.rounds + 1):
+        if r > 0:
+            rec = os.path.join(w, f"rollouts{r}")
+            if not os.path.exists(rec):
+                run([RUN_TREE, tree, "--episodes", str(a.rollouts[min(r - 1, len(a.rollouts) - 1)]), "--seed", str(a.rollout_seed + r - 1),
+                     "--record", rec, "--record-all", "--expert", shadow, "--expert-mix", str(a.mix)], TREE_OK)
+            rollouts.append(rec)
+        data = [d for joins, d in demos if joins <= r] + rollouts
+        model = os.path.join(w, f"round{r}.onnx")
+        if not os.path.exists(model):
+            train(data, model, a.epochs[min(r, len(a.epochs) - 1)], a)
+        tree = tree_copy("trees/hockey_defend_learned.yaml", os.path.join(w, f"round{r}.yaml"),
+                         [("../models/defend.onnx", model)])
+        row = {"round": r, "model": model, "data": [os.path.basename(d) for d in data]}
+        if a.eval:
+            row.update(success=evaluate(tree, a), episodes=a.eval, seed=a.eval_seed)
+        print(json.dumps(row), flush=True)
+    if a.out:
+        install(model, a.out)
+
+
+def install(model, out):
+    """Copies a trained model (its .onnx, weights sidecar and .norm.json) to `out`. The .onnx
+    names its sidecar, so it is saved again, naming `<out>.data`, into a scratch folder beside
+    the target; then each file is renamed into place, the .onnx last."""
+    import tempfile
+
+    import onnx
+
+    m = onnx.load(model)
+    out = os.path.abspath(out)
+    base = os.path.basename(out)
+    with tempfile.TemporaryDirectory(dir=os.path.dirname(out)) as scratch:
+        onnx.save_model(m, os.path.join(scratch, base), save_as_external_data=True,
+                        all_tensors_to_one_file=True, location=base + ".data", size_threshold=0)
+        shutil.copy(os.path.splitext(model)[0] + ".norm.json", os.path.join(scratch, "norm.json"))
+        os.replace(os.path.join(scratch, base + ".data"), out + ".data")
+        os.replace(os.path.join(scratch, "norm.json"), os.path.splitext(out)[0] + ".norm.json")
+        os.replace(os.path.join(scratch, base), out)
+
+if __name__ == "__main__":
+    main()
