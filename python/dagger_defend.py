@@ -136,6 +136,7 @@ def install(model, out):
     m = onnx.load(model)
     out = os.path.abspath(out)
     base = os.path.basename(out)
+    os.makedirs(os.path.dirname(out), exist_ok=True)
     with tempfile.TemporaryDirectory(dir=os.path.dirname(out)) as scratch:
         onnx.save_model(m, os.path.join(scratch, base), save_as_external_data=True,
                         all_tensors_to_one_file=True, location=base + ".data", size_threshold=0)
