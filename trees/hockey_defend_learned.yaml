@@ -1,5 +1,6 @@
-# The defend task with a learned catch: the `defend` leaf of trees/hockey_defend.yaml distilled
-# into a network (python/train_bc.py on its `defend` frames, as models/hit.onnx for the hit). Each
+# The defend task with a learned catch: the `defend` leaf of trees/hockey_defend.yaml, with its
+# catch line at x = -0.6, distilled into a network by cloning and DAgger (python/dagger_defend.py,
+# docs/learned.md; python/train_bc.py on its `defend` frames, as models/hit.onnx for the hit). Each
 # control period it reads the puck, the mallet and the mallet's last reference and commands the
 # next reference (position and velocity) through the same IK, interpolator, limiter, safety
 # filter and PD chain. Once the puck rests in the robot's half, the scripted `ready` takes the
