@@ -12,6 +12,7 @@ import arbor
 PLACE = "trees/place_agent.yaml"
 STACK = "trees/stack_agent.yaml"
 HIT = "trees/hockey_hit_agent.yaml"
+DEFEND = "trees/hockey_defend_agent.yaml"
 
 
 def play(env, policy, seed, episode=None, limit=2000):
@@ -28,7 +29,7 @@ def play(env, policy, seed, episode=None, limit=2000):
 
 
 def test_check_env_passes_on_the_agent_trees():
-    for tree, reward in ((PLACE, "stack"), (STACK, "goal"), (HIT, "hit")):
+    for tree, reward in ((PLACE, "stack"), (STACK, "goal"), (HIT, "hit"), (DEFEND, "goal")):
         check_env(arbor.make_env(tree, reward=reward), skip_render_check=True)
 
 
@@ -52,6 +53,26 @@ def test_the_exported_model_in_the_slot_is_run_trees_episode_bit_for_bit():
         assert end["success"] == (cli["successes"] == 1)
         assert end["sim_s"] == pytest.approx(cli["sim_s"], abs=1e-9)
         assert end["ticks"] == cli["control_steps"]
+
+
+def test_the_defend_agent_acting_as_the_learned_defend_is_its_tree_bit_for_bit():
+    """finetune_rl.py trains the defend in trees/hockey_defend_agent.yaml and evaluates it in
+    trees/hockey_defend_learned.yaml: the agent acting as models/defend.onnx must give that
+    tree's episode, and the sparse reward must pay its success."""
+    env = arbor.make_env(DEFEND, reward="goal")
+    model = arbor.Policy("models/defend.onnx", 12, 4)
+    seen = set()
+    for seed in (11, 12, 13, 14):
+        steps, info = play(env, model.act, seed)
+        cli = arbor.run("trees/hockey_defend_learned.yaml", episodes=1, seed=seed)
+        end = info["outcome"]
+        assert end["success"] == (cli["successes"] == 1)
+        assert end["sim_s"] == pytest.approx(cli["sim_s"], abs=1e-9)
+        assert end["ticks"] == cli["control_steps"]
+        assert sum(r for _, r, _, _ in steps) == (1.0 if end["success"] else 0.0)
+        seen.add(end["success"])
+    # Seed 11 is a miss of the committed model, 12 to 14 are stops: both rewards are checked.
+    assert seen == {True, False}
 
 
 def test_the_same_seed_and_actions_give_the_same_episode():
