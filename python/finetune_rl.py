@@ -27,6 +27,7 @@ Prints JSON lines: the training episodes' success, the evaluations, the training
 import argparse
 import json
 import os
+import re
 import sys
 import time
 
@@ -180,16 +181,19 @@ def main():
     opt_actor = torch.optim.Adam(list(policy.body.parameters()) + [log_std], lr=a.lr)
     opt_critic = torch.optim.Adam(critic.parameters(), lr=a.critic_lr)
 
-    learned_src = a.learned or a.tree
+    # The evaluated tree runs each candidate in place of the model it names.
+    learned_rel = os.path.relpath(os.path.abspath(a.learned or a.tree), os.path.join(HERE, ".."))
+    named = re.findall(r"model:\s*(\S+\.onnx)", open(a.learned or a.tree).read())
+    if len(named) != 1:
+        raise SystemExit(f"{a.learned or a.tree}: expected one `model:` for the candidates, found {named}")
+    in_tree = named[0]
     curve, evals = [], []
     t0 = time.perf_counter()
 
     def evaluate(k, steps):
         model = os.path.join(work, f"iter_{k}.onnx")
         policy.save(model)
-        tree = tree_copy(os.path.relpath(os.path.abspath(learned_src), os.path.join(HERE, "..")),
-                         os.path.join(work, f"iter_{k}.yaml"),
-                         [(f"../models/{os.path.basename(a.init)}", model)])
+        tree = tree_copy(learned_rel, os.path.join(work, f"iter_{k}.yaml"), [(in_tree, model)])
         out = tree + ".eval.json"
         run([RUN_TREE, tree, "--episodes", str(a.eval), "--seed", str(a.eval_seed), "--json", out], TREE_OK)
         rate = json.load(open(out))["success_rate"]

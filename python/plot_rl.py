@@ -3,6 +3,10 @@
 never trained on) against environment steps, one line a run, with its training time.
 
     python python/plot_rl.py docs/rl/*.json -o docs/rl/curves.png
+    python python/plot_rl.py --finetune docs/rl/finetune/defend_*.json --target 85 -o docs/rl/finetune/defend.png
+
+`--finetune` plots python/finetune_rl.py runs: the deterministic actor's success on its
+evaluation episodes against environment steps, one line a run, labelled by its settings.
 """
 
 import argparse
@@ -28,8 +32,12 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("curves", nargs="+")
     ap.add_argument("-o", "--out", required=True)
+    ap.add_argument("--finetune", action="store_true", help="the curves are finetune_rl.py's")
+    ap.add_argument("--target", type=float, default=None, help="--finetune: a target success, %%")
     a = ap.parse_args()
     runs = [json.load(open(p)) for p in a.curves]
+    if a.finetune:
+        return plot_finetune(plt, runs, a.out, a.target)
     fig, axes = plt.subplots(1, 2, figsize=(13, 4.8), sharey=True)
     for ax, subtask in zip(axes, ["pick", "place"]):
         for run in runs:
@@ -52,6 +60,34 @@ def main():
     tmp = a.out + ".tmp.png"
     fig.savefig(tmp, dpi=110)
     os.replace(tmp, a.out)
+
+
+def plot_finetune(plt, runs, out, target):
+    fig, ax = plt.subplots(figsize=(10, 4.8))
+    for run in runs:
+        r = run["run"]
+        rows = [p for p in run["curve"] if "eval_success" in p]
+        minutes = max(p["train_s"] for p in run["curve"] if "train_s" in p) / 60
+        ax.plot([p["env_steps"] for p in rows], [100 * p["eval_success"] for p in rows], marker="o", ms=3,
+                label=f"PPO from {os.path.basename(r['init'])}: σ {r['sigma']}, lr {r['lr']}, "
+                      f"{r['envs']} envs × {r['n_steps']}, KL ≤ {r['target_kl']}; {r['eval']} episodes an "
+                      f"evaluation ({minutes:.0f} min)")
+    first = runs[0]["run"]
+    if target is not None:
+        ax.axhline(target, color="k", ls=":", label=f"target {target:g} %")
+    # One evaluation of n episodes scatters by about sqrt(p(1-p)/n).
+    p0 = runs[0]["curve"][0]["eval_success"]
+    se = 100 * (p0 * (1 - p0) / first["eval"]) ** 0.5
+    ax.axhspan(100 * p0 - se, 100 * p0 + se, color="0.85", label=f"the cloned start ± 1 s.e. ({se:.1f} points)")
+    ax.set_title(f"{os.path.basename(first['tree'])}: fine-tuned on the reward `{first['reward']}`")
+    ax.set_xlabel("environment steps (agent turns, control periods)")
+    ax.set_ylabel(f"success, % (seed {first['eval_seed']}, never trained on)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="center right")
+    fig.tight_layout()
+    tmp = out + ".tmp.png"
+    fig.savefig(tmp, dpi=110)
+    os.replace(tmp, out)
 
 
 if __name__ == "__main__":
