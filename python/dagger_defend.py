@@ -126,21 +126,27 @@ def main():
 
 
 def install(model, out):
-    """Copies a trained model (its .onnx, weights sidecar and .norm.json) to `out`. The .onnx
-    names its sidecar, so it is saved again, naming `<out>.data`, into a scratch folder beside
-    the target; then each file is renamed into place, the .onnx last."""
+    """Copies a trained model (its .onnx, weights sidecar and .norm.json) to `out`."""
+    import onnx
+
+    install_graph(onnx.load(model), os.path.splitext(model)[0] + ".norm.json", out)
+
+
+def install_graph(m, norm, out):
+    """Writes the ONNX graph `m` with the observation stats `norm` as `out`. The .onnx names its
+    sidecar, so it is saved naming `<out>.data`, into a scratch folder beside the target; then
+    each file is renamed into place, the .onnx last."""
     import tempfile
 
     import onnx
 
-    m = onnx.load(model)
     out = os.path.abspath(out)
     base = os.path.basename(out)
     os.makedirs(os.path.dirname(out), exist_ok=True)
     with tempfile.TemporaryDirectory(dir=os.path.dirname(out)) as scratch:
         onnx.save_model(m, os.path.join(scratch, base), save_as_external_data=True,
                         all_tensors_to_one_file=True, location=base + ".data", size_threshold=0)
-        shutil.copy(os.path.splitext(model)[0] + ".norm.json", os.path.join(scratch, "norm.json"))
+        shutil.copy(norm, os.path.join(scratch, "norm.json"))
         os.replace(os.path.join(scratch, base + ".data"), out + ".data")
         os.replace(os.path.join(scratch, "norm.json"), os.path.splitext(out)[0] + ".norm.json")
         os.replace(os.path.join(scratch, base), out)

@@ -42,7 +42,7 @@ from torch import nn
 import arbor
 
 sys.path.append(HERE)
-from dagger_defend import RUN_TREE, TREE_OK, install, run, tree_copy  # noqa: E402
+from dagger_defend import RUN_TREE, TREE_OK, install, install_graph, run, tree_copy  # noqa: E402
 
 
 class Cloned(nn.Module):
@@ -95,9 +95,7 @@ class Cloned(nn.Module):
         return u * self.asd + self.am + obs_n[:, self.idx] * self.sd + self.m
 
     def save(self, out):
-        """The cloned graph with this body's weights, saved as install() saves a model."""
-        import tempfile
-
+        """The cloned graph with this body's weights, installed as `out` beside its stats."""
         import onnx
         from onnx import numpy_helper
 
@@ -111,14 +109,7 @@ class Cloned(nn.Module):
         for t in m.graph.initializer:
             if t.name in new:
                 t.CopyFrom(numpy_helper.from_array(new[t.name], t.name))
-        with tempfile.TemporaryDirectory(dir=os.path.dirname(os.path.abspath(out))) as scratch:
-            tmp = os.path.join(scratch, "model.onnx")
-            onnx.save_model(m, tmp, save_as_external_data=True, all_tensors_to_one_file=True,
-                            location="model.onnx.data", size_threshold=0)
-            import shutil
-
-            shutil.copy(os.path.splitext(self.path)[0] + ".norm.json", os.path.join(scratch, "model.norm.json"))
-            install(tmp, out)
+        install_graph(m, os.path.splitext(self.path)[0] + ".norm.json", out)
 
 
 def mlp(sizes):
@@ -170,9 +161,8 @@ def main():
     os.makedirs(a.work, exist_ok=True)
     work = os.path.abspath(a.work)
     policy = Cloned(a.init)
-    prior = Cloned(a.init)
-    for p in prior.parameters():
-        p.requires_grad_(False)
+    # --bc's anchor: the cloned network as loaded, held fixed.
+    prior = Cloned(a.init).requires_grad_(False) if a.bc > 0 else None
     venv = arbor.VecEnv(a.tree, num_envs=a.envs, seed=a.train_seed, reward=a.reward, world=a.world)
     width = venv.single_observation_space.shape[0]
     n_act = venv.single_action_space.shape[0]
