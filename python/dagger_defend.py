@@ -56,7 +56,7 @@ def train(data, out, epochs, a):
     run([sys.executable, os.path.join(ROOT, "python", "train_bc.py"), "--data", *data,
          "--subtask", "/defend", "--action", "linear", "--residual", "mallet_reference",
          "--hidden", a.hidden, "--epochs", str(epochs), "--seed", str(a.train_seed),
-         "--out", out, "--observation", OBS])
+         "--out", out, "--observation", a.observation])
     return out
 
 
@@ -83,6 +83,8 @@ def main():
     ap.add_argument("--epochs", type=int, nargs="+", default=[60],
                     help="training epochs of round 0, 1, …; the last repeats")
     ap.add_argument("--train-seed", type=int, default=0)
+    ap.add_argument("--observation", default=OBS,
+                    help="the network's observation, as the learned tree's `observation` port")
     ap.add_argument("--eval", type=int, default=0, help="episodes to evaluate each round's model on")
     ap.add_argument("--eval-seed", type=int, default=8000)
     ap.add_argument("--out", default=None, help="copy the last round's model here (with .data, .norm.json)")
@@ -116,7 +118,7 @@ def main():
         if not os.path.exists(model):
             train(data, model, a.epochs[min(r, len(a.epochs) - 1)], a)
         tree = tree_copy("trees/hockey_defend_learned.yaml", os.path.join(w, f"round{r}.yaml"),
-                         [("../models/defend.onnx", model)])
+                         [("../models/defend.onnx", model), (f"observation: {OBS.replace(',', ', ')}", f"observation: {a.observation}")])
         row = {"round": r, "model": model, "data": [os.path.basename(d) for d in data]}
         if a.eval:
             row.update(success=evaluate(tree, a), episodes=a.eval, seed=a.eval_seed)

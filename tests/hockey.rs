@@ -513,3 +513,62 @@ fn an_expert_in_shadow_plans_from_the_learner_s_reference() {
     PolicyScene::restore_command(&mut env, &start);
     assert_eq!(env.mallet_reference(), learner);
 }
+
+#[test]
+fn puck_at_x_is_where_and_when_the_simulated_puck_crosses_the_line_after_a_rim() {
+    use arbor::learn::PolicyScene;
+    let (f, comps) = arbor::task::HockeyEnv::feature("puck_at_x-0.6").unwrap();
+    assert_eq!(
+        comps,
+        [
+            "puck_at_x-0.6.y",
+            "puck_at_x-0.6.vx",
+            "puck_at_x-0.6.vy",
+            "puck_at_x-0.6.t"
+        ]
+    );
+    // Toward the own end and off the side rim on the way (y reaches the rim near x = 0).
+    let (_, mut env) = scene(HockeyTask::Defend, 1);
+    env.set_puck(Vector2::new(0.6, 0.1), Vector2::new(-2.2, 1.4), 0.0);
+    let mut seen = Vec::new();
+    PolicyScene::observe(&env, &f, &mut seen).unwrap();
+    let t0 = env.now();
+    let mut crossed = None;
+    while env.now() - t0 < 2.0 {
+        env.step();
+        if env.puck_position().x <= -0.6 {
+            crossed = Some((env.now() - t0, env.puck_position(), env.puck_velocity()));
+            break;
+        }
+    }
+    let (t, p, v) = crossed.expect("the puck crosses x = -0.6 within 2 s");
+    assert!(v.y < 0.0, "it bounced off the rim on the way: {v:?}");
+    let dt = env.control_dt_s();
+    // The simulation is seen once a period, so it crosses within the period before `t`.
+    assert!(
+        f64::from(seen[3]) > t - dt - 0.005 && f64::from(seen[3]) <= t + 0.005,
+        "predicted at {} s, simulated within ({}, {t}] s",
+        seen[3],
+        t - dt
+    );
+    // Within the period the puck moves about 6 cm along the line, 2.5 cm across it.
+    assert!(
+        (f64::from(seen[0]) - p.y).abs() < v.y.abs() * dt + 0.01,
+        "y {} against {}",
+        seen[0],
+        p.y
+    );
+    let pv = Vector2::new(f64::from(seen[1]), f64::from(seen[2]));
+    assert!((pv - v).norm() < 0.03 * v.norm(), "velocity {pv:?} against {v:?}");
+
+    // Leaving for the opponent's end: no crossing, the puck's state now and t = 3 s.
+    let (_, mut env) = scene(HockeyTask::Defend, 1);
+    env.set_puck(Vector2::new(-0.2, 0.15), Vector2::new(1.0, 0.3), 0.0);
+    let mut seen = Vec::new();
+    PolicyScene::observe(&env, &f, &mut seen).unwrap();
+    assert_eq!(seen[3], 3.0);
+    assert!((f64::from(seen[0]) - 0.15).abs() < 1e-6 && (f64::from(seen[1]) - 1.0).abs() < 1e-6);
+
+    let err = arbor::task::HockeyEnv::feature("puck_at_xabc").unwrap_err();
+    assert!(err.contains("puck_at_x-0.6"), "{err}");
+}

@@ -380,7 +380,7 @@ impl PolicyScene for ArmEnv {
 }
 
 /// An observation of the air-hockey scene (table frame, m and m/s).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum HockeyFeature {
     /// `puck_position`.
     PuckPosition,
@@ -396,7 +396,16 @@ pub enum HockeyFeature {
     JointPositions,
     /// `joint_velocities`: the three joints, rad/s.
     JointVelocities,
+    /// `puck_at_x<X>` (`puck_at_x-0.6`): where and when the puck, as the scene's puck model
+    /// predicts it from the observed state, first reaches x ≤ X (y, vx, vy, t in s); if it does
+    /// not within 3 s or before it leaves for the opponent's end, its y and velocity now and
+    /// t = 3. The bounces off the rims folded in, as the scripted leaves' own prediction.
+    PuckAtX(f64),
 }
+
+/// How far ahead `puck_at_x` looks, s, and its step.
+const CROSSING_HORIZON_S: f64 = 3.0;
+const CROSSING_STEP_S: f64 = 0.002;
 
 const HOCKEY_FEATURES: [&str; 7] = [
     "puck_position",
@@ -437,9 +446,20 @@ impl PolicyScene for HockeyEnv {
             "mallet_reference" => MalletReference,
             "joint_positions" => JointPositions,
             "joint_velocities" => JointVelocities,
+            _ if name.starts_with("puck_at_x") => {
+                let x = &name["puck_at_x".len()..];
+                match x.parse::<f64>() {
+                    Ok(x) if x.is_finite() => PuckAtX(x),
+                    _ => {
+                        return Err(format!(
+                            "`{name}`: expected a line's x in metres after `puck_at_x` (e.g. `puck_at_x-0.6`)"
+                        ));
+                    }
+                }
+            }
             _ => {
                 return Err(format!(
-                    "unknown observation feature `{name}` (the air-hockey scene has {})",
+                    "unknown observation feature `{name}` (the air-hockey scene has {}, puck_at_x<X>)",
                     HOCKEY_FEATURES.join(", ")
                 ));
             }
@@ -450,6 +470,10 @@ impl PolicyScene for HockeyEnv {
                 .map(|c| format!("{name}.{c}"))
                 .collect(),
             JointPositions | JointVelocities => indexed(name, 3),
+            PuckAtX(_) => ["y", "vx", "vy", "t"]
+                .iter()
+                .map(|c| format!("{name}.{c}"))
+                .collect(),
             _ => vec![format!("{name}.x"), format!("{name}.y")],
         };
         Ok((f, comps))
@@ -474,12 +498,29 @@ impl PolicyScene for HockeyEnv {
                 let v = if *f == JointPositions { q } else { qd };
                 out.extend(v.iter().map(|&x| x as f32));
             }
+            PuckAtX(line) => {
+                let (p, v) = (self.puck_position(), self.puck_velocity());
+                let path = self
+                    .puck_model()
+                    .predict(p, v, CROSSING_STEP_S, CROSSING_HORIZON_S);
+                let s = path
+                    .iter()
+                    .take_while(|s| !(s.p.x > 0.0 && s.v.x > 0.0 && s.t > 0.0))
+                    .find(|s| s.p.x <= *line);
+                let (y, u, t) = s.map_or((p.y, v, CROSSING_HORIZON_S), |s| (s.p.y, s.v, s.t));
+                out.extend([y as f32, u.x as f32, u.y as f32, t as f32]);
+            }
         }
         Ok(())
     }
 
     fn recorded_features(&self) -> Vec<String> {
-        HOCKEY_FEATURES.iter().map(|s| s.to_string()).collect()
+        // The defaults, and the puck's crossing of the scripted defend's catch line.
+        HOCKEY_FEATURES
+            .iter()
+            .map(|s| s.to_string())
+            .chain(std::iter::once("puck_at_x-0.6".to_owned()))
+            .collect()
     }
 
     fn action_names() -> &'static [&'static str] {
