@@ -11,7 +11,8 @@ Other sizes by `--hidden 64,64`. `--action arm_bounded` bounds every head by tan
 controller's ±1 (where the OSC saturates), so a policy cannot extrapolate into the guard;
 `--action arm_yaw` does too and fits the whole of the expert's command, the wrist's turn (dyaw)
 as well. Observations are standardised with stats written beside the
-model (`<model>.norm.json`, which the policy leaf reads). Exports with `torch.onnx.export`: the
+model (`<model>.norm.json`, which the policy leaf reads). `--ensemble K` (with `--action linear`)
+trains K such networks side by side and exports their mean. Exports with `torch.onnx.export`: the
 dynamo exporter (default, weights in a `.onnx.data` sidecar) or `--exporter torchscript`; the
 exporter's provenance (stack traces with this machine's paths, node doc strings) is stripped.
 
@@ -116,6 +117,9 @@ def main():
     ap.add_argument("--episodes", type=int, default=None,
                     help="use only the first N episodes of the first --data recording")
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--ensemble", type=int, default=1,
+                    help="train this many networks of --hidden from different initial weights on the "
+                         "same batches; the model outputs their mean (--action linear)")
     ap.add_argument("--exporter", choices=["dynamo", "torchscript"], default="dynamo")
     ap.add_argument("--action", default="arm", choices=["arm", "arm_bounded", "arm_yaw", "linear"],
                     help="arm: (dx, dy, dz) linear + tanh gripper with BCE; arm_bounded: every head "
@@ -158,10 +162,29 @@ def main():
         y = (y - act_mean) / act_std
 
     sizes = [x.shape[1]] + [int(h) for h in args.hidden.split(",")]
-    layers = []
-    for a, b in zip(sizes, sizes[1:]):
-        layers += [nn.Linear(a, b), nn.ReLU()]
-    body = nn.Sequential(*layers, nn.Linear(sizes[-1], y.shape[1]))
+    def mlp():
+        layers = []
+        for a, b in zip(sizes, sizes[1:]):
+            layers += [nn.Linear(a, b), nn.ReLU()]
+        return nn.Sequential(*layers, nn.Linear(sizes[-1], y.shape[1]))
+
+    class Mean(nn.Module):
+        """Members trained side by side on the same batches, each on its own loss; the output is
+        their mean, which averages away the part of each fit that is its initial weights'."""
+
+        def __init__(self, members):
+            super().__init__()
+            self.members = nn.ModuleList(members)
+
+        def forward(self, obs):
+            return torch.stack([m(obs) for m in self.members]).mean(0)
+
+        def losses(self, obs, target):
+            return sum(((m(obs) - target) ** 2).mean() for m in self.members)
+
+    if args.ensemble > 1 and args.action != "linear":
+        sys.exit("--ensemble: only with --action linear")
+    body = mlp() if args.ensemble == 1 else Mean([mlp() for _ in range(args.ensemble)])
 
     class ArmPolicy(nn.Module):
         """Seed 001's heads: linear motion, tanh gripper."""
@@ -199,7 +222,7 @@ def main():
         total = 0.0
         for i in range(0, n, args.batch):
             idx = perm[i:i + args.batch]
-            out = model(X[idx])
+            out = model(X[idx]) if args.ensemble == 1 else None
             t = Y[idx]
             if args.action in ("arm", "arm_bounded", "arm_yaw"):
                 mse = ((out[:, :3] - t[:, :3]) ** 2).mean()
@@ -209,6 +232,8 @@ def main():
                 closed = (t[:, 3] > 0).float()
                 bce = -(closed * torch.log(p) + args.beta * (1 - closed) * torch.log(1 - p)).mean()
                 loss = mse + args.lam * bce
+            elif args.ensemble > 1:
+                loss = model.losses(X[idx], t)
             else:
                 loss = ((out - t) ** 2).mean()
             opt.zero_grad()
@@ -271,7 +296,8 @@ def main():
         json.dump(norm, f, indent=1)
     os.replace(norm_path + ".tmp", norm_path)
     print(json.dumps({"model": args.out, "frames": int(n), "episodes": int(n_eps),
-                      "features": features, "hidden": args.hidden, "exporter": args.exporter}))
+                      "features": features, "hidden": args.hidden, "ensemble": args.ensemble,
+                      "exporter": args.exporter}))
 
 
 if __name__ == "__main__":
