@@ -117,6 +117,11 @@ def main():
     ap.add_argument("--episodes", type=int, default=None,
                     help="use only the first N episodes of the first --data recording")
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--mixture", type=int, default=0,
+                    help="K > 0 (--action linear): a mixture-density head of K Gaussians, trained on "
+                         "the labels' likelihood; the model outputs the mean of the most probable "
+                         "one, so labels that differ at one state (wait or go) give one of them, "
+                         "not their average")
     ap.add_argument("--ensemble", type=int, default=1,
                     help="train this many networks of --hidden from different initial weights on the "
                          "same batches; the model outputs their mean (--action linear)")
@@ -182,9 +187,48 @@ def main():
         def losses(self, obs, target):
             return sum(((m(obs) - target) ** 2).mean() for m in self.members)
 
-    if args.ensemble > 1 and args.action != "linear":
-        sys.exit("--ensemble: only with --action linear")
-    body = mlp() if args.ensemble == 1 else Mean([mlp() for _ in range(args.ensemble)])
+    class Mixture(nn.Module):
+        """A mixture of K diagonal Gaussians over the (standardised) action; `forward` is the
+        mean of the component of largest weight, picked with ops every runtime has (ReduceMax,
+        Equal) rather than ArgMax and Gather."""
+
+        def __init__(self, k, d):
+            super().__init__()
+            self.k, self.d = k, d
+            body = []
+            for a, b in zip(sizes, sizes[1:]):
+                body += [nn.Linear(a, b), nn.ReLU()]
+            self.body = nn.Sequential(*body)
+            self.head = nn.Linear(sizes[-1], k * (1 + 2 * d))
+
+        def parts(self, obs):
+            h = self.head(self.body(obs))
+            k, d = self.k, self.d
+            logits = h[:, :k]
+            mu = h[:, k:k + k * d].reshape(-1, k, d)
+            log_sd = h[:, k + k * d:].reshape(-1, k, d).clamp(-6.0, 2.0)
+            return logits, mu, log_sd
+
+        def forward(self, obs):
+            logits, mu, _ = self.parts(obs)
+            best = (logits == logits.max(dim=1, keepdim=True).values).float()
+            w = best / best.sum(dim=1, keepdim=True)
+            return (w.unsqueeze(2) * mu).sum(dim=1)
+
+        def losses(self, obs, target):
+            logits, mu, log_sd = self.parts(obs)
+            z = (target.unsqueeze(1) - mu) / log_sd.exp()
+            log_n = (-0.5 * z ** 2 - log_sd).sum(dim=2)
+            return -(torch.logsumexp(torch.log_softmax(logits, dim=1) + log_n, dim=1)).mean()
+
+    if (args.ensemble > 1 or args.mixture) and args.action != "linear":
+        sys.exit("--ensemble, --mixture: only with --action linear")
+    if args.ensemble > 1 and args.mixture:
+        sys.exit("--ensemble and --mixture: one or the other")
+    if args.mixture:
+        body = Mixture(args.mixture, y.shape[1])
+    else:
+        body = mlp() if args.ensemble == 1 else Mean([mlp() for _ in range(args.ensemble)])
 
     class ArmPolicy(nn.Module):
         """Seed 001's heads: linear motion, tanh gripper."""
@@ -222,7 +266,7 @@ def main():
         total = 0.0
         for i in range(0, n, args.batch):
             idx = perm[i:i + args.batch]
-            out = model(X[idx]) if args.ensemble == 1 else None
+            out = model(X[idx]) if args.ensemble == 1 and not args.mixture else None
             t = Y[idx]
             if args.action in ("arm", "arm_bounded", "arm_yaw"):
                 mse = ((out[:, :3] - t[:, :3]) ** 2).mean()
@@ -232,7 +276,7 @@ def main():
                 closed = (t[:, 3] > 0).float()
                 bce = -(closed * torch.log(p) + args.beta * (1 - closed) * torch.log(1 - p)).mean()
                 loss = mse + args.lam * bce
-            elif args.ensemble > 1:
+            elif args.ensemble > 1 or args.mixture:
                 loss = model.losses(X[idx], t)
             else:
                 loss = ((out - t) ** 2).mean()
@@ -297,6 +341,7 @@ def main():
     os.replace(norm_path + ".tmp", norm_path)
     print(json.dumps({"model": args.out, "frames": int(n), "episodes": int(n_eps),
                       "features": features, "hidden": args.hidden, "ensemble": args.ensemble,
+                      "mixture": args.mixture,
                       "exporter": args.exporter}))
 
 

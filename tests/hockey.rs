@@ -559,7 +559,10 @@ fn puck_at_x_is_where_and_when_the_simulated_puck_crosses_the_line_after_a_rim()
         p.y
     );
     let pv = Vector2::new(f64::from(seen[1]), f64::from(seen[2]));
-    assert!((pv - v).norm() < 0.03 * v.norm(), "velocity {pv:?} against {v:?}");
+    assert!(
+        (pv - v).norm() < 0.03 * v.norm(),
+        "velocity {pv:?} against {v:?}"
+    );
 
     // Leaving for the opponent's end: no crossing, the puck's state now and t = 3 s.
     let (_, mut env) = scene(HockeyTask::Defend, 1);
@@ -571,4 +574,38 @@ fn puck_at_x_is_where_and_when_the_simulated_puck_crosses_the_line_after_a_rim()
 
     let err = arbor::task::HockeyEnv::feature("puck_at_xabc").unwrap_err();
     assert!(err.contains("puck_at_x-0.6"), "{err}");
+}
+
+#[test]
+fn mallet_to_puck_line_is_the_mallet_s_place_in_the_frame_of_the_puck_s_motion() {
+    use arbor::learn::PolicyScene;
+    let (f, comps) = arbor::task::HockeyEnv::feature("mallet_to_puck_line").unwrap();
+    assert_eq!(
+        comps,
+        ["mallet_to_puck_line.along", "mallet_to_puck_line.across"]
+    );
+    let (_, mut env) = scene(HockeyTask::Defend, 1);
+    let (m, _) = env.mallet_reference();
+    // Moving toward the own end 2 cm to the mallet's right as the puck sees it (+y is the
+    // puck's right when it heads along -x), 50 cm away; then the same line at 45°.
+    for (dir, right) in [
+        (Vector2::new(-1.0, 0.0), Vector2::new(0.0, 1.0)),
+        (
+            Vector2::new(-1.0, -1.0).normalize(),
+            Vector2::new(-1.0, 1.0).normalize(),
+        ),
+    ] {
+        let p = m - dir * 0.5 + right * 0.02;
+        env.set_puck(p, dir * 2.0, 0.0);
+        let mut seen = Vec::new();
+        PolicyScene::observe(&env, &f, &mut seen).unwrap();
+        assert!((f64::from(seen[0]) - 0.5).abs() < 1e-5, "along {}", seen[0]);
+        // The mallet is on the puck's left by the 2 cm the puck is to its right.
+        assert!((f64::from(seen[1]) - 0.02).abs() < 1e-5, "across {}", seen[1]);
+    }
+    // A resting puck has no line.
+    env.set_puck(m + Vector2::new(0.3, 0.4), Vector2::zeros(), 0.0);
+    let mut seen = Vec::new();
+    PolicyScene::observe(&env, &f, &mut seen).unwrap();
+    assert!((f64::from(seen[0]) - 0.5).abs() < 1e-5 && seen[1] == 0.0, "{seen:?}");
 }

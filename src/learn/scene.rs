@@ -401,13 +401,19 @@ pub enum HockeyFeature {
     /// not within 3 s or before it leaves for the opponent's end, its y and velocity now and
     /// t = 3. The bounces off the rims folded in, as the scripted leaves' own prediction.
     PuckAtX(f64),
+    /// `mallet_to_puck_line`: the last commanded mallet position in the frame of the puck's
+    /// motion: along it (m, positive ahead of the puck) and across it (m, positive to the
+    /// left). A frictionless contact keeps the puck's speed across the line of centres, so a
+    /// catch that stops the puck must meet it with `across` within millimetres of 0. A puck
+    /// slower than 5 cm/s has no line: the distance to it and 0.
+    MalletToPuckLine,
 }
 
 /// How far ahead `puck_at_x` looks, s, and its step.
 const CROSSING_HORIZON_S: f64 = 3.0;
 const CROSSING_STEP_S: f64 = 0.002;
 
-const HOCKEY_FEATURES: [&str; 7] = [
+const HOCKEY_FEATURES: [&str; 8] = [
     "puck_position",
     "puck_velocity",
     "mallet_position",
@@ -415,6 +421,7 @@ const HOCKEY_FEATURES: [&str; 7] = [
     "mallet_reference",
     "joint_positions",
     "joint_velocities",
+    "mallet_to_puck_line",
 ];
 
 impl PolicyScene for HockeyEnv {
@@ -446,6 +453,7 @@ impl PolicyScene for HockeyEnv {
             "mallet_reference" => MalletReference,
             "joint_positions" => JointPositions,
             "joint_velocities" => JointVelocities,
+            "mallet_to_puck_line" => MalletToPuckLine,
             _ if name.starts_with("puck_at_x") => {
                 let x = &name["puck_at_x".len()..];
                 match x.parse::<f64>() {
@@ -470,6 +478,7 @@ impl PolicyScene for HockeyEnv {
                 .map(|c| format!("{name}.{c}"))
                 .collect(),
             JointPositions | JointVelocities => indexed(name, 3),
+            MalletToPuckLine => vec![format!("{name}.along"), format!("{name}.across")],
             PuckAtX(_) => ["y", "vx", "vy", "t"]
                 .iter()
                 .map(|c| format!("{name}.{c}"))
@@ -497,6 +506,18 @@ impl PolicyScene for HockeyEnv {
                 let (q, qd) = self.joints();
                 let v = if *f == JointPositions { q } else { qd };
                 out.extend(v.iter().map(|&x| x as f32));
+            }
+            MalletToPuckLine => {
+                let (p, v) = (self.puck_position(), self.puck_velocity());
+                let off = self.mallet_reference().0 - p;
+                let speed = v.norm();
+                let (along, across) = if speed < 0.05 {
+                    (off.norm(), 0.0)
+                } else {
+                    let d = v / speed;
+                    (d.dot(&off), d.x * off.y - d.y * off.x)
+                };
+                out.extend([along as f32, across as f32]);
             }
             PuckAtX(line) => {
                 let (p, v) = (self.puck_position(), self.puck_velocity());

@@ -1,0 +1,143 @@
+#!/usr/bin/env python3
+"""How the defend meets the puck: each episode's first mallet contact in recordings of a defend
+tree (`run-tree TREE --record DIR --record-all`), measured from the recorded observations.
+
+For the first period whose step changes the puck's velocity by more than 0.2 m/s with the
+mallet within 1.5 cm of contact, it takes the incoming puck velocity v (speed s, direction d)
+and the measured mallet velocity u, and reports per recording, by success and by incoming speed:
+
+- `dv`: u·d − e/(1+e)·s, how far the mallet's speed along the puck's line was from the one
+  that stops the puck (the mallet restitution e = 0.43 of scenes/hockey.yaml);
+- `accel`: the mallet's acceleration along d over the contact's two periods, m/s² (a catch
+  timed as planned has it held at the catching velocity: near 0);
+- `after`: the puck's speed in the period after the contact;
+- `no contact`: episodes where the mallet never touched the puck.
+
+    python python/defend_catches.py data/learned data/expert --label learned expert \\
+        --json docs/defend/catches.json -o docs/defend/catches.png
+"""
+
+import argparse
+import json
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from train_bc import load_frames  # noqa: E402
+
+E = 0.43
+CONTACT_M = 0.04815 + 0.03165
+DT = 0.02
+BINS = [(0.0, 1.5), (1.5, 2.5), (2.5, 9.0)]
+
+
+def episodes(path):
+    import pyarrow.parquet as pq
+
+    cols, _ = load_frames(path)
+    meta = pq.read_table(os.path.join(path, "meta", "episodes", "chunk-000", "file-000.parquet"))
+    success = dict(zip(meta.column("episode_index").to_pylist(), meta.column("success").to_pylist()))
+    ep = cols["episode_index"]
+    for i in np.unique(ep):
+        m = ep == i
+        yield (bool(success[int(i)]), cols["observation.puck_position"][m],
+               cols["observation.puck_velocity"][m], cols["observation.mallet_position"][m],
+               cols["observation.mallet_velocity"][m])
+
+
+def first_contact(pp, pv, mp, mv):
+    """The first period whose step the mallet changed the puck's velocity in: a jump of more
+    than 0.2 m/s with the mallet within a period's closing of contact (4 cm), or the last
+    recorded period when the episode ended in that step with the mallet there (a stopped puck
+    ends it)."""
+    gap = np.linalg.norm(pp - mp, axis=1) - CONTACT_M
+    jump = np.linalg.norm(np.diff(pv, axis=0), axis=1)
+    last = len(pp) - 1
+    ks = [k for k in range(1, last) if jump[k] > 0.2 and gap[k] < 0.04]
+    if not ks and last >= 1 and gap[last] < 0.04:
+        ks = [last]
+    for k in ks:
+        v = pv[k]
+        s = np.linalg.norm(v)
+        if s < 0.1:
+            continue
+        d = v / s
+        after = mv[min(k + 1, last)]
+        off = mp[k] - pp[k]
+        return {"speed": float(s), "dv": float(mv[k] @ d - E / (1 + E) * s),
+                "offset": float(d[0] * off[1] - d[1] * off[0]),
+                "accel": float((after - mv[k - 1]) @ d / ((min(k + 1, last) - k + 1) * DT)),
+                "after": float(np.linalg.norm(pv[k + 1])) if k < last else None}
+    return None
+
+
+def summary(rows):
+    if not rows:
+        return {"n": 0}
+    a = lambda k: np.array([r[k] for r in rows])  # noqa: E731
+    return {"n": len(rows), "dv_median": float(np.median(a("dv"))),
+            "abs_dv_median": float(np.median(np.abs(a("dv")))),
+            "abs_accel_median": float(np.median(np.abs(a("accel")))),
+            "abs_offset_median": float(np.median(np.abs(a("offset")))),
+            "after_median": (float(np.median([r["after"] for r in rows if r["after"] is not None]))
+                             if any(r["after"] is not None for r in rows) else None)}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("recordings", nargs="+")
+    ap.add_argument("--label", nargs="+", required=True)
+    ap.add_argument("--json", default=None)
+    ap.add_argument("-o", "--out", default=None, help="PNG: dv against incoming speed, by outcome")
+    a = ap.parse_args()
+    if len(a.label) != len(a.recordings):
+        sys.exit("--label: one per recording")
+    report, points = {}, {}
+    for label, path in zip(a.label, a.recordings):
+        rows, misses = [], {True: 0, False: 0}
+        for ok, *obs in episodes(path):
+            c = first_contact(*obs)
+            if c is None:
+                misses[ok] += 1
+            else:
+                rows.append({**c, "success": ok})
+        r = {"episodes": len(rows) + sum(misses.values()),
+             "no_contact": {"success": misses[True], "failure": misses[False]}}
+        for ok in (True, False):
+            for lo, hi in BINS:
+                sel = [x for x in rows if x["success"] == ok and lo <= x["speed"] < hi]
+                r[f"{'success' if ok else 'failure'} {lo}-{hi} m/s"] = summary(sel)
+        report[label] = r
+        points[label] = rows
+        print(json.dumps({label: r}, indent=1))
+    if a.json:
+        with open(a.json + ".tmp", "w") as f:
+            json.dump(report, f, indent=1)
+        os.replace(a.json + ".tmp", a.json)
+    if a.out:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, axes = plt.subplots(1, len(points), figsize=(6 * len(points), 4.5), sharey=True, squeeze=False)
+        for ax, (label, rows) in zip(axes[0], points.items()):
+            for ok, colour, name in ((True, "tab:green", "stopped"), (False, "tab:red", "not stopped")):
+                sel = [x for x in rows if x["success"] == ok]
+                ax.scatter([x["speed"] for x in sel], [x["dv"] for x in sel], s=4, alpha=0.5,
+                           color=colour, label=f"{name} ({len(sel)})")
+            ax.axhline(0.0, color="k", lw=0.8)
+            ax.set_title(f"{label}: first contact")
+            ax.set_xlabel("incoming puck speed, m/s")
+            ax.legend(loc="upper left")
+        axes[0][0].set_ylabel("mallet speed along the puck's line − the stopping speed, m/s")
+        axes[0][0].set_ylim(-1.5, 1.5)
+        fig.tight_layout()
+        fig.savefig(a.out + ".tmp.png", dpi=110)
+        os.replace(a.out + ".tmp.png", a.out)
+
+
+if __name__ == "__main__":
+    main()
