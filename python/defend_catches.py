@@ -8,6 +8,8 @@ and the measured mallet velocity u, and reports per recording, by success and by
 
 - `dv`: u·d − e/(1+e)·s, how far the mallet's speed along the puck's line was from the one
   that stops the puck (the mallet restitution e = 0.43 of scenes/hockey.yaml);
+- `offset`: the mallet centre's distance across the puck's line, m (a frictionless contact keeps
+  the puck's speed across the line of centres: an offset b leaves about b/0.08 of it);
 - `accel`: the mallet's acceleration along d over the contact's two periods, m/s² (a catch
   timed as planned has it held at the catching velocity: near 0);
 - `after`: the puck's speed in the period after the contact;
@@ -90,7 +92,7 @@ def main():
     ap.add_argument("recordings", nargs="+")
     ap.add_argument("--label", nargs="+", required=True)
     ap.add_argument("--json", default=None)
-    ap.add_argument("-o", "--out", default=None, help="PNG: dv against incoming speed, by outcome")
+    ap.add_argument("-o", "--out", default=None, help="PNG: dv and offset against incoming speed, by outcome")
     a = ap.parse_args()
     if len(a.label) != len(a.recordings):
         sys.exit("--label: one per recording")
@@ -122,18 +124,25 @@ def main():
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
-        fig, axes = plt.subplots(1, len(points), figsize=(6 * len(points), 4.5), sharey=True, squeeze=False)
-        for ax, (label, rows) in zip(axes[0], points.items()):
-            for ok, colour, name in ((True, "tab:green", "stopped"), (False, "tab:red", "not stopped")):
-                sel = [x for x in rows if x["success"] == ok]
-                ax.scatter([x["speed"] for x in sel], [x["dv"] for x in sel], s=4, alpha=0.5,
-                           color=colour, label=f"{name} ({len(sel)})")
-            ax.axhline(0.0, color="k", lw=0.8)
-            ax.set_title(f"{label}: first contact")
-            ax.set_xlabel("incoming puck speed, m/s")
-            ax.legend(loc="upper left")
-        axes[0][0].set_ylabel("mallet speed along the puck's line − the stopping speed, m/s")
-        axes[0][0].set_ylim(-1.5, 1.5)
+        fig, axes = plt.subplots(2, len(points), figsize=(6 * len(points), 8), sharey="row",
+                                 squeeze=False)
+        for j, (label, rows) in enumerate(points.items()):
+            for i, (key, scale, name) in enumerate((
+                    ("dv", 1.0, "speed along the puck's line − stopping speed, m/s"),
+                    ("offset", 1000.0, "mallet centre across the puck's line, mm"))):
+                ax = axes[i][j]
+                for ok, colour, what in ((True, "tab:green", "stopped"), (False, "tab:red", "not stopped")):
+                    sel = [x for x in rows if x["success"] == ok]
+                    ax.scatter([x["speed"] for x in sel], [scale * x[key] for x in sel], s=4, alpha=0.5,
+                               color=colour, label=f"{what} ({len(sel)})")
+                ax.axhline(0.0, color="k", lw=0.8)
+                ax.set_title(f"{label}: first contact")
+                ax.set_xlabel("incoming puck speed, m/s")
+                ax.legend(loc="upper left")
+                if j == 0:
+                    ax.set_ylabel(name)
+        axes[0][0].set_ylim(-1.0, 1.0)
+        axes[1][0].set_ylim(-40, 40)
         fig.tight_layout()
         fig.savefig(a.out + ".tmp.png", dpi=110)
         os.replace(a.out + ".tmp.png", a.out)
