@@ -601,11 +601,18 @@ fn mallet_to_puck_line_is_the_mallet_s_place_in_the_frame_of_the_puck_s_motion()
         PolicyScene::observe(&env, &f, &mut seen).unwrap();
         assert!((f64::from(seen[0]) - 0.5).abs() < 1e-5, "along {}", seen[0]);
         // The mallet is on the puck's left by the 2 cm the puck is to its right.
-        assert!((f64::from(seen[1]) - 0.02).abs() < 1e-5, "across {}", seen[1]);
+        assert!(
+            (f64::from(seen[1]) - 0.02).abs() < 1e-5,
+            "across {}",
+            seen[1]
+        );
     }
     // A resting puck has no line.
     env.set_puck(m + Vector2::new(0.3, 0.4), Vector2::zeros(), 0.0);
     let mut seen = Vec::new();
     PolicyScene::observe(&env, &f, &mut seen).unwrap();
-    assert!((f64::from(seen[0]) - 0.5).abs() < 1e-5 && seen[1] == 0.0, "{seen:?}");
+    assert!(
+        (f64::from(seen[0]) - 0.5).abs() < 1e-5 && seen[1] == 0.0,
+        "{seen:?}"
+    );
 }
