@@ -29,27 +29,41 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from train_bc import load_frames  # noqa: E402
 
-E = 0.43
-CONTACT_M = 0.04815 + 0.03165
-DT = 0.02
+ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+
+
+def scene_value(key, scene=os.path.join(ROOT, "scenes", "hockey.yaml")):
+    """A top-level number of the hockey scene (`key: value  # comment`)."""
+    for line in open(scene):
+        name, sep, rest = line.partition(":")
+        if sep and name.strip() == key:
+            return float(rest.split("#")[0])
+    sys.exit(f"{scene}: no `{key}`")
+
+
+E = scene_value("mallet_restitution")
+CONTACT_M = scene_value("mallet_radius") + scene_value("puck_radius")
 BINS = [(0.0, 1.5), (1.5, 2.5), (2.5, 9.0)]
 
 
 def episodes(path):
+    """Per episode: its success and the puck's and mallet's positions and velocities, and the
+    recording's control period."""
     import pyarrow.parquet as pq
 
     cols, _ = load_frames(path)
+    dt = 1.0 / json.load(open(os.path.join(path, "meta", "info.json")))["fps"]
     meta = pq.read_table(os.path.join(path, "meta", "episodes", "chunk-000", "file-000.parquet"))
     success = dict(zip(meta.column("episode_index").to_pylist(), meta.column("success").to_pylist()))
     ep = cols["episode_index"]
     for i in np.unique(ep):
         m = ep == i
-        yield (bool(success[int(i)]), cols["observation.puck_position"][m],
+        yield (bool(success[int(i)]), dt, cols["observation.puck_position"][m],
                cols["observation.puck_velocity"][m], cols["observation.mallet_position"][m],
                cols["observation.mallet_velocity"][m])
 
 
-def first_contact(pp, pv, mp, mv):
+def first_contact(dt, pp, pv, mp, mv):
     """The first period whose step the mallet changed the puck's velocity in: a jump of more
     than 0.2 m/s with the mallet within a period's closing of contact (4 cm), or the last
     recorded period when the episode ended in that step with the mallet there (a stopped puck
@@ -70,7 +84,7 @@ def first_contact(pp, pv, mp, mv):
         off = mp[k] - pp[k]
         return {"speed": float(s), "dv": float(mv[k] @ d - E / (1 + E) * s),
                 "offset": float(d[0] * off[1] - d[1] * off[0]),
-                "accel": float((after - mv[k - 1]) @ d / ((min(k + 1, last) - k + 1) * DT)),
+                "accel": float((after - mv[k - 1]) @ d / ((min(k + 1, last) - k + 1) * dt)),
                 "after": float(np.linalg.norm(pv[k + 1])) if k < last else None}
     return None
 

@@ -12,7 +12,8 @@ controller's ±1 (where the OSC saturates), so a policy cannot extrapolate into 
 `--action arm_yaw` does too and fits the whole of the expert's command, the wrist's turn (dyaw)
 as well. Observations are standardised with stats written beside the
 model (`<model>.norm.json`, which the policy leaf reads). `--ensemble K` (with `--action linear`)
-trains K such networks side by side and exports their mean. Exports with `torch.onnx.export`: the
+trains K such networks side by side and exports their mean; `--mixture K` fits a head of K
+Gaussians by likelihood and exports the mean of the most probable. Exports with `torch.onnx.export`: the
 dynamo exporter (default, weights in a `.onnx.data` sidecar) or `--exporter torchscript`; the
 exporter's provenance (stack traces with this machine's paths, node doc strings) is stripped.
 
@@ -167,11 +168,14 @@ def main():
         y = (y - act_mean) / act_std
 
     sizes = [x.shape[1]] + [int(h) for h in args.hidden.split(",")]
-    def mlp():
+    def hidden():
         layers = []
         for a, b in zip(sizes, sizes[1:]):
             layers += [nn.Linear(a, b), nn.ReLU()]
-        return nn.Sequential(*layers, nn.Linear(sizes[-1], y.shape[1]))
+        return layers
+
+    def mlp():
+        return nn.Sequential(*hidden(), nn.Linear(sizes[-1], y.shape[1]))
 
     class Mean(nn.Module):
         """Members trained side by side on the same batches, each on its own loss; the output is
@@ -195,10 +199,7 @@ def main():
         def __init__(self, k, d):
             super().__init__()
             self.k, self.d = k, d
-            body = []
-            for a, b in zip(sizes, sizes[1:]):
-                body += [nn.Linear(a, b), nn.ReLU()]
-            self.body = nn.Sequential(*body)
+            self.body = nn.Sequential(*hidden())
             self.head = nn.Linear(sizes[-1], k * (1 + 2 * d))
 
         def parts(self, obs):
