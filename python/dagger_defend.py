@@ -56,6 +56,7 @@ def train(data, out, epochs, a):
     run([sys.executable, os.path.join(ROOT, "python", "train_bc.py"), "--data", *data,
          "--subtask", "/defend", "--action", "linear", "--residual", "mallet_reference",
          "--hidden", a.hidden, "--epochs", str(epochs), "--seed", str(a.train_seed),
+         "--batch", str(a.batch), "--lr", str(a.lr),
          "--out", out, "--observation", a.observation, "--ensemble", str(a.ensemble)])
     return out
 
@@ -83,6 +84,8 @@ def main():
     ap.add_argument("--epochs", type=int, nargs="+", default=[60],
                     help="training epochs of round 0, 1, …; the last repeats")
     ap.add_argument("--train-seed", type=int, default=0)
+    ap.add_argument("--batch", type=int, default=256, help="training batch (train_bc.py --batch)")
+    ap.add_argument("--lr", type=float, default=3e-3, help="training learning rate (train_bc.py --lr)")
     ap.add_argument("--ensemble", type=int, default=1, help="networks a model averages (train_bc.py --ensemble)")
     ap.add_argument("--observation", default=OBS,
                     help="the network's observation, as the learned tree's `observation` port")

@@ -77,7 +77,7 @@ ACTION_WIDTH = {"arm": 4, "arm_bounded": 4, "arm_yaw": 5, "linear": None}
 
 
 def select(paths, subtask, features, max_episodes, action_width=None):
-    xs, ys, n_eps = [], [], 0
+    xs, ys, gs, n_eps = [], [], [], 0
     for k, path in enumerate(paths):
         cols, tasks = load_frames(path)
         keep_task = np.array([subtask in t for t in tasks])
@@ -96,9 +96,11 @@ def select(paths, subtask, features, max_episodes, action_width=None):
         x = np.concatenate(parts, axis=1)
         xs.append(x[mask])
         ys.append(cols["action"][mask][:, :action_width])
+        gs.append(cols["episode_index"][mask].astype(np.int64) + (k << 32))
     if not xs or sum(len(x) for x in xs) == 0:
         sys.exit(f"no frames with subtask containing {subtask!r}")
-    return np.concatenate(xs).astype(np.float32), np.concatenate(ys).astype(np.float32), n_eps, widths
+    return (np.concatenate(xs).astype(np.float32), np.concatenate(ys).astype(np.float32), n_eps,
+            widths, np.concatenate(gs))
 
 
 def main():
@@ -118,6 +120,9 @@ def main():
     ap.add_argument("--episodes", type=int, default=None,
                     help="use only the first N episodes of the first --data recording")
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--val", type=float, default=0.0,
+                    help="hold out this fraction of the episodes (whole episodes) and print their "
+                         "loss beside the training loss; the model is trained on the rest")
     ap.add_argument("--mixture", type=int, default=0,
                     help="K > 0 (--action linear): a mixture-density head of K Gaussians, trained on "
                          "the labels' likelihood; the model outputs the mean of the most probable "
@@ -144,8 +149,8 @@ def main():
     torch.manual_seed(args.seed)
     np.random.seed(args.seed)
     features = [f for f in args.observation.replace(" ", ",").split(",") if f]
-    x, y, n_eps, widths = select(args.data, args.subtask, features, args.episodes,
-                                 ACTION_WIDTH[args.action])
+    x, y, n_eps, widths, episode = select(args.data, args.subtask, features, args.episodes,
+                                          ACTION_WIDTH[args.action])
     mean, std = x.mean(0), x.std(0)
     # A floor of 5 mm (or 5 mrad): a feature nearly constant in the demonstrations (closed
     # fingers while placing) must not turn a millimetre of difference into a huge input.
@@ -254,10 +259,31 @@ def main():
 
     model = {"arm": ArmPolicy, "arm_bounded": BoundedArmPolicy, "arm_yaw": BoundedArmPolicy}.get(
         args.action, lambda b: b)(body)
-    train_model = model
     opt = torch.optim.Adam(model.parameters(), lr=args.lr)
-    sched = torch.optim.lr_scheduler.CosineAnnealingLR(opt, T_max=args.epochs)
+
+    def batch_loss(obs, t):
+        if args.ensemble > 1 or args.mixture:
+            return model.losses(obs, t)
+        out = model(obs)
+        if args.action in ("arm", "arm_bounded", "arm_yaw"):
+            mse = ((out[:, :3] - t[:, :3]) ** 2).mean()
+            if args.action == "arm_yaw":
+                mse = mse + args.yaw_weight * ((out[:, 4] - t[:, 4]) ** 2).mean()
+            p = ((out[:, 3] + 1) / 2).clamp(1e-6, 1 - 1e-6)
+            closed = (t[:, 3] > 0).float()
+            bce = -(closed * torch.log(p) + args.beta * (1 - closed) * torch.log(1 - p)).mean()
+            return mse + args.lam * bce
+        return ((out - t) ** 2).mean()
+
     X, Y = torch.from_numpy(xn), torch.from_numpy(y)
+    X_val = Y_val = None
+    if args.val > 0:
+        # Whole episodes held out: frames of one episode are too alike to test each other.
+        ids = np.unique(episode)
+        held = np.random.default_rng(args.seed).permutation(ids)[:max(1, int(args.val * len(ids)))]
+        out_of_training = torch.from_numpy(np.isin(episode, held))
+        X_val, Y_val = X[out_of_training], Y[out_of_training]
+        X, Y = X[~out_of_training], Y[~out_of_training]
     n = len(X)
     batches = max(1, -(-n // args.batch))
     args.epochs = max(args.epochs, -(-args.min_steps // batches))
@@ -267,27 +293,20 @@ def main():
         total = 0.0
         for i in range(0, n, args.batch):
             idx = perm[i:i + args.batch]
-            out = model(X[idx]) if args.ensemble == 1 and not args.mixture else None
-            t = Y[idx]
-            if args.action in ("arm", "arm_bounded", "arm_yaw"):
-                mse = ((out[:, :3] - t[:, :3]) ** 2).mean()
-                if args.action == "arm_yaw":
-                    mse = mse + args.yaw_weight * ((out[:, 4] - t[:, 4]) ** 2).mean()
-                p = ((out[:, 3] + 1) / 2).clamp(1e-6, 1 - 1e-6)
-                closed = (t[:, 3] > 0).float()
-                bce = -(closed * torch.log(p) + args.beta * (1 - closed) * torch.log(1 - p)).mean()
-                loss = mse + args.lam * bce
-            elif args.ensemble > 1 or args.mixture:
-                loss = model.losses(X[idx], t)
-            else:
-                loss = ((out - t) ** 2).mean()
+            loss = batch_loss(X[idx], Y[idx])
             opt.zero_grad()
             loss.backward()
             opt.step()
             total += loss.item() * len(idx)
         sched.step()
         if epoch % 10 == 0 or epoch == args.epochs - 1:
-            print(f"epoch {epoch:3d} loss {total / n:.5f}", file=sys.stderr)
+            line = f"epoch {epoch:3d} loss {total / n:.5f}"
+            if X_val is not None:
+                with torch.no_grad():
+                    v = sum(batch_loss(X_val[i:i + 8192], Y_val[i:i + 8192]).item() * len(X_val[i:i + 8192])
+                            for i in range(0, len(X_val), 8192)) / len(X_val)
+                line += f" held-out {v:.5f} ({len(X_val)} frames)"
+            print(line, file=sys.stderr)
 
     model.eval()
     if act_mean is not None:
@@ -341,6 +360,7 @@ def main():
         json.dump(norm, f, indent=1)
     os.replace(norm_path + ".tmp", norm_path)
     print(json.dumps({"model": args.out, "frames": int(n), "episodes": int(n_eps),
+                      "held_out_frames": 0 if X_val is None else int(len(X_val)),
                       "features": features, "hidden": args.hidden, "ensemble": args.ensemble,
                       "mixture": args.mixture,
                       "exporter": args.exporter}))
