@@ -6,8 +6,13 @@ DAgger rounds whose rollouts are labelled in shadow by the *reactive* defend
 Not part of CI (PyTorch).
 
     python python/dagger_defend.py --work /tmp/defend --x-catch -0.6 \\
-        --demos 400:6000 401:24000@1 --rounds 2 --rollouts 2000 3000 --epochs 60 30 60 \\
-        --eval 2000 --out models/defend.onnx
+        --demos 400:6000 401:24000@1 402:24000@3 --rounds 3 --rollouts 2000 3000 2000 \\
+        --hidden 256,256,256 256,256,256 512,512,512 --batch 256 256 1024 --lr 3e-3 3e-3 2e-3 \\
+        --epochs 60 30 40 24 --val 0 0 0.02 --eval 2000 --out models/defend.onnx
+
+Per-round options (`--hidden`, `--batch`, `--lr`, `--epochs`, `--val`, `--rollouts`) take one
+value per round, the last repeating: above, rounds 0 and 1 train the 256-wide networks whose
+rollouts rounds 2 and 3 learn from, and those the 512-wide one.
 
 Every step is a `run-tree` or `train_bc.py` command, printed before it runs; the trees it
 writes (the expert with the catch line, the learned tree on each round's model) live in
@@ -26,7 +31,7 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), 
 RUN_TREE = os.environ.get("ARBOR_RUN_TREE", os.path.join(ROOT, "target", "release", "run-tree"))
 # run-tree exits 1 when an episode failed: a result, not an error.
 TREE_OK = (0, 1)
-OBS = "puck_position,puck_velocity,mallet_position,mallet_velocity,mallet_reference"
+OBS = "puck_position,puck_velocity,puck_at_x-0.6,mallet_to_puck_line,mallet_position,mallet_velocity,mallet_reference"
 
 
 def run(cmd, ok=(0,)):
@@ -52,11 +57,17 @@ def tree_copy(src, dst, replace):
     return dst
 
 
-def train(data, out, epochs, a):
+def per_round(values, r):
+    """Round r's value of a per-round option: the last one repeats."""
+    return values[min(r, len(values) - 1)]
+
+
+def train(data, out, r, a):
     run([sys.executable, os.path.join(ROOT, "python", "train_bc.py"), "--data", *data,
          "--subtask", "/defend", "--action", "linear", "--residual", "mallet_reference",
-         "--hidden", a.hidden, "--epochs", str(epochs), "--seed", str(a.train_seed),
-         "--batch", str(a.batch), "--lr", str(a.lr),
+         "--hidden", per_round(a.hidden, r), "--epochs", str(per_round(a.epochs, r)),
+         "--batch", str(per_round(a.batch, r)), "--lr", str(per_round(a.lr, r)),
+         "--val", str(per_round(a.val, r)), "--seed", str(a.train_seed),
          "--out", out, "--observation", a.observation, "--ensemble", str(a.ensemble)])
     return out
 
@@ -80,12 +91,17 @@ def main():
     ap.add_argument("--mix", type=float, default=0.3,
                     help="β: each period of a rollout is driven by the expert with this probability")
     ap.add_argument("--rollout-seed", type=int, default=600, help="round r's rollouts use seed + r - 1")
-    ap.add_argument("--hidden", default="256,256,256")
+    ap.add_argument("--hidden", nargs="+", default=["512,512,512"],
+                    help="hidden layer sizes of round 0, 1, …; the last repeats")
     ap.add_argument("--epochs", type=int, nargs="+", default=[60],
                     help="training epochs of round 0, 1, …; the last repeats")
     ap.add_argument("--train-seed", type=int, default=0)
-    ap.add_argument("--batch", type=int, default=256, help="training batch (train_bc.py --batch)")
-    ap.add_argument("--lr", type=float, default=3e-3, help="training learning rate (train_bc.py --lr)")
+    ap.add_argument("--batch", type=int, nargs="+", default=[1024],
+                    help="training batch of round 0, 1, …; the last repeats")
+    ap.add_argument("--lr", type=float, nargs="+", default=[2e-3],
+                    help="learning rate of round 0, 1, …; the last repeats")
+    ap.add_argument("--val", type=float, nargs="+", default=[0.0],
+                    help="fraction of episodes each round's training holds out (train_bc.py --val)")
     ap.add_argument("--ensemble", type=int, default=1, help="networks a model averages (train_bc.py --ensemble)")
     ap.add_argument("--observation", default=OBS,
                     help="the network's observation, as the learned tree's `observation` port")
@@ -114,15 +130,16 @@ def main():
         if r > 0:
             rec = os.path.join(w, f"rollouts{r}")
             if not os.path.exists(rec):
-                run([RUN_TREE, tree, "--episodes", str(a.rollouts[min(r - 1, len(a.rollouts) - 1)]), "--seed", str(a.rollout_seed + r - 1),
+                run([RUN_TREE, tree, "--episodes", str(per_round(a.rollouts, r - 1)), "--seed", str(a.rollout_seed + r - 1),
                      "--record", rec, "--record-all", "--expert", shadow, "--expert-mix", str(a.mix)], TREE_OK)
             rollouts.append(rec)
         data = [d for joins, d in demos if joins <= r] + rollouts
         model = os.path.join(w, f"round{r}.onnx")
         if not os.path.exists(model):
-            train(data, model, a.epochs[min(r, len(a.epochs) - 1)], a)
+            train(data, model, r, a)
         tree = tree_copy("trees/hockey_defend_learned.yaml", os.path.join(w, f"round{r}.yaml"),
-                         [("../models/defend.onnx", model), (f"observation: {OBS.replace(',', ', ')}", f"observation: {a.observation}")])
+                         [("../models/defend.onnx", model),
+                          (f"observation: {OBS.replace(',', ', ')}", f"observation: {a.observation.replace(',', ', ')}")])
         row = {"round": r, "model": model, "data": [os.path.basename(d) for d in data]}
         if a.eval:
             row.update(success=evaluate(tree, a), episodes=a.eval, seed=a.eval_seed)

@@ -16,6 +16,7 @@ trains K such networks side by side and exports their mean; `--mixture K` fits a
 Gaussians by likelihood and exports the mean of the most probable. Exports with `torch.onnx.export`: the
 dynamo exporter (default, weights in a `.onnx.data` sidecar) or `--exporter torchscript`; the
 exporter's provenance (stack traces with this machine's paths, node doc strings) is stripped.
+`--val 0.02` holds out 2 % of the episodes and prints their loss beside the training loss.
 
     python python/train_bc.py --data /tmp/demos --subtask /pick/ \
         --observation ee_to_cubeA,gripper_fingers --out models/pick.onnx

@@ -88,7 +88,7 @@ fn committed_models_match_onnxruntime_with_their_normalisation() {
         ("place_cloned", 5, 4),
         ("pick_rl", 10, 5),
         ("place_rl", 5, 4),
-        ("defend", 12, 4),
+        ("defend", 18, 4),
     ] {
         let p = OnnxPolicy::load(
             Path::new(&format!("models/{name}.onnx")),

@@ -1,9 +1,10 @@
 # The defend task with a learned catch: the `defend` leaf of trees/hockey_defend.yaml, with its
 # catch line at x = -0.6, distilled into a network by cloning and DAgger (python/dagger_defend.py,
 # docs/learned.md; python/train_bc.py on its `defend` frames, as models/hit.onnx for the hit). Each
-# control period it reads the puck, the mallet and the mallet's last reference and commands the
-# next reference (position and velocity) through the same IK, interpolator, limiter, safety
-# filter and PD chain. Once the puck rests in the robot's half, the scripted `ready` takes the
+# control period it reads the puck, where and when the puck model has it cross the catch line
+# (`puck_at_x-0.6`), the last reference in the frame of the puck's motion (`mallet_to_puck_line`,
+# the aim), the mallet and that reference, and commands the next reference (position and
+# velocity) through the same IK, interpolator, limiter, safety filter and PD chain. Once the puck rests in the robot's half, the scripted `ready` takes the
 # mallet home, as in the scripted tree.
 version: 1
 task: hockey
@@ -17,5 +18,5 @@ tree:
             - puck_slow: { speed: 0.1 }
         - policy:
             model: ../models/defend.onnx
-            observation: puck_position, puck_velocity, mallet_position, mallet_velocity, mallet_reference
+            observation: puck_position, puck_velocity, puck_at_x-0.6, mallet_to_puck_line, mallet_position, mallet_velocity, mallet_reference
     - ready: {}

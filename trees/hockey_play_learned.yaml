@@ -13,7 +13,7 @@ tree:
             - puck_approaching: { speed: 0.1 }
             - policy:
                 model: ../models/defend.onnx
-                observation: puck_position, puck_velocity, mallet_position, mallet_velocity, mallet_reference
+                observation: puck_position, puck_velocity, puck_at_x-0.6, mallet_to_puck_line, mallet_position, mallet_velocity, mallet_reference
         - reactive_sequence:
             - puck_in_own_half: {}
             - puck_slow: { speed: 0.3 }

@@ -60,7 +60,7 @@ def test_the_defend_agent_acting_as_the_learned_defend_is_its_tree_bit_for_bit()
     trees/hockey_defend_learned.yaml: the agent acting as models/defend.onnx must give that
     tree's episode, and the sparse reward must pay its success."""
     env = arbor.make_env(DEFEND, reward="goal")
-    model = arbor.Policy("models/defend.onnx", 12, 4)
+    model = arbor.Policy("models/defend.onnx", 18, 4)
     seen = set()
     for seed in (11, 12, 13, 14):
         steps, info = play(env, model.act, seed)
@@ -71,7 +71,7 @@ def test_the_defend_agent_acting_as_the_learned_defend_is_its_tree_bit_for_bit()
         assert end["ticks"] == cli["control_steps"]
         assert sum(r for _, r, _, _ in steps) == (1.0 if end["success"] else 0.0)
         seen.add(end["success"])
-    # Seed 11 is a miss of the committed model, 12 to 14 are stops: both rewards are checked.
+    # Seed 13 is a miss of the committed model, 11, 12 and 14 are stops: both rewards are checked.
     assert seen == {True, False}
 
 
