@@ -304,8 +304,8 @@ def main():
             line = f"epoch {epoch:3d} loss {total / n:.5f}"
             if X_val is not None:
                 with torch.no_grad():
-                    v = sum(batch_loss(X_val[i:i + 8192], Y_val[i:i + 8192]).item() * len(X_val[i:i + 8192])
-                            for i in range(0, len(X_val), 8192)) / len(X_val)
+                    v = sum(batch_loss(xb, yb).item() * len(xb)
+                            for xb, yb in zip(X_val.split(8192), Y_val.split(8192))) / len(X_val)
                 line += f" held-out {v:.5f} ({len(X_val)} frames)"
             print(line, file=sys.stderr)
 
