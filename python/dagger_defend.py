@@ -14,6 +14,14 @@ Per-round options (`--hidden`, `--batch`, `--lr`, `--epochs`, `--val`, `--rollou
 value per round, the last repeating: above, rounds 0 and 1 train the 256-wide networks whose
 rollouts rounds 2 and 3 learn from, and those the 512-wide one.
 
+`--start models/defend.onnx --warm` goes on from a trained model instead: it is round 0 (copied,
+not trained), and each later round fine-tunes the round before it (train_bc.py `--init`) on the
+data aggregated so far, with that round's `--epochs` and `--lr`:
+
+    python python/dagger_defend.py --work /tmp/defend4 --start models/defend.onnx --warm \
+        --demos 400:6000 401:24000 402:24000 --rounds 2 --rollouts 4000 --rollout-seed 700 \
+        --hidden 512,512,512 --batch 1024 --lr 5e-4 --epochs 0 6 --val 0.02 --eval 2000
+
 Every step is a `run-tree` or `train_bc.py` command, printed before it runs; the trees it
 writes (the expert with the catch line, the learned tree on each round's model) live in
 `--work`, beside the recordings and models. Prints one JSON line per round with its model and,
@@ -62,13 +70,18 @@ def per_round(values, r):
     return values[min(r, len(values) - 1)]
 
 
-def train(data, out, r, a):
-    run([sys.executable, os.path.join(ROOT, "python", "train_bc.py"), "--data", *data,
+def train(data, out, r, a, init=None):
+    warm = ["--init", init] if init else []
+    done = run([sys.executable, os.path.join(ROOT, "python", "train_bc.py"), "--data", *data,
          "--subtask", "/defend", "--action", "linear", "--residual", "mallet_reference",
          "--hidden", per_round(a.hidden, r), "--epochs", str(per_round(a.epochs, r)),
          "--batch", str(per_round(a.batch, r)), "--lr", str(per_round(a.lr, r)),
          "--val", str(per_round(a.val, r)), "--seed", str(a.train_seed),
-         "--out", out, "--observation", a.observation, "--ensemble", str(a.ensemble)])
+         "--out", out, "--observation", a.observation, "--ensemble", str(a.ensemble), *warm])
+    # The losses (and held-out losses, with --val) of the epochs train_bc.py reports.
+    for line in done.stderr.splitlines():
+        if line.startswith("epoch"):
+            print(f"  round {r} {line}", file=sys.stderr)
     return out
 
 
@@ -107,6 +120,10 @@ def main():
                     help="the network's observation, as the learned tree's `observation` port")
     ap.add_argument("--eval", type=int, default=0, help="episodes to evaluate each round's model on")
     ap.add_argument("--eval-seed", type=int, default=8000)
+    ap.add_argument("--start", default=None,
+                    help="a trained model (.onnx with its .norm.json) to use as round 0 instead of training one")
+    ap.add_argument("--warm", action="store_true",
+                    help="each round after 0 starts from the previous round's weights (train_bc.py --init)")
     ap.add_argument("--out", default=None, help="copy the last round's model here (with .data, .norm.json)")
     a = ap.parse_args()
 
@@ -126,6 +143,7 @@ def main():
             run([RUN_TREE, expert, "--episodes", episodes, "--seed", seed, "--record", rec], TREE_OK)
         demos.append((int(joins or 0), rec))
     rollouts = []
+    model = None
     for r in range(a.rounds + 1):
         if r > 0:
             rec = os.path.join(w, f"rollouts{r}")
@@ -134,9 +152,13 @@ def main():
                      "--record", rec, "--record-all", "--expert", shadow, "--expert-mix", str(a.mix)], TREE_OK)
             rollouts.append(rec)
         data = [d for joins, d in demos if joins <= r] + rollouts
+        previous = model if r > 0 else None
         model = os.path.join(w, f"round{r}.onnx")
         if not os.path.exists(model):
-            train(data, model, r, a)
+            if r == 0 and a.start:
+                install(a.start, model)
+            else:
+                train(data, model, r, a, previous if a.warm else None)
         tree = tree_copy("trees/hockey_defend_learned.yaml", os.path.join(w, f"round{r}.yaml"),
                          [("../models/defend.onnx", model),
                           (f"observation: {OBS.replace(',', ', ')}", f"observation: {a.observation.replace(',', ', ')}")])

@@ -17,6 +17,8 @@ Gaussians by likelihood and exports the mean of the most probable. Exports with 
 dynamo exporter (default, weights in a `.onnx.data` sidecar) or `--exporter torchscript`; the
 exporter's provenance (stack traces with this machine's paths, node doc strings) is stripped.
 `--val 0.02` holds out 2 % of the episodes and prints their loss beside the training loss.
+`--init MODEL.onnx` (`--action linear`, one network) starts from a model this script wrote, its
+weights and its observation and action statistics, as a DAgger round fine-tunes the last one.
 
     python python/train_bc.py --data /tmp/demos --subtask /pick/ \
         --observation ee_to_cubeA,gripper_fingers --out models/pick.onnx
@@ -72,6 +74,29 @@ def strip_provenance(path):
     del m.metadata_props[:]
     m.metadata_props.extend(keep)
     onnx.save(m, path)
+
+
+def load_init(args, width):
+    """The weights (`net.K.weight` of the export, as the Sequential's `K.weight`), the action
+    statistics (`am`, `asd`) and the observation statistics (its .norm.json) of `--init`."""
+    import onnx
+    from onnx import numpy_helper
+
+    try:
+        m = onnx.load(args.init)
+        norm = json.load(open(os.path.splitext(args.init)[0] + ".norm.json"))["observation"]
+    except (OSError, ValueError, KeyError) as e:
+        sys.exit(f"--init {args.init}: {e}")
+    tensors = {t.name: numpy_helper.to_array(t).astype(np.float32) for t in m.graph.initializer}
+    missing = [k for k in ("am", "asd") if k not in tensors]
+    weights = {k[4:]: v for k, v in tensors.items() if k.startswith("net.")}
+    if missing or not weights:
+        sys.exit(f"--init {args.init}: not a --action linear model of this script "
+                 f"(no {missing or 'net.* weights'})")
+    mean, std = np.asarray(norm["mean"], np.float32), np.asarray(norm["std"], np.float32)
+    if mean.shape != (width,):
+        sys.exit(f"--init {args.init}: it observes {mean.shape[0]} numbers, --observation gives {width}")
+    return {"weights": weights, "am": tensors["am"], "asd": tensors["asd"], "mean": mean, "std": std}
 
 
 ACTION_WIDTH = {"arm": 4, "arm_bounded": 4, "arm_yaw": 5, "linear": None}
@@ -142,6 +167,9 @@ def main():
     ap.add_argument("--residual", default=None,
                     help="an observation feature as wide as the action (mallet_reference): the net "
                          "learns the change from it, and the exported model adds it back")
+    ap.add_argument("--init", default=None,
+                    help="start from this model's weights and statistics (a .onnx this script wrote "
+                         "with --action linear and the same --hidden and observation)")
     args = ap.parse_args()
 
     import torch
@@ -152,10 +180,15 @@ def main():
     features = [f for f in args.observation.replace(" ", ",").split(",") if f]
     x, y, n_eps, widths, episode = select(args.data, args.subtask, features, args.episodes,
                                           ACTION_WIDTH[args.action])
-    mean, std = x.mean(0), x.std(0)
-    # A floor of 5 mm (or 5 mrad): a feature nearly constant in the demonstrations (closed
-    # fingers while placing) must not turn a millimetre of difference into a huge input.
-    std = np.maximum(std, 0.005)
+    init = load_init(args, x.shape[1]) if args.init else None
+    if init:
+        # The weights only mean something on the inputs they were fitted to.
+        mean, std = init["mean"], init["std"]
+    else:
+        mean, std = x.mean(0), x.std(0)
+        # A floor of 5 mm (or 5 mrad): a feature nearly constant in the demonstrations (closed
+        # fingers while placing) must not turn a millimetre of difference into a huge input.
+        std = np.maximum(std, 0.005)
     xn = (x - mean) / std
     act_mean = act_std = None
     res_idx = None
@@ -169,8 +202,13 @@ def main():
             sys.exit(f"--residual {args.residual}: not an observation feature as wide as the action")
         y = y - x[:, res_idx]
     if args.action == "linear":
-        act_mean, act_std = y.mean(0), y.std(0)
-        act_std[act_std < 1e-6] = 1.0
+        if init:
+            act_mean, act_std = init["am"], init["asd"]
+            if act_mean.shape != (y.shape[1],):
+                sys.exit(f"--init {args.init}: its action is {act_mean.shape[0]} wide, the labels {y.shape[1]}")
+        else:
+            act_mean, act_std = y.mean(0), y.std(0)
+            act_std[act_std < 1e-6] = 1.0
         y = (y - act_mean) / act_std
 
     sizes = [x.shape[1]] + [int(h) for h in args.hidden.split(",")]
@@ -257,6 +295,15 @@ def main():
 
         def forward(self, obs):
             return torch.tanh(self.body(obs))
+
+    if init:
+        if args.action != "linear" or args.ensemble > 1 or args.mixture:
+            sys.exit("--init: only with --action linear and one network")
+        want = {k: tuple(v.shape) for k, v in body.state_dict().items()}
+        have = {k: tuple(v.shape) for k, v in init["weights"].items()}
+        if want != have:
+            sys.exit(f"--init {args.init}: its layers {have} are not --hidden {args.hidden}'s {want}")
+        body.load_state_dict({k: torch.from_numpy(v) for k, v in init["weights"].items()})
 
     model = {"arm": ArmPolicy, "arm_bounded": BoundedArmPolicy, "arm_yaw": BoundedArmPolicy}.get(
         args.action, lambda b: b)(body)
@@ -363,7 +410,7 @@ def main():
     print(json.dumps({"model": args.out, "frames": int(n), "episodes": int(n_eps),
                       "held_out_frames": 0 if X_val is None else int(len(X_val)),
                       "features": features, "hidden": args.hidden, "ensemble": args.ensemble,
-                      "mixture": args.mixture,
+                      "mixture": args.mixture, "init": args.init,
                       "exporter": args.exporter}))
 
 
