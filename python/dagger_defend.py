@@ -18,9 +18,9 @@ rollouts rounds 2 and 3 learn from, and those the 512-wide one.
 not trained), and each later round fine-tunes the round before it (train_bc.py `--init`) on the
 data aggregated so far, with that round's `--epochs` and `--lr`:
 
-    python python/dagger_defend.py --work /tmp/defend4 --start models/defend.onnx --warm \
-        --demos 400:6000 401:24000 402:24000 --rounds 2 --rollouts 4000 --rollout-seed 700 \
-        --hidden 512,512,512 --batch 1024 --lr 5e-4 --epochs 0 6 --val 0.02 --eval 2000
+    python python/dagger_defend.py --work /tmp/defend4 --start models/defend.onnx --warm \\
+        --demos 400:6000 401:24000 402:24000 --rounds 2 --rollouts 6000 4000 --rollout-seed 700 \\
+        --hidden 512,512,512 --batch 1024 --lr 5e-4 --epochs 0 8 --val 0.02 --eval 2000
 
 Every step is a `run-tree` or `train_bc.py` command, printed before it runs; the trees it
 writes (the expert with the catch line, the learned tree on each round's model) live in
@@ -152,7 +152,7 @@ def main():
                      "--record", rec, "--record-all", "--expert", shadow, "--expert-mix", str(a.mix)], TREE_OK)
             rollouts.append(rec)
         data = [d for joins, d in demos if joins <= r] + rollouts
-        previous = model if r > 0 else None
+        previous = model
         model = os.path.join(w, f"round{r}.onnx")
         if not os.path.exists(model):
             if r == 0 and a.start:

@@ -27,6 +27,13 @@ def norm_of(path):
     return os.path.splitext(path)[0] + ".norm.json"
 
 
+def renamed(info, name):
+    """The type and shape of the graph input or output `info` under another name (not a copy:
+    the members' value infos carry the exporter's metadata)."""
+    t = info.type.tensor_type
+    return helper.make_tensor_value_info(name, t.elem_type, [d.dim_value or d.dim_param for d in t.shape.dim])
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("models", nargs="+", help="the models to average (.onnx, each with its .norm.json)")
@@ -54,10 +61,8 @@ def main():
         merged = compose.merge_models(merged, g, io_map=[])
     # One input shared by all: each graph's prefixed input becomes an Identity of `observation`.
     g = merged.graph
-    first = g.input[0]
-    shared = helper.make_tensor_value_info("observation", first.type.tensor_type.elem_type,
-                                           [d.dim_value or d.dim_param for d in first.type.tensor_type.shape.dim])
     renames = [x.name for x in g.input]
+    shared = renamed(g.input[0], "observation")
     del g.input[:]
     g.input.append(shared)
     nodes = []
@@ -77,9 +82,7 @@ def main():
     nodes.append(helper.make_node("Mul", ["action_sum", "mean_weight"], ["action"]))
     del g.node[:]
     g.node.extend(nodes)
-    out_info = g.output[0]
-    action = helper.make_tensor_value_info("action", out_info.type.tensor_type.elem_type,
-                                           [d.dim_value or d.dim_param for d in out_info.type.tensor_type.shape.dim])
+    action = renamed(g.output[0], "action")
     del g.output[:]
     g.output.append(action)
     onnx.checker.check_model(merged)

@@ -171,6 +171,8 @@ def main():
                     help="start from this model's weights and statistics (a .onnx this script wrote "
                          "with --action linear and the same --hidden and observation)")
     args = ap.parse_args()
+    if args.init and (args.action != "linear" or args.ensemble > 1 or args.mixture):
+        sys.exit("--init: only with --action linear and one network")
 
     import torch
     from torch import nn
@@ -297,8 +299,6 @@ def main():
             return torch.tanh(self.body(obs))
 
     if init:
-        if args.action != "linear" or args.ensemble > 1 or args.mixture:
-            sys.exit("--init: only with --action linear and one network")
         want = {k: tuple(v.shape) for k, v in body.state_dict().items()}
         have = {k: tuple(v.shape) for k, v in init["weights"].items()}
         if want != have:
