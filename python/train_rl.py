@@ -171,12 +171,21 @@ def main():
     p.add_argument("--tree", required=True, help="a tree with one `agent` leaf")
     p.add_argument("--algo", choices=["ppo", "sac", "td3"], default="ppo")
     p.add_argument("--reward", choices=["goal", "stack", "stack_shaped"], default="stack_shaped")
+    p.add_argument("--reach-c", type=float, default=1.2,
+                   help="stack rewards: c1, the reach term's steepness (seed 001's 1.2; robosuite's 10)")
     p.add_argument("--bonus", type=float, default=10.0, help="stack_shaped: paid at a successful end")
     p.add_argument("--gamma", type=float, default=0.98, help="seed 001's discount")
     p.add_argument("--steps", type=int, default=300_000)
     p.add_argument("--envs", type=int, default=2)
     p.add_argument("--net", default="64,64", help="hidden layers of actor and critic")
     p.add_argument("--lr", type=float, default=3e-4)
+    p.add_argument("--lr-decay", action="store_true",
+                   help="decay the learning rate linearly to 0 over --steps (seed 001's PPO)")
+    p.add_argument("--clip", type=float, default=0.2, help="PPO's clip range (seed 001's best: 0.4)")
+    p.add_argument("--n-steps", type=int, default=1024,
+                   help="PPO's rollout per environment (seed 001's best: 4096 in all)")
+    p.add_argument("--batch", type=int, default=256)
+    p.add_argument("--ent-coef", type=float, default=0.0)
     p.add_argument("--train-seed", type=int, default=1000)
     p.add_argument("--eval-seed", type=int, default=9001, help="never trained on")
     p.add_argument("--eval-episodes", type=int, default=20)
@@ -194,7 +203,7 @@ def main():
     p.add_argument("--curve", default=None, help="write the learning curve (JSON) here")
     a = p.parse_args()
 
-    arbor_reward = "goal" if a.reward == "goal" else "stack"
+    arbor_reward = "goal" if a.reward == "goal" else f"stack:cubeA:cubeB:{a.reach_c}"
     raw = sb3(arbor.VecEnv(a.tree, num_envs=a.envs, seed=a.train_seed, reward=arbor_reward,
                                world=a.world))
     venv = PotentialShaping(raw, a.gamma, a.bonus).env if a.reward == "stack_shaped" else raw
@@ -205,18 +214,19 @@ def main():
     net = [int(h) for h in a.net.split(",")]
     width = raw.observation_space.shape[0]
     n_act = raw.action_space.shape[0]
+    lr = (lambda left: a.lr * left) if a.lr_decay else a.lr
     if a.algo == "ppo":
-        model = PPO("MlpPolicy", norm, seed=a.seed, n_steps=1024, batch_size=256, gamma=a.gamma,
-                    learning_rate=a.lr, ent_coef=0.0, clip_range=0.2,
+        model = PPO("MlpPolicy", norm, seed=a.seed, n_steps=a.n_steps, batch_size=a.batch,
+                    gamma=a.gamma, learning_rate=lr, ent_coef=a.ent_coef, clip_range=a.clip,
                     policy_kwargs={"net_arch": {"pi": net, "vf": net},
                                    "activation_fn": nn.ReLU if a.init else nn.Tanh,
                                    "log_std_init": a.log_std})
     elif a.algo == "sac":
-        model = SAC("MlpPolicy", norm, seed=a.seed, gamma=a.gamma, learning_rate=a.lr,
+        model = SAC("MlpPolicy", norm, seed=a.seed, gamma=a.gamma, learning_rate=lr,
                     buffer_size=300_000, learning_starts=5_000, batch_size=256, train_freq=1,
                     gradient_steps=1, policy_kwargs={"net_arch": net})
     else:
-        model = TD3("MlpPolicy", norm, seed=a.seed, gamma=a.gamma, learning_rate=a.lr,
+        model = TD3("MlpPolicy", norm, seed=a.seed, gamma=a.gamma, learning_rate=lr,
                     buffer_size=300_000, learning_starts=5_000, batch_size=256,
                     action_noise=NormalActionNoise(np.zeros(n_act), 0.2 * np.ones(n_act)),
                     policy_kwargs={"net_arch": net})
@@ -286,8 +296,9 @@ def hold_actor(model, hold):
 
 
 def write_curve(a, curve):
-    meta = {"tree": a.tree, "algo": a.algo, "reward": a.reward, "bonus": a.bonus, "gamma": a.gamma,
-            "steps": a.steps, "envs": a.envs, "net": a.net, "train_seed": a.train_seed,
+    meta = {"tree": a.tree, "algo": a.algo, "reward": a.reward, "reach_c": a.reach_c, "bonus": a.bonus, "gamma": a.gamma,
+            "steps": a.steps, "envs": a.envs, "net": a.net, "lr": a.lr, "lr_decay": a.lr_decay,
+            "clip": a.clip, "n_steps": a.n_steps, "batch": a.batch, "ent_coef": a.ent_coef, "train_seed": a.train_seed,
             "eval_seed": a.eval_seed, "init": a.init, "grip_init": a.grip_init, "log_std": a.log_std, "seed": a.seed, "world": a.world}
     tmp = a.curve + ".tmp"
     os.makedirs(os.path.dirname(os.path.abspath(a.curve)), exist_ok=True)

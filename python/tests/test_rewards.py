@@ -4,6 +4,7 @@ here from the true positions the agent observes; and the sparse goal."""
 import math
 
 import numpy as np
+import pytest
 
 import arbor
 
@@ -16,8 +17,10 @@ def shaped(x, c):
     return 1 - math.tanh(c * x)
 
 
-def test_the_stack_reward_is_the_papers_max_of_reach_lift_and_dist():
-    env = arbor.make_env(PROBE, reward="stack")
+@pytest.mark.parametrize("reward,c1", [("stack", 1.2), ("stack:cubeA:cubeB:10", 10.0)])
+def test_the_stack_reward_is_the_papers_max_of_reach_lift_and_dist(reward, c1):
+    """Seed 001's c1 = 1.2 by default; a fourth field sets another (robosuite's Stack: 10)."""
+    env = arbor.make_env(PROBE, reward=reward)
     rng = np.random.default_rng(3)
     obs, _ = env.reset(seed=0)
     lifted_steps = low_steps = 0
@@ -38,7 +41,14 @@ def test_the_stack_reward_is_the_papers_max_of_reach_lift_and_dist():
             lifted_steps += 1
         elif a_pos[2] - HALF_A < TABLE_TOP + 0.04 - 1e-4 and float(np.linalg.norm(a_pos[:2] - b_pos[:2])) > 0.06:
             # On the table away from cubeB: reaching (with the grasp bonus or without) or dist.
-            reach = 0.25 * shaped(x, 1.2)
+            reach = 0.25 * shaped(x, c1)
             assert min(abs(r - max(reach, r_dist)), abs(r - max(reach + 0.25, r_dist))) < 1e-6, (t, r)
             low_steps += 1
     assert lifted_steps > 10 and low_steps > 5, (lifted_steps, low_steps)
+
+
+@pytest.mark.parametrize("bad", ["stack:cubeA:cubeB:steep", "stack:cubeA:cubeB:-1", "reach"])
+def test_a_reward_that_is_not_one_is_refused_by_name(bad):
+    with pytest.raises(Exception) as e:
+        arbor.make_env(PROBE, reward=bad)
+    assert f"`{bad}`" in str(e.value)

@@ -20,6 +20,9 @@ pub enum Reward {
         object: String,
         /// The brick it goes on (cubeB).
         on: String,
+        /// c1, the reach term's steepness: seed 001's 1.2 unless the reward names another
+        /// (robosuite's own Stack reward uses 10).
+        reach_c: f64,
     },
     /// Seed 002: the mallet's x ahead of the puck's at both ends of the step, −9000 for a
     /// violated constraint.
@@ -37,22 +40,29 @@ pub const HIT_PENALTY: f64 = -9000.0;
 pub const LIFT_M: f64 = 0.04;
 
 impl Reward {
-    /// Parses `goal`, `stack` (cubeA onto cubeB), `stack:OBJECT:ON` or `hit`.
+    /// Parses `goal`, `stack` (cubeA onto cubeB), `stack:OBJECT:ON`, `stack:OBJECT:ON:C1` or
+    /// `hit`.
     pub fn parse(s: &str) -> Result<Reward, String> {
         let parts: Vec<&str> = s.split(':').collect();
+        let stack = |a: &str, b: &str, reach_c: f64| Reward::Stack {
+            object: a.into(),
+            on: b.into(),
+            reach_c,
+        };
+        let [c1, _, _] = STACK_C;
         match parts.as_slice() {
             ["goal"] => Ok(Reward::Goal),
             ["hit"] => Ok(Reward::Hit),
-            ["stack"] => Ok(Reward::Stack {
-                object: "cubeA".into(),
-                on: "cubeB".into(),
-            }),
-            ["stack", a, b] if !a.is_empty() && !b.is_empty() => Ok(Reward::Stack {
-                object: (*a).into(),
-                on: (*b).into(),
-            }),
+            ["stack"] => Ok(stack("cubeA", "cubeB", c1)),
+            ["stack", a, b] if !a.is_empty() && !b.is_empty() => Ok(stack(a, b, c1)),
+            ["stack", a, b, c] if !a.is_empty() && !b.is_empty() => match c.parse::<f64>() {
+                Ok(c) if c.is_finite() && c > 0.0 => Ok(stack(a, b, c)),
+                _ => Err(format!(
+                    "reward `{s}`: the reach steepness `{c}` is not a number above 0"
+                )),
+            },
             _ => Err(format!(
-                "reward `{s}` is not one of: goal, stack, stack:OBJECT:ON, hit"
+                "reward `{s}` is not one of: goal, stack, stack:OBJECT:ON, stack:OBJECT:ON:C1, hit"
             )),
         }
     }
@@ -91,7 +101,11 @@ impl RewardScene for ArmEnv {
         match r {
             Reward::Goal => Ok(f64::from(u8::from(self.goal_holds()))),
             Reward::Hit => Err("the hit reward is the air-hockey table's".into()),
-            Reward::Stack { object, on } => {
+            Reward::Stack {
+                object,
+                on,
+                reach_c,
+            } => {
                 let pose = |n: &str| {
                     self.true_pose(n)
                         .map(|p| p.translation.vector)
@@ -102,7 +116,8 @@ impl RewardScene for ArmEnv {
                 let (a, b) = (pose(object)?, pose(on)?);
                 let half = self.object_half(object).unwrap_or([0.0; 3]);
                 let grip = self.grip_position();
-                let [c1, c2, c3] = STACK_C;
+                let [_, c2, c3] = STACK_C;
+                let c1 = *reach_c;
                 let grasping = self.holding(object);
                 let r_reach =
                     0.25 * shaped((grip - a).norm(), c1) + if grasping { 0.25 } else { 0.0 };
