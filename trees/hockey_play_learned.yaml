@@ -1,6 +1,8 @@
 # Air hockey played with the learned strike and catch: trees/hockey_play.yaml with its `hit` and
 # `defend` leaves replaced by models/hit.onnx and models/defend.onnx (cloned from the scripted
-# leaves), chosen by the same conditions; `ready` still takes the mallet home.
+# leaves), chosen by the same conditions; `ready` still takes the mallet home. The learned strike
+# starts from home, as every one of its demonstrations did: where the scripted hit plans from
+# wherever the catch left the mallet, the network meets the puck from there poorly (docs/learned.md).
 version: 1
 task: hockey
 rate_hz: 50
@@ -17,7 +19,9 @@ tree:
         - reactive_sequence:
             - puck_in_own_half: {}
             - puck_slow: { speed: 0.3 }
-            - policy:
-                model: ../models/hit.onnx
-                observation: puck_position, puck_velocity, mallet_position, mallet_velocity, mallet_reference
+            - sequence:
+                - ready: {}
+                - policy:
+                    model: ../models/hit.onnx
+                    observation: puck_position, puck_velocity, mallet_position, mallet_velocity, mallet_reference
         - ready: {}
