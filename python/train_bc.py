@@ -99,6 +99,19 @@ def load_init(args, width):
     return {"weights": weights, "am": tensors["am"], "asd": tensors["asd"], "mean": mean, "std": std}
 
 
+def restandardise(init, mean, std):
+    """Moves `--init`'s network onto new observation statistics without changing its function:
+    with z = (x − m₀)/s₀ = ((x − m)/s)·(s/s₀) + (m − m₀)/s₀, the first layer W z + b becomes
+    W·diag(s/s₀) z′ + (b + W (m − m₀)/s₀) on z′ = (x − m)/s. A feature its demonstrations held
+    constant (the puck's velocity before a hit) keeps the 5 mm floor as s₀, so new data in which
+    it varies would otherwise reach the network tens of s₀ wide."""
+    w, b = init["weights"]["0.weight"], init["weights"]["0.bias"]
+    m0, s0 = init["mean"], init["std"]
+    init["weights"]["0.bias"] = (b + w @ ((mean - m0) / s0)).astype(np.float32)
+    init["weights"]["0.weight"] = (w * (std / s0)[None, :]).astype(np.float32)
+    init["mean"], init["std"] = mean.astype(np.float32), std.astype(np.float32)
+
+
 ACTION_WIDTH = {"arm": 4, "arm_bounded": 4, "arm_yaw": 5, "linear": None}
 
 
@@ -170,7 +183,12 @@ def main():
     ap.add_argument("--init", default=None,
                     help="start from this model's weights and statistics (a .onnx this script wrote "
                          "with --action linear and the same --hidden and observation)")
+    ap.add_argument("--restandardise", action="store_true",
+                    help="with --init: standardise the observations by this data's statistics, the "
+                         "init's first layer rewritten to compute the same function on them")
     args = ap.parse_args()
+    if args.restandardise and not args.init:
+        sys.exit("--restandardise: only with --init")
     if args.init and (args.action != "linear" or args.ensemble > 1 or args.mixture):
         sys.exit("--init: only with --action linear and one network")
 
@@ -183,14 +201,14 @@ def main():
     x, y, n_eps, widths, episode = select(args.data, args.subtask, features, args.episodes,
                                           ACTION_WIDTH[args.action])
     init = load_init(args, x.shape[1]) if args.init else None
-    if init:
+    # A floor of 5 mm (or 5 mrad): a feature nearly constant in the demonstrations (closed
+    # fingers while placing) must not turn a millimetre of difference into a huge input.
+    mean, std = x.mean(0), np.maximum(x.std(0), 0.005)
+    if init and args.restandardise:
+        restandardise(init, mean, std)
+    elif init:
         # The weights only mean something on the inputs they were fitted to.
         mean, std = init["mean"], init["std"]
-    else:
-        mean, std = x.mean(0), x.std(0)
-        # A floor of 5 mm (or 5 mrad): a feature nearly constant in the demonstrations (closed
-        # fingers while placing) must not turn a millimetre of difference into a huge input.
-        std = np.maximum(std, 0.005)
     xn = (x - mean) / std
     act_mean = act_std = None
     res_idx = None

@@ -89,6 +89,8 @@ fn committed_models_match_onnxruntime_with_their_normalisation() {
         ("pick_rl", 10, 5),
         ("place_rl", 5, 4),
         ("defend", 18, 4),
+        ("hit_play", 12, 4),
+        ("pick_ppo", 6, 4),
     ] {
         let p = OnnxPolicy::load(
             Path::new(&format!("models/{name}.onnx")),

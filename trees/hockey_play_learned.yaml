@@ -1,8 +1,9 @@
 # Air hockey played with the learned strike and catch: trees/hockey_play.yaml with its `hit` and
-# `defend` leaves replaced by models/hit.onnx and models/defend.onnx (cloned from the scripted
-# leaves), chosen by the same conditions; `ready` still takes the mallet home. The learned strike
-# starts from home, as every one of its demonstrations did: where the scripted hit plans from
-# wherever the catch left the mallet, the network meets the puck from there poorly (docs/learned.md).
+# `defend` leaves replaced by models/hit_play.onnx and models/defend.onnx (cloned from the
+# scripted leaves), chosen by the same conditions; `ready` still takes the mallet home. The
+# learned strike starts from home, as its demonstrations did (the scripted hit plans from wherever
+# the catch left the mallet; a network meets the puck from there poorly), and is models/hit.onnx
+# fine-tuned on the strikes of trees/hockey_play_demo.yaml, the pucks a catch leaves (docs/learned.md).
 version: 1
 task: hockey
 rate_hz: 50
@@ -22,6 +23,6 @@ tree:
             - sequence:
                 - ready: {}
                 - policy:
-                    model: ../models/hit.onnx
+                    model: ../models/hit_play.onnx
                     observation: puck_position, puck_velocity, mallet_position, mallet_velocity, mallet_reference
         - ready: {}
