@@ -13,6 +13,10 @@ Rewards (`--reward`, read off the true state by arbor):
   stack_shaped  the same shaping as a potential (Ng et al. 1999): γΦ(s') − Φ(s) with
                 Φ = seed 001's value, plus `--bonus` at a successful end. It pays nothing for
                 hovering with the cube, so the optimal policy is the sparse goal's.
+  stack_absorb  seed 001's reward paid every step, as `stack`, with the successful end valued
+                as if the episode went on in that state: + γ·r/(1 − γ), and `--bonus`.
+                Robosuite's episodes run to the horizon whatever happens, arbor's end at the
+                goal; without this, seed 001's reward pays the agent to hover short of it.
 `--init BC.onnx` starts the actor from a cloned policy (train_bc.py `--action arm_bounded`, same
 observation) and fine-tunes it (seed 002's cloning-then-RL).
 
@@ -36,6 +40,29 @@ from torch import nn
 
 import arbor
 from arbor.vector import sb3
+
+
+class AbsorbingSuccess:
+    """An SB3 VecEnv wrapper for seed 001's per-step reward in an episode that ends at the goal:
+    the last reward of a successful episode also pays what staying in that state would have,
+    γ·r/(1 − γ), plus a bonus, so ending at the goal is worth at least hovering short of it."""
+
+    def __init__(self, venv, gamma, bonus):
+        from stable_baselines3.common.vec_env import VecEnvWrapper
+
+        class Wrapped(VecEnvWrapper):
+            def reset(w):
+                return w.venv.reset()
+
+            def step_wait(w):
+                obs, rew, done, infos = w.venv.step_wait()
+                out = rew.copy()
+                for i, r in enumerate(rew):
+                    if done[i] and bool(infos[i].get("outcome", {}).get("success", False)):
+                        out[i] = r + gamma * r / (1.0 - gamma) + bonus
+                return obs, out, done, infos
+
+        self.env = Wrapped(venv)
 
 
 class PotentialShaping:
@@ -170,10 +197,10 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--tree", required=True, help="a tree with one `agent` leaf")
     p.add_argument("--algo", choices=["ppo", "sac", "td3"], default="ppo")
-    p.add_argument("--reward", choices=["goal", "stack", "stack_shaped"], default="stack_shaped")
+    p.add_argument("--reward", choices=["goal", "stack", "stack_shaped", "stack_absorb"], default="stack_shaped")
     p.add_argument("--reach-c", type=float, default=1.2,
                    help="stack rewards: c1, the reach term's steepness (seed 001's 1.2; robosuite's 10)")
-    p.add_argument("--bonus", type=float, default=10.0, help="stack_shaped: paid at a successful end")
+    p.add_argument("--bonus", type=float, default=10.0, help="stack_shaped, stack_absorb: paid at a successful end")
     p.add_argument("--gamma", type=float, default=0.98, help="seed 001's discount")
     p.add_argument("--steps", type=int, default=300_000)
     p.add_argument("--envs", type=int, default=2)
@@ -206,7 +233,12 @@ def main():
     arbor_reward = "goal" if a.reward == "goal" else f"stack:cubeA:cubeB:{a.reach_c}"
     raw = sb3(arbor.VecEnv(a.tree, num_envs=a.envs, seed=a.train_seed, reward=arbor_reward,
                                world=a.world))
-    venv = PotentialShaping(raw, a.gamma, a.bonus).env if a.reward == "stack_shaped" else raw
+    if a.reward == "stack_shaped":
+        venv = PotentialShaping(raw, a.gamma, a.bonus).env
+    elif a.reward == "stack_absorb":
+        venv = AbsorbingSuccess(raw, a.gamma, a.bonus).env
+    else:
+        venv = raw
     norm = VecNormalize(venv, norm_obs=True, norm_reward=False, clip_obs=10.0, gamma=a.gamma)
     # A cloned actor keeps the stats it was trained with.
     learn_stats = a.init is None
@@ -251,6 +283,11 @@ def main():
         rate = evaluate(act_now, a.tree, a.eval_episodes, a.eval_seed, a.world)
         row = {"env_steps": int(steps), "train_s": round(time.perf_counter() - t0, 1),
                "success": rate, "episodes": a.eval_episodes}
+        # The training episodes' mean return and length so far (SB3's last 100).
+        infos = list(model.ep_info_buffer or [])
+        if infos:
+            row["train_return"] = round(float(np.mean([e["r"] for e in infos])), 3)
+            row["train_length"] = round(float(np.mean([e["l"] for e in infos])), 1)
         curve.append(row)
         print(json.dumps(row), flush=True)
         if a.curve:

@@ -256,3 +256,48 @@ fn the_trace_shows_the_goal_condition_over_time() {
         tr.goal_text
     );
 }
+
+/// `prime` squares the fingers to the cube's faces on the way; with `align: false` the wrist
+/// holds its start orientation (seed 001's pick: "downwards and parallel to the near edge of
+/// the table"), whatever the cube's yaw.
+#[test]
+fn prime_turns_the_wrist_only_when_asked() {
+    let registry = arbor::skills::arm_registry();
+    let misalignment_at_end = |align: bool| {
+        let src = format!(
+            "version: 1\ntask: stack\nblackboard: {{ source: cubeA, target: cubeB }}\ntree:\n  sequence:\n    - prime: {{ above: cubeA, align: {align} }}\n    - wait: {{ seconds: 1.0 }}\n"
+        );
+        let plan = Loader::new(&registry).plan_str("prime.yaml", &src).unwrap();
+        // cubeA turned 30° (the start pose's fingers are some degrees off the table's edge);
+        // the pick slot's stiff OSC, so the wrist settles within the wait.
+        let s = arm_setup(
+            plan,
+            &[
+                "objects.cubeA.placement.yaw=[0.5236, 0.5236]",
+                "robot.osc.kp=1500",
+                "robot.osc.kp_orientation=1500",
+            ],
+        )
+        .unwrap();
+        let keep = Keep {
+            trace: true,
+            ..Keep::default()
+        };
+        let e = s.episode(0, keep, 1).unwrap();
+        assert_eq!(e.status, arbor::bt::Status::Success, "align: {align}");
+        let t = e.trace.unwrap();
+        (t.misalign_deg[0], *t.misalign_deg.last().unwrap())
+    };
+    // The wait lets the wrist finish its rate-limited turn.
+    let (start, aligned) = misalignment_at_end(true);
+    assert!(
+        start.abs() > 15.0,
+        "the cube starts well off square: {start}°"
+    );
+    assert!(aligned.abs() < 3.0, "aligned: {aligned}° off at the end");
+    let (start, held) = misalignment_at_end(false);
+    assert!(
+        (held - start).abs() < 2.0,
+        "the wrist held: {held}° off at the end, {start}° at the start"
+    );
+}

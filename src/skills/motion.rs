@@ -101,6 +101,7 @@ struct Prime {
     carrying: Input<String>,
     tolerance: Input<f64>,
     smoothing: Input<f64>,
+    align: Input<bool>,
     belief: Beliefs,
 }
 
@@ -111,12 +112,13 @@ impl Leaf<ArmEnv> for Prime {
     }
 
     fn on_running(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
-        let (Some(name), Some(carry), Ok(h), Ok(tol), Ok(tau)) = (
+        let (Some(name), Some(carry), Ok(h), Ok(tol), Ok(tau), Ok(align)) = (
             read_str(&self.above, cx.bb, "prime: `above`"),
             read_str(&self.carrying, cx.bb, "prime: `carrying`"),
             self.height.get(cx.bb),
             self.tolerance.get(cx.bb),
             self.smoothing.get(cx.bb),
+            self.align.get(cx.bb),
         ) else {
             return Status::Failure;
         };
@@ -126,7 +128,7 @@ impl Leaf<ArmEnv> for Prime {
         if dropped(cx.ctx, &carry) {
             return Status::Failure;
         }
-        if carry.is_empty() {
+        if carry.is_empty() && align {
             cx.ctx.align_fingers_with(&name);
         }
         let (p, offset) = self.belief.update(cx.ctx, seen, &carry, tau);
@@ -290,7 +292,12 @@ pub(super) fn register(r: &mut Registry<ArmEnv>) -> Result<(), RegistryError> {
                 "the object held: bring its centre, not the grip point, above (empty: none)",
             )
             .input_or::<f64>("tolerance", 0.01, "distance that counts as arrived, m")
-            .input_or::<f64>("smoothing", SMOOTHING_S, SMOOTHING_DOC),
+            .input_or::<f64>("smoothing", SMOOTHING_S, SMOOTHING_DOC)
+            .input_or::<bool>(
+                "align",
+                true,
+                "turn the wrist so the fingers close square to the object's faces (false: the wrist holds its orientation)",
+            ),
         Arc::new(|a| {
             Ok(Box::new(Prime {
                 above: a.input("above")?,
@@ -298,6 +305,7 @@ pub(super) fn register(r: &mut Registry<ArmEnv>) -> Result<(), RegistryError> {
                 carrying: a.input("carrying")?,
                 tolerance: a.input("tolerance")?,
                 smoothing: a.input("smoothing")?,
+                align: a.input("align")?,
                 belief: Beliefs::default(),
             }))
         }),
