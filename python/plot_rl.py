@@ -19,9 +19,12 @@ def label(run):
     tree = os.path.basename(r["tree"]).replace("_agent.yaml", "")
     # trees/pick_agent_seed001.yaml: the wrist held, seed 001's hyperparameters.
     tree = tree.replace("pick_agent_seed001.yaml", "pick, wrist held")
+    # trees/pick_agent_above.yaml: seed 001's test of a subtask, from 10 cm above the cube.
+    tree = tree.replace("pick_agent_above.yaml", "pick from above, wrist held")
     init = " from cloning" if r.get("init") else ""
     reward = {"stack": "seed 001's shaped reward", "stack_shaped": "seed 001's shaping as a potential, +10 at success",
-              "goal": "the sparse goal"}[r["reward"]]
+              "goal": "the sparse goal",
+              "stack_absorb": "seed 001's reward, the goal's end absorbing"}[r["reward"]]
     if r.get("reach_c", 1.2) != 1.2:
         reward += f", c1 = {r['reach_c']:g}"
     return f"{tree}: {r['algo'].upper()}{init}, {reward}"
@@ -42,7 +45,7 @@ def main():
     runs = [json.load(open(p)) for p in a.curves]
     if a.finetune:
         return plot_finetune(plt, runs, a.out, a.target)
-    fig, axes = plt.subplots(1, 2, figsize=(15, 5.2), sharey=True)
+    fig, axes = plt.subplots(1, 2, figsize=(15, 7), sharey=True)
     for ax, subtask in zip(axes, ["pick", "place"]):
         for run in runs:
             if subtask not in os.path.basename(run["run"]["tree"]):
@@ -56,7 +59,8 @@ def main():
         ax.set_title(f"{subtask} leaf, trained in its tree")
         ax.set_xlabel("environment steps (control periods)")
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7.5, loc="center right")
+        # Below the axes: no curve runs under it.
+        ax.legend(fontsize=7.5, loc="upper center", bbox_to_anchor=(0.5, -0.13))
     axes[0].set_ylabel("success, % of 20 episodes (seed 9001, never trained on)")
     axes[0].set_ylim(-3, 103)
     fig.suptitle("RL leaves (Stable-Baselines3) at seed 001's ±0.15 m; training time on this 2-core machine")

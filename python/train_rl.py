@@ -135,11 +135,22 @@ def export(actor, width, path):
                           input_names=["observation"], output_names=["action"],
                           dynamic_axes={"observation": {0: "batch"}, "action": {0: "batch"}})
         m = onnx.load(tmp)
+        with torch.no_grad():
+            n_act = actor(torch.zeros(1, width)).shape[1]
+        concrete_action(m, n_act)
         m.doc_string = ""
         for n in m.graph.node:
             n.doc_string = ""
         onnx.save(m, tmp)
         os.replace(tmp, path)
+
+
+def concrete_action(m, n_act):
+    """SAC's squashed head leaves the action's width symbolic in the export (`Tanhaction_dim_1`);
+    a `policy` leaf checks it against its action port, so it is written as the number it is."""
+    dims = m.graph.output[0].type.tensor_type.shape.dim
+    dims[1].ClearField("dim_param")
+    dims[1].dim_value = n_act
 
 
 def evaluate(act, tree, episodes, seed, world):
@@ -227,6 +238,9 @@ def main():
     p.add_argument("--log-std", type=float, default=0.0, help="PPO's initial log std of exploration")
     p.add_argument("--world", action="append", default=[], help="KEY=VALUE, as run-tree's --world")
     p.add_argument("--out", default=None, help="export the actor to this ONNX file")
+    p.add_argument("--keep-best", action="store_true",
+                   help="--out is the actor of the best evaluation (the latest of equals), not the last "
+                        "(seed 001 kept its best-performing model; measure it on another seed)")
     p.add_argument("--curve", default=None, help="write the learning curve (JSON) here")
     a = p.parse_args()
 
@@ -288,10 +302,14 @@ def main():
         if infos:
             row["train_return"] = round(float(np.mean([e["r"] for e in infos])), 3)
             row["train_length"] = round(float(np.mean([e["l"] for e in infos])), 1)
+        best = max((p["success"] for p in curve), default=-1.0)
         curve.append(row)
         print(json.dumps(row), flush=True)
         if a.curve:
             write_curve(a, curve)
+        if a.keep_best and a.out and rate >= best:
+            export(Actor(model, a.algo, norm.obs_rms.mean, norm.obs_rms.var, 10.0), width, a.out)
+            print(json.dumps({"exported": a.out, "env_steps": int(steps)}), flush=True)
 
     class Curve(BaseCallback):
         def __init__(self):
@@ -316,7 +334,7 @@ def main():
     if not curve or curve[-1]["env_steps"] < a.steps:
         point(a.steps)
     print(json.dumps({"train_s_total": round(time.perf_counter() - t0, 1)}), flush=True)
-    if a.out:
+    if a.out and not a.keep_best:
         actor = Actor(model, a.algo, norm.obs_rms.mean, norm.obs_rms.var, 10.0)
         export(actor, width, a.out)
         print(json.dumps({"exported": a.out}), flush=True)

@@ -91,6 +91,7 @@ fn committed_models_match_onnxruntime_with_their_normalisation() {
         ("defend", 18, 4),
         ("hit_play", 12, 4),
         ("pick_ppo", 6, 4),
+        ("pick_sac", 6, 4),
     ] {
         let p = OnnxPolicy::load(
             Path::new(&format!("models/{name}.onnx")),
@@ -410,5 +411,17 @@ fn the_cloned_policies_stack_at_seed_001s_range() {
     let eps = s.episodes(11, 6, 2).unwrap();
     let stacked = eps.iter().filter(|e| e.success).count();
     assert!(stacked >= min_successes(0.963, 6), "{stacked}/6 stacked");
+    assert!(eps.iter().all(|e| e.actions_refused == 0));
+}
+
+/// SAC's pick, learned from scratch in its slot (seed 001's test of a subtask: from 10 cm above
+/// the cube, the wrist held, ±0.15 m): the README's 92.3 % (seed 6000) lifts the cube in most
+/// of a small batch, and never through the guard.
+#[test]
+fn the_sac_pick_learned_from_scratch_lifts_the_cube() {
+    let s = load_arm(Path::new("trees/pick_agent_above.yaml"), &[]).unwrap();
+    let eps = s.episodes(21, 8, 2).unwrap();
+    let lifted = eps.iter().filter(|e| e.success).count();
+    assert!(lifted >= min_successes(0.923, 8), "{lifted}/8 lifted");
     assert!(eps.iter().all(|e| e.actions_refused == 0));
 }
