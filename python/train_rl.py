@@ -42,6 +42,11 @@ import arbor
 from arbor.vector import sb3
 
 
+def won(info):
+    """The episode that just ended met its goal (arbor's referee)."""
+    return bool(info.get("outcome", {}).get("success", False))
+
+
 class AbsorbingSuccess:
     """An SB3 VecEnv wrapper for seed 001's per-step reward in an episode that ends at the goal:
     the last reward of a successful episode also pays what staying in that state would have,
@@ -58,7 +63,7 @@ class AbsorbingSuccess:
                 obs, rew, done, infos = w.venv.step_wait()
                 out = rew.copy()
                 for i, r in enumerate(rew):
-                    if done[i] and bool(infos[i].get("outcome", {}).get("success", False)):
+                    if done[i] and won(infos[i]):
                         out[i] = r + gamma * r / (1.0 - gamma) + bonus
                 return obs, out, done, infos
 
@@ -91,8 +96,7 @@ class PotentialShaping:
                         # Φ(terminal) = 0 keeps the shaping policy-invariant; a truncated
                         # episode is bootstrapped by SB3, so its Φ stays.
                         end_phi = phi if truncated else 0.0
-                        won = bool(infos[i].get("outcome", {}).get("success", False))
-                        out[i] = gamma * end_phi - before + (bonus if won else 0.0)
+                        out[i] = gamma * end_phi - before + (bonus if won(infos[i]) else 0.0)
                         w.prev[i] = None
                     else:
                         out[i] = gamma * phi - before
@@ -293,6 +297,10 @@ def main():
         x = norm.normalize_obs(np.asarray(obs, dtype=np.float32)[None])
         return model.predict(x, deterministic=True)[0][0]
 
+    def save(steps):
+        export(Actor(model, a.algo, norm.obs_rms.mean, norm.obs_rms.var, 10.0), width, a.out)
+        print(json.dumps({"exported": a.out, "env_steps": int(steps)}), flush=True)
+
     def point(steps):
         rate = evaluate(act_now, a.tree, a.eval_episodes, a.eval_seed, a.world)
         row = {"env_steps": int(steps), "train_s": round(time.perf_counter() - t0, 1),
@@ -308,8 +316,7 @@ def main():
         if a.curve:
             write_curve(a, curve)
         if a.keep_best and a.out and rate >= best:
-            export(Actor(model, a.algo, norm.obs_rms.mean, norm.obs_rms.var, 10.0), width, a.out)
-            print(json.dumps({"exported": a.out, "env_steps": int(steps)}), flush=True)
+            save(steps)
 
     class Curve(BaseCallback):
         def __init__(self):
@@ -335,9 +342,7 @@ def main():
         point(a.steps)
     print(json.dumps({"train_s_total": round(time.perf_counter() - t0, 1)}), flush=True)
     if a.out and not a.keep_best:
-        actor = Actor(model, a.algo, norm.obs_rms.mean, norm.obs_rms.var, 10.0)
-        export(actor, width, a.out)
-        print(json.dumps({"exported": a.out}), flush=True)
+        save(model.num_timesteps)
 
 
 def hold_actor(model, hold):

@@ -403,25 +403,26 @@ fn committed_models_carry_no_trace_of_the_training_machine() {
     assert!(seen >= 3, "{seen} models");
 }
 
+/// `n` episodes of `seed` of an arm tree whose learned leaves the README claims succeed at
+/// `rate`: they succeed in most of the batch (`min_successes`), and never through the guard.
+fn succeeds_at_its_rate(tree: &str, seed: u64, n: usize, rate: f64, done: &str) {
+    let s = load_arm(Path::new(tree), &[]).unwrap();
+    let eps = s.episodes(seed, n, 2).unwrap();
+    let ok = eps.iter().filter(|e| e.success).count();
+    assert!(ok >= min_successes(rate, n), "{tree}: {ok}/{n} {done}");
+    assert!(eps.iter().all(|e| e.actions_refused == 0), "{tree}");
+}
+
 /// The cloned leaves alone, like for like with seed 001 (±0.15 m, the wrist's turn learned):
-/// the README's 96.3 % (seed 1) stacks in most of a small batch, and never through the guard.
+/// the README's 96.3 % (seed 1).
 #[test]
 fn the_cloned_policies_stack_at_seed_001s_range() {
-    let s = load_arm(Path::new("trees/stack_cloned.yaml"), &[]).unwrap();
-    let eps = s.episodes(11, 6, 2).unwrap();
-    let stacked = eps.iter().filter(|e| e.success).count();
-    assert!(stacked >= min_successes(0.963, 6), "{stacked}/6 stacked");
-    assert!(eps.iter().all(|e| e.actions_refused == 0));
+    succeeds_at_its_rate("trees/stack_cloned.yaml", 11, 6, 0.963, "stacked");
 }
 
 /// SAC's pick, learned from scratch in its slot (seed 001's test of a subtask: from 10 cm above
-/// the cube, the wrist held, ±0.15 m): the README's 92.3 % (seed 6000) lifts the cube in most
-/// of a small batch, and never through the guard.
+/// the cube, the wrist held, ±0.15 m): the README's 92.3 % (seed 6000).
 #[test]
 fn the_sac_pick_learned_from_scratch_lifts_the_cube() {
-    let s = load_arm(Path::new("trees/pick_agent_above.yaml"), &[]).unwrap();
-    let eps = s.episodes(21, 8, 2).unwrap();
-    let lifted = eps.iter().filter(|e| e.success).count();
-    assert!(lifted >= min_successes(0.923, 8), "{lifted}/8 lifted");
-    assert!(eps.iter().all(|e| e.actions_refused == 0));
+    succeeds_at_its_rate("trees/pick_agent_above.yaml", 21, 8, 0.923, "lifted");
 }
