@@ -58,8 +58,10 @@ def load_frames(path):
 
 
 def strip_provenance(path):
-    """Drops what the exporter records of the machine that ran it: each node's doc string and
-    the `pkg.torch.onnx.*` metadata (stack traces with file paths, class hierarchies)."""
+    """Drops what the exporter records of the machine and the script that ran it: each node's
+    doc string and metadata (`pkg.torch.onnx.*` stack traces with file paths, the `namespace`
+    of the script's module hierarchy) and the model's `pkg.torch` metadata. Running the model
+    needs none of it. `python python/strip_onnx.py FILE.onnx…` strips committed files in place."""
     import onnx
 
     m = onnx.load(path, load_external_data=False)
@@ -67,13 +69,14 @@ def strip_provenance(path):
     for g in [m.graph] + [f for f in m.functions]:
         for n in g.node:
             n.doc_string = ""
-            keep = [p for p in n.metadata_props if not p.key.startswith("pkg.torch")]
             del n.metadata_props[:]
-            n.metadata_props.extend(keep)
     keep = [p for p in m.metadata_props if not p.key.startswith("pkg.torch")]
     del m.metadata_props[:]
     m.metadata_props.extend(keep)
-    onnx.save(m, path)
+    # Whole or not at all; the external weights (`.onnx.data`) are not rewritten.
+    tmp = f"{path}.tmp"
+    onnx.save(m, tmp)
+    os.replace(tmp, path)
 
 
 def load_init(args, width):
