@@ -26,6 +26,10 @@ robot:
     torque_limits: [80.0, 80.0, 40.0, 40.0, 9.0, 9.0, 9.0]   # the URDF's effort limits
     singularity_damping: 0.0
     max_yaw_rate: 1.5
+    # The goal's box (robosuite's position_limits): 10 cm beyond the table's edges, from 10 cm
+    # below its top (a grasp presses down through its goal; at the top itself the SAC pick picks
+    # 899 of 1,000 instead of 921) to 60 cm above. A learned leaf that wanders stops at its walls.
+    position_limits: [[-0.5, -0.5, 0.7], [0.5, 0.5, 1.4]]
   gripper: { squeeze_n: 10.0, kp_open: 2000.0, max_force_n: 20.0 }
 tables:
   table: { centre: [0.0, 0.0], top_z: 0.8, half: [0.4, 0.4, 0.025], friction: 1.0 }

@@ -376,8 +376,8 @@ fn dyaw_turns_the_wrist_at_the_osc_yaw_rate() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// A committed model says nothing of the machine that trained it: no exporter stack traces,
-/// no file paths (python/train_bc.py strips them at export).
+/// A committed model says nothing of the machine or script that trained it: no exporter stack
+/// traces, no file paths, no module hierarchy (python/train_bc.py strips them at export).
 #[test]
 fn committed_models_carry_no_trace_of_the_training_machine() {
     let mut seen = 0;
@@ -395,6 +395,8 @@ fn committed_models_carry_no_trace_of_the_training_machine() {
             "/home/",
             "/root/",
             "/work/",
+            "__main__",
+            "torch.nn.modules",
         ] {
             assert!(!text.contains(trace), "{} holds `{trace}`", path.display());
         }
@@ -414,15 +416,15 @@ fn succeeds_at_its_rate(tree: &str, seed: u64, n: usize, rate: f64, done: &str) 
 }
 
 /// The cloned leaves alone, like for like with seed 001 (±0.15 m, the wrist's turn learned):
-/// the README's 96.3 % (seed 1).
+/// the README's 96.6 % (seed 1).
 #[test]
 fn the_cloned_policies_stack_at_seed_001s_range() {
-    succeeds_at_its_rate("trees/stack_cloned.yaml", 11, 6, 0.963, "stacked");
+    succeeds_at_its_rate("trees/stack_cloned.yaml", 11, 6, 0.966, "stacked");
 }
 
 /// SAC's pick, learned from scratch in its slot (seed 001's test of a subtask: from 10 cm above
-/// the cube, the wrist held, ±0.15 m): the README's 92.3 % (seed 6000).
+/// the cube, the wrist held, ±0.15 m): the README's 92.1 % (seed 6000).
 #[test]
 fn the_sac_pick_learned_from_scratch_lifts_the_cube() {
-    succeeds_at_its_rate("trees/pick_agent_above.yaml", 21, 8, 0.923, "lifted");
+    succeeds_at_its_rate("trees/pick_agent_above.yaml", 21, 8, 0.921, "lifted");
 }

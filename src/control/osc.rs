@@ -32,6 +32,10 @@ pub struct OscGains {
     /// turned 40° at once saturated the 9 N m wrist joints and let the forearm roll the wrist
     /// into its singularity.
     pub max_yaw_rate: f64,
+    /// The box the position goal is kept in, `[[x_min, y_min, z_min], [x_max, y_max, z_max]]`,
+    /// world frame, m (robosuite's OSC `position_limits`). Default none. A learned leaf that
+    /// drives away from the task then stops at the box instead of metres off the table.
+    pub position_limits: Option<[[f64; 3]; 2]>,
 }
 
 impl Default for OscGains {
@@ -45,6 +49,7 @@ impl Default for OscGains {
             torque_limits: Vec::new(),
             singularity_damping: 0.0,
             max_yaw_rate: 1.5,
+            position_limits: None,
         }
     }
 }
@@ -61,6 +66,11 @@ impl OscGains {
         c.positive_all("torque_limits", &self.torque_limits);
         c.non_negative("singularity_damping", self.singularity_damping);
         c.positive("max_yaw_rate", self.max_yaw_rate);
+        if let Some([lo, hi]) = self.position_limits {
+            for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+                c.range(&format!("position_limits.{axis}"), [lo[k], hi[k]]);
+            }
+        }
     }
 }
 
@@ -96,6 +106,8 @@ pub struct Osc {
     /// The orientation goal on its way to `goal_rotation`.
     rotation_now: UnitQuaternion<f64>,
     posture: Vec<f64>,
+    /// Control periods whose goal `position_limits` moved.
+    clamps: u64,
 }
 
 impl Osc {
@@ -144,6 +156,7 @@ impl Osc {
             goal_rotation: pose.rotation,
             rotation_now: pose.rotation,
             gains,
+            clamps: 0,
         })
     }
 
@@ -177,7 +190,7 @@ impl Osc {
                 0.0
             }
         });
-        self.goal_position = from + Vector3::from(c) * self.gains.max_step_m;
+        self.set_goal(from + Vector3::from(c) * self.gains.max_step_m);
     }
 
     /// Turns the orientation goal toward the start orientation rotated by `yaw` (rad) about
@@ -213,9 +226,21 @@ impl Osc {
         self.goal_rotation
     }
 
-    /// Sets the goal position directly.
+    /// Sets the goal position, kept inside `position_limits`.
     pub fn set_goal(&mut self, p: Vector3<f64>) {
-        self.goal_position = p;
+        self.goal_position = match self.gains.position_limits {
+            Some([lo, hi]) => {
+                let kept = Vector3::from_fn(|k, _| p[k].clamp(lo[k], hi[k]));
+                self.clamps += u64::from(kept != p);
+                kept
+            }
+            None => p,
+        };
+    }
+
+    /// Goals `position_limits` has moved so far (one a control period at most).
+    pub fn position_clamps(&self) -> u64 {
+        self.clamps
     }
 
     /// Joint torques for the measured state; entries of joints it does not control are zero.
