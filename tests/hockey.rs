@@ -287,8 +287,18 @@ fn mallet_commands_at_speed_into_a_bound_never_leave_the_table() {
 }
 
 fn run(tree: &str, seed: u64, n: usize) -> Vec<arbor::run::Episode<arbor::task::HockeyTrace>> {
+    run_in(tree, &[], seed, n)
+}
+
+/// `run` with `--world` overrides.
+fn run_in(
+    tree: &str,
+    world: &[&str],
+    seed: u64,
+    n: usize,
+) -> Vec<arbor::run::Episode<arbor::task::HockeyTrace>> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    arbor::run::load_hockey(&root.join(tree), &[])
+    arbor::run::load_hockey(&root.join(tree), world)
         .unwrap_or_else(|e| panic!("{e}"))
         .episodes(seed, n, 2)
         .unwrap()
@@ -311,7 +321,12 @@ fn seeded_hits_score_without_violations() {
 /// Ten seeded defends of `tree`: at least `rate` of them stopped, each where the defend rule
 /// says (in the own half, −0.8 < x ≤ −0.2), none breaking a constraint.
 fn assert_defends(tree: &str, rate: f64) {
-    let eps = run(tree, 3, 10);
+    assert_defends_in(tree, &[], rate);
+}
+
+/// `assert_defends` with `--world` overrides.
+fn assert_defends_in(tree: &str, world: &[&str], rate: f64) {
+    let eps = run_in(tree, world, 3, 10);
     let stopped = eps.iter().filter(|e| e.success).count();
     assert!(
         stopped >= min_successes(rate, 10),
@@ -328,6 +343,29 @@ fn assert_defends(tree: &str, rate: f64) {
 fn seeded_defends_stop_the_puck_in_the_own_half_without_violations() {
     // The README's 93.0 %.
     assert_defends("trees/hockey_defend.yaml", 0.93);
+}
+
+#[test]
+fn defend_meets_a_puck_its_camera_sees_late() {
+    // Four periods (80 ms) of latency, the served puck 10 cm or more behind the observation:
+    // 90 % on seed 300's 100 (docs/reliability.md; 9 % when the leaf met the puck where it
+    // was seen).
+    assert_defends_in(
+        "trees/hockey_defend.yaml",
+        &["faults.latency_periods=4"],
+        0.90,
+    );
+}
+
+#[test]
+fn defend_plans_from_the_puck_not_from_a_noisy_camera() {
+    // 5 mm of observation noise: the belief rides the observed velocity from period to period.
+    // 901 of 1,000 on seed 301 (841 when each noisy observation was planned from).
+    assert_defends_in(
+        "trees/hockey_defend.yaml",
+        &["faults.obs_noise_m=0.005"],
+        0.90,
+    );
 }
 
 #[test]
@@ -614,5 +652,51 @@ fn mallet_to_puck_line_is_the_mallet_s_place_in_the_frame_of_the_puck_s_motion()
     assert!(
         (f64::from(seen[0]) - 0.5).abs() < 1e-5 && seen[1] == 0.0,
         "{seen:?}"
+    );
+}
+
+#[test]
+fn a_late_camera_s_puck_is_estimated_where_the_puck_is_now() {
+    // Three periods (60 ms) of latency: the observation is where the puck was; the estimate,
+    // the puck model run over the observation's age, must be where the simulated puck is,
+    // side-rim bounces of the served pucks included.
+    let mut cfg = config(HockeyTask::Defend);
+    cfg.faults.latency_periods = 3;
+    let model = cfg
+        .load_model(Path::new(env!("CARGO_MANIFEST_DIR")))
+        .unwrap();
+    let (mut worst_seen, mut worst_estimate): (f64, f64) = (0.0, 0.0);
+    let mut bounces = 0;
+    for seed in 0..8 {
+        let mut env = cfg.build(model.clone(), seed).unwrap();
+        assert!((env.observation_age_s() - 3.0 * env.control_dt_s()).abs() < 1e-12);
+        coast(&mut env, 0.2);
+        while env.true_puck_position().x > -0.6 && env.now() < 3.0 {
+            let vy = env.true_puck_velocity().y;
+            env.step();
+            let (truth, truth_v) = (env.true_puck_position(), env.true_puck_velocity());
+            bounces += usize::from(vy * truth_v.y < 0.0);
+            let (p, v) = env.puck_estimate();
+            worst_seen = worst_seen.max((env.puck_observation().0 - truth).norm());
+            worst_estimate = worst_estimate.max((p - truth).norm());
+            assert!(
+                (v - truth_v).norm() < 0.05 * truth_v.norm() + 0.01,
+                "seed {seed}: velocity {v:?} against {truth_v:?} at t = {:.2} s",
+                env.now()
+            );
+        }
+    }
+    eprintln!(
+        "observation {worst_seen} m behind, estimate {worst_estimate} m off, {bounces} bounces"
+    );
+    assert!(bounces > 0, "no served puck met a rim");
+    // The served puck runs at over 1 m/s, so the observation lags by 6 cm or more.
+    assert!(
+        worst_seen > 0.05,
+        "the observation lagged by {worst_seen} m"
+    );
+    assert!(
+        worst_estimate < 0.005,
+        "the estimate was {worst_estimate} m off (the observation {worst_seen} m)"
     );
 }

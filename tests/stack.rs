@@ -301,3 +301,86 @@ fn prime_turns_the_wrist_only_when_asked() {
         "the wrist held: {held}° off at the end, {start}° at the start"
     );
 }
+
+#[test]
+fn the_position_limits_keep_the_grip_point_in_their_box() {
+    // Asked to rise 60 cm above the table (z 1.4 m), with the goal's box topped at z 1.1 m.
+    let registry = arbor::skills::arm_registry();
+    let src = "version: 1\ntask: stack\nblackboard: { source: cubeA, target: cubeB }\ntree:\n  timeout:\n    seconds: 3.0\n    child: { ascend: { height: 0.6 } }\n";
+    let highest = |world: &[&str]| {
+        let plan = Loader::new(&registry).plan_str("rise.yaml", src).unwrap();
+        let keep = Keep {
+            trace: true,
+            ..Keep::default()
+        };
+        let e = arm_setup(plan, world).unwrap().episode(0, keep, 1).unwrap();
+        let t = e.trace.unwrap();
+        let top = |v: &[[f64; 3]]| v.iter().map(|p| p[2]).fold(f64::MIN, f64::max);
+        (top(&t.grip), top(&t.goal), e.diagnostics)
+    };
+    let (free, _, diagnostics) = highest(&["robot.osc.position_limits=~"]);
+    assert!(free > 1.2, "unbounded, the grip point rises to {free} m");
+    assert!(diagnostics.is_empty(), "no bound, nothing to report");
+    let (grip, goal, diagnostics) =
+        highest(&["robot.osc.position_limits=[[-0.5, -0.5, 0.7], [0.5, 0.5, 1.1]]"]);
+    assert!(goal <= 1.1, "the goal left the box: {goal} m");
+    assert!(grip < 1.11, "the grip point rose to {grip} m");
+    assert!(grip > 1.08, "and got to the box's top: {grip} m");
+    let clamps = diagnostics
+        .iter()
+        .find(|(k, _)| *k == "workspace_clamps")
+        .map(|d| d.1);
+    assert!(clamps.is_some_and(|n| n > 0.0), "counted: {clamps:?}");
+}
+
+#[test]
+fn reversed_position_limits_are_refused_naming_the_axis() {
+    let registry = arbor::skills::arm_registry();
+    let src = "version: 1\ntask: stack\nblackboard: { source: cubeA, target: cubeB }\ntree: { ascend: { height: 0.1 } }\n";
+    let plan = Loader::new(&registry).plan_str("rise.yaml", src).unwrap();
+    let err = match arm_setup(
+        plan,
+        &["robot.osc.position_limits=[[-0.5, 0.5, 0.7], [0.5, -0.5, 1.1]]"],
+    ) {
+        Ok(_) => panic!("reversed limits accepted"),
+        Err(e) => e.to_string(),
+    };
+    assert!(err.contains("position_limits.y"), "{err}");
+    assert!(!err.contains("position_limits.x"), "{err}");
+}
+
+/// Eight seeded stacks of `trees/stack.yaml` under the scene faults `world`: at least the
+/// fewest a tree stacking at `rate` reaches, and every reported success a stack.
+fn assert_stacks_under(world: &[&str], rate: f64) {
+    let s = load("trees/stack.yaml", world);
+    let eps = s.episodes(7, 8, 2).unwrap();
+    let ok: Vec<&Episode> = eps.iter().filter(|e| e.success).collect();
+    assert!(
+        ok.len() >= min_successes(rate, 8),
+        "{world:?}: only {} of 8 stacked: {:?}",
+        ok.len(),
+        eps.iter().map(|e| &e.failed).collect::<Vec<_>>()
+    );
+    assert!(
+        ok.iter().all(|e| stacked(e)),
+        "{world:?}: a success off the cube"
+    );
+}
+
+#[test]
+fn the_stack_survives_a_noisy_camera_a_period_late() {
+    // Reliability's aim: 5 mm of observation noise and one period of latency together, 100 of
+    // 100 on seed 300 (docs/reliability.md).
+    assert_stacks_under(
+        &["faults.obs_noise_m=0.005", "faults.latency_periods=1"],
+        0.99,
+    );
+}
+
+#[test]
+fn a_carried_cube_is_placed_with_the_camera_four_periods_late() {
+    // 200 ms of latency: the cube in the hand is where the hand has taken it since it was
+    // seen. 99 of 100 on seed 300 at 4 periods (and at 8); 0 of 100 when its place in the hand
+    // paired the old frame with the grip point now.
+    assert_stacks_under(&["faults.latency_periods=4"], 0.99);
+}

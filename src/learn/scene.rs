@@ -508,7 +508,7 @@ impl PolicyScene for HockeyEnv {
                 out.extend(v.iter().map(|&x| x as f32));
             }
             MalletToPuckLine => {
-                let (p, v) = (self.puck_position(), self.puck_velocity());
+                let (p, v) = self.puck_estimate();
                 let off = self.mallet_reference().0 - p;
                 let speed = v.norm();
                 let (along, across) = if speed < 0.05 {
@@ -520,7 +520,7 @@ impl PolicyScene for HockeyEnv {
                 out.extend([along as f32, across as f32]);
             }
             PuckAtX(line) => {
-                let (p, v) = (self.puck_position(), self.puck_velocity());
+                let (p, v) = self.puck_estimate();
                 let path = self
                     .puck_model()
                     .predict(p, v, CROSSING_STEP_S, CROSSING_HORIZON_S);

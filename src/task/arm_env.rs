@@ -349,7 +349,11 @@ impl ArmEnv {
     }
 
     /// A named object's pose as the leaves and policies observe it: the truth, unless the
-    /// scene's faults add noise or latency (the referee always sees the truth).
+    /// scene's faults add noise or latency (the referee always sees the truth). Under latency
+    /// an object in the hand is estimated where the hand has taken it since its observation:
+    /// it moves with the grip point, whose pose then and now the arm's encoders give. Without
+    /// that a carried cube seems to trail the hand by the latency, and a descent that places it
+    /// chases its own motion.
     pub fn object_pose(&self, name: &str) -> Option<Isometry3<f64>> {
         if let Some(f) = &self.faults
             && !self.judging
@@ -357,7 +361,13 @@ impl ArmEnv {
             && let Some(i) = self.movable.iter().position(|n| n == name)
             && let Some(p) = f.observed.get(i)
         {
-            return Some(*p);
+            let hand_then = f.observed.get(self.movable.len());
+            return Some(match hand_then {
+                Some(then) if f.faults.latency_periods > 0 && self.holding(name) => {
+                    self.kinematics().tool * then.inverse() * p
+                }
+                _ => *p,
+            });
         }
         self.true_pose(name)
     }
@@ -373,15 +383,21 @@ impl ArmEnv {
         self.objects.get(name).map(|id| self.world.object_pose(*id))
     }
 
-    /// Hands this period's true poses of the movable objects to the faults' observer.
+    /// Hands this period's true poses of the movable objects to the faults' observer, and the
+    /// grip point's pose of the same moment after them, unperturbed (the encoders' forward
+    /// kinematics, kept with the camera frame of its time stamp for `object_pose`).
     pub(crate) fn observe(&mut self) {
-        let truth: Vec<Isometry3<f64>> = self
+        if self.faults.is_none() {
+            return;
+        }
+        let mut truth: Vec<Isometry3<f64>> = self
             .movable
             .iter()
             .filter_map(|n| self.objects.get(n).map(|id| self.world.object_pose(*id)))
             .collect();
+        let n = truth.len();
+        truth.push(self.kinematics().tool);
         if let Some(f) = self.faults.as_mut() {
-            let n = truth.len();
             f.observe(truth, n);
         }
     }
@@ -695,6 +711,14 @@ impl super::Scene for ArmEnv {
 
     fn step_period(&mut self) {
         self.step();
+    }
+
+    fn diagnostics(&self) -> Vec<(&'static str, f64)> {
+        // Only a scene with `robot.osc.position_limits` has the bound to report.
+        match self.osc.gains().position_limits {
+            Some(_) => vec![("workspace_clamps", self.osc.position_clamps() as f64)],
+            None => Vec::new(),
+        }
     }
 
     fn ended(&self) -> bool {

@@ -66,6 +66,8 @@ pub fn register_hockey(r: &mut Registry<HockeyEnv>) -> Result<(), RegistryError>
                 path: Path::default(),
                 contact: None,
                 planned_from: (V2::zeros(), f64::NEG_INFINITY),
+                belief: Default::default(),
+                last_velocity: None,
             }))
         }),
     )?;
