@@ -222,6 +222,60 @@ fn a_scene_file_error_names_the_scene_file_line_and_a_suggestion() {
     );
 }
 
+/// A dotted key (`placement.range_m: 0.1`) written in a tree's `world:` or in a scene file is
+/// reported at its own line in the file that wrote it, not at its parent map in the scene the
+/// tree names, and the message says how to write it nested.
+#[test]
+fn a_dotted_key_is_reported_where_it_is_written() {
+    let dir = std::env::temp_dir().join(format!("arbor-dotted-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let stack = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/stack.yaml");
+    let tree = dir.join("t.yaml");
+    std::fs::write(
+        &tree,
+        format!(
+            "version: 1\ntask: stack\nworld:\n  scene: {}\n  placement.range_m: 0.1\ntree:\n  always_success: {{}}\n",
+            stack.display()
+        ),
+    )
+    .unwrap();
+    let e = arbor::run::load(&tree, &[])
+        .err()
+        .expect("loaded")
+        .to_string();
+    assert!(
+        e.contains(&format!(
+            "{}:5:3: `world.placement.range_m`",
+            tree.display()
+        )) && e.contains("`placement: { range_m: … }`")
+            && e.contains("--world placement.range_m="),
+        "{e}"
+    );
+
+    let scene = dir.join("s.yaml");
+    std::fs::write(
+        &scene,
+        format!("scene: {}\nrobot:\n  osc.kp: 300\n", stack.display()),
+    )
+    .unwrap();
+    std::fs::write(
+        &tree,
+        "version: 1\ntask: stack\nworld: { scene: s.yaml }\ntree:\n  always_success: {}\n",
+    )
+    .unwrap();
+    let e = arbor::run::load(&tree, &[])
+        .err()
+        .expect("loaded")
+        .to_string();
+    assert!(
+        e.contains(&format!("{}:3:3: `robot.osc.kp`", scene.display()))
+            && e.contains("`osc: { kp: … }`")
+            && e.contains("--world robot.osc.kp="),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// `run-tree validate` checks a scene file on its own, every field, at its line.
 #[test]
 fn a_scene_file_validates_on_its_own() {

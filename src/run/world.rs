@@ -51,6 +51,68 @@ fn slash_path(dotted: &str) -> String {
         .join("/")
 }
 
+/// The slash path of the first key under `v` written with a dot (`placement.range_m: 0.1`).
+/// A key is one name: a dotted one would be read as an unknown field of its map and reported
+/// where that map was first written, perhaps in another file.
+fn dotted_key(v: &Value, path: &str) -> Option<String> {
+    let join = |seg: &str| {
+        if path.is_empty() {
+            seg.to_owned()
+        } else {
+            format!("{path}/{seg}")
+        }
+    };
+    match v {
+        Value::Mapping(m) => m.iter().find_map(|(k, child)| {
+            let Value::String(s) = k else { return None };
+            if s.contains('.') {
+                Some(join(s))
+            } else {
+                dotted_key(child, &join(s))
+            }
+        }),
+        Value::Sequence(items) => items
+            .iter()
+            .enumerate()
+            .find_map(|(i, child)| dotted_key(child, &join(&i.to_string()))),
+        _ => None,
+    }
+}
+
+/// The error for a dotted key at `slash` (its file position `at`), `field` naming it as the
+/// user reads it: how to write it nested instead.
+fn dotted_key_error(
+    file: &Arc<PathBuf>,
+    at: (usize, usize),
+    field: &str,
+    slash: &str,
+) -> LoadErrors {
+    let key = slash.rsplit('/').next().unwrap_or(slash);
+    let flag = slash.replace('/', ".");
+    let parts: Vec<&str> = key.split('.').collect();
+    let nested = parts
+        .iter()
+        .rev()
+        .fold("…".to_owned(), |inner, p| format!("{{ {p}: {inner} }}"));
+    let nested = nested
+        .strip_prefix("{ ")
+        .and_then(|n| n.strip_suffix(" }"))
+        .unwrap_or(&nested)
+        .to_owned();
+    LoadErrors(vec![LoadError {
+        location: Location {
+            file: file.clone(),
+            line: at.0,
+            col: at.1,
+        },
+        node_path: None,
+        message: format!(
+            "`{field}`: a key is one name, without a dot; write it nested, `{nested}` \
+             (dotted keys are for `--world {flag}=…`)"
+        ),
+    }])
+}
+
 /// Merges `over` into `base`; `origins` of replaced subtrees are forgotten.
 fn merge(base: &mut Value, over: Value, path: &str, origins: &mut HashMap<String, Origin>) {
     match (base, over) {
@@ -136,6 +198,11 @@ impl WorldDoc {
             .first()
             .map(|d| d.world_at.clone())
             .unwrap_or_default();
+        if let Some(k) = dotted_key(&world, "") {
+            let field = format!("world.{}", k.replace('/', "."));
+            let pos = at.get(&k).copied().unwrap_or((0, 0));
+            return Err(dotted_key_error(&tree, pos, &field, &k));
+        }
         merge(&mut doc.value, world, "", &mut doc.origins);
         for (k, (line, col)) in at {
             if k != "scene" && !k.starts_with("scene/") {
@@ -231,6 +298,10 @@ impl WorldDoc {
                 depth + 1,
                 (&file, positions.get("scene").copied()),
             )?;
+        }
+        if let Some(k) = dotted_key(&value, "") {
+            let pos = positions.get(&k).copied().unwrap_or((1, 1));
+            return Err(dotted_key_error(&file, pos, &k.replace('/', "."), &k));
         }
         merge(&mut self.value, value, "", &mut self.origins);
         for (k, (l, c)) in positions {
