@@ -30,7 +30,7 @@ fn bench(c: &mut Criterion) {
                 .collect();
             let qd: Vec<f64> = (0..3).map(|_| 0.1 * w * (w * t).sin()).collect();
             env.set_joint_command(&q, &qd);
-            if k % 100 == 0 {
+            if k.is_multiple_of(100) {
                 env.set_puck(Vector2::new(0.0, 0.0), Vector2::new(1.5, 1.1), 0.0);
             }
             env.step();

@@ -430,18 +430,14 @@ fn every_allowed_reference_leaves_torque_for_tracking() {
             }
         }
     }
-    for r in 0..3 {
+    for (r, worst) in worst.iter().enumerate() {
         let limit = model.bodies[r].limits.effort;
         // At most half the limit: the other half is the PD's.
         assert!(
-            worst[r] < 0.5 * limit,
-            "joint {r}: feed-forward up to {:.1} N m of {limit}",
-            worst[r]
+            *worst < 0.5 * limit,
+            "joint {r}: feed-forward up to {worst:.1} N m of {limit}"
         );
-        eprintln!(
-            "joint {r}: feed-forward at most {:.1} N m of {limit} N m",
-            worst[r]
-        );
+        eprintln!("joint {r}: feed-forward at most {worst:.1} N m of {limit} N m");
     }
 }
 

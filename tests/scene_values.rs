@@ -90,13 +90,14 @@ fn tries(tree: &str) -> (arbor::bt::Plan, Vec<(String, String, &'static str)>) {
     (plan, all)
 }
 
-fn check<S: Scene>(
-    tree: &str,
-    load: &dyn Fn(
+/// Reads a scene's config and robot from a tree plan and `--world` overrides.
+type LoadScene<S> =
+    dyn Fn(
         &arbor::bt::Plan,
         &[String],
-    ) -> Result<(S::Config, std::sync::Arc<arbor::robot::Model>), String>,
-) {
+    ) -> Result<(<S as Scene>::Config, std::sync::Arc<arbor::robot::Model>), String>;
+
+fn check<S: Scene>(tree: &str, load: &LoadScene<S>) {
     let (plan, all) = tries(tree);
     assert!(all.len() > 100, "{tree}: only {} tries", all.len());
     let mut problems = Vec::new();

@@ -52,8 +52,8 @@ fn rapier_places_every_link_where_the_model_does() {
         );
     }
     let s = w.robot_state(r);
-    for i in 0..model.dof() {
-        assert!((s.q[i] - Q0[i]).abs() < 1e-6, "joint {i}: {}", s.q[i]);
+    for (i, q0) in Q0.iter().enumerate().take(model.dof()) {
+        assert!((s.q[i] - q0).abs() < 1e-6, "joint {i}: {}", s.q[i]);
     }
 }
 

@@ -13,9 +13,8 @@ struct Capture(Arc<Mutex<Vec<(String, String, String)>>>);
 struct Fields(String, String, String);
 impl Visit for Fields {
     fn record_debug(&mut self, f: &Field, v: &dyn std::fmt::Debug) {
-        match f.name() {
-            "node" => self.0 = format!("{v:?}"),
-            _ => {}
+        if f.name() == "node" {
+            self.0 = format!("{v:?}")
         }
     }
     fn record_str(&mut self, f: &Field, v: &str) {

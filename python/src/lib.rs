@@ -58,6 +58,8 @@ fn validate(py: Python<'_>, path: PathBuf) -> PyResult<usize> {
 /// Runs `episodes` of a tree; the report as run-tree's `--json` writes it.
 #[pyfunction]
 #[pyo3(signature = (path, episodes=1, seed=0, world=Vec::new(), threads=None, shard=None, episode=None, name=None))]
+// Python's keyword arguments, one a run-tree flag.
+#[allow(clippy::too_many_arguments)]
 fn run(
     py: Python<'_>,
     path: PathBuf,

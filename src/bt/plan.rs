@@ -80,6 +80,10 @@ pub struct Plan {
     pub docs: Vec<TreeDoc>,
 }
 
+/// A subtree on the recursion check's depth-first stack: its name, the subtree calls it makes
+/// (name and where), and the next call to follow.
+type CallFrame<'a> = (&'a str, Vec<(&'a str, &'a Location)>, usize);
+
 impl Plan {
     /// Line and column in the main file of a `world:` field, given as a dotted path (`osc.kp`,
     /// `zones[1].x`, as `serde_path_to_error` writes it); the nearest enclosing entry the file
@@ -211,7 +215,7 @@ impl<'a> Expander<'a> {
             if color.get(start).copied().unwrap_or(0) != 0 {
                 continue;
             }
-            let mut stack: Vec<(&str, Vec<(&str, &Location)>, usize)> = Vec::new();
+            let mut stack: Vec<CallFrame<'_>> = Vec::new();
             let mut cs = Vec::new();
             calls(&self.defs[start].root, &mut cs);
             color.insert(start, 1);

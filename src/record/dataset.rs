@@ -203,7 +203,7 @@ fn batch(
 
 /// Per component: min, max, mean, std (population) and count, as LeRobot's `stats.json` holds.
 fn stats(values: &[f32], n: usize) -> serde_json::Value {
-    let frames = if n == 0 { 0 } else { values.len() / n };
+    let frames = values.len().checked_div(n).unwrap_or(0);
     let mut min = vec![f64::INFINITY; n];
     let mut max = vec![f64::NEG_INFINITY; n];
     let mut sum = vec![0.0f64; n];

@@ -4,6 +4,9 @@
 //! joint friction, calibration, mimic and safety controllers, transmissions, gazebo tags.
 //! Refused: floating, planar and spherical joints, mesh collision shapes, loops, several roots.
 
+// `!(mass >= 0.0)` refuses NaN too, where `mass < 0.0` would let it through.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -235,8 +238,15 @@ pub fn parse_urdf(file: &Path, src: &str) -> Result<Model, UrdfError> {
     let mut props: Vec<MassProps> = Vec::new();
     let mut base_props = MassProps::ZERO;
     // Depth-first, children in file order: bodies come out in the order Pinocchio numbers joints.
-    let mut stack: Vec<(&str, Option<usize>, Isometry3<f64>, Option<&urdf_rs::Joint>)> =
-        vec![(root, None, Isometry3::identity(), None)];
+    // A link still to visit: its name, the body it hangs from, its fixed offset from that body
+    // (fixed joints are merged), and the joint that reached it.
+    type Visit<'a> = (
+        &'a str,
+        Option<usize>,
+        Isometry3<f64>,
+        Option<&'a urdf_rs::Joint>,
+    );
+    let mut stack: Vec<Visit<'_>> = vec![(root, None, Isometry3::identity(), None)];
     let mut visited = 0usize;
     while let Some((name, mut body, mut offset, joint)) = stack.pop() {
         visited += 1;

@@ -97,6 +97,8 @@ pub struct Setup<S: Scene> {
 }
 
 /// A tree ready to run in its world.
+// One a run, moved once: boxing the large variants would buy nothing.
+#[allow(clippy::large_enum_variant)]
 pub enum Loaded {
     /// No world.
     Clock(Plan, Registry<ManualClock>),

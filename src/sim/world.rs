@@ -135,14 +135,16 @@ pub struct World {
 impl World {
     /// An empty world.
     pub fn new(params: &SimParams) -> World {
-        let mut integration = IntegrationParameters::default();
-        integration.dt = params.dt_s as f32;
+        let mut integration = IntegrationParameters {
+            dt: params.dt_s as f32,
+            num_solver_iterations: params.solver_iterations,
+            // Recycling keeps a pair's contact points until the pair has moved 5 cm, far more
+            // than a gripper's clearance: a stale pad–cube contact 18 mm apart pushed a cube away.
+            contact_recycling: false,
+            ..IntegrationParameters::default()
+        };
         integration.contact_softness.natural_frequency = params.contact_frequency_hz as f32;
         integration.contact_softness.damping_ratio = params.contact_damping_ratio as f32;
-        integration.num_solver_iterations = params.solver_iterations;
-        // Recycling keeps a pair's contact points until the pair has moved 5 cm, far more than
-        // a gripper's clearance: a stale pad–cube contact 18 mm apart pushed a cube away.
-        integration.contact_recycling = false;
         World {
             params: params.clone(),
             gravity: vec(&Vector3::from(params.gravity)),

@@ -51,13 +51,13 @@ impl PuckModel {
             v = Vector2::new(v.x * decay[0], v.y * decay[1]);
             if p.y.abs() > self.bound[1] {
                 p.y = p.y.signum() * (2.0 * self.bound[1] - p.y.abs());
-                v.y = -self.restitution * v.y;
+                v.y *= -self.restitution;
             }
             if p.x.abs() > self.bound[0] {
                 if p.y.abs() >= self.goal_half {
                     // The end rim's face beside the goal.
                     p.x = p.x.signum() * (2.0 * self.bound[0] - p.x.abs());
-                    v.x = -self.restitution * v.x;
+                    v.x *= -self.restitution;
                 } else if p.x.abs() > self.bound[0] + self.radius {
                     // Through the mouth, past the rim's inner face: out of the table.
                     out.push(PuckState {

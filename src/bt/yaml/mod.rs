@@ -14,14 +14,14 @@ pub fn describe_value(v: &serde_yaml::Value) -> String {
     check::describe(v)
 }
 
+/// Where each key of a YAML document starts (line, column), by its slash path.
+pub type Positions = std::collections::HashMap<String, (usize, usize)>;
+
 /// Where each entry of a YAML document starts (line, column, from 1), by its path of keys and
 /// indices joined with `/` (`robot/osc/kp`, `robot/q0/3`), checked against `limits` (depth,
 /// aliases, duplicate keys). For other YAML files than trees (scene files) that want located
 /// errors; an error gives its line, column and message.
-pub fn positions(
-    src: &str,
-    limits: &Limits,
-) -> Result<std::collections::HashMap<String, (usize, usize)>, (usize, usize, String)> {
+pub fn positions(src: &str, limits: &Limits) -> Result<Positions, (usize, usize, String)> {
     let spans = spans::scan(src, limits).map_err(|f| (f.pos.line, f.pos.col, f.message))?;
     Ok(spans
         .all()

@@ -248,10 +248,8 @@ pub(crate) fn scan(src: &str, limits: &Limits) -> Result<SpanMap, ScanFail> {
                     );
                 }
             }
-            Event::Scalar(..) => {
-                if anchor > 0 {
-                    anchor_size.insert(anchor, 1);
-                }
+            Event::Scalar(..) if anchor > 0 => {
+                anchor_size.insert(anchor, 1);
             }
             Event::Alias(id) => {
                 // The alias stands for a copy of its anchor's whole value.
@@ -280,10 +278,10 @@ pub(crate) fn scan(src: &str, limits: &Limits) -> Result<SpanMap, ScanFail> {
                 });
             }
             Event::SequenceEnd | Event::MappingEnd => {
-                if let Some(f) = stack.pop() {
-                    if f.anchor > 0 {
-                        anchor_size.insert(f.anchor, nodes - f.start);
-                    }
+                if let Some(f) = stack.pop()
+                    && f.anchor > 0
+                {
+                    anchor_size.insert(f.anchor, nodes - f.start);
                 }
             }
             _ => {}

@@ -126,10 +126,11 @@ impl Defend {
             // feasibility stretch (inverse kinematics along the path).
             let mut quick = Path::default();
             quick.push(now, now + need, ref_p, ref_v, w, V2::zeros());
-            if now + need + SLACK <= t_go && clear_of_puck(&quick) {
-                if let Some(plan) = Self::plan(env, &c).filter(|p| clear_of_puck(p)) {
-                    return (path, Some((c, plan)));
-                }
+            if now + need + SLACK <= t_go
+                && clear_of_puck(&quick)
+                && let Some(plan) = Self::plan(env, &c).filter(|p| clear_of_puck(p))
+            {
+                return (path, Some((c, plan)));
             }
             // No time to wait on the line: swing onto it. The contact is frictionless, so only
             // the mallet's speed along the puck's line must match; it may also slide across the

@@ -37,8 +37,8 @@ impl HockeyEnv {
         let x_min = -lx + self.config.mallet_radius;
         let y_max = self.config.table_size[1] / 2.0 - self.config.mallet_radius;
         now[2] = m.x < x_min || m.y.abs() > y_max || m.z.abs() > 0.02;
-        for k in 0..3 {
-            if now[k] {
+        for (k, &now) in now.iter().enumerate() {
+            if now {
                 self.violated[k] = true;
                 self.violation_steps[k] += 1;
             }
