@@ -231,49 +231,46 @@ fn a_dotted_key_is_reported_where_it_is_written() {
     let dir = std::env::temp_dir().join(format!("arbor-dotted-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let stack = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/stack.yaml");
-    let tree = dir.join("t.yaml");
-    std::fs::write(
-        &tree,
-        format!(
-            "version: 1\ntask: stack\nworld:\n  scene: {}\n  placement.range_m: 0.1\ntree:\n  always_success: {{}}\n",
-            stack.display()
-        ),
-    )
-    .unwrap();
-    let e = arbor::run::load(&tree, &[])
-        .err()
-        .expect("loaded")
-        .to_string();
-    assert!(
-        e.contains(&format!(
-            "{}:5:3: `world.placement.range_m`",
-            tree.display()
-        )) && e.contains("`placement: { range_m: … }`")
-            && e.contains("--world placement.range_m="),
-        "{e}"
-    );
-
-    let scene = dir.join("s.yaml");
+    let (tree, scene) = (dir.join("t.yaml"), dir.join("s.yaml"));
     std::fs::write(
         &scene,
         format!("scene: {}\nrobot:\n  osc.kp: 300\n", stack.display()),
     )
     .unwrap();
-    std::fs::write(
-        &tree,
-        "version: 1\ntask: stack\nworld: { scene: s.yaml }\ntree:\n  always_success: {}\n",
-    )
-    .unwrap();
-    let e = arbor::run::load(&tree, &[])
-        .err()
-        .expect("loaded")
-        .to_string();
-    assert!(
-        e.contains(&format!("{}:3:3: `robot.osc.kp`", scene.display()))
-            && e.contains("`osc: { kp: … }`")
-            && e.contains("--world robot.osc.kp="),
-        "{e}"
-    );
+    // The tree's world, the file and line:column of the key, its field, its nested form.
+    let cases = [
+        (
+            format!("  scene: {}\n  placement.range_m: 0.1", stack.display()),
+            &tree,
+            "5:3: `world.placement.range_m`",
+            "`placement: { range_m: … }`",
+            "--world placement.range_m=",
+        ),
+        (
+            "  scene: s.yaml".to_owned(),
+            &scene,
+            "3:3: `robot.osc.kp`",
+            "`osc: { kp: … }`",
+            "--world robot.osc.kp=",
+        ),
+    ];
+    for (world, file, at, nested, flag) in cases {
+        std::fs::write(
+            &tree,
+            format!("version: 1\ntask: stack\nworld:\n{world}\ntree:\n  always_success: {{}}\n"),
+        )
+        .unwrap();
+        let e = arbor::run::load(&tree, &[])
+            .err()
+            .expect("loaded")
+            .to_string();
+        assert!(
+            e.contains(&format!("{}:{at}", file.display()))
+                && e.contains(nested)
+                && e.contains(flag),
+            "{e}"
+        );
+    }
     std::fs::remove_dir_all(&dir).ok();
 }
 
