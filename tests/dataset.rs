@@ -269,3 +269,42 @@ fn the_expert_mix_hands_the_robot_to_the_expert() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("1.5 is not a probability"), "{err}");
 }
+
+/// A dataset holds what the tree's learned leaves observe and what `--record-feature` asks
+/// for, beside the scene's own: the learned defend's `mallet_to_puck_line`, and the crossing
+/// of another catch line than the recorded default's −0.6.
+#[test]
+fn a_dataset_records_the_features_its_learned_leaves_and_the_flag_name() {
+    let dir = scratch("ds_features");
+    run_tree(&[
+        "trees/hockey_defend_learned.yaml",
+        "--episodes",
+        "1",
+        "--record",
+        dir.to_str().unwrap(),
+        "--record-all",
+        "--record-feature",
+        "puck_at_x-0.3",
+    ]);
+    let s = check(&dir);
+    let features = strings(&s["features"]);
+    for f in [
+        "observation.puck_position",
+        "observation.puck_at_x-0.6",
+        "observation.mallet_to_puck_line",
+        "observation.puck_at_x-0.3",
+    ] {
+        assert!(features.contains(&f), "{f} in {features:?}");
+    }
+
+    // A name the scene does not offer is refused before any episode runs, naming the flag.
+    let out = Command::new(env!("CARGO_BIN_EXE_run-tree"))
+        .args(["trees/hockey_defend.yaml", "--record"])
+        .arg(scratch("ds_bad_feature"))
+        .args(["--record-feature", "puck_speeed"])
+        .output()
+        .expect("run-tree runs");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("--record-feature puck_speeed"), "{err}");
+}

@@ -11,5 +11,5 @@ pub use onnx::{Norm, OnnxPolicy, PolicyError, PolicySession, Stats};
 pub use reward::{HIT_PENALTY, LIFT_M, Reward, RewardScene, STACK_C};
 pub use scene::{
     ArmFeature, GuardTrip, HockeyFeature, PolicyScene, dataset_spec, guard, list_items,
-    observe_all, parse_action, parse_features,
+    observe_all, observed_features, parse_action, parse_features, recorded_features,
 };

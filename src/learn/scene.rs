@@ -76,14 +76,48 @@ pub trait PolicyScene: Context + Sized + 'static {
     fn actions_refused(&self) -> u64;
 }
 
-/// The dataset layout of a scene's recordings: its recorded features and action.
+/// The features a recording of `scene` holds: the scene's own, then each of `extra` it lacks.
+pub fn recorded_features<S: PolicyScene>(scene: &S, extra: &[String]) -> Vec<String> {
+    let mut names = scene.recorded_features();
+    for name in extra {
+        if !names.contains(name) {
+            names.push(name.clone());
+        }
+    }
+    names
+}
+
+/// The features the learned leaves (`policy`, `agent`) of `plan` observe, in tree order, each
+/// once: what a dataset recorded from the tree must hold to train them again.
+pub fn observed_features(plan: &crate::bt::Plan) -> Vec<String> {
+    let mut names: Vec<String> = Vec::new();
+    for n in plan
+        .nodes
+        .iter()
+        .filter(|n| n.kind == "policy" || n.kind == "agent")
+    {
+        for p in n.params.iter().filter(|p| p.name == "observation") {
+            if let crate::bt::ParamValue::Literal(crate::bt::Value::Str(list)) = &p.written {
+                for name in list_items(list) {
+                    if !names.iter().any(|m| m == name) {
+                        names.push(name.to_owned());
+                    }
+                }
+            }
+        }
+    }
+    names
+}
+
+/// The dataset layout of a scene's recordings: its recorded features (with `extra`) and action.
 pub fn dataset_spec<S: PolicyScene>(
     scene: &S,
+    extra: &[String],
     control_hz: f64,
     robot_type: &str,
 ) -> Result<crate::record::dataset::DatasetSpec, String> {
     let mut features = Vec::new();
-    for name in scene.recorded_features() {
+    for name in recorded_features(scene, extra) {
         let (_, comps) = S::feature(&name)?;
         features.push((name, comps));
     }

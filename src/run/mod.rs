@@ -67,6 +67,8 @@ pub struct Keep {
     /// Record a dataset frame per tick: the scene's recorded features, the action and the leaf
     /// that acted.
     pub frames: bool,
+    /// Features the frames hold beside the scene's own (`learn::recorded_features`).
+    pub features: Arc<[String]>,
     /// Label frames with this tree instead (DAgger): it is ticked first on the same scene, its
     /// command is recorded, and the episode's own tree then commands the robot.
     pub expert: Option<Arc<Plan>>,
@@ -270,7 +272,7 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
         let mut tree = plan.build(registry).map_err(|e| e.to_string())?;
         let dataset = if keep.frames {
             let mut features = Vec::new();
-            for name in env.recorded_features() {
+            for name in crate::learn::recorded_features(env, &keep.features) {
                 let (f, comps) = E::feature(&name)?;
                 features.push((f, comps.len()));
             }

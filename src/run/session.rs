@@ -73,6 +73,9 @@ pub struct RunPlan {
     pub format: DatasetFormat,
     /// Keep failed episodes in the dataset too.
     pub record_all: bool,
+    /// Features the dataset records beside the scene's own and those the tree's learned
+    /// leaves observe (`--record-feature`: `puck_at_x-0.3`).
+    pub record_features: Vec<String>,
     /// DAgger: the tree whose actions label the frames.
     pub expert: Option<Arc<Plan>>,
     /// DAgger's β.
@@ -261,6 +264,19 @@ where
             "--expert-mix mixes in the expert's command: give --expert TREE too".into(),
         ));
     }
+    if !run.record_features.is_empty() && run.record.is_none() {
+        return Err(RunError::Input(
+            "--record-feature adds to a dataset: give --record DIR too".into(),
+        ));
+    }
+    let mut features = crate::learn::observed_features(plan);
+    for name in &run.record_features {
+        S::feature(name).map_err(|e| RunError::Input(format!("--record-feature {name}: {e}")))?;
+        if !features.contains(name) {
+            features.push(name.clone());
+        }
+    }
+    let features: Arc<[String]> = features.into();
     // Reruns of chosen episodes (plot, tick log, recordings): the same episode again, so an
     // error now is an output's (or the run was stopped), and ends the run.
     let episode = |i: usize, keep: Keep| {
@@ -310,6 +326,7 @@ where
         realtime: run.realtime || live.is_some(),
         live,
         frames: run.record.is_some(),
+        features: features.clone(),
         expert: run.expert.clone(),
         expert_mix: run.expert_mix,
         stop: run.stop.clone(),
@@ -379,9 +396,13 @@ where
     }
     if let Some(dir) = &run.record {
         let env = setup.scene(0, run.seed).map_err(failed)?;
-        let spec =
-            crate::learn::dataset_spec(&env, 1.0 / env.control_period_s(), &setup.model.name)
-                .map_err(failed)?;
+        let spec = crate::learn::dataset_spec(
+            &env,
+            &features,
+            1.0 / env.control_period_s(),
+            &setup.model.name,
+        )
+        .map_err(failed)?;
         let kept: Vec<_> = episodes
             .iter_mut()
             .filter(|e| e.success || run.record_all)

@@ -106,6 +106,10 @@ pub(crate) struct RunArgs {
     /// Keep failed episodes in the --record dataset too.
     #[arg(long)]
     pub(crate) record_all: bool,
+    /// Also record this observation feature in the --record dataset (repeatable), beside the
+    /// scene's own and those the tree's learned leaves observe: `--record-feature puck_at_x-0.3`.
+    #[arg(long, value_name = "FEATURE")]
+    pub(crate) record_feature: Vec<String>,
     /// DAgger: label --record frames with this (scripted) tree's action, ticked in shadow on
     /// the same scene, while the run's tree commands the robot.
     #[arg(long, value_name = "TREE")]
@@ -262,6 +266,7 @@ impl RunArgs {
                 DatasetFormat::Npz => arbor::run::DatasetFormat::Npz,
             },
             record_all: args.record_all,
+            record_features: args.record_feature.clone(),
             expert,
             expert_mix: args.expert_mix,
             stop: None,
