@@ -408,7 +408,12 @@ fn committed_models_carry_no_trace_of_the_training_machine() {
 /// `n` episodes of `seed` of an arm tree whose learned leaves the README claims succeed at
 /// `rate`: they succeed in most of the batch (`min_successes`), and never through the guard.
 fn succeeds_at_its_rate(tree: &str, seed: u64, n: usize, rate: f64, done: &str) {
-    let s = load_arm(Path::new(tree), &[]).unwrap();
+    succeeds_at_its_rate_in(tree, &[], seed, n, rate, done);
+}
+
+/// [`succeeds_at_its_rate`] with `--world` overrides.
+fn succeeds_at_its_rate_in(tree: &str, world: &[&str], seed: u64, n: usize, rate: f64, done: &str) {
+    let s = load_arm(Path::new(tree), world).unwrap();
     let eps = s.episodes(seed, n, 2).unwrap();
     let ok = eps.iter().filter(|e| e.success).count();
     assert!(ok >= min_successes(rate, n), "{tree}: {ok}/{n} {done}");
@@ -420,6 +425,21 @@ fn succeeds_at_its_rate(tree: &str, seed: u64, n: usize, rate: f64, done: &str) 
 #[test]
 fn the_cloned_policies_stack_at_seed_001s_range() {
     succeeds_at_its_rate("trees/stack_cloned.yaml", 11, 6, 0.966, "stacked");
+}
+
+/// The cloned leaves under a camera with 1 cm of noise per axis, which they never trained on:
+/// they observe the scene's estimate, smoothed where each cube holds still (on the table, in the
+/// hand), and stack at the README's 94.8 % (seed 1; 58.3 % when they saw each noisy frame).
+#[test]
+fn the_cloned_policies_stack_through_a_noisy_camera() {
+    succeeds_at_its_rate_in(
+        "trees/stack_cloned.yaml",
+        &["faults.obs_noise_m=0.01"],
+        12,
+        20,
+        0.948,
+        "stacked",
+    );
 }
 
 /// SAC's pick, learned from scratch in its slot (seed 001's test of a subtask: from 10 cm above

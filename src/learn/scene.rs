@@ -291,7 +291,7 @@ impl PolicyScene for ArmEnv {
 
     fn observe(&self, f: &ArmFeature, out: &mut Vec<f32>) -> Result<(), String> {
         let object = |o: &str| {
-            self.object_position(o)
+            self.estimated_position(o)
                 .ok_or_else(|| format!("the scene has no object `{o}`"))
         };
         let v3 = |out: &mut Vec<f32>, v: nalgebra::Vector3<f64>| {

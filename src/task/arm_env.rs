@@ -65,6 +65,8 @@ pub struct ArmEnv {
     pub(crate) fault: Option<String>,
     /// The scene's faults, if any is on.
     pub(crate) faults: Option<super::FaultState>,
+    /// The object positions a learned leaf observes under a noisy camera.
+    pub(crate) estimates: super::estimate::PositionEstimates,
     /// The command the controllers last acted on (what a lost command leaves in place).
     pub(crate) applied: ArmCommand,
     /// The referee is looking: poses are the truth, not what the leaves observe.
@@ -400,6 +402,35 @@ impl ArmEnv {
         if let Some(f) = self.faults.as_mut() {
             f.observe(truth, n);
         }
+        let noise = self.observation_noise_m();
+        if noise > 0.0 {
+            let dt = self.control_dt_s();
+            let alpha = dt / (super::estimate::SMOOTHING_S + dt);
+            let hand = self.kinematics().tool;
+            let seen: Vec<_> = (self.movable.iter())
+                .map(|name| (self.object_position(name), self.holding(name)))
+                .collect();
+            for (k, (p, held)) in seen.into_iter().enumerate() {
+                if let Some(p) = p {
+                    self.estimates
+                        .update(k, p, held.then_some(&hand), alpha, noise);
+                }
+            }
+        }
+    }
+
+    /// A named object's position as a learned leaf observes it: under a noisy camera the
+    /// scene's estimate (`task::estimate`: smoothed where the object holds still, in the world
+    /// or in the hand), else `object_position`.
+    pub fn estimated_position(&self, name: &str) -> Option<Vector3<f64>> {
+        if self.observation_noise_m() > 0.0
+            && !self.judging
+            && let Some(k) = self.movable.iter().position(|n| n == name)
+            && let Some(p) = self.estimates.get(k)
+        {
+            return Some(p);
+        }
+        self.object_position(name)
     }
 
     /// A named object's centre.

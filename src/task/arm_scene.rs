@@ -949,6 +949,7 @@ impl ArmScene {
             kinematics: std::sync::OnceLock::new(),
             fault: None,
             faults: None,
+            estimates: Default::default(),
             applied: ArmCommand {
                 delta: [0.0; 3],
                 grip: -1.0,

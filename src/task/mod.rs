@@ -6,6 +6,7 @@
 
 mod arm_env;
 mod arm_scene;
+mod estimate;
 mod faults;
 mod goal;
 mod hockey;
