@@ -35,6 +35,19 @@ pub struct PlanNode {
     pub remaps: Vec<(String, ParamValue)>,
 }
 
+impl PlanNode {
+    /// The string literal written for port `port`, if one is (not a `{key}` of the blackboard).
+    pub fn literal_str(&self, port: &str) -> Option<&str> {
+        self.params
+            .iter()
+            .find(|p| p.name == port)
+            .and_then(|p| match &p.written {
+                ParamValue::Literal(Value::Str(s)) => Some(s.as_str()),
+                _ => None,
+            })
+    }
+}
+
 /// One resolved port.
 #[derive(Clone, Debug)]
 pub struct PlanParam {

@@ -96,13 +96,9 @@ pub fn observed_features(plan: &crate::bt::Plan) -> Vec<String> {
         .iter()
         .filter(|n| n.kind == "policy" || n.kind == "agent")
     {
-        for p in n.params.iter().filter(|p| p.name == "observation") {
-            if let crate::bt::ParamValue::Literal(crate::bt::Value::Str(list)) = &p.written {
-                for name in list_items(list) {
-                    if !names.iter().any(|m| m == name) {
-                        names.push(name.to_owned());
-                    }
-                }
+        for name in list_items(n.literal_str("observation").unwrap_or_default()) {
+            if !names.iter().any(|m| m == name) {
+                names.push(name.to_owned());
             }
         }
     }

@@ -17,7 +17,7 @@ use std::sync::mpsc::{Receiver, Sender, SyncSender, channel, sync_channel};
 use std::sync::{Arc, Mutex};
 
 use super::{EpisodeError, Keep, Loaded, Setup, episode_seed, isolated};
-use crate::bt::{Context, LoadErrors, ParamValue, Plan, Status, Value};
+use crate::bt::{Context, LoadErrors, Plan, Status};
 use crate::learn::{PolicyScene, Reward, RewardScene, observe_all, parse_action, parse_features};
 use crate::skills::agent::{Agent, attach};
 use crate::task::Scene;
@@ -191,17 +191,6 @@ pub struct AgentEnv {
 }
 
 /// A string port of an `agent` node, as written in the file.
-fn agent_param<'a>(plan: &'a Plan, node: usize, port: &str) -> Option<&'a str> {
-    plan.nodes[node]
-        .params
-        .iter()
-        .find(|p| p.name == port)
-        .and_then(|p| match &p.written {
-            ParamValue::Literal(Value::Str(s)) => Some(s.as_str()),
-            _ => None,
-        })
-}
-
 /// The episode's thread ended (it only does when the environment goes).
 fn gone() -> EnvError {
     EnvError::Usage("the episode thread has gone".into())
@@ -229,7 +218,7 @@ fn spec_of<S: PolicyScene>(
     // same action.
     let mut spec: Option<(Vec<String>, Vec<S::Feature>, usize)> = None;
     for &i in &agents {
-        let written = agent_param(plan, i, "observation").ok_or_else(|| {
+        let written = plan.nodes[i].literal_str("observation").ok_or_else(|| {
             usage(
                 plan,
                 format!(
@@ -239,7 +228,7 @@ fn spec_of<S: PolicyScene>(
             )
         })?;
         let (features, names) = parse_features::<S>(written).map_err(|m| usage(plan, m))?;
-        let width = parse_action::<S>(agent_param(plan, i, "action").unwrap_or_default())
+        let width = parse_action::<S>(plan.nodes[i].literal_str("action").unwrap_or_default())
             .map_err(|m| usage(plan, format!("{}: {m}", plan.nodes[i].path)))?;
         match &spec {
             None => spec = Some((names, features, width)),

@@ -232,13 +232,11 @@ where
     S::Trace: Send,
 {
     let plan = &setup.plan;
-    if let Some(n) = plan.nodes.iter().find(|n| {
-        n.kind == "agent"
-            && !n.params.iter().any(|p| {
-                p.name == "model"
-                    && matches!(&p.written, crate::bt::ParamValue::Literal(crate::bt::Value::Str(m)) if !m.is_empty())
-            })
-    }) {
+    if let Some(n) = plan
+        .nodes
+        .iter()
+        .find(|n| n.kind == "agent" && n.literal_str("model").is_none_or(str::is_empty))
+    {
         return Err(RunError::Input(format!(
             "{}: the `agent` leaf {} has no agent here: it is filled from Python (arbor.make_env); give it `model:` to run an exported policy in its place",
             n.location, n.path

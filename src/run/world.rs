@@ -55,13 +55,7 @@ fn slash_path(dotted: &str) -> String {
 /// A key is one name: a dotted one would be read as an unknown field of its map and reported
 /// where that map was first written, perhaps in another file.
 fn dotted_key(v: &Value, path: &str) -> Option<String> {
-    let join = |seg: &str| {
-        if path.is_empty() {
-            seg.to_owned()
-        } else {
-            format!("{path}/{seg}")
-        }
-    };
+    let join = |seg: &str| crate::bt::yaml::spans::join(path, seg);
     match v {
         Value::Mapping(m) => m.iter().find_map(|(k, child)| {
             let Value::String(s) = k else { return None };
@@ -89,16 +83,12 @@ fn dotted_key_error(
 ) -> LoadErrors {
     let key = slash.rsplit('/').next().unwrap_or(slash);
     let flag = slash.replace('/', ".");
-    let parts: Vec<&str> = key.split('.').collect();
-    let nested = parts
-        .iter()
-        .rev()
+    // `a.b.c` nested: `a: { b: { c: … } }`.
+    let (first, rest) = key.split_once('.').unwrap_or((key, ""));
+    let inner = rest
+        .rsplit('.')
         .fold("…".to_owned(), |inner, p| format!("{{ {p}: {inner} }}"));
-    let nested = nested
-        .strip_prefix("{ ")
-        .and_then(|n| n.strip_suffix(" }"))
-        .unwrap_or(&nested)
-        .to_owned();
+    let nested = format!("{first}: {inner}");
     LoadErrors(vec![LoadError {
         location: Location {
             file: file.clone(),
