@@ -1,6 +1,6 @@
 //! `run-tree --record`: a LeRobot v3.0 dataset (or `.npz`) opened by an independent reader,
-//! python/check_dataset.py with pyarrow and numpy, as LeRobot opens it, in the venv of
-//! tests/pyenv.
+//! python/arbor/training/check_dataset.py (run by its path: it imports nothing of arbor) with
+//! pyarrow and numpy, as LeRobot opens it, in the venv of tests/pyenv.
 
 mod pyenv;
 
@@ -24,7 +24,7 @@ use pyenv::python;
 
 fn check(path: &Path) -> serde_json::Value {
     let out = Command::new(python())
-        .arg("python/check_dataset.py")
+        .arg("python/arbor/training/check_dataset.py")
         .arg(path)
         .output()
         .expect("python runs");

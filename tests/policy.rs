@@ -1,5 +1,5 @@
 //! Learned leaves without torch: ONNX models from both of PyTorch's exporters load with tract
-//! and reproduce onnxruntime's outputs (fixtures by python/make_onnx_fixtures.py); bad files are
+//! and reproduce onnxruntime's outputs (fixtures by arbor.tools.make_onnx_fixtures); bad files are
 //! clear load errors naming the file; the contract between model and declared observation is
 //! checked at load with the tree file's line; the guard stops garbage actions, the leaf fails,
 //! a scripted fallback takes over and the report counts it.
@@ -377,7 +377,7 @@ fn dyaw_turns_the_wrist_at_the_osc_yaw_rate() {
 }
 
 /// A committed model says nothing of the machine or script that trained it: no exporter stack
-/// traces, no file paths, no module hierarchy (python/train_bc.py strips them at export).
+/// traces, no file paths, no module hierarchy (arbor.training.train_bc strips them at export).
 #[test]
 fn committed_models_carry_no_trace_of_the_training_machine() {
     let mut seen = 0;

@@ -1,6 +1,6 @@
 //! The robot layer against independent numbers: the reference's forward-kinematics check and
 //! golden values from Pinocchio (tests/fixtures/sawyer_pinocchio.json, made by
-//! python/make_dynamics_fixture.py), plus Jacobians against finite differences of kinematics.
+//! arbor.tools.make_dynamics_fixture), plus Jacobians against finite differences of kinematics.
 
 use std::path::Path;
 
@@ -90,7 +90,7 @@ fn kinematics_and_dynamics_match_pinocchio() {
     against_pinocchio(&sawyer(), "tests/fixtures/sawyer_pinocchio.json");
 }
 
-/// The Panda, generated from robosuite's MJCF by python/mjcf_to_urdf.py, against Pinocchio
+/// The Panda, generated from robosuite's MJCF by arbor.tools.mjcf_to_urdf, against Pinocchio
 /// reading the same URDF (tests/fixtures/panda_pinocchio.json).
 #[test]
 fn the_panda_matches_pinocchio() {

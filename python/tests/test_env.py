@@ -56,7 +56,7 @@ def test_the_exported_model_in_the_slot_is_run_trees_episode_bit_for_bit():
 
 
 def test_the_defend_agent_acting_as_the_learned_defend_is_its_tree_bit_for_bit():
-    """finetune_rl.py trains the defend in trees/hockey_defend_agent.yaml and evaluates it in
+    """finetune_rl trains the defend in trees/hockey_defend_agent.yaml and evaluates it in
     trees/hockey_defend_learned.yaml: the agent acting as models/defend.onnx must give that
     tree's episode, and the sparse reward must pay its success."""
     env = arbor.make_env(DEFEND, reward="goal")

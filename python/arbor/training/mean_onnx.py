@@ -1,13 +1,13 @@
 #!/usr/bin/env python3
 """The mean of several policies as one ONNX model, for a `policy` leaf to run as one.
 
-Each input is a model `train_bc.py` wrote (an `.onnx` with its `.norm.json`), observing the same
+Each input is a model `arbor.training.train_bc` wrote (an `.onnx` with its `.norm.json`), observing the same
 features. The mean reads the observation standardised by the first model's statistics (its
 `.norm.json` is copied); a member standardised otherwise gets its own inputs back by an affine
 map in front of its graph, x_i = x·(s_0/s_i) + (m_0 − m_i)/s_i. The graphs are joined side by side
 (names prefixed `m0_`, `m1_`, …) and their `action` outputs averaged. Not part of CI (onnx).
 
-    python python/mean_onnx.py data/defend4/round0.onnx data/defend4/round2.onnx -o models/defend.onnx
+    python -m arbor.training.mean_onnx data/defend4/round0.onnx data/defend4/round2.onnx -o models/defend.onnx
 """
 
 import argparse
@@ -19,8 +19,7 @@ import numpy as np
 import onnx
 from onnx import compose, helper, numpy_helper
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from dagger_defend import install_graph  # noqa: E402
+from arbor.training.dagger_defend import install_graph
 
 
 def norm_of(path):
@@ -34,11 +33,11 @@ def renamed(info, name):
     return helper.make_tensor_value_info(name, t.elem_type, [d.dim_value or d.dim_param for d in t.shape.dim])
 
 
-def main():
+def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("models", nargs="+", help="the models to average (.onnx, each with its .norm.json)")
     ap.add_argument("-o", "--out", required=True, help="the .onnx to write (with .data and .norm.json)")
-    a = ap.parse_args()
+    a = ap.parse_args(argv)
     if len(a.models) < 2:
         sys.exit("give two models or more")
     norms = [json.load(open(norm_of(p)))["observation"] for p in a.models]

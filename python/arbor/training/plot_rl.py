@@ -1,11 +1,11 @@
 #!/usr/bin/env python3
-"""Learning curves of python/train_rl.py runs: success (deterministic actor, episodes of a seed
+"""Learning curves of arbor.training.train_rl runs: success (deterministic actor, episodes of a seed
 never trained on) against environment steps, one line a run, with its training time.
 
-    python python/plot_rl.py docs/rl/*.json -o docs/rl/curves.png
-    python python/plot_rl.py --finetune docs/rl/finetune/defend_*.json --target 85 -o docs/rl/finetune/defend.png
+    python -m arbor.training.plot_rl docs/rl/*.json -o docs/rl/curves.png
+    python -m arbor.training.plot_rl --finetune docs/rl/finetune/defend_*.json --target 85 -o docs/rl/finetune/defend.png
 
-`--finetune` plots python/finetune_rl.py runs: the deterministic actor's success on its
+`--finetune` plots arbor.training.finetune_rl runs: the deterministic actor's success on its
 evaluation episodes against environment steps, one line a run, labelled by its settings.
 """
 
@@ -30,18 +30,18 @@ def label(run):
     return f"{tree}: {r['algo'].upper()}{init}, {reward}"
 
 
-def main():
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("curves", nargs="+")
+    ap.add_argument("-o", "--out", required=True)
+    ap.add_argument("--finetune", action="store_true", help="the curves are finetune_rl's")
+    ap.add_argument("--target", type=float, default=None, help="--finetune: a target success, %%")
+    a = ap.parse_args(argv)
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("curves", nargs="+")
-    ap.add_argument("-o", "--out", required=True)
-    ap.add_argument("--finetune", action="store_true", help="the curves are finetune_rl.py's")
-    ap.add_argument("--target", type=float, default=None, help="--finetune: a target success, %%")
-    a = ap.parse_args()
     runs = [json.load(open(p)) for p in a.curves]
     if a.finetune:
         return plot_finetune(plt, runs, a.out, a.target)

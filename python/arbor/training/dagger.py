@@ -5,7 +5,7 @@ visit with the scripted expert's action (trees/stack_demo.yaml ticked in shadow 
 scene, so the label is the closed-loop primitive's command from that very state), aggregate with
 the demonstrations, retrain both policies; N rounds.
 
-    python python/dagger.py --demos /tmp/demos --rounds 3 --rollouts 200 --mix 0.5 --out models
+    python -m arbor.training.dagger --demos /tmp/demos --rounds 3 --rollouts 200 --mix 0.5 --out models
 
 Round 0 is plain behaviour cloning of the demonstrations. Each round records with
 `run-tree <tree> --record <round dir> --record-all --expert trees/stack_demo.yaml`.
@@ -14,11 +14,10 @@ Round 0 is plain behaviour cloning of the demonstrations. Each round records wit
 import argparse
 import json
 import os
-import subprocess
-import sys
 
-ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
-RUN_TREE = os.environ.get("ARBOR_RUN_TREE", os.path.join(ROOT, "target", "release", "run-tree"))
+from arbor.training._run import ROOT, run_module, run_tree
+from arbor.training._trees import copy_tree, nodes
+
 PICK_OBS = "ee_to_cubeA,gripper_fingers,grip_height"
 PLACE_OBS = "ee_to_cubeB,gripper_fingers"
 EXPERT = "trees/stack_demo.yaml"
@@ -27,47 +26,39 @@ TREE = "trees/stack_learned.yaml"
 ACTIONS = ("arm", "arm")
 
 
-def sh(cmd, **kw):
-    r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, **kw)
-    if r.returncode not in (0, 1):
-        sys.exit(f"{' '.join(cmd)} failed:\n{r.stderr}")
-    return r
-
-
 def train(data, out_dir, episodes=None, hidden="32"):
     """Trains pick and place on `data` (a list of recordings) into out_dir; returns its tree."""
     os.makedirs(out_dir, exist_ok=True)
     jobs = [("pick", "/pick", PICK_OBS, 2.0, ACTIONS[0]), ("place", "/place/", PLACE_OBS, 8.0, ACTIONS[1])]
     for name, sub, obs, beta, action in jobs:
-        cmd = [sys.executable, "python/train_bc.py", "--data", *data, "--subtask", sub,
+        cmd = ["--data", *data, "--subtask", sub,
                "--observation", obs, "--out", os.path.join(out_dir, f"{name}.onnx"),
                "--epochs", "20", "--min-steps", "4000", "--beta", str(beta), "--hidden", hidden,
                "--action", action]
         if episodes is not None:
             cmd += ["--episodes", str(episodes)]
-        r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
-        if r.returncode != 0:
-            sys.exit(f"train_bc failed:\n{r.stderr}")
-    # The tree with its models here and its scene where it is.
-    src = open(os.path.join(ROOT, TREE)).read()
-    tree = src.replace("../scenes/", os.path.join(os.path.abspath(ROOT), "scenes") + "/")
-    models = [line.split("../models/")[1].strip() for line in src.splitlines() if "../models/" in line]
-    for old, new in zip(models, ["pick.onnx", "place.onnx"]):
-        tree = tree.replace("../models/" + old, new)
-    # The policies' observations as trained: the pick's names cubeA, the place's cubeB.
-    for line in src.splitlines():
-        if "observation:" in line:
-            obs = PICK_OBS if "cubeA" in line else PLACE_OBS
-            tree = tree.replace(line, line.split("observation:")[0] + "observation: " + obs.replace(",", ", "))
+        run_module("arbor.training.train_bc", *cmd, echo=False)
+    # The tree with its models here (the pick's, then the place's) and its scene where it is;
+    # the policies' observations as trained: the pick's names cubeA, the place's cubeB.
     path = os.path.join(out_dir, os.path.basename(TREE))
-    open(path, "w").write(tree)
-    return path
+
+    def edit(doc):
+        policies = [n for n in nodes(doc, "policy") if "model" in n]
+        if len(policies) != 2:
+            raise SystemExit(f"{TREE}: expected two policy leaves (the pick's, the place's), "
+                             f"found {len(policies)}")
+        for n, model in zip(policies, ["pick.onnx", "place.onnx"]):
+            n["model"] = model
+            if "observation" in n:
+                obs = PICK_OBS if "cubeA" in n["observation"] else PLACE_OBS
+                n["observation"] = obs.replace(",", ", ")
+
+    return copy_tree(os.path.join(ROOT, TREE), path, edit)
 
 
 def evaluate(tree, episodes, seed=1):
-    out = tree + f".eval{episodes}.json"
-    sh([RUN_TREE, tree, "--episodes", str(episodes), "--seed", str(seed), "--json", out])
-    return json.load(open(out))["success_rate"]
+    report = run_tree(tree, episodes=episodes, seed=seed, report=tree + f".eval{episodes}.json", echo=False)
+    return report["success_rate"]
 
 
 def dagger(demos, out_dir, rounds, rollouts, demo_episodes=None, seed=1000, hidden="32", mix=0.0):
@@ -77,15 +68,15 @@ def dagger(demos, out_dir, rounds, rollouts, demo_episodes=None, seed=1000, hidd
     tree = train(data, os.path.join(out_dir, "round0"), demo_episodes, hidden)
     for r in range(1, rounds + 1):
         rec = os.path.join(out_dir, f"rollouts{r}")
-        sh([RUN_TREE, tree, "--episodes", str(rollouts), "--seed", str(seed + r), "--record", rec,
-            "--record-all", "--expert", EXPERT, "--expert-mix", str(mix ** r)])
+        run_tree(tree, "--record", rec, "--record-all", "--expert", EXPERT, "--expert-mix", str(mix ** r),
+                 episodes=rollouts, seed=seed + r, echo=False)
         data.append(rec)
         # The demonstrations stay limited to the first demo_episodes; rollouts are all kept.
         tree = train(data, os.path.join(out_dir, f"round{r}"), demo_episodes, hidden)
     return tree
 
 
-def main():
+def main(argv=None):
     global PICK_OBS, PLACE_OBS, EXPERT, TREE, ACTIONS
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--demos", required=True, help="a recording of trees/stack_demo.yaml")
@@ -106,7 +97,7 @@ def main():
                     help="the labelling tree (trees/stack_reactive.yaml: chooses from the state alone)")
     ap.add_argument("--mix", type=float, default=0.0,
                     help="β decay p: round r's rollouts are driven by the expert with probability p**r each period")
-    args = ap.parse_args()
+    args = ap.parse_args(argv)
     if args.pick_observation:
         PICK_OBS = args.pick_observation
     if args.place_observation:

@@ -2,9 +2,12 @@
 """Opens an arbor recording the way LeRobot v3.0 does, with pyarrow and numpy alone, and checks
 what LeRobot relies on. Prints a JSON summary; exits non-zero naming the first problem.
 
-    python python/check_dataset.py DIR          # a LeRobot v3.0 folder
-    python python/check_dataset.py FILE.npz     # the --format npz file
-    python python/check_dataset.py DIR --lerobot   # also load it with lerobot's LeRobotDataset
+    python -m arbor.training.check_dataset DIR          # a LeRobot v3.0 folder
+    python -m arbor.training.check_dataset FILE.npz     # the --format npz file
+    python -m arbor.training.check_dataset DIR --lerobot   # also load it with lerobot's LeRobotDataset
+
+It imports nothing of arbor (numpy and pyarrow only), so it also runs by its path without the
+package installed: `python python/arbor/training/check_dataset.py DIR` (tests/dataset.rs).
 """
 
 import json
@@ -136,12 +139,13 @@ def check_with_lerobot(root):
     return {"lerobot_frames": len(ds), "lerobot_keys": sorted(item.keys())}
 
 
-def main():
-    if len(sys.argv) < 2:
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if len(argv) < 1 or argv[0] in ("-h", "--help"):
         fail(__doc__)
-    path = sys.argv[1]
+    path = argv[0]
     out = check_npz(path) if path.endswith(".npz") else check_lerobot(path)
-    if "--lerobot" in sys.argv:
+    if "--lerobot" in argv[1:]:
         out.update(check_with_lerobot(path))
     print(json.dumps(out))
 

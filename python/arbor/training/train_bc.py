@@ -20,7 +20,7 @@ exporter's provenance (stack traces with this machine's paths, node doc strings)
 `--init MODEL.onnx` (`--action linear`, one network) starts from a model this script wrote, its
 weights and its observation and action statistics, as a DAgger round fine-tunes the last one.
 
-    python python/train_bc.py --data /tmp/demos --subtask /pick/ \
+    python -m arbor.training.train_bc --data /tmp/demos --subtask /pick/ \
         --observation ee_to_cubeA,gripper_fingers --out models/pick.onnx
 """
 
@@ -61,7 +61,7 @@ def strip_provenance(path):
     """Drops what the exporter records of the machine and the script that ran it: each node's
     doc string and metadata (`pkg.torch.onnx.*` stack traces with file paths, the `namespace`
     of the script's module hierarchy) and the model's `pkg.torch` metadata. Running the model
-    needs none of it. `python python/strip_onnx.py FILE.onnx…` strips committed files in place."""
+    needs none of it. `python -m arbor.training.strip_onnx FILE.onnx…` strips committed files in place."""
     import onnx
 
     m = onnx.load(path, load_external_data=False)
@@ -145,7 +145,7 @@ def select(paths, subtask, features, max_episodes, action_width=None):
             widths, np.concatenate(gs))
 
 
-def main():
+def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--data", nargs="+", required=True, help="recordings (LeRobot folders or .npz)")
     ap.add_argument("--subtask", required=True, help="keep frames whose leaf path contains this, e.g. /pick/")
@@ -189,7 +189,7 @@ def main():
     ap.add_argument("--restandardise", action="store_true",
                     help="with --init: standardise the observations by this data's statistics, the "
                          "init's first layer rewritten to compute the same function on them")
-    args = ap.parse_args()
+    args = ap.parse_args(argv)
     if args.restandardise and not args.init:
         sys.exit("--restandardise: only with --init")
     if args.init and (args.action != "linear" or args.ensemble > 1 or args.mixture):

@@ -15,7 +15,7 @@ and the measured mallet velocity u, and reports per recording, by success and by
 - `after`: the puck's speed in the period after the contact;
 - `no contact`: episodes where the mallet never touched the puck.
 
-    python python/defend_catches.py data/learned data/expert --label learned expert \\
+    python -m arbor.training.defend_catches data/learned data/expert --label learned expert \\
         --json docs/defend/catches.json -o docs/defend/catches.png
 """
 
@@ -26,10 +26,8 @@ import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from train_bc import load_frames  # noqa: E402
-
-ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from arbor.training._run import ROOT
+from arbor.training.train_bc import load_frames
 
 
 def scene_value(key, scene=os.path.join(ROOT, "scenes", "hockey.yaml")):
@@ -101,13 +99,13 @@ def summary(rows):
                              if any(r["after"] is not None for r in rows) else None)}
 
 
-def main():
+def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("recordings", nargs="+")
     ap.add_argument("--label", nargs="+", required=True)
     ap.add_argument("--json", default=None)
     ap.add_argument("-o", "--out", default=None, help="PNG: dv and offset against incoming speed, by outcome")
-    a = ap.parse_args()
+    a = ap.parse_args(argv)
     if len(a.label) != len(a.recordings):
         sys.exit("--label: one per recording")
     report, points = {}, {}

@@ -1,12 +1,12 @@
 #!/usr/bin/env python3
 """PPO fine-tuning of a cloned policy inside its tree (seed 002's cloning-then-RL), for the
-policies `train_bc.py --action linear --residual FEATURE` makes (models/defend.onnx,
+policies `arbor.training.train_bc --action linear --residual FEATURE` makes (models/defend.onnx,
 models/hit.onnx): the network that maps the standardised observation to the standardised change
 of the command is the actor's mean, trained by PPO on the tree's own reward, and the fine-tuned
 weights are written back into the cloned model's ONNX graph, so `run-tree` runs it as the same
 `policy` leaf. Not part of CI (PyTorch).
 
-    python python/finetune_rl.py --tree trees/hockey_defend_agent.yaml --init models/defend.onnx \\
+    python -m arbor.training.finetune_rl --tree trees/hockey_defend_agent.yaml --init models/defend.onnx \\
         --reward goal --steps 2000000 --work data/ft --eval 2000 --eval-seed 8000 \\
         --out models/defend.onnx
 
@@ -27,26 +27,20 @@ Prints JSON lines: the training episodes' success, the evaluations, the training
 import argparse
 import json
 import os
-import re
-import sys
 import time
-
-HERE = os.path.dirname(os.path.abspath(__file__))
-# python/arbor is the package's source, without its compiled module: use the installed package.
-sys.path = [d for d in sys.path if os.path.abspath(d or ".") != HERE]
 
 import numpy as np
 import torch
 from torch import nn
 
 import arbor
-
-sys.path.append(HERE)
-from dagger_defend import RUN_TREE, TREE_OK, install, install_graph, run, tree_copy  # noqa: E402
+from arbor.training._run import run_tree
+from arbor.training._trees import copy_tree, set_port
+from arbor.training.dagger_defend import install, install_graph
 
 
 class Cloned(nn.Module):
-    """A train_bc.py `--action linear --residual` model as torch: `body` maps the standardised
+    """A train_bc `--action linear --residual` model as torch: `body` maps the standardised
     observation to the standardised change; `command` turns that into the physical command."""
 
     def __init__(self, path):
@@ -119,7 +113,7 @@ def mlp(sizes):
     return nn.Sequential(*layers[:-1])
 
 
-def main():
+def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--tree", required=True, help="a tree with one `agent` leaf")
     ap.add_argument("--learned", default=None,
@@ -153,7 +147,7 @@ def main():
     ap.add_argument("--eval-every", type=int, default=10, help="updates between evaluations")
     ap.add_argument("--out", default=None, help="the best evaluated model is copied here")
     ap.add_argument("--curve", default=None)
-    a = ap.parse_args()
+    a = ap.parse_args(argv)
 
     torch.manual_seed(a.seed)
     rng = np.random.default_rng(a.seed)
@@ -171,22 +165,18 @@ def main():
     opt_actor = torch.optim.Adam(list(policy.body.parameters()) + [log_std], lr=a.lr)
     opt_critic = torch.optim.Adam(critic.parameters(), lr=a.critic_lr)
 
-    # The evaluated tree runs each candidate in place of the model it names.
-    learned_rel = os.path.relpath(os.path.abspath(a.learned or a.tree), os.path.join(HERE, ".."))
-    named = re.findall(r"model:\s*(\S+\.onnx)", open(a.learned or a.tree).read())
-    if len(named) != 1:
-        raise SystemExit(f"{a.learned or a.tree}: expected one `model:` for the candidates, found {named}")
-    in_tree = named[0]
+    # The evaluated tree runs each candidate in place of the model it names: its one `policy`
+    # or `agent` leaf with a `model`.
+    learned = a.learned or a.tree
     curve, evals = [], []
     t0 = time.perf_counter()
 
     def evaluate(k, steps):
         model = os.path.join(work, f"iter_{k}.onnx")
         policy.save(model)
-        tree = tree_copy(learned_rel, os.path.join(work, f"iter_{k}.yaml"), [(in_tree, model)])
-        out = tree + ".eval.json"
-        run([RUN_TREE, tree, "--episodes", str(a.eval), "--seed", str(a.eval_seed), "--json", out], TREE_OK)
-        rate = json.load(open(out))["success_rate"]
+        tree = copy_tree(learned, os.path.join(work, f"iter_{k}.yaml"),
+                         lambda doc: set_port(doc, ("policy", "agent"), "model", model, src=learned, count=1))
+        rate = run_tree(tree, episodes=a.eval, seed=a.eval_seed, report=tree + ".eval.json")["success_rate"]
         row = {"update": k, "env_steps": steps, "train_s": round(time.perf_counter() - t0, 1),
                "eval_success": rate, "eval_episodes": a.eval, "eval_seed": a.eval_seed, "model": model}
         evals.append(row)

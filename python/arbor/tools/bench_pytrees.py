@@ -1,8 +1,9 @@
 """Baseline for `cargo bench --bench tick`: the same three trees in py_trees, timed per tick.
 
-Not part of CI. Run: pip install py_trees && python3 python/bench_pytrees.py
+Not part of CI. Run: pip install py_trees && python3 -m arbor.tools.bench_pytrees
 Prints one JSON line per tree: microseconds per tick and nanoseconds per node tick.
 """
+import argparse
 import importlib.metadata
 import json
 import time
@@ -44,7 +45,12 @@ def measure(make, seconds=2.0):
     return dt * 1e6, dt * 1e9 / nodes
 
 
-if __name__ == "__main__":
+def main(argv=None):
+    argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter).parse_args(argv)
     for name, make in [("a_fallbacks_101", tree_a), ("b_sequence_8", tree_b), ("c_reactive_101", tree_c)]:
         us, ns = measure(make)
         print(json.dumps({"tree": name, "py_trees": importlib.metadata.version("py_trees"), "us_per_tick": round(us, 2), "ns_per_node_tick": round(ns, 1)}))
+
+
+if __name__ == "__main__":
+    main()

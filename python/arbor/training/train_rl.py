@@ -3,7 +3,7 @@
 TD3 train the `agent` leaf of an arbor tree (`arbor.VecEnv`); the actor is exported to ONNX and
 run by `run-tree` as a `policy` leaf. Not part of CI (PyTorch).
 
-    python python/train_rl.py --tree trees/place_agent.yaml --algo ppo --reward stack \\
+    python -m arbor.training.train_rl --tree trees/place_agent.yaml --algo ppo --reward stack \\
         --steps 300000 --out models/place_rl.onnx --curve docs/rl/place_ppo.json
 
 Rewards (`--reward`, read off the true state by arbor):
@@ -17,7 +17,7 @@ Rewards (`--reward`, read off the true state by arbor):
                 as if the episode went on in that state: + γ·r/(1 − γ), and `--bonus`.
                 Robosuite's episodes run to the horizon whatever happens, arbor's end at the
                 goal; without this, seed 001's reward pays the agent to hover short of it.
-`--init BC.onnx` starts the actor from a cloned policy (train_bc.py `--action arm_bounded`, same
+`--init BC.onnx` starts the actor from a cloned policy (arbor.training.train_bc `--action arm_bounded`, same
 observation) and fine-tunes it (seed 002's cloning-then-RL).
 
 Prints JSON lines: success against environment steps (deterministic actor, episodes of a seed
@@ -27,12 +27,8 @@ never trained on), then the training time; `--curve` writes them to a JSON file.
 import argparse
 import json
 import os
-import sys
 import tempfile
 import time
-
-# python/arbor is the package's source, without its compiled module: use the installed package.
-sys.path = [d for d in sys.path if os.path.abspath(d or ".") != os.path.dirname(os.path.abspath(__file__))]
 
 import numpy as np
 import torch
@@ -172,7 +168,7 @@ def evaluate(act, tree, episodes, seed, world):
 
 
 def init_from_bc(model, path, norm):
-    """Starts PPO's actor from a cloned policy: train_bc.py's MLP (Gemm, ReLU, …, Gemm, Tanh) is
+    """Starts PPO's actor from a cloned policy: train_bc's MLP (Gemm, ReLU, …, Gemm, Tanh) is
     copied layer for layer into the actor, whose action head gets the same tanh, and the
     cloned policy's observation stats (`<model>.norm.json`) become the frozen normaliser."""
     import onnx
@@ -182,7 +178,7 @@ def init_from_bc(model, path, norm):
     weights = {t.name: numpy_helper.to_array(t) for t in m.graph.initializer}
     gemms = [n for n in m.graph.node if n.op_type == "Gemm"]
     if m.graph.node[-1].op_type != "Tanh":
-        raise SystemExit(f"--init: {path} has no tanh head (train_bc.py --action arm_bounded or arm_yaw)")
+        raise SystemExit(f"--init: {path} has no tanh head (train_bc --action arm_bounded or arm_yaw)")
     head = model.policy.action_net
     model.policy.action_net = nn.Sequential(head, nn.Tanh())
     linears = [mod for mod in model.policy.mlp_extractor.policy_net if isinstance(mod, nn.Linear)] + [head]
@@ -203,7 +199,7 @@ def init_from_bc(model, path, norm):
     norm.obs_rms.var = np.asarray(stats["std"], dtype=np.float64) ** 2
 
 
-def main():
+def main(argv=None):
     from stable_baselines3 import PPO, SAC, TD3
     from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.noise import NormalActionNoise
@@ -246,7 +242,7 @@ def main():
                    help="--out is the actor of the best evaluation (the latest of equals), not the last "
                         "(seed 001 kept its best-performing model; measure it on another seed)")
     p.add_argument("--curve", default=None, help="write the learning curve (JSON) here")
-    a = p.parse_args()
+    a = p.parse_args(argv)
 
     arbor_reward = "goal" if a.reward == "goal" else f"stack:cubeA:cubeB:{a.reach_c}"
     raw = sb3(arbor.VecEnv(a.tree, num_envs=a.envs, seed=a.train_seed, reward=arbor_reward,

@@ -1,9 +1,10 @@
 """Baseline for `cargo bench --bench stack`: robosuite 1.5's Stack task with a Sawyer under
 OSC_POSITION, env.step per second of CPU time (25 physics steps each), on one core.
 
-Not part of CI. Run: pip install robosuite==1.5.2 mujoco==3.3.7 && python3 python/bench_robosuite.py
+Not part of CI. Run: pip install robosuite==1.5.2 mujoco==3.3.7 && python3 -m arbor.tools.bench_robosuite
 Prints one JSON line: steps per CPU second and the mean over a few resets.
 """
+import argparse
 import json
 import time
 
@@ -12,7 +13,8 @@ import robosuite as suite
 from robosuite.controllers import load_composite_controller_config
 
 
-def main(steps=2000):
+def main(argv=None, steps=2000):
+    argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter).parse_args(argv)
     config = load_composite_controller_config(controller="BASIC", robot="Sawyer")
     env = suite.make("Stack", robots="Sawyer", controller_configs=config, has_renderer=False,
                      has_offscreen_renderer=False, use_camera_obs=False, control_freq=20, horizon=10**9)

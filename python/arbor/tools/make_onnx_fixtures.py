@@ -13,9 +13,10 @@ tests/fixtures/onnx/:
 tests/fixtures/policy/<name>.json:  for every models/<name>.onnx, 64 observations and the
                                     action onnxruntime computes, normalisation stats applied
 
-    python python/make_onnx_fixtures.py
+    python -m arbor.tools.make_onnx_fixtures
 """
 
+import argparse
 import json
 import os
 import shutil
@@ -26,7 +27,25 @@ import onnxruntime as ort
 import torch
 from onnx import TensorProto, helper
 
-ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+
+def repo_root():
+    """The arbor checkout: ``ARBOR_ROOT``, else the first folder holding ``Cargo.toml`` and
+    ``robots/`` above this file or above the working directory. (Written here, not imported
+    from the package, so this tool runs by its path without arbor installed.)"""
+    if os.environ.get("ARBOR_ROOT"):
+        return os.path.abspath(os.environ["ARBOR_ROOT"])
+    for start in (os.path.dirname(os.path.abspath(__file__)), os.getcwd()):
+        d = start
+        while not (os.path.isfile(os.path.join(d, "Cargo.toml")) and os.path.isdir(os.path.join(d, "robots"))):
+            if os.path.dirname(d) == d:
+                break
+            d = os.path.dirname(d)
+        else:
+            return d
+    return os.getcwd()
+
+
+ROOT = repo_root()
 OUT = os.path.join(ROOT, "tests", "fixtures", "onnx")
 POLICY = os.path.join(ROOT, "tests", "fixtures", "policy")
 
@@ -134,7 +153,8 @@ def policies():
         print(f"{path}: {len(xs)} cases")
 
 
-if __name__ == "__main__":
+def main(argv=None):
+    argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter).parse_args(argv)
     if os.path.isdir(OUT):
         shutil.rmtree(OUT)
     os.makedirs(OUT)
@@ -142,3 +162,7 @@ if __name__ == "__main__":
     unsupported()
     garbage()
     policies()
+
+
+if __name__ == "__main__":
+    main()

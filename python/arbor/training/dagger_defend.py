@@ -5,7 +5,7 @@ DAgger rounds whose rollouts are labelled in shadow by the *reactive* defend
 (trees/hockey_defend_reactive.yaml, the same catch line), each round aggregated and retrained.
 Not part of CI (PyTorch).
 
-    python python/dagger_defend.py --work /tmp/defend --x-catch -0.6 \\
+    python -m arbor.training.dagger_defend --work /tmp/defend --x-catch -0.6 \\
         --demos 400:6000 401:24000@1 402:24000@3 --rounds 3 --rollouts 2000 3000 2000 \\
         --hidden 256,256,256 256,256,256 512,512,512 --batch 256 256 1024 --lr 3e-3 3e-3 2e-3 \\
         --epochs 60 30 40 24 --val 0 0 0.02 --eval 2000 --out models/defend.onnx
@@ -15,14 +15,14 @@ value per round, the last repeating: above, rounds 0 and 1 train the 256-wide ne
 rollouts rounds 2 and 3 learn from, and those the 512-wide one.
 
 `--start models/defend.onnx --warm` goes on from a trained model instead: it is round 0 (copied,
-not trained), and each later round fine-tunes the round before it (train_bc.py `--init`) on the
+not trained), and each later round fine-tunes the round before it (train_bc `--init`) on the
 data aggregated so far, with that round's `--epochs` and `--lr`:
 
-    python python/dagger_defend.py --work /tmp/defend4 --start models/defend.onnx --warm \\
+    python -m arbor.training.dagger_defend --work /tmp/defend4 --start models/defend.onnx --warm \\
         --demos 400:6000 401:24000 402:24000 --rounds 2 --rollouts 6000 4000 --rollout-seed 700 \\
         --hidden 512,512,512 --batch 1024 --lr 5e-4 --epochs 0 8 --val 0.02 --eval 2000
 
-Every step is a `run-tree` or `train_bc.py` command, printed before it runs; the trees it
+Every step is a `run-tree` or `train_bc` command, printed before it runs; the trees it
 writes (the expert with the catch line, the learned tree on each round's model) live in
 `--work`, beside the recordings and models. Prints one JSON line per round with its model and,
 with `--eval N`, its success on N episodes of `--eval-seed` (never trained on).
@@ -32,37 +32,25 @@ import argparse
 import json
 import os
 import shutil
-import subprocess
 import sys
 
-ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
-RUN_TREE = os.environ.get("ARBOR_RUN_TREE", os.path.join(ROOT, "target", "release", "run-tree"))
-# run-tree exits 1 when an episode failed: a result, not an error.
-TREE_OK = (0, 1)
+from arbor.training._run import ROOT, run_module, run_tree
+from arbor.training._trees import copy_tree, set_port
+
 OBS = "puck_position,puck_velocity,puck_at_x-0.6,mallet_to_puck_line,mallet_position,mallet_velocity,mallet_reference"
 
 
-def run(cmd, ok=(0,)):
-    print("+ " + " ".join(cmd), file=sys.stderr, flush=True)
-    r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
-    if r.returncode not in ok:
-        sys.exit(f"{' '.join(cmd)} failed ({r.returncode}):\n{r.stderr[-4000:]}")
-    return r
+def tree_copy(src, dst, ports):
+    """`src` (a tree of trees/) written as `dst` with its paths made absolute (the scene where it
+    is) and each (kind, port, value) of `ports` set on its nodes of that kind; refuses a port
+    that no node has."""
+    path = os.path.join(ROOT, src)
 
+    def edit(doc):
+        for kind, port, value in ports:
+            set_port(doc, kind, port, value, src=src)
 
-def tree_copy(src, dst, replace):
-    """`src` (a tree of trees/) rewritten into `dst` with its scene path made absolute and each
-    (old, new) of `replace` applied; refuses a replacement that matches nothing."""
-    text = open(os.path.join(ROOT, src)).read()
-    text = text.replace("../scenes/", os.path.join(ROOT, "scenes") + "/")
-    for old, new in replace:
-        if old not in text:
-            sys.exit(f"{src}: no `{old}` to replace")
-        text = text.replace(old, new)
-    with open(dst + ".tmp", "w") as f:
-        f.write(text)
-    os.replace(dst + ".tmp", dst)
-    return dst
+    return copy_tree(path, dst, edit)
 
 
 def per_round(values, r):
@@ -72,13 +60,14 @@ def per_round(values, r):
 
 def train(data, out, r, a, init=None):
     warm = ["--init", init] if init else []
-    done = run([sys.executable, os.path.join(ROOT, "python", "train_bc.py"), "--data", *data,
-         "--subtask", "/defend", "--action", "linear", "--residual", "mallet_reference",
-         "--hidden", per_round(a.hidden, r), "--epochs", str(per_round(a.epochs, r)),
-         "--batch", str(per_round(a.batch, r)), "--lr", str(per_round(a.lr, r)),
-         "--val", str(per_round(a.val, r)), "--seed", str(a.train_seed),
-         "--out", out, "--observation", a.observation, "--ensemble", str(a.ensemble), *warm])
-    # The losses (and held-out losses, with --val) of the epochs train_bc.py reports.
+    done = run_module(
+        "arbor.training.train_bc", "--data", *data,
+        "--subtask", "/defend", "--action", "linear", "--residual", "mallet_reference",
+        "--hidden", per_round(a.hidden, r), "--epochs", str(per_round(a.epochs, r)),
+        "--batch", str(per_round(a.batch, r)), "--lr", str(per_round(a.lr, r)),
+        "--val", str(per_round(a.val, r)), "--seed", str(a.train_seed),
+        "--out", out, "--observation", a.observation, "--ensemble", str(a.ensemble), *warm)
+    # The losses (and held-out losses, with --val) of the epochs train_bc reports.
     for line in done.stderr.splitlines():
         if line.startswith("epoch"):
             print(f"  round {r} {line}", file=sys.stderr)
@@ -86,12 +75,10 @@ def train(data, out, r, a, init=None):
 
 
 def evaluate(tree, a):
-    out = tree + ".eval.json"
-    run([RUN_TREE, tree, "--episodes", str(a.eval), "--seed", str(a.eval_seed), "--json", out], TREE_OK)
-    return json.load(open(out))["success_rate"]
+    return run_tree(tree, episodes=a.eval, seed=a.eval_seed, report=tree + ".eval.json")["success_rate"]
 
 
-def main():
+def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--work", required=True, help="folder for the trees, recordings and models")
     ap.add_argument("--x-catch", type=float, default=-0.6, help="the experts' catch line, m")
@@ -114,8 +101,8 @@ def main():
     ap.add_argument("--lr", type=float, nargs="+", default=[2e-3],
                     help="learning rate of round 0, 1, …; the last repeats")
     ap.add_argument("--val", type=float, nargs="+", default=[0.0],
-                    help="fraction of episodes each round's training holds out (train_bc.py --val)")
-    ap.add_argument("--ensemble", type=int, default=1, help="networks a model averages (train_bc.py --ensemble)")
+                    help="fraction of episodes each round's training holds out (train_bc --val)")
+    ap.add_argument("--ensemble", type=int, default=1, help="networks a model averages (train_bc --ensemble)")
     ap.add_argument("--observation", default=OBS,
                     help="the network's observation, as the learned tree's `observation` port")
     ap.add_argument("--eval", type=int, default=0, help="episodes to evaluate each round's model on")
@@ -123,13 +110,13 @@ def main():
     ap.add_argument("--start", default=None,
                     help="a trained model (.onnx with its .norm.json) to use as round 0 instead of training one")
     ap.add_argument("--warm", action="store_true",
-                    help="each round after 0 starts from the previous round's weights (train_bc.py --init)")
+                    help="each round after 0 starts from the previous round's weights (train_bc --init)")
     ap.add_argument("--out", default=None, help="copy the last round's model here (with .data, .norm.json)")
-    a = ap.parse_args()
+    a = ap.parse_args(argv)
 
     os.makedirs(a.work, exist_ok=True)
     w = os.path.abspath(a.work)
-    line = ("x_catch: -0.3", f"x_catch: {a.x_catch}")
+    line = ("defend", "x_catch", a.x_catch)
     expert = tree_copy("trees/hockey_defend.yaml", os.path.join(w, "expert.yaml"), [line])
     shadow = tree_copy("trees/hockey_defend_reactive.yaml", os.path.join(w, "expert_reactive.yaml"), [line])
     demos = []  # (first round, recording)
@@ -140,16 +127,16 @@ def main():
             sys.exit(f"--demos {spec}: expected SEED:EPISODES or SEED:EPISODES@ROUND, e.g. 401:24000@1")
         rec = os.path.join(w, f"demos_{seed}")
         if not os.path.exists(rec):
-            run([RUN_TREE, expert, "--episodes", episodes, "--seed", seed, "--record", rec], TREE_OK)
+            run_tree(expert, "--record", rec, episodes=episodes, seed=seed)
         demos.append((int(joins or 0), rec))
     rollouts = []
-    model = None
+    model = tree = None
     for r in range(a.rounds + 1):
         if r > 0:
             rec = os.path.join(w, f"rollouts{r}")
             if not os.path.exists(rec):
-                run([RUN_TREE, tree, "--episodes", str(per_round(a.rollouts, r - 1)), "--seed", str(a.rollout_seed + r - 1),
-                     "--record", rec, "--record-all", "--expert", shadow, "--expert-mix", str(a.mix)], TREE_OK)
+                run_tree(tree, "--record", rec, "--record-all", "--expert", shadow, "--expert-mix", str(a.mix),
+                         episodes=per_round(a.rollouts, r - 1), seed=a.rollout_seed + r - 1)
             rollouts.append(rec)
         data = [d for joins, d in demos if joins <= r] + rollouts
         previous = model
@@ -160,8 +147,7 @@ def main():
             else:
                 train(data, model, r, a, previous if a.warm else None)
         tree = tree_copy("trees/hockey_defend_learned.yaml", os.path.join(w, f"round{r}.yaml"),
-                         [("../models/defend.onnx", model),
-                          (f"observation: {OBS.replace(',', ', ')}", f"observation: {a.observation.replace(',', ', ')}")])
+                         [("policy", "model", model), ("policy", "observation", a.observation.replace(",", ", "))])
         row = {"round": r, "model": model, "data": [os.path.basename(d) for d in data]}
         if a.eval:
             row.update(success=evaluate(tree, a), episodes=a.eval, seed=a.eval_seed)
@@ -195,6 +181,7 @@ def install_graph(m, norm, out):
         os.replace(os.path.join(scratch, base + ".data"), out + ".data")
         os.replace(os.path.join(scratch, "norm.json"), os.path.splitext(out)[0] + ".norm.json")
         os.replace(os.path.join(scratch, base), out)
+
 
 if __name__ == "__main__":
     main()

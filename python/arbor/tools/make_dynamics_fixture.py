@@ -1,7 +1,7 @@
 """Golden kinematics and dynamics of a robot's URDF from Pinocchio, an independent
 implementation, for tests/robot_dynamics.rs.
 
-Not part of CI. Run: pip install pin numpy && python3 python/make_dynamics_fixture.py [ROBOT] [--out FILE]
+Not part of CI. Run: pip install pin numpy && python3 -m arbor.tools.make_dynamics_fixture [ROBOT] [--out FILE]
 ROBOT is sawyer (the default) or panda. Writes tests/fixtures/ROBOT_pinocchio.json from
 robots/ROBOT.urdf: for 12 seeded random configurations (q within the joint limits, random
 velocities and accelerations), the grip point's world pose and 6 x n Jacobian (LOCAL_WORLD_ALIGNED:
@@ -17,17 +17,35 @@ import os
 import numpy as np
 import pinocchio as pin
 
-HERE = os.path.dirname(os.path.abspath(__file__))
+
+def repo_root():
+    """The arbor checkout: ``ARBOR_ROOT``, else the first folder holding ``Cargo.toml`` and
+    ``robots/`` above this file or above the working directory. (Written here, not imported
+    from the package, so this tool runs by its path without arbor installed.)"""
+    if os.environ.get("ARBOR_ROOT"):
+        return os.path.abspath(os.environ["ARBOR_ROOT"])
+    for start in (os.path.dirname(os.path.abspath(__file__)), os.getcwd()):
+        d = start
+        while not (os.path.isfile(os.path.join(d, "Cargo.toml")) and os.path.isdir(os.path.join(d, "robots"))):
+            if os.path.dirname(d) == d:
+                break
+            d = os.path.dirname(d)
+        else:
+            return d
+    return os.getcwd()
+
+
 BASES = {"sawyer": [-0.56, 0.0, 0.912], "panda": [-0.56, 0.0, 0.912]}
 
 
-def main():
+def main(argv=None):
     ap = argparse.ArgumentParser(description="Pinocchio golden dynamics for tests/robot_dynamics.rs")
     ap.add_argument("robot", nargs="?", default="sawyer", choices=sorted(BASES))
     ap.add_argument("--out", help="default tests/fixtures/ROBOT_pinocchio.json")
-    args = ap.parse_args()
-    URDF = os.path.join(HERE, "..", "robots", f"{args.robot}.urdf")
-    OUT = args.out or os.path.join(HERE, "..", "tests", "fixtures", f"{args.robot}_pinocchio.json")
+    args = ap.parse_args(argv)
+    root = repo_root()
+    URDF = os.path.join(root, "robots", f"{args.robot}.urdf")
+    OUT = args.out or os.path.join(root, "tests", "fixtures", f"{args.robot}_pinocchio.json")
     BASE = BASES[args.robot]
     # urdfdom has no capsule; collisions do not enter the dynamics, so read them as cylinders.
     with open(URDF) as f:
@@ -64,7 +82,7 @@ def main():
             "gravity": grav.tolist(), "rnea": tau.tolist(),
         })
     doc = {
-        "generator": f"python/make_dynamics_fixture.py, pinocchio {pin.__version__}",
+        "generator": f"arbor.tools.make_dynamics_fixture, pinocchio {pin.__version__}",
         "urdf": f"robots/{args.robot}.urdf", "base_translation": BASE, "gravity": [0, 0, -9.81],
         "joints": [model.names[j] for j in range(1, model.njoints)],
         "cases": cases,

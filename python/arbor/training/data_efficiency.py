@@ -6,11 +6,11 @@ BC(N) clones the first N demonstrations. DAgger(N) clones the first N/2, then ru
 N/4 learner rollouts each, labelled by the scripted expert: N labelled episodes in all. Every
 point is evaluated on the same --eval episodes (seed 1; demonstrations are seed 0).
 
-    python python/data_efficiency.py --demos /tmp/demos_2400 --eval 200
+    python -m arbor.training.data_efficiency --demos /tmp/demos_2400 --eval 200
 
 Like for like with seed 001 (±0.15 m demonstrations and evaluation, the wrist's turn learned):
 
-    python python/data_efficiency.py --demos DEMOS_015 --tree trees/stack_cloned.yaml \
+    python -m arbor.training.data_efficiency --demos DEMOS_015 --tree trees/stack_cloned.yaml \
         --pick-action arm_yaw --place-action arm_bounded --hidden 64,64 \
         --pick-observation ee_to_cubeA,gripper_fingers,grip_height,face_yaw_cubeA,goal_face_yaw_cubeA \
         --json docs/data_efficiency_cloned.json
@@ -20,12 +20,12 @@ import argparse
 import json
 import os
 
-import dagger
+from arbor.training import dagger
 
 ROOT = dagger.ROOT
 
 
-def main():
+def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--demos", required=True)
     ap.add_argument("--sizes", default="50,100,300,1000,2400")
@@ -34,18 +34,18 @@ def main():
     ap.add_argument("--pick-observation", default=None,
                     help="the pick policy's features (default: the committed tree's)")
     ap.add_argument("--tag", default="", help="suffix of this sweep's keys in the JSON, e.g. _mis")
-    ap.add_argument("--mix", type=float, default=0.0, help="DAgger's β decay (see dagger.py)")
+    ap.add_argument("--mix", type=float, default=0.0, help="DAgger's β decay (see arbor.training.dagger)")
     ap.add_argument("--methods", default="bc,dagger")
     ap.add_argument("--expert", default=dagger.EXPERT, help="DAgger's labelling tree")
     ap.add_argument("--json", default=os.path.join(ROOT, "docs", "data_efficiency.json"),
                     help="results file, read first: points already in it are not run again; "
                          "its plot is written beside it as .png")
-    ap.add_argument("--tree", default=dagger.TREE, help="the learned tree (dagger.py --tree)")
+    ap.add_argument("--tree", default=dagger.TREE, help="the learned tree (arbor.training.dagger --tree)")
     ap.add_argument("--pick-action", default="arm")
     ap.add_argument("--place-action", default="arm")
     ap.add_argument("--hidden", default="32")
     ap.add_argument("--place-observation", default=None)
-    args = ap.parse_args()
+    args = ap.parse_args(argv)
     if args.pick_observation:
         dagger.PICK_OBS = args.pick_observation
     if args.place_observation:
