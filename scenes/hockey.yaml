@@ -2,6 +2,7 @@
 # World frame = table frame (centre of the playing area, x toward the opponent). The referee
 # (hit: into the opponent's goal; defend: stopped in the own half; play: several serves) and
 # the challenge's constraint accounting are the `task:`'s. docs/scenes.md is the reference.
+kind: hockey
 task: hit                         # hit | defend | play
 serves: 5                         # pucks served in a play episode
 robot: ../robots/planar_3dof.urdf

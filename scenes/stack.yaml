@@ -1,6 +1,7 @@
 # Seed 001's stacking scene: robosuite's Stack with a Sawyer (shared/reference/stack-robosuite.md).
 # The red cubeA is picked and stacked on the green cubeB. Trees name this file from `world:`
 # (`scene: ../scenes/stack.yaml`) and may override any field; docs/scenes.md is the reference.
+kind: arm
 robot:
   urdf: ../robots/sawyer.urdf
   base: [-0.56, 0.0, 0.912]

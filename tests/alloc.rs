@@ -1,23 +1,48 @@
-//! No heap allocation per tick in steady state, proven with a counting global allocator.
+//! No heap allocation per tick in steady state, proven with a counting global allocator. The
+//! suite is one binary whose tests run on many threads at once, so the allocator counts only
+//! the allocations of the thread that is measuring.
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use arbor::bt::{Loader, ManualClock, Registry};
 
 struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    // Const-initialised, so reading them never allocates (no lazy initialisation on first use).
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+    static ALLOCS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    // `try_with`: a thread being torn down has no locals left, and allocates then too.
+    let _ = COUNTING.try_with(|on| {
+        if on.get() {
+            let _ = ALLOCS.try_with(|n| n.set(n.get() + 1));
+        }
+    });
+}
+
+/// Allocations by this thread while `f` runs.
+fn allocations(f: impl FnOnce()) -> usize {
+    ALLOCS.with(|n| n.set(0));
+    COUNTING.with(|on| on.set(true));
+    f();
+    COUNTING.with(|on| on.set(false));
+    ALLOCS.with(|n| n.get())
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.alloc(l) }
     }
     unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
         unsafe { System.dealloc(p, l) }
     }
     unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.realloc(p, l, n) }
     }
 }
@@ -44,18 +69,20 @@ fn ticking_allocates_nothing_in_steady_state() {
             tree.tick(&mut clock);
             clock.advance(0.05);
         }
-        let before = ALLOCS.load(Ordering::Relaxed);
-        for _ in 0..1_000 {
-            tree.tick(&mut clock);
-            clock.advance(0.05);
-        }
-        let after = ALLOCS.load(Ordering::Relaxed);
-        assert_eq!(
-            after - before,
-            0,
-            "{file}: {} allocations in 1000 ticks",
-            after - before
-        );
+        let n = allocations(|| {
+            for _ in 0..1_000 {
+                tree.tick(&mut clock);
+                clock.advance(0.05);
+            }
+        });
+        assert_eq!(n, 0, "{file}: {n} allocations in 1000 ticks");
     }
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn the_counter_sees_this_threads_allocations() {
+    // Without this the test above could pass with a counter that never counts.
+    let n = allocations(|| drop(std::hint::black_box(Vec::<u64>::with_capacity(8))));
+    assert_eq!(n, 1);
 }

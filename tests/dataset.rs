@@ -2,8 +2,6 @@
 //! python/arbor/training/check_dataset.py (run by its path: it imports nothing of arbor) with
 //! pyarrow and numpy, as LeRobot opens it, in the venv of tests/pyenv.
 
-mod pyenv;
-
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -20,7 +18,7 @@ fn run_tree(args: &[&str]) -> std::process::Output {
     out
 }
 
-use pyenv::python;
+use crate::pyenv::python;
 
 fn check(path: &Path) -> serde_json::Value {
     let out = Command::new(python())

@@ -1,6 +1,6 @@
 //! BehaviorTree.CPP XML from a tree with custom leaves: models with ports, subtrees once, remaps.
 
-mod common;
+use crate::common;
 use arbor::bt::export::{XmlFlavor, btcpp_xml};
 
 #[test]

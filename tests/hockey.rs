@@ -7,8 +7,7 @@ use std::path::Path;
 
 use arbor::task::{HockeyConfig, HockeyTask};
 
-mod claim;
-use claim::min_successes;
+use crate::claim::min_successes;
 
 fn config(task: HockeyTask) -> HockeyConfig {
     HockeyConfig {

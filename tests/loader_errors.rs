@@ -1,7 +1,7 @@
 //! One test per class of load error: a bad file in `tests/bad/` and the exact message expected,
 //! file, line and column included (lines and columns counted by hand in the files).
 
-mod common;
+use crate::common;
 use arbor::bt::Loader;
 
 fn errors(name: &str) -> String {

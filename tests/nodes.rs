@@ -1,8 +1,7 @@
 //! Semantics of every built-in node, with scripted leaves and a stepped clock.
 
-mod common;
+use crate::common::*;
 use arbor::bt::{NodeState, Status, Value};
-use common::*;
 
 fn run(src: &str, ticks: usize) -> (Vec<Status>, TestCtx) {
     let (_, mut t) = tree(src);

@@ -12,8 +12,7 @@ use arbor::learn::{GuardTrip, OnnxPolicy, PolicyError, guard};
 use arbor::run::{Keep, arm_setup, load_arm, load_hockey};
 use arbor::task::ArmEnv;
 
-mod claim;
-use claim::min_successes;
+use crate::claim::min_successes;
 
 const FIX: &str = "tests/fixtures/onnx";
 

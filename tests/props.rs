@@ -1,9 +1,8 @@
 //! Property tests: random valid trees tick to completion under random leaf outcomes with the
 //! engine's contract holding; random mutations of valid files never panic the loader.
 
-mod common;
+use crate::common::*;
 use arbor::bt::{Loader, NodeState, Status};
-use common::*;
 use proptest::prelude::*;
 
 #[derive(Clone, Debug)]

@@ -3,7 +3,7 @@
 //! target folder, release profile, so it reuses this build) into the venv of tests/pyenv, then
 //! pytest runs with this build's run-tree to compare against.
 
-mod pyenv;
+use crate::pyenv;
 
 use std::process::Command;
 

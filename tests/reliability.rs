@@ -78,7 +78,7 @@ fn run(loaded: &Loaded, episodes: usize) -> arbor::run::Report {
 
 #[test]
 fn a_panicking_episode_is_listed_and_the_others_finish() {
-    let loaded = Loaded::Arm(arm_with("boom", || Box::new(Boom)));
+    let loaded = Loaded::new(arm_with("boom", || Box::new(Boom)));
     let r = run(&loaded, 8);
     let errors = r.json["errors"].as_array().unwrap();
     let failed = r.json["failed_episodes"].as_array().unwrap();
@@ -111,7 +111,7 @@ fn a_panicking_episode_is_listed_and_the_others_finish() {
 
 #[test]
 fn a_non_finite_command_ends_the_episode_as_a_failure_saying_why() {
-    let loaded = Loaded::Arm(arm_with("nan_command", || Box::new(NanCommand)));
+    let loaded = Loaded::new(arm_with("nan_command", || Box::new(NanCommand)));
     let r = run(&loaded, 2);
     assert_eq!(r.json["successes"], 0);
     assert_eq!(r.json["errors"].as_array().unwrap().len(), 0);
@@ -138,7 +138,7 @@ fn a_body_that_blows_up_ends_the_episode_naming_the_body() {
             "version: 1\ntask: hockey\ntree:\n  nan_puck: {}\n",
         )
         .unwrap();
-    let r = run(&Loaded::Hockey(s), 2);
+    let r = run(&Loaded::new(s), 2);
     assert_eq!(r.json["successes"], 0);
     for f in r.json["failures"].as_array().unwrap() {
         let why = f["goal"].as_str().unwrap();

@@ -1,7 +1,7 @@
 //! No input makes the loader panic, hang or eat memory: empty files, random bytes, very deep
 //! nesting, alias bombs, huge files, and exponential subtree expansion.
 
-mod common;
+use crate::common;
 use arbor::bt::Loader;
 
 fn load(src: &str) -> String {

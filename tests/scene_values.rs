@@ -76,9 +76,9 @@ fn numeric_overrides(v: &Value, key: &str, bad: &str, out: &mut Vec<(String, Str
 fn tries(tree: &str) -> (arbor::bt::Plan, Vec<(String, String, &'static str)>) {
     let (plan, _) = arbor::run::plan_tree(Path::new(tree)).unwrap_or_else(|e| panic!("{e}"));
     let default = if plan.task.as_deref() == Some("hockey") {
-        arbor::run::default_hockey_scene()
+        <arbor::run::HockeyKind as arbor::run::SceneKind>::default_scene()
     } else {
-        arbor::run::default_arm_scene()
+        <arbor::run::ArmKind as arbor::run::SceneKind>::default_scene()
     };
     let doc = WorldDoc::read(&plan, Some(&default), &[]).unwrap();
     let mut all = Vec::new();
@@ -308,5 +308,84 @@ fn a_scene_file_validates_on_its_own() {
             "{}:4:5: `objects.cubeA.mass_kg`: -1 must be greater than 0",
             bad.display()
         )
+    );
+}
+
+/// Values each in range on their own that no episode could run with are refused at load,
+/// naming the field and why, rather than failing (or silently bending) every episode.
+#[test]
+fn values_no_episode_can_run_with_are_refused_at_load() {
+    let cases = [
+        // 50 s of horizon (1000 periods at 20 Hz) cannot hold a goal for 60 s.
+        (
+            "trees/stack.yaml",
+            "goal.hold_s=60",
+            "world.goal.hold_s",
+            "horizon",
+        ),
+        // Two cubes drawn within ±0.08 m are never 5 m apart.
+        (
+            "trees/stack.yaml",
+            "placement.min_separation_m=5",
+            "world.placement.min_separation_m",
+            "cannot be met",
+        ),
+        (
+            "trees/stack.yaml",
+            "robot.tool_frame=grip_pont",
+            "world.robot.tool_frame",
+            "did you mean `grip_point`",
+        ),
+        (
+            "trees/stack.yaml",
+            "robot.hand.closing_frame=nowhere",
+            "world.robot.hand.closing_frame",
+            "has no frame `nowhere`",
+        ),
+        // A puck 0.3 m across cannot pass a 0.25 m goal.
+        (
+            "trees/hockey_hit.yaml",
+            "puck_radius=0.15",
+            "world.puck_radius",
+            "goal",
+        ),
+        (
+            "trees/hockey_hit.yaml",
+            "mallet_radius=0.6",
+            "world.mallet_radius",
+            "does not fit",
+        ),
+        (
+            "trees/hockey_hit.yaml",
+            "mallet_frame=malet",
+            "world.mallet_frame",
+            "has no frame",
+        ),
+    ];
+    for (tree, set, field, why) in cases {
+        let e = match arbor::run::load(Path::new(tree), &[set.to_string()]) {
+            Ok(_) => panic!("{tree} --world {set} loaded"),
+            Err(e) => e.to_string(),
+        };
+        assert!(e.contains(field) && e.contains(why), "{set}: {e}");
+    }
+}
+
+/// A `--world` value merged beside the key it meant to replace (a box given a sphere) gets an
+/// error that says how to remove the other one.
+#[test]
+fn two_shapes_given_says_how_to_remove_one() {
+    let e = match arbor::run::load(
+        Path::new("trees/stack.yaml"),
+        &["objects.cubeA.shape.sphere=0.02".to_string()],
+    ) {
+        Ok(_) => panic!("a cube with a box and a sphere loaded"),
+        Err(e) => e.to_string(),
+    };
+    assert!(
+        e.contains("objects.cubeA.shape")
+            && e.contains("found `box` and `sphere`")
+            && e.contains("`box: ~`"),
+        "{e}"
     );
 }

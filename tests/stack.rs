@@ -7,8 +7,7 @@ use arbor::bt::Loader;
 use arbor::run::{Episode, Keep, Setup, arm_setup, load_arm};
 use arbor::task::ArmEnv;
 
-mod claim;
-use claim::min_successes;
+use crate::claim::min_successes;
 
 fn load(tree: &str, world: &[&str]) -> Setup<ArmEnv> {
     load_arm(Path::new(tree), world).unwrap_or_else(|e| panic!("{e}"))

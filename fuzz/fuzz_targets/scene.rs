@@ -13,7 +13,7 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use arbor::bt::{Loader, Plan};
+use arbor::bt::Plan;
 use arbor::robot::Model;
 use arbor::task::{ArmEnv, HockeyEnv, Scene};
 use libfuzzer_sys::fuzz_target;
@@ -38,8 +38,10 @@ thread_local! {
 fn plan(name: &str, src: &str, reg_task: &str) -> Plan {
     let file = arbor_fuzz::scratch().join("trees").join(name);
     arbor_fuzz::put(&file, src.as_bytes());
-    let reg = arbor::run::registry_for(Some(reg_task)).expect("a world");
-    arbor::with_reg!(&reg, r => Loader::new(r).plan(&file)).expect("the fixed tree loads")
+    arbor::run::kind_for(Some(reg_task))
+        .expect("a world")
+        .plan(&file)
+        .expect("the fixed tree loads")
 }
 
 /// The robot at `path`, read once if it is a shipped one.

@@ -47,7 +47,7 @@ fuzz_target!(|data: &[u8]| {
                     .plan(&file)
                     .and_then(|p| p.build(&r.hockey));
             }
-            Some(t) => assert!(arbor::run::registry_for(Some(t)).is_err()),
+            Some(t) => assert!(arbor::run::kind_for(Some(t)).is_err()),
         }
     });
 });

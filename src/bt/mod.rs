@@ -11,6 +11,7 @@ mod context;
 pub mod doc;
 mod error;
 pub mod export;
+mod kind;
 mod leaf;
 mod log;
 mod nodes;

@@ -98,6 +98,17 @@ pub struct Plan {
 type CallFrame<'a> = (&'a str, Vec<(&'a str, &'a Location)>, usize);
 
 impl Plan {
+    /// The string a root blackboard key starts with, if it starts with one.
+    pub fn blackboard_string(&self, key: &str) -> Option<String> {
+        self.slots
+            .iter()
+            .find(|s| s.name == key)
+            .and_then(|s| match &s.init {
+                Some(Value::Str(v)) => Some(v.clone()),
+                _ => None,
+            })
+    }
+
     /// Line and column in the main file of a `world:` field, given as a dotted path (`osc.kp`,
     /// `zones[1].x`, as `serde_path_to_error` writes it); the nearest enclosing entry the file
     /// writes, else `world:` itself.

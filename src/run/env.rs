@@ -16,7 +16,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, Sender, SyncSender, channel, sync_channel};
 use std::sync::{Arc, Mutex};
 
-use super::{EpisodeError, Keep, Loaded, Setup, episode_seed, isolated};
+use super::{EpisodeError, Keep, Setup, episode_seed, isolated};
 use crate::bt::{Context, LoadErrors, Plan, Status};
 use crate::learn::{PolicyScene, Reward, RewardScene, observe_all, parse_action, parse_features};
 use crate::skills::agent::{Agent, attach};
@@ -196,7 +196,7 @@ fn gone() -> EnvError {
     EnvError::Usage("the episode thread has gone".into())
 }
 
-fn usage(plan: &Plan, m: String) -> EnvError {
+pub(super) fn usage(plan: &Plan, m: String) -> EnvError {
     EnvError::Usage(format!("{}: {m}", plan.file.display()))
 }
 
@@ -341,17 +341,10 @@ fn serve<S>(
 impl AgentEnv {
     /// The environment of the tree `file` (with `--world` overrides), rewarded by `reward`.
     pub fn open(file: &Path, overrides: &[String], reward: Reward) -> Result<AgentEnv, EnvError> {
-        match super::load(file, overrides)? {
-            Loaded::Clock(plan, _) => Err(usage(
-                &plan,
-                "the tree has no `task:`, so no scene for an agent to act in".into(),
-            )),
-            Loaded::Arm(s) => AgentEnv::start(s, reward),
-            Loaded::Hockey(s) => AgentEnv::start(s, reward),
-        }
+        super::load(file, overrides)?.agent_env(reward)
     }
 
-    fn start<S>(mut setup: Setup<S>, reward: Reward) -> Result<AgentEnv, EnvError>
+    pub(super) fn start<S>(mut setup: Setup<S>, reward: Reward) -> Result<AgentEnv, EnvError>
     where
         S: Scene + Context + PolicyScene + RewardScene,
         S::Feature: Send,

@@ -4,8 +4,9 @@
 
 use std::path::{Path, PathBuf};
 
-use super::task::{file_error, model_error, read_arm_scene};
-use super::{RunError, RunPlan, execute, load_plan, plan_tree, registry_for};
+use super::kinds::{Kind, kind_for, kind_names};
+use super::task::file_error;
+use super::{RunError, RunPlan, execute, load_plan, plan_tree};
 use crate::bt::LoadErrors;
 use crate::record::{Divergence, TickLog};
 
@@ -13,12 +14,12 @@ use crate::record::{Divergence, TickLog};
 /// A scene file (one without `tree:`) is checked as a scene: every field, its base scenes and
 /// its robot; its goal's blackboard keys are left for a tree to give. Its count is 0.
 pub fn validate(file: &Path) -> Result<usize, LoadErrors> {
-    if let Some(kind) = scene_kind(file) {
-        return validate_scene(file, kind).map(|()| 0);
+    if let Some(kind) = scene_kind(file)? {
+        return kind.check_scene(file).map(|()| 0);
     }
-    let (plan, reg) = plan_tree(file)?;
+    let (plan, kind) = plan_tree(file)?;
     let n = plan.nodes.len();
-    load_plan(plan, reg, &[])?;
+    load_plan(plan, kind, &[])?;
     Ok(n)
 }
 
@@ -76,45 +77,49 @@ pub fn replay(log: &Path) -> Result<(TickLog, TickLog, Option<Divergence>), RunE
     Ok((recorded, replayed, d))
 }
 
-/// `Some("stack")` or `Some("hockey")` for a scene file (a map without `tree:`), by its keys.
-fn scene_kind(file: &Path) -> Option<&'static str> {
+/// The kind a scene file says it is (`kind: arm`, or its base scene's through `scene:`), for a
+/// file that is a scene (a map without `tree:` or `version:`); `None` for a tree file.
+fn scene_kind(file: &Path) -> Result<Option<&'static dyn Kind>, LoadErrors> {
+    let Some(m) = scene_map(file) else {
+        return Ok(None);
+    };
+    let mut m = m;
+    let mut at = file.to_path_buf();
+    // A chain of bases longer than this is a loop; the scene reader reports it.
+    for _ in 0..16 {
+        if let Some(k) = m.get("kind") {
+            let k = k.as_str().unwrap_or_default();
+            return kind_for(Some(k)).map(Some).map_err(|e| file_error(&at, e));
+        }
+        let Some(base) = m.get("scene").and_then(|b| b.as_str()) else {
+            break;
+        };
+        at = at.parent().unwrap_or(Path::new("")).join(base);
+        match scene_map(&at) {
+            Some(b) => m = b,
+            None => break,
+        }
+    }
+    Err(file_error(
+        file,
+        format!(
+            "a scene file says its kind (`kind: arm`; the kinds: {}), or names a base scene              that does (`scene: stack.yaml`); this one does neither, and it is not a tree file              (`version:`, `tree:`)",
+            kind_names()
+        ),
+    ))
+}
+
+/// The top-level map of a file that is a scene: a map without `tree:` or `version:`, read
+/// within the loader's limits.
+fn scene_map(file: &Path) -> Option<serde_yaml::Mapping> {
     let src = std::fs::read_to_string(file).ok()?;
     if src.len() > 1 << 20 {
         return None;
     }
+    crate::bt::yaml::positions(&src, &crate::bt::Limits::default()).ok()?;
     let v: serde_yaml::Value = serde_yaml::from_str(&src).ok()?;
-    let m = v.as_mapping()?;
-    if m.contains_key("tree") || m.contains_key("version") {
+    let serde_yaml::Value::Mapping(m) = v else {
         return None;
-    }
-    let hockey = ["puck_radius", "table_size", "mallet_frame", "serves"];
-    Some(if hockey.iter().any(|k| m.contains_key(*k)) {
-        "hockey"
-    } else {
-        "stack"
-    })
-}
-
-/// Checks a scene file through a tree that names it and does nothing.
-fn validate_scene(file: &Path, kind: &str) -> Result<(), LoadErrors> {
-    // The check tree has no folder, so the scene's path stays as the user gave it.
-    let src = format!(
-        "version: 1\ntask: {kind}\nworld: {{ scene: {:?} }}\ntree:\n  always_success: {{}}\n",
-        file.display().to_string()
-    );
-    let reg = registry_for(Some(kind)).map_err(|m| file_error(file, m))?;
-    let plan =
-        crate::with_reg!(&reg, r => crate::bt::Loader::new(r).plan_str("scene-check.yaml", &src))?;
-    match kind {
-        "hockey" => {
-            let c = super::hockey_scene(&plan, &[])?;
-            c.load_model(Path::new(""))
-                .map_err(|e| model_error(file, e))?;
-        }
-        _ => {
-            let (_, scene) = read_arm_scene(&plan, None, &[])?;
-            scene.load_model().map_err(|e| model_error(file, e))?;
-        }
-    }
-    Ok(())
+    };
+    (!m.contains_key("tree") && !m.contains_key("version")).then_some(m)
 }

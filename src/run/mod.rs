@@ -5,6 +5,7 @@
 //! and diff. The command line is a thin layer over this.
 
 pub mod env;
+pub mod kinds;
 mod logs;
 pub mod plot;
 mod report;
@@ -13,14 +14,15 @@ mod task;
 pub mod world;
 
 pub use env::{AgentEnv, Ending, EnvError, EnvSpec, EpisodeEnd, StepOut};
+pub use kinds::{ArmKind, HockeyKind, KINDS, Kind, KindOf, SceneKind, kind_for, kind_names};
 pub use logs::{diff, load_errors_json, read_tick_log, replay, validate};
 pub use report::{
     FAILURES_LISTED, Report, Summary, from_json, merge, percent, report, serve_name, shard_range,
 };
 pub use session::{DatasetFormat, RunError, RunOutcome, RunPlan, execute, leaf_labels, run_scene};
 pub use task::{
-    Loaded, Reg, Setup, WORLDS, arm_scene, arm_setup, default_arm_scene, default_hockey_scene,
-    hockey_scene, load, load_arm, load_hockey, load_plan, plan_tree, registry_for, task_of,
+    Loaded, Setup, arm_scene, arm_setup, hockey_scene, load, load_arm, load_hockey, load_plan,
+    plan_tree, task_of, worlds,
 };
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};

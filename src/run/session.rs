@@ -161,15 +161,11 @@ pub fn execute(
     run: &RunPlan,
     progress: &(dyn Fn(bool) + Sync),
 ) -> Result<RunOutcome, RunError> {
-    match loaded {
-        Loaded::Clock(plan, r) => run_clock(plan, r, run),
-        Loaded::Arm(s) => run_scene(s, run, progress),
-        Loaded::Hockey(s) => run_scene(s, run, progress),
-    }
+    loaded.execute(run, progress)
 }
 
 /// An engine-only tree on a clock advancing one control period a tick.
-fn run_clock(
+pub(super) fn run_clock(
     plan: &Plan,
     registry: &Registry<ManualClock>,
     run: &RunPlan,

@@ -3,59 +3,19 @@
 //! read from its files with `--world` overrides and checked, the goal's blackboard keys
 //! resolved, and the robot loaded. Every failure is a located load error.
 
-use std::path::{Path, PathBuf};
+use std::any::Any;
+use std::path::Path;
 use std::sync::Arc;
 
-use super::world::WorldDoc;
-use crate::bt::{LoadError, LoadErrors, Loader, Location, ManualClock, Plan, Registry, Value};
+use super::kinds::{Kind, SceneKind, kind_for};
+use crate::bt::{LoadError, LoadErrors, Location, ManualClock, Plan, Registry};
+use crate::learn::{PolicyScene, RewardScene};
 use crate::robot::Model;
 use crate::task::{ArmEnv, ArmScene, HockeyConfig, HockeyEnv, Scene};
 
-/// The worlds a tree's `task:` can name.
-pub const WORLDS: &str = "none, arm (alias stack), hockey";
-
-/// The scene a tree of `task: stack` runs in when its `world:` names none.
-pub fn default_arm_scene() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/stack.yaml")
-}
-
-/// The scene a tree of `task: hockey` runs in when its `world:` names none.
-pub fn default_hockey_scene() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/hockey.yaml")
-}
-
-/// The registry of the world a tree names.
-pub enum Reg {
-    /// No world: the engine's clock alone.
-    Clock(Registry<ManualClock>),
-    /// An arm scene.
-    Arm(Registry<ArmEnv>),
-    /// The air-hockey table.
-    Hockey(Registry<HockeyEnv>),
-}
-
-/// Evaluates `$e` with `$r` bound to whichever registry a [`Reg`] holds.
-#[macro_export]
-macro_rules! with_reg {
-    ($reg:expr, $r:ident => $e:expr) => {
-        match $reg {
-            $crate::run::Reg::Clock($r) => $e,
-            $crate::run::Reg::Arm($r) => $e,
-            $crate::run::Reg::Hockey($r) => $e,
-        }
-    };
-}
-
-/// The registry for `task:`, or why there is none.
-pub fn registry_for(task: Option<&str>) -> Result<Reg, String> {
-    match task {
-        None | Some("none") => Ok(Reg::Clock(Registry::new())),
-        Some("stack" | "arm") => Ok(Reg::Arm(crate::skills::arm_registry())),
-        Some("hockey") => Ok(Reg::Hockey(crate::skills::hockey_registry())),
-        Some(t) => Err(format!(
-            "task `{t}` has no world in this build (available: {WORLDS})"
-        )),
-    }
+/// The kinds a tree's `task:` can name, for messages.
+pub fn worlds() -> String {
+    super::kinds::kind_names()
 }
 
 /// Reads only the `task:` of a file, so its world's registry can check the rest.
@@ -64,6 +24,10 @@ pub fn task_of(path: &Path) -> Option<String> {
     if src.len() > 4 << 20 {
         return None;
     }
+    // The limits first (depth, aliases), in time linear in the file: serde_yaml alone takes
+    // time quadratic in the nesting depth before it refuses a deep file. A file past them has
+    // no task here, and the loader reports why.
+    crate::bt::yaml::positions(&src, &crate::bt::Limits::default()).ok()?;
     let v: serde_yaml::Value = serde_yaml::from_str(&src).ok()?;
     v.get("task")?.as_str().map(str::to_owned)
 }
@@ -77,11 +41,11 @@ pub(super) fn file_error(file: &Path, message: String) -> LoadErrors {
 }
 
 /// Loads and checks a tree file against its world's registry; building one tree loads its
-/// models and checks every leaf before any episode runs.
-pub fn plan_tree(file: &Path) -> Result<(Plan, Reg), LoadErrors> {
-    let reg = registry_for(task_of(file).as_deref()).map_err(|m| file_error(file, m))?;
-    let plan = with_reg!(&reg, r => Loader::new(r).plan(file).and_then(|p| p.build(r).map(|_| p)))?;
-    Ok((plan, reg))
+/// models and checks every leaf before any episode runs. The kind comes back for loading the
+/// world.
+pub fn plan_tree(file: &Path) -> Result<(Plan, &'static dyn Kind), LoadErrors> {
+    let kind = kind_for(task_of(file).as_deref()).map_err(|m| file_error(file, m))?;
+    Ok((kind.plan(file)?, kind))
 }
 
 /// Everything an episode of a scene needs.
@@ -96,106 +60,161 @@ pub struct Setup<S: Scene> {
     pub model: Arc<Model>,
 }
 
-/// A tree ready to run in its world.
-// One a run, moved once: boxing the large variants would buy nothing.
-#[allow(clippy::large_enum_variant)]
-pub enum Loaded {
-    /// No world.
+/// A tree ready to run in its world, whatever its kind.
+pub struct Loaded(Inner);
+
+enum Inner {
+    /// No world: the engine's clock alone.
     Clock(Plan, Registry<ManualClock>),
-    /// An arm scene.
-    Arm(Setup<ArmEnv>),
-    /// The air-hockey table.
-    Hockey(Setup<HockeyEnv>),
+    /// A scene of some kind.
+    Scene(Box<dyn LoadedScene>),
 }
 
-/// The string value a root blackboard key starts with.
-fn blackboard_string(plan: &Plan, key: &str) -> Option<String> {
-    plan.slots
-        .iter()
-        .find(|s| s.name == key)
-        .and_then(|s| match &s.init {
-            Some(Value::Str(v)) => Some(v.clone()),
-            _ => None,
-        })
+/// What a runner does with a loaded scene, its type erased.
+pub(crate) trait LoadedScene: Send + Sync {
+    fn plan(&self) -> &Plan;
+    fn execute(
+        &self,
+        run: &super::RunPlan,
+        progress: &(dyn Fn(bool) + Sync),
+    ) -> Result<super::RunOutcome, super::RunError>;
+    fn agent_env(
+        self: Box<Self>,
+        reward: crate::learn::Reward,
+    ) -> Result<super::AgentEnv, super::EnvError>;
+    fn into_any(self: Box<Self>) -> Box<dyn Any>;
 }
 
-/// Reads and checks the arm scene `plan`'s world names (or `default`), with the overrides; the
-/// goal's blackboard keys are left unresolved. The document comes back for locating errors.
-pub(super) fn read_arm_scene(
-    plan: &Plan,
-    default: Option<&Path>,
-    overrides: &[String],
-) -> Result<(WorldDoc, ArmScene), LoadErrors> {
-    let mut doc = WorldDoc::read(plan, default, overrides)?;
-    doc.resolve_path("robot/urdf");
-    let scene: ArmScene = doc.parse()?;
-    scene.check().map_err(|e| doc.field_errors(e))?;
-    Ok((doc, scene))
+impl<S> LoadedScene for Setup<S>
+where
+    S: Scene + crate::bt::Context + PolicyScene + RewardScene + super::plot::PlotScene,
+    S::Trace: Send,
+    S::Feature: Send,
+    S::Config: 'static,
+{
+    fn plan(&self) -> &Plan {
+        &self.plan
+    }
+
+    fn execute(
+        &self,
+        run: &super::RunPlan,
+        progress: &(dyn Fn(bool) + Sync),
+    ) -> Result<super::RunOutcome, super::RunError> {
+        super::run_scene(self, run, progress)
+    }
+
+    fn agent_env(
+        self: Box<Self>,
+        reward: crate::learn::Reward,
+    ) -> Result<super::AgentEnv, super::EnvError> {
+        super::AgentEnv::start(*self, reward)
+    }
+
+    fn into_any(self: Box<Self>) -> Box<dyn Any> {
+        self
+    }
+}
+
+impl Loaded {
+    /// A scene's tree, loaded.
+    pub fn new<S>(setup: Setup<S>) -> Loaded
+    where
+        S: Scene + crate::bt::Context + PolicyScene + RewardScene + super::plot::PlotScene,
+        S::Trace: Send,
+        S::Feature: Send,
+        S::Config: 'static,
+    {
+        Loaded(Inner::Scene(Box::new(setup)))
+    }
+
+    /// An engine-only tree.
+    pub fn clock(plan: Plan, registry: Registry<ManualClock>) -> Loaded {
+        Loaded(Inner::Clock(plan, registry))
+    }
+
+    /// The checked tree.
+    pub fn plan(&self) -> &Plan {
+        match &self.0 {
+            Inner::Clock(p, _) => p,
+            Inner::Scene(s) => s.plan(),
+        }
+    }
+
+    /// The setup of scene `S`, if the tree is of that scene.
+    pub fn into_setup<S: Scene>(self) -> Option<Setup<S>> {
+        match self.0 {
+            Inner::Clock(..) => None,
+            Inner::Scene(s) => s.into_any().downcast::<Setup<S>>().ok().map(|b| *b),
+        }
+    }
+
+    /// Runs it as `run` asks; `progress` is told each finished episode's success.
+    pub(super) fn execute(
+        &self,
+        run: &super::RunPlan,
+        progress: &(dyn Fn(bool) + Sync),
+    ) -> Result<super::RunOutcome, super::RunError> {
+        match &self.0 {
+            Inner::Clock(plan, r) => super::session::run_clock(plan, r, run),
+            Inner::Scene(s) => s.execute(run, progress),
+        }
+    }
+
+    /// The agent environment of it, rewarded by `reward`.
+    pub(super) fn agent_env(
+        self,
+        reward: crate::learn::Reward,
+    ) -> Result<super::AgentEnv, super::EnvError> {
+        match self.0 {
+            Inner::Clock(plan, _) => Err(super::env::usage(
+                &plan,
+                "the tree has no `task:`, so no scene for an agent to act in".into(),
+            )),
+            Inner::Scene(s) => s.agent_env(reward),
+        }
+    }
 }
 
 /// Reads an arm scene for `plan`: the scene files, the overrides, the checks, the goal's keys.
 pub fn arm_scene(plan: &Plan, overrides: &[String]) -> Result<ArmScene, LoadErrors> {
-    let (doc, mut scene) = read_arm_scene(plan, Some(&default_arm_scene()), overrides)?;
-    if let Some(c) = &scene.goal.condition {
-        let resolved = c
-            .resolve(&|k| blackboard_string(plan, k))
-            .map_err(|m| LoadErrors(vec![doc.error("goal.condition", &m)]))?;
-        let mut check = crate::util::Checker::new("");
-        scene.check_goal_names(&resolved, &mut check);
-        check.finish().map_err(|e| doc.field_errors(e))?;
-        scene.goal.condition = Some(resolved);
-    }
-    Ok(scene)
+    let kind = super::kinds::ArmKind::default_scene();
+    Ok(super::kinds::ArmKind::read(plan, Some(&kind), overrides, false)?.0)
 }
 
 /// Reads the air-hockey scene for `plan`.
 pub fn hockey_scene(plan: &Plan, overrides: &[String]) -> Result<HockeyConfig, LoadErrors> {
-    let mut doc = WorldDoc::read(plan, Some(&default_hockey_scene()), overrides)?;
-    doc.resolve_path("robot");
-    let config: HockeyConfig = doc.parse()?;
-    config.check().map_err(|e| doc.field_errors(e))?;
-    Ok(config)
+    let kind = super::kinds::HockeyKind::default_scene();
+    Ok(super::kinds::HockeyKind::read(plan, Some(&kind), overrides, false)?.0)
 }
 
-pub(super) fn model_error(file: &Path, e: impl std::fmt::Display) -> LoadErrors {
-    file_error(file, format!("loading the robot: {e}"))
+/// Loads a tree of scene `S` and its scene; an error if the tree is of another world.
+fn load_as<S: Scene>(file: &Path, overrides: &[&str], what: &str) -> Result<Setup<S>, LoadErrors> {
+    let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    load(file, &o)?
+        .into_setup()
+        .ok_or_else(|| file_error(file, format!("not a tree of {what}")))
 }
 
 /// Loads an arm tree (`task: stack`) and its scene; an error if the tree is of another world.
 pub fn load_arm(file: &Path, overrides: &[&str]) -> Result<Setup<ArmEnv>, LoadErrors> {
-    let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    match load(file, &o)? {
-        Loaded::Arm(s) => Ok(s),
-        _ => Err(file_error(
-            file,
-            "not a tree of an arm scene (`task: stack`)".into(),
-        )),
-    }
+    load_as(file, overrides, "an arm scene (`task: stack`)")
 }
 
 /// Loads an air-hockey tree (`task: hockey`) and its scene.
 pub fn load_hockey(file: &Path, overrides: &[&str]) -> Result<Setup<HockeyEnv>, LoadErrors> {
-    let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    match load(file, &o)? {
-        Loaded::Hockey(s) => Ok(s),
-        _ => Err(file_error(
-            file,
-            "not a tree of the air-hockey scene (`task: hockey`)".into(),
-        )),
-    }
+    load_as(file, overrides, "the air-hockey scene (`task: hockey`)")
 }
 
 /// An arm scene for a plan made from a string (tests, embedding): the scene its `world:`
 /// names, or the default one, with the robot.
 pub fn arm_setup(plan: Plan, overrides: &[&str]) -> Result<Setup<ArmEnv>, LoadErrors> {
+    use super::kinds::ArmKind;
     let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    let config = arm_scene(&plan, &o)?;
-    let model = config
-        .load_model()
-        .map_err(|e| model_error(&plan.file, e))?;
+    let (config, model) = ArmKind::read(&plan, Some(&ArmKind::default_scene()), &o, false)?;
     Ok(Setup {
         plan,
-        registry: crate::skills::arm_registry(),
+        registry: ArmKind::registry(),
         config,
         model,
     })
@@ -203,47 +222,17 @@ pub fn arm_setup(plan: Plan, overrides: &[&str]) -> Result<Setup<ArmEnv>, LoadEr
 
 /// Loads a tree and its world: the plan, the registry, the scene and the robot.
 pub fn load(file: &Path, overrides: &[String]) -> Result<Loaded, LoadErrors> {
-    let (plan, reg) = plan_tree(file)?;
-    load_plan(plan, reg, overrides)
+    let (plan, kind) = plan_tree(file)?;
+    load_plan(plan, kind, overrides)
 }
 
-/// [`load`] for a plan already checked.
-pub fn load_plan(plan: Plan, reg: Reg, overrides: &[String]) -> Result<Loaded, LoadErrors> {
-    Ok(match reg {
-        Reg::Clock(r) => {
-            if !overrides.is_empty() {
-                return Err(file_error(
-                    &plan.file,
-                    "--world sets a scene's parameters; the tree has no `task:`".into(),
-                ));
-            }
-            Loaded::Clock(plan, r)
-        }
-        Reg::Arm(registry) => {
-            let config = arm_scene(&plan, overrides)?;
-            let model = config
-                .load_model()
-                .map_err(|e| model_error(&plan.file, e))?;
-            Loaded::Arm(Setup {
-                plan,
-                registry,
-                config,
-                model,
-            })
-        }
-        Reg::Hockey(registry) => {
-            let config = hockey_scene(&plan, overrides)?;
-            let model = config
-                .load_model(Path::new(""))
-                .map_err(|e| model_error(&plan.file, e))?;
-            Loaded::Hockey(Setup {
-                plan,
-                registry,
-                config,
-                model,
-            })
-        }
-    })
+/// [`load`] for a plan already checked, of `kind`.
+pub fn load_plan(
+    plan: Plan,
+    kind: &'static dyn Kind,
+    overrides: &[String],
+) -> Result<Loaded, LoadErrors> {
+    kind.load(plan, overrides)
 }
 
 impl<S> Setup<S>

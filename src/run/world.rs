@@ -39,6 +39,8 @@ pub struct WorldDoc {
     origins: HashMap<String, Origin>,
     /// The tree file, where errors without a place of their own are reported.
     tree: Arc<PathBuf>,
+    /// The scene kind the tree runs; a scene file that says another `kind:` is refused.
+    kind: Option<&'static str>,
 }
 
 fn slash_path(dotted: &str) -> String {
@@ -150,12 +152,24 @@ impl WorldDoc {
         default_scene: Option<&Path>,
         overrides: &[String],
     ) -> Result<WorldDoc, LoadErrors> {
+        Self::read_kind(plan, None, default_scene, overrides)
+    }
+
+    /// [`WorldDoc::read`] for a tree of scene kind `kind`: each scene file's `kind:` (which it
+    /// may give) must be that one.
+    pub fn read_kind(
+        plan: &Plan,
+        kind: Option<&'static str>,
+        default_scene: Option<&Path>,
+        overrides: &[String],
+    ) -> Result<WorldDoc, LoadErrors> {
         let tree = plan.file.clone();
         let tree_dir = tree.parent().map(Path::to_path_buf).unwrap_or_default();
         let mut doc = WorldDoc {
             value: Value::Mapping(Mapping::new()),
             origins: HashMap::new(),
             tree: tree.clone(),
+            kind,
         };
         let mut world = plan
             .world
@@ -273,6 +287,32 @@ impl WorldDoc {
                 "a scene file is a map of the scene's parameters".into(),
             ));
         };
+        if let Some(k) = map.remove("kind") {
+            let (l, c) = positions.get("kind").copied().unwrap_or((1, 1));
+            match (k.as_str(), self.kind) {
+                (Some(k), Some(want)) if k != want => {
+                    return Err(at(
+                        l,
+                        c,
+                        format!(
+                            "this scene is of kind `{k}`, and the tree's `task:` runs a `{want}` \
+                             scene"
+                        ),
+                    ));
+                }
+                (Some(_), _) => {}
+                (None, _) => {
+                    return Err(at(
+                        l,
+                        c,
+                        format!(
+                            "`kind` expects the scene's kind by name ({})",
+                            crate::run::kind_names()
+                        ),
+                    ));
+                }
+            }
+        }
         if let Some(base) = map.remove("scene") {
             let Value::String(b) = base else {
                 let (l, c) = positions.get("scene").copied().unwrap_or((1, 1));
@@ -295,7 +335,7 @@ impl WorldDoc {
         }
         merge(&mut self.value, value, "", &mut self.origins);
         for (k, (l, c)) in positions {
-            if k != "scene" {
+            if k != "scene" && k != "kind" {
                 self.origins.insert(k, Origin::File(file.clone(), l, c));
             }
         }

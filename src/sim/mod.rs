@@ -6,6 +6,7 @@ mod convert;
 mod robot;
 mod view;
 mod world;
+mod world_robot;
 
 pub use robot::RobotState;
 pub use view::{BodyView, ShapeView};

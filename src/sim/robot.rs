@@ -8,8 +8,7 @@ use std::sync::Arc;
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 
-use super::convert::{pose, pose64, vec};
-use super::world::{RobotId, World};
+use super::convert::{pose, vec};
 use crate::robot::{JointKind, Model, ShapeKind};
 
 /// A robot's joint state, in the model's joint order.
@@ -19,6 +18,13 @@ pub struct RobotState {
     pub q: Vec<f64>,
     /// Joint velocities, rad/s or m/s.
     pub qd: Vec<f64>,
+}
+
+/// The Rapier sets a robot is built into: the world's, lent for the build.
+pub(crate) struct Sets<'a> {
+    pub(crate) bodies: &'a mut RigidBodySet,
+    pub(crate) colliders: &'a mut ColliderSet,
+    pub(crate) multibody_joints: &'a mut MultibodyJointSet,
 }
 
 pub(crate) struct SimRobot {
@@ -93,18 +99,19 @@ fn robot_groups() -> InteractionGroups {
 }
 
 impl SimRobot {
+    /// Builds the robot's bodies, colliders and multibody joints into a world's sets.
     pub(crate) fn build(
-        w: &mut World,
+        sets: &mut Sets<'_>,
         model: Arc<Model>,
         base: &Isometry3<f64>,
         q0: &[f64],
         friction: f64,
     ) -> SimRobot {
         let poses = model.forward(base, q0);
-        let base_rb = w
+        let base_rb = sets
             .bodies
             .insert(RigidBodyBuilder::fixed().pose(pose(base)).build());
-        let add_shapes = |w: &mut World,
+        let add_shapes = |w: &mut Sets<'_>,
                           rb: RigidBodyHandle,
                           shapes: &[crate::robot::Shape]|
          -> Vec<ColliderHandle> {
@@ -127,11 +134,11 @@ impl SimRobot {
                         .friction(friction as f32)
                         .restitution(0.0)
                         .collision_groups(robot_groups());
-                    w.colliders.insert_with_parent(c.build(), rb, &mut w.bodies)
+                    w.colliders.insert_with_parent(c.build(), rb, w.bodies)
                 })
                 .collect()
         };
-        add_shapes(w, base_rb, &model.base_shapes);
+        add_shapes(sets, base_rb, &model.base_shapes);
         let mut links = Vec::with_capacity(model.dof());
         let mut colliders = Vec::with_capacity(model.dof());
         for (i, b) in model.bodies.iter().enumerate() {
@@ -141,11 +148,11 @@ impl SimRobot {
                 .additional_mass_properties(props)
                 .can_sleep(false)
                 .build();
-            let h = w.bodies.insert(rb);
-            colliders.push(add_shapes(w, h, &b.shapes));
+            let h = sets.bodies.insert(rb);
+            colliders.push(add_shapes(sets, h, &b.shapes));
             // Rapier would only fold in the additional mass at the first step, after that step
             // had already used the bodies' (zero) collider masses.
-            w.bodies[h].recompute_mass_properties_from_colliders(&w.colliders);
+            sets.bodies[h].recompute_mass_properties_from_colliders(sets.colliders);
             let parent = b.parent.map_or(base_rb, |p| links[p]);
             // Joint frame: x along the axis; in the child at its origin, in the parent at `origin`.
             let align = Isometry3::from_parts(nalgebra::Translation3::identity(), x_onto(&b.axis));
@@ -160,7 +167,7 @@ impl SimRobot {
             if b.limits.lower.is_finite() && b.limits.upper.is_finite() {
                 jb = jb.limits(axis, [b.limits.lower as f32, b.limits.upper as f32]);
             }
-            w.multibody_joints
+            sets.multibody_joints
                 .insert(parent, h, jb.build(), true)
                 .expect("a robot is a tree, so every joint fits the multibody");
             links.push(h);
@@ -168,30 +175,33 @@ impl SimRobot {
         let mut link_ids = Vec::with_capacity(model.dof());
         let mut dofs = Vec::with_capacity(model.dof());
         if let Some(&first) = links.first() {
-            let index = w
+            let index = sets
                 .multibody_joints
                 .rigid_body_link(first)
                 .expect("link is in a multibody")
                 .multibody;
             // Reading the root pose from the fixed base body turns Rapier's provisional free
             // root joint into a fixed one; only then are the generalized coordinates the arm's.
-            w.multibody_joints
+            sets.multibody_joints
                 .get_multibody_mut(index)
                 .expect("multibody")
-                .forward_kinematics(&w.bodies, true);
+                .forward_kinematics(sets.bodies, true);
             for &h in &links {
-                let id = w
+                let id = sets
                     .multibody_joints
                     .rigid_body_link(h)
                     .expect("link is in a multibody")
                     .id;
-                let mb = w.multibody_joints.get_multibody(index).expect("multibody");
+                let mb = sets
+                    .multibody_joints
+                    .get_multibody(index)
+                    .expect("multibody");
                 link_ids.push(id);
                 dofs.push(mb.link(id).expect("link").assembly_id());
             }
             // Start at q0 with the URDF's joint damping (Rapier's default is 0.1 on every
             // angular DoF).
-            let mb = w
+            let mb = sets
                 .multibody_joints
                 .get_multibody_mut(index)
                 .expect("multibody");
@@ -206,8 +216,8 @@ impl SimRobot {
                 mb.damping_mut()[dofs[i]] = b.damping as f32;
             }
             mb.apply_displacements(&disp);
-            mb.forward_kinematics(&w.bodies, false);
-            mb.update_rigid_bodies(&mut w.bodies, true);
+            mb.forward_kinematics(sets.bodies, false);
+            mb.update_rigid_bodies(sets.bodies, true);
         }
         SimRobot {
             tau: vec![0.0; model.dof()],
@@ -217,105 +227,6 @@ impl SimRobot {
             colliders,
             link_ids,
             dofs,
-        }
-    }
-}
-
-impl World {
-    fn multibody(&self, r: &SimRobot) -> &Multibody {
-        let id = self
-            .multibody_joints
-            .rigid_body_link(r.links[0])
-            .expect("robot link");
-        self.multibody_joints
-            .get_multibody(id.multibody)
-            .expect("multibody")
-    }
-
-    /// The robot's joint positions and velocities.
-    pub fn robot_state(&self, id: RobotId) -> RobotState {
-        let r = &self.robots[id.0];
-        let mb = self.multibody(r);
-        let v = mb.generalized_velocity();
-        let mut s = RobotState {
-            q: Vec::with_capacity(r.links.len()),
-            qd: Vec::with_capacity(r.links.len()),
-        };
-        for (i, b) in r.model.bodies.iter().enumerate() {
-            let c = mb.link(r.link_ids[i]).expect("link").joint().coords();
-            s.q.push(match b.kind {
-                JointKind::Revolute => c[3] as f64,
-                JointKind::Prismatic => c[0] as f64,
-            });
-            s.qd.push(v[r.dofs[i]] as f64);
-        }
-        s
-    }
-
-    /// Gives every collision shape of the robot restitution `e` (combined with the larger of
-    /// the two in a contact), e.g. an air-hockey mallet's.
-    pub fn set_robot_restitution(&mut self, id: RobotId, e: f64) {
-        let handles: Vec<ColliderHandle> = self.robots[id.0]
-            .colliders
-            .iter()
-            .flatten()
-            .copied()
-            .collect();
-        for h in handles {
-            let c = &mut self.colliders[h];
-            c.set_restitution(e as f32);
-            c.set_restitution_combine_rule(CoefficientCombineRule::Max);
-        }
-    }
-
-    /// The robot's model.
-    pub fn robot_model(&self, id: RobotId) -> &Arc<Model> {
-        &self.robots[id.0].model
-    }
-
-    /// The world pose of robot body `body` as Rapier has it.
-    pub fn link_pose(&self, id: RobotId, body: usize) -> Isometry3<f64> {
-        pose64(self.bodies[self.robots[id.0].links[body]].position())
-    }
-
-    /// The robot's base pose.
-    pub fn robot_base(&self, id: RobotId) -> Isometry3<f64> {
-        pose64(self.bodies[self.robots[id.0].base].position())
-    }
-
-    pub(crate) fn apply_joint_torques(&mut self, i: usize) {
-        let r = &self.robots[i];
-        let (links, base, model) = (r.links.clone(), r.base, r.model.clone());
-        let tau = r.tau.clone();
-        for &h in &links {
-            let rb = &mut self.bodies[h];
-            rb.reset_forces(false);
-            rb.reset_torques(false);
-        }
-        for (k, b) in model.bodies.iter().enumerate() {
-            if tau[k] == 0.0 {
-                continue;
-            }
-            let child = &self.bodies[links[k]];
-            let axis = vec(&(pose64(child.position()).rotation * b.axis));
-            let parent = b.parent.map(|p| links[p]).unwrap_or(base);
-            match b.kind {
-                JointKind::Revolute => {
-                    let t = axis * tau[k] as f32;
-                    self.bodies[links[k]].add_torque(t, true);
-                    if self.bodies[parent].is_dynamic() {
-                        self.bodies[parent].add_torque(-t, true);
-                    }
-                }
-                JointKind::Prismatic => {
-                    let f = axis * tau[k] as f32;
-                    let at = self.bodies[links[k]].center_of_mass();
-                    self.bodies[links[k]].add_force(f, true);
-                    if self.bodies[parent].is_dynamic() {
-                        self.bodies[parent].add_force_at_point(-f, at, true);
-                    }
-                }
-            }
         }
     }
 }

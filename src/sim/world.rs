@@ -1,13 +1,10 @@
 //! The physics world and its handles.
 
-use std::sync::Arc;
-
 use nalgebra::{Isometry3, Vector3};
 use rapier3d::prelude::*;
 
 use super::convert::{pose, pose64, vec, vec64};
 use super::robot::SimRobot;
-use crate::robot::Model;
 
 /// Physics parameters of a world.
 #[derive(Clone, Debug, serde::Deserialize)]
@@ -361,20 +358,6 @@ impl World {
     pub fn object_velocity(&self, id: ObjectId) -> (Vector3<f64>, Vector3<f64>) {
         let rb = &self.bodies[self.objects[id.0].body];
         (vec64(rb.linvel()), vec64(rb.angvel()))
-    }
-
-    /// Adds a robot as one multibody with its base fixed at `base` and joints at `q0`; every
-    /// collision shape gets `friction`.
-    pub fn add_robot(
-        &mut self,
-        model: Arc<Model>,
-        base: &Isometry3<f64>,
-        q0: &[f64],
-        friction: f64,
-    ) -> RobotId {
-        let r = SimRobot::build(self, model, base, q0, friction);
-        self.robots.push(r);
-        RobotId(self.robots.len() - 1)
     }
 
     /// Sets the joint torques (N m, or N for prismatic joints) applied at every step until

@@ -785,7 +785,9 @@ impl super::Scene for ArmEnv {
             } else {
                 self.set_motion([0.0; 3]);
             }
-            let periods = (goal.hold_s / self.control_dt_s()).round() as u64;
+            // Never longer than the horizon (the check refuses such a hold; a hold from a
+            // value that slipped past it still ends).
+            let periods = ((goal.hold_s / self.control_dt_s()).round() as u64).min(self.horizon);
             let t0 = self.now();
             for _ in 0..periods {
                 self.step();

@@ -93,10 +93,10 @@ impl TryFrom<ShapeSpec> for Shape {
     type Error = String;
     fn try_from(s: ShapeSpec) -> Result<Shape, String> {
         let all = [
-            s.cuboid.map(Shape::Box),
-            s.sphere.map(Shape::Sphere),
-            s.cylinder.map(Shape::Cylinder),
-            s.capsule.map(Shape::Capsule),
+            ("box", s.cuboid.map(Shape::Box)),
+            ("sphere", s.sphere.map(Shape::Sphere)),
+            ("cylinder", s.cylinder.map(Shape::Cylinder)),
+            ("capsule", s.capsule.map(Shape::Capsule)),
         ];
         one_of(
             all,
@@ -298,7 +298,10 @@ impl TryFrom<FixtureSpec> for Fixture {
     type Error = String;
     fn try_from(s: FixtureSpec) -> Result<Fixture, String> {
         one_of(
-            [s.cuboid.map(Fixture::Box), s.bin.map(Fixture::Bin)],
+            [
+                ("box", s.cuboid.map(Fixture::Box)),
+                ("bin", s.bin.map(Fixture::Bin)),
+            ],
             "`box: {at, half, yaw}` or `bin: {centre, inner_half, height, wall, floor}`",
         )
     }
@@ -432,6 +435,107 @@ impl ArmScene {
         v
     }
 
+    /// Checks the robot fields that name parts of `model`: the arm's joints, the fingers, the
+    /// tool frame and the hand's closing frame must exist in it, so a misspelt name is refused
+    /// at load rather than failing every episode.
+    pub fn check_robot(&self, model: &Model) -> Result<(), Vec<crate::util::FieldError>> {
+        let mut c = Checker::new("robot");
+        let r = &self.robot;
+        let joints = || model.bodies.iter().map(|b| b.joint.as_str());
+        let frames = || model.frames.iter().map(|f| f.name.as_str());
+        let missing = |what: &str, name: &str, known: &mut dyn Iterator<Item = &str>| {
+            let known: Vec<&str> = known.collect();
+            let hint = crate::bt::suggest(name, known.iter().copied())
+                .map(|s| format!(" (did you mean `{s}`?)"))
+                .unwrap_or_default();
+            format!(
+                "robot `{}` has no {what} `{name}`{hint}; it has {}",
+                model.name,
+                known.join(", ")
+            )
+        };
+        for (i, j) in r.arm_joints.iter().enumerate() {
+            if model.joint_index(j).is_none() {
+                c.fail(
+                    &format!("arm_joints[{i}]"),
+                    missing("joint", j, &mut joints()),
+                );
+            }
+        }
+        for (i, j) in r.fingers.iter().enumerate() {
+            if model.joint_index(j).is_none() {
+                c.fail(&format!("fingers[{i}]"), missing("joint", j, &mut joints()));
+            }
+        }
+        if model.frame(&r.tool_frame).is_none() {
+            c.fail("tool_frame", missing("frame", &r.tool_frame, &mut frames()));
+        }
+        if !r.hand.closing_frame.is_empty() && model.frame(&r.hand.closing_frame).is_none() {
+            c.fail(
+                "hand.closing_frame",
+                missing("frame", &r.hand.closing_frame, &mut frames()),
+            );
+        }
+        c.finish()
+    }
+
+    /// Why `placement.min_separation_m` cannot be met, if it cannot: an object drawn from a
+    /// region must land that far from every object placed before it in a region or at a point,
+    /// and no two points of their areas are that far apart.
+    fn separation_unmet(&self) -> Option<String> {
+        let sep = self.placement.min_separation_m;
+        if !sep.is_finite() || sep <= 0.0 {
+            return None;
+        }
+        let (_, t0) = self.tables.0.first()?;
+        let r = self.placement.range_m;
+        let default = [
+            [t0.centre[0] - r, t0.centre[0] + r],
+            [t0.centre[1] - r, t0.centre[1] + r],
+        ];
+        // Each object's area (a point is an area of no size); None where it depends on another.
+        let clutter = (0..self.clutter.count).map(|i| (format!("clutter{i}"), Some(default), true));
+        let areas: Vec<(String, Option<[[f64; 2]; 2]>, bool)> = self
+            .objects
+            .iter()
+            .map(|(n, o)| {
+                let pl = &o.placement;
+                let area = if let Some([x, y]) = pl.at {
+                    Some([[x, x], [y, y]])
+                } else if pl.on.is_some() || pl.beside.is_some() {
+                    None
+                } else {
+                    Some(pl.region.unwrap_or(default))
+                };
+                let drawn = pl.at.is_none() && pl.on.is_none() && pl.beside.is_none();
+                (n.to_string(), area, drawn)
+            })
+            .chain(clutter)
+            .collect();
+        let farthest = |a: &[[f64; 2]; 2], b: &[[f64; 2]; 2]| {
+            let dx = (a[0][1] - b[0][0]).abs().max((b[0][1] - a[0][0]).abs());
+            let dy = (a[1][1] - b[1][0]).abs().max((b[1][1] - a[1][0]).abs());
+            dx.hypot(dy)
+        };
+        for (i, (name, area, drawn)) in areas.iter().enumerate() {
+            let (Some(a), true) = (area, drawn) else {
+                continue;
+            };
+            for (other, b, _) in &areas[..i] {
+                if let Some(b) = b
+                    && farthest(a, b) < sep
+                {
+                    return Some(format!(
+                        "{sep} m cannot be met: `{name}` is drawn where no point is farther than \
+                         {:.3} m from `{other}`",
+                        farthest(a, b)
+                    ));
+                }
+            }
+        }
+        None
+    }
+
     /// Checks every value; each failure names its field's path.
     pub fn check(&self) -> Result<(), Vec<crate::util::FieldError>> {
         let mut c = Checker::new("");
@@ -495,6 +599,9 @@ impl ArmScene {
                 );
             }
             c.non_negative("drop_m", p.drop_m);
+            if let Some(why) = self.separation_unmet() {
+                c.fail("min_separation_m", why);
+            }
         });
         let names = self.object_names();
         for (i, (name, o)) in self.objects.iter().enumerate() {
@@ -604,6 +711,17 @@ impl ArmScene {
         }
         c.under("goal", |c| {
             c.non_negative("hold_s", self.goal.hold_s);
+            let horizon_s = self.horizon as f64 / self.control_hz;
+            if self.goal.hold_s > horizon_s {
+                c.fail(
+                    "hold_s",
+                    format!(
+                        "a {} s hold is longer than the episode's horizon ({} periods at {} Hz: \
+                         {horizon_s} s)",
+                        self.goal.hold_s, self.horizon, self.control_hz
+                    ),
+                );
+            }
             if let Some(g) = &self.goal.condition {
                 c.under("condition", |c| g.check(c));
             }
@@ -840,7 +958,13 @@ impl ArmScene {
                         break;
                     }
                 }
-                let (x, y) = chosen.unwrap_or_else(|| draw(&mut rng));
+                let Some((x, y)) = chosen else {
+                    return Err(TaskError::Config(format!(
+                        "no place for `{name}` at least {} m from the objects placed before it \
+                         in {} draws (placement.min_separation_m, placement.attempts)",
+                        rules.min_separation_m, rules.attempts
+                    )));
+                };
                 (x, y, top + half[2] + rules.drop_m)
             };
             let [y0, y1] = pl.yaw.unwrap_or([0.0, TAU]);

@@ -72,26 +72,41 @@ impl TryFrom<ConditionSpec> for Condition {
     fn try_from(s: ConditionSpec) -> Result<Condition, String> {
         super::named::one_of(
             [
-                s.on_top.map(|a| Condition::OnTop {
-                    object: a.object,
-                    on: a.on,
-                }),
-                s.holding.map(|a| Condition::Holding { object: a.object }),
-                s.in_region.map(|a| Condition::InRegion {
-                    object: a.object,
-                    region: a.region,
-                }),
-                s.lifted.map(|a| Condition::Lifted {
-                    object: a.object,
-                    height: a.height,
-                }),
-                s.upright.map(|a| Condition::Upright {
-                    object: a.object,
-                    tolerance_rad: a.tolerance_rad,
-                }),
-                s.all.map(Condition::All),
-                s.any.map(Condition::Any),
-                s.not.map(Condition::Not),
+                (
+                    "on_top",
+                    s.on_top.map(|a| Condition::OnTop {
+                        object: a.object,
+                        on: a.on,
+                    }),
+                ),
+                (
+                    "holding",
+                    s.holding.map(|a| Condition::Holding { object: a.object }),
+                ),
+                (
+                    "in_region",
+                    s.in_region.map(|a| Condition::InRegion {
+                        object: a.object,
+                        region: a.region,
+                    }),
+                ),
+                (
+                    "lifted",
+                    s.lifted.map(|a| Condition::Lifted {
+                        object: a.object,
+                        height: a.height,
+                    }),
+                ),
+                (
+                    "upright",
+                    s.upright.map(|a| Condition::Upright {
+                        object: a.object,
+                        tolerance_rad: a.tolerance_rad,
+                    }),
+                ),
+                ("all", s.all.map(Condition::All)),
+                ("any", s.any.map(Condition::Any)),
+                ("not", s.not.map(Condition::Not)),
             ],
             "`on_top`, `holding`, `in_region`, `lifted`, `upright`, `all`, `any` or `not`",
         )

@@ -61,12 +61,21 @@ impl<'de, T: Deserialize<'de>> Deserialize<'de> for Named<T> {
     }
 }
 
-/// The one value given, or an error naming what may be given.
-pub(crate) fn one_of<T, const N: usize>(all: [Option<T>; N], what: &str) -> Result<T, String> {
-    let mut given = all.into_iter().flatten();
+/// The one value given, by key, or an error naming what may be given. Two given is usually a
+/// `--world` value merged into the file's map beside the key it meant to replace, so the error
+/// says how to remove that one (`box: ~`).
+pub(crate) fn one_of<T, const N: usize>(
+    all: [(&str, Option<T>); N],
+    what: &str,
+) -> Result<T, String> {
+    let mut given = all.into_iter().filter_map(|(k, v)| v.map(|v| (k, v)));
     match (given.next(), given.next()) {
-        (Some(v), None) => Ok(v),
+        (Some((_, v)), None) => Ok(v),
         (None, _) => Err(format!("give one of {what}")),
-        (Some(_), Some(_)) => Err(format!("give only one of {what}")),
+        (Some((a, _)), Some((b, _))) => Err(format!(
+            "give only one of {what}; found `{a}` and `{b}`. A `--world` value is merged into \
+             the file's map, so to replace one with the other remove it: `{a}: ~` \
+             (`--world <this field>.{a}=~`)"
+        )),
     }
 }

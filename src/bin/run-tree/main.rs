@@ -14,11 +14,10 @@ use clap::Parser;
 mod args;
 use args::{Cli, Command, ExportFormat, RunArgs};
 
-use arbor::bt::export::{XmlFlavor, btcpp_xml, dot, manifest_json, manifest_text, show};
+use arbor::bt::export::{XmlFlavor, dot, manifest_json, manifest_text, show};
 use arbor::bt::{LoadErrors, Plan};
 use arbor::io::write_atomic;
-use arbor::run::{Reg, plan_tree, registry_for};
-use arbor::with_reg;
+use arbor::run::{Kind, kind_for, plan_tree};
 
 /// An input error (exit 2) that has already been printed in full.
 #[derive(Debug)]
@@ -72,7 +71,7 @@ fn output(path: Option<&Path>, text: &str) -> Result<()> {
     }
 }
 
-fn plan(file: &Path) -> Result<(Plan, Reg)> {
+fn plan(file: &Path) -> Result<(Plan, &'static dyn Kind)> {
     plan_tree(file).map_err(|e| {
         print_errors(&e);
         Reported.into()
@@ -110,8 +109,7 @@ fn validate(files: &[PathBuf], json: bool) -> Result<bool> {
 }
 
 fn nodes(json: bool, task: &str) -> Result<()> {
-    let reg = registry_for(Some(task)).map_err(anyhow::Error::msg)?;
-    let kinds: Vec<arbor::bt::KindSpec> = with_reg!(&reg, r => r.kinds().cloned().collect());
+    let kinds = kind_for(Some(task)).map_err(anyhow::Error::msg)?.manifest();
     if json {
         out!("{}", serde_json::to_string_pretty(&manifest_json(&kinds))?);
     } else {
@@ -298,12 +296,7 @@ fn main() -> ExitCode {
             to: ExportFormat::Btcpp,
             output: out,
         }) => plan(file)
-            .and_then(|(p, reg)| {
-                output(
-                    out.as_deref(),
-                    &with_reg!(&reg, r => btcpp_xml(&p, r, XmlFlavor::Export)),
-                )
-            })
+            .and_then(|(p, kind)| output(out.as_deref(), &kind.btcpp_xml(&p, XmlFlavor::Export)))
             .map(|_| true),
         None => run(&cli.run),
     };

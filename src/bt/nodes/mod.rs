@@ -36,7 +36,7 @@ pub(crate) use timeout::Timeout;
 use std::sync::Arc;
 
 use super::Context;
-use super::registry::{Arity, KindSpec, LeafBuilder};
+use super::kind::{Arity, KindSpec, LeafBuilder};
 use super::status::{NodeState, Status};
 
 /// A control node's or decorator's view of its children during its own tick.

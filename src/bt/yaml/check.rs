@@ -1,83 +1,17 @@
 //! Checking a node against its kind's declaration: literal parameters of the built-in control
 //! nodes against their children, required ports, each port's value against its declared type
-//! (literal or `{key}` reference), and the YAML literal conversions those checks use.
+//! (literal or `{key}` reference).
 
 use serde_yaml::Value as Y;
 
+use super::literal::{article, describe, literal};
 use super::parse::{Parser, reference, unquoted_ref};
 use super::spans::join;
 use crate::bt::doc::{NodeDoc, ParamDoc, ParamValue};
 use crate::bt::error::Location;
 use crate::bt::nodes::Parallel;
 use crate::bt::registry::{Direction, KindSpec, PortSpec, suggest};
-use crate::bt::value::{Value, ValueType};
-
-/// `a`/`an` and a short description of a YAML value, for "found …" in messages.
-pub(crate) fn describe(v: &Y) -> String {
-    match v {
-        Y::Null => "nothing (null)".into(),
-        Y::Bool(b) => format!("a bool `{b}`"),
-        Y::Number(n) if n.is_i64() || n.is_u64() => format!("an integer `{n}`"),
-        Y::Number(n) => format!("a float `{n}`"),
-        Y::String(s) => format!("a string `{s}`"),
-        Y::Sequence(_) => "a list".into(),
-        Y::Mapping(_) => "a map".into(),
-        Y::Tagged(t) => format!("a value tagged `{}`", t.tag),
-    }
-}
-
-pub(super) fn article(t: ValueType) -> &'static str {
-    match t {
-        ValueType::Int => "an integer",
-        ValueType::Bool => "a bool",
-        ValueType::Float => "a float",
-        ValueType::Str => "a string",
-        ValueType::Vec3 => "a vec3 (a list of 3 numbers)",
-        ValueType::List => "a list of numbers",
-    }
-}
-
-pub(super) fn numbers(v: &Y) -> Option<Vec<f64>> {
-    match v {
-        Y::Sequence(s) => s.iter().map(|x| x.as_f64()).collect(),
-        _ => None,
-    }
-}
-
-/// Converts a YAML literal to a port of type `ty`.
-pub(super) fn literal(v: &Y, ty: ValueType) -> Option<Value> {
-    Some(match ty {
-        ValueType::Bool => Value::Bool(v.as_bool()?),
-        ValueType::Int => Value::Int(v.as_i64()?),
-        ValueType::Float => Value::Float(v.as_f64()?),
-        ValueType::Str => Value::Str(v.as_str()?.to_owned()),
-        ValueType::Vec3 => match numbers(v)?.as_slice() {
-            [a, b, c] => Value::Vec3([*a, *b, *c]),
-            _ => return None,
-        },
-        ValueType::List => Value::List(numbers(v)?),
-    })
-}
-
-/// The type a YAML literal has where no port declares one (blackboard, subtree remaps): a list
-/// of three numbers is a vec3.
-pub(super) fn infer(v: &Y) -> Option<Value> {
-    Some(match v {
-        Y::Bool(b) => Value::Bool(*b),
-        Y::Number(n) if n.is_i64() => Value::Int(n.as_i64()?),
-        Y::Number(n) => Value::Float(n.as_f64()?),
-        Y::String(s) => Value::Str(s.clone()),
-        Y::Sequence(_) => {
-            let l = numbers(v)?;
-            if l.len() == 3 {
-                Value::Vec3([l[0], l[1], l[2]])
-            } else {
-                Value::List(l)
-            }
-        }
-        _ => return None,
-    })
-}
+use crate::bt::value::Value;
 
 impl Parser<'_> {
     /// Checks the literal parameters of built-in control nodes and decorators against their

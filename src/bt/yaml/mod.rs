@@ -3,6 +3,7 @@
 //! first to guard the limits and to give every value a line and column.
 
 mod check;
+mod literal;
 pub(crate) mod parse;
 pub(crate) mod spans;
 
@@ -11,7 +12,7 @@ pub use spans::Limits;
 
 /// `a`/`an` and a short description of a YAML value, for "found …" in messages.
 pub fn describe_value(v: &serde_yaml::Value) -> String {
-    check::describe(v)
+    literal::describe(v)
 }
 
 /// Where each key of a YAML document starts (line, column), by its slash path.

@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use serde_yaml::Value as Y;
 
-use super::check::{describe, infer};
+use super::literal::{describe, infer};
 use super::spans::{SpanMap, join};
 use crate::bt::doc::{
     BlackboardEntry, CallDoc, NodeDoc, ParamDoc, ParamValue, SubtreeDoc, TreeDoc,

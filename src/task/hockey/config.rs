@@ -181,6 +181,33 @@ impl HockeyConfig {
         }
         c.positive("rim_thickness", self.rim_thickness);
         c.positive("puck_radius", self.puck_radius);
+        let width = self.table_size[0].min(self.table_size[1]);
+        for (field, r) in [
+            ("puck_radius", self.puck_radius),
+            ("mallet_radius", self.mallet_radius),
+        ] {
+            if r.is_finite() && width.is_finite() && 2.0 * r >= width {
+                c.fail(
+                    field,
+                    format!(
+                        "{r} m: a disc {} m across does not fit the {width} m table",
+                        2.0 * r
+                    ),
+                );
+            }
+        }
+        if self.puck_radius.is_finite()
+            && self.goal_width.is_finite()
+            && 2.0 * self.puck_radius >= self.goal_width
+        {
+            c.fail(
+                "puck_radius",
+                format!(
+                    "{} m: the puck is no narrower than the {} m goal, so no shot can score",
+                    self.puck_radius, self.goal_width
+                ),
+            );
+        }
         c.positive("puck_mass", self.puck_mass);
         c.non_negative_all("puck_damping", &self.puck_damping);
         c.fraction("rim_restitution", self.rim_restitution);
@@ -220,6 +247,35 @@ impl HockeyConfig {
         }
         c.non_negative("defend_heading", self.defend_heading);
         c.non_negative("defend_spin", self.defend_spin);
+        c.finish()
+    }
+
+    /// Checks the fields that name parts of `model`: a planar arm of three joints with the
+    /// mallet frame, so a wrong robot or a misspelt frame is refused at load.
+    pub fn check_robot(&self, model: &Model) -> Result<(), Vec<crate::util::FieldError>> {
+        let mut c = crate::util::Checker::new("");
+        if model.dof() != 3 {
+            c.fail(
+                "robot",
+                format!(
+                    "air hockey needs a 3-joint planar arm; `{}` has {} joints",
+                    self.robot,
+                    model.dof()
+                ),
+            );
+        }
+        if model.frame(&self.mallet_frame).is_none() {
+            let names: Vec<&str> = model.frames.iter().map(|f| f.name.as_str()).collect();
+            c.fail(
+                "mallet_frame",
+                format!(
+                    "robot `{}` has no frame `{}`; it has {}",
+                    self.robot,
+                    self.mallet_frame,
+                    names.join(", ")
+                ),
+            );
+        }
         c.finish()
     }
 

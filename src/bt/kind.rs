@@ -1,0 +1,289 @@
+//! What a node kind declares: its class (BehaviorTree.CPP's), its ports with their types and
+//! defaults, how many children it takes, and how a leaf of it is built from resolved ports.
+//! The built-in nodes and the registry both read these; neither is needed to write one.
+
+use std::sync::Arc;
+
+use super::blackboard::{Input, Output, Source};
+use super::leaf::Leaf;
+use super::value::{PortType, Value, ValueType};
+
+/// What role a node kind plays, as BehaviorTree.CPP classifies them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NodeClass {
+    /// Has children and decides which to tick.
+    Control,
+    /// Has exactly one child and changes its result.
+    Decorator,
+    /// A leaf that acts, possibly over many ticks.
+    Action,
+    /// A leaf that checks and returns at once.
+    Condition,
+    /// A call of a named subtree.
+    SubTree,
+}
+
+impl NodeClass {
+    /// The BehaviorTree.CPP model element name.
+    pub fn btcpp_name(self) -> &'static str {
+        match self {
+            NodeClass::Control => "Control",
+            NodeClass::Decorator => "Decorator",
+            NodeClass::Action => "Action",
+            NodeClass::Condition => "Condition",
+            NodeClass::SubTree => "SubTree",
+        }
+    }
+
+    /// Lower-case name for listings.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            NodeClass::Control => "control",
+            NodeClass::Decorator => "decorator",
+            NodeClass::Action => "action",
+            NodeClass::Condition => "condition",
+            NodeClass::SubTree => "subtree",
+        }
+    }
+}
+
+/// Whether a port is read or written by its node.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Direction {
+    /// Read: a literal or a `{key}` reference.
+    In,
+    /// Written: always a `{key}` reference.
+    Out,
+}
+
+/// One declared parameter of a node kind.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PortSpec {
+    /// Name as written in the tree file.
+    pub name: String,
+    /// Type of the value.
+    pub ty: ValueType,
+    /// Read or written.
+    pub direction: Direction,
+    /// Value used when the tree file omits the port; `None` makes an input port required.
+    pub default: Option<Value>,
+    /// One line for manifests and editors.
+    pub description: String,
+    /// Control-node parameters are structural and take literals only.
+    pub literal_only: bool,
+}
+
+impl PortSpec {
+    /// True if the tree file must give this port.
+    pub fn required(&self) -> bool {
+        self.direction == Direction::Out || self.default.is_none()
+    }
+}
+
+/// How many children a node kind takes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Arity {
+    /// A leaf.
+    None,
+    /// A decorator.
+    One,
+    /// At least this many.
+    AtLeast(usize),
+    /// Between the two, inclusive.
+    Between(usize, usize),
+}
+
+impl Arity {
+    /// Whether `n` children fit.
+    pub fn allows(self, n: usize) -> bool {
+        match self {
+            Arity::None => n == 0,
+            Arity::One => n == 1,
+            Arity::AtLeast(k) => n >= k,
+            Arity::Between(a, b) => (a..=b).contains(&n),
+        }
+    }
+
+    /// Human wording, e.g. "2 or 3 children".
+    pub fn describe(self) -> String {
+        match self {
+            Arity::None => "no children".into(),
+            Arity::One => "exactly 1 child".into(),
+            Arity::AtLeast(1) => "at least 1 child".into(),
+            Arity::AtLeast(k) => format!("at least {k} children"),
+            Arity::Between(a, b) if b == a + 1 => format!("{a} or {b} children"),
+            Arity::Between(a, b) => format!("{a} to {b} children"),
+        }
+    }
+}
+
+/// The declaration of one node kind.
+#[derive(Clone, Debug)]
+pub struct KindSpec {
+    /// Name as written in tree files (`snake_case`).
+    pub name: String,
+    /// Role.
+    pub class: NodeClass,
+    /// One line for manifests.
+    pub description: String,
+    /// Declared parameters.
+    pub ports: Vec<PortSpec>,
+    /// Children it takes.
+    pub arity: Arity,
+    /// Node ID in BehaviorTree.CPP XML (`Sequence`, or the CamelCase of a leaf name).
+    pub btcpp_id: String,
+}
+
+impl KindSpec {
+    fn new(name: &str, class: NodeClass, description: &str, arity: Arity) -> KindSpec {
+        KindSpec {
+            name: name.to_owned(),
+            class,
+            description: description.to_owned(),
+            ports: Vec::new(),
+            arity,
+            btcpp_id: camel_case(name),
+        }
+    }
+
+    /// Starts the declaration of an action leaf.
+    pub fn action(name: &str, description: &str) -> KindSpec {
+        KindSpec::new(name, NodeClass::Action, description, Arity::None)
+    }
+
+    /// Starts the declaration of a condition leaf.
+    pub fn condition(name: &str, description: &str) -> KindSpec {
+        KindSpec::new(name, NodeClass::Condition, description, Arity::None)
+    }
+
+    pub(crate) fn control(name: &str, btcpp: &str, description: &str, arity: Arity) -> KindSpec {
+        let mut k = KindSpec::new(name, NodeClass::Control, description, arity);
+        k.btcpp_id = btcpp.to_owned();
+        k
+    }
+
+    pub(crate) fn decorator(name: &str, btcpp: &str, description: &str) -> KindSpec {
+        let mut k = KindSpec::new(name, NodeClass::Decorator, description, Arity::One);
+        k.btcpp_id = btcpp.to_owned();
+        k
+    }
+
+    fn port(
+        mut self,
+        name: &str,
+        ty: ValueType,
+        dir: Direction,
+        default: Option<Value>,
+        description: &str,
+    ) -> Self {
+        self.ports.push(PortSpec {
+            name: name.to_owned(),
+            ty,
+            direction: dir,
+            default,
+            description: description.to_owned(),
+            literal_only: matches!(self.class, NodeClass::Control | NodeClass::Decorator),
+        });
+        self
+    }
+
+    /// Declares a required input port of type `T`.
+    #[must_use]
+    pub fn input<T: PortType>(self, name: &str, description: &str) -> Self {
+        self.port(name, T::TYPE, Direction::In, None, description)
+    }
+
+    /// Declares an input port of type `T` with a default.
+    #[must_use]
+    pub fn input_or<T: PortType>(self, name: &str, default: T, description: &str) -> Self {
+        self.port(
+            name,
+            T::TYPE,
+            Direction::In,
+            Some(default.into_value()),
+            description,
+        )
+    }
+
+    /// Declares an output port of type `T`.
+    #[must_use]
+    pub fn output<T: PortType>(self, name: &str, description: &str) -> Self {
+        self.port(name, T::TYPE, Direction::Out, None, description)
+    }
+
+    /// The declared port with this name.
+    pub fn find_port(&self, name: &str) -> Option<&PortSpec> {
+        self.ports.iter().find(|p| p.name == name)
+    }
+}
+
+/// `move_to` → `MoveTo`.
+pub(crate) fn camel_case(s: &str) -> String {
+    s.split('_')
+        .map(|w| {
+            let mut c = w.chars();
+            c.next()
+                .map(|f| f.to_uppercase().chain(c).collect::<String>())
+                .unwrap_or_default()
+        })
+        .collect()
+}
+
+/// The resolved parameters a leaf constructor receives: every declared port is present (the
+/// loader filled in defaults and checked types).
+#[derive(Debug)]
+pub struct LeafArgs<'a> {
+    pub(crate) path: &'a str,
+    pub(crate) file: &'a std::path::Path,
+    pub(crate) ports: &'a [(String, Source)],
+}
+
+impl LeafArgs<'_> {
+    /// The node path of the leaf being built, for messages.
+    pub fn path(&self) -> &str {
+        self.path
+    }
+
+    /// The tree file the leaf is written in; paths in its ports resolve against its folder.
+    pub fn file(&self) -> &std::path::Path {
+        self.file
+    }
+
+    fn source(&self, name: &str) -> Result<&Source, String> {
+        self.ports
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, s)| s)
+            .ok_or_else(|| format!("leaf asked for port `{name}`, which its declaration lacks"))
+    }
+
+    /// The input port `name`.
+    pub fn input<T: PortType>(&self, name: &str) -> Result<Input<T>, String> {
+        Ok(Input::new(self.source(name)?.clone()))
+    }
+
+    /// The literal value of input port `name`, or `None` if it is a blackboard reference.
+    pub fn literal(&self, name: &str) -> Result<Option<&Value>, String> {
+        Ok(match self.source(name)? {
+            Source::Literal(v) => Some(v),
+            Source::Slot(_) => None,
+        })
+    }
+
+    /// The output port `name`.
+    pub fn output<T: PortType>(&self, name: &str) -> Result<Output<T>, String> {
+        match self.source(name)? {
+            Source::Slot(s) => Ok(Output::new(*s)),
+            Source::Literal(_) => Err(format!(
+                "output port `{name}` is not a blackboard reference"
+            )),
+        }
+    }
+}
+
+/// Builds a leaf from its resolved parameters; an `Err` is reported as a load error at the
+/// leaf's location.
+pub type LeafBuilder<C> =
+    Arc<dyn Fn(&LeafArgs<'_>) -> Result<Box<dyn Leaf<C>>, String> + Send + Sync>;

@@ -1,0 +1,33 @@
+//! arbor's integration tests, one binary (as ripgrep's `tests/tests.rs`): each file of this
+//! folder is a module, so the suite links tract and Rapier once instead of once per file.
+//! `cargo test --release <module>::` runs one file's tests, e.g. `cargo test --release stack::`.
+
+mod claim;
+mod common;
+mod pyenv;
+
+mod agent_env;
+mod alloc;
+mod btcpp;
+mod cli;
+mod dataset;
+mod docs;
+mod export;
+mod fuzz_regressions;
+mod hockey;
+mod html;
+mod loader_errors;
+mod nodes;
+mod policy;
+mod props;
+mod python;
+mod record;
+mod reliability;
+mod robot_dynamics;
+mod robustness;
+mod scene_values;
+mod sim_robot;
+mod stack;
+mod tracing_events;
+mod trees;
+mod urdf_errors;
