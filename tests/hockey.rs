@@ -605,7 +605,9 @@ fn puck_at_x_is_where_and_when_the_simulated_puck_crosses_the_line_after_a_rim()
     assert_eq!(seen[3], 3.0);
     assert!((f64::from(seen[0]) - 0.15).abs() < 1e-6 && (f64::from(seen[1]) - 1.0).abs() < 1e-6);
 
-    let err = arbor::task::HockeyEnv::feature("puck_at_xabc").unwrap_err();
+    let err = arbor::task::HockeyEnv::feature("puck_at_xabc")
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("puck_at_x-0.6"), "{err}");
 }
 

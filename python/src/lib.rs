@@ -187,7 +187,7 @@ fn load(py: Python<'_>, path: PathBuf) -> PyResult<Tree> {
 }
 
 fn parse_reward(reward: &str) -> PyResult<Reward> {
-    Reward::parse(reward).map_err(PyValueError::new_err)
+    Reward::parse(reward).map_err(|e| PyValueError::new_err(e.to_string()))
 }
 
 fn obs_bytes<'py>(py: Python<'py>, obs: &[f32]) -> Bound<'py, PyBytes> {

@@ -84,18 +84,15 @@ impl Plan {
                     };
                     let built = match registry.builder(&n.kind) {
                         Some(b) => b(&args),
-                        None => Err(format!(
-                            "node kind `{}` is not registered with this world",
-                            n.kind
-                        )),
+                        None => Err(super::kind::LeafError::Unregistered(n.kind.clone())),
                     };
                     match built {
                         Ok(leaf) => Body::Leaf(leaf),
-                        Err(message) => {
+                        Err(e) => {
                             errors.push(LoadError {
                                 location: n.location.clone(),
                                 node_path: Some(n.path.clone()),
-                                message,
+                                message: e.to_string(),
                             });
                             continue;
                         }

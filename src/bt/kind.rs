@@ -251,21 +251,21 @@ impl LeafArgs<'_> {
         self.file
     }
 
-    fn source(&self, name: &str) -> Result<&Source, String> {
+    fn source(&self, name: &str) -> Result<&Source, LeafError> {
         self.ports
             .iter()
             .find(|(n, _)| n == name)
             .map(|(_, s)| s)
-            .ok_or_else(|| format!("leaf asked for port `{name}`, which its declaration lacks"))
+            .ok_or_else(|| LeafError::Undeclared(name.to_owned()))
     }
 
     /// The input port `name`.
-    pub fn input<T: PortType>(&self, name: &str) -> Result<Input<T>, String> {
+    pub fn input<T: PortType>(&self, name: &str) -> Result<Input<T>, LeafError> {
         Ok(Input::new(self.source(name)?.clone()))
     }
 
     /// The literal value of input port `name`, or `None` if it is a blackboard reference.
-    pub fn literal(&self, name: &str) -> Result<Option<&Value>, String> {
+    pub fn literal(&self, name: &str) -> Result<Option<&Value>, LeafError> {
         Ok(match self.source(name)? {
             Source::Literal(v) => Some(v),
             Source::Slot(_) => None,
@@ -273,12 +273,77 @@ impl LeafArgs<'_> {
     }
 
     /// The output port `name`.
-    pub fn output<T: PortType>(&self, name: &str) -> Result<Output<T>, String> {
+    pub fn output<T: PortType>(&self, name: &str) -> Result<Output<T>, LeafError> {
         match self.source(name)? {
             Source::Slot(s) => Ok(Output::new(*s)),
-            Source::Literal(_) => Err(format!(
-                "output port `{name}` is not a blackboard reference"
-            )),
+            Source::Literal(_) => Err(LeafError::NotAReference(name.to_owned())),
+        }
+    }
+
+    /// The string written for input port `name` in the tree file; `None` if it is not given.
+    /// A port read when the tree loads (a model's path) cannot be a blackboard reference.
+    pub fn literal_str(&self, name: &str) -> Result<Option<String>, LeafError> {
+        match self.literal(name)? {
+            Some(Value::Str(s)) => Ok(Some(s.clone())),
+            Some(other) => Err(LeafError::NotAString {
+                port: name.to_owned(),
+                found: other.to_string(),
+            }),
+            None => Err(LeafError::NotLiteral(name.to_owned())),
+        }
+    }
+}
+
+/// Why a leaf could not be built from its ports; reported as a load error at the leaf.
+#[derive(Debug, thiserror::Error)]
+pub enum LeafError {
+    /// The leaf's code asked for a port its kind does not declare (a bug in the leaf).
+    #[error("leaf asked for port `{0}`, which its declaration lacks")]
+    Undeclared(String),
+    /// An output port written as a literal.
+    #[error("output port `{0}` is not a blackboard reference")]
+    NotAReference(String),
+    /// A port read at load written as a blackboard reference.
+    #[error(
+        "`{0}` must be written in the tree file (it is read when the tree loads), not a blackboard reference"
+    )]
+    NotLiteral(String),
+    /// A string port given another type of value.
+    #[error("`{port}` must be a string, not {found}")]
+    NotAString {
+        /// The port.
+        port: String,
+        /// The value given.
+        found: String,
+    },
+    /// A node kind the registry does not have.
+    #[error("node kind `{0}` is not registered with this world")]
+    Unregistered(String),
+    /// A port's value the leaf cannot use.
+    #[error("`{port}`: {source}")]
+    Port {
+        /// The port.
+        port: String,
+        /// Why.
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
+    /// Two ports that contradict each other.
+    #[error("{0}")]
+    Conflict(String),
+    /// A port value the leaf refuses, its error naming the port.
+    #[error(transparent)]
+    Invalid(Box<dyn std::error::Error + Send + Sync>),
+    /// The leaf's model could not be loaded or started.
+    #[error(transparent)]
+    Model(Box<dyn std::error::Error + Send + Sync>),
+}
+
+impl LeafError {
+    /// Port `port`'s value refused, for `reason` (a message or an error).
+    pub fn port(port: &str, reason: impl Into<Box<dyn std::error::Error + Send + Sync>>) -> Self {
+        LeafError::Port {
+            port: port.to_owned(),
+            source: reason.into(),
         }
     }
 }
@@ -286,4 +351,4 @@ impl LeafArgs<'_> {
 /// Builds a leaf from its resolved parameters; an `Err` is reported as a load error at the
 /// leaf's location.
 pub type LeafBuilder<C> =
-    Arc<dyn Fn(&LeafArgs<'_>) -> Result<Box<dyn Leaf<C>>, String> + Send + Sync>;
+    Arc<dyn Fn(&LeafArgs<'_>) -> Result<Box<dyn Leaf<C>>, LeafError> + Send + Sync>;

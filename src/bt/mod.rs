@@ -30,7 +30,7 @@ pub use leaf::{Leaf, LeafContext};
 pub use log::{Observer, OutcomeCounter, TickRecorder, Transition, btcpp_order};
 pub use plan::{Plan, PlanNode, PlanParam, SlotInfo};
 pub use registry::{
-    Arity, Direction, KindSpec, LeafArgs, LeafBuilder, NodeClass, PortSpec, Registry,
+    Arity, Direction, KindSpec, LeafArgs, LeafBuilder, LeafError, NodeClass, PortSpec, Registry,
     RegistryError, suggest,
 };
 pub use status::{NodeState, Status};

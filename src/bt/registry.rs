@@ -5,7 +5,9 @@
 use std::collections::BTreeMap;
 
 pub(crate) use super::kind::camel_case;
-pub use super::kind::{Arity, Direction, KindSpec, LeafArgs, LeafBuilder, NodeClass, PortSpec};
+pub use super::kind::{
+    Arity, Direction, KindSpec, LeafArgs, LeafBuilder, LeafError, NodeClass, PortSpec,
+};
 use super::nodes::builtin_leaves;
 
 /// Every node kind a tree may use, for contexts of type `C`.

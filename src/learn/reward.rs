@@ -9,6 +9,33 @@
 
 use crate::task::{ArmEnv, HockeyEnv, Scene};
 
+/// Why a reward cannot be read.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RewardError {
+    /// A name that is none of the rewards.
+    #[error("reward `{0}` is not one of: goal, stack, stack:OBJECT:ON, stack:OBJECT:ON:C1, hit")]
+    Unknown(String),
+    /// A stack reward's steepness that is not a positive number.
+    #[error("reward `{reward}`: the reach steepness `{c}` is not a number above 0")]
+    Steepness {
+        /// The reward as written.
+        reward: String,
+        /// The steepness as written.
+        c: String,
+    },
+    /// A reward of another scene.
+    #[error("the {reward} reward is {scene}")]
+    Scene {
+        /// The reward.
+        reward: &'static str,
+        /// Whose it is.
+        scene: &'static str,
+    },
+    /// A stack reward naming an object the scene does not have.
+    #[error("the stack reward's `{0}` is not an object of the scene")]
+    NoObject(String),
+}
+
 /// A reward, as `make_env(reward=…)` names it.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Reward {
@@ -42,7 +69,7 @@ pub const LIFT_M: f64 = 0.04;
 impl Reward {
     /// Parses `goal`, `stack` (cubeA onto cubeB), `stack:OBJECT:ON`, `stack:OBJECT:ON:C1` or
     /// `hit`.
-    pub fn parse(s: &str) -> Result<Reward, String> {
+    pub fn parse(s: &str) -> Result<Reward, RewardError> {
         let parts: Vec<&str> = s.split(':').collect();
         let stack = |a: &str, b: &str, reach_c: f64| Reward::Stack {
             object: a.into(),
@@ -57,13 +84,12 @@ impl Reward {
             ["stack", a, b] if !a.is_empty() && !b.is_empty() => Ok(stack(a, b, c1)),
             ["stack", a, b, c] if !a.is_empty() && !b.is_empty() => match c.parse::<f64>() {
                 Ok(c) if c.is_finite() && c > 0.0 => Ok(stack(a, b, c)),
-                _ => Err(format!(
-                    "reward `{s}`: the reach steepness `{c}` is not a number above 0"
-                )),
+                _ => Err(RewardError::Steepness {
+                    reward: s.to_owned(),
+                    c: c.to_string(),
+                }),
             },
-            _ => Err(format!(
-                "reward `{s}` is not one of: goal, stack, stack:OBJECT:ON, stack:OBJECT:ON:C1, hit"
-            )),
+            _ => Err(RewardError::Unknown(s.to_owned())),
         }
     }
 
@@ -79,7 +105,7 @@ pub trait RewardScene: Scene {
     fn goal_holds(&self) -> bool;
 
     /// The reward's value of the state now; an error if the reward does not fit the scene.
-    fn reward_value(&self, r: &Reward) -> Result<f64, String>;
+    fn reward_value(&self, r: &Reward) -> Result<f64, RewardError>;
 
     /// Constraint checks failed so far (each physics step counts one per kind violated): a step
     /// during which it grew was a step in violation (seed 002's C). None by default.
@@ -97,10 +123,13 @@ impl RewardScene for ArmEnv {
         self.goal.condition.as_ref().is_some_and(|c| c.holds(self))
     }
 
-    fn reward_value(&self, r: &Reward) -> Result<f64, String> {
+    fn reward_value(&self, r: &Reward) -> Result<f64, RewardError> {
         match r {
             Reward::Goal => Ok(f64::from(u8::from(self.goal_holds()))),
-            Reward::Hit => Err("the hit reward is the air-hockey table's".into()),
+            Reward::Hit => Err(RewardError::Scene {
+                reward: "hit",
+                scene: "the air-hockey table's",
+            }),
             Reward::Stack {
                 object,
                 on,
@@ -109,9 +138,7 @@ impl RewardScene for ArmEnv {
                 let pose = |n: &str| {
                     self.true_pose(n)
                         .map(|p| p.translation.vector)
-                        .ok_or_else(|| {
-                            format!("the stack reward's `{n}` is not an object of the scene")
-                        })
+                        .ok_or_else(|| RewardError::NoObject(n.to_owned()))
                 };
                 let (a, b) = (pose(object)?, pose(on)?);
                 let half = self.object_half(object).unwrap_or([0.0; 3]);
@@ -150,11 +177,14 @@ impl RewardScene for HockeyEnv {
         self.violation_steps().iter().sum()
     }
 
-    fn reward_value(&self, r: &Reward) -> Result<f64, String> {
+    fn reward_value(&self, r: &Reward) -> Result<f64, RewardError> {
         match r {
             Reward::Goal => Ok(f64::from(u8::from(self.goal_holds()))),
             Reward::Hit => Ok(self.mallet_position().x - self.true_puck_position().x),
-            Reward::Stack { .. } => Err("the stack reward is an arm scene's".into()),
+            Reward::Stack { .. } => Err(RewardError::Scene {
+                reward: "stack",
+                scene: "an arm scene's",
+            }),
         }
     }
 }

@@ -6,6 +6,46 @@
 use crate::bt::Context;
 use crate::task::{ArmCommand, ArmEnv, HockeyEnv};
 
+/// Why a learned leaf's observation or action cannot be made in a scene.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FeatureError {
+    /// A feature name the scene does not know.
+    #[error("unknown observation feature `{name}` (the {scene} scene has {known})")]
+    Unknown {
+        /// The name as written.
+        name: String,
+        /// The scene, for the message.
+        scene: &'static str,
+        /// The features it has.
+        known: String,
+    },
+    /// `puck_at_x` without a line's x after it.
+    #[error("`{0}`: expected a line's x in metres after `puck_at_x` (e.g. `puck_at_x-0.6`)")]
+    Line(String),
+    /// An observation port that lists nothing.
+    #[error("the observation names no features")]
+    Empty,
+    /// A feature of an object the scene does not have.
+    #[error("the scene has no object `{0}`")]
+    NoObject(String),
+    /// A feature of a fixed width the robot cannot fill.
+    #[error("`{feature}` is seven joints wide and this arm drives {joints}")]
+    Width {
+        /// The feature.
+        feature: &'static str,
+        /// The arm's joints.
+        joints: usize,
+    },
+    /// An `action` port that is not a prefix of the scene's action.
+    #[error("`action` [{given}] is not an action of this scene: give {offered}")]
+    Action {
+        /// The components as written.
+        given: String,
+        /// What the scene offers.
+        offered: String,
+    },
+}
+
 /// A scene a learned leaf can act in.
 pub trait PolicyScene: Context + Sized + 'static {
     /// A parsed observation feature.
@@ -29,11 +69,11 @@ pub trait PolicyScene: Context + Sized + 'static {
 
     /// Parses a feature name into its evaluator and its component names (`ee_to_cubeA.x`, …);
     /// an error lists what the scene offers.
-    fn feature(name: &str) -> Result<(Self::Feature, Vec<String>), String>;
+    fn feature(name: &str) -> Result<(Self::Feature, Vec<String>), FeatureError>;
 
     /// Appends the feature's value now; an error if it does not exist in this scene (an object
     /// of another name).
-    fn observe(&self, f: &Self::Feature, out: &mut Vec<f32>) -> Result<(), String>;
+    fn observe(&self, f: &Self::Feature, out: &mut Vec<f32>) -> Result<(), FeatureError>;
 
     /// The features a recording writes for this scene.
     fn recorded_features(&self) -> Vec<String>;
@@ -111,7 +151,7 @@ pub fn dataset_spec<S: PolicyScene>(
     extra: &[String],
     control_hz: f64,
     robot_type: &str,
-) -> Result<crate::record::dataset::DatasetSpec, String> {
+) -> Result<crate::record::dataset::DatasetSpec, FeatureError> {
     let mut features = Vec::new();
     for name in recorded_features(scene, extra) {
         let (_, comps) = S::feature(&name)?;
@@ -133,7 +173,7 @@ pub fn list_items(list: &str) -> impl Iterator<Item = &str> {
 /// The width of the action an `action` port declares: the scene's action components, in order,
 /// from the first to at least the default width (empty: the default). An error names what the
 /// scene offers.
-pub fn parse_action<S: PolicyScene>(list: &str) -> Result<usize, String> {
+pub fn parse_action<S: PolicyScene>(list: &str) -> Result<usize, FeatureError> {
     let names = S::action_names();
     let default = S::default_action_width();
     let given: Vec<&str> = list_items(list).collect();
@@ -145,10 +185,10 @@ pub fn parse_action<S: PolicyScene>(list: &str) -> Result<usize, String> {
         .collect::<Vec<_>>()
         .join(" or ");
     if given.len() < default || given.len() > names.len() || given != names[..given.len()] {
-        return Err(format!(
-            "`action` [{}] is not an action of this scene: give {offered}",
-            given.join(", ")
-        ));
+        return Err(FeatureError::Action {
+            given: given.join(", "),
+            offered,
+        });
     }
     Ok(given.len())
 }
@@ -159,7 +199,7 @@ pub fn observe_all<S: PolicyScene>(
     scene: &S,
     features: &[S::Feature],
     out: &mut Vec<f32>,
-) -> Result<(), String> {
+) -> Result<(), FeatureError> {
     out.clear();
     features.iter().try_for_each(|f| scene.observe(f, out))
 }
@@ -167,7 +207,7 @@ pub fn observe_all<S: PolicyScene>(
 /// Parses every feature of a comma- or space-separated list, with the total width.
 pub fn parse_features<S: PolicyScene>(
     list: &str,
-) -> Result<(Vec<S::Feature>, Vec<String>), String> {
+) -> Result<(Vec<S::Feature>, Vec<String>), FeatureError> {
     let mut feats = Vec::new();
     let mut names = Vec::new();
     for n in list_items(list) {
@@ -176,7 +216,7 @@ pub fn parse_features<S: PolicyScene>(
         names.extend(comps);
     }
     if feats.is_empty() {
-        return Err("the observation names no features".into());
+        return Err(FeatureError::Empty);
     }
     Ok((feats, names))
 }
@@ -243,7 +283,7 @@ impl PolicyScene for ArmEnv {
         (own.0, self.osc.yaw())
     }
 
-    fn feature(name: &str) -> Result<(ArmFeature, Vec<String>), String> {
+    fn feature(name: &str) -> Result<(ArmFeature, Vec<String>), FeatureError> {
         let f = if let Some(o) = name.strip_prefix("ee_to_").filter(|o| !o.is_empty()) {
             ArmFeature::EeTo(o.to_owned())
         } else if name == "grip_position" {
@@ -267,9 +307,11 @@ impl PolicyScene for ArmEnv {
                 "joint_positions" => ArmFeature::JointPositions,
                 "joint_velocities" => ArmFeature::JointVelocities,
                 _ => {
-                    return Err(format!(
-                        "unknown observation feature `{name}` (the stacking scene has {ARM_FEATURES})"
-                    ));
+                    return Err(FeatureError::Unknown {
+                        name: name.to_owned(),
+                        scene: "stacking",
+                        known: ARM_FEATURES.to_owned(),
+                    });
                 }
             }
         };
@@ -285,10 +327,10 @@ impl PolicyScene for ArmEnv {
         Ok((f, comps))
     }
 
-    fn observe(&self, f: &ArmFeature, out: &mut Vec<f32>) -> Result<(), String> {
+    fn observe(&self, f: &ArmFeature, out: &mut Vec<f32>) -> Result<(), FeatureError> {
         let object = |o: &str| {
             self.estimated_position(o)
-                .ok_or_else(|| format!("the scene has no object `{o}`"))
+                .ok_or_else(|| FeatureError::NoObject(o.to_owned()))
         };
         let v3 = |out: &mut Vec<f32>, v: nalgebra::Vector3<f64>| {
             out.extend([v.x as f32, v.y as f32, v.z as f32])
@@ -321,15 +363,14 @@ impl PolicyScene for ArmEnv {
                 // Declared seven wide (seed 001's arms); the arm's own joints, base to tool.
                 let arm = self.osc.joints();
                 if arm.len() != 7 {
-                    return Err(format!(
-                        "`{}` is seven joints wide and this arm drives {}",
-                        if matches!(f, ArmFeature::JointPositions) {
+                    return Err(FeatureError::Width {
+                        feature: if matches!(f, ArmFeature::JointPositions) {
                             "joint_positions"
                         } else {
                             "joint_velocities"
                         },
-                        arm.len()
-                    ));
+                        joints: arm.len(),
+                    });
                 }
                 out.extend(arm.iter().map(|&i| v[i] as f32));
             }
@@ -473,7 +514,7 @@ impl PolicyScene for HockeyEnv {
         self.command_state()
     }
 
-    fn feature(name: &str) -> Result<(HockeyFeature, Vec<String>), String> {
+    fn feature(name: &str) -> Result<(HockeyFeature, Vec<String>), FeatureError> {
         use HockeyFeature::*;
         let f = match name {
             "puck_position" => PuckPosition,
@@ -489,17 +530,16 @@ impl PolicyScene for HockeyEnv {
                 match x.parse::<f64>() {
                     Ok(x) if x.is_finite() => PuckAtX(x),
                     _ => {
-                        return Err(format!(
-                            "`{name}`: expected a line's x in metres after `puck_at_x` (e.g. `puck_at_x-0.6`)"
-                        ));
+                        return Err(FeatureError::Line(name.to_owned()));
                     }
                 }
             }
             _ => {
-                return Err(format!(
-                    "unknown observation feature `{name}` (the air-hockey scene has {}, puck_at_x<X>)",
-                    HOCKEY_FEATURES.join(", ")
-                ));
+                return Err(FeatureError::Unknown {
+                    name: name.to_owned(),
+                    scene: "air-hockey",
+                    known: format!("{}, puck_at_x<X>", HOCKEY_FEATURES.join(", ")),
+                });
             }
         };
         let comps = match f {
@@ -518,7 +558,7 @@ impl PolicyScene for HockeyEnv {
         Ok((f, comps))
     }
 
-    fn observe(&self, f: &HockeyFeature, out: &mut Vec<f32>) -> Result<(), String> {
+    fn observe(&self, f: &HockeyFeature, out: &mut Vec<f32>) -> Result<(), FeatureError> {
         use HockeyFeature::*;
         let v2 =
             |out: &mut Vec<f32>, v: nalgebra::Vector2<f64>| out.extend([v.x as f32, v.y as f32]);

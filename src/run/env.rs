@@ -227,7 +227,8 @@ fn spec_of<S: PolicyScene>(
                 ),
             )
         })?;
-        let (features, names) = parse_features::<S>(written).map_err(|m| usage(plan, m))?;
+        let (features, names) =
+            parse_features::<S>(written).map_err(|m| usage(plan, m.to_string()))?;
         let width = parse_action::<S>(plan.nodes[i].literal_str("action").unwrap_or_default())
             .map_err(|m| usage(plan, format!("{}: {m}", plan.nodes[i].path)))?;
         match &spec {
@@ -349,7 +350,9 @@ impl AgentEnv {
         S: Scene + Context + PolicyScene + RewardScene,
         S::Feature: Send,
     {
-        let probe = setup.scene(0, 0).map_err(EpisodeError::Failed)?;
+        let probe = setup
+            .scene(0, 0)
+            .map_err(|e| EpisodeError::Failed(e.to_string()))?;
         let (spec, features) = spec_of::<S>(&setup.plan, probe.control_period_s())?;
         probe
             .reward_value(&reward)

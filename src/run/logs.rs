@@ -89,7 +89,9 @@ fn scene_kind(file: &Path) -> Result<Option<&'static dyn Kind>, LoadErrors> {
     for _ in 0..16 {
         if let Some(k) = m.get("kind") {
             let k = k.as_str().unwrap_or_default();
-            return kind_for(Some(k)).map(Some).map_err(|e| file_error(&at, e));
+            return kind_for(Some(k))
+                .map(Some)
+                .map_err(|e| file_error(&at, e.to_string()));
         }
         let Some(base) = m.get("scene").and_then(|b| b.as_str()) else {
             break;

@@ -14,7 +14,9 @@ mod task;
 pub mod world;
 
 pub use env::{AgentEnv, Ending, EnvError, EnvSpec, EpisodeEnd, StepOut};
-pub use kinds::{ArmKind, HockeyKind, KINDS, Kind, KindOf, SceneKind, kind_for, kind_names};
+pub use kinds::{
+    ArmKind, HockeyKind, KINDS, Kind, KindOf, SceneKind, UnknownKind, kind_for, kind_names,
+};
 pub use logs::{diff, load_errors_json, read_tick_log, replay, validate};
 pub use report::{
     FAILURES_LISTED, Report, Summary, from_json, merge, percent, report, serve_name, shard_range,
@@ -270,12 +272,13 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
         keep: Keep,
         env: &E,
         seed: u64,
-    ) -> Result<Self, String> {
-        let mut tree = plan.build(registry).map_err(|e| e.to_string())?;
+    ) -> Result<Self, EpisodeError> {
+        let failed = |e: &dyn std::fmt::Display| EpisodeError::Failed(e.to_string());
+        let mut tree = plan.build(registry).map_err(|e| failed(&e))?;
         let dataset = if keep.frames {
             let mut features = Vec::new();
             for name in crate::learn::recorded_features(env, &keep.features) {
-                let (f, comps) = E::feature(&name)?;
+                let (f, comps) = E::feature(&name).map_err(|e| failed(&e))?;
                 features.push((f, comps.len()));
             }
             let labels = |p: &Plan| -> Vec<Arc<str>> {
@@ -283,7 +286,7 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
             };
             let expert = match &keep.expert {
                 Some(x) => Some(Expert {
-                    tree: x.build(registry).map_err(|e| e.to_string())?,
+                    tree: x.build(registry).map_err(|e| failed(&e))?,
                     leaves: action_leaves(x),
                     labels: labels(x),
                     command: None,
@@ -451,7 +454,7 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
 
     /// Halts a still running tree and returns per-leaf outcomes, the tick log and the active
     /// leaf of each control period.
-    fn finish(mut self, env: &mut E, status: Status) -> Result<Finished, String> {
+    fn finish(mut self, env: &mut E, status: Status) -> Result<Finished, EpisodeError> {
         if status == Status::Running {
             self.tree.halt(env);
         }

@@ -44,7 +44,7 @@ pub(super) fn file_error(file: &Path, message: String) -> LoadErrors {
 /// models and checks every leaf before any episode runs. The kind comes back for loading the
 /// world.
 pub fn plan_tree(file: &Path) -> Result<(Plan, &'static dyn Kind), LoadErrors> {
-    let kind = kind_for(task_of(file).as_deref()).map_err(|m| file_error(file, m))?;
+    let kind = kind_for(task_of(file).as_deref()).map_err(|m| file_error(file, m.to_string()))?;
     Ok((kind.plan(file)?, kind))
 }
 
@@ -258,13 +258,13 @@ where
     }
 
     /// Runs episodes `0..n` of a run seeded `seed` on `threads` threads; an error if any
-    /// episode gave no result (the first one's, with its index).
+    /// episode gave no result (the first one's index and error).
     pub fn episodes(
         &self,
         seed: u64,
         n: usize,
         threads: usize,
-    ) -> Result<Vec<super::Episode<S::Trace>>, String>
+    ) -> Result<Vec<super::Episode<S::Trace>>, (usize, super::EpisodeError)>
     where
         S::Trace: Send,
     {
@@ -276,18 +276,17 @@ where
             None,
         );
         match batch.errors.first() {
-            Some((i, e)) => Err(format!("episode {i}: {e}")),
+            Some((i, e)) => Err((*i, e.clone())),
             None => Ok(batch.done),
         }
     }
 
     /// Builds the scene of episode `index` of a run seeded `seed`, without a tree.
-    pub fn scene(&self, index: usize, seed: u64) -> Result<S, String> {
+    pub fn scene(&self, index: usize, seed: u64) -> Result<S, crate::task::TaskError> {
         S::build(
             &self.config,
             self.model.clone(),
             super::episode_seed(seed, index),
         )
-        .map_err(|e| e.to_string())
     }
 }

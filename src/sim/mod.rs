@@ -10,4 +10,4 @@ mod world_robot;
 
 pub use robot::RobotState;
 pub use view::{BodyView, ShapeView};
-pub use world::{BLOW_UP, BlowUp, BodyShape, ObjectId, RobotId, SimParams, World};
+pub use world::{BLOW_UP, BlowUp, BodyShape, ObjectId, RobotId, SimParams, Unsound, World};

@@ -109,6 +109,11 @@ pub const BLOW_UP: BlowUp = BlowUp {
     spin_rad_s: 1.0e3,
 };
 
+/// The simulation stopped being numbers: what went first, where and when.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct Unsound(pub String);
+
 /// A Rapier world stepped at a fixed dt.
 pub struct World {
     pub(crate) params: SimParams,
@@ -437,17 +442,17 @@ impl World {
 
     /// The robot's joint state, or why it cannot be trusted (not finite: the blow-up named):
     /// what a controller is handed, so that it is never handed a NaN.
-    pub fn sound_robot_state(&self, id: RobotId) -> Result<super::RobotState, String> {
+    pub fn sound_robot_state(&self, id: RobotId) -> Result<super::RobotState, Unsound> {
         let s = self.robot_state(id);
         if s.q.iter().chain(&s.qd).all(|x| x.is_finite()) {
             return Ok(s);
         }
-        Err(self.blow_up().unwrap_or_else(|| {
+        Err(Unsound(self.blow_up().unwrap_or_else(|| {
             format!(
                 "numerical blow-up: joint state not finite at t = {:.3} s",
                 self.time_s()
             )
-        }))
+        })))
     }
 
     /// The first body whose state is not finite or beyond what any scene here reaches (a

@@ -12,7 +12,7 @@
 use std::sync::Arc;
 
 use crate::bt::{
-    KindSpec, Leaf, LeafArgs, LeafBuilder, LeafContext, Registry, RegistryError, Status,
+    KindSpec, Leaf, LeafArgs, LeafBuilder, LeafContext, LeafError, Registry, RegistryError, Status,
 };
 use crate::learn::{PolicyScene, observe_all, parse_features};
 
@@ -76,10 +76,13 @@ fn spec<S: PolicyScene>() -> KindSpec {
 /// The observation features an `agent` leaf's arguments declare, with their component names.
 pub fn declared<S: PolicyScene>(
     a: &LeafArgs<'_>,
-) -> Result<(Vec<S::Feature>, Vec<String>), String> {
-    let observation = super::policy::literal_str(a, "observation")?.unwrap_or_default();
+) -> Result<(Vec<S::Feature>, Vec<String>), LeafError> {
+    let observation = a.literal_str("observation")?.unwrap_or_default();
     super::policy::declared_action::<S>(a)?;
-    parse_features::<S>(&observation).map_err(|e| format!("`observation`: {e}"))
+    parse_features::<S>(&observation).map_err(|e| LeafError::Port {
+        port: "observation".into(),
+        source: Box::new(e),
+    })
 }
 
 /// Registers `agent` for scene `S`, filled by its model (or by nothing) until [`attach`].
@@ -90,7 +93,7 @@ where
     let policy = super::policy::builder::<S>(false);
     let build: LeafBuilder<S> = Arc::new(move |a: &LeafArgs<'_>| {
         declared::<S>(a)?;
-        match super::policy::literal_str(a, "model")?.filter(|m| !m.is_empty()) {
+        match a.literal_str("model")?.filter(|m| !m.is_empty()) {
             Some(_) => policy(a),
             None => Ok(Box::new(Unfilled(a.path().to_owned())) as Box<dyn Leaf<S>>),
         }

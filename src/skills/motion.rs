@@ -162,7 +162,7 @@ impl DescendPorts {
             .input_or::<f64>("tolerance", 0.005, "distance that counts as arrived, m")
     }
 
-    pub(crate) fn new(a: &LeafArgs<'_>) -> Result<Self, String> {
+    pub(crate) fn new(a: &LeafArgs<'_>) -> Result<Self, crate::bt::LeafError> {
         Ok(DescendPorts {
             onto: a.input("onto")?,
             carrying: a.input("carrying")?,

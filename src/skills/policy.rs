@@ -11,7 +11,9 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
-use crate::bt::{KindSpec, Leaf, LeafArgs, LeafContext, Registry, RegistryError, Status, Value};
+use crate::bt::{
+    KindSpec, Leaf, LeafArgs, LeafContext, LeafError, Registry, RegistryError, Status,
+};
 use crate::learn::{
     OnnxPolicy, PolicyScene, PolicySession, guard, list_items, observe_all, parse_action,
     parse_features,
@@ -63,16 +65,6 @@ pub(super) fn command<S: PolicyScene>(scene: &mut S, a: &[f32], leaf: &str, kind
     Status::Running
 }
 
-pub(super) fn literal_str(a: &LeafArgs<'_>, port: &str) -> Result<Option<String>, String> {
-    match a.literal(port)? {
-        Some(Value::Str(s)) => Ok(Some(s.clone())),
-        Some(other) => Err(format!("`{port}` must be a string, not {other}")),
-        None => Err(format!(
-            "`{port}` must be written in the tree file (it is read when the tree loads), not a blackboard reference"
-        )),
-    }
-}
-
 /// Resolves a model path against the folder of the tree file that names it.
 fn resolve(file: &Path, model: &str) -> PathBuf {
     let m = Path::new(model);
@@ -87,34 +79,37 @@ fn build<S: PolicyScene>(
     a: &LeafArgs<'_>,
     cache: &Cache,
     with_align: bool,
-) -> Result<Box<dyn Leaf<S>>, String>
+) -> Result<Box<dyn Leaf<S>>, LeafError>
 where
     S::Feature: Send,
 {
-    let model = literal_str(a, "model")?.unwrap_or_default();
-    let observation = literal_str(a, "observation")?.unwrap_or_default();
-    let (features, names) =
-        parse_features::<S>(&observation).map_err(|e| format!("`observation`: {e}"))?;
+    let model = a.literal_str("model")?.unwrap_or_default();
+    let observation = a.literal_str("observation")?.unwrap_or_default();
+    let (features, names) = parse_features::<S>(&observation).map_err(|e| LeafError::Port {
+        port: "observation".into(),
+        source: Box::new(e),
+    })?;
     let listed: Vec<&str> = list_items(&observation).collect();
     let declared = format!("observation [{}]", listed.join(", "));
     let width = declared_action::<S>(a)?;
     let align = if with_align {
-        literal_str(a, "align")?.filter(|s| !s.is_empty())
+        a.literal_str("align")?.filter(|s| !s.is_empty())
     } else {
         None
     };
     if let Some(o) = align.as_ref().filter(|_| width > S::default_action_width()) {
-        return Err(format!(
+        return Err(LeafError::Conflict(format!(
             "`align: {o}` and the action's [{}] both turn the wrist: give one",
             S::action_names()[S::default_action_width()..width].join(", ")
-        ));
+        )));
     }
     let path = resolve(a.file(), &model);
     let key = (path.clone(), names.len(), width);
     let policy = {
+        // A thread that panicked while loading left nothing half-inserted: the map is whole.
         let mut c = cache
             .lock()
-            .map_err(|_| "model cache poisoned".to_string())?;
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
         match c.get(&key) {
             Some(p) => p.clone(),
             None => {
@@ -127,7 +122,7 @@ where
                         actions.len(),
                         &format!("action [{}]", actions.join(", ")),
                     )
-                    .map_err(|e| e.to_string())?,
+                    .map_err(|e| LeafError::Model(Box::new(e)))?,
                 );
                 tracing::info!(model = %path.display(), load_s = p.load_s, "policy loaded");
                 c.insert(key, p.clone());
@@ -137,7 +132,9 @@ where
     };
     Ok(Box::new(Policy::<S> {
         features: Arc::new(features),
-        session: policy.session().map_err(|e| e.to_string())?,
+        session: policy
+            .session()
+            .map_err(|e| LeafError::Model(Box::new(e)))?,
         obs: Vec::with_capacity(names.len()),
         align,
         path: a.path().to_owned(),
@@ -145,9 +142,9 @@ where
 }
 
 /// The action width a learned leaf's `action` port declares (absent: the scene's default).
-pub(super) fn declared_action<S: PolicyScene>(a: &LeafArgs<'_>) -> Result<usize, String> {
-    let list = literal_str(a, "action")?.unwrap_or_default();
-    parse_action::<S>(&list)
+pub(super) fn declared_action<S: PolicyScene>(a: &LeafArgs<'_>) -> Result<usize, LeafError> {
+    let list = a.literal_str("action")?.unwrap_or_default();
+    parse_action::<S>(&list).map_err(|e| LeafError::Invalid(Box::new(e)))
 }
 
 /// The `action` port of the learned leaves.
@@ -171,7 +168,7 @@ pub(super) fn action_port<S: PolicyScene>(spec: KindSpec) -> KindSpec {
 /// its model through one).
 pub(super) fn builder<S: PolicyScene>(
     with_align: bool,
-) -> impl Fn(&LeafArgs<'_>) -> Result<Box<dyn Leaf<S>>, String> + Send + Sync + 'static
+) -> impl Fn(&LeafArgs<'_>) -> Result<Box<dyn Leaf<S>>, LeafError> + Send + Sync + 'static
 where
     S::Feature: Send,
 {

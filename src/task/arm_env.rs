@@ -579,7 +579,7 @@ impl ArmEnv {
             let mut s = match self.world.sound_robot_state(self.robot) {
                 Ok(s) => s,
                 Err(why) => {
-                    self.fault = Some(why);
+                    self.fault = Some(why.0);
                     break;
                 }
             };

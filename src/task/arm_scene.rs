@@ -90,8 +90,8 @@ struct ShapeSpec {
 }
 
 impl TryFrom<ShapeSpec> for Shape {
-    type Error = String;
-    fn try_from(s: ShapeSpec) -> Result<Shape, String> {
+    type Error = super::named::OneOf;
+    fn try_from(s: ShapeSpec) -> Result<Shape, super::named::OneOf> {
         let all = [
             ("box", s.cuboid.map(Shape::Box)),
             ("sphere", s.sphere.map(Shape::Sphere)),
@@ -295,8 +295,8 @@ struct FixtureSpec {
 }
 
 impl TryFrom<FixtureSpec> for Fixture {
-    type Error = String;
-    fn try_from(s: FixtureSpec) -> Result<Fixture, String> {
+    type Error = super::named::OneOf;
+    fn try_from(s: FixtureSpec) -> Result<Fixture, super::named::OneOf> {
         one_of(
             [
                 ("box", s.cuboid.map(Fixture::Box)),

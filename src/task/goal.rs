@@ -68,8 +68,8 @@ struct ConditionSpec {
 }
 
 impl TryFrom<ConditionSpec> for Condition {
-    type Error = String;
-    fn try_from(s: ConditionSpec) -> Result<Condition, String> {
+    type Error = super::named::OneOf;
+    fn try_from(s: ConditionSpec) -> Result<Condition, super::named::OneOf> {
         super::named::one_of(
             [
                 (
@@ -188,21 +188,27 @@ impl fmt::Display for Condition {
     }
 }
 
+/// A goal's `{key}` the tree's blackboard does not give as a string.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("`{{{0}}}`: the tree's blackboard has no string `{0}` to name an object")]
+pub struct Unresolved(pub String);
+
 /// Resolves one name: `{key}` is looked up, anything else is itself.
-fn resolve_name(name: &str, lookup: &dyn Fn(&str) -> Option<String>) -> Result<String, String> {
+fn resolve_name(name: &str, lookup: &dyn Fn(&str) -> Option<String>) -> Result<String, Unresolved> {
     match name.strip_prefix('{').and_then(|n| n.strip_suffix('}')) {
-        Some(key) => lookup(key).ok_or_else(|| {
-            format!("`{name}`: the tree's blackboard has no string `{key}` to name an object")
-        }),
+        Some(key) => lookup(key).ok_or_else(|| Unresolved(key.to_owned())),
         None => Ok(name.to_owned()),
     }
 }
 
 impl Condition {
     /// The same condition with every `{key}` replaced by the blackboard's value.
-    pub fn resolve(&self, lookup: &dyn Fn(&str) -> Option<String>) -> Result<Condition, String> {
+    pub fn resolve(
+        &self,
+        lookup: &dyn Fn(&str) -> Option<String>,
+    ) -> Result<Condition, Unresolved> {
         let r = |n: &str| resolve_name(n, lookup);
-        let all = |cs: &[Condition]| -> Result<Vec<Condition>, String> {
+        let all = |cs: &[Condition]| -> Result<Vec<Condition>, Unresolved> {
             cs.iter().map(|c| c.resolve(lookup)).collect()
         };
         Ok(match self {

@@ -20,11 +20,11 @@ pub use arm_scene::{
     RegionSpec, Shape, Start, Table,
 };
 pub use faults::{FaultState, Faults};
-pub use goal::{Condition, Goal};
+pub use goal::{Condition, Goal, Unresolved};
 pub use hockey::{
     HockeyCommand, HockeyConfig, HockeyEnv, HockeyTask, HockeyTrace, ServeOutcome, VIOLATION_KINDS,
 };
-pub use named::Named;
+pub use named::{Named, OneOf};
 pub use puck::{PuckModel, PuckState};
 pub use scene::{Scene, Verdict};
 

@@ -65,17 +65,39 @@ impl<'de, T: Deserialize<'de>> Deserialize<'de> for Named<T> {
 /// `--world` value merged into the file's map beside the key it meant to replace, so the error
 /// says how to remove that one (`box: ~`).
 pub(crate) fn one_of<T, const N: usize>(
-    all: [(&str, Option<T>); N],
-    what: &str,
-) -> Result<T, String> {
+    all: [(&'static str, Option<T>); N],
+    what: &'static str,
+) -> Result<T, OneOf> {
     let mut given = all.into_iter().filter_map(|(k, v)| v.map(|v| (k, v)));
     match (given.next(), given.next()) {
         (Some((_, v)), None) => Ok(v),
-        (None, _) => Err(format!("give one of {what}")),
-        (Some((a, _)), Some((b, _))) => Err(format!(
-            "give only one of {what}; found `{a}` and `{b}`. A `--world` value is merged into \
-             the file's map, so to replace one with the other remove it: `{a}: ~` \
-             (`--world <this field>.{a}=~`)"
-        )),
+        (None, _) => Err(OneOf::None { what }),
+        (Some((a, _)), Some((b, _))) => Err(OneOf::Two { what, a, b }),
     }
+}
+
+/// A map that must give exactly one of its keys (a shape, a fixture, a goal's test) gave none
+/// or more than one.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum OneOf {
+    /// None of the keys.
+    #[error("give one of {what}")]
+    None {
+        /// The keys it may give, for the message.
+        what: &'static str,
+    },
+    /// Two (or more) keys.
+    #[error(
+        "give only one of {what}; found `{a}` and `{b}`. A `--world` value is merged into the \
+         file's map, so to replace one with the other remove it: `{a}: ~` \
+         (`--world <this field>.{a}=~`)"
+    )]
+    Two {
+        /// The keys it may give.
+        what: &'static str,
+        /// The first key given.
+        a: &'static str,
+        /// The second.
+        b: &'static str,
+    },
 }

@@ -5,7 +5,7 @@
 use std::sync::Arc;
 
 use arbor::bt::{
-    Context, Input, KindSpec, Leaf, LeafContext, Loader, Plan, Registry, Status, Tree,
+    Context, Input, KindSpec, Leaf, LeafContext, LeafError, Loader, Plan, Registry, Status, Tree,
 };
 
 /// One hook call of a test leaf.
@@ -151,17 +151,11 @@ pub fn registry() -> Registry<TestCtx> {
             .input::<String>("id", "name in the call log")
             .input::<String>("results", "letters S, F, R"),
         Arc::new(|a| {
-            let id = a
-                .literal("id")?
-                .map(|v| v.to_string())
-                .ok_or("id must be a literal")?;
-            let results = a
-                .literal("results")?
-                .map(|v| v.to_string())
-                .ok_or("results must be a literal")?;
+            let id = a.literal_str("id")?.unwrap_or_default();
+            let results = a.literal_str("results")?.unwrap_or_default();
             Ok(Box::new(Scripted {
                 id,
-                script: parse_script(&results)?,
+                script: parse_script(&results).map_err(|e| LeafError::port("results", e))?,
                 next: 0,
             }))
         }),
@@ -172,10 +166,7 @@ pub fn registry() -> Registry<TestCtx> {
             .input::<String>("id", "name in the call log")
             .input::<bool>("key", "the bool"),
         Arc::new(|a| {
-            let id = a
-                .literal("id")?
-                .map(|v| v.to_string())
-                .ok_or("id must be a literal")?;
+            let id = a.literal_str("id")?.unwrap_or_default();
             Ok(Box::new(Flag {
                 id,
                 key: a.input("key")?,

@@ -36,7 +36,7 @@ impl SceneKind for ArmKind {
         if !alone && let Some(c) = &scene.goal.condition {
             let resolved = c
                 .resolve(&|k| plan.blackboard_string(k))
-                .map_err(|m| LoadErrors(vec![doc.error("goal.condition", &m)]))?;
+                .map_err(|m| LoadErrors(vec![doc.error("goal.condition", &m.to_string())]))?;
             let mut check = crate::util::Checker::new("");
             scene.check_goal_names(&resolved, &mut check);
             check.finish().map_err(|e| doc.field_errors(e))?;

@@ -191,19 +191,19 @@ pub static KINDS: &[&dyn Kind] = &[
 ];
 
 /// The kind a tree's `task:` (or a scene's `kind:`) names; `None` is the engine alone.
-pub fn kind_for(task: Option<&str>) -> Result<&'static dyn Kind, String> {
+pub fn kind_for(task: Option<&str>) -> Result<&'static dyn Kind, UnknownKind> {
     let task = task.unwrap_or("none");
     KINDS
         .iter()
         .copied()
         .find(|k| k.tasks().contains(&task) || k.name() == task)
-        .ok_or_else(|| {
-            format!(
-                "task `{task}` has no world in this build (available: {})",
-                kind_names()
-            )
-        })
+        .ok_or_else(|| UnknownKind(task.to_owned()))
 }
+
+/// A `task:` (or `kind:`) that names no kind of this build.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("task `{0}` has no world in this build (available: {names})", names = kind_names())]
+pub struct UnknownKind(pub String);
 
 /// The kinds' names for messages: `none, arm (alias stack), hockey`.
 pub fn kind_names() -> String {

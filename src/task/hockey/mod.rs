@@ -494,7 +494,7 @@ impl HockeyEnv {
             let mut s = match self.world.sound_robot_state(self.robot) {
                 Ok(s) => s,
                 Err(why) => {
-                    self.fault = Some(why);
+                    self.fault = Some(why.0);
                     return;
                 }
             };
