@@ -134,6 +134,18 @@ pub struct KindSpec {
     pub arity: Arity,
     /// Node ID in BehaviorTree.CPP XML (`Sequence`, or the CamelCase of a leaf name).
     pub btcpp_id: String,
+    /// A learned leaf, and which: it acts on observation features, so a run says it is
+    /// learned and records those features.
+    pub learned: Option<Learned>,
+}
+
+/// How a learned leaf acts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Learned {
+    /// From its own model (`policy`).
+    Model,
+    /// From an agent outside the tree attached to it (`agent`), or its model when none is.
+    Slot,
 }
 
 impl KindSpec {
@@ -145,7 +157,15 @@ impl KindSpec {
             ports: Vec::new(),
             arity,
             btcpp_id: camel_case(name),
+            learned: None,
         }
+    }
+
+    /// Marks the kind as a learned leaf that acts as `how` says.
+    #[must_use]
+    pub fn learned(mut self, how: Learned) -> Self {
+        self.learned = Some(how);
+        self
     }
 
     /// Starts the declaration of an action leaf.

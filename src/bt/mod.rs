@@ -30,8 +30,8 @@ pub use leaf::{Leaf, LeafContext};
 pub use log::{Observer, OutcomeCounter, TickRecorder, Transition, btcpp_order};
 pub use plan::{Plan, PlanNode, PlanParam, SlotInfo};
 pub use registry::{
-    Arity, Direction, KindSpec, LeafArgs, LeafBuilder, LeafError, NodeClass, PortSpec, Registry,
-    RegistryError, suggest,
+    Arity, Direction, KindSpec, LeafArgs, LeafBuilder, LeafError, Learned, NodeClass, PortSpec,
+    Registry, RegistryError, suggest,
 };
 pub use status::{NodeState, Status};
 pub use tree::Tree;

@@ -33,6 +33,8 @@ pub struct PlanNode {
     pub children: Vec<u32>,
     /// For a subtree call: remapping as written (subtree key, caller's value).
     pub remaps: Vec<(String, ParamValue)>,
+    /// A learned leaf, and which ([`KindSpec::learned`](super::KindSpec::learned)).
+    pub learned: Option<super::Learned>,
 }
 
 impl PlanNode {
@@ -98,6 +100,16 @@ pub struct Plan {
 type CallFrame<'a> = (&'a str, Vec<(&'a str, &'a Location)>, usize);
 
 impl Plan {
+    /// The learned leaves (`policy`, `agent`), in pre-order.
+    pub fn learned_leaves(&self) -> impl Iterator<Item = &PlanNode> {
+        self.nodes.iter().filter(|n| n.learned.is_some())
+    }
+
+    /// The indices of the leaves an outside agent may fill (`agent`), in pre-order.
+    pub fn agent_slots(&self) -> impl Iterator<Item = usize> + '_ {
+        (0..self.nodes.len()).filter(|&i| self.nodes[i].learned == Some(super::Learned::Slot))
+    }
+
     /// The string a root blackboard key starts with, if it starts with one.
     pub fn blackboard_string(&self, key: &str) -> Option<String> {
         self.slots
@@ -393,6 +405,7 @@ impl<'a> Expander<'a> {
             self.nodes.push(PlanNode {
                 kind: "subtree".into(),
                 class: NodeClass::SubTree,
+                learned: None,
                 label: call.name.clone(),
                 path: path.clone(),
                 location: doc.location.clone(),
@@ -506,6 +519,7 @@ impl<'a> Expander<'a> {
         self.nodes.push(PlanNode {
             kind: doc.kind.clone(),
             class: spec.class,
+            learned: spec.learned,
             label: doc.kind.clone(),
             path: path.clone(),
             location: doc.location.clone(),

@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 
 pub(crate) use super::kind::camel_case;
 pub use super::kind::{
-    Arity, Direction, KindSpec, LeafArgs, LeafBuilder, LeafError, NodeClass, PortSpec,
+    Arity, Direction, KindSpec, LeafArgs, LeafBuilder, LeafError, Learned, NodeClass, PortSpec,
 };
 use super::nodes::builtin_leaves;
 

@@ -131,11 +131,7 @@ pub fn recorded_features<S: PolicyScene>(scene: &S, extra: &[String]) -> Vec<Str
 /// once: what a dataset recorded from the tree must hold to train them again.
 pub fn observed_features(plan: &crate::bt::Plan) -> Vec<String> {
     let mut names: Vec<String> = Vec::new();
-    for n in plan
-        .nodes
-        .iter()
-        .filter(|n| n.kind == "policy" || n.kind == "agent")
-    {
+    for n in plan.learned_leaves() {
         for name in list_items(n.literal_str("observation").unwrap_or_default()) {
             if !names.iter().any(|m| m == name) {
                 names.push(name.to_owned());

@@ -205,9 +205,7 @@ fn spec_of<S: PolicyScene>(
     plan: &Plan,
     setup_period_s: f64,
 ) -> Result<(EnvSpec, Vec<S::Feature>), EnvError> {
-    let agents: Vec<usize> = (0..plan.nodes.len())
-        .filter(|&i| plan.nodes[i].kind == "agent")
-        .collect();
+    let agents: Vec<usize> = plan.agent_slots().collect();
     let Some(&first) = agents.first() else {
         return Err(usage(
             plan,

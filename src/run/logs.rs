@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use super::kinds::{Kind, kind_for, kind_names};
-use super::task::file_error;
+use super::loaded::file_error;
 use super::{RunError, RunPlan, execute, load_plan, plan_tree};
 use crate::bt::LoadErrors;
 use crate::record::{Divergence, TickLog};

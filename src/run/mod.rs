@@ -6,6 +6,7 @@
 
 pub mod env;
 pub mod kinds;
+mod loaded;
 mod logs;
 pub mod plot;
 mod report;
@@ -17,14 +18,15 @@ pub use env::{AgentEnv, Ending, EnvError, EnvSpec, EpisodeEnd, StepOut};
 pub use kinds::{
     ArmKind, HockeyKind, KINDS, Kind, KindOf, SceneKind, UnknownKind, kind_for, kind_names,
 };
+pub use loaded::{Loaded, Setup};
 pub use logs::{diff, load_errors_json, read_tick_log, replay, validate};
 pub use report::{
     FAILURES_LISTED, Report, Summary, from_json, merge, percent, report, serve_name, shard_range,
 };
 pub use session::{DatasetFormat, RunError, RunOutcome, RunPlan, execute, leaf_labels, run_scene};
 pub use task::{
-    Loaded, Setup, arm_scene, arm_setup, hockey_scene, load, load_arm, load_hockey, load_plan,
-    plan_tree, task_of, worlds,
+    arm_scene, arm_setup, hockey_scene, load, load_arm, load_hockey, load_plan, plan_tree, task_of,
+    worlds,
 };
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};

@@ -115,7 +115,7 @@ pub fn report<T>(
             "episode": e.index, "seed": e.seed, "status": e.status.to_string(), "goal": e.failed, "detail": e.goal_detail,
         })).collect::<Vec<_>>(),
         "failure_reasons": why,
-        "learned": plan.nodes.iter().any(|n| n.kind == "policy" || n.kind == "agent"),
+        "learned": plan.learned_leaves().next().is_some(),
         "actions_refused": refused,
         "refusing_episodes": episodes.iter().filter(|e| e.actions_refused > 0).count(),
         "partial": summary.partial,

@@ -228,49 +228,8 @@ where
     S::Trace: Send,
 {
     let plan = &setup.plan;
-    if let Some(n) = plan
-        .nodes
-        .iter()
-        .find(|n| n.kind == "agent" && n.literal_str("model").is_none_or(str::is_empty))
-    {
-        return Err(RunError::Input(format!(
-            "{}: the `agent` leaf {} has no agent here: it is filled from Python (arbor.make_env); give it `model:` to run an exported policy in its place",
-            n.location, n.path
-        )));
-    }
-    if let Some(x) = &run.expert
-        && x.task != plan.task
-    {
-        return Err(RunError::Input(format!(
-            "--expert {}: its task {:?} is not the run's {:?}",
-            x.file.display(),
-            x.task,
-            plan.task
-        )));
-    }
-    if run.expert.is_some() && run.record.is_none() {
-        return Err(RunError::Input(
-            "--expert labels a dataset: give --record DIR too".into(),
-        ));
-    }
-    if run.expert_mix > 0.0 && run.expert.is_none() {
-        return Err(RunError::Input(
-            "--expert-mix mixes in the expert's command: give --expert TREE too".into(),
-        ));
-    }
-    if !run.record_features.is_empty() && run.record.is_none() {
-        return Err(RunError::Input(
-            "--record-feature adds to a dataset: give --record DIR too".into(),
-        ));
-    }
-    let mut features = crate::learn::observed_features(plan);
-    for name in &run.record_features {
-        S::feature(name).map_err(|e| RunError::Input(format!("--record-feature {name}: {e}")))?;
-        if !features.contains(name) {
-            features.push(name.clone());
-        }
-    }
-    let features: Arc<[String]> = features.into();
+    check_run(plan, run)?;
+    let features: Arc<[String]> = run_features::<S>(plan, run)?.into();
     // Reruns of chosen episodes (plot, tick log, recordings): the same episode again, so an
     // error now is an output's (or the run was stopped), and ends the run.
     let episode = |i: usize, keep: Keep| {
@@ -280,36 +239,7 @@ where
         };
         isolated(|| setup.episode(i, keep, run.seed)).map_err(failed)
     };
-    let groot = match run.groot {
-        Some(port) => {
-            let xml = btcpp_xml(plan, &setup.registry, XmlFlavor::LogHeader);
-            let server = crate::live::GrootServer::start(port, xml, plan.nodes.len())
-                .map_err(|e| RunError::Input(format!("--groot: {e}")))?;
-            tracing::info!(
-                target: "arbor::live",
-                "Groot2: {} on port {}",
-                run.tree.display(),
-                server.port()
-            );
-            Some(Arc::new(server))
-        }
-        None => None,
-    };
-    let live = match run.live {
-        Some(port) => {
-            let name = format!("arbor: {}", run.tree.display());
-            let server = crate::live::FoxgloveLive::start(port, &name)
-                .map_err(|e| RunError::Input(format!("--live: {e}")))?;
-            tracing::info!(
-                target: "arbor::live",
-                "Foxglove: {} on ws://0.0.0.0:{}",
-                run.tree.display(),
-                server.port()
-            );
-            Some(Arc::new(server))
-        }
-        None => None,
-    };
+    let (groot, live) = watchers(setup, run)?;
     // One episode at a time is what a person can watch.
     let watched = groot.is_some() || live.is_some();
     let threads = if watched { 1 } else { run.threads.max(1) };
@@ -389,30 +319,7 @@ where
         });
     }
     if let Some(dir) = &run.record {
-        let env = setup.scene(0, run.seed).map_err(failed)?;
-        let spec = crate::learn::dataset_spec(
-            &env,
-            &features,
-            1.0 / env.control_period_s(),
-            &setup.model.name,
-        )
-        .map_err(failed)?;
-        let kept: Vec<_> = episodes
-            .iter_mut()
-            .filter(|e| e.success || run.record_all)
-            .filter_map(|e| e.frames.take())
-            .collect();
-        let frames: usize = kept.iter().map(|e| e.len()).sum();
-        match run.format {
-            DatasetFormat::Lerobot => crate::record::dataset::write_lerobot(dir, &spec, &kept),
-            DatasetFormat::Npz => crate::record::dataset::write_npz(dir, &spec, &kept),
-        }
-        .map_err(|e| failed(format!("cannot write the dataset {}: {e}", dir.display())))?;
-        notes.push(format!(
-            "dataset: {} ({} episodes, {frames} frames)",
-            dir.display(),
-            kept.len()
-        ));
+        notes.push(write_dataset(setup, run, dir, &features, &mut episodes)?);
     }
     let first = episodes.first().map_or(0, |e| e.index);
     if (keep_ticks || run.plot.is_some()) && !episodes.is_empty() {
@@ -432,43 +339,184 @@ where
         }
     }
     if run.mcap.is_some() || run.rrd.is_some() || run.html.is_some() {
-        // Episodes are deterministic: each chosen one runs again, recording.
-        let mut chosen: Vec<usize> = run.mcap_episodes.clone();
-        if run.mcap_failed {
-            chosen.extend(episodes.iter().filter(|e| !e.success).map(|e| e.index));
-        }
-        if chosen.is_empty() && !run.mcap_failed && !episodes.is_empty() {
-            chosen.push(first);
-        }
-        chosen.sort_unstable();
-        chosen.dedup();
-        for dir in [&run.mcap, &run.rrd, &run.html].into_iter().flatten() {
-            std::fs::create_dir_all(dir)
-                .map_err(|e| failed(format!("cannot create {}: {e}", dir.display())))?;
-        }
-        for i in chosen {
-            let keep = Keep {
-                mcap: run
-                    .mcap
-                    .as_ref()
-                    .map(|d| d.join(format!("episode_{i}.mcap"))),
-                rrd: run.rrd.as_ref().map(|d| d.join(format!("episode_{i}.rrd"))),
-                html: run
-                    .html
-                    .as_ref()
-                    .map(|d| d.join(format!("episode_{i}.html"))),
-                ..Keep::default()
-            };
-            let e = episode(i, keep)?;
-            notes.extend(
-                e.recordings
-                    .iter()
-                    .map(|p| format!("recording: {}", p.display())),
-            );
-        }
+        notes.extend(record_chosen(run, &episodes, first, &episode)?);
     }
     Ok(RunOutcome {
         report: report(&episodes),
         notes,
     })
+}
+
+/// The plan's flags that only make sense together.
+fn check_run(plan: &Plan, run: &RunPlan) -> Result<(), RunError> {
+    if let Some(n) = plan
+        .agent_slots()
+        .map(|i| &plan.nodes[i])
+        .find(|n| n.literal_str("model").is_none_or(str::is_empty))
+    {
+        return Err(RunError::Input(format!(
+            "{}: the `agent` leaf {} has no agent here: it is filled from Python (arbor.make_env); give it `model:` to run an exported policy in its place",
+            n.location, n.path
+        )));
+    }
+    if let Some(x) = &run.expert
+        && x.task != plan.task
+    {
+        return Err(RunError::Input(format!(
+            "--expert {}: its task {:?} is not the run's {:?}",
+            x.file.display(),
+            x.task,
+            plan.task
+        )));
+    }
+    if run.expert.is_some() && run.record.is_none() {
+        return Err(RunError::Input(
+            "--expert labels a dataset: give --record DIR too".into(),
+        ));
+    }
+    if run.expert_mix > 0.0 && run.expert.is_none() {
+        return Err(RunError::Input(
+            "--expert-mix mixes in the expert's command: give --expert TREE too".into(),
+        ));
+    }
+    if !run.record_features.is_empty() && run.record.is_none() {
+        return Err(RunError::Input(
+            "--record-feature adds to a dataset: give --record DIR too".into(),
+        ));
+    }
+    Ok(())
+}
+
+/// The features a dataset records: those the tree's learned leaves observe and those asked for.
+fn run_features<S: PolicyScene>(plan: &Plan, run: &RunPlan) -> Result<Vec<String>, RunError> {
+    let mut features = crate::learn::observed_features(plan);
+    for name in &run.record_features {
+        S::feature(name).map_err(|e| RunError::Input(format!("--record-feature {name}: {e}")))?;
+        if !features.contains(name) {
+            features.push(name.clone());
+        }
+    }
+    Ok(features)
+}
+
+type Watchers = (
+    Option<Arc<crate::live::GrootServer>>,
+    Option<Arc<crate::live::FoxgloveLive>>,
+);
+
+/// The live viewers asked for (Groot2, Foxglove), started.
+fn watchers<S: Scene + Context>(setup: &Setup<S>, run: &RunPlan) -> Result<Watchers, RunError> {
+    let plan = &setup.plan;
+    let groot = match run.groot {
+        Some(port) => {
+            let xml = btcpp_xml(plan, &setup.registry, XmlFlavor::LogHeader);
+            let server = crate::live::GrootServer::start(port, xml, plan.nodes.len())
+                .map_err(|e| RunError::Input(format!("--groot: {e}")))?;
+            tracing::info!(
+                target: "arbor::live",
+                "Groot2: {} on port {}",
+                run.tree.display(),
+                server.port()
+            );
+            Some(Arc::new(server))
+        }
+        None => None,
+    };
+    let live = match run.live {
+        Some(port) => {
+            let name = format!("arbor: {}", run.tree.display());
+            let server = crate::live::FoxgloveLive::start(port, &name)
+                .map_err(|e| RunError::Input(format!("--live: {e}")))?;
+            tracing::info!(
+                target: "arbor::live",
+                "Foxglove: {} on ws://0.0.0.0:{}",
+                run.tree.display(),
+                server.port()
+            );
+            Some(Arc::new(server))
+        }
+        None => None,
+    };
+    Ok((groot, live))
+}
+
+/// Writes the run's dataset into `dir` (the successful episodes, or all with `record_all`);
+/// the note says what was written.
+fn write_dataset<S: Scene + Context + PolicyScene>(
+    setup: &Setup<S>,
+    run: &RunPlan,
+    dir: &std::path::Path,
+    features: &[String],
+    episodes: &mut [Episode<S::Trace>],
+) -> Result<String, RunError> {
+    let env = setup.scene(0, run.seed).map_err(failed)?;
+    let spec = crate::learn::dataset_spec(
+        &env,
+        features,
+        1.0 / env.control_period_s(),
+        &setup.model.name,
+    )
+    .map_err(failed)?;
+    let kept: Vec<_> = episodes
+        .iter_mut()
+        .filter(|e| e.success || run.record_all)
+        .filter_map(|e| e.frames.take())
+        .collect();
+    let frames: usize = kept.iter().map(|e| e.len()).sum();
+    match run.format {
+        DatasetFormat::Lerobot => crate::record::dataset::write_lerobot(dir, &spec, &kept),
+        DatasetFormat::Npz => crate::record::dataset::write_npz(dir, &spec, &kept),
+    }
+    .map_err(|e| failed(format!("cannot write the dataset {}: {e}", dir.display())))?;
+    Ok(format!(
+        "dataset: {} ({} episodes, {frames} frames)",
+        dir.display(),
+        kept.len()
+    ))
+}
+
+/// Runs the chosen episodes again (those asked for, the failed ones, or the first) writing
+/// their MCAP, rrd and HTML recordings; the notes name the files.
+fn record_chosen<T>(
+    run: &RunPlan,
+    episodes: &[Episode<T>],
+    first: usize,
+    episode: &dyn Fn(usize, Keep) -> Result<Episode<T>, RunError>,
+) -> Result<Vec<String>, RunError> {
+    let mut notes = Vec::new();
+    // Episodes are deterministic: each chosen one runs again, recording.
+    let mut chosen: Vec<usize> = run.mcap_episodes.clone();
+    if run.mcap_failed {
+        chosen.extend(episodes.iter().filter(|e| !e.success).map(|e| e.index));
+    }
+    if chosen.is_empty() && !run.mcap_failed && !episodes.is_empty() {
+        chosen.push(first);
+    }
+    chosen.sort_unstable();
+    chosen.dedup();
+    for dir in [&run.mcap, &run.rrd, &run.html].into_iter().flatten() {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| failed(format!("cannot create {}: {e}", dir.display())))?;
+    }
+    for i in chosen {
+        let keep = Keep {
+            mcap: run
+                .mcap
+                .as_ref()
+                .map(|d| d.join(format!("episode_{i}.mcap"))),
+            rrd: run.rrd.as_ref().map(|d| d.join(format!("episode_{i}.rrd"))),
+            html: run
+                .html
+                .as_ref()
+                .map(|d| d.join(format!("episode_{i}.html"))),
+            ..Keep::default()
+        };
+        let e = episode(i, keep)?;
+        notes.extend(
+            e.recordings
+                .iter()
+                .map(|p| format!("recording: {}", p.display())),
+        );
+    }
+    Ok(notes)
 }

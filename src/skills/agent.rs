@@ -61,6 +61,7 @@ fn spec<S: PolicyScene>() -> KindSpec {
         "agent",
         "the slot an outside agent fills (arbor.make_env); without one, its `model` acts as `policy`",
     )
+    .learned(crate::bt::Learned::Slot)
     .input::<String>(
         "observation",
         "feature names, comma-separated, in the order the agent takes them",

@@ -189,6 +189,7 @@ where
         "policy",
         "a learned ONNX policy: observation features in, the scene's action out, guarded",
     )
+    .learned(crate::bt::Learned::Model)
     .input::<String>(
         "model",
         "ONNX file, relative to this tree file; stats in <model>.norm.json beside it, if any",

@@ -2,24 +2,18 @@
 //! robot (description, base, start joints and their noise, tool frame, fingers, hand geometry,
 //! controller gains), the tables, the objects with their shapes and placement distributions,
 //! clutter, static fixtures (boxes, bins) and regions, the start, the goal and the physics.
-//! [`ArmScene::check`] checks every value; [`ArmScene::build`] makes the world of one seed.
+//! [`ArmScene::check`] checks every value; `task/arm_build.rs` makes the world of one seed.
 
-use std::collections::HashMap;
-use std::f64::consts::TAU;
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
-
 use super::TaskError;
-use super::arm_env::{ArmCommand, ArmEnv, Hand, Region};
+use super::arm_env::Hand;
 use super::goal::Goal;
 use super::named::{Named, one_of};
-use crate::control::{Gripper, GripperGains, Osc, OscGains};
+use crate::control::{GripperGains, OscGains};
 use crate::robot::Model;
-use crate::sim::{BodyShape, SimParams, World};
+use crate::sim::{BodyShape, SimParams};
 use crate::util::Checker;
 
 fn one() -> f64 {
@@ -130,7 +124,7 @@ impl Shape {
         }
     }
 
-    fn body(&self) -> BodyShape {
+    pub(super) fn body(&self) -> BodyShape {
         match *self {
             Shape::Box(h) => BodyShape::Box(h),
             Shape::Sphere(r) => BodyShape::Ball(r),
@@ -404,17 +398,6 @@ pub const MAX_HORIZON: u64 = 12_096_000;
 /// a run between ticks.
 pub const MAX_SUBSTEPS: f64 = 10_000.0;
 
-fn gauss(rng: &mut ChaCha8Rng) -> f64 {
-    // Box–Muller: deterministic across platforms, unlike a library's ziggurat tables might be.
-    let u1: f64 = rng.random::<f64>().max(1e-300);
-    let u2: f64 = rng.random();
-    (-2.0 * u1.ln()).sqrt() * (TAU * u2).cos()
-}
-
-fn rgba(c: [f64; 3]) -> [f64; 4] {
-    [c[0], c[1], c[2], 1.0]
-}
-
 impl ArmScene {
     /// Every object name, clutter included, in placement order.
     pub fn object_names(&self) -> Vec<String> {
@@ -539,6 +522,17 @@ impl ArmScene {
     /// Checks every value; each failure names its field's path.
     pub fn check(&self) -> Result<(), Vec<crate::util::FieldError>> {
         let mut c = Checker::new("");
+        self.check_robot_values(&mut c);
+        self.check_tables(&mut c);
+        self.check_placement(&mut c);
+        self.check_objects(&mut c);
+        self.check_statics(&mut c);
+        self.check_start_and_goal(&mut c);
+        c.finish()
+    }
+
+    /// The robot's own values (its names are checked against its model in `check_robot`).
+    fn check_robot_values(&self, c: &mut Checker) {
         let r = &self.robot;
         c.under("robot", |c| {
             c.finite_all("base", &r.base);
@@ -563,6 +557,10 @@ impl ArmScene {
             c.under("osc", |c| r.osc.check(c));
             c.under("gripper", |c| r.gripper.check(c));
         });
+    }
+
+    /// The tables.
+    fn check_tables(&self, c: &mut Checker) {
         if self.tables.is_empty() {
             c.fail("tables", "a scene needs at least one table");
         }
@@ -574,6 +572,10 @@ impl ArmScene {
                 c.non_negative("friction", t.friction);
             });
         }
+    }
+
+    /// The placement rules, and whether their separation can be met.
+    fn check_placement(&self, c: &mut Checker) {
         let p = &self.placement;
         let table_half = self
             .tables
@@ -603,6 +605,10 @@ impl ArmScene {
                 c.fail("min_separation_m", why);
             }
         });
+    }
+
+    /// Each object: shape, mass, colour and where it is placed (on or beside one before it).
+    fn check_objects(&self, c: &mut Checker) {
         let names = self.object_names();
         for (i, (name, o)) in self.objects.iter().enumerate() {
             c.under(&format!("objects.{name}"), |c| {
@@ -654,6 +660,11 @@ impl ArmScene {
                 });
             });
         }
+    }
+
+    /// Clutter, fixtures and regions.
+    fn check_statics(&self, c: &mut Checker) {
+        let names = self.object_names();
         c.under("clutter", |c| {
             c.under("shape", |c| self.clutter.shape.check(c));
             c.positive("mass_kg", self.clutter.mass_kg);
@@ -695,7 +706,12 @@ impl ArmScene {
                 }
             });
         }
-        self.faults.check(&mut c);
+    }
+
+    /// The focus, the start, the goal, the control rate, the horizon and the physics.
+    fn check_start_and_goal(&self, c: &mut Checker) {
+        let names = self.object_names();
+        self.faults.check(c);
         if let Some(f) = &self.focus
             && !names.contains(f)
         {
@@ -755,9 +771,8 @@ impl ArmScene {
             }
         }
         if let Some(g) = self.goal.condition.as_ref() {
-            self.check_goal_names(g, &mut c);
+            self.check_goal_names(g, c);
         }
-        c.finish()
     }
 
     /// Checks that the objects and regions `goal` names are the scene's; names still written
@@ -797,327 +812,5 @@ impl ArmScene {
     /// Loads the robot description.
     pub fn load_model(&self) -> Result<Arc<Model>, TaskError> {
         Ok(Arc::new(Model::from_urdf(&self.robot.urdf)?))
-    }
-
-    /// Builds the scene for one seed: the same seed gives the same scene, bit for bit.
-    pub fn build(&self, model: Arc<Model>, seed: u64) -> Result<ArmEnv, TaskError> {
-        self.check().map_err(TaskError::Fields)?;
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let mut faults = super::FaultState::new(&self.faults, seed);
-        let (mass_scale, friction_scale) = (self.faults.mass_scale, self.faults.friction_scale);
-        let mut world = World::new(&self.sim);
-        // Placements and heights are relative to the first table.
-        let (_, t0) = &self.tables.0[0];
-        let top = t0.top_z;
-        let centre = t0.centre;
-        let mut fixed = HashMap::new();
-        let mut sizes = HashMap::new();
-        for (name, t) in self.tables.iter() {
-            let id = world.add_fixed_box(
-                &Isometry3::translation(t.centre[0], t.centre[1], t.top_z - t.half[2]),
-                t.half,
-                t.friction,
-            );
-            world.name_object(id, name);
-        }
-        let mut regions: Vec<(String, Region)> = self
-            .regions
-            .iter()
-            .map(|(n, r)| {
-                (
-                    n.to_owned(),
-                    Region {
-                        centre: Vector3::from(r.centre),
-                        half: Vector3::from(r.half),
-                    },
-                )
-            })
-            .collect();
-        for (name, r) in self.regions.iter().filter(|(_, r)| r.mark) {
-            let at = Isometry3::translation(r.centre[0], r.centre[1], top + 0.0005);
-            let id = world.add_marker(&at, [r.half[0], r.half[1], 0.0005]);
-            world.name_object(id, &format!("{name}_mark"));
-            world.set_object_colour(id, rgba(r.colour.unwrap_or([0.95, 0.9, 0.4])));
-        }
-        for (name, f) in self.fixtures.iter() {
-            match f {
-                Fixture::Box(BoxFixture { at, half, yaw }) => {
-                    let pose = Isometry3::from_parts(
-                        Translation3::new(at[0], at[1], at[2]),
-                        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), *yaw),
-                    );
-                    let id = world.add_fixed_box(&pose, *half, t0.friction);
-                    world.name_object(id, name);
-                    fixed.insert(name.to_owned(), id);
-                    sizes.insert(name.to_owned(), *half);
-                }
-                Fixture::Bin(b) => {
-                    let [ix, iy] = b.inner_half;
-                    let (w, fl, h) = (b.wall, b.floor, b.height);
-                    let (cx, cy) = (b.centre[0], b.centre[1]);
-                    let floor_half = [ix + w, iy + w, fl / 2.0];
-                    let id = world.add_fixed_box(
-                        &Isometry3::translation(cx, cy, top + fl / 2.0),
-                        floor_half,
-                        t0.friction,
-                    );
-                    world.name_object(id, name);
-                    world.set_object_colour(id, [0.55, 0.45, 0.3, 1.0]);
-                    fixed.insert(name.to_owned(), id);
-                    sizes.insert(name.to_owned(), floor_half);
-                    let wz = top + fl + h / 2.0;
-                    let walls = [
-                        ("x+", [cx + ix + w / 2.0, cy], [w / 2.0, iy + w, h / 2.0]),
-                        ("x-", [cx - ix - w / 2.0, cy], [w / 2.0, iy + w, h / 2.0]),
-                        ("y+", [cx, cy + iy + w / 2.0], [ix, w / 2.0, h / 2.0]),
-                        ("y-", [cx, cy - iy - w / 2.0], [ix, w / 2.0, h / 2.0]),
-                    ];
-                    for (side, [x, y], half) in walls {
-                        let id = world.add_fixed_box(
-                            &Isometry3::translation(x, y, wz),
-                            half,
-                            t0.friction,
-                        );
-                        let wall = format!("{name}_wall{side}");
-                        world.name_object(id, &wall);
-                        world.set_object_colour(id, [0.55, 0.45, 0.3, 1.0]);
-                        fixed.insert(wall.clone(), id);
-                        sizes.insert(wall, half);
-                    }
-                    regions.push((
-                        name.to_owned(),
-                        Region {
-                            centre: Vector3::new(cx, cy, top + fl + h / 2.0),
-                            half: Vector3::new(ix, iy, h / 2.0),
-                        },
-                    ));
-                }
-            }
-        }
-
-        // Placement: uniform in the region, drawn again while too close (robosuite's rule).
-        let rules = &self.placement;
-        let r = rules.range_m;
-        let default_region = [
-            [centre[0] - r, centre[0] + r],
-            [centre[1] - r, centre[1] + r],
-        ];
-        let mut placed: Vec<(String, f64, f64, f64)> = Vec::new(); // name, x, y, top z
-        let mut objects = HashMap::new();
-        let mut movable = Vec::new();
-        let mut in_hand = None;
-        let clutter = (0..self.clutter.count).map(|i| {
-            (
-                format!("clutter{i}"),
-                Object {
-                    shape: self.clutter.shape,
-                    mass_kg: self.clutter.mass_kg,
-                    friction: 1.0,
-                    colour: self.clutter.colour,
-                    placement: Placement::default(),
-                },
-            )
-        });
-        let all: Vec<(String, Object)> = self.objects.0.iter().cloned().chain(clutter).collect();
-        for (name, o) in &all {
-            let half = o.shape.half();
-            let pl = &o.placement;
-            let find = |n: &str| placed.iter().find(|p| p.0 == n).cloned();
-            let (x, y, z) = if let Some(on) = &pl.on {
-                let (_, x, y, t) = find(on).expect("checked: placed before");
-                (x, y, t + half[2] + rules.drop_m)
-            } else if let Some(b) = &pl.beside {
-                let (_, x, y, _) = find(&b.object).expect("checked: placed before");
-                let a = rng.random_range(0.0..TAU);
-                let (s, co) = a.sin_cos();
-                (
-                    x + b.distance_m * co,
-                    y + b.distance_m * s,
-                    top + half[2] + rules.drop_m,
-                )
-            } else if let Some([x, y]) = pl.at {
-                (x, y, top + half[2] + rules.drop_m)
-            } else {
-                let [rx, ry] = pl.region.unwrap_or(default_region);
-                let draw = |rng: &mut ChaCha8Rng| {
-                    (
-                        rng.random_range(rx[0]..=rx[1]),
-                        rng.random_range(ry[0]..=ry[1]),
-                    )
-                };
-                let far = |p: (f64, f64)| {
-                    placed.iter().all(|q| {
-                        ((p.0 - q.1).powi(2) + (p.1 - q.2).powi(2)).sqrt() >= rules.min_separation_m
-                    })
-                };
-                let mut chosen = None;
-                for _ in 0..rules.attempts {
-                    let p = draw(&mut rng);
-                    if far(p) {
-                        chosen = Some(p);
-                        break;
-                    }
-                }
-                let Some((x, y)) = chosen else {
-                    return Err(TaskError::Config(format!(
-                        "no place for `{name}` at least {} m from the objects placed before it \
-                         in {} draws (placement.min_separation_m, placement.attempts)",
-                        rules.min_separation_m, rules.attempts
-                    )));
-                };
-                (x, y, top + half[2] + rules.drop_m)
-            };
-            let [y0, y1] = pl.yaw.unwrap_or([0.0, TAU]);
-            let yaw = if y1 > y0 {
-                rng.random_range(y0..y1)
-            } else {
-                y0
-            };
-            placed.push((name.clone(), x, y, z + half[2] - rules.drop_m));
-            sizes.insert(name.clone(), half);
-            if self.start.in_hand.as_deref() == Some(name.as_str()) {
-                in_hand = Some(o.clone());
-                movable.push(name.clone());
-                continue;
-            }
-            let pose = Isometry3::from_parts(
-                Translation3::new(x, y, z),
-                UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw),
-            );
-            let mass = o.mass_kg * faults.scale(mass_scale);
-            let friction = o.friction * faults.scale(friction_scale);
-            let id = world.add_shape(&pose, o.shape.body(), Some(mass), friction);
-            world.name_object(id, name);
-            if let Some(c) = o.colour {
-                world.set_object_colour(id, rgba(c));
-            }
-            objects.insert(name.clone(), id);
-            movable.push(name.clone());
-        }
-
-        let rb = &self.robot;
-        let [roll, pitch, yaw] = rb.base_rpy;
-        let base = Isometry3::from_parts(
-            Translation3::new(rb.base[0], rb.base[1], rb.base[2]),
-            UnitQuaternion::from_euler_angles(roll, pitch, yaw),
-        );
-        let joint = |n: &str| {
-            model.joint_index(n).ok_or_else(|| {
-                TaskError::Config(format!("robot `{}` has no joint `{n}`", model.name))
-            })
-        };
-        let mut q = vec![0.0; model.dof()];
-        for (k, name) in rb.arm_joints.iter().enumerate() {
-            q[joint(name)?] = rb.q0[k] + rb.q0_noise_rad * gauss(&mut rng);
-        }
-        // In hand, the fingers start just closed on the object so the squeeze holds it at once.
-        let f0 = match &in_hand {
-            Some(o) => ((rb.hand.open_gap_m - 2.0 * o.shape.half()[1])
-                / rb.fingers.len().max(1) as f64)
-                .max(0.0),
-            None => 0.0,
-        };
-        for name in &rb.fingers {
-            q[joint(name)?] = f0;
-        }
-        let robot = world.add_robot(model.clone(), &base, &q, rb.friction);
-        let arm: Vec<&str> = rb.arm_joints.iter().map(String::as_str).collect();
-        let fingers: Vec<&str> = rb.fingers.iter().map(String::as_str).collect();
-        let osc = Osc::new(&model, &arm, &rb.tool_frame, rb.osc.clone(), &base, &q)?;
-        let gripper = Gripper::new(&model, &fingers, rb.gripper.clone())?;
-        let closing = match model.frame(&rb.hand.closing_frame) {
-            Some(f) => f.offset,
-            None if rb.hand.closing_frame.is_empty() => Isometry3::identity(),
-            None => {
-                return Err(TaskError::Config(format!(
-                    "robot `{}` has no frame `{}` (robot.hand.closing_frame)",
-                    model.name, rb.hand.closing_frame
-                )));
-            }
-        };
-        let substeps = (1.0 / self.control_hz / self.sim.dt_s).round() as usize;
-        for (n, id) in fixed {
-            objects.insert(n, id);
-        }
-        let focus = self
-            .focus
-            .clone()
-            .or_else(|| all.first().map(|(n, _)| n.clone()))
-            .unwrap_or_default();
-        let mut env = ArmEnv {
-            world,
-            model,
-            robot,
-            base,
-            osc,
-            gripper,
-            objects,
-            sizes,
-            movable,
-            regions,
-            hand: rb.hand.clone(),
-            closing_in_tool: Vector3::zeros(),
-            focus,
-            goal: self.goal.clone(),
-            horizon: self.horizon,
-            substeps,
-            command: ArmCommand {
-                delta: [0.0; 3],
-                grip: -1.0,
-            },
-            ticks: 0,
-            closed_for: 0,
-            actions_refused: 0,
-            table_top_z: top,
-            trace: None,
-            kinematics: std::sync::OnceLock::new(),
-            fault: None,
-            faults: None,
-            estimates: Default::default(),
-            applied: ArmCommand {
-                delta: [0.0; 3],
-                grip: -1.0,
-            },
-            judging: false,
-        };
-        env.closing_in_tool = (env.osc.tool().offset.inverse() * closing).rotation
-            * Vector3::from(rb.hand.closing_axis);
-        if let Some(o) = in_hand {
-            // The object between the open pads at the grip point, yaw aligned with the fingers;
-            // close and let the squeeze settle before the episode's first tick.
-            let name = self.start.in_hand.clone().expect("in hand");
-            let g = env.grip_position();
-            let pose = env.model.frame_pose(
-                &env.model
-                    .forward(&env.base, &env.world.robot_state(env.robot).q),
-                env.osc.tool(),
-            );
-            let at = Isometry3::from_parts(Translation3::from(g), pose.rotation);
-            let mass = o.mass_kg * faults.scale(mass_scale);
-            let friction = o.friction * faults.scale(friction_scale);
-            let id = env
-                .world
-                .add_shape(&at, o.shape.body(), Some(mass), friction);
-            env.world.name_object(id, &name);
-            if let Some(c) = o.colour {
-                env.world.set_object_colour(id, rgba(c));
-            }
-            env.objects.insert(name, id);
-            env.set_command(ArmCommand {
-                delta: [0.0; 3],
-                grip: 1.0,
-            });
-            for _ in 0..4 {
-                env.step();
-            }
-            env.ticks = 0;
-        }
-        if self.faults.any() {
-            // Faults act from the first tick, on a scene that has settled without them.
-            env.faults = Some(faults);
-            env.applied = env.command;
-            env.observe();
-        }
-        Ok(env)
     }
 }

@@ -4,6 +4,7 @@
 //! Knows nothing of trees,
 //! leaves, recorders or runners.
 
+mod arm_build;
 mod arm_env;
 mod arm_scene;
 mod estimate;

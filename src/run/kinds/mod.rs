@@ -14,8 +14,8 @@ use crate::learn::{PolicyScene, RewardScene};
 use crate::robot::Model;
 use crate::task::Scene;
 
+use super::loaded::{Loaded, Setup, file_error};
 use super::plot::PlotScene;
-use super::task::{Loaded, Setup};
 
 mod arm;
 mod hockey;
@@ -167,7 +167,7 @@ impl Kind for Clock {
 
     fn load(&self, plan: Plan, overrides: &[String]) -> Result<Loaded, LoadErrors> {
         if !overrides.is_empty() {
-            return Err(super::task::file_error(
+            return Err(file_error(
                 &plan.file,
                 "--world sets a scene's parameters; the tree has no `task:`".into(),
             ));
@@ -176,7 +176,7 @@ impl Kind for Clock {
     }
 
     fn check_scene(&self, file: &Path) -> Result<(), LoadErrors> {
-        Err(super::task::file_error(
+        Err(file_error(
             file,
             "a tree without `task:` has no scene".into(),
         ))
