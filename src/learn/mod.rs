@@ -8,8 +8,8 @@ mod reward;
 mod scene;
 
 pub use onnx::{Norm, OnnxPolicy, PolicyError, PolicySession, Stats};
-pub use reward::{HIT_PENALTY, LIFT_M, Reward, RewardError, RewardScene, STACK_C};
+pub use reward::{HIT_PENALTY, LIFT_M, Reward, RewardError, RewardScene, STACK_C, shaped};
 pub use scene::{
-    ArmFeature, GuardTrip, HockeyFeature, PolicyScene, dataset_spec, guard, list_items,
-    observe_all, observed_features, parse_action, parse_features, recorded_features,
+    FeatureError, GuardTrip, PolicyScene, dataset_spec, guard, indexed, list_items, observe_all,
+    parse_action, parse_features, recorded_features, xyz,
 };

@@ -7,7 +7,7 @@
 //! `value(s) + value(s') + C`, with `C` = −9000 if a constraint was violated during the step
 //! (at any physics step of it: every step spent in violation is penalised, not only the first).
 
-use crate::task::{ArmEnv, HockeyEnv, Scene};
+use crate::task::Scene;
 
 /// Why a reward cannot be read.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -114,77 +114,7 @@ pub trait RewardScene: Scene {
     }
 }
 
-fn shaped(x: f64, c: f64) -> f64 {
+/// Seed 001's shaping of a distance `x` with steepness `c`: 1 at 0, falling towards 0.
+pub fn shaped(x: f64, c: f64) -> f64 {
     1.0 - (c * x).tanh()
-}
-
-impl RewardScene for ArmEnv {
-    fn goal_holds(&self) -> bool {
-        self.goal.condition.as_ref().is_some_and(|c| c.holds(self))
-    }
-
-    fn reward_value(&self, r: &Reward) -> Result<f64, RewardError> {
-        match r {
-            Reward::Goal => Ok(f64::from(u8::from(self.goal_holds()))),
-            Reward::Hit => Err(RewardError::Scene {
-                reward: "hit",
-                scene: "the air-hockey table's",
-            }),
-            Reward::Stack {
-                object,
-                on,
-                reach_c,
-            } => {
-                let pose = |n: &str| {
-                    self.true_pose(n)
-                        .map(|p| p.translation.vector)
-                        .ok_or_else(|| RewardError::NoObject(n.to_owned()))
-                };
-                let (a, b) = (pose(object)?, pose(on)?);
-                let half = self.object_half(object).unwrap_or([0.0; 3]);
-                let grip = self.grip_position();
-                let [_, c2, c3] = STACK_C;
-                let c1 = *reach_c;
-                let grasping = self.holding(object);
-                let r_reach =
-                    0.25 * shaped((grip - a).norm(), c1) + if grasping { 0.25 } else { 0.0 };
-                let lifted = a.z - half[2] > self.table_top_z() + LIFT_M;
-                let r_lift = if lifted {
-                    let d = (a.xy() - b.xy()).norm();
-                    1.0 + 0.5 * shaped(d, c2)
-                } else {
-                    0.0
-                };
-                let r_stack = if self.on_top(object, on) && !grasping {
-                    2.0
-                } else {
-                    0.0
-                };
-                let r_dist =
-                    0.01 * shaped((grip - a).norm(), c3) + 0.005 * shaped((grip - b).norm(), c3);
-                Ok(r_reach.max(r_lift).max(r_stack).max(r_dist))
-            }
-        }
-    }
-}
-
-impl RewardScene for HockeyEnv {
-    fn goal_holds(&self) -> bool {
-        self.success()
-    }
-
-    fn violating_checks(&self) -> u64 {
-        self.violation_steps().iter().sum()
-    }
-
-    fn reward_value(&self, r: &Reward) -> Result<f64, RewardError> {
-        match r {
-            Reward::Goal => Ok(f64::from(u8::from(self.goal_holds()))),
-            Reward::Hit => Ok(self.mallet_position().x - self.true_puck_position().x),
-            Reward::Stack { .. } => Err(RewardError::Scene {
-                reward: "stack",
-                scene: "an arm scene's",
-            }),
-        }
-    }
 }

@@ -389,7 +389,7 @@ fn check_run(plan: &Plan, run: &RunPlan) -> Result<(), RunError> {
 
 /// The features a dataset records: those the tree's learned leaves observe and those asked for.
 fn run_features<S: PolicyScene>(plan: &Plan, run: &RunPlan) -> Result<Vec<String>, RunError> {
-    let mut features = crate::learn::observed_features(plan);
+    let mut features = crate::skills::observed_features(plan);
     for name in &run.record_features {
         S::feature(name).map_err(|e| RunError::Input(format!("--record-feature {name}: {e}")))?;
         if !features.contains(name) {

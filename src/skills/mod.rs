@@ -4,48 +4,32 @@
 //! air-hockey scene hit, defend, ready and the puck conditions; the learned `policy` leaf on both.
 //! Each primitive is a closed-loop feedback policy on the current observation, so it can act from
 //! any state a learned policy leaves behind, and fails when its goal becomes impossible. This is
-//! where the engine's `Context` is implemented for the scenes.
+//! where the engine's `Context` is implemented for the scenes. A kind's leaves, its observation
+//! features and its rewards live in its folder (`arm/`, `hockey/`); `policy` and `agent` serve
+//! every kind.
 
 pub mod agent;
-mod conditions;
-mod gripper;
-mod hockey;
-mod motion;
+pub mod arm;
+pub mod hockey;
 mod policy;
 
-pub use hockey::{hockey_registry, register_hockey};
+pub use arm::{ArmFeature, arm_registry, register_arm};
+pub use hockey::{HockeyFeature, hockey_registry, register_hockey};
 
-use crate::bt::{Context, Registry, RegistryError};
-use crate::task::{ArmEnv, HockeyEnv};
+use crate::learn::list_items;
 
-// Where scenes meet leaves: the engine reads only their clock.
-impl Context for ArmEnv {
-    fn now_s(&self) -> f64 {
-        self.now()
+/// The features the learned leaves (`policy`, `agent`) of `plan` observe, in tree order, each
+/// once: what a dataset recorded from the tree must hold to train them again.
+pub fn observed_features(plan: &crate::bt::Plan) -> Vec<String> {
+    let mut names: Vec<String> = Vec::new();
+    for n in plan.learned_leaves() {
+        for name in list_items(n.literal_str("observation").unwrap_or_default()) {
+            if !names.iter().any(|m| m == name) {
+                names.push(name.to_owned());
+            }
+        }
     }
-}
-
-impl Context for HockeyEnv {
-    fn now_s(&self) -> f64 {
-        self.now()
-    }
-}
-
-/// Registers every arm leaf.
-pub fn register_arm(r: &mut Registry<ArmEnv>) -> Result<(), RegistryError> {
-    motion::register(r)?;
-    gripper::register(r)?;
-    conditions::register(r)?;
-    policy::register(r, true)?;
-    agent::register(r)?;
-    Ok(())
-}
-
-/// A registry with the built-in nodes and every arm leaf.
-pub fn arm_registry() -> Registry<ArmEnv> {
-    let mut r = Registry::new();
-    register_arm(&mut r).expect("arm leaves have distinct names");
-    r
+    names
 }
 
 /// What a leaf believes of a point it watches (an object at rest, a carried object's offset in

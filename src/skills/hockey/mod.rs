@@ -20,9 +20,20 @@ use crate::bt::{KindSpec, Registry, RegistryError};
 use crate::task::HockeyEnv;
 
 mod defend;
+mod features;
 mod hit;
 mod path;
 mod ready;
+mod reward;
+
+pub use features::HockeyFeature;
+
+// Where the scene meets its leaves: the engine reads only its clock.
+impl crate::bt::Context for HockeyEnv {
+    fn now_s(&self) -> f64 {
+        self.now()
+    }
+}
 
 use defend::*;
 use hit::*;

@@ -8,7 +8,12 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use crate::run::Episode;
-use crate::task::{HockeyConfig, HockeyTrace};
+
+mod arm;
+mod hockey;
+
+pub use arm::plot_episode;
+pub use hockey::plot_hockey;
 
 const FONTS: [&str; 2] = [
     "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
@@ -29,131 +34,22 @@ pub fn register_font() -> bool {
     })
 }
 
-type DrawResult<T> = Result<T, Box<dyn std::error::Error>>;
+pub(crate) type DrawResult<T> = Result<T, Box<dyn std::error::Error>>;
 
-/// Draws the episode into `dir/episode_<i>.png` (written whole: temp file and rename).
-/// `leaf_names` gives each pre-order node index a short name.
-pub fn plot_episode(
-    e: &Episode,
-    leaf_names: &[String],
-    dir: &Path,
-) -> DrawResult<std::path::PathBuf> {
-    let tr = e.trace.as_ref().ok_or("the episode kept no trace")?;
-    four_panels(dir, e.index, |panels, text| {
-        let t_end = tr.t_s.last().copied().unwrap_or(1.0).max(0.1);
-        let series = |i: usize, goal: bool| -> Vec<(f64, f64)> {
-            tr.t_s
-                .iter()
-                .zip(if goal { &tr.goal } else { &tr.grip })
-                .map(|(t, p)| (*t, p[i]))
-                .collect()
-        };
-        let colors = [RED, GREEN, BLUE];
-
-        // Grip point against the OSC goal.
-        let (lo, hi) = tr
-            .grip
-            .iter()
-            .chain(&tr.goal)
-            .flat_map(|p| p.iter().copied())
-            .fold((f64::MAX, f64::MIN), |(a, b), x| (a.min(x), b.max(x)));
-        let mut c = panel(
-            &panels[0],
-            "grip point (solid) and OSC goal (dashed), m",
-            50,
-            text,
-        );
-        let mut ch = c.build_cartesian_2d(0.0..t_end, (lo - 0.02)..(hi + 0.02))?;
-        if text {
-            ch.configure_mesh().x_desc("t, s").draw()?;
-        }
-        for (i, axis) in ["x", "y", "z"].into_iter().enumerate() {
-            let col = colors[i];
-            ch.draw_series(LineSeries::new(series(i, false), col.stroke_width(2)))?
-                .label(format!("grip point {axis}"))
-                .legend(key(col.stroke_width(2), 20));
-            ch.draw_series(DashedLineSeries::new(
-                series(i, true),
-                6,
-                4,
-                colors[i].mix(0.6).into(),
-            ))?
-            .label(format!("OSC goal {axis}"))
-            .legend(key(col.mix(0.6).into(), 8));
-        }
-        legend(&mut ch, SeriesLabelPosition::MiddleRight, text)?;
-
-        // Object heights.
-        let mut c = panel(
-            &panels[1],
-            format!("object heights, m ({})", tr.names.join(", ")),
-            50,
-            text,
-        );
-        let (lo, hi) = tr
-            .objects
-            .iter()
-            .flatten()
-            .map(|p| p[2])
-            .filter(|x| x.is_finite())
-            .fold((f64::MAX, f64::MIN), |(a, b), x| (a.min(x), b.max(x)));
-        let mut ch = c.build_cartesian_2d(0.0..t_end, (lo - 0.01)..(hi + 0.01))?;
-        if text {
-            ch.configure_mesh().x_desc("t, s").draw()?;
-        }
-        for (k, ps) in tr.objects.iter().enumerate() {
-            let col = if tr.names[k] == "cubeA" {
-                RED
-            } else if tr.names[k] == "cubeB" {
-                GREEN
-            } else {
-                let (r, g, b) = Palette99::pick(k + 2).rgb();
-                RGBColor(r, g, b)
-            };
-            ch.draw_series(LineSeries::new(
-                tr.t_s.iter().copied().zip(ps.iter().map(|p| p[2])),
-                col.stroke_width(2),
-            ))?
-            .label(tr.names[k].clone())
-            .legend(key(col.stroke_width(2), 20));
-        }
-        legend(&mut ch, SeriesLabelPosition::UpperRight, text)?;
-
-        // Finger gap.
-        let mut c = panel(&panels[2], "gap between the pads, m", 50, text);
-        let top = tr.gap.iter().copied().fold(0.0_f64, f64::max).max(0.01) * 1.1;
-        let mut ch = c.build_cartesian_2d(0.0..t_end, 0.0..top)?;
-        if text {
-            ch.configure_mesh().x_desc("t, s").draw()?;
-        }
-        ch.draw_series(LineSeries::new(
-            tr.t_s.iter().copied().zip(tr.gap.iter().copied()),
-            BLACK.stroke_width(2),
-        ))?
-        .label("gap between the finger pads")
-        .legend(key(BLACK.stroke_width(2), 20));
-        legend(&mut ch, SeriesLabelPosition::UpperRight, text)?;
-
-        let goal = (!tr.goal_text.is_empty()).then(|| (tr.goal_text.as_str(), &tr.goal_holds[..]));
-        leaf_timeline(&panels[3], e, &tr.t_s, leaf_names, goal, text)?;
-        Ok(())
-    })
-}
-
-type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
-type Chart<'a, 'b> = ChartContext<
+pub(super) type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
+pub(super) type Chart<'a, 'b> = ChartContext<
     'a,
     BitMapBackend<'b>,
     Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
 >;
 
 /// A legend key: a line `len` px long drawn in `style`.
-fn key(style: ShapeStyle, len: i32) -> impl Fn((i32, i32)) -> PathElement<(i32, i32)> {
+pub(super) fn key(style: ShapeStyle, len: i32) -> impl Fn((i32, i32)) -> PathElement<(i32, i32)> {
     move |(x, y)| PathElement::new(vec![(x, y), (x + len, y)], style)
 }
 
 /// The chart's legend at `at`, when text can be drawn.
-fn legend<'a, 'b: 'a>(
+pub(super) fn legend<'a, 'b: 'a>(
     ch: &mut Chart<'a, 'b>,
     at: SeriesLabelPosition,
     text: bool,
@@ -171,7 +67,7 @@ fn legend<'a, 'b: 'a>(
 
 /// A 1400 × 1000 white canvas split into 2 × 2 panels, drawn by `draw` (given the panels and
 /// whether text can be drawn) and written as `dir/episode_<index>.png`.
-fn four_panels(
+pub(super) fn four_panels(
     dir: &Path,
     index: usize,
     draw: impl FnOnce(&[Area<'_>], bool) -> DrawResult<()>,
@@ -191,7 +87,7 @@ fn four_panels(
 
 /// A chart on one panel: margins, label areas (`y_label` px wide) and the caption when text
 /// can be drawn, none of them otherwise.
-fn panel<'a, 'b>(
+pub(super) fn panel<'a, 'b>(
     area: &'a Area<'b>,
     caption: impl AsRef<str>,
     y_label: u32,
@@ -209,7 +105,7 @@ fn panel<'a, 'b>(
 
 /// A timeline of the leaf running at each control period, one row a leaf, each label on its
 /// row; with `goal` (its text and its truth each period), a top row black where it holds.
-fn leaf_timeline<T>(
+pub(super) fn leaf_timeline<T>(
     area: &Area<'_>,
     e: &Episode<T>,
     t_s: &[f64],
@@ -277,13 +173,13 @@ fn leaf_timeline<T>(
 
 /// Characters a leaf's row label may take: what fits the timeline's 150 px label area at the
 /// mesh font, so a label never spills into the panel beside it.
-const ROW_LABEL_CHARS: usize = 22;
+pub(super) const ROW_LABEL_CHARS: usize = 22;
 
 /// One label a leaf path: its named parts (subtree names and the leaf, without the composites'
 /// `sequence[2]` steps), as few trailing ones as tell its row from the others (`defend`,
 /// `pick/prime`), the path's steps too only where names do not; cut from the front to `n`
 /// characters if longer.
-fn row_labels(paths: &[String], n: usize) -> Vec<String> {
+pub(super) fn row_labels(paths: &[String], n: usize) -> Vec<String> {
     let full: Vec<Vec<&str>> = paths.iter().map(|p| p.split('/').collect()).collect();
     let named: Vec<Vec<&str>> = full
         .iter()
@@ -331,7 +227,7 @@ fn row_labels(paths: &[String], n: usize) -> Vec<String> {
 }
 
 /// `s` cut to `n` characters with an ellipsis.
-fn shorten(s: &str, n: usize) -> String {
+pub(super) fn shorten(s: &str, n: usize) -> String {
     if s.chars().count() <= n {
         s.to_owned()
     } else {
@@ -340,7 +236,7 @@ fn shorten(s: &str, n: usize) -> String {
 }
 
 /// Encodes an RGB buffer as `dir/episode_<index>.png`, written whole (temp file and rename).
-fn write_png(
+pub(super) fn write_png(
     buf: &[u8],
     w: u32,
     h: u32,
@@ -360,126 +256,6 @@ fn write_png(
     Ok(path)
 }
 
-/// Draws an air-hockey episode into `dir/episode_<i>.png`: the puck's and the mallet's paths
-/// on the table (with the commanded mallet reference), joint positions and velocities against
-/// their limits (dashed: the challenge's 95 %), and the leaf timeline.
-pub fn plot_hockey(
-    e: &Episode<HockeyTrace>,
-    config: &HockeyConfig,
-    leaf_names: &[String],
-    dir: &Path,
-) -> DrawResult<std::path::PathBuf> {
-    let tr = e.trace.as_ref().ok_or("the episode kept no trace")?;
-    four_panels(dir, e.index, |panels, text| {
-        let t_end = tr.t_s.last().copied().unwrap_or(1.0).max(1e-3);
-        let (lx, ly) = (config.table_size[0] / 2.0, config.table_size[1] / 2.0);
-
-        // The table from above.
-        let mut c = panel(
-            &panels[0],
-            "table: puck (blue), mallet (red), reference (pink)",
-            40,
-            text,
-        );
-        let mut ch = c.build_cartesian_2d(-(lx + 0.05)..(lx + 0.05), -(ly + 0.05)..(ly + 0.05))?;
-        if text {
-            ch.configure_mesh().x_desc("x, m").y_desc("y, m").draw()?;
-        }
-        let g = config.goal_width / 2.0;
-        let outline = vec![(-lx, g), (-lx, ly), (lx, ly), (lx, g), (lx + 0.0, g)];
-        ch.draw_series(LineSeries::new(outline, BLACK.stroke_width(3)))?;
-        ch.draw_series(LineSeries::new(
-            vec![(-lx, -g), (-lx, -ly), (lx, -ly), (lx, -g)],
-            BLACK.stroke_width(3),
-        ))?;
-        ch.draw_series(LineSeries::new(vec![(0.0, -ly), (0.0, ly)], BLACK.mix(0.3)))?;
-        for x in [-lx, lx] {
-            ch.draw_series(LineSeries::new(
-                vec![(x, -g), (x, g)],
-                GREEN.stroke_width(5),
-            ))?;
-        }
-        let pink = RGBColor(255, 150, 190);
-        ch.draw_series(LineSeries::new(
-            tr.mallet_ref.iter().map(|p| (p[0], p[1])),
-            pink.stroke_width(1),
-        ))?
-        .label("mallet reference")
-        .legend(key(pink.stroke_width(2), 20));
-        ch.draw_series(LineSeries::new(
-            tr.mallet.iter().map(|p| (p[0], p[1])),
-            RED.stroke_width(2),
-        ))?
-        .label("mallet (dot: start)")
-        .legend(key(RED.stroke_width(2), 20));
-        ch.draw_series(LineSeries::new(
-            tr.puck.iter().map(|p| (p[0], p[1])),
-            BLUE.stroke_width(2),
-        ))?
-        .label("puck (dot: start)")
-        .legend(key(BLUE.stroke_width(2), 20));
-        legend(&mut ch, SeriesLabelPosition::LowerRight, text)?;
-        if let (Some(p), Some(m)) = (tr.puck.first(), tr.mallet.first()) {
-            ch.draw_series([
-                Circle::new((p[0], p[1]), 5, BLUE.filled()),
-                Circle::new((m[0], m[1]), 5, RED.filled()),
-            ])?;
-        }
-
-        // Joint positions and velocities against their limits.
-        let colors = [RED, GREEN, BLUE];
-        for (k, (title, series, limits)) in [
-            (
-                "joint positions, rad (limits solid, 95 % dashed)",
-                &tr.q,
-                tr.q_limit,
-            ),
-            (
-                "joint velocities, rad/s (limits solid, 95 % dashed)",
-                &tr.qd,
-                tr.qd_limit,
-            ),
-        ]
-        .into_iter()
-        .enumerate()
-        {
-            let top = limits.iter().copied().fold(0.0, f64::max) * 1.05;
-            let mut c = panel(&panels[1 + k], title, 50, text);
-            let mut ch = c.build_cartesian_2d(0.0..t_end, -top..top)?;
-            if text {
-                ch.configure_mesh().x_desc("t, s").draw()?;
-            }
-            for i in 0..3 {
-                for sign in [-1.0, 1.0] {
-                    ch.draw_series(LineSeries::new(
-                        vec![(0.0, sign * limits[i]), (t_end, sign * limits[i])],
-                        colors[i].mix(0.5),
-                    ))?;
-                    ch.draw_series(DashedLineSeries::new(
-                        vec![
-                            (0.0, sign * 0.95 * limits[i]),
-                            (t_end, sign * 0.95 * limits[i]),
-                        ],
-                        6,
-                        4,
-                        colors[i].mix(0.5).into(),
-                    ))?;
-                }
-                let col = colors[i];
-                ch.draw_series(LineSeries::new(
-                    tr.t_s.iter().copied().zip(series.iter().map(|q| q[i])),
-                    col.stroke_width(2),
-                ))?
-                .label(format!("joint {}", i + 1))
-                .legend(key(col.stroke_width(2), 20));
-            }
-            legend(&mut ch, SeriesLabelPosition::LowerRight, text)?;
-        }
-        leaf_timeline(&panels[3], e, &tr.t_s, leaf_names, None, text)?;
-        Ok(())
-    })
-}
-
 /// A scene whose episodes can be plotted: the plot half of the scene contract.
 pub trait PlotScene: crate::task::Scene {
     /// Draws the episode into `dir/episode_<i>.png`; `leaf_names` names each node.
@@ -489,28 +265,6 @@ pub trait PlotScene: crate::task::Scene {
         leaf_names: &[String],
         dir: &Path,
     ) -> DrawResult<std::path::PathBuf>;
-}
-
-impl PlotScene for crate::task::ArmEnv {
-    fn plot(
-        e: &Episode,
-        _config: &crate::task::ArmScene,
-        leaf_names: &[String],
-        dir: &Path,
-    ) -> DrawResult<std::path::PathBuf> {
-        plot_episode(e, leaf_names, dir)
-    }
-}
-
-impl PlotScene for crate::task::HockeyEnv {
-    fn plot(
-        e: &Episode<HockeyTrace>,
-        config: &HockeyConfig,
-        leaf_names: &[String],
-        dir: &Path,
-    ) -> DrawResult<std::path::PathBuf> {
-        plot_hockey(e, config, leaf_names, dir)
-    }
 }
 
 #[cfg(test)]

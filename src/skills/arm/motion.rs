@@ -12,7 +12,7 @@ use std::sync::Arc;
 
 use nalgebra::Vector3;
 
-use super::{Belief, read_str};
+use super::super::{Belief, read_str};
 use crate::bt::{
     Blackboard, Input, KindSpec, Leaf, LeafArgs, LeafContext, Registry, RegistryError, Status,
 };

@@ -7,7 +7,7 @@
 
 use std::sync::Arc;
 
-use super::read_str;
+use super::super::read_str;
 use crate::bt::{Input, KindSpec, Leaf, LeafContext, Registry, RegistryError, Status};
 use crate::task::ArmEnv;
 

@@ -16,8 +16,8 @@
 
 use std::sync::Arc;
 
+use super::super::read_str;
 use super::motion::{DescendPorts, descend_target};
-use super::read_str;
 use crate::bt::{Input, KindSpec, Leaf, LeafContext, Registry, RegistryError, Status};
 use crate::task::ArmEnv;
 

@@ -1,0 +1,38 @@
+//! The arm kind's leaves: seed 001's scripted primitives (prime, descend, grasp, ascend,
+//! ungrasp), the conditions a goal is written from, the features a learned leaf observes and
+//! the rewards it is trained on.
+
+mod conditions;
+mod features;
+mod gripper;
+mod motion;
+mod reward;
+
+pub use features::ArmFeature;
+
+use crate::bt::{Context, Registry, RegistryError};
+use crate::task::ArmEnv;
+
+// Where the scene meets its leaves: the engine reads only its clock.
+impl Context for ArmEnv {
+    fn now_s(&self) -> f64 {
+        self.now()
+    }
+}
+
+/// Registers every arm leaf.
+pub fn register_arm(r: &mut Registry<ArmEnv>) -> Result<(), RegistryError> {
+    motion::register(r)?;
+    gripper::register(r)?;
+    conditions::register(r)?;
+    super::policy::register(r, true)?;
+    super::agent::register(r)?;
+    Ok(())
+}
+
+/// A registry with the built-in nodes and every arm leaf.
+pub fn arm_registry() -> Registry<ArmEnv> {
+    let mut r = Registry::new();
+    register_arm(&mut r).expect("arm leaves have distinct names");
+    r
+}
