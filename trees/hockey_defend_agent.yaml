@@ -1,6 +1,6 @@
 # The defend task with an agent's catch (arbor.make_env / VecEnv, reward "goal": 1 when the puck
 # ends stopped in the own half): trees/hockey_defend_learned.yaml with its `policy` leaf made an
-# `agent`, so python/finetune_rl.py can fine-tune the cloned catch by PPO inside the tree. Each
+# `agent`, so python/arbor/training/finetune_rl.py can fine-tune the cloned catch by PPO inside the tree. Each
 # control period the agent reads what the learned defend reads (the puck, its crossing of the
 # catch line, the aim, the mallet and its last reference) and commands the next reference
 # (position and velocity) through the IK, interpolator, limiter, safety filter and PD chain;

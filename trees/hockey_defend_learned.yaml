@@ -1,6 +1,6 @@
 # The defend task with a learned catch: the `defend` leaf of trees/hockey_defend.yaml, with its
-# catch line at x = -0.6, distilled into a network by cloning and DAgger (python/dagger_defend.py,
-# docs/learned.md; python/train_bc.py on its `defend` frames, as models/hit.onnx for the hit). Each
+# catch line at x = -0.6, distilled into a network by cloning and DAgger (python/arbor/training/dagger_defend.py,
+# docs/learned.md; python/arbor/training/train_bc.py on its `defend` frames, as models/hit.onnx for the hit). Each
 # control period it reads the puck, where and when the puck model has it cross the catch line
 # (`puck_at_x-0.6`), the last reference in the frame of the puck's motion (`mallet_to_puck_line`,
 # the aim), the mallet and that reference, and commands the next reference (position and

@@ -1,5 +1,5 @@
 # The pick subtask as an agent's slot (arbor.make_env), for reinforcement learning
-# (python/train_rl.py): the agent moves the grip point and the gripper, the wrist's turn too
+# (python/arbor/training/train_rl.py): the agent moves the grip point and the gripper, the wrist's turn too
 # (`dyaw`, as trees/stack_cloned.yaml's pick; seed 001's RL held the wrist fixed), until cubeA is held 5 cm up. Placement is
 # seed 001's ±0.15 m. trees/pick_rl.yaml runs the trained actor as a `policy` leaf; run by
 # run-tree (no agent attached), `model:` acts in the slot.

@@ -1,4 +1,4 @@
-# The pick subtask with a leaf trained by reinforcement learning: PPO (python/train_rl.py)
+# The pick subtask with a leaf trained by reinforcement learning: PPO (python/arbor/training/train_rl.py)
 # fine-tuning the cloned pick in trees/pick_agent.yaml's slot at seed 001's ±0.15 m, the wrist's
 # turn in its action (seed 001's RL held the wrist fixed). Success: cubeA held 5 cm up.
 version: 1

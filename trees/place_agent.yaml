@@ -1,7 +1,7 @@
 # The place subtask as an agent's slot (arbor.make_env): cubeA starts in the hand, and the agent
 # moves the grip point and the gripper until cubeA rests on cubeB, released. An RL algorithm
 # trains the `agent` leaf here; run by run-tree (no agent attached), its `model` acts instead:
-# the place policy cloned from the scripted expert (python/train_bc.py).
+# the place policy cloned from the scripted expert (python/arbor/training/train_bc.py).
 version: 1
 task: stack
 rate_hz: 20

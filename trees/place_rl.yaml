@@ -1,4 +1,4 @@
-# The place subtask with a leaf trained by reinforcement learning: PPO (python/train_rl.py)
+# The place subtask with a leaf trained by reinforcement learning: PPO (python/arbor/training/train_rl.py)
 # fine-tuning the cloned place in trees/place_agent.yaml's slot at seed 001's ±0.15 m. cubeA starts in the hand; the policy
 # moves it and opens the gripper until cubeA rests on cubeB, released (and still does 0.5 s later).
 version: 1

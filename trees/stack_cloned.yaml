@@ -3,7 +3,7 @@
 # point's motion, the gripper and the wrist's turn (`action: dx, dy, dz, grip, dyaw`) — until the
 # gripper has been commanded closed for 70 control periods; then the place policy acts until
 # cubeA rests on cubeB, released. Both are cloned from trees/stack_demo.yaml at ±0.15 m
-# (python/train_bc.py, docs/learned.md).
+# (python/arbor/training/train_bc.py, docs/learned.md).
 version: 1
 task: stack
 rate_hz: 20

@@ -1,4 +1,4 @@
-# Seed 001's stacking with both leaves trained by reinforcement learning (python/train_rl.py,
+# Seed 001's stacking with both leaves trained by reinforcement learning (python/arbor/training/train_rl.py,
 # PPO fine-tuning the cloned policies in their slots): the pick policy of trees/pick_rl.yaml acts
 # until cubeA is held 12 cm up, then the place policy of trees/place_rl.yaml acts until cubeA
 # rests on cubeB, released. Seed 001's ±0.15 m placement; nothing scripted (the pick turns the
