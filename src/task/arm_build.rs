@@ -432,3 +432,69 @@ impl ArmScene {
         env.ticks = 0;
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The stacking scene as its file gives it (its `kind:` is the loader's, not the scene's).
+    fn stack() -> ArmScene {
+        let src = include_str!("../../scenes/stack.yaml").replace("kind: arm\n", "");
+        serde_yaml::from_str(&src).unwrap()
+    }
+
+    fn cube_b(scene: &ArmScene) -> Vec<(String, f64, f64, f64)> {
+        let t = &scene.tables.0[0].1;
+        vec![("cubeB".into(), t.centre[0], t.centre[1], t.top_z)]
+    }
+
+    #[test]
+    fn a_drawn_object_keeps_its_separation_from_those_placed_before() {
+        let scene = stack();
+        let placed = cube_b(&scene);
+        let half = [0.02; 3];
+        let sep = scene.placement.min_separation_m;
+        let r = scene.placement.range_m;
+        let centre = scene.tables.0[0].1.centre;
+        for seed in 0..300 {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let (x, y, z) = scene
+                .position("cubeA", &Placement::default(), half, &placed, &mut rng)
+                .unwrap();
+            let d = (x - placed[0].1).hypot(y - placed[0].2);
+            assert!(d >= sep, "seed {seed}: {d} m from cubeB, under {sep}");
+            assert!((x - centre[0]).abs() <= r && (y - centre[1]).abs() <= r);
+            // Dropped from drop_m above the table, resting on its half height.
+            let want = scene.tables.0[0].1.top_z + half[2] + scene.placement.drop_m;
+            assert!((z - want).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn a_separation_no_draw_meets_is_an_error_not_a_placement() {
+        let mut scene = stack();
+        // Within ±0.08 m of the table's centre no point is 0.3 m from cubeB there, nor from
+        // anywhere cubeB itself is drawn (two such squares' farthest points are 0.226 m apart).
+        scene.placement.min_separation_m = 0.3;
+        scene.placement.attempts = 50;
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let e = scene
+            .position(
+                "cubeA",
+                &Placement::default(),
+                [0.02; 3],
+                &cube_b(&scene),
+                &mut rng,
+            )
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("no place for `cubeA`") && e.contains("50 draws"),
+            "{e}"
+        );
+        // And the scene's check says so before any episode.
+        let why = scene.separation_unmet().expect("unmet");
+        assert!(why.contains("cannot be met"), "{why}");
+        assert!(stack().separation_unmet().is_none());
+    }
+}

@@ -181,8 +181,8 @@ pub struct PlacementRules {
     /// Uniform placements are drawn again while their centre is closer than this to an
     /// object placed before, m. Default 0.0637.
     pub min_separation_m: f64,
-    /// Draws before the rule gives up and takes one more draw unchecked (robosuite's). Default
-    /// 1000.
+    /// Draws of a place far enough from the objects placed before; when every one fails the
+    /// scene does not build (robosuite raises its `RandomizationError`). Default 1000.
     pub attempts: usize,
     /// Objects start this far above their support, m, and settle. Default 0.01.
     pub drop_m: f64,
@@ -465,7 +465,7 @@ impl ArmScene {
     /// Why `placement.min_separation_m` cannot be met, if it cannot: an object drawn from a
     /// region must land that far from every object placed before it in a region or at a point,
     /// and no two points of their areas are that far apart.
-    fn separation_unmet(&self) -> Option<String> {
+    pub(super) fn separation_unmet(&self) -> Option<String> {
         let sep = self.placement.min_separation_m;
         if !sep.is_finite() || sep <= 0.0 {
             return None;

@@ -336,3 +336,43 @@ impl Default for Goal {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn condition(yaml: &str) -> Condition {
+        serde_yaml::from_str(yaml).unwrap()
+    }
+
+    #[test]
+    fn blackboard_keys_resolve_and_a_missing_one_names_itself() {
+        let c = condition(
+            "all: [{on_top: {object: '{source}', on: cubeB}}, {not: {holding: {object: '{source}'}}}]",
+        );
+        let lookup = |k: &str| (k == "source").then(|| "cubeA".to_owned());
+        let r = c.resolve(&lookup).unwrap();
+        let (mut objects, mut regions) = (Vec::new(), Vec::new());
+        r.names(&mut objects, &mut regions);
+        assert_eq!(objects, ["cubeA", "cubeB", "cubeA"]);
+        let e = condition("holding: {object: '{target}'}")
+            .resolve(&lookup)
+            .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "`{target}`: the tree's blackboard has no string `target` to name an object"
+        );
+    }
+
+    #[test]
+    fn a_test_written_twice_in_one_map_names_both() {
+        let e = serde_yaml::from_str::<Condition>("{holding: {object: a}, lifted: {object: a}}")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("found `holding` and `lifted`"), "{e}");
+        let e = serde_yaml::from_str::<Condition>("{}")
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("give one of"), "{e}");
+    }
+}

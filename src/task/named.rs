@@ -101,3 +101,26 @@ pub enum OneOf {
         b: &'static str,
     },
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn one_of_takes_the_one_given_and_names_two() {
+        assert_eq!(one_of([("a", None), ("b", Some(2))], "`a` or `b`"), Ok(2));
+        assert_eq!(
+            one_of::<i32, 2>([("a", None), ("b", None)], "`a` or `b`")
+                .unwrap_err()
+                .to_string(),
+            "give one of `a` or `b`"
+        );
+        let two = one_of([("box", Some(1)), ("sphere", Some(2))], "a shape")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            two.contains("found `box` and `sphere`") && two.contains("`box: ~`"),
+            "{two}"
+        );
+    }
+}
