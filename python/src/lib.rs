@@ -112,7 +112,7 @@ fn merge(reports: Vec<String>) -> PyResult<String> {
                 .map_err(|e| PyValueError::new_err(format!("report {}: {e}", i + 1)))?,
         );
     }
-    let merged = arbor::run::merge(&all).map_err(PyValueError::new_err)?;
+    let merged = arbor::run::merge(&all).map_err(|e| PyValueError::new_err(e.to_string()))?;
     Ok(merged.json.to_string())
 }
 

@@ -95,7 +95,12 @@ impl GrootServer {
             .map_err(|e| LiveError::Start(e.to_string()))?;
         match ready_rx.recv() {
             Ok(Ok(())) => {}
-            Ok(Err(m)) => return Err(LiveError::Bind { port, message: m }),
+            Ok(Err(e)) => {
+                return Err(LiveError::Bind {
+                    port,
+                    message: e.to_string(),
+                });
+            }
             Err(_) => return Err(LiveError::Start("the server thread ended".into())),
         }
         tracing::info!(port, "Groot2 publisher listening");
@@ -229,11 +234,11 @@ async fn serve(
     shared: Arc<Mutex<Shared>>,
     stop: Arc<AtomicBool>,
     id: [u8; 16],
-    ready: std::sync::mpsc::Sender<Result<(), String>>,
+    ready: std::sync::mpsc::Sender<std::io::Result<()>>,
 ) {
     let mut socket = RepSocket::new();
     if let Err(e) = socket.bind_listener(listener).await {
-        let _ = ready.send(Err(e.to_string()));
+        let _ = ready.send(Err(std::io::Error::other(e.to_string())));
         return;
     }
     let _ = ready.send(Ok(()));

@@ -152,11 +152,10 @@ fn columns(spec: &DatasetSpec, episodes: &[EpisodeFrames]) -> Columns {
     c
 }
 
-fn fixed_list(values: Vec<f32>, n: usize) -> Result<ArrayRef, String> {
+fn fixed_list(values: Vec<f32>, n: usize) -> Result<ArrayRef, arrow_schema::ArrowError> {
     let item = Arc::new(Field::new("item", DataType::Float32, true));
     FixedSizeListArray::try_new(item, n as i32, Arc::new(Float32Array::from(values)), None)
         .map(|a| Arc::new(a) as ArrayRef)
-        .map_err(|e| e.to_string())
 }
 
 fn list_type(n: usize) -> DataType {
@@ -264,11 +263,11 @@ pub fn write_lerobot(
             arrays.push(Arc::new(Float32Array::from(values.clone())));
         } else {
             fields.push(Field::new(key, list_type(comps.len()), true));
-            arrays.push(fixed_list(values.clone(), comps.len()).map_err(enc)?);
+            arrays.push(fixed_list(values.clone(), comps.len()).map_err(|e| enc(e.to_string()))?);
         }
     }
     fields.push(Field::new("action", list_type(spec.action.len()), true));
-    arrays.push(fixed_list(c.action.clone(), spec.action.len()).map_err(enc)?);
+    arrays.push(fixed_list(c.action.clone(), spec.action.len()).map_err(|e| enc(e.to_string()))?);
     fields.push(Field::new("timestamp", DataType::Float32, true));
     arrays.push(Arc::new(Float32Array::from(c.timestamp.clone())));
     for (name, v) in [

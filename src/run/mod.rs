@@ -21,7 +21,8 @@ pub use kinds::{
 pub use loaded::{Loaded, Setup};
 pub use logs::{diff, load_errors_json, read_tick_log, replay, validate};
 pub use report::{
-    FAILURES_LISTED, Report, Summary, from_json, merge, percent, report, serve_name, shard_range,
+    FAILURES_LISTED, MergeError, Report, Summary, from_json, merge, percent, report, serve_name,
+    shard_range,
 };
 pub use session::{DatasetFormat, RunError, RunOutcome, RunPlan, execute, leaf_labels, run_scene};
 pub use task::{

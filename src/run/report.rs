@@ -331,24 +331,74 @@ pub fn shard_range(index: usize, of: usize, episodes: usize) -> std::ops::Range<
     (index * episodes / of)..((index + 1) * episodes / of)
 }
 
+/// Why shard reports cannot be merged into their run's.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MergeError {
+    /// Nothing to merge.
+    #[error("no reports to merge")]
+    Empty,
+    /// Report `0` (counting from 1) has no `shard`.
+    #[error("report {0} is not a shard's (it has no `shard`: run with --shard K/N)")]
+    NotAShard(usize),
+    /// A report of another tree, seed or episode count.
+    #[error("report {report} is of another run: its {what} is {its}, report 1's is {first}")]
+    OtherRun {
+        /// The report.
+        report: usize,
+        /// What differs.
+        what: &'static str,
+        /// Its value.
+        its: String,
+        /// Report 1's.
+        first: String,
+    },
+    /// A shard of a run split another way.
+    #[error("report {report} is shard {shard}/{n}, report 1 is of {of} shards")]
+    OtherCount {
+        /// The report.
+        report: usize,
+        /// Its shard, from 1.
+        shard: u64,
+        /// Its shard count.
+        n: u64,
+        /// Report 1's.
+        of: u64,
+    },
+    /// A shard given twice.
+    #[error("report {report} repeats shard {shard}/{of}")]
+    Repeated {
+        /// The report.
+        report: usize,
+        /// The shard, from 1.
+        shard: u64,
+        /// The count.
+        of: u64,
+    },
+    /// A shard not given.
+    #[error("shard {shard}/{of} is missing")]
+    Missing {
+        /// The shard, from 1.
+        shard: usize,
+        /// The count.
+        of: u64,
+    },
+}
+
 /// Joins the reports of every shard of one run (`run-tree --shard K/N`) into the report that
 /// run gives whole: the same successes, subtasks, failed episodes, failures, errors,
 /// diagnostics, violations and serves, and the same mean simulated time (summed exactly). The
 /// wall time is the longest shard's (shards run side by side) and the threads are summed.
-pub fn merge(shards: &[serde_json::Value]) -> Result<Report, String> {
+pub fn merge(shards: &[serde_json::Value]) -> Result<Report, MergeError> {
     use serde_json::{Map, Value, json};
-    let first = shards.first().ok_or("no reports to merge")?;
+    let first = shards.first().ok_or(MergeError::Empty)?;
     let of = first["shard"]["of"]
         .as_u64()
-        .ok_or("report 1 is not a shard's (it has no `shard`: run with --shard K/N)")?;
+        .ok_or(MergeError::NotAShard(1))?;
     let mut seen = vec![false; of as usize];
     for (i, s) in shards.iter().enumerate() {
         let sh = &s["shard"];
         let (Some(k), Some(n)) = (sh["index"].as_u64(), sh["of"].as_u64()) else {
-            return Err(format!(
-                "report {} is not a shard's (it has no `shard`)",
-                i + 1
-            ));
+            return Err(MergeError::NotAShard(i + 1));
         };
         let same = [
             ("tree", &s["tree"], &first["tree"]),
@@ -361,25 +411,32 @@ pub fn merge(shards: &[serde_json::Value]) -> Result<Report, String> {
         ];
         for (what, a, b) in same {
             if a != b {
-                return Err(format!(
-                    "report {} is of another run: its {what} is {a}, report 1's is {b}",
-                    i + 1
-                ));
+                return Err(MergeError::OtherRun {
+                    report: i + 1,
+                    what,
+                    its: a.to_string(),
+                    first: b.to_string(),
+                });
             }
         }
         if n != of {
-            return Err(format!(
-                "report {} is shard {}/{n}, report 1 is of {of} shards",
-                i + 1,
-                k + 1
-            ));
+            return Err(MergeError::OtherCount {
+                report: i + 1,
+                shard: k + 1,
+                n,
+                of,
+            });
         }
         if k >= of || std::mem::replace(&mut seen[k as usize], true) {
-            return Err(format!("report {} repeats shard {}/{of}", i + 1, k + 1));
+            return Err(MergeError::Repeated {
+                report: i + 1,
+                shard: k + 1,
+                of,
+            });
         }
     }
     if let Some(k) = seen.iter().position(|s| !s) {
-        return Err(format!("shard {}/{of} is missing", k + 1));
+        return Err(MergeError::Missing { shard: k + 1, of });
     }
     let sum = |key: &str| -> u64 { shards.iter().map(|s| s[key].as_u64().unwrap_or(0)).sum() };
     let by_episode = |key: &str| -> Vec<Value> {

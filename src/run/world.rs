@@ -368,7 +368,7 @@ impl WorldDoc {
                 over = Value::Mapping(m);
             }
             let path = parts.join("/");
-            if let Err(at) = check_mergeable(&self.value, &parts) {
+            if let Some(at) = first_non_map(&self.value, &parts) {
                 return Err(flag(format!("--world {set}: `{at}` is not a map")));
             }
             merge(&mut self.value, over, "", &mut self.origins);
@@ -483,17 +483,17 @@ impl WorldDoc {
     }
 }
 
-/// The first map along `parts` that is not a map, if one is.
-fn check_mergeable(v: &Value, parts: &[&str]) -> Result<(), String> {
+/// The dotted path of the first value along `parts` that is not a map, if one is.
+fn first_non_map(v: &Value, parts: &[&str]) -> Option<String> {
     let mut node = v;
     for (i, p) in parts.iter().enumerate().take(parts.len().saturating_sub(1)) {
         match node.get(*p) {
             Some(n) if n.is_mapping() => node = n,
-            Some(_) => return Err(parts[..=i].join(".")),
-            None => return Ok(()),
+            Some(_) => return Some(parts[..=i].join(".")),
+            None => return None,
         }
     }
-    Ok(())
+    None
 }
 
 /// The name in backquotes that an "unknown field/variant `x`" message is about.

@@ -127,8 +127,8 @@ pub(crate) struct RunArgs {
 }
 
 /// `K/N`, counting from 1, as the 0-based shard and the count.
-fn parse_shard(s: &str) -> Result<(usize, usize), String> {
-    let bad = || format!("`{s}` is not a shard: give K/N with 1 ≤ K ≤ N, e.g. 2/4");
+fn parse_shard(s: &str) -> Result<(usize, usize), FlagError> {
+    let bad = || FlagError::Shard(s.to_owned());
     let (k, n) = s.split_once('/').ok_or_else(bad)?;
     let (k, n): (usize, usize) = (
         k.trim().parse().map_err(|_| bad())?,
@@ -140,16 +140,23 @@ fn parse_shard(s: &str) -> Result<(usize, usize), String> {
     Ok((k - 1, n))
 }
 
-fn parse_beta(s: &str) -> Result<f64, String> {
+fn parse_beta(s: &str) -> Result<f64, FlagError> {
     match s.parse::<f64>() {
         Ok(b) if (0.0..=1.0).contains(&b) => Ok(b),
-        Ok(b) => Err(format!(
-            "{b} is not a probability: give a number from 0 to 1"
-        )),
-        Err(_) => Err(format!(
-            "`{s}` is not a number: give a probability from 0 to 1"
-        )),
+        Ok(b) => Err(FlagError::NotProbability(b)),
+        Err(_) => Err(FlagError::NotNumber(s.to_owned())),
     }
+}
+
+/// A flag's value that is not of its form.
+#[derive(Debug, thiserror::Error)]
+pub(crate) enum FlagError {
+    #[error("`{0}` is not a shard: give K/N with 1 ≤ K ≤ N, e.g. 2/4")]
+    Shard(String),
+    #[error("{0} is not a probability: give a number from 0 to 1")]
+    NotProbability(f64),
+    #[error("`{0}` is not a number: give a probability from 0 to 1")]
+    NotNumber(String),
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]

@@ -170,7 +170,7 @@ impl Parser<'_> {
                 }
                 Some(Ok(key)) => return Some(ParamValue::Ref(key.to_owned())),
                 Some(Err(m)) => {
-                    self.err(location.clone(), Some(path), m);
+                    self.err(location.clone(), Some(path), m.to_string());
                     return None;
                 }
                 None => {}

@@ -52,18 +52,21 @@ pub(crate) struct Parser<'a> {
 }
 
 /// `{key}` → `Some(Ok(key))`; a braced string that is not a key → `Some(Err(..))`.
-pub(crate) fn reference(s: &str) -> Option<Result<&str, String>> {
+pub(crate) fn reference(s: &str) -> Option<Result<&str, BadKey>> {
     let inner = s.strip_prefix('{')?.strip_suffix('}')?;
     let ok = inner.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
         && inner.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
     Some(if ok {
         Ok(inner)
     } else {
-        Err(format!(
-            "`{s}` is not a blackboard reference: a key is letters, digits and `_`"
-        ))
+        Err(BadKey(s.to_owned()))
     })
 }
+
+/// A braced string that is not a blackboard key (`{a-b}`).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("`{0}` is not a blackboard reference: a key is letters, digits and `_`")]
+pub(crate) struct BadKey(pub(crate) String);
 
 /// A flow map `{key: null}` is what an unquoted `{key}` becomes in YAML.
 pub(super) fn unquoted_ref(v: &Y) -> Option<String> {
@@ -623,7 +626,7 @@ impl<'a> Parser<'a> {
                     let value = match v.as_str().and_then(reference) {
                         Some(Ok(r)) => ParamValue::Ref(r.to_owned()),
                         Some(Err(msg)) => {
-                            self.err(vloc, Some(&path), msg);
+                            self.err(vloc, Some(&path), msg.to_string());
                             continue;
                         }
                         None => match infer(v) {
