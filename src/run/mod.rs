@@ -91,7 +91,14 @@ pub struct Keep {
 /// Why an episode gave no result.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum EpisodeError {
-    /// It could not run: its scene did not build, a recording could not be written.
+    /// Its scene did not build for its seed (a placement no draw met, a robot the scene cannot
+    /// drive): the scene's error.
+    #[error("{0}")]
+    Build(String),
+    /// A recording of it could not be started or written.
+    #[error("{0}")]
+    Record(String),
+    /// It could not run: its tree did not build, a feature it records does not exist.
     #[error("{0}")]
     Failed(String),
     /// Something inside it (a leaf, the physics, a recorder) panicked; the message and where.
@@ -100,12 +107,6 @@ pub enum EpisodeError {
     /// The run was asked to stop before it finished.
     #[error("interrupted")]
     Interrupted,
-}
-
-impl From<String> for EpisodeError {
-    fn from(s: String) -> Self {
-        EpisodeError::Failed(s)
-    }
 }
 
 thread_local! {
@@ -320,7 +321,7 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
             &title,
             env,
         )
-        .map_err(|e| e.to_string())?;
+        .map_err(|e| EpisodeError::Record(e.to_string()))?;
         tree.set_observer(Box::new(Watch {
             counter: OutcomeCounter::new(n),
             log: (keep.ticks || recorder.is_some()).then(TickRecorder::default),
@@ -473,7 +474,8 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
                 if let Some(log) = &watch.log {
                     r.tree_changes(&log.transitions, &self.paths);
                 }
-                r.finish().map_err(|e| e.to_string())?
+                r.finish()
+                    .map_err(|e| EpisodeError::Record(e.to_string()))?
             }
             None => Vec::new(),
         };
@@ -557,7 +559,7 @@ pub fn episode_ending<S>(
 where
     S: Scene + Context + PolicyScene,
 {
-    let mut env = S::build(config, model, seed).map_err(|e| e.to_string())?;
+    let mut env = S::build(config, model, seed).map_err(|e| EpisodeError::Build(e.to_string()))?;
     if keep.trace {
         env.record_trace();
     }
