@@ -254,7 +254,10 @@ fn impossible_commands_never_take_the_arm_past_the_limits() {
     assert!(!env.set_joint_command(&[f64::NAN, 0.0, 0.0], &[0.0; 3]));
     assert_eq!(env.commands_refused(), 1);
     let why = arbor::task::Scene::fault(&env).unwrap();
-    assert!(why.starts_with("non-finite joint command"), "{why}");
+    assert!(
+        matches!(why, arbor::task::Fault::Command(m) if m.starts_with("non-finite joint command")),
+        "{why:?}"
+    );
 }
 
 #[test]

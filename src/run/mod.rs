@@ -591,8 +591,8 @@ where
         // Nothing after a blow-up is physics: no hold, no referee.
         Some(why) => crate::task::Verdict {
             success: false,
-            detail: why.to_owned(),
-            failed: Some(why.to_owned()),
+            detail: why.to_string(),
+            failed: Some(why.to_string()),
         },
         None => env.judge(status == Status::Success, &mut |env| {
             ticking.stepped(env);

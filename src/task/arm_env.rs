@@ -62,7 +62,7 @@ pub struct ArmEnv {
     pub(crate) kinematics: std::sync::OnceLock<Kinematics>,
     /// Why the simulation can no longer be trusted (a blow-up, a non-finite command), once it
     /// happened: the world is stepped no further.
-    pub(crate) fault: Option<String>,
+    pub(crate) fault: Option<super::Fault>,
     /// The scene's faults, if any is on.
     pub(crate) faults: Option<super::FaultState>,
     /// The object positions a learned leaf observes under a noisy camera.
@@ -557,11 +557,11 @@ impl ArmEnv {
         let c = self.command;
         self.applied = c;
         if !c.delta.iter().chain([&c.grip]).all(|x| x.is_finite()) {
-            self.fault = Some(format!(
+            self.fault = Some(super::Fault::Command(format!(
                 "non-finite command {:?} at t = {:.3} s",
                 c,
                 self.now()
-            ));
+            )));
             return;
         }
         let grip = self.grip_position();
@@ -579,7 +579,7 @@ impl ArmEnv {
             let mut s = match self.world.sound_robot_state(self.robot) {
                 Ok(s) => s,
                 Err(why) => {
-                    self.fault = Some(why.0);
+                    self.fault = Some(super::Fault::BlowUp(why.0));
                     break;
                 }
             };
@@ -612,7 +612,7 @@ impl ArmEnv {
         }
         self.ticks += 1;
         if self.fault.is_none() {
-            self.fault = self.world.blow_up();
+            self.fault = self.world.blow_up().map(super::Fault::BlowUp);
         }
         if self.faults.is_some() {
             self.observe();
@@ -756,8 +756,8 @@ impl super::Scene for ArmEnv {
         self.ticks >= self.horizon
     }
 
-    fn fault(&self) -> Option<&str> {
-        self.fault.as_deref()
+    fn fault(&self) -> Option<&super::Fault> {
+        self.fault.as_ref()
     }
 
     fn judge(&mut self, tree_succeeded: bool, stepped: &mut dyn FnMut(&Self)) -> super::Verdict {
@@ -793,7 +793,7 @@ impl super::Scene for ArmEnv {
                 self.step();
                 stepped(self);
                 if let Some(f) = &self.fault {
-                    failed = Some(f.clone());
+                    failed = Some(f.to_string());
                     break;
                 }
                 if failed.is_none()

@@ -10,6 +10,19 @@ use std::sync::Arc;
 use super::{SceneView, ServeOutcome, TaskError};
 use crate::robot::Model;
 
+/// Why an episode cannot go on: past it nothing is physics, so the runner ends the episode as a
+/// failure with this reason.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Fault {
+    /// A leaf or policy commanded a value that is not finite.
+    #[error("{0}")]
+    Command(String),
+    /// The simulation stopped being numbers, or a body left the bounds of a sound one
+    /// ([`crate::sim::BLOW_UP`]).
+    #[error("{0}")]
+    BlowUp(String),
+}
+
 /// The referee's verdict on an episode.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Verdict {
@@ -49,7 +62,7 @@ pub trait Scene: SceneView + Sized + Send + 'static {
     /// Why the episode cannot go on (a numerical blow-up: a state or command not finite, a
     /// body beyond [`crate::sim::BLOW_UP`]), once it happened; the runner ends the episode as a
     /// failure with this reason, and the scene steps no further.
-    fn fault(&self) -> Option<&str>;
+    fn fault(&self) -> Option<&Fault>;
 
     /// The scene plays on after the tree has finished, the arm holding its last command, until
     /// [`Scene::ended`] (air hockey: every serve is played); else the episode ends with the tree.

@@ -88,7 +88,7 @@ pub struct HockeyEnv {
     /// A command was set since the last step.
     commanded: bool,
     /// Why the simulation can no longer be trusted, once it happened (see `Scene::fault`).
-    fault: Option<String>,
+    fault: Option<super::Fault>,
     /// The scene's faults, if any is on.
     faults: Option<crate::task::FaultState>,
     /// Largest distance between the measured mallet and the reference's, m: what the safety
@@ -416,10 +416,10 @@ impl HockeyEnv {
         if !ok {
             self.commands_refused += 1;
             if self.fault.is_none() && !q.iter().chain(qd).all(|x| x.is_finite()) {
-                self.fault = Some(format!(
+                self.fault = Some(super::Fault::Command(format!(
                     "non-finite joint command q={q:?} q̇={qd:?} at t = {:.3} s",
                     self.now()
-                ));
+                )));
             }
         }
         ok
@@ -494,7 +494,7 @@ impl HockeyEnv {
             let mut s = match self.world.sound_robot_state(self.robot) {
                 Ok(s) => s,
                 Err(why) => {
-                    self.fault = Some(why.0);
+                    self.fault = Some(super::Fault::BlowUp(why.0));
                     return;
                 }
             };
@@ -526,7 +526,7 @@ impl HockeyEnv {
             self.world.step();
         }
         self.ticks += 1;
-        self.fault = self.world.blow_up();
+        self.fault = self.world.blow_up().map(super::Fault::BlowUp);
         if self.fault.is_some() {
             return;
         }
@@ -623,8 +623,8 @@ impl super::Scene for HockeyEnv {
         self.ended
     }
 
-    fn fault(&self) -> Option<&str> {
-        self.fault.as_deref()
+    fn fault(&self) -> Option<&super::Fault> {
+        self.fault.as_ref()
     }
 
     fn diagnostics(&self) -> Vec<(&'static str, f64)> {
