@@ -145,6 +145,96 @@ pub fn parse_urdf(file: &Path, src: &str) -> Result<Model, UrdfError> {
         message: e.to_string(),
     })?;
 
+    let (links, children) = check_tree(&robot, &loc)?;
+    let root = find_root(&robot, file, &loc)?;
+    let mut model = Model {
+        name: robot.name.clone(),
+        base: root.to_owned(),
+        base_mass: 0.0,
+        base_com: Vector3::zeros(),
+        base_inertia: Matrix3::zeros(),
+        base_shapes: Vec::new(),
+        bodies: Vec::new(),
+        frames: Vec::new(),
+    };
+    let mut props: Vec<MassProps> = Vec::new();
+    let mut base_props = MassProps::ZERO;
+    // Depth-first, children in file order: bodies come out in the order Pinocchio numbers joints.
+    // A link still to visit: its name, the body it hangs from, its fixed offset from that body
+    // (fixed joints are merged), and the joint that reached it.
+    type Visit<'a> = (
+        &'a str,
+        Option<usize>,
+        Isometry3<f64>,
+        Option<&'a urdf_rs::Joint>,
+    );
+    let mut stack: Vec<Visit<'_>> = vec![(root, None, Isometry3::identity(), None)];
+    let mut visited = 0usize;
+    while let Some((name, mut body, mut offset, joint)) = stack.pop() {
+        visited += 1;
+        if visited > robot.links.len() {
+            return Err(loc.err("link", name, "the joints form a loop".into()));
+        }
+        let link = links[name];
+        if let Some(j) = joint.filter(|j| j.joint_type != urdf_rs::JointType::Fixed) {
+            model.bodies.push(moving_body(name, j, body, offset, &loc)?);
+            props.push(MassProps::ZERO);
+            body = Some(model.bodies.len() - 1);
+            offset = Isometry3::identity();
+        }
+        let m = mass_props(link).transformed(&offset);
+        let s = shapes(link, &offset, &loc)?;
+        match body {
+            Some(b) => {
+                props[b] = props[b].add(&m);
+                model.bodies[b].shapes.extend(s);
+            }
+            None => {
+                base_props = base_props.add(&m);
+                model.base_shapes.extend(s);
+            }
+        }
+        model.frames.push(Frame {
+            name: name.to_owned(),
+            body,
+            offset,
+        });
+        for j in children
+            .get(name)
+            .map(Vec::as_slice)
+            .unwrap_or(&[])
+            .iter()
+            .rev()
+        {
+            // A fixed child folds into this body at the composed offset; a moving one starts a
+            // body whose joint sits there.
+            stack.push((&j.child.link, body, offset * pose(&j.origin), Some(j)));
+        }
+    }
+    for (b, p) in model.bodies.iter_mut().zip(props) {
+        b.mass = p.mass;
+        b.com = p.com;
+        b.inertia = p.inertia;
+    }
+    model.base_mass = base_props.mass;
+    model.base_com = base_props.com;
+    model.base_inertia = base_props.inertia;
+    Ok(model)
+}
+
+/// The links by name and each link's child joints, checked: names unique, masses not
+/// negative, every joint between defined links, one parent joint a link, supported types.
+#[allow(clippy::type_complexity)]
+fn check_tree<'a>(
+    robot: &'a urdf_rs::Robot,
+    loc: &Locator<'_>,
+) -> Result<
+    (
+        HashMap<&'a str, &'a urdf_rs::Link>,
+        HashMap<&'a str, Vec<&'a urdf_rs::Joint>>,
+    ),
+    UrdfError,
+> {
     let mut links: HashMap<&str, &urdf_rs::Link> = HashMap::new();
     for l in &robot.links {
         if links.insert(&l.name, l).is_some() {
@@ -196,14 +286,25 @@ pub fn parse_urdf(file: &Path, src: &str) -> Result<Model, UrdfError> {
             )),
         }
     }
+    Ok((links, children))
+}
+
+/// The one link without a parent joint.
+fn find_root<'a>(
+    robot: &'a urdf_rs::Robot,
+    file: &Path,
+    loc: &Locator<'_>,
+) -> Result<&'a str, UrdfError> {
+    let children: std::collections::HashSet<&str> =
+        robot.joints.iter().map(|j| j.child.link.as_str()).collect();
     let roots: Vec<&str> = robot
         .links
         .iter()
         .map(|l| l.name.as_str())
-        .filter(|n| !parent_joint.contains_key(n))
+        .filter(|n| !children.contains(n))
         .collect();
-    let root = match roots.as_slice() {
-        [r] => *r,
+    match roots.as_slice() {
+        [r] => Ok(*r),
         [] => {
             return Err(UrdfError::Invalid {
                 file: file.to_path_buf(),
@@ -223,126 +324,64 @@ pub fn parse_urdf(file: &Path, src: &str) -> Result<Model, UrdfError> {
                 ),
             ));
         }
-    };
+    }
+}
 
-    let mut model = Model {
-        name: robot.name.clone(),
-        base: root.to_owned(),
-        base_mass: 0.0,
-        base_com: Vector3::zeros(),
-        base_inertia: Matrix3::zeros(),
-        base_shapes: Vec::new(),
-        bodies: Vec::new(),
-        frames: Vec::new(),
+/// The body a moving joint `j` starts at link `name`: hanging from `parent` at `origin`, its
+/// axis and limits checked; its mass and shapes are added as the links fold into it.
+fn moving_body(
+    name: &str,
+    j: &urdf_rs::Joint,
+    parent: Option<usize>,
+    origin: Isometry3<f64>,
+    loc: &Locator<'_>,
+) -> Result<Body, UrdfError> {
+    let kind = if j.joint_type == urdf_rs::JointType::Prismatic {
+        JointKind::Prismatic
+    } else {
+        JointKind::Revolute
     };
-    let mut props: Vec<MassProps> = Vec::new();
-    let mut base_props = MassProps::ZERO;
-    // Depth-first, children in file order: bodies come out in the order Pinocchio numbers joints.
-    // A link still to visit: its name, the body it hangs from, its fixed offset from that body
-    // (fixed joints are merged), and the joint that reached it.
-    type Visit<'a> = (
-        &'a str,
-        Option<usize>,
-        Isometry3<f64>,
-        Option<&'a urdf_rs::Joint>,
-    );
-    let mut stack: Vec<Visit<'_>> = vec![(root, None, Isometry3::identity(), None)];
-    let mut visited = 0usize;
-    while let Some((name, mut body, mut offset, joint)) = stack.pop() {
-        visited += 1;
-        if visited > robot.links.len() {
-            return Err(loc.err("link", name, "the joints form a loop".into()));
-        }
-        let link = links[name];
-        if let Some(j) = joint.filter(|j| j.joint_type != urdf_rs::JointType::Fixed) {
-            let kind = if j.joint_type == urdf_rs::JointType::Prismatic {
-                JointKind::Prismatic
-            } else {
-                JointKind::Revolute
-            };
-            let axis = Vector3::from(j.axis.xyz.0);
-            if !(axis.norm() > 1e-9) {
-                return Err(loc.err("joint", &j.name, "axis must be a non-zero vector".into()));
-            }
-            let limits = if j.joint_type == urdf_rs::JointType::Continuous {
-                JointLimits {
-                    lower: f64::NEG_INFINITY,
-                    upper: f64::INFINITY,
-                    effort: j.limit.effort,
-                    velocity: j.limit.velocity,
-                }
-            } else {
-                if !(j.limit.lower <= j.limit.upper) {
-                    return Err(loc.err(
-                        "joint",
-                        &j.name,
-                        format!(
-                            "limit lower {} is above upper {}",
-                            j.limit.lower, j.limit.upper
-                        ),
-                    ));
-                }
-                JointLimits {
-                    lower: j.limit.lower,
-                    upper: j.limit.upper,
-                    effort: j.limit.effort,
-                    velocity: j.limit.velocity,
-                }
-            };
-            model.bodies.push(Body {
-                name: name.to_owned(),
-                joint: j.name.clone(),
-                kind,
-                axis: axis.normalize(),
-                limits,
-                damping: j.dynamics.as_ref().map_or(0.0, |d| d.damping),
-                parent: body,
-                origin: offset,
-                mass: 0.0,
-                com: Vector3::zeros(),
-                inertia: Matrix3::zeros(),
-                shapes: Vec::new(),
-            });
-            props.push(MassProps::ZERO);
-            body = Some(model.bodies.len() - 1);
-            offset = Isometry3::identity();
-        }
-        let m = mass_props(link).transformed(&offset);
-        let s = shapes(link, &offset, &loc)?;
-        match body {
-            Some(b) => {
-                props[b] = props[b].add(&m);
-                model.bodies[b].shapes.extend(s);
-            }
-            None => {
-                base_props = base_props.add(&m);
-                model.base_shapes.extend(s);
-            }
-        }
-        model.frames.push(Frame {
-            name: name.to_owned(),
-            body,
-            offset,
-        });
-        for j in children
-            .get(name)
-            .map(Vec::as_slice)
-            .unwrap_or(&[])
-            .iter()
-            .rev()
-        {
-            // A fixed child folds into this body at the composed offset; a moving one starts a
-            // body whose joint sits there.
-            stack.push((&j.child.link, body, offset * pose(&j.origin), Some(j)));
-        }
+    let axis = Vector3::from(j.axis.xyz.0);
+    if !(axis.norm() > 1e-9) {
+        return Err(loc.err("joint", &j.name, "axis must be a non-zero vector".into()));
     }
-    for (b, p) in model.bodies.iter_mut().zip(props) {
-        b.mass = p.mass;
-        b.com = p.com;
-        b.inertia = p.inertia;
-    }
-    model.base_mass = base_props.mass;
-    model.base_com = base_props.com;
-    model.base_inertia = base_props.inertia;
-    Ok(model)
+    let limits = if j.joint_type == urdf_rs::JointType::Continuous {
+        JointLimits {
+            lower: f64::NEG_INFINITY,
+            upper: f64::INFINITY,
+            effort: j.limit.effort,
+            velocity: j.limit.velocity,
+        }
+    } else {
+        if !(j.limit.lower <= j.limit.upper) {
+            return Err(loc.err(
+                "joint",
+                &j.name,
+                format!(
+                    "limit lower {} is above upper {}",
+                    j.limit.lower, j.limit.upper
+                ),
+            ));
+        }
+        JointLimits {
+            lower: j.limit.lower,
+            upper: j.limit.upper,
+            effort: j.limit.effort,
+            velocity: j.limit.velocity,
+        }
+    };
+    Ok(Body {
+        name: name.to_owned(),
+        joint: j.name.clone(),
+        kind,
+        axis: axis.normalize(),
+        limits,
+        damping: j.dynamics.as_ref().map_or(0.0, |d| d.damping),
+        parent,
+        origin,
+        mass: 0.0,
+        com: Vector3::zeros(),
+        inertia: Matrix3::zeros(),
+        shapes: Vec::new(),
+    })
 }
