@@ -245,9 +245,15 @@ pub fn write_lerobot(
         std::fs::remove_dir_all(&tmp).map_err(io_err(&tmp))?;
     }
     let c = columns(spec, episodes);
-    let frames = c.index.len();
+    write_frames(&tmp, spec, &c)?;
+    write_tasks(&tmp, &c)?;
+    write_episodes(&tmp, &c, episodes)?;
+    write_meta(&tmp, spec, &c, episodes.len())?;
+    replace_dir(&tmp, dir)
+}
 
-    // data/chunk-000/file-000.parquet
+/// `data/chunk-000/file-000.parquet`: one row a frame.
+fn write_frames(tmp: &Path, spec: &DatasetSpec, c: &Columns) -> Result<(), DatasetError> {
     let data = tmp.join("data/chunk-000/file-000.parquet");
     let mut fields = Vec::new();
     let mut arrays: Vec<ArrayRef> = Vec::new();
@@ -281,7 +287,11 @@ pub fn write_lerobot(
     }
     write_parquet(&data, &batch(&data, fields, arrays, None)?)?;
 
-    // meta/tasks.parquet: the subtask labels, indexed by text as pandas writes it.
+    Ok(())
+}
+
+/// `meta/tasks.parquet`: the subtask labels, indexed by text as pandas writes it.
+fn write_tasks(tmp: &Path, c: &Columns) -> Result<(), DatasetError> {
     let tasks_path = tmp.join("meta/tasks.parquet");
     let texts: Vec<&str> = c.tasks.iter().map(|t| &**t).collect();
     write_parquet(
@@ -298,9 +308,11 @@ pub fn write_lerobot(
             ],
             Some(TASKS_PANDAS.to_string()),
         )?,
-    )?;
+    )
+}
 
-    // meta/episodes/chunk-000/file-000.parquet
+/// `meta/episodes/chunk-000/file-000.parquet`: one row an episode.
+fn write_episodes(tmp: &Path, c: &Columns, episodes: &[EpisodeFrames]) -> Result<(), DatasetError> {
     let ep_path = tmp.join("meta/episodes/chunk-000/file-000.parquet");
     let mut task_lists = ListBuilder::new(StringBuilder::new());
     for (used, _, _) in &c.episodes {
@@ -355,9 +367,17 @@ pub fn write_lerobot(
     ep_arrays.push(Arc::new(BooleanArray::from(
         episodes.iter().map(|e| e.success).collect::<Vec<_>>(),
     )));
-    write_parquet(&ep_path, &batch(&ep_path, ep_fields, ep_arrays, None)?)?;
+    write_parquet(&ep_path, &batch(&ep_path, ep_fields, ep_arrays, None)?)
+}
 
-    // meta/info.json and meta/stats.json
+/// `meta/info.json` and `meta/stats.json`.
+fn write_meta(
+    tmp: &Path,
+    spec: &DatasetSpec,
+    c: &Columns,
+    n_ep: usize,
+) -> Result<(), DatasetError> {
+    let frames = c.index.len();
     let mut features = serde_json::Map::new();
     let mut all_stats = serde_json::Map::new();
     for ((name, comps), values) in spec.features.iter().zip(&c.features) {
@@ -413,7 +433,7 @@ pub fn write_lerobot(
         let text = serde_json::to_string_pretty(&v).expect("JSON values serialise");
         std::fs::write(&p, text).map_err(io_err(&p))?;
     }
-    replace_dir(&tmp, dir)
+    Ok(())
 }
 
 /// `dir` with `.<name>.<what>-<pid>` beside it.
