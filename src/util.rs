@@ -178,3 +178,15 @@ mod tests {
         assert_eq!(e.len(), 2);
     }
 }
+
+/// The candidate closest to `name` by edit distance, if within a third of its length (at least
+/// 2 edits); the basis of every "did you mean" in load errors.
+pub fn suggest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let limit = (name.chars().count() / 3).max(2);
+    candidates
+        .into_iter()
+        .map(|c| (strsim::damerau_levenshtein(name, c), c))
+        .filter(|(d, _)| *d <= limit)
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, c)| c)
+}

@@ -111,17 +111,8 @@ fn scene_kind(file: &Path) -> Result<Option<&'static dyn Kind>, LoadErrors> {
     ))
 }
 
-/// The top-level map of a file that is a scene: a map without `tree:` or `version:`, read
-/// within the loader's limits.
+/// The top-level map of a file that is a scene: a map without `tree:` or `version:`.
 fn scene_map(file: &Path) -> Option<serde_yaml::Mapping> {
-    let src = std::fs::read_to_string(file).ok()?;
-    if src.len() > 1 << 20 {
-        return None;
-    }
-    crate::bt::yaml::positions(&src, &crate::bt::Limits::default()).ok()?;
-    let v: serde_yaml::Value = serde_yaml::from_str(&src).ok()?;
-    let serde_yaml::Value::Mapping(m) = v else {
-        return None;
-    };
+    let m = super::task::top_map(file, 1 << 20)?;
     (!m.contains_key("tree") && !m.contains_key("version")).then_some(m)
 }

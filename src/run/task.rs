@@ -17,16 +17,26 @@ pub fn worlds() -> String {
 
 /// Reads only the `task:` of a file, so its world's registry can check the rest.
 pub fn task_of(path: &Path) -> Option<String> {
+    top_map(path, 4 << 20)?
+        .get("task")?
+        .as_str()
+        .map(str::to_owned)
+}
+
+/// The top-level map of a YAML file of at most `max_bytes`. The loader's limits (depth,
+/// aliases) are checked first, in time linear in the file: serde_yaml alone takes time
+/// quadratic in the nesting depth before it refuses a deep file. A file past them has no map
+/// here, and the loader reports why.
+pub(crate) fn top_map(path: &Path, max_bytes: usize) -> Option<serde_yaml::Mapping> {
     let src = std::fs::read_to_string(path).ok()?;
-    if src.len() > 4 << 20 {
+    if src.len() > max_bytes {
         return None;
     }
-    // The limits first (depth, aliases), in time linear in the file: serde_yaml alone takes
-    // time quadratic in the nesting depth before it refuses a deep file. A file past them has
-    // no task here, and the loader reports why.
     crate::bt::yaml::positions(&src, &crate::bt::Limits::default()).ok()?;
-    let v: serde_yaml::Value = serde_yaml::from_str(&src).ok()?;
-    v.get("task")?.as_str().map(str::to_owned)
+    match serde_yaml::from_str(&src).ok()? {
+        serde_yaml::Value::Mapping(m) => Some(m),
+        _ => None,
+    }
 }
 
 /// Loads and checks a tree file against its world's registry; building one tree loads its

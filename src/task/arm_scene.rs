@@ -428,7 +428,7 @@ impl ArmScene {
         let frames = || model.frames.iter().map(|f| f.name.as_str());
         let missing = |what: &str, name: &str, known: &mut dyn Iterator<Item = &str>| {
             let known: Vec<&str> = known.collect();
-            let hint = crate::bt::suggest(name, known.iter().copied())
+            let hint = crate::util::suggest(name, known.iter().copied())
                 .map(|s| format!(" (did you mean `{s}`?)"))
                 .unwrap_or_default();
             format!(

@@ -70,6 +70,14 @@ pub trait Kind: Sync {
     fn check_scene(&self, file: &Path) -> Result<(), LoadErrors>;
 }
 
+/// A tree file loaded and checked against `r`, and built once (models loaded, every leaf
+/// checked).
+fn checked_plan<C: Context + 'static>(r: &Registry<C>, file: &Path) -> Result<Plan, LoadErrors> {
+    let plan = crate::bt::Loader::new(r).plan(file)?;
+    plan.build(r)?;
+    Ok(plan)
+}
+
 /// The table's entry for a [`SceneKind`].
 pub struct KindOf<K>(PhantomData<K>);
 
@@ -98,10 +106,7 @@ where
     }
 
     fn plan(&self, file: &Path) -> Result<Plan, LoadErrors> {
-        let r = K::registry();
-        let plan = crate::bt::Loader::new(&r).plan(file)?;
-        plan.build(&r)?;
-        Ok(plan)
+        checked_plan(&K::registry(), file)
     }
 
     fn plan_str(&self, name: &str, src: &str) -> Result<Plan, LoadErrors> {
@@ -151,10 +156,7 @@ impl Kind for Clock {
     }
 
     fn plan(&self, file: &Path) -> Result<Plan, LoadErrors> {
-        let r = Registry::<ManualClock>::new();
-        let plan = crate::bt::Loader::new(&r).plan(file)?;
-        plan.build(&r)?;
-        Ok(plan)
+        checked_plan(&Registry::<ManualClock>::new(), file)
     }
 
     fn plan_str(&self, name: &str, src: &str) -> Result<Plan, LoadErrors> {
