@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use arbor::bt::{KindSpec, Leaf, LeafContext, Loader, Status};
 use arbor::run::{Loaded, RunPlan, Setup, execute, load_arm, load_hockey};
-use arbor::task::{ArmCommand, ArmEnv, HockeyEnv};
+use arbor::task::{ArmCommand, ArmEnv, ArmView, HockeyEnv};
 use nalgebra::Vector2;
 
 /// Panics on its first tick when cubeA starts on the +y side of the table (about half the

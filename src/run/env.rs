@@ -350,7 +350,7 @@ impl AgentEnv {
     {
         let probe = setup
             .scene(0, 0)
-            .map_err(|e| EpisodeError::Build(e.to_string()))?;
+            .map_err(|e| EpisodeError::Build(std::sync::Arc::new(e)))?;
         let (spec, features) = spec_of::<S>(&setup.plan, probe.control_period_s())?;
         probe
             .reward_value(&reward)

@@ -89,15 +89,15 @@ pub struct Keep {
 }
 
 /// Why an episode gave no result.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[derive(Clone, Debug, thiserror::Error)]
 pub enum EpisodeError {
     /// Its scene did not build for its seed (a placement no draw met, a robot the scene cannot
-    /// drive): the scene's error.
-    #[error("{0}")]
-    Build(String),
+    /// drive): the scene's error. Shared, so an episode's error can be reported twice.
+    #[error(transparent)]
+    Build(Arc<crate::task::TaskError>),
     /// A recording of it could not be started or written.
-    #[error("{0}")]
-    Record(String),
+    #[error(transparent)]
+    Record(Arc<crate::record::RecordError>),
     /// It could not run: its tree did not build, a feature it records does not exist.
     #[error("{0}")]
     Failed(String),
@@ -321,7 +321,7 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
             &title,
             env,
         )
-        .map_err(|e| EpisodeError::Record(e.to_string()))?;
+        .map_err(|e| EpisodeError::Record(Arc::new(e)))?;
         tree.set_observer(Box::new(Watch {
             counter: OutcomeCounter::new(n),
             log: (keep.ticks || recorder.is_some()).then(TickRecorder::default),
@@ -474,8 +474,7 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
                 if let Some(log) = &watch.log {
                     r.tree_changes(&log.transitions, &self.paths);
                 }
-                r.finish()
-                    .map_err(|e| EpisodeError::Record(e.to_string()))?
+                r.finish().map_err(|e| EpisodeError::Record(Arc::new(e)))?
             }
             None => Vec::new(),
         };
@@ -559,7 +558,7 @@ pub fn episode_ending<S>(
 where
     S: Scene + Context + PolicyScene,
 {
-    let mut env = S::build(config, model, seed).map_err(|e| EpisodeError::Build(e.to_string()))?;
+    let mut env = S::build(config, model, seed).map_err(|e| EpisodeError::Build(Arc::new(e)))?;
     if keep.trace {
         env.record_trace();
     }

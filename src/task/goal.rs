@@ -6,7 +6,7 @@
 
 use std::fmt;
 
-use super::arm_env::ArmEnv;
+use super::arm::ArmTruth;
 
 fn default_lift() -> f64 {
     0.05
@@ -271,14 +271,14 @@ impl Condition {
         }
     }
 
-    /// Whether the condition holds in `env` now.
-    pub fn holds(&self, env: &ArmEnv) -> bool {
+    /// Whether the condition holds in the true world `env` now (the referee's question).
+    pub fn holds(&self, env: &ArmTruth<'_>) -> bool {
         self.why_not(env).is_none()
     }
 
     /// `None` if the condition holds; else the part that is false (for `all`, the first false
     /// member; for `any` and `not`, the whole).
-    pub fn why_not(&self, env: &ArmEnv) -> Option<String> {
+    pub fn why_not(&self, env: &ArmTruth<'_>) -> Option<String> {
         let leaf = |ok: bool| (!ok).then(|| self.to_string());
         match self {
             Condition::OnTop { object, on } => leaf(env.on_top(object, on)),
@@ -296,7 +296,7 @@ impl Condition {
     }
 
     /// Each test of the condition with its value now, e.g. `on_top(cubeA, on: cubeB)=true`.
-    pub fn detail(&self, env: &ArmEnv, out: &mut Vec<String>) {
+    pub fn detail(&self, env: &ArmTruth<'_>, out: &mut Vec<String>) {
         match self {
             Condition::All(cs) | Condition::Any(cs) => cs.iter().for_each(|c| c.detail(env, out)),
             Condition::Not(c) => c.detail(env, out),

@@ -4,9 +4,7 @@
 //! Knows nothing of trees,
 //! leaves, recorders or runners.
 
-mod arm_build;
-mod arm_env;
-mod arm_scene;
+mod arm;
 mod estimate;
 mod faults;
 mod goal;
@@ -15,10 +13,9 @@ mod named;
 mod puck;
 mod scene;
 
-pub use arm_env::{ArmCommand, ArmEnv, Hand, Region, Trace};
-pub use arm_scene::{
-    ArmRobot, ArmScene, Beside, Bin, Clutter, Fixture, Object, Placement, PlacementRules,
-    RegionSpec, Shape, Start, Table,
+pub use arm::{
+    ArmCommand, ArmEnv, ArmRobot, ArmScene, ArmTruth, ArmView, Beside, Bin, Clutter, Fixture, Hand,
+    Object, Placement, PlacementRules, Region, RegionSpec, Shape, Start, Table, Trace,
 };
 pub use faults::{FaultState, Faults};
 pub use goal::{Condition, Goal, Unresolved};

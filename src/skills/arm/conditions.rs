@@ -17,14 +17,15 @@
 use std::sync::Arc;
 
 use super::super::read_str;
+use super::ArmContext;
 use super::motion::{DescendPorts, descend_target};
 use crate::bt::{Input, KindSpec, Leaf, LeafContext, Registry, RegistryError, Status};
-use crate::task::ArmEnv;
+use crate::task::ArmView;
 
 struct Holding(Input<String>);
 
-impl Leaf<ArmEnv> for Holding {
-    fn on_running(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
+impl<E: ArmContext> Leaf<E> for Holding {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
         Status::from_bool(
             read_str(&self.0, cx.bb, "holding: `object`").is_some_and(|n| cx.ctx.holding(&n)),
         )
@@ -33,8 +34,8 @@ impl Leaf<ArmEnv> for Holding {
 
 struct ClosedFor(Input<i64>);
 
-impl Leaf<ArmEnv> for ClosedFor {
-    fn on_running(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
+impl<E: ArmContext> Leaf<E> for ClosedFor {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
         Status::from_bool(
             self.0
                 .get(cx.bb)
@@ -45,8 +46,8 @@ impl Leaf<ArmEnv> for ClosedFor {
 
 struct OnTop(Input<String>, Input<String>);
 
-impl Leaf<ArmEnv> for OnTop {
-    fn on_running(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
+impl<E: ArmContext> Leaf<E> for OnTop {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
         match (
             read_str(&self.0, cx.bb, "on_top: `object`"),
             read_str(&self.1, cx.bb, "on_top: `on`"),
@@ -59,8 +60,8 @@ impl Leaf<ArmEnv> for OnTop {
 
 struct InRegion(Input<String>, Input<String>);
 
-impl Leaf<ArmEnv> for InRegion {
-    fn on_running(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
+impl<E: ArmContext> Leaf<E> for InRegion {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
         match (
             read_str(&self.0, cx.bb, "in_region: `object`"),
             read_str(&self.1, cx.bb, "in_region: `region`"),
@@ -73,8 +74,8 @@ impl Leaf<ArmEnv> for InRegion {
 
 struct Lifted(Input<String>, Input<f64>);
 
-impl Leaf<ArmEnv> for Lifted {
-    fn on_running(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
+impl<E: ArmContext> Leaf<E> for Lifted {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
         match (
             read_str(&self.0, cx.bb, "lifted: `object`"),
             self.1.get(cx.bb),
@@ -87,8 +88,8 @@ impl Leaf<ArmEnv> for Lifted {
 
 struct Upright(Input<String>, Input<f64>);
 
-impl Leaf<ArmEnv> for Upright {
-    fn on_running(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
+impl<E: ArmContext> Leaf<E> for Upright {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
         match (
             read_str(&self.0, cx.bb, "upright: `object`"),
             self.1.get(cx.bb),
@@ -101,13 +102,13 @@ impl Leaf<ArmEnv> for Upright {
 
 /// Horizontal and vertical offset from an object's centre of the carried object's centre, or
 /// of the grip point when `carrying` is empty.
-fn offset_over(env: &ArmEnv, object: &str, carrying: &str) -> Option<(f64, f64)> {
+fn offset_over(env: &(impl ArmView + ?Sized), object: &str, carrying: &str) -> Option<(f64, f64)> {
     let from = if carrying.is_empty() {
         env.grip_position()
     } else {
-        env.object_position(carrying)?
+        env.estimated_position(carrying)?
     };
-    let d = from - env.object_position(object)?;
+    let d = from - env.estimated_position(object)?;
     Some(((d.x * d.x + d.y * d.y).sqrt(), d.z))
 }
 
@@ -117,8 +118,8 @@ struct Over {
     tolerance: Input<f64>,
 }
 
-impl Leaf<ArmEnv> for Over {
-    fn on_running(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
+impl<E: ArmContext> Leaf<E> for Over {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
         let (Some(o), Some(carry), Ok(tol)) = (
             read_str(&self.object, cx.bb, "over: `object`"),
             read_str(&self.carrying, cx.bb, "over: `carrying`"),
@@ -136,8 +137,8 @@ impl Leaf<ArmEnv> for Over {
 
 struct Descended(DescendPorts);
 
-impl Leaf<ArmEnv> for Descended {
-    fn on_running(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
+impl<E: ArmContext> Leaf<E> for Descended {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
         let Some((onto, carry, tol)) = self.0.read(cx.bb, "descended") else {
             return Status::Failure;
         };
@@ -148,7 +149,7 @@ impl Leaf<ArmEnv> for Descended {
     }
 }
 
-pub(super) fn register(r: &mut Registry<ArmEnv>) -> Result<(), RegistryError> {
+pub(super) fn register<E: ArmContext>(r: &mut Registry<E>) -> Result<(), RegistryError> {
     r.register(
         KindSpec::condition("holding", "succeeds while both pads touch the object")
             .input::<String>("object", "object name"),

@@ -2,7 +2,7 @@
 //! `grip_position`, …) and the action (dx, dy, dz, grip, dyaw), as `learn::PolicyScene` asks.
 
 use crate::learn::{FeatureError, PolicyScene, indexed, xyz};
-use crate::task::{ArmCommand, ArmEnv};
+use crate::task::{ArmCommand, ArmEnv, ArmView};
 
 /// An observation of the arm scene.
 #[derive(Clone, Debug, PartialEq)]
@@ -39,12 +39,12 @@ impl PolicyScene for ArmEnv {
     type Command = (ArmCommand, f64);
 
     fn command_state(&self) -> (ArmCommand, f64) {
-        (self.command(), self.osc.yaw())
+        (self.command(), self.yaw_goal())
     }
 
     fn restore_command(&mut self, c: &(ArmCommand, f64)) {
         self.set_command(c.0);
-        self.osc.set_yaw(c.1);
+        self.set_yaw_goal(c.1);
     }
 
     fn shadow_command(&self, own: &(ArmCommand, f64)) -> (ArmCommand, f64) {
@@ -52,7 +52,7 @@ impl PolicyScene for ArmEnv {
         // the expert's turn (its dyaw label) is from there, as the learner observes it
         // (`goal_face_yaw_`), not from the yaw the expert last asked for, which can sit a face
         // pair away from the learner's.
-        (own.0, self.osc.yaw())
+        (own.0, self.yaw_goal())
     }
 
     fn feature(name: &str) -> Result<(ArmFeature, Vec<String>), FeatureError> {
@@ -126,25 +126,24 @@ impl PolicyScene for ArmEnv {
             }
             ArmFeature::Fingers => out.extend(self.fingers().iter().map(|&x| x as f32)),
             ArmFeature::JointPositions | ArmFeature::JointVelocities => {
-                let s = self.world.robot_state(self.robot);
+                let (q, qd) = self.arm_joints();
                 let v = if matches!(f, ArmFeature::JointPositions) {
-                    &s.q
+                    q
                 } else {
-                    &s.qd
+                    qd
                 };
                 // Declared seven wide (seed 001's arms); the arm's own joints, base to tool.
-                let arm = self.osc.joints();
-                if arm.len() != 7 {
+                if v.len() != 7 {
                     return Err(FeatureError::Width {
                         feature: if matches!(f, ArmFeature::JointPositions) {
                             "joint_positions"
                         } else {
                             "joint_velocities"
                         },
-                        joints: arm.len(),
+                        joints: v.len(),
                     });
                 }
-                out.extend(arm.iter().map(|&i| v[i] as f32));
+                out.extend(v.iter().map(|&x| x as f32));
             }
         }
         Ok(())
@@ -189,7 +188,7 @@ impl PolicyScene for ArmEnv {
         // wrist's turn is what is left of the yaw asked for, in full turns of this period.
         let c = self.command();
         let d = |x: f64| x.clamp(-1.0, 1.0) as f32;
-        let dyaw = (self.osc.yaw() - self.osc.yaw_now()) / self.max_yaw_step();
+        let dyaw = (self.yaw_goal() - self.yaw_goal_now()) / self.max_yaw_step();
         vec![
             d(c.delta[0]),
             d(c.delta[1]),
@@ -208,16 +207,16 @@ impl PolicyScene for ArmEnv {
         if a.len() > Self::default_action_width() {
             // Turns the yaw goal by that share of the most it can turn in a period: what a
             // scripted leaf's yaw asked for does through the OSC's rate limit.
-            let yaw = self.osc.yaw_now() + d(4) * self.max_yaw_step();
-            self.osc.set_yaw(yaw);
+            let yaw = self.yaw_goal_now() + d(4) * self.max_yaw_step();
+            self.set_yaw_goal(yaw);
         }
     }
 
     fn refuse_action(&mut self) {
-        self.actions_refused += 1;
+        self.count_refused_action();
     }
 
     fn actions_refused(&self) -> u64 {
-        self.actions_refused
+        self.refused_actions()
     }
 }

@@ -8,15 +8,15 @@
 use std::sync::Arc;
 
 use super::super::read_str;
+use super::ArmContext;
 use crate::bt::{Input, KindSpec, Leaf, LeafContext, Registry, RegistryError, Status};
-use crate::task::ArmEnv;
 
 struct Grasp {
     object: Input<String>,
 }
 
-impl Leaf<ArmEnv> for Grasp {
-    fn on_running(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
+impl<E: ArmContext> Leaf<E> for Grasp {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
         let Some(name) = read_str(&self.object, cx.bb, "grasp: `object`") else {
             return Status::Failure;
         };
@@ -39,8 +39,8 @@ impl Leaf<ArmEnv> for Grasp {
 
 struct Ungrasp(Input<f64>);
 
-impl Leaf<ArmEnv> for Ungrasp {
-    fn on_running(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
+impl<E: ArmContext> Leaf<E> for Ungrasp {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
         cx.ctx.set_motion([0.0; 3]);
         cx.ctx.set_grip(-1.0);
         let Ok(margin) = self.0.get(cx.bb) else {
@@ -54,7 +54,7 @@ impl Leaf<ArmEnv> for Ungrasp {
     }
 }
 
-pub(super) fn register(r: &mut Registry<ArmEnv>) -> Result<(), RegistryError> {
+pub(super) fn register<E: ArmContext>(r: &mut Registry<E>) -> Result<(), RegistryError> {
     r.register(
         KindSpec::action(
             "grasp",

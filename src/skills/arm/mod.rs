@@ -11,12 +11,19 @@ mod reward;
 pub use features::ArmFeature;
 
 use crate::bt::{Context, Registry, RegistryError};
-use crate::task::ArmEnv;
+use crate::task::{ArmEnv, ArmView};
+
+/// What an arm leaf runs against: the robot's observed view (`task::ArmView`) and the engine's
+/// clock. The scripted leaves and conditions are written over it, not over the Rapier world,
+/// so they read only what the robot observes, and any world that supplies the view runs them.
+pub trait ArmContext: ArmView + Context + 'static {}
+
+impl<T: ArmView + Context + 'static> ArmContext for T {}
 
 // Where the scene meets its leaves: the engine reads only its clock.
 impl Context for ArmEnv {
     fn now_s(&self) -> f64 {
-        self.now()
+        ArmView::now(self)
     }
 }
 

@@ -12,18 +12,19 @@ use std::sync::Arc;
 
 use nalgebra::Vector3;
 
-use super::super::{Belief, read_str};
+use super::super::read_str;
+use super::ArmContext;
 use crate::bt::{
     Blackboard, Input, KindSpec, Leaf, LeafArgs, LeafContext, Registry, RegistryError, Status,
 };
-use crate::task::ArmEnv;
+use crate::task::ArmView;
 
 /// Commands a step toward `target` and returns the remaining distance. Vertical motion waits
 /// while the grip point is more than `xy_first` m off horizontally (descending onto a cube
 /// before being over it lands the fingers on top of it), and is limited to `z_speed` of full
 /// scale.
 pub(crate) fn drive_with(
-    env: &mut ArmEnv,
+    env: &mut (impl ArmView + ?Sized),
     target: &Vector3<f64>,
     xy_first: f64,
     z_speed: f64,
@@ -41,58 +42,28 @@ pub(crate) fn drive_with(
 }
 
 /// Commands a step toward `target` in all axes at once.
-pub(crate) fn drive(env: &mut ArmEnv, target: &Vector3<f64>) -> f64 {
+pub(crate) fn drive(env: &mut (impl ArmView + ?Sized), target: &Vector3<f64>) -> f64 {
     drive_with(env, target, f64::INFINITY, 1.0)
 }
 
 /// True if an object is being carried (`carrying` not empty) and the pads no longer hold it:
 /// driving the grip point to where a dropped cube's centre should be sends the arm after the
 /// cube (seen: a cube squeezed out of the fingers on a tower, the arm then flailing 2 m up).
-fn dropped(env: &ArmEnv, carrying: &str) -> bool {
+fn dropped(env: &(impl ArmView + ?Sized), carrying: &str) -> bool {
     !carrying.is_empty() && !env.holding(carrying)
 }
 
 /// Where the grip point must go for the point `carried` is at (the grip point itself when
 /// nothing is carried) to reach `goal`: a grasped cube is rarely centred on the grip point.
-fn grip_target(env: &ArmEnv, goal: Vector3<f64>, carrying: &str) -> Vector3<f64> {
+fn grip_target(env: &(impl ArmView + ?Sized), goal: Vector3<f64>, carrying: &str) -> Vector3<f64> {
     goal - carried_offset(env, carrying).unwrap_or_default()
 }
 
 /// The carried object's centre relative to the grip point, if one is carried.
-fn carried_offset(env: &ArmEnv, carrying: &str) -> Option<Vector3<f64>> {
-    env.object_position(carrying)
+fn carried_offset(env: &(impl ArmView + ?Sized), carrying: &str) -> Option<Vector3<f64>> {
+    env.estimated_position(carrying)
         .filter(|_| !carrying.is_empty())
         .map(|c| c - env.grip_position())
-}
-
-/// A moving leaf's beliefs: of the object it goes to, and of the carried one's offset in the
-/// hand.
-#[derive(Default)]
-struct Beliefs {
-    object: Belief<Vector3<f64>>,
-    offset: Belief<Vector3<f64>>,
-}
-
-impl Beliefs {
-    /// Takes in this period's observations; gives the believed object centre and carried
-    /// offset (none carried: `None`). An exact sensor is trusted as it is; a noisy one smoothed.
-    fn update(
-        &mut self,
-        env: &ArmEnv,
-        seen: Vector3<f64>,
-        carrying: &str,
-        smoothing_s: f64,
-    ) -> (Vector3<f64>, Option<Vector3<f64>>) {
-        let dt = env.control_dt_s();
-        let tau = if env.observation_noise_m() > 0.0 {
-            smoothing_s
-        } else {
-            0.0
-        };
-        let p = self.object.update(seen, tau, dt);
-        let offset = carried_offset(env, carrying).map(|o| self.offset.update(o, tau, dt));
-        (p, offset)
-    }
 }
 
 struct Prime {
@@ -100,29 +71,21 @@ struct Prime {
     height: Input<f64>,
     carrying: Input<String>,
     tolerance: Input<f64>,
-    smoothing: Input<f64>,
     align: Input<bool>,
-    belief: Beliefs,
 }
 
-impl Leaf<ArmEnv> for Prime {
-    fn on_start(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
-        self.belief = Beliefs::default();
-        self.on_running(cx)
-    }
-
-    fn on_running(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
-        let (Some(name), Some(carry), Ok(h), Ok(tol), Ok(tau), Ok(align)) = (
+impl<E: ArmContext> Leaf<E> for Prime {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
+        let (Some(name), Some(carry), Ok(h), Ok(tol), Ok(align)) = (
             read_str(&self.above, cx.bb, "prime: `above`"),
             read_str(&self.carrying, cx.bb, "prime: `carrying`"),
             self.height.get(cx.bb),
             self.tolerance.get(cx.bb),
-            self.smoothing.get(cx.bb),
             self.align.get(cx.bb),
         ) else {
             return Status::Failure;
         };
-        let Some(seen) = cx.ctx.object_position(&name) else {
+        let Some(p) = cx.ctx.estimated_position(&name) else {
             return Status::Failure;
         };
         if dropped(cx.ctx, &carry) {
@@ -131,7 +94,7 @@ impl Leaf<ArmEnv> for Prime {
         if carry.is_empty() && align {
             cx.ctx.align_fingers_with(&name);
         }
-        let (p, offset) = self.belief.update(cx.ctx, seen, &carry, tau);
+        let offset = carried_offset(cx.ctx, &carry);
         let target = p + Vector3::new(0.0, 0.0, h) - offset.unwrap_or_default();
         let d = drive(cx.ctx, &target);
         if d < tol {
@@ -181,33 +144,19 @@ impl DescendPorts {
 
 struct Descend {
     ports: DescendPorts,
-    smoothing: Input<f64>,
-    belief: Beliefs,
 }
 
-impl Leaf<ArmEnv> for Descend {
-    fn on_start(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
-        self.belief = Beliefs::default();
-        self.on_running(cx)
-    }
-
-    fn on_running(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
-        let (Some((name, carry, tol)), Ok(tau)) =
-            (self.ports.read(cx.bb, "descend"), self.smoothing.get(cx.bb))
-        else {
+impl<E: ArmContext> Leaf<E> for Descend {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
+        let Some((name, carry, tol)) = self.ports.read(cx.bb, "descend") else {
             return Status::Failure;
         };
-        let (Some(seen), Some(goal)) = (
-            cx.ctx.object_position(&name),
-            descend_goal(cx.ctx, &name, &carry),
-        ) else {
+        let Some(target) = descend_target(cx.ctx, &name, &carry) else {
             return Status::Failure;
         };
         if dropped(cx.ctx, &carry) {
             return Status::Failure;
         }
-        let (p, offset) = self.belief.update(cx.ctx, seen, &carry, tau);
-        let target = goal - seen + p - offset.unwrap_or_default();
         if carry.is_empty() {
             cx.ctx.align_fingers_with(&name);
         }
@@ -225,7 +174,11 @@ impl Leaf<ArmEnv> for Descend {
 /// Where `descend` onto `onto` (carrying `carrying`, empty: nothing) takes the grip point: onto
 /// the object's centre, or, carrying a cube, to where that cube's bottom is 3 mm above the top
 /// face, so it drops flat. `None` if an object is unknown.
-pub(crate) fn descend_target(env: &ArmEnv, onto: &str, carrying: &str) -> Option<Vector3<f64>> {
+pub(crate) fn descend_target(
+    env: &(impl ArmView + ?Sized),
+    onto: &str,
+    carrying: &str,
+) -> Option<Vector3<f64>> {
     Some(grip_target(
         env,
         descend_goal(env, onto, carrying)?,
@@ -235,8 +188,8 @@ pub(crate) fn descend_target(env: &ArmEnv, onto: &str, carrying: &str) -> Option
 
 /// Where the carried object's centre (or the grip point) goes: the object's centre, or 3 mm
 /// clear above its top face for a carried one.
-fn descend_goal(env: &ArmEnv, onto: &str, carrying: &str) -> Option<Vector3<f64>> {
-    let p = env.object_position(onto)?;
+fn descend_goal(env: &(impl ArmView + ?Sized), onto: &str, carrying: &str) -> Option<Vector3<f64>> {
+    let p = env.estimated_position(onto)?;
     let h = env.object_half(onto)?;
     let offset = match env.object_half(carrying) {
         Some(c) if !carrying.is_empty() => h[2] + c[2] + 0.003,
@@ -251,8 +204,8 @@ struct Ascend {
     target: Vector3<f64>,
 }
 
-impl Leaf<ArmEnv> for Ascend {
-    fn on_start(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
+impl<E: ArmContext> Leaf<E> for Ascend {
+    fn on_start(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
         let Ok(h) = self.height.get(cx.bb) else {
             return Status::Failure;
         };
@@ -261,7 +214,7 @@ impl Leaf<ArmEnv> for Ascend {
         self.on_running(cx)
     }
 
-    fn on_running(&mut self, cx: &mut LeafContext<'_, ArmEnv>) -> Status {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
         let Some(held) = read_str(&self.holding, cx.bb, "ascend: `holding`") else {
             return Status::Failure;
         };
@@ -277,11 +230,7 @@ impl Leaf<ArmEnv> for Ascend {
     }
 }
 
-/// The default time constant with which `prime` and `descend` smooth what they observe, s.
-const SMOOTHING_S: f64 = 0.2;
-const SMOOTHING_DOC: &str = "time constant with which the observed object (and a carried one's place in the hand) is smoothed when the scene's observations are noisy, s (0: each observation as it is)";
-
-pub(super) fn register(r: &mut Registry<ArmEnv>) -> Result<(), RegistryError> {
+pub(super) fn register<E: ArmContext>(r: &mut Registry<E>) -> Result<(), RegistryError> {
     r.register(
         KindSpec::action("prime", "moves the grip point to `height` above an object")
             .input::<String>("above", "object name")
@@ -292,7 +241,6 @@ pub(super) fn register(r: &mut Registry<ArmEnv>) -> Result<(), RegistryError> {
                 "the object held: bring its centre, not the grip point, above (empty: none)",
             )
             .input_or::<f64>("tolerance", 0.01, "distance that counts as arrived, m")
-            .input_or::<f64>("smoothing", SMOOTHING_S, SMOOTHING_DOC)
             .input_or::<bool>(
                 "align",
                 true,
@@ -304,20 +252,15 @@ pub(super) fn register(r: &mut Registry<ArmEnv>) -> Result<(), RegistryError> {
                 height: a.input("height")?,
                 carrying: a.input("carrying")?,
                 tolerance: a.input("tolerance")?,
-                smoothing: a.input("smoothing")?,
                 align: a.input("align")?,
-                belief: Beliefs::default(),
             }))
         }),
     )?;
     r.register(
-        DescendPorts::declare(KindSpec::action("descend", "moves the grip point onto an object's centre, or onto its top face with a carried object"))
-            .input_or::<f64>("smoothing", SMOOTHING_S, SMOOTHING_DOC),
+        DescendPorts::declare(KindSpec::action("descend", "moves the grip point onto an object's centre, or onto its top face with a carried object")),
         Arc::new(|a| {
             Ok(Box::new(Descend {
                 ports: DescendPorts::new(a)?,
-                smoothing: a.input("smoothing")?,
-                belief: Beliefs::default(),
             }))
         }),
     )?;

@@ -2,11 +2,11 @@
 //! reward.
 
 use crate::learn::{LIFT_M, Reward, RewardError, RewardScene, STACK_C, shaped};
-use crate::task::ArmEnv;
+use crate::task::{ArmEnv, ArmView};
 
 impl RewardScene for ArmEnv {
     fn goal_holds(&self) -> bool {
-        self.goal.condition.as_ref().is_some_and(|c| c.holds(self))
+        self.truth().goal_holds()
     }
 
     fn reward_value(&self, r: &Reward) -> Result<f64, RewardError> {
@@ -22,8 +22,8 @@ impl RewardScene for ArmEnv {
                 reach_c,
             } => {
                 let pose = |n: &str| {
-                    self.true_pose(n)
-                        .map(|p| p.translation.vector)
+                    self.truth()
+                        .position(n)
                         .ok_or_else(|| RewardError::NoObject(n.to_owned()))
                 };
                 let (a, b) = (pose(object)?, pose(on)?);
@@ -31,7 +31,7 @@ impl RewardScene for ArmEnv {
                 let grip = self.grip_position();
                 let [_, c2, c3] = STACK_C;
                 let c1 = *reach_c;
-                let grasping = self.holding(object);
+                let grasping = self.truth().holding(object);
                 let r_reach =
                     0.25 * shaped((grip - a).norm(), c1) + if grasping { 0.25 } else { 0.0 };
                 let lifted = a.z - half[2] > self.table_top_z() + LIFT_M;
@@ -41,7 +41,7 @@ impl RewardScene for ArmEnv {
                 } else {
                     0.0
                 };
-                let r_stack = if self.on_top(object, on) && !grasping {
+                let r_stack = if self.truth().on_top(object, on) && !grasping {
                     2.0
                 } else {
                     0.0

@@ -38,8 +38,6 @@ impl Hit {
         let (lx, ly) = (c.table_size[0] / 2.0, c.table_size[1] / 2.0);
         let bank = 2.0 * (ly - c.puck_radius);
         let r = env.contact_distance();
-        let base = V2::new(c.robot_base[0], c.robot_base[1]);
-        let reach = 1.36;
         let now = env.now();
         let (ref_p, ref_v) = env.mallet_reference();
         for aim in [V2::new(lx, 0.0), V2::new(lx, bank), V2::new(lx, -bank)] {
@@ -53,7 +51,7 @@ impl Hit {
                 let contact = p - u * r;
                 let Some(follow) = [0.14, 0.10, 0.07, 0.05].into_iter().find(|f| {
                     let e = contact + u * *f;
-                    inside(env, &e, 0.0) && (e - base).norm() < reach
+                    inside(env, &e, 0.0) && env.reaches(&e)
                 }) else {
                     continue;
                 };

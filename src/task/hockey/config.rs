@@ -213,26 +213,26 @@ impl HockeyConfig {
         c.fraction("rim_restitution", self.rim_restitution);
         c.fraction("mallet_restitution", self.mallet_restitution);
         c.positive("control_hz", self.control_hz);
-        if self.horizon > super::super::arm_scene::MAX_HORIZON {
+        if self.horizon > super::super::arm::MAX_HORIZON {
             c.fail(
                 "horizon",
                 format!(
                     "{} control periods: at most {}",
                     self.horizon,
-                    super::super::arm_scene::MAX_HORIZON
+                    super::super::arm::MAX_HORIZON
                 ),
             );
         }
         c.under("sim", |c| self.sim.check(c));
         if self.control_hz > 0.0 && self.control_hz.is_finite() && self.sim.dt_s > 0.0 {
             let n = (1.0 / (self.control_hz * self.sim.dt_s)).round();
-            if n > super::super::arm_scene::MAX_SUBSTEPS {
+            if n > super::super::arm::MAX_SUBSTEPS {
                 c.fail(
                     "control_hz",
                     format!(
                         "{} Hz takes {n} physics steps a period: at most {}",
                         self.control_hz,
-                        super::super::arm_scene::MAX_SUBSTEPS
+                        super::super::arm::MAX_SUBSTEPS
                     ),
                 );
             }

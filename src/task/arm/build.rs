@@ -11,12 +11,12 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::arm_env::{ArmCommand, ArmEnv, Region};
-use super::arm_scene::{ArmScene, Bin, BoxFixture, Fixture, Object, Placement};
-use super::{FaultState, TaskError};
+use super::config::{ArmScene, Bin, BoxFixture, Fixture, Object, Placement};
+use super::{ArmCommand, ArmEnv, ArmView, Region};
 use crate::control::{Gripper, Osc};
 use crate::robot::Model;
 use crate::sim::{ObjectId, RobotId, World};
+use crate::task::{FaultState, TaskError};
 
 fn gauss(rng: &mut ChaCha8Rng) -> f64 {
     // Box–Muller: deterministic across platforms, unlike a library's ziggurat tables might be.
@@ -405,7 +405,6 @@ impl ArmScene {
             faults: None,
             estimates: Default::default(),
             applied: open,
-            judging: false,
         }
     }
 
@@ -439,7 +438,7 @@ mod tests {
 
     /// The stacking scene as its file gives it (its `kind:` is the loader's, not the scene's).
     fn stack() -> ArmScene {
-        let src = include_str!("../../scenes/stack.yaml").replace("kind: arm\n", "");
+        let src = include_str!("../../../scenes/stack.yaml").replace("kind: arm\n", "");
         serde_yaml::from_str(&src).unwrap()
     }
 

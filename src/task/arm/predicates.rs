@@ -1,0 +1,266 @@
+//! The geometry an arm scene's tests share, over values only: the observed view (`view.rs`)
+//! feeds them what the robot observes, the true view (`truth.rs`) what is, so a leaf's
+//! `on_top` and the referee's are the same test on different evidence.
+
+use nalgebra::{Isometry3, Vector3};
+
+use super::Region;
+
+/// How far past an object's width the pads may stand and still touch it, m: each pad within
+/// the 1 mm the true view counts as touching.
+const GAP_OVER_M: f64 = 0.002;
+/// How far the pads may press into an object's narrowest width, m (soft contacts under the
+/// squeeze): closed further, nothing of that size is between them.
+const GAP_UNDER_M: f64 = 0.004;
+/// How far a pad may reach beyond an object's faces across the closing axis and still hold
+/// it, m (the pads' half length).
+const ACROSS_M: f64 = 0.01;
+/// Observed positions are trusted to this many of the sensor's standard deviations along the
+/// closing axis, where a held object may sit up to half the gap off the grip point: a 5 σ
+/// excursion on one axis comes once in about 1.7 million draws, so a held object is not seen
+/// to fall out of the hand by noise.
+const SIGMAS: f64 = 5.0;
+/// ... and across it, where the object's own half extents and the pads' reach already keep a
+/// held object's centre 2–3 cm inside the bound: 3 σ more keeps it held and the cube below
+/// an empty hand (a stack's lower cube, 5 cm under the grip point) out.
+const SIGMAS_ACROSS: f64 = 3.0;
+
+/// True if the centre `p` is inside the region `r`.
+pub(crate) fn in_region(p: Option<Vector3<f64>>, r: Option<Region>) -> bool {
+    match (p, r) {
+        (Some(p), Some(r)) => {
+            let d = p - r.centre;
+            (0..3).all(|i| d[i].abs() <= r.half[i])
+        }
+        _ => false,
+    }
+}
+
+/// True if the centre `p` of an object of half extents `half` is at least `height` above where
+/// it would rest on a table at `table_z`.
+pub(crate) fn lifted(
+    p: Option<Vector3<f64>>,
+    half: Option<[f64; 3]>,
+    table_z: f64,
+    height: f64,
+) -> bool {
+    match (p, half) {
+        (Some(p), Some(h)) => p.z > table_z + h[2] + height,
+        _ => false,
+    }
+}
+
+/// True if the pose's z axis is within `tolerance_rad` of the vertical.
+pub(crate) fn upright(pose: Option<Isometry3<f64>>, tolerance_rad: f64) -> bool {
+    pose.is_some_and(|p| {
+        let z = p.rotation * Vector3::z();
+        z.z.clamp(-1.0, 1.0).acos() <= tolerance_rad
+    })
+}
+
+/// How far off the stacked height a stack's upper object may be, m.
+const STACKED_M: f64 = 0.005;
+/// How far above the stacked height an object may be seen and still rest on the one below, m:
+/// the 1 mm the true view counts as touching.
+const RESTING_M: f64 = 0.001;
+
+/// True if object `a` (centre `pa`, half extents `ha`) sits on `b` as a stack does: centred
+/// over `b`'s top face, at the stacked height within 5 mm, and no more than `above` m over it
+/// (the true view asks for contact instead; the observed view gives 1 mm plus what the noise
+/// allows, so a cube held 3 mm above its place is not yet on it).
+pub(crate) fn stacked(
+    pa: Option<Vector3<f64>>,
+    pb: Option<Vector3<f64>>,
+    ha: Option<[f64; 3]>,
+    hb: Option<[f64; 3]>,
+    above: f64,
+) -> bool {
+    let (Some(pa), Some(pb), Some(ha), Some(hb)) = (pa, pb, ha, hb) else {
+        return false;
+    };
+    let dz = pa.z - pb.z - (ha[2] + hb[2]);
+    let dxy = ((pa.x - pb.x).powi(2) + (pa.y - pb.y).powi(2)).sqrt();
+    dz.abs() < STACKED_M && dz < above && dxy < hb[0]
+}
+
+/// The `above` of [`stacked`] for two positions observed with noise `noise_m` each.
+pub(crate) fn resting_above(noise_m: f64) -> f64 {
+    RESTING_M + SIGMAS * std::f64::consts::SQRT_2 * noise_m
+}
+
+/// Half the extent of a box of half extents `half`, turned by `pose`, along the unit `axis`.
+fn half_width(pose: &Isometry3<f64>, half: &[f64; 3], axis: &Vector3<f64>) -> f64 {
+    let r = pose.rotation.to_rotation_matrix();
+    (0..3)
+        .map(|i| r.matrix().column(i).dot(axis).abs() * half[i])
+        .sum()
+}
+
+/// The camera's noise, standard deviations: of a position (m, per axis) and of an orientation
+/// (rad, about each axis).
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Noise {
+    pub(crate) m: f64,
+    pub(crate) rad: f64,
+}
+
+/// True if an object held between the pads would be seen so: its pose `local` in the tool
+/// frame, its half extents `half`, the closing axis `axis` (tool frame) and the pads `gap`
+/// apart. The pads have closed to within its width across the axis (no further apart than
+/// its full width, not closer than its smallest side), its centre is between them, and their
+/// faces overlap its own. Poses observed with `noise`
+/// are trusted to [`SIGMAS`].
+pub(crate) fn between_pads(
+    local: &Isometry3<f64>,
+    half: &[f64; 3],
+    axis: &Vector3<f64>,
+    gap: f64,
+    noise: Noise,
+) -> bool {
+    let axis = axis.normalize();
+    // Both pads touch only if they stand no further apart than the object's full width across
+    // the axis. Each direction cosine of a turned box moves at most by the turn's angle, so
+    // under orientation noise its width by at most that times the sum of its half extents.
+    let width = 2.0 * half_width(local, half, &axis);
+    let turned = 2.0 * SIGMAS * noise.rad * half.iter().sum::<f64>();
+    // A tilted object is pinched where it is narrower than its full width (the pads are
+    // shorter than its diagonal), but never narrower than its smallest side.
+    let narrowest = 2.0 * half.iter().copied().fold(f64::INFINITY, f64::min);
+    if gap > width + GAP_OVER_M + turned || gap < narrowest - GAP_UNDER_M {
+        return false;
+    }
+    let slack = SIGMAS * noise.m;
+    let c = local.translation.vector;
+    // Its centre between the pads. Each finger closes on its own until it meets the object,
+    // so an object gripped off the grip point sits off it by up to half the gap.
+    if c.dot(&axis).abs() > gap / 2.0 + slack {
+        return false;
+    }
+    // The two directions across the closing axis, in the tool frame.
+    let u = axis
+        .cross(&Vector3::z())
+        .try_normalize(1e-9)
+        .unwrap_or_else(Vector3::x);
+    let v = axis.cross(&u);
+    let slack = SIGMAS_ACROSS * noise.m;
+    [u, v]
+        .iter()
+        .all(|d| c.dot(d).abs() <= half_width(local, half, d) + ACROSS_M + slack)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::UnitQuaternion;
+
+    const CUBE: [f64; 3] = [0.02; 3];
+    const EXACT: Noise = Noise { m: 0.0, rad: 0.0 };
+
+    fn at(x: f64, y: f64, z: f64, yaw: f64) -> Isometry3<f64> {
+        Isometry3::from_parts(
+            Vector3::new(x, y, z).into(),
+            UnitQuaternion::from_euler_angles(0.0, 0.0, yaw),
+        )
+    }
+
+    /// A 4 cm cube squarely between pads closing along y: held with the pads at its width or
+    /// pressed a little in; not with them open, closed on nothing, or with it beside the hand.
+    #[test]
+    fn a_cube_is_held_only_between_pads_closed_to_its_width() {
+        let y = Vector3::y();
+        let centred = at(0.0, 0.0, 0.0, 0.0);
+        assert!(between_pads(&centred, &CUBE, &y, 0.0405, EXACT));
+        assert!(between_pads(&centred, &CUBE, &y, 0.038, EXACT));
+        assert!(!between_pads(&centred, &CUBE, &y, 0.0596, EXACT), "open");
+        assert!(
+            !between_pads(&centred, &CUBE, &y, 0.0136, EXACT),
+            "closed on nothing"
+        );
+        assert!(
+            !between_pads(&at(0.0, 0.0, -0.045, 0.0), &CUBE, &y, 0.040, EXACT),
+            "below"
+        );
+        assert!(
+            between_pads(&at(0.0, 0.01, 0.0, 0.0), &CUBE, &y, 0.040, EXACT),
+            "gripped off centre"
+        );
+        assert!(
+            !between_pads(&at(0.0, 0.025, 0.0, 0.0), &CUBE, &y, 0.040, EXACT),
+            "beside a pad"
+        );
+    }
+
+    /// Turned 45° about the vertical the cube is 4√2 cm across: pads at 5.66 cm are on its
+    /// edges, pads 6 cm apart are off it.
+    #[test]
+    fn the_width_is_the_turned_cubes_across_the_closing_axis() {
+        let turned = at(0.0, 0.0, 0.0, std::f64::consts::FRAC_PI_4);
+        let y = Vector3::y();
+        assert!(between_pads(&turned, &CUBE, &y, 0.0565, EXACT));
+        assert!(!between_pads(&turned, &CUBE, &y, 0.060, EXACT));
+        assert!(!between_pads(
+            &at(0.0, 0.0, 0.0, 0.0),
+            &CUBE,
+            &y,
+            0.0425,
+            EXACT
+        ));
+    }
+
+    /// Under a noisy camera a held cube seen 3 cm off the grip point along the closing axis is
+    /// still held (5 σ of 5 mm); under an exact one it is not.
+    #[test]
+    fn noise_widens_only_the_position_tests() {
+        let off = at(0.0, 0.03, 0.0, 0.0);
+        let y = Vector3::y();
+        assert!(between_pads(
+            &off,
+            &CUBE,
+            &y,
+            0.040,
+            Noise { m: 0.005, rad: 0.0 }
+        ));
+        assert!(!between_pads(&off, &CUBE, &y, 0.040, EXACT));
+        assert!(
+            !between_pads(&off, &CUBE, &y, 0.0596, Noise { m: 0.005, rad: 0.0 }),
+            "the gap is exact"
+        );
+    }
+
+    /// A cube seen 3 mm over its place is not yet on it; at 0.5 mm it is; 4 mm in is still on
+    /// it (soft contacts), off its top face it is not.
+    #[test]
+    fn a_cube_rests_on_another_only_at_the_stacked_height() {
+        let b = Some(Vector3::new(0.0, 0.0, 0.825));
+        let on = |z: f64, x: f64| {
+            stacked(
+                Some(Vector3::new(x, 0.0, 0.825 + 0.045 + z)),
+                b,
+                Some(CUBE),
+                Some([0.025; 3]),
+                resting_above(0.0),
+            )
+        };
+        assert!(!on(0.003, 0.0));
+        assert!(on(0.0005, 0.0));
+        assert!(on(-0.004, 0.0));
+        assert!(!on(0.0, 0.03));
+    }
+
+    /// A square cube seen 0.2 rad turned under 0.2 rad of orientation noise may be held with
+    /// the pads further apart than its face: its width is not trusted past what the noise
+    /// allows.
+    #[test]
+    fn orientation_noise_widens_the_width_test() {
+        let seen = at(0.0, 0.0, 0.0, 0.0);
+        let y = Vector3::y();
+        assert!(!between_pads(&seen, &CUBE, &y, 0.045, EXACT));
+        assert!(between_pads(
+            &seen,
+            &CUBE,
+            &y,
+            0.045,
+            Noise { m: 0.0, rad: 0.2 }
+        ));
+    }
+}

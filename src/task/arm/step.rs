@@ -1,0 +1,84 @@
+//! One control period of the arm world: the command through the faults (a lost one leaves the
+//! last in place), the OSC and the gripper at every physics step on the encoders' joint state,
+//! torque faults, Rapier's step, the blow-up check, then the camera's observation and the trace.
+
+use super::{ArmEnv, ArmView};
+
+impl ArmEnv {
+    /// Advances one control period under the current command.
+    pub fn step(&mut self) {
+        if self.fault.is_some() {
+            return;
+        }
+        if self.faults.as_ref().is_some_and(|f| f.drop_now) {
+            // This period's command is lost: the controllers act on the last one.
+            self.command = self.applied;
+        }
+        let c = self.command;
+        self.applied = c;
+        if !c.delta.iter().chain([&c.grip]).all(|x| x.is_finite()) {
+            self.fault = Some(crate::task::Fault::Command(format!(
+                "non-finite command {:?} at t = {:.3} s",
+                c,
+                self.now()
+            )));
+            return;
+        }
+        let grip = self.grip_position();
+        self.forget_kinematics();
+        let delta = self.command.delta;
+        self.osc.set_delta(&grip, &delta);
+        self.gripper.set_command(self.command.grip);
+        self.closed_for = if self.command.grip > 0.0 {
+            self.closed_for + 1
+        } else {
+            0
+        };
+        for _ in 0..self.substeps {
+            self.osc.advance(self.world.dt_s());
+            let mut s = match self.world.sound_robot_state(self.robot) {
+                Ok(s) => s,
+                Err(why) => {
+                    self.fault = Some(crate::task::Fault::BlowUp(why.0));
+                    break;
+                }
+            };
+            if let Some(f) = self.faults.as_mut() {
+                // Encoder noise on the arm's joints (the fingers are prismatic, read apart).
+                let mut q: Vec<f64> = self.osc.joints().iter().map(|&i| s.q[i]).collect();
+                f.add_joint_noise(&mut q);
+                for (k, &i) in self.osc.joints().iter().enumerate() {
+                    s.q[i] = q[k];
+                }
+            }
+            let poses = self.model.forward(&self.base, &s.q);
+            // One Newton–Euler pass serves the OSC and the fingers' compensation.
+            let bias = self
+                .model
+                .bias_torques(&poses, &s.qd, &crate::robot::GRAVITY);
+            let mut tau = self.osc.torques(&self.model, &poses, &s.q, &s.qd, &bias);
+            // Finger joints: Coriolis and gravity compensation of the fingers plus the squeeze.
+            for &f in self.gripper.fingers() {
+                tau[f] = bias[f];
+            }
+            self.gripper.add_torques(&s.q, &mut tau);
+            if let Some(f) = &self.faults {
+                for t in tau.iter_mut() {
+                    *t *= f.faults.torque_scale;
+                }
+            }
+            self.world.set_joint_torques(self.robot, &tau);
+            self.world.step();
+        }
+        self.ticks += 1;
+        if self.fault.is_none() {
+            self.fault = self.world.blow_up().map(crate::task::Fault::BlowUp);
+        }
+        if self.faults.is_some() {
+            self.observe();
+        }
+        if self.trace.is_some() {
+            self.record();
+        }
+    }
+}

@@ -1,0 +1,372 @@
+//! What the arm's robot observes and how it is commanded: the one view a leaf, a condition or a
+//! learned policy reads ([`ArmView`]). Its proprioception is the encoders' (joint positions
+//! through the robot model's forward kinematics, the fingers' travel); its knowledge of the
+//! scene is the file's (each object's size, the regions, the table); its camera is the scene's
+//! perception chain: truth → noise → latency (`task::faults`) → estimate (`task::estimate`).
+//! A world arbor does not simulate supplies the same view from its own observations.
+
+use nalgebra::{Isometry3, Vector3};
+
+use super::{ArmCommand, ArmEnv, Region, predicates};
+
+/// How far the fingers must have closed from their open stops before they can hold anything,
+/// m: the pads open wide around a turned cube as wide as the open gap touch nothing.
+const OFF_THE_STOPS_M: f64 = 0.001;
+
+/// What an arm's leaves see of their world, and how they command it. Everything here is
+/// answerable from the robot's own sensors and the scene file; nothing reads a contact or a
+/// pose the robot could not observe.
+pub trait ArmView {
+    /// Simulated (or wall-clock) time, s.
+    fn now(&self) -> f64;
+    /// The control period, s.
+    fn control_dt_s(&self) -> f64;
+
+    /// The grip point's pose (the tool frame), world frame, from the joint encoders.
+    fn tool_pose(&self) -> Isometry3<f64>;
+    /// The fingers' closing axis in the tool frame, unit.
+    fn closing_axis(&self) -> Vector3<f64>;
+    /// Finger joint positions, m (0 open).
+    fn fingers(&self) -> Vec<f64>;
+    /// Finger speeds, m/s (positive closing).
+    fn finger_speeds(&self) -> Vec<f64>;
+    /// Gap between the pads with the fingers open, m (the hand's `open_gap_m`).
+    fn open_gap(&self) -> f64;
+    /// Consecutive control periods the gripper has been commanded closed.
+    fn gripper_closed_for(&self) -> u64;
+    /// The arm's joint positions (rad) and velocities (rad/s), base to tool, from the encoders
+    /// (the fingers apart).
+    fn arm_joints(&self) -> (Vec<f64>, Vec<f64>);
+
+    /// Half extents of a named object, m (the scene file's shape's bounding box).
+    fn object_half(&self, name: &str) -> Option<[f64; 3]>;
+    /// Names of the movable objects, sorted.
+    fn object_names(&self) -> Vec<String>;
+    /// The named region of the scene.
+    fn region(&self, name: &str) -> Option<Region>;
+    /// Height of the table top, m.
+    fn table_top_z(&self) -> f64;
+
+    /// The camera's latest sighting of a named object and the tool's pose at the moment it was
+    /// taken (the encoders', time-stamped with it): the truth through the scene's noise and
+    /// latency. A fixture is where the file puts it.
+    fn sighting(&self, name: &str) -> Option<(Isometry3<f64>, Isometry3<f64>)>;
+    /// The standard deviation of the observed object positions, m (the sensor's specification,
+    /// 0 for an exact one).
+    fn observation_noise_m(&self) -> f64;
+    /// The standard deviation of the observed object orientations, rad about each axis (0 for
+    /// an exact sensor).
+    fn observation_noise_rad(&self) -> f64;
+    /// A named object's position as the estimate has it (smoothed where it holds still under
+    /// a noisy camera; the sighting itself under an exact one).
+    fn estimated_position(&self, name: &str) -> Option<Vector3<f64>>;
+
+    /// The command last set.
+    fn command(&self) -> ArmCommand;
+    /// Sets the command for the next control period.
+    fn set_command(&mut self, c: ArmCommand);
+    /// The displacement a full-scale motion command asks for, m.
+    fn osc_max_step(&self) -> f64;
+    /// The most the yaw goal turns in a control period, rad.
+    fn max_yaw_step(&self) -> f64;
+    /// The tool yaw last asked for, from the start orientation, rad.
+    fn yaw_goal(&self) -> f64;
+    /// The yaw the OSC's orientation goal has turned to so far under its rate limit, rad.
+    fn yaw_goal_now(&self) -> f64;
+    /// Asks for the tool yaw `yaw`, from the start orientation, rad (turned to at the OSC's
+    /// rate limit).
+    fn set_yaw_goal(&mut self, yaw: f64);
+    /// Turns the gripper about the vertical so its fingers close across a pair of faces of the
+    /// named object (see `grasp.rs`).
+    fn align_fingers_with(&mut self, name: &str);
+    /// The turn (rad, in [−π/4, π/4)) about the vertical that would now square the fingers to
+    /// the named object's nearest faces, from the tool as it is or (`goal`) from the
+    /// orientation the OSC was last asked for; 0 for an unknown object.
+    fn finger_yaw_to(&self, name: &str, goal: bool) -> f64;
+    /// How far (rad) the fingers now are from closing across a face of the named object.
+    fn finger_misalignment(&self, name: &str) -> f64;
+
+    /// Keeps the gripper as it is and sets the motion.
+    fn set_motion(&mut self, delta: [f64; 3]) {
+        let c = self.command();
+        self.set_command(ArmCommand { delta, ..c });
+    }
+
+    /// Sets the gripper sign and keeps the motion.
+    fn set_grip(&mut self, grip: f64) {
+        let c = self.command();
+        self.set_command(ArmCommand { grip, ..c });
+    }
+
+    /// The grip point, world frame.
+    fn grip_position(&self) -> Vector3<f64> {
+        self.tool_pose().translation.vector
+    }
+
+    /// Gap between the pads, m (the hand's `open_gap_m` when open).
+    fn finger_gap(&self) -> f64 {
+        self.open_gap() - self.fingers().iter().sum::<f64>()
+    }
+
+    /// A named object's pose as observed now. Under latency an object in the hand is where the
+    /// hand has taken it since its sighting: it moves with the grip point, whose pose then and
+    /// now the encoders give. Without that a carried cube seems to trail the hand by the
+    /// latency, and a descent that places it chases its own motion.
+    fn object_pose(&self, name: &str) -> Option<Isometry3<f64>> {
+        let (p, then) = self.sighting(name)?;
+        let now = self.tool_pose();
+        Some(if then != now && self.holding(name) {
+            now * then.inverse() * p
+        } else {
+            p
+        })
+    }
+
+    /// A named object's centre as observed now.
+    fn object_position(&self, name: &str) -> Option<Vector3<f64>> {
+        self.object_pose(name).map(|p| p.translation.vector)
+    }
+
+    /// True if the fingers hold the named object, as the robot can tell: the fingers have
+    /// left their open stops and the pads have closed to within the object's width across the
+    /// closing axis with it between them, where its sighting puts it relative to the hand of
+    /// the same moment; and no other object seen between them is nearer the grip point (two
+    /// stacked cubes can both fit a noisy camera's tolerance). The open hand holds nothing.
+    fn holding(&self, name: &str) -> bool {
+        if self.finger_gap() > self.open_gap() - OFF_THE_STOPS_M {
+            return false;
+        }
+        let Some(d) = self.between_pads(name) else {
+            return false;
+        };
+        self.object_names()
+            .iter()
+            .filter(|o| o.as_str() != name)
+            .all(|o| self.between_pads(o).is_none_or(|e| e > d))
+    }
+
+    /// How far the named object's sighted centre is from the pads' middle, m, if it is seen
+    /// between the pads closed to its width ([`ArmView::holding`]'s test of one object).
+    fn between_pads(&self, name: &str) -> Option<f64> {
+        let (p, then) = self.sighting(name)?;
+        let half = self.object_half(name)?;
+        let local = then.inverse() * p;
+        let noise = predicates::Noise {
+            m: self.observation_noise_m(),
+            rad: self.observation_noise_rad(),
+        };
+        predicates::between_pads(
+            &local,
+            &half,
+            &self.closing_axis(),
+            self.finger_gap(),
+            noise,
+        )
+        .then(|| local.translation.vector.norm())
+    }
+
+    /// True if the object's centre is inside the named region.
+    fn in_region(&self, object: &str, region: &str) -> bool {
+        predicates::in_region(self.estimated_position(object), self.region(region))
+    }
+
+    /// True if the object's centre is at least `height` above where it would rest on the table.
+    fn lifted(&self, object: &str, height: f64) -> bool {
+        predicates::lifted(
+            self.estimated_position(object),
+            self.object_half(object),
+            self.table_top_z(),
+            height,
+        )
+    }
+
+    /// True if the object's own z axis is within `tolerance_rad` of the vertical.
+    fn upright(&self, object: &str, tolerance_rad: f64) -> bool {
+        predicates::upright(self.object_pose(object), tolerance_rad)
+    }
+
+    /// True if `a` rests on `b` as the camera sees them: centred over its top face and at the
+    /// stacked height, not above it by more than the 1 mm the referee counts as touching.
+    fn on_top(&self, a: &str, b: &str) -> bool {
+        predicates::stacked(
+            self.estimated_position(a),
+            self.estimated_position(b),
+            self.object_half(a),
+            self.object_half(b),
+            predicates::resting_above(self.observation_noise_m()),
+        )
+    }
+}
+
+impl ArmView for ArmEnv {
+    fn now(&self) -> f64 {
+        self.world.time_s()
+    }
+
+    fn control_dt_s(&self) -> f64 {
+        ArmEnv::control_dt_s(self)
+    }
+
+    fn tool_pose(&self) -> Isometry3<f64> {
+        self.kinematics().tool
+    }
+
+    fn closing_axis(&self) -> Vector3<f64> {
+        self.closing_in_tool
+    }
+
+    fn fingers(&self) -> Vec<f64> {
+        self.kinematics().fingers.clone()
+    }
+
+    fn finger_speeds(&self) -> Vec<f64> {
+        let s = self.world.robot_state(self.robot);
+        self.gripper.fingers().iter().map(|&i| s.qd[i]).collect()
+    }
+
+    fn open_gap(&self) -> f64 {
+        self.hand.open_gap_m
+    }
+
+    fn arm_joints(&self) -> (Vec<f64>, Vec<f64>) {
+        let s = self.world.robot_state(self.robot);
+        let arm = self.osc.joints();
+        (
+            arm.iter().map(|&i| s.q[i]).collect(),
+            arm.iter().map(|&i| s.qd[i]).collect(),
+        )
+    }
+
+    fn gripper_closed_for(&self) -> u64 {
+        self.closed_for
+    }
+
+    fn object_half(&self, name: &str) -> Option<[f64; 3]> {
+        self.sizes.get(name).copied()
+    }
+
+    fn object_names(&self) -> Vec<String> {
+        let mut v = self.movable.clone();
+        v.sort();
+        v
+    }
+
+    fn region(&self, name: &str) -> Option<Region> {
+        self.regions
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, r)| *r)
+    }
+
+    fn table_top_z(&self) -> f64 {
+        self.table_top_z
+    }
+
+    fn sighting(&self, name: &str) -> Option<(Isometry3<f64>, Isometry3<f64>)> {
+        if let Some(f) = &self.faults
+            && f.faults.perturbs_observations()
+            && let Some(i) = self.movable.iter().position(|n| n == name)
+            && let Some(p) = f.observed.get(i)
+        {
+            let then = f.observed.get(self.movable.len()).copied();
+            return Some((*p, then.unwrap_or_else(|| self.kinematics().tool)));
+        }
+        let id = self.objects.get(name)?;
+        Some((self.world.object_pose(*id), self.kinematics().tool))
+    }
+
+    fn observation_noise_m(&self) -> f64 {
+        self.faults.as_ref().map_or(0.0, |f| f.faults.obs_noise_m)
+    }
+
+    fn observation_noise_rad(&self) -> f64 {
+        self.faults.as_ref().map_or(0.0, |f| f.faults.obs_noise_rad)
+    }
+
+    fn estimated_position(&self, name: &str) -> Option<Vector3<f64>> {
+        if self.observation_noise_m() > 0.0
+            && let Some(k) = self.movable.iter().position(|n| n == name)
+            && let Some(p) = self.estimates.get(k)
+        {
+            return Some(p);
+        }
+        self.object_position(name)
+    }
+
+    fn command(&self) -> ArmCommand {
+        self.command
+    }
+
+    fn set_command(&mut self, c: ArmCommand) {
+        self.command = c;
+    }
+
+    fn osc_max_step(&self) -> f64 {
+        self.osc.gains().max_step_m
+    }
+
+    fn max_yaw_step(&self) -> f64 {
+        self.osc.gains().max_yaw_rate * ArmEnv::control_dt_s(self)
+    }
+
+    fn yaw_goal(&self) -> f64 {
+        self.osc.yaw()
+    }
+
+    fn yaw_goal_now(&self) -> f64 {
+        self.osc.yaw_now()
+    }
+
+    fn set_yaw_goal(&mut self, yaw: f64) {
+        self.osc.set_yaw(yaw);
+    }
+
+    fn align_fingers_with(&mut self, name: &str) {
+        ArmEnv::align_fingers_with(self, name);
+    }
+
+    fn finger_yaw_to(&self, name: &str, goal: bool) -> f64 {
+        ArmEnv::finger_yaw_to(self, name, goal)
+    }
+
+    fn finger_misalignment(&self, name: &str) -> f64 {
+        ArmEnv::finger_misalignment(self, name)
+    }
+}
+
+impl ArmEnv {
+    /// Hands this period's true poses of the movable objects to the faults' observer with the
+    /// tool's pose of the same moment after them (the encoders', kept with the camera frame of
+    /// its time stamp), then takes the observations into the estimate: the perception chain's
+    /// last two links, after each control period.
+    pub(super) fn observe(&mut self) {
+        if self.faults.is_none() {
+            return;
+        }
+        let mut truth: Vec<Isometry3<f64>> = self
+            .movable
+            .iter()
+            .filter_map(|n| self.objects.get(n).map(|id| self.world.object_pose(*id)))
+            .collect();
+        let n = truth.len();
+        truth.push(self.kinematics().tool);
+        if let Some(f) = self.faults.as_mut() {
+            f.observe(truth, n);
+        }
+        let noise = self.observation_noise_m();
+        if noise > 0.0 {
+            let dt = ArmEnv::control_dt_s(self);
+            let alpha = dt / (super::super::estimate::SMOOTHING_S + dt);
+            let hand = self.kinematics().tool;
+            let seen: Vec<_> = (self.movable.iter())
+                .map(|name| (self.object_position(name), self.holding(name)))
+                .collect();
+            for (k, (p, held)) in seen.into_iter().enumerate() {
+                if let Some(p) = p {
+                    self.estimates
+                        .update(k, p, held.then_some(&hand), alpha, noise);
+                }
+            }
+        }
+    }
+}

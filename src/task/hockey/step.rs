@@ -1,0 +1,103 @@
+//! One control period of the air-hockey scene: the joint PD chain at every physics step,
+//! faults, Rapier's step, the constraints counted, the serve's outcome, the camera's
+//! observation; and the trace the plots are drawn from.
+
+use nalgebra::Vector2;
+
+use super::{HockeyEnv, HockeyTrace};
+
+impl HockeyEnv {
+    /// Advances one control period.
+    pub fn step(&mut self) {
+        if self.fault.is_some() {
+            return;
+        }
+        if !std::mem::take(&mut self.commanded) {
+            // Nobody commanded this period (the tree has finished): come to rest.
+            self.pd.stop();
+            self.mallet_ref.1 = Vector2::zeros();
+        }
+        let dt = self.world.dt_s();
+        for _ in 0..self.substeps {
+            let mut s = match self.world.sound_robot_state(self.robot) {
+                Ok(s) => s,
+                Err(why) => {
+                    self.fault = Some(crate::task::Fault::BlowUp(why.0));
+                    return;
+                }
+            };
+            let poses = self.model.forward(&self.base, &s.q);
+            let measured = self
+                .model
+                .frame_pose(&poses, &self.mallet)
+                .translation
+                .vector;
+            let reference = self.mallet_pose(self.pd.reference().0);
+            self.worst_tracking_m = self
+                .worst_tracking_m
+                .max((measured - reference).xy().norm());
+            let poses = match self.faults.as_mut() {
+                Some(f) if f.faults.joint_noise_rad > 0.0 => {
+                    f.add_joint_noise(&mut s.q);
+                    self.model.forward(&self.base, &s.q)
+                }
+                _ => poses,
+            };
+            let bias = self
+                .model
+                .bias_torques(&poses, &s.qd, &crate::robot::GRAVITY);
+            let mut tau = self.pd.torques(&self.model, &poses, &s.q, &s.qd, &bias, dt);
+            if let Some(f) = &self.faults {
+                tau *= f.faults.torque_scale;
+            }
+            self.world.set_joint_torques(self.robot, tau.as_slice());
+            self.world.step();
+        }
+        self.ticks += 1;
+        self.fault = self.world.blow_up().map(crate::task::Fault::BlowUp);
+        if self.fault.is_some() {
+            return;
+        }
+        if self.faults.is_some() {
+            self.observe();
+        }
+        self.check_constraints();
+        self.referee();
+        if self.trace.is_some() {
+            self.record();
+        }
+    }
+
+    /// Starts recording a trace for plots.
+    pub fn record_trace(&mut self) {
+        let q_limit = [0, 1, 2].map(|i| self.model.bodies[i].limits.upper);
+        let qd_limit = [0, 1, 2].map(|i| self.model.bodies[i].limits.velocity);
+        self.trace = Some(HockeyTrace {
+            q_limit,
+            qd_limit,
+            ..HockeyTrace::default()
+        });
+        self.record();
+    }
+
+    /// The trace recorded so far.
+    pub fn trace(&self) -> Option<&HockeyTrace> {
+        self.trace.as_ref()
+    }
+
+    fn record(&mut self) {
+        let t = self.world.time_s();
+        let p = self.true_puck_position();
+        let m = self.mallet_position();
+        let r = self.mallet_ref.0;
+        let s = self.world.robot_state(self.robot);
+        if let Some(tr) = self.trace.as_mut() {
+            tr.t_s.push(t);
+            tr.puck.push([p.x, p.y]);
+            tr.mallet.push([m.x, m.y]);
+            tr.mallet_ref.push([r.x, r.y]);
+            tr.q.push([s.q[0], s.q[1], s.q[2]]);
+            tr.qd.push([s.qd[0], s.qd[1], s.qd[2]]);
+        }
+    }
+}
