@@ -82,8 +82,8 @@ impl ArmScene {
             // Faults act from the first tick, on a scene that has settled without them.
             env.faults = Some(faults);
             env.applied = env.command;
-            env.observe();
         }
+        env.observe();
         Ok(env)
     }
 
@@ -404,6 +404,7 @@ impl ArmScene {
             fault: None,
             faults: None,
             estimates: Default::default(),
+            held: Vec::new(),
             applied: open,
         }
     }

@@ -103,6 +103,9 @@ pub struct ArmEnv {
     faults: Option<crate::task::FaultState>,
     /// The object positions a learned leaf observes under a noisy camera.
     estimates: crate::task::estimate::PositionEstimates,
+    /// Which movable objects the gripper holds, as its object detection tells (see
+    /// `ArmView::holding`), by placement index.
+    held: Vec<bool>,
     /// The command the controllers last acted on (what a lost command leaves in place).
     applied: ArmCommand,
 }

@@ -9,9 +9,6 @@ use super::Region;
 /// How far past an object's width the pads may stand and still touch it, m: each pad within
 /// the 1 mm the true view counts as touching.
 const GAP_OVER_M: f64 = 0.002;
-/// How far the pads may press into an object's narrowest width, m (soft contacts under the
-/// squeeze): closed further, nothing of that size is between them.
-const GAP_UNDER_M: f64 = 0.004;
 /// How far a pad may reach beyond an object's faces across the closing axis and still hold
 /// it, m (the pads' half length).
 const ACROSS_M: f64 = 0.01;
@@ -104,48 +101,88 @@ pub(crate) struct Noise {
     pub(crate) rad: f64,
 }
 
+/// Where the line `o + t·a` (tool frame) enters and leaves a box of half extents `half` at
+/// pose `local`: the slab method. `None` if it misses the box.
+fn chord(
+    local: &Isometry3<f64>,
+    half: &[f64; 3],
+    o: &Vector3<f64>,
+    a: &Vector3<f64>,
+) -> Option<(f64, f64)> {
+    let inv = local.rotation.inverse();
+    let (o, a) = (inv * (o - local.translation.vector), inv * a);
+    let (mut t0, mut t1) = (f64::NEG_INFINITY, f64::INFINITY);
+    for i in 0..3 {
+        if a[i].abs() < 1e-12 {
+            if o[i].abs() > half[i] {
+                return None;
+            }
+        } else {
+            let (p, q) = ((-half[i] - o[i]) / a[i], (half[i] - o[i]) / a[i]);
+            t0 = t0.max(p.min(q));
+            t1 = t1.min(p.max(q));
+        }
+    }
+    (t0 <= t1).then_some((t0, t1))
+}
+
 /// True if an object held between the pads would be seen so: its pose `local` in the tool
-/// frame, its half extents `half`, the closing axis `axis` (tool frame) and the pads `gap`
-/// apart. The pads have closed to within its width across the axis (no further apart than
-/// its full width, not closer than its smallest side), its centre is between them, and their
-/// faces overlap its own. Poses observed with `noise`
-/// are trusted to [`SIGMAS`].
+/// frame, its half extents `half`, the closing axis `axis` (tool frame), the pads at `pads`
+/// along it from the grip point (each finger closes on its own until it meets the object, so
+/// an object gripped off the grip point has the pads off it too) and `pad_half` the pads'
+/// half width across the axis. Each pad is at the object's face on its side, or pressed into
+/// it, somewhere on the pad (the object is sampled along lines across the pads: a turned cube
+/// is narrower at the pads than its full width); its centre is between them; and they are not
+/// closer than half its smallest side. Poses observed with `noise` are trusted to [`SIGMAS`].
 pub(crate) fn between_pads(
     local: &Isometry3<f64>,
     half: &[f64; 3],
     axis: &Vector3<f64>,
-    gap: f64,
+    pads: [f64; 2],
+    pad_half: f64,
     noise: Noise,
 ) -> bool {
     let axis = axis.normalize();
-    // Both pads touch only if they stand no further apart than the object's full width across
-    // the axis. Each direction cosine of a turned box moves at most by the turn's angle, so
-    // under orientation noise its width by at most that times the sum of its half extents.
-    let width = 2.0 * half_width(local, half, &axis);
-    let turned = 2.0 * SIGMAS * noise.rad * half.iter().sum::<f64>();
-    // A tilted object is pinched where it is narrower than its full width (the pads are
-    // shorter than its diagonal), but never narrower than its smallest side.
-    let narrowest = 2.0 * half.iter().copied().fold(f64::INFINITY, f64::min);
-    if gap > width + GAP_OVER_M + turned || gap < narrowest - GAP_UNDER_M {
-        return false;
-    }
-    let slack = SIGMAS * noise.m;
+    let (lo, hi) = (pads[0].min(pads[1]), pads[0].max(pads[1]));
     let c = local.translation.vector;
-    // Its centre between the pads. Each finger closes on its own until it meets the object,
-    // so an object gripped off the grip point sits off it by up to half the gap.
-    if c.dot(&axis).abs() > gap / 2.0 + slack {
+    let along = c.dot(&axis);
+    let slack = SIGMAS * noise.m;
+    if along <= lo - slack || along >= hi + slack {
         return false;
     }
+    // A turned or tilted object is pinched where it is narrower than its full width (across
+    // an edge, nearer a corner), but pads closer than half its smallest side have let it go.
+    let smallest = 2.0 * half.iter().copied().fold(f64::INFINITY, f64::min);
+    if hi - lo < smallest / 2.0 {
+        return false;
+    }
+    // Each direction cosine of a turned box moves at most by the turn's angle, so under
+    // orientation noise its faces by at most that times the sum of its half extents.
+    let turned = SIGMAS * noise.rad * half.iter().sum::<f64>();
+    // Where the pads stand against the object's faces is as sure as the camera; how far apart
+    // they stand against its width there is as sure as the encoders (and its orientation).
+    let reach = GAP_OVER_M / 2.0 + slack + turned;
+    let fits = |t0: f64, t1: f64| hi - lo <= t1 - t0 + GAP_OVER_M + 2.0 * turned;
     // The two directions across the closing axis, in the tool frame.
     let u = axis
         .cross(&Vector3::z())
         .try_normalize(1e-9)
         .unwrap_or_else(Vector3::x);
     let v = axis.cross(&u);
-    let slack = SIGMAS_ACROSS * noise.m;
-    [u, v]
-        .iter()
-        .all(|d| c.dot(d).abs() <= half_width(local, half, d) + ACROSS_M + slack)
+    let across = SIGMAS_ACROSS * noise.m;
+    let (mut lo_on, mut hi_on) = (false, false);
+    for su in [-1.0, 0.0, 1.0] {
+        for sv in [-1.0, 0.0, 1.0] {
+            let o = u * (su * (pad_half + across)) + v * (sv * (ACROSS_M + across));
+            if let Some((t0, t1)) = chord(local, half, &o, &axis)
+                && fits(t0, t1)
+            {
+                lo_on |= lo >= t0 - reach;
+                hi_on |= hi <= t1 + reach;
+            }
+        }
+    }
+    lo_on && hi_on
 }
 
 #[cfg(test)]
@@ -155,6 +192,13 @@ mod tests {
 
     const CUBE: [f64; 3] = [0.02; 3];
     const EXACT: Noise = Noise { m: 0.0, rad: 0.0 };
+    /// Sawyer's pads: 5 mm either side of the closing axis.
+    const PAD: f64 = 0.005;
+
+    /// Pads `gap` apart, centred on the grip point.
+    fn sym(gap: f64) -> [f64; 2] {
+        [-gap / 2.0, gap / 2.0]
+    }
 
     fn at(x: f64, y: f64, z: f64, yaw: f64) -> Isometry3<f64> {
         Isometry3::from_parts(
@@ -169,60 +213,96 @@ mod tests {
     fn a_cube_is_held_only_between_pads_closed_to_its_width() {
         let y = Vector3::y();
         let centred = at(0.0, 0.0, 0.0, 0.0);
-        assert!(between_pads(&centred, &CUBE, &y, 0.0405, EXACT));
-        assert!(between_pads(&centred, &CUBE, &y, 0.038, EXACT));
-        assert!(!between_pads(&centred, &CUBE, &y, 0.0596, EXACT), "open");
+        assert!(between_pads(&centred, &CUBE, &y, sym(0.0405), PAD, EXACT));
+        assert!(between_pads(&centred, &CUBE, &y, sym(0.038), PAD, EXACT));
         assert!(
-            !between_pads(&centred, &CUBE, &y, 0.0136, EXACT),
+            !between_pads(&centred, &CUBE, &y, sym(0.0596), PAD, EXACT),
+            "open"
+        );
+        assert!(
+            between_pads(&centred, &CUBE, &y, sym(0.036), PAD, EXACT),
+            "pressed in"
+        );
+        assert!(
+            !between_pads(&centred, &CUBE, &y, sym(0.0136), PAD, EXACT),
             "closed on nothing"
         );
         assert!(
-            !between_pads(&at(0.0, 0.0, -0.045, 0.0), &CUBE, &y, 0.040, EXACT),
+            !between_pads(
+                &at(0.0, 0.0, -0.045, 0.0),
+                &CUBE,
+                &y,
+                sym(0.040),
+                PAD,
+                EXACT
+            ),
             "below"
         );
+        let off = at(0.0, 0.01, 0.0, 0.0);
         assert!(
-            between_pads(&at(0.0, 0.01, 0.0, 0.0), &CUBE, &y, 0.040, EXACT),
-            "gripped off centre"
+            between_pads(&off, &CUBE, &y, [-0.0105, 0.0295], PAD, EXACT),
+            "gripped off centre, the pads on its faces"
         );
         assert!(
-            !between_pads(&at(0.0, 0.025, 0.0, 0.0), &CUBE, &y, 0.040, EXACT),
+            !between_pads(&off, &CUBE, &y, sym(0.040), PAD, EXACT),
+            "off centre, one pad off it"
+        );
+        assert!(
+            !between_pads(&at(0.0, 0.025, 0.0, 0.0), &CUBE, &y, sym(0.040), PAD, EXACT),
             "beside a pad"
         );
     }
 
-    /// Turned 45° about the vertical the cube is 4√2 cm across: pads at 5.66 cm are on its
-    /// edges, pads 6 cm apart are off it.
+    /// Turned 45° about the vertical the cube is 4√2 cm across its corners: pads 5.65 cm apart
+    /// on the corner line hold it, 6 cm apart are off it. Beside the pads by 2 cm, narrow pads
+    /// meet it only where it is 2.7 cm across, so pads 5.65 cm apart do not touch it, though
+    /// its full width spans them.
     #[test]
-    fn the_width_is_the_turned_cubes_across_the_closing_axis() {
+    fn narrow_pads_meet_a_turned_cube_where_it_is_under_them() {
         let turned = at(0.0, 0.0, 0.0, std::f64::consts::FRAC_PI_4);
         let y = Vector3::y();
-        assert!(between_pads(&turned, &CUBE, &y, 0.0565, EXACT));
-        assert!(!between_pads(&turned, &CUBE, &y, 0.060, EXACT));
+        assert!(between_pads(&turned, &CUBE, &y, sym(0.0565), PAD, EXACT));
+        assert!(!between_pads(&turned, &CUBE, &y, sym(0.060), PAD, EXACT));
+        let beside = at(0.02, 0.0, 0.0, std::f64::consts::FRAC_PI_4);
+        assert!(!between_pads(&beside, &CUBE, &y, sym(0.0565), PAD, EXACT));
+        assert!(
+            between_pads(&beside, &CUBE, &y, sym(0.0565), 0.02, EXACT),
+            "wide pads"
+        );
         assert!(!between_pads(
             &at(0.0, 0.0, 0.0, 0.0),
             &CUBE,
             &y,
-            0.0425,
+            sym(0.0425),
+            PAD,
             EXACT
         ));
     }
 
-    /// Under a noisy camera a held cube seen 3 cm off the grip point along the closing axis is
-    /// still held (5 σ of 5 mm); under an exact one it is not.
+    /// Under a noisy camera a held cube seen 1 cm off where the pads hold it is still held
+    /// (5 σ of 5 mm); under an exact one it is not.
     #[test]
     fn noise_widens_only_the_position_tests() {
-        let off = at(0.0, 0.03, 0.0, 0.0);
+        let off = at(0.0, 0.01, 0.0, 0.0);
         let y = Vector3::y();
         assert!(between_pads(
             &off,
             &CUBE,
             &y,
-            0.040,
+            sym(0.040),
+            PAD,
             Noise { m: 0.005, rad: 0.0 }
         ));
-        assert!(!between_pads(&off, &CUBE, &y, 0.040, EXACT));
+        assert!(!between_pads(&off, &CUBE, &y, sym(0.040), PAD, EXACT));
         assert!(
-            !between_pads(&off, &CUBE, &y, 0.0596, Noise { m: 0.005, rad: 0.0 }),
+            !between_pads(
+                &off,
+                &CUBE,
+                &y,
+                sym(0.0596),
+                PAD,
+                Noise { m: 0.005, rad: 0.0 }
+            ),
             "the gap is exact"
         );
     }
@@ -254,12 +334,13 @@ mod tests {
     fn orientation_noise_widens_the_width_test() {
         let seen = at(0.0, 0.0, 0.0, 0.0);
         let y = Vector3::y();
-        assert!(!between_pads(&seen, &CUBE, &y, 0.045, EXACT));
+        assert!(!between_pads(&seen, &CUBE, &y, sym(0.045), PAD, EXACT));
         assert!(between_pads(
             &seen,
             &CUBE,
             &y,
-            0.045,
+            sym(0.045),
+            PAD,
             Noise { m: 0.0, rad: 0.2 }
         ));
     }

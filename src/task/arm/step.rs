@@ -74,9 +74,7 @@ impl ArmEnv {
         if self.fault.is_none() {
             self.fault = self.world.blow_up().map(crate::task::Fault::BlowUp);
         }
-        if self.faults.is_some() {
-            self.observe();
-        }
+        self.observe();
         if self.trace.is_some() {
             self.record();
         }

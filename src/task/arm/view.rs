@@ -32,6 +32,11 @@ pub trait ArmView {
     fn finger_speeds(&self) -> Vec<f64>;
     /// Gap between the pads with the fingers open, m (the hand's `open_gap_m`).
     fn open_gap(&self) -> f64;
+    /// Where each pad is along the closing axis from the grip point, m, from the fingers'
+    /// travel (each finger closes on its own until it meets what it grips).
+    fn pad_positions(&self) -> [f64; 2];
+    /// Half the width of a pad across the closing axis, m (the hand's `finger_half_width_m`).
+    fn pad_half_width(&self) -> f64;
     /// Consecutive control periods the gripper has been commanded closed.
     fn gripper_closed_for(&self) -> u64;
     /// The arm's joint positions (rad) and velocities (rad/s), base to tool, from the encoders
@@ -127,12 +132,20 @@ pub trait ArmView {
         self.object_pose(name).map(|p| p.translation.vector)
     }
 
-    /// True if the fingers hold the named object, as the robot can tell: the fingers have
-    /// left their open stops and the pads have closed to within the object's width across the
-    /// closing axis with it between them, where its sighting puts it relative to the hand of
-    /// the same moment; and no other object seen between them is nearer the grip point (two
-    /// stacked cubes can both fit a noisy camera's tolerance). The open hand holds nothing.
+    /// True if the fingers hold the named object, as the robot can tell: the gripper is
+    /// commanded closed and [`ArmView::grips`] it. A world that keeps the gripper's object
+    /// detection across periods (as arbor's does) also keeps an object held while the fingers
+    /// open until the pads leave it.
     fn holding(&self, name: &str) -> bool {
+        self.gripper_closed_for() > 0 && self.grips(name)
+    }
+
+    /// True if the pads are on the named object, from the encoders and the camera: the fingers
+    /// off their open stops, each pad at the object's face on its side (or pressed into it)
+    /// where its sighting puts it relative to the hand of the same moment, and no other object
+    /// seen between the pads nearer the grip point (two stacked cubes can both fit a noisy
+    /// camera's tolerance). The open hand grips nothing.
+    fn grips(&self, name: &str) -> bool {
         if self.finger_gap() > self.open_gap() - OFF_THE_STOPS_M {
             return false;
         }
@@ -159,7 +172,8 @@ pub trait ArmView {
             &local,
             &half,
             &self.closing_axis(),
-            self.finger_gap(),
+            self.pad_positions(),
+            self.pad_half_width(),
             noise,
         )
         .then(|| local.translation.vector.norm())
@@ -228,6 +242,25 @@ impl ArmView for ArmEnv {
         self.hand.open_gap_m
     }
 
+    fn pad_half_width(&self) -> f64 {
+        self.hand.finger_half_width_m
+    }
+
+    fn pad_positions(&self) -> [f64; 2] {
+        let k = self.kinematics();
+        let axis = self.closing_in_tool.normalize();
+        let half = self.hand.open_gap_m / 2.0;
+        let mut pads = [-half, half];
+        for (n, &b) in self.gripper.fingers().iter().take(2).enumerate() {
+            // A finger whose travel is along +axis starts on the − side of the grip point.
+            let travel = k.tool.rotation.inverse()
+                * (k.poses.bodies[b].rotation * self.model.bodies[b].axis);
+            let side = -travel.dot(&axis).signum();
+            pads[n] = side * (half - k.fingers[n]);
+        }
+        pads
+    }
+
     fn arm_joints(&self) -> (Vec<f64>, Vec<f64>) {
         let s = self.world.robot_state(self.robot);
         let arm = self.osc.joints();
@@ -277,6 +310,13 @@ impl ArmView for ArmEnv {
 
     fn observation_noise_m(&self) -> f64 {
         self.faults.as_ref().map_or(0.0, |f| f.faults.obs_noise_m)
+    }
+
+    fn holding(&self, name: &str) -> bool {
+        self.movable
+            .iter()
+            .position(|n| n == name)
+            .is_some_and(|k| self.held.get(k).copied().unwrap_or(false))
     }
 
     fn observation_noise_rad(&self) -> f64 {
@@ -335,24 +375,34 @@ impl ArmView for ArmEnv {
 }
 
 impl ArmEnv {
-    /// Hands this period's true poses of the movable objects to the faults' observer with the
-    /// tool's pose of the same moment after them (the encoders', kept with the camera frame of
-    /// its time stamp), then takes the observations into the estimate: the perception chain's
-    /// last two links, after each control period.
+    /// After each control period: hands the true poses of the movable objects to the faults'
+    /// observer with the tool's pose of the same moment after them (the encoders', kept with
+    /// the camera frame of its time stamp), updates the gripper's object detection, and takes
+    /// the observations into the estimate: the perception chain's last links.
     pub(super) fn observe(&mut self) {
-        if self.faults.is_none() {
-            return;
+        if self.faults.is_some() {
+            let mut truth: Vec<Isometry3<f64>> = self
+                .movable
+                .iter()
+                .filter_map(|n| self.objects.get(n).map(|id| self.world.object_pose(*id)))
+                .collect();
+            let n = truth.len();
+            truth.push(self.kinematics().tool);
+            if let Some(f) = self.faults.as_mut() {
+                f.observe(truth, n);
+            }
         }
-        let mut truth: Vec<Isometry3<f64>> = self
-            .movable
-            .iter()
-            .filter_map(|n| self.objects.get(n).map(|id| self.world.object_pose(*id)))
+        // The gripper's object detection: an object is held once the pads are on it under a
+        // closing command, and stays held while they are, whatever the command, so a release
+        // ends when the pads leave it and not at the command.
+        let closing = self.closed_for > 0;
+        let held: Vec<bool> = (0..self.movable.len())
+            .map(|k| {
+                let was = self.held.get(k).copied().unwrap_or(false);
+                (closing || was) && self.grips(&self.movable[k])
+            })
             .collect();
-        let n = truth.len();
-        truth.push(self.kinematics().tool);
-        if let Some(f) = self.faults.as_mut() {
-            f.observe(truth, n);
-        }
+        self.held = held;
         let noise = self.observation_noise_m();
         if noise > 0.0 {
             let dt = ArmEnv::control_dt_s(self);
