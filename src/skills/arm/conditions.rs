@@ -1,10 +1,12 @@
-//! Conditions on an arm scene.
+//! Conditions on an arm scene, each read from the observed view (`task::ArmView`): what the
+//! robot's encoders, its gripper and its camera (through the scene's faults and estimate) say.
+//! A scene's goal names the same tests, which the referee asks of the truth.
 //!
 //! | leaf | Success | Failure |
 //! | --- | --- | --- |
-//! | holding | both pads touch the object | otherwise |
+//! | holding | the gripper holds the object (`ArmView::holding`: the pads on its faces under a closing command, kept until they leave it) | otherwise |
 //! | gripper_closed_for | the gripper has been commanded closed for `ticks` control periods | otherwise |
-//! | on_top | `object` rests on `on` (touching, centred, at the stacked height) | otherwise |
+//! | on_top | `object` rests on `on` (centred, at the stacked height, no more than 1 mm over it plus the camera's noise) | otherwise |
 //! | in_region | `object`'s centre is inside the scene's region `region` | otherwise |
 //! | lifted | `object`'s centre is `height` above where it rests on the table | otherwise |
 //! | upright | `object`'s z axis is within `tolerance_rad` of the vertical | otherwise |
@@ -151,8 +153,11 @@ impl<E: ArmContext> Leaf<E> for Descended {
 
 pub(super) fn register<E: ArmContext>(r: &mut Registry<E>) -> Result<(), RegistryError> {
     r.register(
-        KindSpec::condition("holding", "succeeds while both pads touch the object")
-            .input::<String>("object", "object name"),
+        KindSpec::condition(
+            "holding",
+            "succeeds while the gripper holds the object (the pads on its faces)",
+        )
+        .input::<String>("object", "object name"),
         Arc::new(|a| Ok(Box::new(Holding(a.input("object")?)))),
     )?;
     r.register(

@@ -2,7 +2,7 @@
 //!
 //! | leaf | Success | Failure | Running |
 //! | --- | --- | --- | --- |
-//! | grasp | both pads touch the object and the fingers have stopped | the fingers closed on nothing (pad gap below the object's size) | closing |
+//! | grasp | the gripper holds the object (`holding`) and the fingers have stopped | the fingers closed on nothing (pad gap below the object's size) | closing |
 //! | ungrasp | the pads are open (within `margin` of the open gap) | — | opening |
 
 use std::sync::Arc;

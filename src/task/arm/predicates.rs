@@ -9,9 +9,8 @@ use super::Region;
 /// How far past an object's width the pads may stand and still touch it, m: each pad within
 /// the 1 mm the true view counts as touching.
 const GAP_OVER_M: f64 = 0.002;
-/// How far a pad may reach beyond an object's faces across the closing axis and still hold
-/// it, m (the pads' half length).
-const ACROSS_M: f64 = 0.01;
+/// The step at which the fingers are sampled along their length, m.
+const ALONG_FINGERS_STEP_M: f64 = 0.01;
 /// Observed positions are trusted to this many of the sensor's standard deviations along the
 /// closing axis, where a held object may sit up to half the gap off the grip point: a 5 σ
 /// excursion on one axis comes once in about 1.7 million draws, so a held object is not seen
@@ -129,8 +128,9 @@ fn chord(
 /// True if an object held between the pads would be seen so: its pose `local` in the tool
 /// frame, its half extents `half`, the closing axis `axis` (tool frame), the pads at `pads`
 /// along it from the grip point (each finger closes on its own until it meets the object, so
-/// an object gripped off the grip point has the pads off it too) and `pad_half` the pads'
-/// half width across the axis. Each pad is at the object's face on its side, or pressed into
+/// an object gripped off the grip point has the pads off it too), `pad_half` the pads'
+/// half width across the axis and `fingers_z` how far the fingers reach along the tool's z
+/// (from the wrist's side to the tips'). Each pad is at the object's face on its side, or pressed into
 /// it, somewhere on the pad (the object is sampled along lines across the pads: a turned cube
 /// is narrower at the pads than its full width); its centre is between them; and they are not
 /// closer than half its smallest side. Poses observed with `noise` are trusted to [`SIGMAS`].
@@ -140,6 +140,7 @@ pub(crate) fn between_pads(
     axis: &Vector3<f64>,
     pads: [f64; 2],
     pad_half: f64,
+    fingers_z: [f64; 2],
     noise: Noise,
 ) -> bool {
     let axis = axis.normalize();
@@ -170,10 +171,24 @@ pub(crate) fn between_pads(
         .unwrap_or_else(Vector3::x);
     let v = axis.cross(&u);
     let across = SIGMAS_ACROSS * noise.m;
-    let (mut lo_on, mut hi_on) = (false, false);
+    // The object's full width across the axis stands for where the pads meet it too: the
+    // lines sample the pads, not every edge a tilted object presents to them.
+    let w = half_width(local, half, &axis);
+    let z_half = half_width(local, half, &Vector3::z());
+    let on_fingers = c.z + z_half >= fingers_z[0] - across
+        && c.z - z_half <= fingers_z[1] + across
+        && c.dot(&u).abs() <= half_width(local, half, &u) + pad_half + across;
+    let (mut lo_on, mut hi_on) = if on_fingers && fits(along - w, along + w) {
+        (lo >= along - w - reach, hi <= along + w + reach)
+    } else {
+        (false, false)
+    };
+    let [z0, z1] = fingers_z;
+    let steps = ((z1 - z0) / ALONG_FINGERS_STEP_M).ceil().max(1.0) as i32;
     for su in [-1.0, 0.0, 1.0] {
-        for sv in [-1.0, 0.0, 1.0] {
-            let o = u * (su * (pad_half + across)) + v * (sv * (ACROSS_M + across));
+        for k in 0..=steps {
+            let z = z0 + (z1 - z0) * f64::from(k) / f64::from(steps);
+            let o = u * (su * (pad_half + across)) + Vector3::z() * z;
             if let Some((t0, t1)) = chord(local, half, &o, &axis)
                 && fits(t0, t1)
             {
@@ -194,6 +209,8 @@ mod tests {
     const EXACT: Noise = Noise { m: 0.0, rad: 0.0 };
     /// Sawyer's pads: 5 mm either side of the closing axis.
     const PAD: f64 = 0.005;
+    /// Sawyer's fingers: from 6.2 cm on the wrist's side of the grip point to 1.3 cm past it.
+    const FINGERS: [f64; 2] = [-0.062, 0.013];
 
     /// Pads `gap` apart, centred on the grip point.
     fn sym(gap: f64) -> [f64; 2] {
@@ -213,60 +230,107 @@ mod tests {
     fn a_cube_is_held_only_between_pads_closed_to_its_width() {
         let y = Vector3::y();
         let centred = at(0.0, 0.0, 0.0, 0.0);
-        assert!(between_pads(&centred, &CUBE, &y, sym(0.0405), PAD, EXACT));
-        assert!(between_pads(&centred, &CUBE, &y, sym(0.038), PAD, EXACT));
+        assert!(between_pads(
+            &centred,
+            &CUBE,
+            &y,
+            sym(0.0405),
+            PAD,
+            FINGERS,
+            EXACT
+        ));
+        assert!(between_pads(
+            &centred,
+            &CUBE,
+            &y,
+            sym(0.038),
+            PAD,
+            FINGERS,
+            EXACT
+        ));
         assert!(
-            !between_pads(&centred, &CUBE, &y, sym(0.0596), PAD, EXACT),
+            !between_pads(&centred, &CUBE, &y, sym(0.0596), PAD, FINGERS, EXACT),
             "open"
         );
         assert!(
-            between_pads(&centred, &CUBE, &y, sym(0.036), PAD, EXACT),
+            between_pads(&centred, &CUBE, &y, sym(0.036), PAD, FINGERS, EXACT),
             "pressed in"
         );
         assert!(
-            !between_pads(&centred, &CUBE, &y, sym(0.0136), PAD, EXACT),
+            !between_pads(&centred, &CUBE, &y, sym(0.0136), PAD, FINGERS, EXACT),
             "closed on nothing"
         );
         assert!(
             !between_pads(
-                &at(0.0, 0.0, -0.045, 0.0),
+                &at(0.0, 0.0, 0.045, 0.0),
                 &CUBE,
                 &y,
                 sym(0.040),
                 PAD,
+                FINGERS,
                 EXACT
             ),
-            "below"
+            "beyond the fingertips"
         );
         let off = at(0.0, 0.01, 0.0, 0.0);
         assert!(
-            between_pads(&off, &CUBE, &y, [-0.0105, 0.0295], PAD, EXACT),
+            between_pads(&off, &CUBE, &y, [-0.0105, 0.0295], PAD, FINGERS, EXACT),
             "gripped off centre, the pads on its faces"
         );
         assert!(
-            !between_pads(&off, &CUBE, &y, sym(0.040), PAD, EXACT),
+            !between_pads(&off, &CUBE, &y, sym(0.040), PAD, FINGERS, EXACT),
             "off centre, one pad off it"
         );
         assert!(
-            !between_pads(&at(0.0, 0.025, 0.0, 0.0), &CUBE, &y, sym(0.040), PAD, EXACT),
+            !between_pads(
+                &at(0.0, 0.025, 0.0, 0.0),
+                &CUBE,
+                &y,
+                sym(0.040),
+                PAD,
+                FINGERS,
+                EXACT
+            ),
             "beside a pad"
         );
     }
 
     /// Turned 45° about the vertical the cube is 4√2 cm across its corners: pads 5.65 cm apart
-    /// on the corner line hold it, 6 cm apart are off it. Beside the pads by 2 cm, narrow pads
-    /// meet it only where it is 2.7 cm across, so pads 5.65 cm apart do not touch it, though
-    /// its full width spans them.
+    /// on the corner line hold it, 6 cm apart are off it; 4 cm beside the pads it is off them.
     #[test]
-    fn narrow_pads_meet_a_turned_cube_where_it_is_under_them() {
+    fn pads_meet_a_turned_cube_where_it_is_under_them() {
         let turned = at(0.0, 0.0, 0.0, std::f64::consts::FRAC_PI_4);
         let y = Vector3::y();
-        assert!(between_pads(&turned, &CUBE, &y, sym(0.0565), PAD, EXACT));
-        assert!(!between_pads(&turned, &CUBE, &y, sym(0.060), PAD, EXACT));
-        let beside = at(0.02, 0.0, 0.0, std::f64::consts::FRAC_PI_4);
-        assert!(!between_pads(&beside, &CUBE, &y, sym(0.0565), PAD, EXACT));
+        assert!(between_pads(
+            &turned,
+            &CUBE,
+            &y,
+            sym(0.0565),
+            PAD,
+            FINGERS,
+            EXACT
+        ));
+        assert!(!between_pads(
+            &turned,
+            &CUBE,
+            &y,
+            sym(0.060),
+            PAD,
+            FINGERS,
+            EXACT
+        ));
+        let beside = at(0.04, 0.0, 0.0, std::f64::consts::FRAC_PI_4);
+        assert!(!between_pads(
+            &beside,
+            &CUBE,
+            &y,
+            sym(0.0565),
+            PAD,
+            FINGERS,
+            EXACT
+        ));
         assert!(
-            between_pads(&beside, &CUBE, &y, sym(0.0565), 0.02, EXACT),
+            between_pads(&beside, &CUBE, &y, sym(0.0565), 0.02, FINGERS, EXACT),
             "wide pads"
         );
         assert!(!between_pads(
@@ -275,6 +339,7 @@ mod tests {
             &y,
             sym(0.0425),
             PAD,
+            FINGERS,
             EXACT
         ));
     }
@@ -291,9 +356,18 @@ mod tests {
             &y,
             sym(0.040),
             PAD,
+            FINGERS,
             Noise { m: 0.005, rad: 0.0 }
         ));
-        assert!(!between_pads(&off, &CUBE, &y, sym(0.040), PAD, EXACT));
+        assert!(!between_pads(
+            &off,
+            &CUBE,
+            &y,
+            sym(0.040),
+            PAD,
+            FINGERS,
+            EXACT
+        ));
         assert!(
             !between_pads(
                 &off,
@@ -301,6 +375,7 @@ mod tests {
                 &y,
                 sym(0.0596),
                 PAD,
+                FINGERS,
                 Noise { m: 0.005, rad: 0.0 }
             ),
             "the gap is exact"
@@ -334,13 +409,22 @@ mod tests {
     fn orientation_noise_widens_the_width_test() {
         let seen = at(0.0, 0.0, 0.0, 0.0);
         let y = Vector3::y();
-        assert!(!between_pads(&seen, &CUBE, &y, sym(0.045), PAD, EXACT));
+        assert!(!between_pads(
+            &seen,
+            &CUBE,
+            &y,
+            sym(0.045),
+            PAD,
+            FINGERS,
+            EXACT
+        ));
         assert!(between_pads(
             &seen,
             &CUBE,
             &y,
             sym(0.045),
             PAD,
+            FINGERS,
             Noise { m: 0.0, rad: 0.2 }
         ));
     }

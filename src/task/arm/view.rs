@@ -37,6 +37,9 @@ pub trait ArmView {
     fn pad_positions(&self) -> [f64; 2];
     /// Half the width of a pad across the closing axis, m (the hand's `finger_half_width_m`).
     fn pad_half_width(&self) -> f64;
+    /// How far the fingers reach along the tool's z axis, m: from the wrist's side of the grip
+    /// point to the tips' (the finger links' collision shapes, through the encoders).
+    fn fingers_z(&self) -> [f64; 2];
     /// Consecutive control periods the gripper has been commanded closed.
     fn gripper_closed_for(&self) -> u64;
     /// The arm's joint positions (rad) and velocities (rad/s), base to tool, from the encoders
@@ -174,6 +177,7 @@ pub trait ArmView {
             &self.closing_axis(),
             self.pad_positions(),
             self.pad_half_width(),
+            self.fingers_z(),
             noise,
         )
         .then(|| local.translation.vector.norm())
@@ -244,6 +248,39 @@ impl ArmView for ArmEnv {
 
     fn pad_half_width(&self) -> f64 {
         self.hand.finger_half_width_m
+    }
+
+    fn fingers_z(&self) -> [f64; 2] {
+        use crate::robot::ShapeKind;
+        let k = self.kinematics();
+        let to_tool = k.tool.inverse();
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for &b in self.gripper.fingers() {
+            for shape in &self.model.bodies[b].shapes {
+                let e = match shape.kind {
+                    ShapeKind::Box(full) => Vector3::from(full) / 2.0,
+                    ShapeKind::Capsule { radius, length } => {
+                        Vector3::new(radius, radius, length / 2.0 + radius)
+                    }
+                    ShapeKind::Cylinder { radius, length } => {
+                        Vector3::new(radius, radius, length / 2.0)
+                    }
+                    ShapeKind::Sphere(r) => Vector3::repeat(r),
+                };
+                let pose = to_tool * k.poses.bodies[b] * shape.pose;
+                for corner in 0..8 {
+                    let c = Vector3::new(
+                        if corner & 1 == 0 { -e.x } else { e.x },
+                        if corner & 2 == 0 { -e.y } else { e.y },
+                        if corner & 4 == 0 { -e.z } else { e.z },
+                    );
+                    let z = (pose * nalgebra::Point3::from(c)).z;
+                    lo = lo.min(z);
+                    hi = hi.max(z);
+                }
+            }
+        }
+        if lo > hi { [0.0, 0.0] } else { [lo, hi] }
     }
 
     fn pad_positions(&self) -> [f64; 2] {
