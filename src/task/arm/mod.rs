@@ -13,7 +13,8 @@
 //! | `config.rs` | the scene file's typed configuration |
 //! | `check.rs` | every value of it checked, naming its field |
 //! | `build.rs` | one seed's world: fixtures, placement, robot, a start in hand |
-//! | `view.rs` | the observed view ([`ArmView`]) and the perception chain's last steps |
+//! | `view.rs` | the observed view ([`ArmView`]): what a leaf may read and command |
+//! | `sensors.rs` | the view for this world, and the perception chain's step after each period |
 //! | `grasp.rs` | turning the fingers square to an object, from the observed view |
 //! | `truth.rs` | the true view ([`ArmTruth`]) and the referee (`judge`) |
 //! | `predicates.rs` | the geometry both views test the same way |
@@ -25,6 +26,7 @@ mod check;
 mod config;
 mod grasp;
 mod predicates;
+mod sensors;
 mod step;
 mod trace;
 mod truth;

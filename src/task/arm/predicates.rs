@@ -164,12 +164,11 @@ pub(crate) fn between_pads(
     // they stand against its width there is as sure as the encoders (and its orientation).
     let reach = GAP_OVER_M / 2.0 + slack + turned;
     let fits = |t0: f64, t1: f64| hi - lo <= t1 - t0 + GAP_OVER_M + 2.0 * turned;
-    // The two directions across the closing axis, in the tool frame.
+    // Across the closing axis and the tool's z (along the fingers), in the tool frame.
     let u = axis
         .cross(&Vector3::z())
         .try_normalize(1e-9)
         .unwrap_or_else(Vector3::x);
-    let v = axis.cross(&u);
     let across = SIGMAS_ACROSS * noise.m;
     // The object's full width across the axis stands for where the pads meet it too: the
     // lines sample the pads, not every edge a tilted object presents to them.

@@ -1,0 +1,251 @@
+//! The arm world's sensors: [`ArmView`] for the Rapier world — the encoders' forward
+//! kinematics, the fingers and their collision shapes, the scene file's sizes and regions, the
+//! camera through the scene's faults, and the estimate — and `observe`, the perception chain's
+//! step after each control period (the faults' observer, the gripper's object detection, the
+//! estimate).
+
+use nalgebra::{Isometry3, Vector3};
+
+use super::{ArmCommand, ArmEnv, ArmView, Region};
+
+impl ArmView for ArmEnv {
+    fn now(&self) -> f64 {
+        self.world.time_s()
+    }
+
+    fn control_dt_s(&self) -> f64 {
+        ArmEnv::control_dt_s(self)
+    }
+
+    fn tool_pose(&self) -> Isometry3<f64> {
+        self.kinematics().tool
+    }
+
+    fn closing_axis(&self) -> Vector3<f64> {
+        self.closing_in_tool
+    }
+
+    fn fingers(&self) -> Vec<f64> {
+        self.kinematics().fingers.clone()
+    }
+
+    fn finger_speeds(&self) -> Vec<f64> {
+        let s = self.world.robot_state(self.robot);
+        self.gripper.fingers().iter().map(|&i| s.qd[i]).collect()
+    }
+
+    fn open_gap(&self) -> f64 {
+        self.hand.open_gap_m
+    }
+
+    fn pad_half_width(&self) -> f64 {
+        self.hand.finger_half_width_m
+    }
+
+    fn fingers_z(&self) -> [f64; 2] {
+        use crate::robot::ShapeKind;
+        let k = self.kinematics();
+        let to_tool = k.tool.inverse();
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for &b in self.gripper.fingers() {
+            for shape in &self.model.bodies[b].shapes {
+                let e = match shape.kind {
+                    ShapeKind::Box(full) => Vector3::from(full) / 2.0,
+                    ShapeKind::Capsule { radius, length } => {
+                        Vector3::new(radius, radius, length / 2.0 + radius)
+                    }
+                    ShapeKind::Cylinder { radius, length } => {
+                        Vector3::new(radius, radius, length / 2.0)
+                    }
+                    ShapeKind::Sphere(r) => Vector3::repeat(r),
+                };
+                let pose = to_tool * k.poses.bodies[b] * shape.pose;
+                for corner in 0..8 {
+                    let c = Vector3::new(
+                        if corner & 1 == 0 { -e.x } else { e.x },
+                        if corner & 2 == 0 { -e.y } else { e.y },
+                        if corner & 4 == 0 { -e.z } else { e.z },
+                    );
+                    let z = (pose * nalgebra::Point3::from(c)).z;
+                    lo = lo.min(z);
+                    hi = hi.max(z);
+                }
+            }
+        }
+        if lo > hi { [0.0, 0.0] } else { [lo, hi] }
+    }
+
+    fn pad_positions(&self) -> [f64; 2] {
+        let k = self.kinematics();
+        let axis = self.closing_in_tool.normalize();
+        let half = self.hand.open_gap_m / 2.0;
+        let mut pads = [-half, half];
+        for (n, &b) in self.gripper.fingers().iter().take(2).enumerate() {
+            // A finger whose travel is along +axis starts on the − side of the grip point.
+            let travel = k.tool.rotation.inverse()
+                * (k.poses.bodies[b].rotation * self.model.bodies[b].axis);
+            let side = -travel.dot(&axis).signum();
+            pads[n] = side * (half - k.fingers[n]);
+        }
+        pads
+    }
+
+    fn arm_joints(&self) -> (Vec<f64>, Vec<f64>) {
+        let s = self.world.robot_state(self.robot);
+        let arm = self.osc.joints();
+        (
+            arm.iter().map(|&i| s.q[i]).collect(),
+            arm.iter().map(|&i| s.qd[i]).collect(),
+        )
+    }
+
+    fn gripper_closed_for(&self) -> u64 {
+        self.closed_for
+    }
+
+    fn object_half(&self, name: &str) -> Option<[f64; 3]> {
+        self.sizes.get(name).copied()
+    }
+
+    fn object_names(&self) -> Vec<String> {
+        let mut v = self.movable.clone();
+        v.sort();
+        v
+    }
+
+    fn region(&self, name: &str) -> Option<Region> {
+        self.regions
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, r)| *r)
+    }
+
+    fn table_top_z(&self) -> f64 {
+        self.table_top_z
+    }
+
+    fn sighting(&self, name: &str) -> Option<(Isometry3<f64>, Isometry3<f64>)> {
+        if let Some(f) = &self.faults
+            && f.faults.perturbs_observations()
+            && let Some(i) = self.movable.iter().position(|n| n == name)
+            && let Some(p) = f.observed.get(i)
+        {
+            let then = f.observed.get(self.movable.len()).copied();
+            return Some((*p, then.unwrap_or_else(|| self.kinematics().tool)));
+        }
+        let id = self.objects.get(name)?;
+        Some((self.world.object_pose(*id), self.kinematics().tool))
+    }
+
+    fn observation_noise_m(&self) -> f64 {
+        self.faults.as_ref().map_or(0.0, |f| f.faults.obs_noise_m)
+    }
+
+    fn holding(&self, name: &str) -> bool {
+        self.movable
+            .iter()
+            .position(|n| n == name)
+            .is_some_and(|k| self.held.get(k).copied().unwrap_or(false))
+    }
+
+    fn observation_noise_rad(&self) -> f64 {
+        self.faults.as_ref().map_or(0.0, |f| f.faults.obs_noise_rad)
+    }
+
+    fn estimated_position(&self, name: &str) -> Option<Vector3<f64>> {
+        if self.observation_noise_m() > 0.0
+            && let Some(k) = self.movable.iter().position(|n| n == name)
+            && let Some(p) = self.estimates.get(k)
+        {
+            return Some(p);
+        }
+        self.object_position(name)
+    }
+
+    fn command(&self) -> ArmCommand {
+        self.command
+    }
+
+    fn set_command(&mut self, c: ArmCommand) {
+        self.command = c;
+    }
+
+    fn osc_max_step(&self) -> f64 {
+        self.osc.gains().max_step_m
+    }
+
+    fn max_yaw_step(&self) -> f64 {
+        self.osc.gains().max_yaw_rate * ArmEnv::control_dt_s(self)
+    }
+
+    fn yaw_goal(&self) -> f64 {
+        self.osc.yaw()
+    }
+
+    fn yaw_goal_now(&self) -> f64 {
+        self.osc.yaw_now()
+    }
+
+    fn set_yaw_goal(&mut self, yaw: f64) {
+        self.osc.set_yaw(yaw);
+    }
+
+    fn align_fingers_with(&mut self, name: &str) {
+        ArmEnv::align_fingers_with(self, name);
+    }
+
+    fn finger_yaw_to(&self, name: &str, goal: bool) -> f64 {
+        ArmEnv::finger_yaw_to(self, name, goal)
+    }
+
+    fn finger_misalignment(&self, name: &str) -> f64 {
+        ArmEnv::finger_misalignment(self, name)
+    }
+}
+
+impl ArmEnv {
+    /// After each control period: hands the true poses of the movable objects to the faults'
+    /// observer with the tool's pose of the same moment after them (the encoders', kept with
+    /// the camera frame of its time stamp), updates the gripper's object detection, and takes
+    /// the observations into the estimate: the perception chain's last links.
+    pub(super) fn observe(&mut self) {
+        if self.faults.is_some() {
+            let mut truth: Vec<Isometry3<f64>> = self
+                .movable
+                .iter()
+                .filter_map(|n| self.objects.get(n).map(|id| self.world.object_pose(*id)))
+                .collect();
+            let n = truth.len();
+            truth.push(self.kinematics().tool);
+            if let Some(f) = self.faults.as_mut() {
+                f.observe(truth, n);
+            }
+        }
+        // The gripper's object detection: an object is held once the pads are on it under a
+        // closing command, and stays held while they are, whatever the command, so a release
+        // ends when the pads leave it and not at the command.
+        let closing = self.closed_for > 0;
+        let held: Vec<bool> = (0..self.movable.len())
+            .map(|k| {
+                let was = self.held.get(k).copied().unwrap_or(false);
+                (closing || was) && self.grips(&self.movable[k])
+            })
+            .collect();
+        self.held = held;
+        let noise = self.observation_noise_m();
+        if noise > 0.0 {
+            let dt = ArmEnv::control_dt_s(self);
+            let alpha = dt / (super::super::estimate::SMOOTHING_S + dt);
+            let hand = self.kinematics().tool;
+            let seen: Vec<_> = (self.movable.iter())
+                .map(|name| (self.object_position(name), self.holding(name)))
+                .collect();
+            for (k, (p, held)) in seen.into_iter().enumerate() {
+                if let Some(p) = p {
+                    self.estimates
+                        .update(k, p, held.then_some(&hand), alpha, noise);
+                }
+            }
+        }
+    }
+}
