@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use arbor::run::Keep;
-use arbor::task::ArmCommand;
+use arbor::task::{ArmCommand, ArmView};
 use criterion::{Criterion, criterion_group, criterion_main};
 
 /// The physics the stacking scene ran before, as `--world` overrides.

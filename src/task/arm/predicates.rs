@@ -146,6 +146,13 @@ pub(crate) fn between_pads(
     let axis = axis.normalize();
     let (lo, hi) = (pads[0].min(pads[1]), pads[0].max(pads[1]));
     let c = local.translation.vector;
+    // Nothing further from the grip point than its own half diagonal beyond the hand's reach
+    // can be between the pads (a clutter of cubes costs a distance each, not a sampling).
+    let hand = lo.abs().max(hi.abs()) + fingers_z[0].abs().max(fingers_z[1].abs()) + pad_half;
+    let diagonal = Vector3::from(*half).norm();
+    if c.norm() > diagonal + hand + SIGMAS * noise.m * 3f64.sqrt() + GAP_OVER_M {
+        return false;
+    }
     let along = c.dot(&axis);
     let slack = SIGMAS * noise.m;
     if along <= lo - slack || along >= hi + slack {

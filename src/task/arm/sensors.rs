@@ -225,10 +225,24 @@ impl ArmEnv {
         // closing command, and stays held while they are, whatever the command, so a release
         // ends when the pads leave it and not at the command.
         let closing = self.closed_for > 0;
+        let gap_open = self.finger_gap() > self.open_gap() - super::view::OFF_THE_STOPS_M;
+        // `grips` for every object at once: each one's distance, then the nearest.
+        let d: Vec<Option<f64>> = if gap_open {
+            vec![None; self.movable.len()]
+        } else {
+            (self.movable.iter())
+                .map(|n| self.between_pads(n))
+                .collect()
+        };
         let held: Vec<bool> = (0..self.movable.len())
             .map(|k| {
                 let was = self.held.get(k).copied().unwrap_or(false);
-                (closing || was) && self.grips(&self.movable[k])
+                let nearest = d[k].is_some_and(|dk| {
+                    d.iter()
+                        .enumerate()
+                        .all(|(j, dj)| j == k || dj.is_none_or(|e| e > dk))
+                });
+                (closing || was) && nearest
             })
             .collect();
         self.held = held;

@@ -11,7 +11,7 @@ use super::{ArmCommand, Region, predicates};
 
 /// How far the fingers must have closed from their open stops before they can hold anything,
 /// m: the pads open wide around a turned cube as wide as the open gap touch nothing.
-const OFF_THE_STOPS_M: f64 = 0.001;
+pub(super) const OFF_THE_STOPS_M: f64 = 0.001;
 
 /// What an arm's leaves see of their world, and how they command it. Everything here is
 /// answerable from the robot's own sensors and the scene file; nothing reads a contact or a
