@@ -18,6 +18,7 @@ mod hockey;
 mod html;
 mod loader_errors;
 mod nodes;
+mod observed;
 mod policy;
 mod props;
 mod python;
