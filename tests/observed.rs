@@ -48,8 +48,14 @@ fn the_gripper_holds_exactly_what_both_pads_touch() {
         ("trees/stack_panda.yaml", &[][..]),
     ] {
         let (agree, disagree, held) = holding_agreement(tree, world, 10);
-        assert!(held > 100, "{tree}: the pads touched a cube in only {held} periods");
-        assert_eq!(disagree, 0, "{tree}: {disagree} periods disagree, {agree} agree");
+        assert!(
+            held > 100,
+            "{tree}: the pads touched a cube in only {held} periods"
+        );
+        assert_eq!(
+            disagree, 0,
+            "{tree}: {disagree} periods disagree, {agree} agree"
+        );
     }
 }
 

@@ -32,12 +32,12 @@ pub fn observed_features(plan: &crate::bt::Plan) -> Vec<String> {
     names
 }
 
-/// What a leaf believes of a point it watches (an object at rest, a carried object's offset in
-/// the hand, a puck at rest): observations smoothed with a time constant, from the first one of
-/// the activation on. Leaves smooth only when the scene's sensor is noisy (an exact one is taken
-/// as it is, so a leaf agrees with the stateless conditions `over` and `descended`); under noise
-/// it averages the noise down instead of chasing it (5 mm per axis becomes about 1.5 mm at
-/// 0.2 s, 20 Hz).
+/// What a hockey leaf believes of the puck it watches: observations smoothed with a time
+/// constant, from the first one of the activation on, only under a noisy sensor (an exact one
+/// is taken as it is); under noise it averages the noise down instead of chasing it (5 mm per
+/// axis becomes about 1.5 mm at 0.2 s, 20 Hz). The arm's leaves read the scene's estimate
+/// instead (`task::estimate`, the end of its one perception chain); the puck's smoothing is
+/// still the leaves' own.
 pub(crate) struct Belief<V>(pub(crate) Option<V>);
 
 impl<V> Default for Belief<V> {

@@ -15,7 +15,7 @@ mod scene;
 
 pub use arm::{
     ArmCommand, ArmEnv, ArmRobot, ArmScene, ArmTruth, ArmView, Beside, Bin, Clutter, Fixture, Hand,
-    Object, Placement, PlacementRules, Region, RegionSpec, Shape, Start, Table, Trace,
+    Object, Placement, PlacementRules, Region, RegionSpec, Rule, Shape, Start, Table, Trace,
 };
 pub use faults::{FaultState, Faults};
 pub use goal::{Condition, Goal, Unresolved};

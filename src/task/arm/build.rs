@@ -11,7 +11,7 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::config::{ArmScene, Bin, BoxFixture, Fixture, Object, Placement};
+use super::config::{ArmScene, Bin, BoxFixture, Fixture, Object, Placement, Rule};
 use super::{ArmCommand, ArmEnv, ArmView, Region};
 use crate::control::{Gripper, Osc};
 use crate::robot::Model;
@@ -243,25 +243,26 @@ impl ArmScene {
         let top = self.tables.0[0].1.top_z;
         let lifted = top + half[2] + rules.drop_m;
         let find = |n: &str| placed.iter().find(|p| p.0 == n).cloned();
-        if let Some(on) = &pl.on {
-            let (_, x, y, t) = find(on).expect("checked: placed before");
-            return Ok((x, y, t + half[2] + rules.drop_m));
-        }
-        if let Some(b) = &pl.beside {
-            let (_, x, y, _) = find(&b.object).expect("checked: placed before");
-            let (s, c) = rng.random_range(0.0..TAU).sin_cos();
-            return Ok((x + b.distance_m * c, y + b.distance_m * s, lifted));
-        }
-        if let Some([x, y]) = pl.at {
-            return Ok((x, y, lifted));
-        }
+        let region = match &pl.rule {
+            Rule::On(on) => {
+                let (_, x, y, t) = find(on).expect("checked: placed before");
+                return Ok((x, y, t + half[2] + rules.drop_m));
+            }
+            Rule::Beside(b) => {
+                let (_, x, y, _) = find(&b.object).expect("checked: placed before");
+                let (s, c) = rng.random_range(0.0..TAU).sin_cos();
+                return Ok((x + b.distance_m * c, y + b.distance_m * s, lifted));
+            }
+            Rule::At([x, y]) => return Ok((*x, *y, lifted)),
+            Rule::Uniform(region) => *region,
+        };
         let centre = self.tables.0[0].1.centre;
         let r = rules.range_m;
         let default_region = [
             [centre[0] - r, centre[0] + r],
             [centre[1] - r, centre[1] + r],
         ];
-        let [rx, ry] = pl.region.unwrap_or(default_region);
+        let [rx, ry] = region.unwrap_or(default_region);
         let far = |p: (f64, f64)| {
             placed.iter().all(|q| {
                 ((p.0 - q.1).powi(2) + (p.1 - q.2).powi(2)).sqrt() >= rules.min_separation_m

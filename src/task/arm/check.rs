@@ -2,7 +2,7 @@
 //! field ([`ArmScene::check`]), and the names the robot fields give checked against its model
 //! ([`ArmScene::check_robot`]).
 
-use super::config::{ArmScene, BoxFixture, Fixture, MAX_HORIZON, MAX_SUBSTEPS};
+use super::config::{ArmScene, BoxFixture, Fixture, MAX_HORIZON, MAX_SUBSTEPS, Rule};
 use crate::robot::Model;
 use crate::util::Checker;
 
@@ -71,15 +71,11 @@ impl ArmScene {
             .objects
             .iter()
             .map(|(n, o)| {
-                let pl = &o.placement;
-                let area = if let Some([x, y]) = pl.at {
-                    Some([[x, x], [y, y]])
-                } else if pl.on.is_some() || pl.beside.is_some() {
-                    None
-                } else {
-                    Some(pl.region.unwrap_or(default))
+                let (area, drawn) = match &o.placement.rule {
+                    Rule::At([x, y]) => (Some([[*x, *x], [*y, *y]]), false),
+                    Rule::On(_) | Rule::Beside(_) => (None, false),
+                    Rule::Uniform(region) => (Some(region.unwrap_or(default)), true),
                 };
-                let drawn = pl.at.is_none() && pl.on.is_none() && pl.beside.is_none();
                 (n.to_string(), area, drawn)
             })
             .chain(clutter)
@@ -209,42 +205,32 @@ impl ArmScene {
                 }
                 let pl = &o.placement;
                 c.under("placement", |c| {
-                    if let Some([x, y]) = pl.region {
-                        c.range("region[0]", x);
-                        c.range("region[1]", y);
-                    }
                     if let Some(y) = pl.yaw {
                         c.range("yaw", y);
                     }
-                    if let Some(a) = pl.at {
-                        c.finite_all("at", &a);
-                    }
                     let earlier = &names[..i];
-                    let mut known = |field: &str, other: &str| {
-                        if !earlier.iter().any(|n| n == other) {
-                            c.fail(
-                                field,
-                                format!("`{other}` is not an object placed before `{name}`"),
-                            );
+                    let placed_before = |other: &str| earlier.iter().any(|n| n == other);
+                    let not_before = format!("is not an object placed before `{name}`");
+                    match &pl.rule {
+                        Rule::Uniform(Some([x, y])) => {
+                            c.range("region[0]", *x);
+                            c.range("region[1]", *y);
                         }
-                    };
-                    if let Some(on) = &pl.on {
-                        known("on", on);
-                    }
-                    if let Some(b) = &pl.beside {
-                        known("beside.object", &b.object);
-                    }
-                    if let Some(b) = &pl.beside {
-                        c.non_negative("beside.distance_m", b.distance_m);
-                    }
-                    let kinds = [
-                        pl.region.is_some(),
-                        pl.on.is_some(),
-                        pl.beside.is_some(),
-                        pl.at.is_some(),
-                    ];
-                    if kinds.iter().filter(|k| **k).count() > 1 {
-                        c.fail("", "give one of `region`, `on`, `beside` and `at`");
+                        Rule::Uniform(None) => {}
+                        Rule::At(a) => {
+                            c.finite_all("at", a);
+                        }
+                        Rule::On(on) => {
+                            if !placed_before(on) {
+                                c.fail("on", format!("`{on}` {not_before}"));
+                            }
+                        }
+                        Rule::Beside(b) => {
+                            if !placed_before(&b.object) {
+                                c.fail("beside.object", format!("`{}` {not_before}", b.object));
+                            }
+                            c.non_negative("beside.distance_m", b.distance_m);
+                        }
                     }
                 });
             });

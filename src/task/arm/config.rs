@@ -144,7 +144,7 @@ impl Shape {
 }
 
 /// Beside another object: at `distance_m` from its centre, in a direction drawn at random.
-#[derive(Clone, Debug, serde::Deserialize)]
+#[derive(Clone, Debug, PartialEq, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Beside {
     /// The other object (placed earlier in the file).
@@ -153,22 +153,69 @@ pub struct Beside {
     pub distance_m: f64,
 }
 
-/// Where an object starts: uniform in a region (the scene's default one unless given), on top
-/// of another object, beside one, or at a fixed point; with a yaw drawn from a range.
+/// The `placement:` map as a file writes it: at most one of its rule keys, and a yaw range.
 #[derive(Clone, Debug, Default, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Placement {
-    /// x and y ranges of the centre, m. Default the scene's `placement.range_m` square around
-    /// the first table's centre.
-    pub region: Option<[[f64; 2]; 2]>,
+struct PlacementSpec {
+    region: Option<[[f64; 2]; 2]>,
+    on: Option<String>,
+    beside: Option<Beside>,
+    at: Option<[f64; 2]>,
+    yaw: Option<[f64; 2]>,
+}
+
+/// Where an object starts, by one rule.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Rule {
+    /// Uniform in a region: x and y ranges of the centre, m; `None` is the scene's
+    /// `placement.range_m` square around the first table's centre. Drawn again while too close
+    /// to an object placed before.
+    Uniform(Option<[[f64; 2]; 2]>),
     /// On top of this object (placed earlier in the file), centred.
-    pub on: Option<String>,
+    On(String),
     /// Beside an object.
-    pub beside: Option<Beside>,
+    Beside(Beside),
     /// A fixed centre, x and y, m.
-    pub at: Option<[f64; 2]>,
+    At([f64; 2]),
+}
+
+/// Where an object starts: one rule (`region`, `on`, `beside` or `at`; none: uniform in the
+/// scene's default region), and a yaw drawn from a range.
+#[derive(Clone, Debug, PartialEq, serde::Deserialize)]
+#[serde(try_from = "PlacementSpec")]
+pub struct Placement {
+    /// The rule.
+    pub rule: Rule,
     /// Yaw range, rad. Default [0, 2π).
     pub yaw: Option<[f64; 2]>,
+}
+
+impl Default for Placement {
+    fn default() -> Self {
+        Placement {
+            rule: Rule::Uniform(None),
+            yaw: None,
+        }
+    }
+}
+
+impl TryFrom<PlacementSpec> for Placement {
+    type Error = crate::task::named::OneOf;
+
+    fn try_from(s: PlacementSpec) -> Result<Placement, crate::task::named::OneOf> {
+        let given = [
+            ("region", s.region.map(|r| Rule::Uniform(Some(r)))),
+            ("on", s.on.map(Rule::On)),
+            ("beside", s.beside.map(Rule::Beside)),
+            ("at", s.at.map(Rule::At)),
+        ];
+        let rule = if given.iter().all(|(_, r)| r.is_none()) {
+            Rule::Uniform(None)
+        } else {
+            one_of(given, "`region`, `on`, `beside` and `at`")?
+        };
+        Ok(Placement { rule, yaw: s.yaw })
+    }
 }
 
 /// The scene's placement rules.
@@ -421,5 +468,28 @@ impl ArmScene {
     /// Loads the robot description.
     pub fn load_model(&self) -> Result<Arc<Model>, TaskError> {
         Ok(Arc::new(Model::from_urdf(&self.robot.urdf)?))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A placement is one rule; none given is the scene's default region; two given is refused
+    /// with how to remove the one a `--world` value merged in beside the other.
+    #[test]
+    fn a_placement_is_one_rule_and_two_say_which_to_remove() {
+        let on: Placement = serde_yaml::from_str("{ on: cubeB }").unwrap();
+        assert_eq!(on.rule, Rule::On("cubeB".into()));
+        let default: Placement = serde_yaml::from_str("{ yaw: [0.0, 1.0] }").unwrap();
+        assert_eq!(default.rule, Rule::Uniform(None));
+        assert_eq!(default.yaw, Some([0.0, 1.0]));
+        let e = serde_yaml::from_str::<Placement>("{ on: cubeB, at: [0.0, 0.0] }")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("give only one of") && e.contains("`on: ~`"),
+            "{e}"
+        );
     }
 }

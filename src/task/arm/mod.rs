@@ -43,7 +43,7 @@ use crate::sim::{ObjectId, RobotId, World};
 
 pub use config::{
     ArmRobot, ArmScene, Beside, Bin, Clutter, Fixture, MAX_HORIZON, MAX_SUBSTEPS, Object,
-    Placement, PlacementRules, RegionSpec, Shape, Start, Table,
+    Placement, PlacementRules, RegionSpec, Rule, Shape, Start, Table,
 };
 pub use trace::Trace;
 pub use truth::ArmTruth;
