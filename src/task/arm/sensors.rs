@@ -210,11 +210,9 @@ impl ArmEnv {
     /// the observations into the estimate: the perception chain's last links.
     pub(super) fn observe(&mut self) {
         if self.faults.is_some() {
-            let mut truth: Vec<Isometry3<f64>> = self
-                .movable
-                .iter()
-                .filter_map(|n| self.objects.get(n).map(|id| self.world.object_pose(*id)))
-                .collect();
+            let truth = self.truth();
+            let mut truth: Vec<Isometry3<f64>> =
+                self.movable.iter().filter_map(|n| truth.pose(n)).collect();
             let n = truth.len();
             truth.push(self.kinematics().tool);
             if let Some(f) = self.faults.as_mut() {
@@ -225,25 +223,9 @@ impl ArmEnv {
         // closing command, and stays held while they are, whatever the command, so a release
         // ends when the pads leave it and not at the command.
         let closing = self.closed_for > 0;
-        let gap_open = self.finger_gap() > self.open_gap() - super::view::OFF_THE_STOPS_M;
-        // `grips` for every object at once: each one's distance, then the nearest.
-        let d: Vec<Option<f64>> = if gap_open {
-            vec![None; self.movable.len()]
-        } else {
-            (self.movable.iter())
-                .map(|n| self.between_pads(n))
-                .collect()
-        };
-        let held: Vec<bool> = (0..self.movable.len())
-            .map(|k| {
-                let was = self.held.get(k).copied().unwrap_or(false);
-                let nearest = d[k].is_some_and(|dk| {
-                    d.iter()
-                        .enumerate()
-                        .all(|(j, dj)| j == k || dj.is_none_or(|e| e > dk))
-                });
-                (closing || was) && nearest
-            })
+        let grips = super::view::grips_among(self, &self.movable);
+        let held: Vec<bool> = (grips.iter().enumerate())
+            .map(|(k, &grips)| (closing || self.held.get(k).copied().unwrap_or(false)) && grips)
             .collect();
         self.held = held;
         let noise = self.observation_noise_m();

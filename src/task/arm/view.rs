@@ -11,7 +11,7 @@ use super::{ArmCommand, Region, predicates};
 
 /// How far the fingers must have closed from their open stops before they can hold anything,
 /// m: the pads open wide around a turned cube as wide as the open gap touch nothing.
-pub(super) const OFF_THE_STOPS_M: f64 = 0.001;
+const OFF_THE_STOPS_M: f64 = 0.001;
 
 /// What an arm's leaves see of their world, and how they command it. Everything here is
 /// answerable from the robot's own sensors and the scene file; nothing reads a contact or a
@@ -143,44 +143,15 @@ pub trait ArmView {
         self.gripper_closed_for() > 0 && self.grips(name)
     }
 
-    /// True if the pads are on the named object, from the encoders and the camera: the fingers
-    /// off their open stops, each pad at the object's face on its side (or pressed into it)
-    /// where its sighting puts it relative to the hand of the same moment, and no other object
-    /// seen between the pads nearer the grip point (two stacked cubes can both fit a noisy
-    /// camera's tolerance). The open hand grips nothing.
+    /// True if the pads are on the named movable object, from the encoders and the camera:
+    /// the fingers off their open stops, each pad at the object's face on its side (or
+    /// pressed into it) where its sighting puts it relative to the hand of the same moment,
+    /// and no other object seen between the pads nearer the grip point (two stacked cubes can
+    /// both fit a noisy camera's tolerance). The open hand grips nothing.
     fn grips(&self, name: &str) -> bool {
-        if self.finger_gap() > self.open_gap() - OFF_THE_STOPS_M {
-            return false;
-        }
-        let Some(d) = self.between_pads(name) else {
-            return false;
-        };
-        self.object_names()
-            .iter()
-            .filter(|o| o.as_str() != name)
-            .all(|o| self.between_pads(o).is_none_or(|e| e > d))
-    }
-
-    /// How far the named object's sighted centre is from the pads' middle, m, if it is seen
-    /// between the pads closed to its width ([`ArmView::holding`]'s test of one object).
-    fn between_pads(&self, name: &str) -> Option<f64> {
-        let (p, then) = self.sighting(name)?;
-        let half = self.object_half(name)?;
-        let local = then.inverse() * p;
-        let noise = predicates::Noise {
-            m: self.observation_noise_m(),
-            rad: self.observation_noise_rad(),
-        };
-        predicates::between_pads(
-            &local,
-            &half,
-            &self.closing_axis(),
-            self.pad_positions(),
-            self.pad_half_width(),
-            self.fingers_z(),
-            noise,
-        )
-        .then(|| local.translation.vector.norm())
+        let names = self.object_names();
+        let k = names.iter().position(|n| n == name);
+        k.is_some_and(|k| grips_among(self, &names)[k])
     }
 
     /// True if the object's centre is inside the named region.
@@ -214,4 +185,57 @@ pub trait ArmView {
             predicates::resting_above(self.observation_noise_m()),
         )
     }
+}
+
+/// The hand as the encoders give it this period: what testing an object between the pads
+/// needs of it, read once for every object.
+struct Pads {
+    axis: Vector3<f64>,
+    at: [f64; 2],
+    half_width: f64,
+    fingers_z: [f64; 2],
+    noise: predicates::Noise,
+}
+
+/// [`ArmView::grips`] for each of `names` (the movable objects), the hand read once.
+pub(super) fn grips_among<V: ArmView + ?Sized>(view: &V, names: &[String]) -> Vec<bool> {
+    if view.finger_gap() > view.open_gap() - OFF_THE_STOPS_M {
+        return vec![false; names.len()];
+    }
+    let pads = Pads {
+        axis: view.closing_axis(),
+        at: view.pad_positions(),
+        half_width: view.pad_half_width(),
+        fingers_z: view.fingers_z(),
+        noise: predicates::Noise {
+            m: view.observation_noise_m(),
+            rad: view.observation_noise_rad(),
+        },
+    };
+    let d: Vec<Option<f64>> = names.iter().map(|n| pad_distance(view, &pads, n)).collect();
+    (0..names.len())
+        .map(|k| {
+            d[k].is_some_and(|dk| {
+                (d.iter().enumerate()).all(|(j, dj)| j == k || dj.is_none_or(|e| e > dk))
+            })
+        })
+        .collect()
+}
+
+/// How far the named object's sighted centre is from the grip point, m, if it is seen between
+/// the pads.
+fn pad_distance<V: ArmView + ?Sized>(view: &V, pads: &Pads, name: &str) -> Option<f64> {
+    let (p, then) = view.sighting(name)?;
+    let half = view.object_half(name)?;
+    let local = then.inverse() * p;
+    predicates::between_pads(
+        &local,
+        &half,
+        &pads.axis,
+        pads.at,
+        pads.half_width,
+        pads.fingers_z,
+        pads.noise,
+    )
+    .then(|| local.translation.vector.norm())
 }
