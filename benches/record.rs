@@ -23,7 +23,10 @@ fn bench(c: &mut Criterion) {
             (
                 "mcap",
                 Keep {
-                    mcap: Some(dir.join(format!("{name}.mcap"))),
+                    recording: arbor::run::Recording {
+                        mcap: Some(dir.join(format!("{name}.mcap"))),
+                        ..Default::default()
+                    },
                     ..Keep::default()
                 },
             ),

@@ -18,7 +18,10 @@ fn keep_for(mode: &str) -> Keep {
             ..Keep::default()
         },
         _ => Keep {
-            mcap: Some(std::env::temp_dir().join("arbor-record-cost.mcap")),
+            recording: arbor::run::Recording {
+                mcap: Some(std::env::temp_dir().join("arbor-record-cost.mcap")),
+                ..Default::default()
+            },
             ..Keep::default()
         },
     }

@@ -8,7 +8,7 @@
 
 use std::path::Path;
 
-use arbor::run::{RunPlan, execute, load};
+use arbor::run::{Episodes, RunPlan, execute, load};
 use plotters::prelude::*;
 
 /// A fault, its levels, and the `--world` settings of each level.
@@ -149,12 +149,10 @@ fn arg(name: &str, default: u64) -> u64 {
 fn successes(tree: &str, world: Vec<String>, episodes: usize, seed: u64, threads: usize) -> usize {
     let loaded = load(Path::new(tree), &world).unwrap_or_else(|e| panic!("{tree}: {e}"));
     let plan = RunPlan {
-        tree: tree.into(),
         seed,
-        episodes,
+        episodes: Episodes::Run(episodes),
         threads,
-        max_ticks: 100_000,
-        ..RunPlan::default()
+        ..RunPlan::new(tree)
     };
     let r = execute(&loaded, &plan, &|_| {}).unwrap_or_else(|e| panic!("{tree}: {e}"));
     r.report.json["successes"].as_u64().unwrap_or(0) as usize

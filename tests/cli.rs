@@ -757,3 +757,80 @@ fn an_agent_leaf_without_a_model_is_refused_with_its_place() {
     assert!(e.contains(&format!("{}:7:3", tree.display())), "{e}");
     assert!(e.contains("arbor.make_env"), "{e}");
 }
+
+/// A flag that needs another is refused before the tree loads or anything runs, saying which
+/// flag to add; nothing is written.
+#[test]
+fn a_flag_without_the_one_it_needs_is_refused_naming_it() {
+    for (args, needs) in [
+        (
+            &["--expert", "trees/stack.yaml"][..],
+            "give --record DIR too",
+        ),
+        (&["--record-feature", "ee_pos"][..], "give --record DIR too"),
+        (&["--record-all"][..], "give --record DIR too"),
+        (
+            &["--mcap-episodes", "3"][..],
+            "give --mcap, --rrd or --html DIR too",
+        ),
+        (
+            &["--mcap-failed"][..],
+            "give --mcap, --rrd or --html DIR too",
+        ),
+    ] {
+        let mut all = vec!["trees/stack.yaml"];
+        all.extend_from_slice(args);
+        let o = run_tree(&all);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = text(&o.stderr);
+        assert!(
+            err.contains(args[0]) && err.contains(needs),
+            "{args:?}: {err}"
+        );
+        assert!(o.stdout.is_empty(), "{args:?} ran: {}", text(&o.stdout));
+    }
+    let o = run_tree(&["trees/stack.yaml", "--expert-mix", "0.5"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o.stderr).contains("give --expert TREE too"),
+        "{}",
+        text(&o.stderr)
+    );
+}
+
+/// Every output of one run at once: the tick log, the plot and the recordings of the first
+/// episode come from one rerun of it, the same episode as in the run (its tick log replays).
+#[test]
+fn the_outputs_of_one_run_are_written_together() {
+    let dir = tmp("sinks");
+    let log = dir.join("ticks.jsonl");
+    let o = run_tree(&[
+        "trees/stack.yaml",
+        "--episodes",
+        "2",
+        "--seed",
+        "4",
+        "--tick-log",
+        log.to_str().unwrap(),
+        "--plot",
+        dir.join("plot").to_str().unwrap(),
+        "--mcap",
+        dir.join("mcap").to_str().unwrap(),
+        "--html",
+        dir.join("html").to_str().unwrap(),
+        "--mcap-episodes",
+        "1",
+    ]);
+    ran(&o);
+    let out = text(&o.stdout);
+    for note in ["plot:", "episode_1.mcap", "episode_1.html"] {
+        assert!(out.contains(note), "no `{note}` in {out}");
+    }
+    assert!(dir.join("plot/episode_0.png").exists());
+    assert!(
+        !dir.join("mcap/episode_0.mcap").exists(),
+        "only the episode asked for"
+    );
+    let r = run_tree(&["replay", log.to_str().unwrap()]);
+    assert_eq!(r.status.code(), Some(0), "{}", text(&r.stdout));
+}

@@ -288,7 +288,7 @@ fn mallet_commands_at_speed_into_a_bound_never_leave_the_table() {
     }
 }
 
-fn run(tree: &str, seed: u64, n: usize) -> Vec<arbor::run::Episode<arbor::task::HockeyTrace>> {
+fn run(tree: &str, seed: u64, n: usize) -> Vec<arbor::run::EpisodeOf<arbor::task::HockeyEnv>> {
     run_in(tree, &[], seed, n)
 }
 
@@ -298,7 +298,7 @@ fn run_in(
     world: &[&str],
     seed: u64,
     n: usize,
-) -> Vec<arbor::run::Episode<arbor::task::HockeyTrace>> {
+) -> Vec<arbor::run::EpisodeOf<arbor::task::HockeyEnv>> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     arbor::run::load_hockey(&root.join(tree), world)
         .unwrap_or_else(|e| panic!("{e}"))
@@ -312,7 +312,7 @@ fn seeded_hits_score_without_violations() {
     let scored = eps.iter().filter(|e| e.success).count();
     // The README's 100 %.
     assert!(scored >= min_successes(1.0, 10), "{scored}/10 scored");
-    assert!(eps.iter().all(|e| e.violations.is_empty()));
+    assert!(eps.iter().all(|e| e.outcome.violations.is_empty()));
     // Scored means through the opponent's goal mouth.
     for e in eps.iter().filter(|e| e.success) {
         let [x, y, _] = e.final_positions[0].1;
@@ -334,7 +334,7 @@ fn assert_defends_in(tree: &str, world: &[&str], rate: f64) {
         stopped >= min_successes(rate, 10),
         "{tree}: {stopped}/10 stopped"
     );
-    assert!(eps.iter().all(|e| e.violations.is_empty()));
+    assert!(eps.iter().all(|e| e.outcome.violations.is_empty()));
     for e in eps.iter().filter(|e| e.success) {
         let [x, _, _] = e.final_positions[0].1;
         assert!(-0.8 < x && x <= -0.2, "{tree}: stopped at x {x}");

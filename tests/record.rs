@@ -32,7 +32,10 @@ fn a_stacking_recording_has_every_topic_and_the_brick_where_the_simulation_had_i
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("stack.mcap");
     let keep = Keep {
-        mcap: Some(path.clone()),
+        recording: arbor::run::Recording {
+            mcap: Some(path.clone()),
+            ..Default::default()
+        },
         ticks: true,
         ..Keep::default()
     };
@@ -106,7 +109,7 @@ fn a_stacking_recording_has_every_topic_and_the_brick_where_the_simulation_had_i
 }
 
 /// Seed 3's episode of the hit tree, keeping `keep`.
-fn hit_episode(keep: Keep) -> arbor::run::Episode<arbor::task::HockeyTrace> {
+fn hit_episode(keep: Keep) -> arbor::run::EpisodeOf<arbor::task::HockeyEnv> {
     let s = load_hockey(Path::new("trees/hockey_hit.yaml"), &[]).unwrap();
     episode(&s.plan, &s.registry, &s.config, s.model.clone(), 0, 3, keep).unwrap()
 }
@@ -115,7 +118,10 @@ fn hit_episode(keep: Keep) -> arbor::run::Episode<arbor::task::HockeyTrace> {
 fn a_hockey_recording_draws_the_puck_mallet_and_rims() {
     let path = std::env::temp_dir().join(format!("arbor-hockey-{}.mcap", std::process::id()));
     let e = hit_episode(Keep {
-        mcap: Some(path.clone()),
+        recording: arbor::run::Recording {
+            mcap: Some(path.clone()),
+            ..Default::default()
+        },
         ..Keep::default()
     });
     let m = messages(&path);
@@ -143,7 +149,10 @@ fn a_hockey_recording_draws_the_puck_mallet_and_rims() {
 fn a_rerun_recording_is_written_whole() {
     let path = std::env::temp_dir().join(format!("arbor-hockey-{}.rrd", std::process::id()));
     let e = hit_episode(Keep {
-        rrd: Some(path.clone()),
+        recording: arbor::run::Recording {
+            rrd: Some(path.clone()),
+            ..Default::default()
+        },
         ..Keep::default()
     });
     assert_eq!(e.recordings, vec![path.clone()]);

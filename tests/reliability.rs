@@ -6,7 +6,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 use arbor::bt::{KindSpec, Leaf, LeafContext, Loader, Status};
-use arbor::run::{Loaded, RunPlan, Setup, execute, load_arm, load_hockey};
+use arbor::run::{Episodes, Loaded, RunPlan, Setup, execute, load_arm, load_hockey};
 use arbor::task::{ArmCommand, ArmEnv, ArmView, HockeyEnv};
 use nalgebra::Vector2;
 
@@ -66,12 +66,11 @@ fn arm_with(kind: &str, leaf: fn() -> Box<dyn Leaf<ArmEnv>>) -> Setup<ArmEnv> {
 
 fn run(loaded: &Loaded, episodes: usize) -> arbor::run::Report {
     let plan = RunPlan {
-        tree: "test.yaml".into(),
         seed: 3,
-        episodes,
+        episodes: Episodes::Run(episodes),
         threads: 2,
         max_ticks: 1000,
-        ..RunPlan::default()
+        ..RunPlan::new("test.yaml")
     };
     execute(loaded, &plan, &|_| {}).unwrap().report
 }

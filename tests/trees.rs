@@ -17,12 +17,8 @@ fn every_tree_validates_and_runs_an_episode() {
         assert!(nodes > 0, "{}", f.display());
         let loaded = load(f, &[]).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
         let plan = RunPlan {
-            tree: f.clone(),
-            seed: 0,
-            episodes: 1,
-            threads: 1,
             max_ticks: 10_000,
-            ..RunPlan::default()
+            ..RunPlan::new(f.clone())
         };
         let r = execute(&loaded, &plan, &|_| {})
             .unwrap_or_else(|e| panic!("{}: {e}", f.display()))

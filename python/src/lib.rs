@@ -8,7 +8,7 @@ use std::sync::Mutex;
 
 use arbor::bt::LoadErrors;
 use arbor::learn::Reward;
-use arbor::run::{AgentEnv, EnvError, RunPlan, StepOut};
+use arbor::run::{AgentEnv, EnvError, Episodes, RunPlan, Shard, StepOut};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyException, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -71,31 +71,27 @@ fn run(
     episode: Option<usize>,
     name: Option<PathBuf>,
 ) -> PyResult<String> {
-    if let Some((k, n)) = shard
-        && (n == 0 || k >= n)
-    {
-        return Err(PyValueError::new_err(format!(
-            "shard ({k}, {n}) is not a shard: give (K, N) with 0 ≤ K < N"
-        )));
-    }
+    let episodes = match (episode, shard) {
+        (Some(i), _) => Episodes::One(i),
+        (None, Some((k, n))) => Episodes::Shard(Shard::new(k, n, episodes).map_err(|_| {
+            PyValueError::new_err(format!(
+                "shard ({k}, {n}) is not a shard: give (K, N) with 0 ≤ K < N"
+            ))
+        })?),
+        (None, None) => Episodes::Run(episodes),
+    };
     let (plan, reg) = py
         .detach(|| arbor::run::plan_tree(&path))
         .map_err(|e| tree_error(py, &e))?;
     let loaded = py
         .detach(|| arbor::run::load_plan(plan, reg, &world))
         .map_err(|e| tree_error(py, &e))?;
-    let run = RunPlan {
-        tree: name.unwrap_or_else(|| path.clone()),
-        seed,
-        episodes,
-        episode,
-        shard,
-        threads: threads
-            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
-        world,
-        max_ticks: 100_000,
-        ..RunPlan::default()
-    };
+    let mut run = RunPlan::new(name.unwrap_or_else(|| path.clone()));
+    run.seed = seed;
+    run.episodes = episodes;
+    run.threads =
+        threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    run.world = world;
     let outcome = py
         .detach(|| arbor::run::execute(&loaded, &run, &|_| {}))
         .map_err(|e| EpisodeError::new_err(e.to_string()))?;

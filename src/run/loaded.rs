@@ -158,7 +158,7 @@ where
         index: usize,
         keep: super::Keep,
         seed: u64,
-    ) -> Result<super::Episode<S::Trace>, super::EpisodeError> {
+    ) -> Result<super::EpisodeOf<S>, super::EpisodeError> {
         super::episode(
             &self.plan,
             &self.registry,
@@ -177,7 +177,7 @@ where
         seed: u64,
         n: usize,
         threads: usize,
-    ) -> Result<Vec<super::Episode<S::Trace>>, (usize, super::EpisodeError)>
+    ) -> Result<Vec<super::EpisodeOf<S>>, (usize, super::EpisodeError)>
     where
         S::Trace: Send,
     {

@@ -59,17 +59,11 @@ pub fn replay(log: &Path) -> Result<(TickLog, TickLog, Option<Divergence>), RunE
     let context = |e: String| RunError::Failed(format!("replaying {}: {e}", log.display()));
     let (plan, reg) = plan_tree(&tree).map_err(|e| context(e.to_string()))?;
     let loaded = load_plan(plan, reg, &h.world).map_err(|e| context(e.to_string()))?;
-    let run = RunPlan {
-        tree,
-        seed: h.seed,
-        episodes: 1,
-        episode: Some(h.episode),
-        threads: 1,
-        world: h.world.clone(),
-        max_ticks: 100_000,
-        tick_log: Some(again.clone()),
-        ..RunPlan::default()
-    };
+    let mut run = RunPlan::new(tree);
+    run.seed = h.seed;
+    run.episodes = super::Episodes::One(h.episode);
+    run.world = h.world.clone();
+    run.outputs.tick_log.jsonl = Some(again.clone());
     execute(&loaded, &run, &|_| {}).map_err(|e| context(e.to_string()))?;
     let replayed = read_tick_log(&again)?;
     let _ = std::fs::remove_file(&again);

@@ -1,5 +1,6 @@
 //! A run's report: success overall and per subtask (leaf), the mean simulated episode, the
-//! wall time, refused learned actions and, for air hockey, constraint violations and serves;
+//! wall time, refused learned actions and what the scene's kind totals of its outcomes (air
+//! hockey: constraint violations and serves);
 //! as the table `run-tree` prints and as the JSON it writes.
 
 use std::collections::BTreeMap;
@@ -8,7 +9,7 @@ use std::path::Path;
 
 use super::{Episode, EpisodeError, episode_seed};
 use crate::bt::Plan;
-use crate::task::{ServeOutcome, VIOLATION_KINDS};
+use crate::task::Outcome;
 
 /// A run's report.
 #[derive(Clone, Debug)]
@@ -19,16 +20,6 @@ pub struct Report {
     pub json: serde_json::Value,
     /// Every episode succeeded.
     pub all_succeeded: bool,
-}
-
-/// The name a report gives a serve's outcome.
-pub fn serve_name(o: ServeOutcome) -> &'static str {
-    match o {
-        ServeOutcome::Scored => "scored",
-        ServeOutcome::Conceded => "conceded",
-        ServeOutcome::Stopped => "stopped",
-        ServeOutcome::Other => "other",
-    }
 }
 
 /// What a run was asked for beyond the episodes it finished.
@@ -60,11 +51,11 @@ pub fn percent(k: usize, n: usize) -> String {
 }
 
 /// Reports episodes of `tree` (run with `seed` on `threads` threads in `wall_s` s).
-pub fn report<T>(
+pub fn report<T, O: Outcome>(
     tree: &Path,
     seed: u64,
     plan: &Plan,
-    episodes: &[Episode<T>],
+    episodes: &[Episode<T, O>],
     summary: &Summary<'_>,
     threads: usize,
     wall_s: f64,
@@ -95,7 +86,6 @@ pub fn report<T>(
             .to_owned();
         *why.entry(key).or_default() += 1;
     }
-    let hockey = plan.task.as_deref() == Some("hockey");
     let subs: serde_json::Map<String, serde_json::Value> = subtasks
         .iter()
         .map(|(node, [a, s])| {
@@ -146,33 +136,10 @@ pub fn report<T>(
         })
         .collect::<serde_json::Map<_, _>>()
         .into();
-    if hockey {
-        let violations: BTreeMap<&str, usize> = VIOLATION_KINDS
-            .iter()
-            .map(|k| {
-                (
-                    *k,
-                    episodes.iter().filter(|e| e.violations.contains(k)).count(),
-                )
-            })
-            .collect();
-        let mut serves: BTreeMap<&str, usize> = ["scored", "conceded", "stopped", "other"]
-            .into_iter()
-            .map(|k| (k, 0))
-            .collect();
-        for o in episodes.iter().flat_map(|e| &e.serves) {
-            *serves.entry(serve_name(*o)).or_default() += 1;
-        }
-        json["violations"] = serde_json::json!(violations);
-        json["violating_episodes"] = serde_json::json!(
-            episodes
-                .iter()
-                .filter(|e| !e.violations.is_empty())
-                .map(|e| serde_json::json!({"episode": e.index, "kinds": e.violations}))
-                .collect::<Vec<_>>()
-        );
-        json["serves"] = serde_json::json!(serves);
-    }
+    let outcomes: Vec<(usize, &O)> = episodes.iter().map(|e| (e.index, &e.outcome)).collect();
+    json.as_object_mut()
+        .expect("the report is an object")
+        .extend(O::report(&outcomes));
     from_json(json)
 }
 

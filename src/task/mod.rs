@@ -20,11 +20,12 @@ pub use arm::{
 pub use faults::{FaultState, Faults};
 pub use goal::{Condition, Goal, Unresolved};
 pub use hockey::{
-    HockeyCommand, HockeyConfig, HockeyEnv, HockeyTask, HockeyTrace, ServeOutcome, VIOLATION_KINDS,
+    HockeyCommand, HockeyConfig, HockeyEnv, HockeyOutcome, HockeyTask, HockeyTrace, ServeOutcome,
+    VIOLATION_KINDS,
 };
 pub use named::{Named, OneOf};
 pub use puck::{PuckModel, PuckState};
-pub use scene::{Fault, Scene, Verdict};
+pub use scene::{Fault, Outcome, Scene, Verdict};
 
 /// What recordings and tick logs read of a scene, whatever its task: the world, the robot, the
 /// tool's target, and hashes of what the leaves observe and of what they command.

@@ -7,7 +7,7 @@
 
 use std::sync::Arc;
 
-use super::{SceneView, ServeOutcome, TaskError};
+use super::{SceneView, TaskError};
 use crate::robot::Model;
 
 /// Why an episode cannot go on: past it nothing is physics, so the runner ends the episode as a
@@ -34,12 +34,34 @@ pub struct Verdict {
     pub failed: Option<String>,
 }
 
+/// What a scene kind's episodes tell beside success and the goal's tests, and how a run's
+/// report totals it; a kind with nothing more to tell uses `()`.
+pub trait Outcome: Clone + std::fmt::Debug + Send + 'static {
+    /// The report's fields for a run's episodes, each with its index (e.g. how many episodes
+    /// violated each constraint, and how the serves ended).
+    fn report(episodes: &[(usize, &Self)]) -> serde_json::Map<String, serde_json::Value>;
+
+    /// The constraint kinds the episode violated (none by default).
+    fn violations(&self) -> &[&'static str] {
+        &[]
+    }
+}
+
+impl Outcome for () {
+    fn report(_: &[(usize, &Self)]) -> serde_json::Map<String, serde_json::Value> {
+        serde_json::Map::new()
+    }
+}
+
 /// A scene an episode runs in.
 pub trait Scene: SceneView + Sized + Send + 'static {
     /// Its parameters, as its file gives them (checked).
     type Config: Send + Sync;
     /// What its plots are drawn from.
     type Trace: Clone + Send;
+    /// What its episodes tell beside success (air hockey: its serves and violations), and
+    /// how a run's report totals it.
+    type Outcome: Outcome;
 
     /// The scene of `seed`: the same seed gives the same scene, bit for bit.
     fn build(config: &Self::Config, model: Arc<Model>, seed: u64) -> Result<Self, TaskError>;
@@ -88,10 +110,8 @@ pub trait Scene: SceneView + Sized + Send + 'static {
         Vec::new()
     }
 
-    /// How each served puck ended (air hockey; none by default).
-    fn serves(&self) -> Vec<ServeOutcome> {
-        Vec::new()
-    }
+    /// The episode's outcome so far, as its kind tells it.
+    fn outcome(&self) -> Self::Outcome;
 
     /// Starts keeping a trace for plots.
     fn record_trace(&mut self);

@@ -1,10 +1,13 @@
-//! `run-tree`'s arguments, as clap reads them, and the run plan they resolve to.
+//! `run-tree`'s arguments, as clap reads them, and the typed run plan they are validated into
+//! (a flag that needs another is refused here, so the library sees only runs that make sense).
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use arbor::bt::Plan;
-use arbor::run::RunPlan;
+use arbor::run::{
+    Dagger, DatasetPlan, Episodes, Outputs, Recordings, RunPlan, Shard, TickLogs, Watch,
+};
 use clap::{Parser, Subcommand, ValueEnum};
 
 #[derive(Parser, Debug)]
@@ -157,6 +160,9 @@ pub(crate) enum FlagError {
     NotProbability(f64),
     #[error("`{0}` is not a number: give a probability from 0 to 1")]
     NotNumber(String),
+    /// A flag given without the one it needs: what it does, and what to give.
+    #[error("{0}: give {1} too")]
+    Needs(&'static str, &'static str),
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -242,41 +248,98 @@ pub(crate) enum ExportFormat {
 }
 
 impl RunArgs {
-    /// The run plan these arguments ask for; `expert` is the checked `--expert` tree.
-    pub(crate) fn run_plan(&self, file: &Path, expert: Option<Arc<Plan>>) -> RunPlan {
+    /// The run plan these arguments ask for, or the flag given without the one it needs; the
+    /// `--expert` tree, once loaded, goes in with [`with_expert`].
+    pub(crate) fn run_plan(&self, file: &Path) -> Result<RunPlan, FlagError> {
         let args = self;
-        RunPlan {
+        let needs = |flag: &'static str, what: &'static str| Err(FlagError::Needs(flag, what));
+        if args.record.is_none() {
+            if args.expert.is_some() {
+                return needs("--expert labels a dataset", "--record DIR");
+            }
+            if !args.record_feature.is_empty() {
+                return needs("--record-feature adds to a dataset", "--record DIR");
+            }
+            if args.record_all {
+                return needs(
+                    "--record-all keeps failed episodes in a dataset",
+                    "--record DIR",
+                );
+            }
+        }
+        if args.expert_mix > 0.0 && args.expert.is_none() {
+            return needs(
+                "--expert-mix mixes in the expert's command",
+                "--expert TREE",
+            );
+        }
+        let recorded = args.mcap.is_some() || args.rrd.is_some() || args.html.is_some();
+        if !recorded && (!args.mcap_episodes.is_empty() || args.mcap_failed) {
+            return needs(
+                "--mcap-episodes and --mcap-failed choose episodes to record",
+                "--mcap, --rrd or --html DIR",
+            );
+        }
+        let episodes = match (args.episode, args.shard) {
+            (Some(i), _) => Episodes::One(i),
+            (None, Some((k, n))) => Episodes::Shard(
+                Shard::new(k, n, args.episodes)
+                    .map_err(|_| FlagError::Shard(format!("{}/{n}", k + 1)))?,
+            ),
+            (None, None) => Episodes::Run(args.episodes),
+        };
+        let dataset = args.record.as_ref().map(|path| DatasetPlan {
+            path: path.clone(),
+            format: match args.format {
+                DatasetFormat::Lerobot => arbor::run::DatasetFormat::Lerobot,
+                DatasetFormat::Npz => arbor::run::DatasetFormat::Npz,
+            },
+            all: args.record_all,
+            features: args.record_feature.clone(),
+            expert: None,
+        });
+        let recordings = recorded.then(|| Recordings {
+            mcap: args.mcap.clone(),
+            rrd: args.rrd.clone(),
+            html: args.html.clone(),
+            episodes: args.mcap_episodes.clone(),
+            failed: args.mcap_failed,
+        });
+        Ok(RunPlan {
             tree: file.to_path_buf(),
             seed: args.seed,
-            episodes: args.episodes,
-            episode: args.episode,
-            shard: args.shard,
+            episodes,
             threads: args
                 .threads
                 .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
             world: args.world.clone(),
             max_ticks: args.max_ticks,
-            tick_log: args.tick_log.clone(),
-            btlog: args.btlog.clone(),
-            plot: args.plot.clone(),
-            mcap: args.mcap.clone(),
-            rrd: args.rrd.clone(),
-            html: args.html.clone(),
-            groot: args.groot,
-            live: args.live,
-            realtime: args.realtime,
-            mcap_episodes: args.mcap_episodes.clone(),
-            mcap_failed: args.mcap_failed,
-            record: args.record.clone(),
-            format: match args.format {
-                DatasetFormat::Lerobot => arbor::run::DatasetFormat::Lerobot,
-                DatasetFormat::Npz => arbor::run::DatasetFormat::Npz,
+            watch: Watch {
+                groot: args.groot,
+                live: args.live,
+                realtime: args.realtime,
             },
-            record_all: args.record_all,
-            record_features: args.record_feature.clone(),
-            expert,
-            expert_mix: args.expert_mix,
+            outputs: Outputs {
+                tick_log: TickLogs {
+                    jsonl: args.tick_log.clone(),
+                    btlog: args.btlog.clone(),
+                },
+                plot: args.plot.clone(),
+                recordings,
+                dataset,
+            },
             stop: None,
-        }
+        })
     }
+}
+
+/// `run` with the DAgger expert `plan` labelling its dataset (β from `--expert-mix`).
+pub(crate) fn with_expert(mut run: RunPlan, args: &RunArgs, plan: Arc<Plan>) -> RunPlan {
+    if let Some(d) = run.outputs.dataset.as_mut() {
+        d.expert = Some(Dagger {
+            plan,
+            mix: args.expert_mix,
+        });
+    }
+    run
 }

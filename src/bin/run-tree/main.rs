@@ -182,22 +182,17 @@ fn tick_bar(bar: &indicatif::ProgressBar, ok: &std::sync::atomic::AtomicUsize, s
 /// Arguments → a run plan → one library call → the report → an exit code.
 fn run(args: &RunArgs) -> Result<bool> {
     let file = args.tree.as_deref().expect("clap requires a tree");
+    let mut run = args.run_plan(file)?;
     let (plan, reg) = plan(file)?;
     let loaded = arbor::run::load_plan(plan, reg, &args.world).map_err(|e| {
         print_errors(&e);
         anyhow::Error::from(Reported)
     })?;
-    let expert = match &args.expert {
-        Some(x) => Some(std::sync::Arc::new(self::plan(x)?.0)),
-        None => None,
-    };
-    let mut run = args.run_plan(file, expert);
+    if let Some(x) = &args.expert {
+        run = args::with_expert(run, args, std::sync::Arc::new(self::plan(x)?.0));
+    }
     run.stop = Some(stop_on_signal());
-    let bar = progress_bar(if args.episode.is_some() {
-        1
-    } else {
-        args.episodes
-    });
+    let bar = progress_bar(run.episodes.len());
     let ok = std::sync::atomic::AtomicUsize::new(0);
     let outcome = arbor::run::execute(&loaded, &run, &|s| tick_bar(&bar, &ok, s))?;
     bar.finish_and_clear();

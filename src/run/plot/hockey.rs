@@ -13,7 +13,7 @@ use crate::task::{HockeyConfig, HockeyTrace};
 /// on the table (with the commanded mallet reference), joint positions and velocities against
 /// their limits (dashed: the challenge's 95 %), and the leaf timeline.
 pub fn plot_hockey(
-    e: &Episode<HockeyTrace>,
+    e: &Episode<HockeyTrace, crate::task::HockeyOutcome>,
     config: &HockeyConfig,
     leaf_names: &[String],
     dir: &Path,
@@ -131,7 +131,7 @@ pub fn plot_hockey(
 
 impl PlotScene for crate::task::HockeyEnv {
     fn plot(
-        e: &Episode<HockeyTrace>,
+        e: &Episode<HockeyTrace, crate::task::HockeyOutcome>,
         config: &HockeyConfig,
         leaf_names: &[String],
         dir: &Path,

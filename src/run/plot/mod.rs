@@ -105,9 +105,9 @@ pub(super) fn panel<'a, 'b>(
 
 /// A timeline of the leaf running at each control period, one row a leaf, each label on its
 /// row; with `goal` (its text and its truth each period), a top row black where it holds.
-pub(super) fn leaf_timeline<T>(
+pub(super) fn leaf_timeline<T, O>(
     area: &Area<'_>,
-    e: &Episode<T>,
+    e: &Episode<T, O>,
     t_s: &[f64],
     leaf_names: &[String],
     goal: Option<(&str, &[bool])>,
@@ -260,7 +260,7 @@ pub(super) fn write_png(
 pub trait PlotScene: crate::task::Scene {
     /// Draws the episode into `dir/episode_<i>.png`; `leaf_names` names each node.
     fn plot(
-        e: &Episode<Self::Trace>,
+        e: &super::EpisodeOf<Self>,
         config: &Self::Config,
         leaf_names: &[String],
         dir: &Path,

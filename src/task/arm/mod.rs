@@ -235,6 +235,7 @@ impl crate::task::SceneView for ArmEnv {
 impl crate::task::Scene for ArmEnv {
     type Config = crate::task::ArmScene;
     type Trace = Trace;
+    type Outcome = ();
 
     fn build(
         config: &crate::task::ArmScene,
@@ -301,4 +302,6 @@ impl crate::task::Scene for ArmEnv {
     fn trace(&self) -> Option<&Trace> {
         ArmEnv::trace(self)
     }
+
+    fn outcome(&self) {}
 }

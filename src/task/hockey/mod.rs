@@ -12,7 +12,7 @@ mod referee;
 mod step;
 
 pub use config::{HockeyConfig, HockeyTask};
-pub use referee::{ServeOutcome, VIOLATION_KINDS};
+pub use referee::{HockeyOutcome, ServeOutcome, VIOLATION_KINDS};
 
 use std::sync::Arc;
 
@@ -202,6 +202,7 @@ impl super::SceneView for HockeyEnv {
 impl super::Scene for HockeyEnv {
     type Config = HockeyConfig;
     type Trace = HockeyTrace;
+    type Outcome = HockeyOutcome;
 
     fn build(config: &HockeyConfig, model: Arc<Model>, seed: u64) -> Result<Self, TaskError> {
         config.build(model, seed)
@@ -279,8 +280,11 @@ impl super::Scene for HockeyEnv {
             .collect()
     }
 
-    fn serves(&self) -> Vec<ServeOutcome> {
-        self.outcomes.clone()
+    fn outcome(&self) -> HockeyOutcome {
+        HockeyOutcome {
+            violations: super::Scene::violations(self),
+            serves: self.outcomes.clone(),
+        }
     }
 
     fn record_trace(&mut self) {

@@ -22,6 +22,74 @@ pub enum ServeOutcome {
     Other,
 }
 
+impl ServeOutcome {
+    /// The name a report gives it.
+    pub fn name(self) -> &'static str {
+        match self {
+            ServeOutcome::Scored => "scored",
+            ServeOutcome::Conceded => "conceded",
+            ServeOutcome::Stopped => "stopped",
+            ServeOutcome::Other => "other",
+        }
+    }
+}
+
+/// What an air-hockey episode tells beside success: the constraint kinds it violated and how
+/// each served puck ended.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct HockeyOutcome {
+    /// The constraint kinds violated, in [`VIOLATION_KINDS`] order.
+    pub violations: Vec<&'static str>,
+    /// Each serve's end, in order.
+    pub serves: Vec<ServeOutcome>,
+}
+
+impl crate::task::Outcome for HockeyOutcome {
+    /// Per constraint kind the episodes that violated it, the violating episodes with their
+    /// kinds, and the serves' ends counted over the run.
+    fn report(episodes: &[(usize, &Self)]) -> serde_json::Map<String, serde_json::Value> {
+        use serde_json::json;
+        let violations: std::collections::BTreeMap<&str, usize> = VIOLATION_KINDS
+            .iter()
+            .map(|k| {
+                (
+                    *k,
+                    episodes
+                        .iter()
+                        .filter(|(_, o)| o.violations.contains(k))
+                        .count(),
+                )
+            })
+            .collect();
+        let mut serves: std::collections::BTreeMap<&str, usize> = [
+            ServeOutcome::Scored,
+            ServeOutcome::Conceded,
+            ServeOutcome::Stopped,
+            ServeOutcome::Other,
+        ]
+        .into_iter()
+        .map(|o| (o.name(), 0))
+        .collect();
+        for o in episodes.iter().flat_map(|(_, o)| &o.serves) {
+            *serves.entry(o.name()).or_default() += 1;
+        }
+        let violating: Vec<_> = episodes
+            .iter()
+            .filter(|(_, o)| !o.violations.is_empty())
+            .map(|(i, o)| json!({"episode": i, "kinds": o.violations}))
+            .collect();
+        let mut m = serde_json::Map::new();
+        m.insert("violations".into(), json!(violations));
+        m.insert("violating_episodes".into(), json!(violating));
+        m.insert("serves".into(), json!(serves));
+        m
+    }
+
+    fn violations(&self) -> &[&'static str] {
+        &self.violations
+    }
+}
+
 impl HockeyEnv {
     pub(super) fn check_constraints(&mut self) {
         let s = self.world.robot_state(self.robot);
