@@ -32,39 +32,6 @@ pub fn observed_features(plan: &crate::bt::Plan) -> Vec<String> {
     names
 }
 
-/// What a hockey leaf believes of the puck it watches: observations smoothed with a time
-/// constant, from the first one of the activation on, only under a noisy sensor (an exact one
-/// is taken as it is); under noise it averages the noise down instead of chasing it (5 mm per
-/// axis becomes about 1.5 mm at 0.2 s, 20 Hz). The arm's leaves read the scene's estimate
-/// instead (`task::estimate`, the end of its one perception chain); the puck's smoothing is
-/// still the leaves' own.
-pub(crate) struct Belief<V>(pub(crate) Option<V>);
-
-impl<V> Default for Belief<V> {
-    fn default() -> Self {
-        Belief(None)
-    }
-}
-
-impl<V> Belief<V>
-where
-    V: Copy
-        + std::ops::Add<Output = V>
-        + std::ops::Sub<Output = V>
-        + std::ops::Mul<f64, Output = V>,
-{
-    /// Takes in one observation; gives the belief.
-    pub(crate) fn update(&mut self, seen: V, smoothing_s: f64, period_s: f64) -> V {
-        let alpha = period_s / (smoothing_s.max(0.0) + period_s);
-        let b = match self.0 {
-            Some(m) => m + (seen - m) * alpha,
-            None => seen,
-        };
-        self.0 = Some(b);
-        b
-    }
-}
-
 /// Reads a string port, logging and returning `None` if it cannot be read.
 pub(crate) fn read_str(
     p: &crate::bt::Input<String>,

@@ -1,12 +1,12 @@
 //! The arm's estimate of where the movable objects are under a noisy camera: each position
 //! smoothed over the control periods in the frame it holds still in (the world's for an object
 //! at rest, the hand's for one the fingers hold), and started again from the observation when
-//! that jumps away from it (an object pushed, dropped or let go). The learned leaves observe
-//! it; the scripted leaves smooth with their own `smoothing` port.
+//! that jumps away from it (an object pushed, dropped or let go). The end of the arm's one
+//! perception chain: scripted and learned leaves alike read it.
 
 use nalgebra::{Isometry3, Vector3};
 
-/// Time constant of the smoothing, s: the scripted leaves' default `smoothing`.
+/// Time constant of the smoothing, s.
 pub(crate) const SMOOTHING_S: f64 = 0.2;
 /// An observation this many noise standard deviations from the estimate starts it again: a
 /// 3-D Gaussian's length passes 5 σ about once in 10⁵ draws.

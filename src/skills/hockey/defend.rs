@@ -2,7 +2,6 @@
 //! (or swing onto its line with a sideways slide), then hold it in the own half.
 
 use crate::bt::{Input, Leaf, LeafContext, Status};
-use crate::skills::Belief;
 use crate::task::{HockeyEnv, PuckState};
 
 use super::V2;
@@ -22,16 +21,7 @@ pub(super) struct Defend {
     pub(super) planned_from: (V2, f64),
     /// The puck path the plan was made for, in absolute time.
     pub(super) expected: Vec<PuckState>,
-    /// Where the puck is believed to be under a noisy sensor: carried along by the observed
-    /// velocity (which the noise does not touch) from period to period, and smoothed toward
-    /// each observation, so the catch is planned from the puck and not from the noise.
-    pub(super) belief: Belief<V2>,
-    /// The velocity the belief was last carried with.
-    pub(super) last_velocity: Option<V2>,
 }
-
-/// Time constant of the puck belief under a noisy sensor, s.
-const PUCK_SMOOTHING_S: f64 = 0.1;
 
 /// Where and when the mallet meets the predicted puck, and how it moves then.
 pub(super) struct Catch {
@@ -213,33 +203,8 @@ impl Defend {
     }
 }
 
-impl Defend {
-    /// Takes in this period's observation of the puck: position and velocity as observed under
-    /// an exact sensor; under a noisy one, the belief carried along the puck model's path by the
-    /// last velocity (rims included) and smoothed toward the observation. A jump of the velocity
-    /// (a touch of the mallet's) starts the belief again from the observation.
-    fn believe(&mut self, env: &HockeyEnv) -> (V2, V2) {
-        let (seen, v) = env.puck_estimate();
-        if env.observation_noise_m() == 0.0 {
-            return (seen, v);
-        }
-        let dt = env.control_dt_s();
-        match (self.belief.0, self.last_velocity) {
-            (Some(b), Some(v0)) if (v - v0).norm() < 0.15 => {
-                let path = env.puck_model().predict(b, v0, dt / 10.0, dt - dt / 20.0);
-                self.belief.0 = path.last().map(|s| s.p);
-            }
-            _ => self.belief = Belief::default(),
-        }
-        self.last_velocity = Some(v);
-        (self.belief.update(seen, PUCK_SMOOTHING_S, dt), v)
-    }
-}
-
 impl Leaf<HockeyEnv> for Defend {
     fn on_start(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
-        self.belief = Belief::default();
-        self.last_velocity = None;
         self.contact = None;
         self.path = Path::default();
         self.planned_from = (V2::zeros(), f64::NEG_INFINITY);
@@ -254,7 +219,10 @@ impl Leaf<HockeyEnv> for Defend {
         };
         let env = &mut *cx.ctx;
         let now = env.now();
-        let (p, v) = self.believe(env);
+        // The end of the scene's perception chain: under a noisy camera, the estimate carried
+        // along the puck model's path and smoothed, so the catch is planned from the puck and
+        // not from the noise.
+        let (p, v) = env.puck_estimate();
         if v.norm() < 0.1 && p.x < 0.0 {
             return Status::Success;
         }

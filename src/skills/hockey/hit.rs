@@ -6,7 +6,6 @@ use crate::task::HockeyEnv;
 
 use super::V2;
 use super::path::*;
-use crate::skills::Belief;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) enum HitPhase {
@@ -21,19 +20,13 @@ pub(super) struct Hit {
     pub(super) planned_at: V2,
     pub(super) contact_t: f64,
     pub(super) phase: HitPhase,
-    /// Where the puck is believed to be: observations smoothed when the sensor is noisy, so
-    /// that noise neither moves the aim nor counts as the puck moving.
-    pub(super) belief: Belief<V2>,
 }
-
-/// Time constant of the puck belief under a noisy sensor, s.
-const PUCK_SMOOTHING_S: f64 = 0.2;
 
 impl Hit {
     /// Plans a strike through the puck toward the opponent's goal (directly, or banked off a
     /// side rim when the direct line has no room behind the puck). None: no strike fits.
     pub(super) fn plan(&mut self, env: &HockeyEnv, v_max: f64) -> Option<()> {
-        let p = self.belief.0.unwrap_or_else(|| env.puck_position());
+        let p = env.puck_position();
         let c = env.config();
         let (lx, ly) = (c.table_size[0] / 2.0, c.table_size[1] / 2.0);
         let bank = 2.0 * (ly - c.puck_radius);
@@ -108,26 +101,11 @@ impl Hit {
     }
 }
 
-impl Hit {
-    /// Takes in this period's observation of the puck: the belief under a noisy sensor, the
-    /// observation itself under an exact one.
-    fn believe(&mut self, env: &HockeyEnv) -> V2 {
-        let seen = env.puck_position();
-        if env.observation_noise_m() == 0.0 {
-            return seen;
-        }
-        self.belief
-            .update(seen, PUCK_SMOOTHING_S, env.control_dt_s())
-    }
-}
-
 impl Leaf<HockeyEnv> for Hit {
     fn on_start(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
         let Ok(v) = self.speed.get(cx.bb) else {
             return Status::Failure;
         };
-        self.belief = Belief::default();
-        self.believe(cx.ctx);
         if self.plan(cx.ctx, v).is_none() {
             return Status::Failure;
         }
@@ -137,8 +115,9 @@ impl Leaf<HockeyEnv> for Hit {
     fn on_running(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
         let env = &mut *cx.ctx;
         let now = env.now();
-        let p = self.believe(env);
-        let pv = env.puck_velocity();
+        // The end of the scene's perception chain: under a noisy camera, its estimate, so
+        // that noise neither moves the aim nor counts as the puck moving.
+        let (p, pv) = env.puck_estimate();
         if self.phase == HitPhase::Approach {
             if now >= self.contact_t - 0.25 {
                 self.phase = HitPhase::Strike;

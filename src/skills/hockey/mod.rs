@@ -54,7 +54,6 @@ pub fn register_hockey(r: &mut Registry<HockeyEnv>) -> Result<(), RegistryError>
                 planned_at: V2::zeros(),
                 contact_t: 0.0,
                 phase: HitPhase::Approach,
-                belief: crate::skills::Belief::default(),
             }))
         }),
     )?;
@@ -77,8 +76,6 @@ pub fn register_hockey(r: &mut Registry<HockeyEnv>) -> Result<(), RegistryError>
                 path: Path::default(),
                 contact: None,
                 planned_from: (V2::zeros(), f64::NEG_INFINITY),
-                belief: Default::default(),
-                last_velocity: None,
             }))
         }),
     )?;

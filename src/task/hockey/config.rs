@@ -414,6 +414,7 @@ impl HockeyConfig {
             fault: None,
             worst_tracking_m: 0.0,
             faults: self.faults.any().then_some(faults),
+            puck_estimate: None,
         };
         env.serve();
         env.observe();

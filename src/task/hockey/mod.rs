@@ -94,6 +94,8 @@ pub struct HockeyEnv {
     fault: Option<super::Fault>,
     /// The scene's faults, if any is on.
     faults: Option<crate::task::FaultState>,
+    /// The puck's estimate under a noisy camera (`observe.rs`).
+    puck_estimate: Option<observe::PuckEstimate>,
     /// Largest distance between the measured mallet and the reference's, m: what the safety
     /// filter's margin must cover.
     worst_tracking_m: f64,

@@ -1,16 +1,43 @@
-//! What the air-hockey robot observes of the puck and what is: the camera's view through the
-//! scene's faults (noise, latency) brought up to now by the puck model, which the leaves and
-//! policies read (`puck_position`, `puck_velocity`, `puck_estimate`), and the truth, which the
-//! referee, recorders and plots read (`true_puck_position`, `true_puck_velocity`).
+//! What the air-hockey robot observes of the puck and what is. The one perception chain:
+//! the truth → the camera's noise and latency (the scene's faults) → the observation brought up
+//! to now by the puck model → under a noisy camera, a Kalman estimate carried along the model's
+//! path each period and corrected by the observation. Scripted leaves, conditions and learned
+//! policies all read its end (`puck_position`, `puck_velocity`, `puck_estimate`); the truth is
+//! the referee's, the recorders' and the plots' (`true_puck_position`, `true_puck_velocity`).
 
 use nalgebra::{Isometry3, Vector2};
 
 use super::HockeyEnv;
 
+/// How far the puck model's path is from the puck's over a period, beside the camera's noise
+/// (the Kalman filter's process noise): a speed it does not know of (a nudge, the table's air),
+/// m/s, and a share of the distance travelled (damping and rim bounces as modelled, not as
+/// they are). With them a resting puck seen at 5 mm is smoothed as with a 0.2 s time constant
+/// and one crossing at 2 m/s as with 0.1 s; a noisier camera is smoothed more.
+const MODEL_SPEED_ERROR_MPS: f64 = 0.025;
+const MODEL_ERROR_PER_M: f64 = 0.02;
+/// A change of the observed velocity this large between periods (a touch of the mallet's, a
+/// rim the model did not foresee, a new serve) starts the estimate again from the observation,
+/// m/s.
+const VELOCITY_JUMP_MPS: f64 = 0.15;
+/// So does an observation this many standard deviations of the innovation from the carried
+/// estimate (a 2-D Gaussian's length passes 5 σ about once in 3·10⁵ draws), as the arm's
+/// estimate does.
+const GATE_SIGMAS: f64 = 5.0;
+
+/// The puck's estimate under a noisy camera: its position, the velocity it was carried with,
+/// and the position's variance per axis, m².
+#[derive(Clone, Copy, Debug)]
+pub(super) struct PuckEstimate {
+    p: Vector2<f64>,
+    v: Vector2<f64>,
+    var: f64,
+}
+
 impl HockeyEnv {
     /// Puck centre on the table as the leaves and policies know it, m: the truth, unless the
-    /// scene's faults add noise or latency; then the observation, brought up to now over its
-    /// age (`puck_estimate`).
+    /// scene's faults add noise or latency; then the end of the perception chain
+    /// (`puck_estimate`).
     pub fn puck_position(&self) -> Vector2<f64> {
         self.puck_estimate().0
     }
@@ -46,11 +73,21 @@ impl HockeyEnv {
         }
     }
 
-    /// The puck's position and velocity now, estimated from the observation by running the
-    /// puck model (damping, rim bounces) over the observation's age; the observation itself
-    /// when it is fresh. A robot whose camera lags does this rather than meet the puck where it
-    /// was; a touch of the mallet's within the age is not foreseen (the next frames show it).
+    /// The puck's position and velocity now, at the end of the perception chain: under a noisy
+    /// camera the Kalman estimate (with the observed velocity), else the observation brought
+    /// up to now ([`HockeyEnv::puck_forwarded`]).
     pub fn puck_estimate(&self) -> (Vector2<f64>, Vector2<f64>) {
+        match self.puck_estimate {
+            Some(e) => (e.p, e.v),
+            None => self.puck_forwarded(),
+        }
+    }
+
+    /// The puck's position and velocity now, from the observation by running the puck model
+    /// (damping, rim bounces) over the observation's age; the observation itself when it is
+    /// fresh. A robot whose camera lags does this rather than meet the puck where it was; a
+    /// touch of the mallet's within the age is not foreseen (the next frames show it).
+    pub fn puck_forwarded(&self) -> (Vector2<f64>, Vector2<f64>) {
         let (p, v) = self.puck_observation();
         let age = self.observation_age_s();
         if age == 0.0 {
@@ -69,7 +106,8 @@ impl HockeyEnv {
         (f.faults.perturbs_observations() && f.observed.len() == 2).then_some(&f.observed[..])
     }
 
-    /// Hands this period's true puck state to the faults' observer.
+    /// Hands this period's true puck state to the faults' observer, and takes the observation
+    /// into the estimate under a noisy camera.
     pub(super) fn observe(&mut self) {
         let (p, v) = (self.true_puck_position(), self.true_puck_velocity());
         if let Some(f) = self.faults.as_mut() {
@@ -80,6 +118,32 @@ impl HockeyEnv {
             ];
             f.observe(truth, 1);
         }
+        let noise = self.observation_noise_m();
+        if noise == 0.0 {
+            return;
+        }
+        let (seen, v) = self.puck_forwarded();
+        let dt = self.control_dt_s();
+        // The velocity is observed without noise: the position alone is filtered, one
+        // variance for both axes (the noise is isotropic).
+        let r = noise * noise;
+        let (p, var) = match self.puck_estimate {
+            Some(e) if (v - e.v).norm() < VELOCITY_JUMP_MPS => {
+                let path = self.puck_model.predict(e.p, e.v, dt / 10.0, dt - dt / 20.0);
+                let carried = path.last().map_or(e.p, |s| s.p);
+                let q = (MODEL_SPEED_ERROR_MPS * dt).powi(2)
+                    + (MODEL_ERROR_PER_M * e.v.norm() * dt).powi(2);
+                let prior = e.var + q;
+                if (seen - carried).norm() > GATE_SIGMAS * (prior + r).sqrt() {
+                    (seen, r)
+                } else {
+                    let gain = prior / (prior + r);
+                    (carried + (seen - carried) * gain, (1.0 - gain) * prior)
+                }
+            }
+            _ => (seen, r),
+        };
+        self.puck_estimate = Some(PuckEstimate { p, v, var });
     }
 
     /// Puck centre on the table, m, true.
