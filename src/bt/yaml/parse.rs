@@ -372,12 +372,63 @@ impl<'a> Parser<'a> {
     /// Parses a node at YAML path `yp`. `prefix` is the node path up to (not including) this
     /// node's label; `index` its place among its parent's children.
     pub(super) fn node(&mut self, v: &Y, yp: &str, prefix: &str) -> Option<NodeDoc> {
-        let (kind, body, kind_yp): (&str, Option<&Y>, String) = match v {
+        let (kind, body, kind_yp) = match v {
+            Y::Mapping(m) if m.contains_key("subtree") => return self.call(m, yp, prefix),
+            _ => self.node_head(v, yp, prefix)?,
+        };
+        let path = format!("{prefix}/{kind}");
+        let location = self.loc_key(&kind_yp);
+        let Some(spec) = self.kinds.kind(kind).cloned() else {
+            let hint = self
+                .kinds
+                .suggest(kind)
+                .map(|s| format!("; did you mean `{s}`?"))
+                .unwrap_or_default();
+            self.err(
+                location,
+                Some(&path),
+                format!("unknown node kind `{kind}`{hint}"),
+            );
+            return None;
+        };
+        let body = body.filter(|b| !b.is_null());
+        let mut node = NodeDoc {
+            kind: kind.to_owned(),
+            location: location.clone(),
+            path: path.clone(),
+            params: Vec::new(),
+            children: Vec::new(),
+            call: None,
+        };
+        let at = At {
+            spec: &spec,
+            kind,
+            body,
+            kind_yp: &kind_yp,
+            path: &path,
+            location: &location,
+        };
+        match spec.class {
+            NodeClass::Action | NodeClass::Condition | NodeClass::SubTree => {
+                self.leaf_body(&at, &mut node)?
+            }
+            NodeClass::Control => self.control_body(&at, &mut node)?,
+            NodeClass::Decorator => self.decorator_body(&at, &mut node),
+        }
+        Some(node)
+    }
+
+    /// A node's kind, its body and the YAML path of its kind: a bare name, or a map with one
+    /// key.
+    fn node_head<'v>(
+        &mut self,
+        v: &'v Y,
+        yp: &str,
+        prefix: &str,
+    ) -> Option<(&'v str, Option<&'v Y>, String)> {
+        Some(match v {
             Y::String(s) => (s.as_str(), None, yp.to_owned()),
             Y::Mapping(m) => {
-                if m.contains_key("subtree") {
-                    return self.call(m, yp, prefix);
-                }
                 let keys = self.keys_of(m, yp, Some(prefix));
                 match keys.as_slice() {
                     [(k, b)] => (*k, Some(*b), join(yp, k)),
@@ -415,171 +466,180 @@ impl<'a> Parser<'a> {
                 );
                 return None;
             }
-        };
-        let path = format!("{prefix}/{kind}");
-        let location = self.loc_key(&kind_yp);
-        let Some(spec) = self.kinds.kind(kind).cloned() else {
-            let hint = self
-                .kinds
-                .suggest(kind)
-                .map(|s| format!("; did you mean `{s}`?"))
-                .unwrap_or_default();
-            self.err(
-                location,
-                Some(&path),
-                format!("unknown node kind `{kind}`{hint}"),
-            );
-            return None;
-        };
-        let body = body.filter(|b| !b.is_null());
-        let mut node = NodeDoc {
-            kind: kind.to_owned(),
-            location: location.clone(),
-            path: path.clone(),
-            params: Vec::new(),
-            children: Vec::new(),
-            call: None,
-        };
-        match spec.class {
-            NodeClass::Action | NodeClass::Condition | NodeClass::SubTree => {
-                let mut attempted = Vec::new();
-                match body {
-                    None => {}
-                    Some(Y::Mapping(m)) => {
-                        attempted = self.params(&spec, m, &kind_yp, &path, &mut node, &[])
-                    }
-                    Some(other) => {
-                        let l = self.loc_value(&kind_yp);
-                        self.err(
-                            l,
-                            Some(&path),
-                            format!(
-                                "`{kind}` is a leaf and takes a map of parameters; found {}",
-                                describe(other)
-                            ),
-                        );
-                        return None;
-                    }
-                }
-                self.check_required(&spec, &mut node, &location, &path, &attempted);
+        })
+    }
+
+    /// A leaf's parameters.
+    fn leaf_body(&mut self, at: &At<'_>, node: &mut NodeDoc) -> Option<()> {
+        let At {
+            spec,
+            kind,
+            body,
+            kind_yp,
+            path,
+            location,
+        } = *at;
+        let mut attempted = Vec::new();
+        match body {
+            None => {}
+            Some(Y::Mapping(m)) => attempted = self.params(&spec, m, &kind_yp, &path, node, &[]),
+            Some(other) => {
+                let l = self.loc_value(&kind_yp);
+                self.err(
+                    l,
+                    Some(&path),
+                    format!(
+                        "`{kind}` is a leaf and takes a map of parameters; found {}",
+                        describe(other)
+                    ),
+                );
+                return None;
             }
-            NodeClass::Control => {
-                let mut attempted = Vec::new();
-                let kids: Option<(&Y, String)> = match body {
-                    Some(s @ Y::Sequence(_)) => Some((s, kind_yp.clone())),
-                    Some(Y::Mapping(m)) => {
-                        attempted =
-                            self.params(&spec, m, &kind_yp, &path, &mut node, &["children"]);
-                        match m.get("children") {
-                            Some(c) => Some((c, join(&kind_yp, "children"))),
-                            None => {
-                                self.err(
-                                    location.clone(),
-                                    Some(&path),
-                                    format!(
-                                        "`{kind}` needs `children: [...]` ({})",
-                                        spec.arity.describe()
-                                    ),
-                                );
-                                None
-                            }
-                        }
-                    }
+        }
+        self.check_required(&spec, node, &location, &path, &attempted);
+        Some(())
+    }
+
+    /// A control node's parameters and children.
+    fn control_body(&mut self, at: &At<'_>, node: &mut NodeDoc) -> Option<()> {
+        let At {
+            spec,
+            kind,
+            body,
+            kind_yp,
+            path,
+            location,
+        } = *at;
+        let mut attempted = Vec::new();
+        let kids: Option<(&Y, String)> = match body {
+            Some(s @ Y::Sequence(_)) => Some((s, kind_yp.to_owned())),
+            Some(Y::Mapping(m)) => {
+                attempted = self.params(&spec, m, &kind_yp, &path, node, &["children"]);
+                match m.get("children") {
+                    Some(c) => Some((c, join(&kind_yp, "children"))),
                     None => {
                         self.err(
                             location.clone(),
                             Some(&path),
-                            format!("`{kind}` needs {}; found none", spec.arity.describe()),
-                        );
-                        None
-                    }
-                    Some(other) => {
-                        let l = self.loc_value(&kind_yp);
-                        self.err(
-                            l,
-                            Some(&path),
                             format!(
-                                "`{kind}` expects a list of children; found {}",
-                                describe(other)
+                                "`{kind}` needs `children: [...]` ({})",
+                                spec.arity.describe()
                             ),
                         );
                         None
-                    }
-                };
-                if let Some((list, list_yp)) = kids {
-                    let Some(items) = list.as_sequence() else {
-                        let l = self.loc_value(&list_yp);
-                        self.err(
-                            l,
-                            Some(&path),
-                            format!(
-                                "`children` expects a list of nodes; found {}",
-                                describe(list)
-                            ),
-                        );
-                        return None;
-                    };
-                    if !spec.arity.allows(items.len()) {
-                        self.err(
-                            location.clone(),
-                            Some(&path),
-                            format!(
-                                "`{kind}` takes {}; found {}",
-                                spec.arity.describe(),
-                                items.len()
-                            ),
-                        );
-                    }
-                    for (i, item) in items.iter().enumerate() {
-                        let cyp = join(&list_yp, &i.to_string());
-                        if let Some(c) = self.node(item, &cyp, &format!("{path}[{i}]")) {
-                            node.children.push(c);
-                        }
                     }
                 }
-                self.check_required(&spec, &mut node, &location, &path, &attempted);
-                self.check_structure(&node, &path);
             }
-            NodeClass::Decorator => {
-                let mut attempted = Vec::new();
-                let long = body
-                    .and_then(Y::as_mapping)
-                    .filter(|m| m.contains_key("child"));
-                let child = match (long, body) {
-                    (Some(m), _) => {
-                        attempted = self.params(&spec, m, &kind_yp, &path, &mut node, &["child"]);
-                        m.get("child").map(|c| (c, join(&kind_yp, "child")))
-                    }
-                    (None, Some(b)) => Some((b, kind_yp.clone())),
-                    (None, None) => None,
-                };
-                match child {
-                    Some((c, cyp)) => {
-                        if let Some(c) = self.node(c, &cyp, &path) {
-                            node.children.push(c);
-                        }
-                    }
-                    None => self.err(
-                        location.clone(),
-                        Some(&path),
-                        format!("`{kind}` needs exactly 1 child; found none"),
+            None => {
+                self.err(
+                    location.clone(),
+                    Some(&path),
+                    format!("`{kind}` needs {}; found none", spec.arity.describe()),
+                );
+                None
+            }
+            Some(other) => {
+                let l = self.loc_value(&kind_yp);
+                self.err(
+                    l,
+                    Some(&path),
+                    format!(
+                        "`{kind}` expects a list of children; found {}",
+                        describe(other)
                     ),
-                }
-                if long.is_none() && spec.ports.iter().any(PortSpec::required) {
-                    let names: Vec<&str> = spec
-                        .ports
-                        .iter()
-                        .filter(|p| p.required())
-                        .map(|p| p.name.as_str())
-                        .collect();
-                    self.err(location.clone(), Some(&path), format!("`{kind}` needs parameter `{}`: write `{kind}: {{{}: ..., child: ...}}`", names[0], names[0]));
-                } else {
-                    self.check_required(&spec, &mut node, &location, &path, &attempted);
-                    self.check_structure(&node, &path);
+                );
+                None
+            }
+        };
+        if let Some((list, list_yp)) = kids {
+            let Some(items) = list.as_sequence() else {
+                let l = self.loc_value(&list_yp);
+                self.err(
+                    l,
+                    Some(&path),
+                    format!(
+                        "`children` expects a list of nodes; found {}",
+                        describe(list)
+                    ),
+                );
+                return None;
+            };
+            if !spec.arity.allows(items.len()) {
+                self.err(
+                    location.clone(),
+                    Some(&path),
+                    format!(
+                        "`{kind}` takes {}; found {}",
+                        spec.arity.describe(),
+                        items.len()
+                    ),
+                );
+            }
+            for (i, item) in items.iter().enumerate() {
+                let cyp = join(&list_yp, &i.to_string());
+                if let Some(c) = self.node(item, &cyp, &format!("{path}[{i}]")) {
+                    node.children.push(c);
                 }
             }
         }
-        Some(node)
+        self.check_required(&spec, node, &location, &path, &attempted);
+        self.check_structure(node, &path);
+        Some(())
+    }
+
+    /// A decorator's parameters and its child.
+    fn decorator_body(&mut self, at: &At<'_>, node: &mut NodeDoc) {
+        let At {
+            spec,
+            kind,
+            body,
+            kind_yp,
+            path,
+            location,
+        } = *at;
+        let mut attempted = Vec::new();
+        let long = body
+            .and_then(Y::as_mapping)
+            .filter(|m| m.contains_key("child"));
+        let child = match (long, body) {
+            (Some(m), _) => {
+                attempted = self.params(&spec, m, &kind_yp, &path, node, &["child"]);
+                m.get("child").map(|c| (c, join(&kind_yp, "child")))
+            }
+            (None, Some(b)) => Some((b, kind_yp.to_owned())),
+            (None, None) => None,
+        };
+        match child {
+            Some((c, cyp)) => {
+                if let Some(c) = self.node(c, &cyp, &path) {
+                    node.children.push(c);
+                }
+            }
+            None => self.err(
+                location.clone(),
+                Some(&path),
+                format!("`{kind}` needs exactly 1 child; found none"),
+            ),
+        }
+        if long.is_none() && spec.ports.iter().any(PortSpec::required) {
+            let names: Vec<&str> = spec
+                .ports
+                .iter()
+                .filter(|p| p.required())
+                .map(|p| p.name.as_str())
+                .collect();
+            self.err(
+                location.clone(),
+                Some(&path),
+                format!(
+                    "`{kind}` needs parameter `{}`: write `{kind}: {{{}: ..., child: ...}}`",
+                    names[0], names[0]
+                ),
+            );
+        } else {
+            self.check_required(&spec, node, &location, &path, &attempted);
+            self.check_structure(node, &path);
+        }
     }
 
     fn call(&mut self, m: &serde_yaml::Mapping, yp: &str, prefix: &str) -> Option<NodeDoc> {
@@ -661,4 +721,16 @@ impl<'a> Parser<'a> {
             call: Some(call),
         })
     }
+}
+
+/// Where a node is parsed: its kind's spec, its name, its body, and where it is (YAML path,
+/// node path, location).
+#[derive(Clone, Copy)]
+struct At<'a> {
+    spec: &'a KindSpec,
+    kind: &'a str,
+    body: Option<&'a Y>,
+    kind_yp: &'a str,
+    path: &'a str,
+    location: &'a Location,
 }
