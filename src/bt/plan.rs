@@ -8,9 +8,9 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use super::blackboard::{SlotId, Source};
-use super::doc::{NodeDoc, ParamValue, SubtreeDoc, TreeDoc};
+use super::doc::{CallDoc, NodeDoc, ParamValue, SubtreeDoc, TreeDoc};
 use super::error::{LoadError, Location};
-use super::registry::{Arity, Direction, NodeClass, suggest};
+use super::registry::{Arity, Direction, KindSpec, NodeClass, suggest};
 use super::value::{Value, ValueType};
 use super::yaml::parse::Kinds;
 
@@ -392,130 +392,14 @@ impl<'a> Expander<'a> {
         }
         let id = self.nodes.len() as u32;
         if let Some(call) = &doc.call {
-            let Some(def) = self.defs.get(call.name.as_str()).copied() else {
-                let mut names: Vec<&str> = self.defs.keys().copied().collect();
-                names.sort_unstable();
-                let hint = suggest(&call.name, names.iter().copied())
-                    .map(|s| format!("; did you mean `{s}`?"))
-                    .unwrap_or_default();
-                let m = format!("undefined subtree `{}`{hint}", call.name);
-                err(&mut self.errors, &doc.location, &path, m);
-                return None;
-            };
-            self.nodes.push(PlanNode {
-                kind: "subtree".into(),
-                class: NodeClass::SubTree,
-                learned: None,
-                label: call.name.clone(),
-                path: path.clone(),
-                location: doc.location.clone(),
-                params: Vec::new(),
-                children: Vec::new(),
-                remaps: call
-                    .remaps
-                    .iter()
-                    .map(|r| (r.name.clone(), r.value.clone()))
-                    .collect(),
-            });
-            let child_scope = self.scopes.len();
-            self.scopes.push(Scope {
-                keys: HashMap::new(),
-                parent: Some(scope),
-                autoremap: call.autoremap,
-                prefix: format!("{path}:"),
-                used: HashSet::new(),
-            });
-            for r in &call.remaps {
-                let s = match &r.value {
-                    ParamValue::Ref(k) => self.key(scope, k),
-                    ParamValue::Literal(v) => {
-                        let name = format!("{path}:{}", r.name);
-                        self.new_slot(
-                            name,
-                            Some(v.ty()),
-                            Some(v.clone()),
-                            Some(r.location.clone()),
-                        )
-                    }
-                };
-                self.scopes[child_scope].keys.insert(r.name.clone(), s);
-            }
-            let root_path = format!("{path}/{}", label(&def.root));
-            if let Some(c) = self.node(&def.root, child_scope, root_path) {
-                self.nodes[id as usize].children.push(c);
-            }
-            let used = &self.scopes[child_scope].used;
-            let mut used_sorted: Vec<&str> = used.iter().map(String::as_str).collect();
-            used_sorted.sort_unstable();
-            let mut unused = Vec::new();
-            for r in &call.remaps {
-                if !used.contains(&r.name) {
-                    let hint = suggest(&r.name, used_sorted.iter().copied())
-                        .map(|s| format!("; did you mean `{s}`?"))
-                        .unwrap_or_default();
-                    unused.push((
-                        r.location.clone(),
-                        format!(
-                            "subtree `{}` has no port `{}`{hint} (it uses: {})",
-                            call.name,
-                            r.name,
-                            if used_sorted.is_empty() {
-                                "none".to_owned()
-                            } else {
-                                used_sorted.join(", ")
-                            }
-                        ),
-                    ));
-                }
-            }
-            for (l, m) in unused {
-                err(&mut self.errors, &l, &path, m);
-            }
-            return Some(id);
+            return self.subtree_call(doc, call, id, scope, path);
         }
-
         let spec = self
             .kinds
             .kind(&doc.kind)
             .expect("parsed nodes have registered kinds")
             .clone();
-        let mut params = Vec::with_capacity(doc.params.len());
-        for p in &doc.params {
-            let Some(port) = spec.find_port(&p.name) else {
-                continue;
-            };
-            let source = match &p.value {
-                ParamValue::Literal(v) => {
-                    Source::Literal(v.coerce(port.ty).unwrap_or_else(|| v.clone()))
-                }
-                ParamValue::Ref(k) => {
-                    let s = self.key(scope, k);
-                    match port.direction {
-                        Direction::In => self.reads.push(Read {
-                            slot: s,
-                            ty: port.ty,
-                            key: k.clone(),
-                            port: p.name.clone(),
-                            kind: doc.kind.clone(),
-                            location: p.location.clone(),
-                            path: path.clone(),
-                        }),
-                        Direction::Out => {
-                            let what = format!("output port `{}` of `{}`", p.name, doc.kind);
-                            self.provide(s, port.ty, &p.location, &path, &what);
-                        }
-                    }
-                    Source::Slot(s)
-                }
-            };
-            params.push(PlanParam {
-                name: p.name.clone(),
-                direction: port.direction,
-                ty: port.ty,
-                written: p.value.clone(),
-                source,
-            });
-        }
+        let params = self.params(doc, &spec, scope, &path);
         self.nodes.push(PlanNode {
             kind: doc.kind.clone(),
             class: spec.class,
@@ -539,6 +423,151 @@ impl<'a> Expander<'a> {
             }
         }
         Some(id)
+    }
+
+    /// A subtree call at node `id`: the call's node, its scope with the remapped ports, the
+    /// subtree's root under it, and the remaps the subtree never uses refused.
+    fn subtree_call(
+        &mut self,
+        doc: &'a NodeDoc,
+        call: &'a CallDoc,
+        id: u32,
+        scope: usize,
+        path: String,
+    ) -> Option<u32> {
+        let Some(def) = self.defs.get(call.name.as_str()).copied() else {
+            let mut names: Vec<&str> = self.defs.keys().copied().collect();
+            names.sort_unstable();
+            let hint = suggest(&call.name, names.iter().copied())
+                .map(|s| format!("; did you mean `{s}`?"))
+                .unwrap_or_default();
+            let m = format!("undefined subtree `{}`{hint}", call.name);
+            err(&mut self.errors, &doc.location, &path, m);
+            return None;
+        };
+        self.nodes.push(PlanNode {
+            kind: "subtree".into(),
+            class: NodeClass::SubTree,
+            learned: None,
+            label: call.name.clone(),
+            path: path.clone(),
+            location: doc.location.clone(),
+            params: Vec::new(),
+            children: Vec::new(),
+            remaps: call
+                .remaps
+                .iter()
+                .map(|r| (r.name.clone(), r.value.clone()))
+                .collect(),
+        });
+        let child_scope = self.scopes.len();
+        self.scopes.push(Scope {
+            keys: HashMap::new(),
+            parent: Some(scope),
+            autoremap: call.autoremap,
+            prefix: format!("{path}:"),
+            used: HashSet::new(),
+        });
+        for r in &call.remaps {
+            let s = match &r.value {
+                ParamValue::Ref(k) => self.key(scope, k),
+                ParamValue::Literal(v) => {
+                    let name = format!("{path}:{}", r.name);
+                    self.new_slot(
+                        name,
+                        Some(v.ty()),
+                        Some(v.clone()),
+                        Some(r.location.clone()),
+                    )
+                }
+            };
+            self.scopes[child_scope].keys.insert(r.name.clone(), s);
+        }
+        let root_path = format!("{path}/{}", label(&def.root));
+        if let Some(c) = self.node(&def.root, child_scope, root_path) {
+            self.nodes[id as usize].children.push(c);
+        }
+        self.unused_remaps(call, child_scope, &path);
+        Some(id)
+    }
+
+    /// Refuses the remaps of `call` that its subtree (scope `child_scope`) never reads or writes.
+    fn unused_remaps(&mut self, call: &CallDoc, child_scope: usize, path: &str) {
+        let used = &self.scopes[child_scope].used;
+        let mut used_sorted: Vec<&str> = used.iter().map(String::as_str).collect();
+        used_sorted.sort_unstable();
+        let mut unused = Vec::new();
+        for r in &call.remaps {
+            if !used.contains(&r.name) {
+                let hint = suggest(&r.name, used_sorted.iter().copied())
+                    .map(|s| format!("; did you mean `{s}`?"))
+                    .unwrap_or_default();
+                unused.push((
+                    r.location.clone(),
+                    format!(
+                        "subtree `{}` has no port `{}`{hint} (it uses: {})",
+                        call.name,
+                        r.name,
+                        if used_sorted.is_empty() {
+                            "none".to_owned()
+                        } else {
+                            used_sorted.join(", ")
+                        }
+                    ),
+                ));
+            }
+        }
+        for (l, m) in unused {
+            err(&mut self.errors, &l, path, m);
+        }
+    }
+
+    /// A node's parameters, each a literal or a blackboard slot, reads and writes noted.
+    fn params(
+        &mut self,
+        doc: &'a NodeDoc,
+        spec: &KindSpec,
+        scope: usize,
+        path: &str,
+    ) -> Vec<PlanParam> {
+        let mut params = Vec::with_capacity(doc.params.len());
+        for p in &doc.params {
+            let Some(port) = spec.find_port(&p.name) else {
+                continue;
+            };
+            let source = match &p.value {
+                ParamValue::Literal(v) => {
+                    Source::Literal(v.coerce(port.ty).unwrap_or_else(|| v.clone()))
+                }
+                ParamValue::Ref(k) => {
+                    let s = self.key(scope, k);
+                    match port.direction {
+                        Direction::In => self.reads.push(Read {
+                            slot: s,
+                            ty: port.ty,
+                            key: k.clone(),
+                            port: p.name.clone(),
+                            kind: doc.kind.clone(),
+                            location: p.location.clone(),
+                            path: path.to_owned(),
+                        }),
+                        Direction::Out => {
+                            let what = format!("output port `{}` of `{}`", p.name, doc.kind);
+                            self.provide(s, port.ty, &p.location, &path, &what);
+                        }
+                    }
+                    Source::Slot(s)
+                }
+            };
+            params.push(PlanParam {
+                name: p.name.clone(),
+                direction: port.direction,
+                ty: port.ty,
+                written: p.value.clone(),
+                source,
+            });
+        }
+        params
     }
 
     /// Checks every read against its providers and returns the plan's parts.

@@ -207,6 +207,148 @@ fn guarded<T>(
     })
 }
 
+/// The graph's external weights are beside it and its operators are ones tract runs.
+fn check_graph(
+    path: &Path,
+    dir: &Path,
+    graph: &pb::GraphProto,
+    onnx: &tract_onnx::Onnx,
+) -> Result<(), PolicyError> {
+    let p = || path.to_owned();
+    for t in &graph.initializer {
+        if let Some(loc) = t.external_data.iter().find(|e| e.key == "location") {
+            let expected = dir.join(&loc.value);
+            if !expected.is_file() {
+                return Err(PolicyError::MissingSidecar {
+                    path: p(),
+                    tensor: t.name.clone(),
+                    location: loc.value.clone(),
+                    expected,
+                });
+            }
+        }
+    }
+    for (i, n) in graph.node.iter().enumerate() {
+        let standard = n.domain.is_empty() || n.domain == "ai.onnx";
+        if !standard || !onnx.op_register.0.contains_key(&n.op_type) {
+            return Err(PolicyError::Unsupported {
+                path: p(),
+                op: if standard {
+                    n.op_type.clone()
+                } else {
+                    format!("{}::{}", n.domain, n.op_type)
+                },
+                node: if n.name.is_empty() {
+                    format!("#{i}")
+                } else {
+                    n.name.clone()
+                },
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The graph has one input of `inputs` floats and an output of `outputs`, as declared.
+fn check_io(
+    path: &Path,
+    graph: &pb::GraphProto,
+    inputs: usize,
+    observation: &str,
+    outputs: usize,
+    action: &str,
+) -> Result<(), PolicyError> {
+    let p = || path.to_owned();
+    let init: std::collections::HashSet<&str> =
+        graph.initializer.iter().map(|t| t.name.as_str()).collect();
+    let real_inputs: Vec<&pb::ValueInfoProto> = graph
+        .input
+        .iter()
+        .filter(|i| !init.contains(i.name.as_str()))
+        .collect();
+    if real_inputs.len() != 1 || graph.output.is_empty() {
+        return Err(PolicyError::Contract {
+            path: p(),
+            message: format!(
+                "{}: a policy has one input and one output; this model has {} inputs and {} outputs",
+                path.display(),
+                real_inputs.len(),
+                graph.output.len()
+            ),
+        });
+    }
+    check_width(
+        path,
+        "takes",
+        real_inputs[0].r#type.as_ref(),
+        inputs,
+        observation,
+    )?;
+    check_width(
+        path,
+        "returns",
+        graph.output[0].r#type.as_ref(),
+        outputs,
+        action,
+    )?;
+    Ok(())
+}
+
+/// The model typed for one observation of `inputs` floats, its first output checked to be
+/// `outputs` floats, optimised into a plan.
+fn compile(
+    path: &Path,
+    dir: &Path,
+    onnx: &tract_onnx::Onnx,
+    proto: &pb::ModelProto,
+    inputs: usize,
+    outputs: usize,
+    action: &str,
+) -> Result<Arc<TypedSimplePlan>, PolicyError> {
+    let p = || path.to_owned();
+    let tract_err = |e: TractError| PolicyError::Tract {
+        path: p(),
+        detail: format!("{e:#}"),
+    };
+    guarded(path, "loading the model", || {
+        let parsed = onnx.parse(&proto, dir.to_str()).map_err(tract_err)?;
+        if !parsed.unresolved_inputs.is_empty() {
+            return Err(PolicyError::Tract {
+                path: p(),
+                detail: format!("unresolved inputs {:?}", parsed.unresolved_inputs),
+            });
+        }
+        let mut model = parsed
+            .model
+            .with_input_fact(0, f32::fact([1, inputs]).into())
+            .map_err(tract_err)?;
+        // Only the first output is the action.
+        let first = model.output_outlets().map_err(tract_err)?[0];
+        model.select_output_outlets(&[first]).map_err(tract_err)?;
+        let typed = model.into_typed().map_err(tract_err)?;
+        let out = typed.output_fact(0).map_err(tract_err)?;
+        let out_dims: Vec<String> = out.shape.iter().map(|d| d.to_string()).collect();
+        if out.datum_type != f32::datum_type()
+            || out
+                .shape
+                .as_concrete()
+                .is_none_or(|s| s.iter().product::<usize>() != outputs)
+        {
+            return Err(PolicyError::Contract {
+                path: p(),
+                message: format!(
+                    "{} returns [{}] {:?} for one observation but {action} has {outputs}",
+                    path.display(),
+                    out_dims.join(", "),
+                    out.datum_type
+                ),
+            });
+        }
+        let optimised = typed.into_optimized().map_err(tract_err)?;
+        SimplePlan::new(optimised).map_err(tract_err)
+    })
+}
+
 impl OnnxPolicy {
     /// Loads `path` for an observation of `inputs` floats (`observation` names it in messages)
     /// and an action of `outputs` floats.
@@ -239,110 +381,9 @@ impl OnnxPolicy {
             });
         };
         let dir = path.parent().unwrap_or(Path::new("."));
-        for t in &graph.initializer {
-            if let Some(loc) = t.external_data.iter().find(|e| e.key == "location") {
-                let expected = dir.join(&loc.value);
-                if !expected.is_file() {
-                    return Err(PolicyError::MissingSidecar {
-                        path: p(),
-                        tensor: t.name.clone(),
-                        location: loc.value.clone(),
-                        expected,
-                    });
-                }
-            }
-        }
-        for (i, n) in graph.node.iter().enumerate() {
-            let standard = n.domain.is_empty() || n.domain == "ai.onnx";
-            if !standard || !onnx.op_register.0.contains_key(&n.op_type) {
-                return Err(PolicyError::Unsupported {
-                    path: p(),
-                    op: if standard {
-                        n.op_type.clone()
-                    } else {
-                        format!("{}::{}", n.domain, n.op_type)
-                    },
-                    node: if n.name.is_empty() {
-                        format!("#{i}")
-                    } else {
-                        n.name.clone()
-                    },
-                });
-            }
-        }
-        let init: std::collections::HashSet<&str> =
-            graph.initializer.iter().map(|t| t.name.as_str()).collect();
-        let real_inputs: Vec<&pb::ValueInfoProto> = graph
-            .input
-            .iter()
-            .filter(|i| !init.contains(i.name.as_str()))
-            .collect();
-        if real_inputs.len() != 1 || graph.output.is_empty() {
-            return Err(PolicyError::Contract {
-                path: p(),
-                message: format!(
-                    "{}: a policy has one input and one output; this model has {} inputs and {} outputs",
-                    path.display(),
-                    real_inputs.len(),
-                    graph.output.len()
-                ),
-            });
-        }
-        check_width(
-            path,
-            "takes",
-            real_inputs[0].r#type.as_ref(),
-            inputs,
-            observation,
-        )?;
-        check_width(
-            path,
-            "returns",
-            graph.output[0].r#type.as_ref(),
-            outputs,
-            action,
-        )?;
-        let tract_err = |e: TractError| PolicyError::Tract {
-            path: p(),
-            detail: format!("{e:#}"),
-        };
-        let plan = guarded(path, "loading the model", || {
-            let parsed = onnx.parse(&proto, dir.to_str()).map_err(tract_err)?;
-            if !parsed.unresolved_inputs.is_empty() {
-                return Err(PolicyError::Tract {
-                    path: p(),
-                    detail: format!("unresolved inputs {:?}", parsed.unresolved_inputs),
-                });
-            }
-            let mut model = parsed
-                .model
-                .with_input_fact(0, f32::fact([1, inputs]).into())
-                .map_err(tract_err)?;
-            // Only the first output is the action.
-            let first = model.output_outlets().map_err(tract_err)?[0];
-            model.select_output_outlets(&[first]).map_err(tract_err)?;
-            let typed = model.into_typed().map_err(tract_err)?;
-            let out = typed.output_fact(0).map_err(tract_err)?;
-            let out_dims: Vec<String> = out.shape.iter().map(|d| d.to_string()).collect();
-            if out.datum_type != f32::datum_type()
-                || out
-                    .shape
-                    .as_concrete()
-                    .is_none_or(|s| s.iter().product::<usize>() != outputs)
-            {
-                return Err(PolicyError::Contract {
-                    path: p(),
-                    message: format!(
-                        "{} returns [{}] {:?} for one observation but {action} has {outputs}",
-                        path.display(),
-                        out_dims.join(", "),
-                        out.datum_type
-                    ),
-                });
-            }
-            let optimised = typed.into_optimized().map_err(tract_err)?;
-            SimplePlan::new(optimised).map_err(tract_err)
-        })?;
+        check_graph(path, dir, graph, &onnx)?;
+        check_io(path, graph, inputs, observation, outputs, action)?;
+        let plan = compile(path, dir, &onnx, &proto, inputs, outputs, action)?;
         let norm = read_norm(path, inputs, outputs)?;
         Ok(OnnxPolicy {
             path: p(),

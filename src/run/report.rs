@@ -196,6 +196,30 @@ fn render(json: &serde_json::Value) -> String {
             u("episodes_requested")
         );
     }
+    render_errors(json, &mut text);
+    render_subtasks(json, &mut text);
+    let _ = writeln!(
+        text,
+        "mean simulated episode {:.2} s; wall {wall_s:.2} s on {} threads ({:.2} episodes/s, {:.0} control steps/s)",
+        json["sim_s"].as_f64().unwrap_or(0.0),
+        u("threads"),
+        n as f64 / wall_s,
+        u("control_steps") as f64 / wall_s
+    );
+    if json["learned"] == true {
+        let _ = writeln!(
+            text,
+            "learned actions refused by the guard: {} (in {} episodes)",
+            u("actions_refused"),
+            u("refusing_episodes")
+        );
+    }
+    render_failures(json, &mut text);
+    text
+}
+
+/// The episodes that gave no result, the first five with their message.
+fn render_errors(json: &serde_json::Value, text: &mut String) {
     let errors = json["errors"].as_array().map(Vec::as_slice).unwrap_or(&[]);
     if !errors.is_empty() {
         let _ = writeln!(
@@ -213,6 +237,10 @@ fn render(json: &serde_json::Value) -> String {
             );
         }
     }
+}
+
+/// The per-leaf table, in tree order.
+fn render_subtasks(json: &serde_json::Value, text: &mut String) {
     let _ = writeln!(
         text,
         "{:<60} {:>9} {:>10}",
@@ -230,22 +258,10 @@ fn render(json: &serde_json::Value) -> String {
             v["attempts"], v["successes"]
         );
     }
-    let _ = writeln!(
-        text,
-        "mean simulated episode {:.2} s; wall {wall_s:.2} s on {} threads ({:.2} episodes/s, {:.0} control steps/s)",
-        json["sim_s"].as_f64().unwrap_or(0.0),
-        u("threads"),
-        n as f64 / wall_s,
-        u("control_steps") as f64 / wall_s
-    );
-    if json["learned"] == true {
-        let _ = writeln!(
-            text,
-            "learned actions refused by the guard: {} (in {} episodes)",
-            u("actions_refused"),
-            u("refusing_episodes")
-        );
-    }
+}
+
+/// Why episodes failed (the five commonest), what the scene's kind totals, the diagnostics.
+fn render_failures(json: &serde_json::Value, text: &mut String) {
     let mut why: Vec<(&String, u64)> = json["failure_reasons"]
         .as_object()
         .map(|m| {
@@ -288,7 +304,6 @@ fn render(json: &serde_json::Value) -> String {
             );
         }
     }
-    text
 }
 
 /// The episodes `first..end` that shard `index` of `of` runs out of `episodes`: contiguous
@@ -356,11 +371,93 @@ pub enum MergeError {
 /// diagnostics, violations and serves, and the same mean simulated time (summed exactly). The
 /// wall time is the longest shard's (shards run side by side) and the threads are summed.
 pub fn merge(shards: &[serde_json::Value]) -> Result<Report, MergeError> {
-    use serde_json::{Map, Value, json};
+    use serde_json::{Value, json};
     let first = shards.first().ok_or(MergeError::Empty)?;
     let of = first["shard"]["of"]
         .as_u64()
         .ok_or(MergeError::NotAShard(1))?;
+    check_shards(shards, first, of)?;
+    let sum = |key: &str| -> u64 { shards.iter().map(|s| s[key].as_u64().unwrap_or(0)).sum() };
+    let by_episode = |key: &str| -> Vec<Value> {
+        let mut all: Vec<Value> = shards
+            .iter()
+            .flat_map(|s| s[key].as_array().cloned().unwrap_or_default())
+            .collect();
+        all.sort_by_key(|v| v.get("episode").unwrap_or(v).as_u64());
+        all
+    };
+    let counts = |key: &str| -> Option<Value> {
+        let mut m: BTreeMap<String, u64> = BTreeMap::new();
+        let mut any = false;
+        for s in shards {
+            if let Some(o) = s[key].as_object() {
+                any = true;
+                for (k, v) in o {
+                    *m.entry(k.clone()).or_default() += v.as_u64().unwrap_or(0);
+                }
+            }
+        }
+        any.then(|| json!(m))
+    };
+    let n = sum("episodes");
+    let successes = sum("successes");
+    let errors = by_episode("errors");
+    let finished = n - errors.len() as u64;
+    let sim_ns = sum("sim_ns_total");
+    let subtasks = merge_subtasks(shards);
+    let diagnostics = merge_diagnostics(shards);
+    let mut failed: Vec<u64> = shards
+        .iter()
+        .flat_map(|s| s["failed_episodes"].as_array().cloned().unwrap_or_default())
+        .filter_map(|v| v.as_u64())
+        .collect();
+    failed.sort_unstable();
+    let mut failures = by_episode("failures");
+    failures.truncate(FAILURES_LISTED);
+    let wall_s = shards
+        .iter()
+        .filter_map(|s| s["wall_s"].as_f64())
+        .fold(0.0, f64::max);
+    let mut json = json!({
+        "tree": first["tree"], "episodes": n, "seed": first["seed"], "successes": successes,
+        "success_rate": successes as f64 / n.max(1) as f64, "subtasks": subtasks,
+        "sim_s": sim_ns as f64 / 1e9 / finished.max(1) as f64,
+        "sim_ns_total": sim_ns, "control_steps": sum("control_steps"), "threads": sum("threads"), "wall_s": wall_s,
+        "failed_episodes": failed,
+        "failures": failures,
+        "failure_reasons": counts("failure_reasons").unwrap_or(json!({})),
+        "learned": shards.iter().any(|s| s["learned"] == true),
+        "actions_refused": sum("actions_refused"),
+        "refusing_episodes": sum("refusing_episodes"),
+        "partial": shards.iter().any(|s| s["partial"] == true),
+        "episodes_requested": sum("episodes_requested"),
+        "errors": errors,
+        "diagnostics": diagnostics,
+    });
+    // What the scene's kind adds (`task::Outcome::report`): maps of counts are summed, lists
+    // of episodes joined in episode order.
+    let core: Vec<String> = json
+        .as_object()
+        .map_or(Vec::new(), |o| o.keys().cloned().collect());
+    for (key, v) in first.as_object().into_iter().flatten() {
+        if core.contains(key) || key == "shard" {
+            continue;
+        }
+        if v.is_object() {
+            json[key.as_str()] = counts(key).unwrap_or(json!({}));
+        } else if v.is_array() {
+            json[key.as_str()] = json!(by_episode(key));
+        }
+    }
+    Ok(from_json(json))
+}
+
+/// The shards are of one run, each once, none missing.
+fn check_shards(
+    shards: &[serde_json::Value],
+    first: &serde_json::Value,
+    of: u64,
+) -> Result<(), MergeError> {
     let mut seen = vec![false; of as usize];
     for (i, s) in shards.iter().enumerate() {
         let sh = &s["shard"];
@@ -405,33 +502,12 @@ pub fn merge(shards: &[serde_json::Value]) -> Result<Report, MergeError> {
     if let Some(k) = seen.iter().position(|s| !s) {
         return Err(MergeError::Missing { shard: k + 1, of });
     }
-    let sum = |key: &str| -> u64 { shards.iter().map(|s| s[key].as_u64().unwrap_or(0)).sum() };
-    let by_episode = |key: &str| -> Vec<Value> {
-        let mut all: Vec<Value> = shards
-            .iter()
-            .flat_map(|s| s[key].as_array().cloned().unwrap_or_default())
-            .collect();
-        all.sort_by_key(|v| v.get("episode").unwrap_or(v).as_u64());
-        all
-    };
-    let counts = |key: &str| -> Option<Value> {
-        let mut m: BTreeMap<String, u64> = BTreeMap::new();
-        let mut any = false;
-        for s in shards {
-            if let Some(o) = s[key].as_object() {
-                any = true;
-                for (k, v) in o {
-                    *m.entry(k.clone()).or_default() += v.as_u64().unwrap_or(0);
-                }
-            }
-        }
-        any.then(|| json!(m))
-    };
-    let n = sum("episodes");
-    let successes = sum("successes");
-    let errors = by_episode("errors");
-    let finished = n - errors.len() as u64;
-    let sim_ns = sum("sim_ns_total");
+    Ok(())
+}
+
+/// Each subtask's attempts and successes, summed over the shards.
+fn merge_subtasks(shards: &[serde_json::Value]) -> serde_json::Map<String, serde_json::Value> {
+    use serde_json::{Map, json};
     let mut subtasks = Map::new();
     for s in shards {
         for (path, v) in s["subtasks"].as_object().into_iter().flatten() {
@@ -443,6 +519,13 @@ pub fn merge(shards: &[serde_json::Value]) -> Result<Report, MergeError> {
             }
         }
     }
+    subtasks
+}
+
+/// Each diagnostic's largest value over the shards (the first episode with it), and the
+/// episodes above zero summed.
+fn merge_diagnostics(shards: &[serde_json::Value]) -> serde_json::Map<String, serde_json::Value> {
+    use serde_json::{Map, json};
     let mut diagnostics = Map::new();
     for s in shards {
         for (k, v) in s["diagnostics"].as_object().into_iter().flatten() {
@@ -462,40 +545,7 @@ pub fn merge(shards: &[serde_json::Value]) -> Result<Report, MergeError> {
             e["episodes_above_zero"] = json!(above);
         }
     }
-    let mut failed: Vec<u64> = shards
-        .iter()
-        .flat_map(|s| s["failed_episodes"].as_array().cloned().unwrap_or_default())
-        .filter_map(|v| v.as_u64())
-        .collect();
-    failed.sort_unstable();
-    let mut failures = by_episode("failures");
-    failures.truncate(FAILURES_LISTED);
-    let wall_s = shards
-        .iter()
-        .filter_map(|s| s["wall_s"].as_f64())
-        .fold(0.0, f64::max);
-    let mut json = json!({
-        "tree": first["tree"], "episodes": n, "seed": first["seed"], "successes": successes,
-        "success_rate": successes as f64 / n.max(1) as f64, "subtasks": subtasks,
-        "sim_s": sim_ns as f64 / 1e9 / finished.max(1) as f64,
-        "sim_ns_total": sim_ns, "control_steps": sum("control_steps"), "threads": sum("threads"), "wall_s": wall_s,
-        "failed_episodes": failed,
-        "failures": failures,
-        "failure_reasons": counts("failure_reasons").unwrap_or(json!({})),
-        "learned": shards.iter().any(|s| s["learned"] == true),
-        "actions_refused": sum("actions_refused"),
-        "refusing_episodes": sum("refusing_episodes"),
-        "partial": shards.iter().any(|s| s["partial"] == true),
-        "episodes_requested": sum("episodes_requested"),
-        "errors": errors,
-        "diagnostics": diagnostics,
-    });
-    if let Some(v) = counts("violations") {
-        json["violations"] = v;
-        json["violating_episodes"] = json!(by_episode("violating_episodes"));
-        json["serves"] = counts("serves").unwrap_or(json!({}));
-    }
-    Ok(from_json(json))
+    diagnostics
 }
 
 #[cfg(test)]

@@ -137,31 +137,7 @@ pub fn run_scene<S: RunScene>(
         ..Keep::default()
     };
     let all = super::sink::keep_all(&sinks, base);
-    let (requested, batch) = match run.episodes {
-        Episodes::One(i) => {
-            let r = isolated(|| setup.episode(i, all.clone(), run.seed));
-            progress(r.as_ref().is_ok_and(|e| e.success));
-            (1, Batch::sorted(vec![(i, r)], 1))
-        }
-        Episodes::Run(_) | Episodes::Shard(_) => {
-            let range = match run.episodes {
-                Episodes::Shard(s) => s.range(),
-                _ => 0..run.episodes.len(),
-            };
-            let start = range.start;
-            let mut batch = super::in_parallel(
-                range.len(),
-                threads,
-                &|j| setup.episode(start + j, all.clone(), run.seed),
-                &|e| progress(e.is_some_and(|e| e.success)),
-                run.stop.as_deref(),
-            );
-            for (i, _) in &mut batch.errors {
-                *i += start;
-            }
-            (range.len(), batch)
-        }
-    };
+    let (requested, batch) = run_batch(setup, run, &all, threads, progress);
     let wall_s = t0.elapsed().as_secs_f64();
     let Batch {
         done: mut episodes,
@@ -218,6 +194,42 @@ pub fn run_scene<S: RunScene>(
         report: report(&episodes),
         notes,
     })
+}
+
+/// The run's episodes (all, a shard, or one) on `threads` threads, each keeping `all`: how many
+/// were asked for, and the batch.
+fn run_batch<S: RunScene>(
+    setup: &Setup<S>,
+    run: &RunPlan,
+    all: &Keep,
+    threads: usize,
+    progress: &(dyn Fn(bool) + Sync),
+) -> (usize, Batch<EpisodeOf<S>>) {
+    match run.episodes {
+        Episodes::One(i) => {
+            let r = isolated(|| setup.episode(i, all.clone(), run.seed));
+            progress(r.as_ref().is_ok_and(|e| e.success));
+            (1, Batch::sorted(vec![(i, r)], 1))
+        }
+        Episodes::Run(_) | Episodes::Shard(_) => {
+            let range = match run.episodes {
+                Episodes::Shard(s) => s.range(),
+                _ => 0..run.episodes.len(),
+            };
+            let start = range.start;
+            let mut batch = super::in_parallel(
+                range.len(),
+                threads,
+                &|j| setup.episode(start + j, all.clone(), run.seed),
+                &|e| progress(e.is_some_and(|e| e.success)),
+                run.stop.as_deref(),
+            );
+            for (i, _) in &mut batch.errors {
+                *i += start;
+            }
+            (range.len(), batch)
+        }
+    }
 }
 
 /// The tree's learned leaves can run here.

@@ -244,16 +244,7 @@ impl WorldDoc {
                 path.display()
             )));
         }
-        // Read no more than the limit and one byte: a device (`/dev/zero`) never ends.
-        let mut src = String::new();
-        std::fs::File::open(path)
-            .and_then(|f| f.take(MAX_SCENE_BYTES as u64 + 1).read_to_string(&mut src))
-            .map_err(|e| {
-                named(format!(
-                    "cannot read the scene file {}: {e}",
-                    path.display()
-                ))
-            })?;
+        let src = read_scene(path, &named)?;
         let at = |line: usize, col: usize, message: String| {
             LoadErrors(vec![LoadError {
                 location: Location {
@@ -265,15 +256,6 @@ impl WorldDoc {
                 message,
             }])
         };
-        if src.len() > MAX_SCENE_BYTES {
-            return Err(at(
-                0,
-                0,
-                format!(
-                    "scene file has more than {MAX_SCENE_BYTES} bytes, the limit for scene files"
-                ),
-            ));
-        }
         let positions = crate::bt::yaml::positions(&src, &crate::bt::Limits::default())
             .map_err(|(l, c, m)| at(l, c, m))?;
         let mut value: Value = serde_yaml::from_str(&src).map_err(|e| {
@@ -289,29 +271,7 @@ impl WorldDoc {
         };
         if let Some(k) = map.remove("kind") {
             let (l, c) = positions.get("kind").copied().unwrap_or((1, 1));
-            match (k.as_str(), self.kind) {
-                (Some(k), Some(want)) if k != want => {
-                    return Err(at(
-                        l,
-                        c,
-                        format!(
-                            "this scene is of kind `{k}`, and the tree's `task:` runs a `{want}` \
-                             scene"
-                        ),
-                    ));
-                }
-                (Some(_), _) => {}
-                (None, _) => {
-                    return Err(at(
-                        l,
-                        c,
-                        format!(
-                            "`kind` expects the scene's kind by name ({})",
-                            crate::run::kind_names()
-                        ),
-                    ));
-                }
-            }
+            self.check_kind(&k).map_err(|m| at(l, c, m))?;
         }
         if let Some(base) = map.remove("scene") {
             let Value::String(b) = base else {
@@ -340,6 +300,20 @@ impl WorldDoc {
             }
         }
         Ok(())
+    }
+
+    /// A scene file's `kind:` is a kind's name, and the tree's where the tree names one.
+    fn check_kind(&self, k: &Value) -> Result<(), String> {
+        match (k.as_str(), self.kind) {
+            (Some(k), Some(want)) if k != want => Err(format!(
+                "this scene is of kind `{k}`, and the tree's `task:` runs a `{want}` scene"
+            )),
+            (Some(_), _) => Ok(()),
+            (None, _) => Err(format!(
+                "`kind` expects the scene's kind by name ({})",
+                crate::run::kind_names()
+            )),
+        }
     }
 
     /// Applies `--world KEY=VALUE` overrides (dotted keys reach into nested maps).
@@ -517,6 +491,35 @@ fn with_suggestion(message: &str) -> String {
         Some(s) => format!("{message}; did you mean `{s}`?"),
         None => message.to_owned(),
     }
+}
+
+/// A scene file's text: no more than the limit and one byte is read (a device, `/dev/zero`,
+/// never ends), and a longer file is refused.
+fn read_scene(path: &Path, named: &dyn Fn(String) -> LoadErrors) -> Result<String, LoadErrors> {
+    let mut src = String::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_SCENE_BYTES as u64 + 1).read_to_string(&mut src))
+        .map_err(|e| {
+            named(format!(
+                "cannot read the scene file {}: {e}",
+                path.display()
+            ))
+        })?;
+    if src.len() > MAX_SCENE_BYTES {
+        let file = Arc::new(path.to_path_buf());
+        return Err(LoadErrors(vec![LoadError {
+            location: Location {
+                file,
+                line: 0,
+                col: 0,
+            },
+            node_path: None,
+            message: format!(
+                "scene file has more than {MAX_SCENE_BYTES} bytes, the limit for scene files"
+            ),
+        }]));
+    }
+    Ok(src)
 }
 
 #[cfg(test)]

@@ -111,34 +111,7 @@ impl SimRobot {
         let base_rb = sets
             .bodies
             .insert(RigidBodyBuilder::fixed().pose(pose(base)).build());
-        let add_shapes = |w: &mut Sets<'_>,
-                          rb: RigidBodyHandle,
-                          shapes: &[crate::robot::Shape]|
-         -> Vec<ColliderHandle> {
-            shapes
-                .iter()
-                .map(|s| {
-                    // Zero density: the body's mass properties come from the URDF alone.
-                    // A robot's links never collide with each other (their URDF shapes overlap at
-                    // the joints); they collide with everything else.
-                    let upright = match s.kind {
-                        ShapeKind::Cylinder { .. } => UnitQuaternion::from_axis_angle(
-                            &Vector3::x_axis(),
-                            std::f64::consts::FRAC_PI_2,
-                        ),
-                        _ => UnitQuaternion::identity(),
-                    };
-                    let c = collider(&s.kind)
-                        .position(pose(&(s.pose * upright)))
-                        .density(0.0)
-                        .friction(friction as f32)
-                        .restitution(0.0)
-                        .collision_groups(robot_groups());
-                    w.colliders.insert_with_parent(c.build(), rb, w.bodies)
-                })
-                .collect()
-        };
-        add_shapes(sets, base_rb, &model.base_shapes);
+        attach_shapes(sets, base_rb, &model.base_shapes, friction);
         let mut links = Vec::with_capacity(model.dof());
         let mut colliders = Vec::with_capacity(model.dof());
         for (i, b) in model.bodies.iter().enumerate() {
@@ -149,76 +122,17 @@ impl SimRobot {
                 .can_sleep(false)
                 .build();
             let h = sets.bodies.insert(rb);
-            colliders.push(add_shapes(sets, h, &b.shapes));
+            colliders.push(attach_shapes(sets, h, &b.shapes, friction));
             // Rapier would only fold in the additional mass at the first step, after that step
             // had already used the bodies' (zero) collider masses.
             sets.bodies[h].recompute_mass_properties_from_colliders(sets.colliders);
             let parent = b.parent.map_or(base_rb, |p| links[p]);
-            // Joint frame: x along the axis; in the child at its origin, in the parent at `origin`.
-            let align = Isometry3::from_parts(nalgebra::Translation3::identity(), x_onto(&b.axis));
-            let (mask, axis) = match b.kind {
-                JointKind::Revolute => (JointAxesMask::LOCKED_REVOLUTE_AXES, JointAxis::AngX),
-                JointKind::Prismatic => (JointAxesMask::LOCKED_PRISMATIC_AXES, JointAxis::LinX),
-            };
-            let mut jb = GenericJointBuilder::new(mask)
-                .local_frame1(pose(&(b.origin * align)))
-                .local_frame2(pose(&align))
-                .contacts_enabled(false);
-            if b.limits.lower.is_finite() && b.limits.upper.is_finite() {
-                jb = jb.limits(axis, [b.limits.lower as f32, b.limits.upper as f32]);
-            }
             sets.multibody_joints
-                .insert(parent, h, jb.build(), true)
+                .insert(parent, h, joint(b), true)
                 .expect("a robot is a tree, so every joint fits the multibody");
             links.push(h);
         }
-        let mut link_ids = Vec::with_capacity(model.dof());
-        let mut dofs = Vec::with_capacity(model.dof());
-        if let Some(&first) = links.first() {
-            let index = sets
-                .multibody_joints
-                .rigid_body_link(first)
-                .expect("link is in a multibody")
-                .multibody;
-            // Reading the root pose from the fixed base body turns Rapier's provisional free
-            // root joint into a fixed one; only then are the generalized coordinates the arm's.
-            sets.multibody_joints
-                .get_multibody_mut(index)
-                .expect("multibody")
-                .forward_kinematics(sets.bodies, true);
-            for &h in &links {
-                let id = sets
-                    .multibody_joints
-                    .rigid_body_link(h)
-                    .expect("link is in a multibody")
-                    .id;
-                let mb = sets
-                    .multibody_joints
-                    .get_multibody(index)
-                    .expect("multibody");
-                link_ids.push(id);
-                dofs.push(mb.link(id).expect("link").assembly_id());
-            }
-            // Start at q0 with the URDF's joint damping (Rapier's default is 0.1 on every
-            // angular DoF).
-            let mb = sets
-                .multibody_joints
-                .get_multibody_mut(index)
-                .expect("multibody");
-            debug_assert_eq!(
-                mb.ndofs(),
-                model.dof(),
-                "a fixed root leaves only the robot's joints"
-            );
-            let mut disp = vec![0.0f32; mb.ndofs()];
-            for (i, b) in model.bodies.iter().enumerate() {
-                disp[dofs[i]] = q0[i] as f32;
-                mb.damping_mut()[dofs[i]] = b.damping as f32;
-            }
-            mb.apply_displacements(&disp);
-            mb.forward_kinematics(sets.bodies, false);
-            mb.update_rigid_bodies(sets.bodies, true);
-        }
+        let (link_ids, dofs) = start_multibody(sets, &links, &model, q0);
         SimRobot {
             tau: vec![0.0; model.dof()],
             model,
@@ -229,4 +143,112 @@ impl SimRobot {
             dofs,
         }
     }
+}
+
+/// Attaches `shapes` to body `rb` as colliders of zero density (the body's mass properties come
+/// from the URDF alone) in the robot's collision groups.
+fn attach_shapes(
+    w: &mut Sets<'_>,
+    rb: RigidBodyHandle,
+    shapes: &[crate::robot::Shape],
+    friction: f64,
+) -> Vec<ColliderHandle> {
+    shapes
+        .iter()
+        .map(|s| {
+            // Zero density: the body's mass properties come from the URDF alone.
+            // A robot's links never collide with each other (their URDF shapes overlap at
+            // the joints); they collide with everything else.
+            let upright = match s.kind {
+                ShapeKind::Cylinder { .. } => {
+                    UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2)
+                }
+                _ => UnitQuaternion::identity(),
+            };
+            let c = collider(&s.kind)
+                .position(pose(&(s.pose * upright)))
+                .density(0.0)
+                .friction(friction as f32)
+                .restitution(0.0)
+                .collision_groups(robot_groups());
+            w.colliders.insert_with_parent(c.build(), rb, w.bodies)
+        })
+        .collect()
+}
+
+/// The multibody joint of body `b`: x along its axis, in the child at its origin and in the
+/// parent at `origin`; its limits where the URDF gives them.
+fn joint(b: &crate::robot::Body) -> GenericJoint {
+    // Joint frame: x along the axis; in the child at its origin, in the parent at `origin`.
+    let align = Isometry3::from_parts(nalgebra::Translation3::identity(), x_onto(&b.axis));
+    let (mask, axis) = match b.kind {
+        JointKind::Revolute => (JointAxesMask::LOCKED_REVOLUTE_AXES, JointAxis::AngX),
+        JointKind::Prismatic => (JointAxesMask::LOCKED_PRISMATIC_AXES, JointAxis::LinX),
+    };
+    let mut jb = GenericJointBuilder::new(mask)
+        .local_frame1(pose(&(b.origin * align)))
+        .local_frame2(pose(&align))
+        .contacts_enabled(false);
+    if b.limits.lower.is_finite() && b.limits.upper.is_finite() {
+        jb = jb.limits(axis, [b.limits.lower as f32, b.limits.upper as f32]);
+    }
+    jb.build()
+}
+
+/// Fixes the multibody's root to the base and starts it at `q0` with the URDF's joint damping;
+/// each link's multibody id and degree of freedom.
+fn start_multibody(
+    sets: &mut Sets<'_>,
+    links: &[RigidBodyHandle],
+    model: &Model,
+    q0: &[f64],
+) -> (Vec<usize>, Vec<usize>) {
+    let mut link_ids = Vec::with_capacity(model.dof());
+    let mut dofs = Vec::with_capacity(model.dof());
+    if let Some(&first) = links.first() {
+        let index = sets
+            .multibody_joints
+            .rigid_body_link(first)
+            .expect("link is in a multibody")
+            .multibody;
+        // Reading the root pose from the fixed base body turns Rapier's provisional free
+        // root joint into a fixed one; only then are the generalized coordinates the arm's.
+        sets.multibody_joints
+            .get_multibody_mut(index)
+            .expect("multibody")
+            .forward_kinematics(sets.bodies, true);
+        for &h in links {
+            let id = sets
+                .multibody_joints
+                .rigid_body_link(h)
+                .expect("link is in a multibody")
+                .id;
+            let mb = sets
+                .multibody_joints
+                .get_multibody(index)
+                .expect("multibody");
+            link_ids.push(id);
+            dofs.push(mb.link(id).expect("link").assembly_id());
+        }
+        // Start at q0 with the URDF's joint damping (Rapier's default is 0.1 on every
+        // angular DoF).
+        let mb = sets
+            .multibody_joints
+            .get_multibody_mut(index)
+            .expect("multibody");
+        debug_assert_eq!(
+            mb.ndofs(),
+            model.dof(),
+            "a fixed root leaves only the robot's joints"
+        );
+        let mut disp = vec![0.0f32; mb.ndofs()];
+        for (i, b) in model.bodies.iter().enumerate() {
+            disp[dofs[i]] = q0[i] as f32;
+            mb.damping_mut()[dofs[i]] = b.damping as f32;
+        }
+        mb.apply_displacements(&disp);
+        mb.forward_kinematics(sets.bodies, false);
+        mb.update_rigid_bodies(sets.bodies, true);
+    }
+    (link_ids, dofs)
 }

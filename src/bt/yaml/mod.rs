@@ -4,6 +4,7 @@
 
 mod check;
 mod literal;
+mod node;
 pub(crate) mod parse;
 pub(crate) mod spans;
 

@@ -150,32 +150,56 @@ pub(crate) fn join(path: &str, seg: &str) -> String {
 
 /// Scans `src`; an empty document is an error, as is anything over the limits.
 pub(crate) fn scan(src: &str, limits: &Limits) -> Result<SpanMap, ScanFail> {
-    let mut spans = SpanMap::default();
-    let mut stack: Vec<Frame> = Vec::new();
-    let mut documents = 0usize;
-    let mut nodes = 0usize;
-    // Per anchor: YAML nodes its value expands to, for pricing aliases.
-    let mut anchor_size: HashMap<usize, usize> = HashMap::new();
-    let mut saw_node = false;
-
-    let fail = |p: Pos, m: String| Err(ScanFail { pos: p, message: m });
-
+    let mut sc = Scanner {
+        limits,
+        spans: SpanMap::default(),
+        stack: Vec::new(),
+        documents: 0,
+        nodes: 0,
+        anchor_size: HashMap::new(),
+        saw_node: false,
+    };
     for ev in Parser::new_from_str(src) {
-        let (ev, span) = match ev {
-            Ok(x) => x,
-            Err(e) => {
-                let m = e.marker();
-                return fail(
-                    Pos {
-                        line: m.line(),
-                        col: m.col() + 1,
-                    },
-                    format!("YAML syntax error: {}", e.info()),
-                );
+        let (ev, span) = ev.map_err(|e| {
+            let m = e.marker();
+            ScanFail {
+                pos: Pos {
+                    line: m.line(),
+                    col: m.col() + 1,
+                },
+                message: format!("YAML syntax error: {}", e.info()),
             }
-        };
-        let p = pos(&span);
-        // A node event: find its path from the enclosing collection.
+        })?;
+        sc.event(ev, pos(&span))?;
+    }
+    if !sc.saw_node {
+        return Err(ScanFail {
+            pos: Pos { line: 1, col: 1 },
+            message: "the file is empty; expected a tree file (version, tree, ...)".into(),
+        });
+    }
+    Ok(sc.spans)
+}
+
+/// The scan's state between events.
+struct Scanner<'l> {
+    limits: &'l Limits,
+    spans: SpanMap,
+    stack: Vec<Frame>,
+    documents: usize,
+    nodes: usize,
+    /// Per anchor: YAML nodes its value expands to, for pricing aliases.
+    anchor_size: HashMap<usize, usize>,
+    saw_node: bool,
+}
+
+fn fail<T>(pos: Pos, message: String) -> Result<T, ScanFail> {
+    Err(ScanFail { pos, message })
+}
+
+impl Scanner<'_> {
+    /// Takes in one event at `p`.
+    fn event(&mut self, ev: Event<'_>, p: Pos) -> Result<(), ScanFail> {
         let (is_node, anchor) = match &ev {
             Event::Scalar(_, _, a, _) => (true, *a),
             Event::SequenceStart(a, _) | Event::MappingStart(a, _) => (true, *a),
@@ -184,64 +208,89 @@ pub(crate) fn scan(src: &str, limits: &Limits) -> Result<SpanMap, ScanFail> {
         };
         let mut node_path = None;
         if is_node {
-            saw_node = true;
-            nodes += 1;
-            match stack.last_mut() {
-                None => node_path = Some(String::new()),
-                Some(Frame {
-                    path,
-                    kind: Kind::Seq { next },
-                    ..
-                }) => {
-                    node_path = Some(join(path, &next.to_string()));
-                    *next += 1;
+            self.saw_node = true;
+            self.nodes += 1;
+            match self.node_path(&ev, p)? {
+                // A mapping's key: its place is noted, and it opens nothing.
+                None => return Ok(()),
+                Some(np) => {
+                    self.spans.map.entry(np.clone()).or_insert(Entry {
+                        key: None,
+                        value: p,
+                    });
+                    node_path = Some(np);
                 }
-                Some(Frame {
-                    path,
-                    kind: Kind::Map { key, seen },
-                    ..
-                }) => match key.take() {
-                    None => {
-                        // This node is a key.
-                        let Event::Scalar(text, ..) = &ev else {
-                            return fail(p, "mapping keys must be plain strings".into());
-                        };
-                        if !seen.insert(text.to_string()) {
-                            return fail(p, format!("duplicate key `{text}` in this mapping"));
-                        }
-                        let k = text.to_string();
-                        spans.map.insert(
-                            join(path, &k),
-                            Entry {
-                                key: Some(p),
-                                value: p,
-                            },
-                        );
-                        *key = Some(k);
-                        continue;
-                    }
-                    Some(k) => {
-                        let full = join(path, &k);
-                        let e = spans.map.entry(full.clone()).or_insert(Entry {
-                            key: None,
-                            value: p,
-                        });
-                        e.value = p;
-                        node_path = Some(full);
-                    }
-                },
             }
         }
-        if let Some(np) = &node_path {
-            spans.map.entry(np.clone()).or_insert(Entry {
-                key: None,
-                value: p,
-            });
+        self.structure(ev, p, node_path, anchor)?;
+        if self.nodes > self.limits.max_yaml_nodes {
+            return fail(
+                p,
+                format!(
+                    "document expands to more than {} YAML nodes (aliases of aliases?)",
+                    self.limits.max_yaml_nodes
+                ),
+            );
         }
+        Ok(())
+    }
+
+    /// A node event's path from the enclosing collection; `None` for a mapping's key, whose
+    /// place is noted here.
+    fn node_path(&mut self, ev: &Event<'_>, p: Pos) -> Result<Option<String>, ScanFail> {
+        let Some(frame) = self.stack.last_mut() else {
+            return Ok(Some(String::new()));
+        };
+        match &mut frame.kind {
+            Kind::Seq { next } => {
+                let np = join(&frame.path, &next.to_string());
+                *next += 1;
+                Ok(Some(np))
+            }
+            Kind::Map { key, seen } => match key.take() {
+                None => {
+                    let Event::Scalar(text, ..) = ev else {
+                        return fail(p, "mapping keys must be plain strings".into());
+                    };
+                    if !seen.insert(text.to_string()) {
+                        return fail(p, format!("duplicate key `{text}` in this mapping"));
+                    }
+                    let k = text.to_string();
+                    self.spans.map.insert(
+                        join(&frame.path, &k),
+                        Entry {
+                            key: Some(p),
+                            value: p,
+                        },
+                    );
+                    *key = Some(k);
+                    Ok(None)
+                }
+                Some(k) => {
+                    let full = join(&frame.path, &k);
+                    let e = self.spans.map.entry(full.clone()).or_insert(Entry {
+                        key: None,
+                        value: p,
+                    });
+                    e.value = p;
+                    Ok(Some(full))
+                }
+            },
+        }
+    }
+
+    /// Documents, anchors, aliases and the collections' nesting.
+    fn structure(
+        &mut self,
+        ev: Event<'_>,
+        p: Pos,
+        node_path: Option<String>,
+        anchor: usize,
+    ) -> Result<(), ScanFail> {
         match ev {
             Event::DocumentStart(_) => {
-                documents += 1;
-                if documents > 1 {
+                self.documents += 1;
+                if self.documents > 1 {
                     return fail(
                         p,
                         "a tree file holds one YAML document; found a second `---`".into(),
@@ -249,17 +298,17 @@ pub(crate) fn scan(src: &str, limits: &Limits) -> Result<SpanMap, ScanFail> {
                 }
             }
             Event::Scalar(..) if anchor > 0 => {
-                anchor_size.insert(anchor, 1);
+                self.anchor_size.insert(anchor, 1);
             }
             Event::Alias(id) => {
                 // The alias stands for a copy of its anchor's whole value.
-                nodes += anchor_size.get(&id).copied().unwrap_or(1);
+                self.nodes += self.anchor_size.get(&id).copied().unwrap_or(1);
             }
             Event::SequenceStart(..) | Event::MappingStart(..) => {
-                if stack.len() >= limits.max_depth {
+                if self.stack.len() >= self.limits.max_depth {
                     return fail(
                         p,
-                        format!("nesting deeper than {} levels", limits.max_depth),
+                        format!("nesting deeper than {} levels", self.limits.max_depth),
                     );
                 }
                 let kind = if matches!(ev, Event::SequenceStart(..)) {
@@ -270,37 +319,22 @@ pub(crate) fn scan(src: &str, limits: &Limits) -> Result<SpanMap, ScanFail> {
                         seen: HashSet::new(),
                     }
                 };
-                stack.push(Frame {
+                self.stack.push(Frame {
                     path: node_path.unwrap_or_default(),
                     kind,
                     anchor,
-                    start: nodes - 1,
+                    start: self.nodes - 1,
                 });
             }
             Event::SequenceEnd | Event::MappingEnd => {
-                if let Some(f) = stack.pop()
+                if let Some(f) = self.stack.pop()
                     && f.anchor > 0
                 {
-                    anchor_size.insert(f.anchor, nodes - f.start);
+                    self.anchor_size.insert(f.anchor, self.nodes - f.start);
                 }
             }
             _ => {}
         }
-        if nodes > limits.max_yaml_nodes {
-            return fail(
-                p,
-                format!(
-                    "document expands to more than {} YAML nodes (aliases of aliases?)",
-                    limits.max_yaml_nodes
-                ),
-            );
-        }
+        Ok(())
     }
-    if !saw_node {
-        return fail(
-            Pos { line: 1, col: 1 },
-            "the file is empty; expected a tree file (version, tree, ...)".into(),
-        );
-    }
-    Ok(spans)
 }

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::{DrawResult, PlotScene, four_panels, key, leaf_timeline, legend, panel};
+use super::{Area, DrawResult, PlotScene, four_panels, key, leaf_timeline, legend, panel};
 use crate::run::Episode;
 use crate::task::{HockeyConfig, HockeyTrace};
 
@@ -20,63 +20,7 @@ pub fn plot_hockey(
 ) -> DrawResult<std::path::PathBuf> {
     let tr = e.trace.as_ref().ok_or("the episode kept no trace")?;
     four_panels(dir, e.index, |panels, text| {
-        let t_end = tr.t_s.last().copied().unwrap_or(1.0).max(1e-3);
-        let (lx, ly) = (config.table_size[0] / 2.0, config.table_size[1] / 2.0);
-
-        // The table from above.
-        let mut c = panel(
-            &panels[0],
-            "table: puck (blue), mallet (red), reference (pink)",
-            40,
-            text,
-        );
-        let mut ch = c.build_cartesian_2d(-(lx + 0.05)..(lx + 0.05), -(ly + 0.05)..(ly + 0.05))?;
-        if text {
-            ch.configure_mesh().x_desc("x, m").y_desc("y, m").draw()?;
-        }
-        let g = config.goal_width / 2.0;
-        let outline = vec![(-lx, g), (-lx, ly), (lx, ly), (lx, g), (lx + 0.0, g)];
-        ch.draw_series(LineSeries::new(outline, BLACK.stroke_width(3)))?;
-        ch.draw_series(LineSeries::new(
-            vec![(-lx, -g), (-lx, -ly), (lx, -ly), (lx, -g)],
-            BLACK.stroke_width(3),
-        ))?;
-        ch.draw_series(LineSeries::new(vec![(0.0, -ly), (0.0, ly)], BLACK.mix(0.3)))?;
-        for x in [-lx, lx] {
-            ch.draw_series(LineSeries::new(
-                vec![(x, -g), (x, g)],
-                GREEN.stroke_width(5),
-            ))?;
-        }
-        let pink = RGBColor(255, 150, 190);
-        ch.draw_series(LineSeries::new(
-            tr.mallet_ref.iter().map(|p| (p[0], p[1])),
-            pink.stroke_width(1),
-        ))?
-        .label("mallet reference")
-        .legend(key(pink.stroke_width(2), 20));
-        ch.draw_series(LineSeries::new(
-            tr.mallet.iter().map(|p| (p[0], p[1])),
-            RED.stroke_width(2),
-        ))?
-        .label("mallet (dot: start)")
-        .legend(key(RED.stroke_width(2), 20));
-        ch.draw_series(LineSeries::new(
-            tr.puck.iter().map(|p| (p[0], p[1])),
-            BLUE.stroke_width(2),
-        ))?
-        .label("puck (dot: start)")
-        .legend(key(BLUE.stroke_width(2), 20));
-        legend(&mut ch, SeriesLabelPosition::LowerRight, text)?;
-        if let (Some(p), Some(m)) = (tr.puck.first(), tr.mallet.first()) {
-            ch.draw_series([
-                Circle::new((p[0], p[1]), 5, BLUE.filled()),
-                Circle::new((m[0], m[1]), 5, RED.filled()),
-            ])?;
-        }
-
-        // Joint positions and velocities against their limits.
-        let colors = [RED, GREEN, BLUE];
+        table_panel(&panels[0], tr, config, text)?;
         for (k, (title, series, limits)) in [
             (
                 "joint positions, rad (limits solid, 95 % dashed)",
@@ -92,41 +36,119 @@ pub fn plot_hockey(
         .into_iter()
         .enumerate()
         {
-            let top = limits.iter().copied().fold(0.0, f64::max) * 1.05;
-            let mut c = panel(&panels[1 + k], title, 50, text);
-            let mut ch = c.build_cartesian_2d(0.0..t_end, -top..top)?;
-            if text {
-                ch.configure_mesh().x_desc("t, s").draw()?;
-            }
-            for i in 0..3 {
-                for sign in [-1.0, 1.0] {
-                    ch.draw_series(LineSeries::new(
-                        vec![(0.0, sign * limits[i]), (t_end, sign * limits[i])],
-                        colors[i].mix(0.5),
-                    ))?;
-                    ch.draw_series(DashedLineSeries::new(
-                        vec![
-                            (0.0, sign * 0.95 * limits[i]),
-                            (t_end, sign * 0.95 * limits[i]),
-                        ],
-                        6,
-                        4,
-                        colors[i].mix(0.5).into(),
-                    ))?;
-                }
-                let col = colors[i];
-                ch.draw_series(LineSeries::new(
-                    tr.t_s.iter().copied().zip(series.iter().map(|q| q[i])),
-                    col.stroke_width(2),
-                ))?
-                .label(format!("joint {}", i + 1))
-                .legend(key(col.stroke_width(2), 20));
-            }
-            legend(&mut ch, SeriesLabelPosition::LowerRight, text)?;
+            joint_panel(&panels[1 + k], title, series, limits, &tr.t_s, text)?;
         }
         leaf_timeline(&panels[3], e, &tr.t_s, leaf_names, None, text)?;
         Ok(())
     })
+}
+
+/// The table from above: rims, goals, the centre line, the puck's and mallet's paths and the
+/// commanded reference.
+fn table_panel(
+    area: &Area<'_>,
+    tr: &HockeyTrace,
+    config: &HockeyConfig,
+    text: bool,
+) -> DrawResult<()> {
+    let (lx, ly) = (config.table_size[0] / 2.0, config.table_size[1] / 2.0);
+    let mut c = panel(
+        area,
+        "table: puck (blue), mallet (red), reference (pink)",
+        40,
+        text,
+    );
+    let mut ch = c.build_cartesian_2d(-(lx + 0.05)..(lx + 0.05), -(ly + 0.05)..(ly + 0.05))?;
+    if text {
+        ch.configure_mesh().x_desc("x, m").y_desc("y, m").draw()?;
+    }
+    let g = config.goal_width / 2.0;
+    let outline = vec![(-lx, g), (-lx, ly), (lx, ly), (lx, g), (lx + 0.0, g)];
+    ch.draw_series(LineSeries::new(outline, BLACK.stroke_width(3)))?;
+    ch.draw_series(LineSeries::new(
+        vec![(-lx, -g), (-lx, -ly), (lx, -ly), (lx, -g)],
+        BLACK.stroke_width(3),
+    ))?;
+    ch.draw_series(LineSeries::new(vec![(0.0, -ly), (0.0, ly)], BLACK.mix(0.3)))?;
+    for x in [-lx, lx] {
+        ch.draw_series(LineSeries::new(
+            vec![(x, -g), (x, g)],
+            GREEN.stroke_width(5),
+        ))?;
+    }
+    let pink = RGBColor(255, 150, 190);
+    ch.draw_series(LineSeries::new(
+        tr.mallet_ref.iter().map(|p| (p[0], p[1])),
+        pink.stroke_width(1),
+    ))?
+    .label("mallet reference")
+    .legend(key(pink.stroke_width(2), 20));
+    ch.draw_series(LineSeries::new(
+        tr.mallet.iter().map(|p| (p[0], p[1])),
+        RED.stroke_width(2),
+    ))?
+    .label("mallet (dot: start)")
+    .legend(key(RED.stroke_width(2), 20));
+    ch.draw_series(LineSeries::new(
+        tr.puck.iter().map(|p| (p[0], p[1])),
+        BLUE.stroke_width(2),
+    ))?
+    .label("puck (dot: start)")
+    .legend(key(BLUE.stroke_width(2), 20));
+    legend(&mut ch, SeriesLabelPosition::LowerRight, text)?;
+    if let (Some(p), Some(m)) = (tr.puck.first(), tr.mallet.first()) {
+        ch.draw_series([
+            Circle::new((p[0], p[1]), 5, BLUE.filled()),
+            Circle::new((m[0], m[1]), 5, RED.filled()),
+        ])?;
+    }
+    Ok(())
+}
+
+/// Three joints' positions or velocities over time against their limits (solid) and the
+/// challenge's 95 % (dashed).
+fn joint_panel(
+    area: &Area<'_>,
+    title: &str,
+    series: &[[f64; 3]],
+    limits: [f64; 3],
+    t_s: &[f64],
+    text: bool,
+) -> DrawResult<()> {
+    let t_end = t_s.last().copied().unwrap_or(1.0).max(1e-3);
+    let colors = [RED, GREEN, BLUE];
+    let top = limits.iter().copied().fold(0.0, f64::max) * 1.05;
+    let mut c = panel(area, title, 50, text);
+    let mut ch = c.build_cartesian_2d(0.0..t_end, -top..top)?;
+    if text {
+        ch.configure_mesh().x_desc("t, s").draw()?;
+    }
+    for i in 0..3 {
+        for sign in [-1.0, 1.0] {
+            ch.draw_series(LineSeries::new(
+                vec![(0.0, sign * limits[i]), (t_end, sign * limits[i])],
+                colors[i].mix(0.5),
+            ))?;
+            ch.draw_series(DashedLineSeries::new(
+                vec![
+                    (0.0, sign * 0.95 * limits[i]),
+                    (t_end, sign * 0.95 * limits[i]),
+                ],
+                6,
+                4,
+                colors[i].mix(0.5).into(),
+            ))?;
+        }
+        let col = colors[i];
+        ch.draw_series(LineSeries::new(
+            t_s.iter().copied().zip(series.iter().map(|q| q[i])),
+            col.stroke_width(2),
+        ))?
+        .label(format!("joint {}", i + 1))
+        .legend(key(col.stroke_width(2), 20));
+    }
+    legend(&mut ch, SeriesLabelPosition::LowerRight, text)?;
+    Ok(())
 }
 
 impl PlotScene for crate::task::HockeyEnv {

@@ -51,6 +51,66 @@ pub(super) fn wait_point(c: &Catch) -> V2 {
     c.at - c.vel * (LEAD + accel_s(&c.vel) / 2.0)
 }
 
+/// A swing onto the puck's line: from the reference now, `t_in` before the catch's lead-in.
+struct Swing {
+    now: f64,
+    t_in: f64,
+    from: (V2, V2),
+}
+
+impl Swing {
+    /// The first swing meeting catch `c` (the puck moving along `d`) at a slide across its line
+    /// that stays inside the workspace and reach and clear of the puck, and its path.
+    fn onto(
+        &self,
+        env: &HockeyEnv,
+        c: &Catch,
+        d: V2,
+        clear_of_puck: &dyn Fn(&Path) -> bool,
+    ) -> Option<(Catch, Path)> {
+        let Swing {
+            now,
+            t_in,
+            from: (ref_p, ref_v),
+        } = *self;
+        let vel = c.vel;
+        let across = V2::new(-d.y, d.x);
+        for slide in SLIDES {
+            let u = vel + across * slide;
+            let start = c.at - u * LEAD;
+            let stop = c.at + u * (HOLD + 0.5 * brake_s(&u));
+            if !inside(env, &start, 0.0) || !inside(env, &stop, 0.0) {
+                continue;
+            }
+            let mut plan = Path::default();
+            plan.push(now, now + t_in, ref_p, ref_v, start, u);
+            if !within_reach(&plan.segments[0]) || !clear_of_puck(&plan) {
+                continue;
+            }
+            plan.segments.clear();
+            let t_end = push_feasible(env, &mut plan, now, t_in, ref_p, ref_v, start, u);
+            if t_end > c.t - LEAD + 1e-9 || !clear_of_puck(&plan) {
+                continue;
+            }
+            let t_after = c.t + HOLD;
+            let after = c.at + u * HOLD;
+            plan.push(c.t - LEAD, t_after, start, u, after, u);
+            let ta = brake_s(&u);
+            plan.push(
+                t_after,
+                t_after + ta,
+                after,
+                u,
+                after + u * (0.5 * ta),
+                V2::zeros(),
+            );
+            let c = Catch { vel: u, ..*c };
+            return Some((c, plan));
+        }
+        None
+    }
+}
+
 impl Defend {
     /// Picks the first predicted puck state, from the catch line back toward the own goal,
     /// where the mallet can be waiting on the puck's line in time, everything inside the
@@ -129,38 +189,13 @@ impl Defend {
             if t_in <= 0.1 {
                 continue;
             }
-            let across = V2::new(-d.y, d.x);
-            for slide in SLIDES {
-                let u = vel + across * slide;
-                let start = c.at - u * LEAD;
-                let stop = c.at + u * (HOLD + 0.5 * brake_s(&u));
-                if !inside(env, &start, 0.0) || !inside(env, &stop, 0.0) {
-                    continue;
-                }
-                let mut plan = Path::default();
-                plan.push(now, now + t_in, ref_p, ref_v, start, u);
-                if !within_reach(&plan.segments[0]) || !clear_of_puck(&plan) {
-                    continue;
-                }
-                plan.segments.clear();
-                let t_end = push_feasible(env, &mut plan, now, t_in, ref_p, ref_v, start, u);
-                if t_end > c.t - LEAD + 1e-9 || !clear_of_puck(&plan) {
-                    continue;
-                }
-                let t_after = c.t + HOLD;
-                let after = c.at + u * HOLD;
-                plan.push(c.t - LEAD, t_after, start, u, after, u);
-                let ta = brake_s(&u);
-                plan.push(
-                    t_after,
-                    t_after + ta,
-                    after,
-                    u,
-                    after + u * (0.5 * ta),
-                    V2::zeros(),
-                );
-                let c = Catch { vel: u, ..c };
-                return (path, Some((c, plan)));
+            let swing = Swing {
+                now,
+                t_in,
+                from: (ref_p, ref_v),
+            };
+            if let Some(found) = swing.onto(env, &c, d, &clear_of_puck) {
+                return (path, Some(found));
             }
         }
         (path, None)

@@ -11,7 +11,7 @@ use rand_chacha::ChaCha8Rng;
 use super::super::TaskError;
 use super::super::puck::PuckModel;
 use crate::control::{JointPd, PdGains, SafetyBox, SafetyFilter};
-use crate::robot::{Model, PositionIk};
+use crate::robot::{Frame, Model, PositionIk};
 use crate::sim::{SimParams, World};
 
 use super::HockeyEnv;
@@ -297,6 +297,62 @@ impl HockeyConfig {
         }
     }
 
+    /// The rims: the long sides, then each end in two pieces around its goal mouth.
+    fn add_rims(&self, world: &mut World) {
+        let (lx, ly) = (self.table_size[0] / 2.0, self.table_size[1] / 2.0);
+        let t = self.rim_thickness;
+        let h = 0.02;
+        let rim = |w: &mut World, x: f64, y: f64, hx: f64, hy: f64| {
+            let id = w.add_rim(
+                &Isometry3::translation(x, y, h),
+                [hx, hy, h],
+                self.rim_restitution,
+            );
+            w.name_object(id, &format!("rim{}", id.0));
+        };
+        rim(world, 0.0, ly + t / 2.0, lx + t, t / 2.0);
+        rim(world, 0.0, -ly - t / 2.0, lx + t, t / 2.0);
+        let g = self.goal_width / 2.0;
+        let piece = (ly - g) / 2.0;
+        for sx in [-1.0, 1.0] {
+            for sy in [-1.0, 1.0] {
+                rim(world, sx * (lx + t / 2.0), sy * (g + piece), t / 2.0, piece);
+            }
+        }
+    }
+
+    /// The joint PD chain (with the safety filter keeping the mallet inside the rims, if on)
+    /// and the mallet's position IK within the PD's share of the joint limits.
+    fn controllers(
+        &self,
+        model: &Arc<Model>,
+        base: &Isometry3<f64>,
+        mallet: &Frame,
+    ) -> Result<(JointPd, PositionIk), TaskError> {
+        let mut pd = JointPd::new(model, self.pd.clone(), &self.q0, 1.0 / self.control_hz)?;
+        if self.safety.filter {
+            // The challenge's end-effector bound: the mallet centre inside the rims.
+            let lx = self.table_size[0] / 2.0;
+            let y = self.table_size[1] / 2.0 - self.mallet_radius;
+            let b = SafetyBox {
+                frame: mallet.clone(),
+                lo: [-lx + self.mallet_radius, -y],
+                hi: [f64::INFINITY, y],
+                margin_m: self.safety.margin_m,
+            };
+            pd = pd.with_safety(SafetyFilter::new(model, *base, &b));
+        }
+        let f = self.pd.limit_fraction;
+        let ik = PositionIk {
+            frame: mallet.clone(),
+            axes: vec![0, 1],
+            rest: self.q0.to_vec(),
+            lower: model.bodies.iter().map(|b| f * b.limits.lower).collect(),
+            upper: model.bodies.iter().map(|b| f * b.limits.upper).collect(),
+        };
+        Ok((pd, ik))
+    }
+
     /// Builds the scene of `seed`.
     pub fn build(&self, model: Arc<Model>, seed: u64) -> Result<HockeyEnv, TaskError> {
         self.check().map_err(TaskError::Fields)?;
@@ -318,33 +374,7 @@ impl HockeyConfig {
             .clone();
         let substeps = (1.0 / (self.control_hz * self.sim.dt_s)).round().max(1.0) as usize;
         let mut world = World::new(&self.sim);
-        let (lx, ly) = (self.table_size[0] / 2.0, self.table_size[1] / 2.0);
-        let t = self.rim_thickness;
-        let h = 0.02;
-        let rim = |w: &mut World, x: f64, y: f64, hx: f64, hy: f64| {
-            let id = w.add_rim(
-                &Isometry3::translation(x, y, h),
-                [hx, hy, h],
-                self.rim_restitution,
-            );
-            w.name_object(id, &format!("rim{}", id.0));
-        };
-        // Long sides, then each end in two pieces around its goal mouth.
-        rim(&mut world, 0.0, ly + t / 2.0, lx + t, t / 2.0);
-        rim(&mut world, 0.0, -ly - t / 2.0, lx + t, t / 2.0);
-        let g = self.goal_width / 2.0;
-        let piece = (ly - g) / 2.0;
-        for sx in [-1.0, 1.0] {
-            for sy in [-1.0, 1.0] {
-                rim(
-                    &mut world,
-                    sx * (lx + t / 2.0),
-                    sy * (g + piece),
-                    t / 2.0,
-                    piece,
-                );
-            }
-        }
+        self.add_rims(&mut world);
         let mut faults = crate::task::FaultState::new(&self.faults, seed);
         let puck = world.add_puck(
             &Vector3::new(0.0, 0.0, 0.01),
@@ -358,27 +388,7 @@ impl HockeyConfig {
             Isometry3::translation(self.robot_base[0], self.robot_base[1], self.robot_base[2]);
         let robot = world.add_robot(model.clone(), &base, &self.q0, 0.0);
         world.set_robot_restitution(robot, self.mallet_restitution);
-        let mut pd = JointPd::new(&model, self.pd.clone(), &self.q0, 1.0 / self.control_hz)?;
-        if self.safety.filter {
-            // The challenge's end-effector bound: the mallet centre inside the rims.
-            let lx = self.table_size[0] / 2.0;
-            let y = self.table_size[1] / 2.0 - self.mallet_radius;
-            let b = SafetyBox {
-                frame: mallet.clone(),
-                lo: [-lx + self.mallet_radius, -y],
-                hi: [f64::INFINITY, y],
-                margin_m: self.safety.margin_m,
-            };
-            pd = pd.with_safety(SafetyFilter::new(&model, base, &b));
-        }
-        let f = self.pd.limit_fraction;
-        let ik = PositionIk {
-            frame: mallet.clone(),
-            axes: vec![0, 1],
-            rest: self.q0.to_vec(),
-            lower: model.bodies.iter().map(|b| f * b.limits.lower).collect(),
-            upper: model.bodies.iter().map(|b| f * b.limits.upper).collect(),
-        };
+        let (pd, ik) = self.controllers(&model, &base, &mallet)?;
         let home3 = model
             .frame_pose(&model.forward(&base, &self.q0), &mallet)
             .translation
