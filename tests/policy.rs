@@ -447,3 +447,36 @@ fn the_cloned_policies_stack_through_a_noisy_camera() {
 fn the_sac_pick_learned_from_scratch_lifts_the_cube() {
     succeeds_at_its_rate("trees/pick_agent_above.yaml", 21, 8, 0.921, "lifted");
 }
+
+/// A learned leaf's joint features are as wide as the scene's arm: a 5-input model observing
+/// `joint_positions` loads for an arm driving five joints and is refused, at load and naming
+/// both widths, for the scene's seven.
+#[test]
+fn joint_features_are_as_wide_as_the_scenes_arm() {
+    let dir = std::env::temp_dir().join(format!("arbor-layout-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(
+        format!("{FIX}/tiny_torchscript.onnx"),
+        dir.join("tiny_torchscript.onnx"),
+    )
+    .unwrap();
+    let tree = dir.join("joints.yaml");
+    std::fs::write(
+        &tree,
+        "version: 1\ntask: stack\nblackboard: { source: cubeA, target: cubeB }\ntree:\n  policy:\n    model: tiny_torchscript.onnx\n    observation: joint_positions\n    action: dx, dy, dz, grip\n",
+    )
+    .unwrap();
+    let five = [
+        "robot.arm_joints=[right_j0, right_j1, right_j2, right_j3, right_j4]".to_string(),
+        "robot.q0=[0, -1.18, 0, 2.18, 0]".to_string(),
+    ];
+    assert!(arbor::run::load(&tree, &five).is_ok());
+    let e = arbor::run::load(&tree, &[])
+        .err()
+        .expect("seven joints, five inputs");
+    let m = e.to_string();
+    assert!(
+        m.contains("joints.yaml:5:3") && m.contains("takes [batch, 5]") && m.contains("has 7"),
+        "{m}"
+    );
+}

@@ -26,11 +26,13 @@ pub enum FeatureError {
     /// A feature of an object the scene does not have.
     #[error("the scene has no object `{0}`")]
     NoObject(String),
-    /// A feature of a fixed width the robot cannot fill.
-    #[error("`{feature}` is seven joints wide and this arm drives {joints}")]
+    /// A feature parsed for an arm of another joint count than this one's.
+    #[error("`{feature}` was read {width} joints wide and this arm drives {joints}")]
     Width {
         /// The feature.
         feature: &'static str,
+        /// The joints it was read for.
+        width: usize,
         /// The arm's joints.
         joints: usize,
     },
@@ -48,6 +50,9 @@ pub enum FeatureError {
 pub trait PolicyScene: Sized + 'static {
     /// A parsed observation feature.
     type Feature: Clone + std::fmt::Debug + Send + Sync + 'static;
+    /// What of a world shapes its features' widths (the arm's joint count); its default is the
+    /// seeds' (a 7-joint arm).
+    type Layout: Clone + std::fmt::Debug + Default + PartialEq + Send + Sync + 'static;
 
     /// Everything the leaves' last command set in the control layer, so an expert ticked in
     /// shadow (DAgger) sees its own last command, not the learner's.
@@ -65,9 +70,15 @@ pub trait PolicyScene: Sized + 'static {
         own.clone()
     }
 
-    /// Parses a feature name into its evaluator and its component names (`ee_to_cubeA.x`, …);
-    /// an error lists what the scene offers.
-    fn feature(name: &str) -> Result<(Self::Feature, Vec<String>), FeatureError>;
+    /// Parses a feature name into its evaluator and its component names (`ee_to_cubeA.x`, …)
+    /// in a world of `layout`; an error lists what the scene offers.
+    fn feature(
+        name: &str,
+        layout: &Self::Layout,
+    ) -> Result<(Self::Feature, Vec<String>), FeatureError>;
+
+    /// This world's layout.
+    fn layout(&self) -> Self::Layout;
 
     /// Appends the feature's value now; an error if it does not exist in this scene (an object
     /// of another name).
@@ -134,7 +145,7 @@ pub fn dataset_spec<S: PolicyScene>(
 ) -> Result<crate::record::dataset::DatasetSpec, FeatureError> {
     let mut features = Vec::new();
     for name in recorded_features(scene, extra) {
-        let (_, comps) = S::feature(&name)?;
+        let (_, comps) = S::feature(&name, &scene.layout())?;
         features.push((name, comps));
     }
     Ok(crate::record::dataset::DatasetSpec {
@@ -184,14 +195,16 @@ pub fn observe_all<S: PolicyScene>(
     features.iter().try_for_each(|f| scene.observe(f, out))
 }
 
-/// Parses every feature of a comma- or space-separated list, with the total width.
+/// Parses every feature of a comma- or space-separated list in a world of `layout`, with the
+/// components' names.
 pub fn parse_features<S: PolicyScene>(
     list: &str,
+    layout: &S::Layout,
 ) -> Result<(Vec<S::Feature>, Vec<String>), FeatureError> {
     let mut feats = Vec::new();
     let mut names = Vec::new();
     for n in list_items(list) {
-        let (f, comps) = S::feature(n)?;
+        let (f, comps) = S::feature(n, layout)?;
         feats.push(f);
         names.extend(comps);
     }

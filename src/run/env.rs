@@ -204,6 +204,7 @@ pub(super) fn usage(plan: &Plan, m: String) -> EnvError {
 fn spec_of<S: PolicyScene>(
     plan: &Plan,
     setup_period_s: f64,
+    layout: &S::Layout,
 ) -> Result<(EnvSpec, Vec<S::Feature>), EnvError> {
     let agents: Vec<usize> = plan.agent_slots().collect();
     let Some(&first) = agents.first() else {
@@ -226,7 +227,7 @@ fn spec_of<S: PolicyScene>(
             )
         })?;
         let (features, names) =
-            parse_features::<S>(written).map_err(|m| usage(plan, m.to_string()))?;
+            parse_features::<S>(written, layout).map_err(|m| usage(plan, m.to_string()))?;
         let width = parse_action::<S>(plan.nodes[i].literal_str("action").unwrap_or_default())
             .map_err(|m| usage(plan, format!("{}: {m}", plan.nodes[i].path)))?;
         match &spec {
@@ -351,7 +352,8 @@ impl AgentEnv {
         let probe = setup
             .scene(0, 0)
             .map_err(|e| EpisodeError::Build(std::sync::Arc::new(e)))?;
-        let (spec, features) = spec_of::<S>(&setup.plan, probe.control_period_s())?;
+        let layout = probe.layout();
+        let (spec, features) = spec_of::<S>(&setup.plan, probe.control_period_s(), &layout)?;
         probe
             .reward_value(&reward)
             .map_err(|m| usage(&setup.plan, format!("reward: {m}")))?;
@@ -367,6 +369,7 @@ impl AgentEnv {
                 reward: reward.clone(),
                 _scene: std::marker::PhantomData,
             }),
+            layout,
         );
         let r = reward.clone();
         let thread = std::thread::Builder::new()

@@ -226,7 +226,7 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
         let dataset = if let Some(fk) = &keep.frames {
             let mut features = Vec::new();
             for name in crate::learn::recorded_features(env, &fk.features) {
-                let (f, comps) = E::feature(&name).map_err(|e| failed(&e))?;
+                let (f, comps) = E::feature(&name, &env.layout()).map_err(|e| failed(&e))?;
                 features.push((f, comps.len()));
             }
             let labels = |p: &Plan| -> Vec<Arc<str>> {

@@ -1,7 +1,8 @@
 //! From a tree file to everything a run needs: the world its `task:` names, the registry of
-//! that world's leaves, the checked plan (every leaf built once, models loaded), the scene
-//! read from its files with `--world` overrides and checked, the goal's blackboard keys
-//! resolved, and the robot loaded. Every failure is a located load error.
+//! that world's leaves, the checked plan, the scene read from its files with `--world`
+//! overrides and checked, the goal's blackboard keys resolved, the robot loaded, and the tree
+//! built once for that robot (models loaded, every leaf checked). Every failure is a located
+//! load error.
 
 use std::path::Path;
 
@@ -39,9 +40,9 @@ pub(crate) fn top_map(path: &Path, max_bytes: usize) -> Option<serde_yaml::Mappi
     }
 }
 
-/// Loads and checks a tree file against its world's registry; building one tree loads its
-/// models and checks every leaf before any episode runs. The kind comes back for loading the
-/// world.
+/// Loads and checks a tree file against its world's registry (node kinds, ports, keys); the
+/// kind comes back for loading the world, where the tree is built once for its robot
+/// ([`load_plan`]).
 pub fn plan_tree(file: &Path) -> Result<(Plan, &'static dyn Kind), LoadErrors> {
     let kind = kind_for(task_of(file).as_deref()).map_err(|m| file_error(file, m.to_string()))?;
     Ok((kind.plan(file)?, kind))
@@ -85,7 +86,7 @@ pub fn arm_setup(plan: Plan, overrides: &[&str]) -> Result<Setup<ArmEnv>, LoadEr
     let (config, model) = ArmKind::read(&plan, Some(&ArmKind::default_scene()), &o, false)?;
     Ok(Setup {
         plan,
-        registry: ArmKind::registry(),
+        registry: ArmKind::registry(&ArmKind::layout(&config, &model)),
         config,
         model,
     })

@@ -74,26 +74,33 @@ fn spec<S: PolicyScene>() -> KindSpec {
     super::policy::action_port::<S>(spec)
 }
 
-/// The observation features an `agent` leaf's arguments declare, with their component names.
+/// The observation features an `agent` leaf's arguments declare in a world of `layout`, with
+/// their component names.
 pub fn declared<S: PolicyScene>(
     a: &LeafArgs<'_>,
+    layout: &S::Layout,
 ) -> Result<(Vec<S::Feature>, Vec<String>), LeafError> {
     let observation = a.literal_str("observation")?.unwrap_or_default();
     super::policy::declared_action::<S>(a)?;
-    parse_features::<S>(&observation).map_err(|e| LeafError::Port {
+    parse_features::<S>(&observation, layout).map_err(|e| LeafError::Port {
         port: "observation".into(),
         source: Box::new(e),
     })
 }
 
-/// Registers `agent` for scene `S`, filled by its model (or by nothing) until [`attach`].
-pub(crate) fn register<S: PolicyScene>(r: &mut Registry<S>) -> Result<(), RegistryError>
+/// Registers `agent` for scene `S` in worlds of `layout`, filled by its model (or by nothing)
+/// until [`attach`].
+pub(crate) fn register<S: PolicyScene>(
+    r: &mut Registry<S>,
+    layout: &S::Layout,
+) -> Result<(), RegistryError>
 where
     S::Feature: Send,
 {
-    let policy = super::policy::builder::<S>(false);
+    let policy = super::policy::builder::<S>(false, layout.clone());
+    let layout = layout.clone();
     let build: LeafBuilder<S> = Arc::new(move |a: &LeafArgs<'_>| {
-        declared::<S>(a)?;
+        declared::<S>(a, &layout)?;
         match a.literal_str("model")?.filter(|m| !m.is_empty()) {
             Some(_) => policy(a),
             None => Ok(Box::new(Unfilled(a.path().to_owned())) as Box<dyn Leaf<S>>),
@@ -102,13 +109,14 @@ where
     r.register(spec::<S>(), build)
 }
 
-/// Makes `agent` leaves of trees built from `r` act through `agent` instead of their model.
-pub fn attach<S: PolicyScene>(r: &mut Registry<S>, agent: Arc<dyn Agent<S>>)
+/// Makes `agent` leaves of trees built from `r` (for worlds of `layout`) act through `agent`
+/// instead of their model.
+pub fn attach<S: PolicyScene>(r: &mut Registry<S>, agent: Arc<dyn Agent<S>>, layout: S::Layout)
 where
     S::Feature: Send,
 {
     let build: LeafBuilder<S> = Arc::new(move |a: &LeafArgs<'_>| {
-        let (features, names) = declared::<S>(a)?;
+        let (features, names) = declared::<S>(a, &layout)?;
         Ok(Box::new(Slot::<S> {
             features,
             obs: Vec::with_capacity(names.len()),

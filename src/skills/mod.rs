@@ -13,7 +13,7 @@ pub mod arm;
 pub mod hockey;
 mod policy;
 
-pub use arm::{ArmFeature, arm_registry, register_arm};
+pub use arm::{ArmFeature, ArmLayout, arm_registry, arm_registry_for, register_arm};
 pub use hockey::{HockeyFeature, hockey_registry, register_hockey};
 
 use crate::learn::list_items;

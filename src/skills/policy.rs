@@ -79,16 +79,18 @@ fn build<S: PolicyScene>(
     a: &LeafArgs<'_>,
     cache: &Cache,
     with_align: bool,
+    layout: &S::Layout,
 ) -> Result<Box<dyn Leaf<S>>, LeafError>
 where
     S::Feature: Send,
 {
     let model = a.literal_str("model")?.unwrap_or_default();
     let observation = a.literal_str("observation")?.unwrap_or_default();
-    let (features, names) = parse_features::<S>(&observation).map_err(|e| LeafError::Port {
-        port: "observation".into(),
-        source: Box::new(e),
-    })?;
+    let (features, names) =
+        parse_features::<S>(&observation, layout).map_err(|e| LeafError::Port {
+            port: "observation".into(),
+            source: Box::new(e),
+        })?;
     let listed: Vec<&str> = list_items(&observation).collect();
     let declared = format!("observation [{}]", listed.join(", "));
     let width = declared_action::<S>(a)?;
@@ -164,23 +166,25 @@ pub(super) fn action_port<S: PolicyScene>(spec: KindSpec) -> KindSpec {
     spec.input_or::<String>("action", String::new(), &doc)
 }
 
-/// A `policy` leaf's constructor, with its own cache of loaded models (the `agent` leaf runs
-/// its model through one).
+/// A `policy` leaf's constructor for worlds of `layout`, with its own cache of loaded models
+/// (the `agent` leaf runs its model through one).
 pub(super) fn builder<S: PolicyScene>(
     with_align: bool,
+    layout: S::Layout,
 ) -> impl Fn(&LeafArgs<'_>) -> Result<Box<dyn Leaf<S>>, LeafError> + Send + Sync + 'static
 where
     S::Feature: Send,
 {
     let cache: Cache = Arc::default();
-    move |a| build::<S>(a, &cache, with_align)
+    move |a| build::<S>(a, &cache, with_align, &layout)
 }
 
-/// Registers `policy` for scene `S`; `align` adds the arm's port that keeps the fingers square
-/// to an object while the policy moves the grip point.
+/// Registers `policy` for scene `S` in worlds of `layout`; `align` adds the arm's port that
+/// keeps the fingers square to an object while the policy moves the grip point.
 pub(crate) fn register<S: PolicyScene>(
     r: &mut Registry<S>,
     with_align: bool,
+    layout: &S::Layout,
 ) -> Result<(), RegistryError>
 where
     S::Feature: Send,
@@ -206,5 +210,5 @@ where
             "keep the fingers square to this object's faces (empty: hold the current yaw)",
         );
     }
-    r.register(spec, Arc::new(builder::<S>(with_align)))
+    r.register(spec, Arc::new(builder::<S>(with_align, layout.clone())))
 }

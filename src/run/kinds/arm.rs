@@ -1,4 +1,4 @@
-//! The arm kind: a 7-DoF arm on a table with objects, fixtures and a goal (`scenes/stack.yaml`
+//! The arm kind: an arm (7 joints in the seeds') on a table with objects, fixtures and a goal (`scenes/stack.yaml`
 //! and the scenes built on it). Its scene is `task::ArmScene`, its leaves `skills::arm`.
 
 use std::path::{Path, PathBuf};
@@ -8,6 +8,7 @@ use super::SceneKind;
 use crate::bt::{LoadErrors, Plan, Registry};
 use crate::robot::Model;
 use crate::run::world::WorldDoc;
+use crate::skills::ArmLayout;
 use crate::task::{ArmEnv, ArmScene};
 
 /// Arm scenes (`kind: arm`; trees write `task: stack` or `task: arm`).
@@ -18,8 +19,15 @@ impl SceneKind for ArmKind {
     const TASKS: &'static [&'static str] = &["arm", "stack"];
     type Env = ArmEnv;
 
-    fn registry() -> Registry<ArmEnv> {
-        crate::skills::arm_registry()
+    fn registry(layout: &ArmLayout) -> Registry<ArmEnv> {
+        crate::skills::arm_registry_for(layout)
+    }
+
+    fn layout(config: &ArmScene, _: &Model) -> ArmLayout {
+        // The joints the OSC drives, each checked against the URDF when the scene was read.
+        ArmLayout {
+            arm_joints: config.robot.arm_joints.len(),
+        }
     }
 
     fn default_scene() -> PathBuf {

@@ -18,9 +18,11 @@ impl SceneKind for HockeyKind {
     const TASKS: &'static [&'static str] = &["hockey"];
     type Env = HockeyEnv;
 
-    fn registry() -> Registry<HockeyEnv> {
+    fn registry(_: &()) -> Registry<HockeyEnv> {
         crate::skills::hockey_registry()
     }
+
+    fn layout(_: &HockeyConfig, _: &Model) {}
 
     fn default_scene() -> PathBuf {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/hockey.yaml")

@@ -32,8 +32,12 @@ pub trait SceneKind: Send + Sync + 'static {
     /// The environment an episode of it runs in.
     type Env: Scene + Context + PolicyScene + RewardScene + PlotScene;
 
-    /// The registry of its leaves (with the engine's built-in nodes).
-    fn registry() -> Registry<Self::Env>;
+    /// The registry of its leaves (with the engine's built-in nodes) for worlds of `layout`.
+    fn registry(layout: &Layout<Self>) -> Registry<Self::Env>;
+
+    /// The layout of its world `config` with robot `model` (the arm's joint count), which
+    /// shapes its learned leaves' features.
+    fn layout(config: &<Self::Env as Scene>::Config, model: &Model) -> Layout<Self>;
 
     /// The scene a tree of this kind runs in when its `world:` names none.
     fn default_scene() -> PathBuf;
@@ -49,6 +53,15 @@ pub trait SceneKind: Send + Sync + 'static {
     ) -> Result<(<Self::Env as Scene>::Config, Arc<Model>), LoadErrors>;
 }
 
+/// The layout of kind `K`'s worlds.
+pub type Layout<K> = <<K as SceneKind>::Env as PolicyScene>::Layout;
+
+/// The registry of kind `K` for the default layout (the seeds' robots): what checks a tree's
+/// node kinds and ports before its world is read.
+fn default_registry<K: SceneKind>() -> Registry<K::Env> {
+    K::registry(&Default::default())
+}
+
 /// A kind as the table holds it: the same operations, with the types erased.
 pub trait Kind: Sync {
     /// The kind's name.
@@ -57,14 +70,17 @@ pub trait Kind: Sync {
     fn tasks(&self) -> &'static [&'static str];
     /// Every node kind its trees may use.
     fn manifest(&self) -> Vec<KindSpec>;
-    /// Loads and checks a tree file against its registry, building it once (models loaded,
-    /// every leaf checked).
+    /// Loads and checks a tree file against its registry (node kinds, ports, keys); a tree
+    /// with no world is built once too. A scene kind's tree is built once when its world is
+    /// loaded ([`Kind::load`]), where its learned leaves' widths are the robot's.
     fn plan(&self, file: &Path) -> Result<Plan, LoadErrors>;
     /// [`Kind::plan`] for a tree given as a string.
     fn plan_str(&self, name: &str, src: &str) -> Result<Plan, LoadErrors>;
     /// The tree as BehaviorTree.CPP XML.
     fn btcpp_xml(&self, plan: &Plan, flavor: crate::bt::export::XmlFlavor) -> String;
-    /// A checked plan with its scene read (with `overrides`) and its robot loaded.
+    /// A checked plan with its scene read (with `overrides`) and its robot loaded, and the
+    /// tree built once against the registry of that world's layout (models loaded, every leaf
+    /// checked).
     fn load(&self, plan: Plan, overrides: &[String]) -> Result<Loaded, LoadErrors>;
     /// Checks a scene file of this kind on its own (its goal's blackboard keys left for a tree).
     fn check_scene(&self, file: &Path) -> Result<(), LoadErrors>;
@@ -102,26 +118,28 @@ where
     }
 
     fn manifest(&self) -> Vec<KindSpec> {
-        K::registry().kinds().cloned().collect()
+        default_registry::<K>().kinds().cloned().collect()
     }
 
     fn plan(&self, file: &Path) -> Result<Plan, LoadErrors> {
-        checked_plan(&K::registry(), file)
+        crate::bt::Loader::new(&default_registry::<K>()).plan(file)
     }
 
     fn plan_str(&self, name: &str, src: &str) -> Result<Plan, LoadErrors> {
-        crate::bt::Loader::new(&K::registry()).plan_str(name, src)
+        crate::bt::Loader::new(&default_registry::<K>()).plan_str(name, src)
     }
 
     fn btcpp_xml(&self, plan: &Plan, flavor: crate::bt::export::XmlFlavor) -> String {
-        crate::bt::export::btcpp_xml(plan, &K::registry(), flavor)
+        crate::bt::export::btcpp_xml(plan, &default_registry::<K>(), flavor)
     }
 
     fn load(&self, plan: Plan, overrides: &[String]) -> Result<Loaded, LoadErrors> {
         let (config, model) = K::read(&plan, Some(&K::default_scene()), overrides, false)?;
+        let registry = K::registry(&K::layout(&config, &model));
+        plan.build(&registry)?;
         Ok(Loaded::new(Setup {
             plan,
-            registry: K::registry(),
+            registry,
             config,
             model,
         }))

@@ -33,7 +33,8 @@ impl Dataset {
         }
         let mut features = crate::skills::observed_features(tree);
         for name in &plan.features {
-            S::feature(name)
+            // A name the scene has not, refused before the run; widths are the world's.
+            S::feature(name, &Default::default())
                 .map_err(|e| RunError::Input(format!("--record-feature {name}: {e}")))?;
             if !features.contains(name) {
                 features.push(name.clone());

@@ -26,17 +26,38 @@ pub enum ArmFeature {
     /// `goal_face_yaw_<object>`: the same for the OSC's orientation goal, the yaw last asked
     /// for: what is left to command, where `face_yaw_` is what the tool still lags.
     GoalFaceYaw(String),
-    /// `joint_positions`: the seven arm joints, rad.
-    JointPositions,
-    /// `joint_velocities`: the seven arm joints, rad/s.
-    JointVelocities,
+    /// `joint_positions`: the arm's joints, base to tool, rad; as many as the layout's arm has.
+    JointPositions(usize),
+    /// `joint_velocities`: the arm's joints, base to tool, rad/s.
+    JointVelocities(usize),
+}
+
+/// What of an arm world shapes its features: how many joints the arm has (`robot.arm_joints`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ArmLayout {
+    /// The arm's joints (the gripper's fingers apart).
+    pub arm_joints: usize,
+}
+
+impl Default for ArmLayout {
+    /// The seeds' arms (Sawyer, Panda): seven joints.
+    fn default() -> Self {
+        ArmLayout { arm_joints: 7 }
+    }
 }
 
 const ARM_FEATURES: &str = "ee_to_<object>, <object>_position, misalignment_<object>, face_yaw_<object>, goal_face_yaw_<object>, grip_position, grip_height, gripper_fingers, joint_positions, joint_velocities";
 
 impl PolicyScene for ArmEnv {
     type Feature = ArmFeature;
+    type Layout = ArmLayout;
     type Command = (ArmCommand, f64);
+
+    fn layout(&self) -> ArmLayout {
+        ArmLayout {
+            arm_joints: self.arm_joints().0.len(),
+        }
+    }
 
     fn command_state(&self) -> (ArmCommand, f64) {
         (self.command(), self.yaw_goal())
@@ -55,7 +76,7 @@ impl PolicyScene for ArmEnv {
         (own.0, self.yaw_goal())
     }
 
-    fn feature(name: &str) -> Result<(ArmFeature, Vec<String>), FeatureError> {
+    fn feature(name: &str, layout: &ArmLayout) -> Result<(ArmFeature, Vec<String>), FeatureError> {
         let f = if let Some(o) = name.strip_prefix("ee_to_").filter(|o| !o.is_empty()) {
             ArmFeature::EeTo(o.to_owned())
         } else if name == "grip_position" {
@@ -76,8 +97,8 @@ impl PolicyScene for ArmEnv {
         } else {
             match name {
                 "gripper_fingers" => ArmFeature::Fingers,
-                "joint_positions" => ArmFeature::JointPositions,
-                "joint_velocities" => ArmFeature::JointVelocities,
+                "joint_positions" => ArmFeature::JointPositions(layout.arm_joints),
+                "joint_velocities" => ArmFeature::JointVelocities(layout.arm_joints),
                 _ => {
                     return Err(FeatureError::Unknown {
                         name: name.to_owned(),
@@ -93,7 +114,7 @@ impl PolicyScene for ArmEnv {
             ArmFeature::FaceYaw(_) | ArmFeature::GoalFaceYaw(_) => {
                 vec![format!("{name}.sin4"), format!("{name}.cos4")]
             }
-            ArmFeature::JointPositions | ArmFeature::JointVelocities => indexed(name, 7),
+            ArmFeature::JointPositions(n) | ArmFeature::JointVelocities(n) => indexed(name, *n),
             _ => xyz(name),
         };
         Ok((f, comps))
@@ -125,21 +146,19 @@ impl PolicyScene for ArmEnv {
                 out.push((self.grip_position().z - self.table_top_z()) as f32)
             }
             ArmFeature::Fingers => out.extend(self.fingers().iter().map(|&x| x as f32)),
-            ArmFeature::JointPositions | ArmFeature::JointVelocities => {
+            ArmFeature::JointPositions(n) | ArmFeature::JointVelocities(n) => {
                 let (q, qd) = self.arm_joints();
-                let v = if matches!(f, ArmFeature::JointPositions) {
-                    q
-                } else {
-                    qd
-                };
-                // Declared seven wide (seed 001's arms); the arm's own joints, base to tool.
-                if v.len() != 7 {
+                let positions = matches!(f, ArmFeature::JointPositions(_));
+                let v = if positions { q } else { qd };
+                // Parsed for this world's layout; a feature parsed for another arm is refused.
+                if v.len() != *n {
                     return Err(FeatureError::Width {
-                        feature: if matches!(f, ArmFeature::JointPositions) {
+                        feature: if positions {
                             "joint_positions"
                         } else {
                             "joint_velocities"
                         },
+                        width: *n,
                         joints: v.len(),
                     });
                 }

@@ -8,7 +8,7 @@ mod gripper;
 mod motion;
 mod reward;
 
-pub use features::ArmFeature;
+pub use features::{ArmFeature, ArmLayout};
 
 use crate::bt::{Context, Registry, RegistryError};
 use crate::task::{ArmEnv, ArmView};
@@ -27,19 +27,24 @@ impl Context for ArmEnv {
     }
 }
 
-/// Registers every arm leaf.
-pub fn register_arm(r: &mut Registry<ArmEnv>) -> Result<(), RegistryError> {
+/// Registers every arm leaf for arms of `layout` (the learned leaves' feature widths).
+pub fn register_arm(r: &mut Registry<ArmEnv>, layout: &ArmLayout) -> Result<(), RegistryError> {
     motion::register(r)?;
     gripper::register(r)?;
     conditions::register(r)?;
-    super::policy::register(r, true)?;
-    super::agent::register(r)?;
+    super::policy::register(r, true, layout)?;
+    super::agent::register(r, layout)?;
     Ok(())
 }
 
-/// A registry with the built-in nodes and every arm leaf.
+/// A registry with the built-in nodes and every arm leaf, for the seeds' 7-joint arms.
 pub fn arm_registry() -> Registry<ArmEnv> {
+    arm_registry_for(&ArmLayout::default())
+}
+
+/// [`arm_registry`] for arms of `layout`.
+pub fn arm_registry_for(layout: &ArmLayout) -> Registry<ArmEnv> {
     let mut r = Registry::new();
-    register_arm(&mut r).expect("arm leaves have distinct names");
+    register_arm(&mut r, layout).expect("arm leaves have distinct names");
     r
 }

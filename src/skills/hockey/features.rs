@@ -51,7 +51,11 @@ const HOCKEY_FEATURES: [&str; 8] = [
 
 impl PolicyScene for HockeyEnv {
     type Feature = HockeyFeature;
+    /// The table's arm is the challenge's 3-joint planar arm, checked when the scene is built.
+    type Layout = ();
     type Command = crate::task::HockeyCommand;
+
+    fn layout(&self) {}
 
     fn command_state(&self) -> crate::task::HockeyCommand {
         self.command_state()
@@ -68,7 +72,7 @@ impl PolicyScene for HockeyEnv {
         self.command_state()
     }
 
-    fn feature(name: &str) -> Result<(HockeyFeature, Vec<String>), FeatureError> {
+    fn feature(name: &str, _: &()) -> Result<(HockeyFeature, Vec<String>), FeatureError> {
         use HockeyFeature::*;
         let f = match name {
             "puck_position" => PuckPosition,

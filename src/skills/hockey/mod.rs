@@ -113,8 +113,8 @@ pub fn register_hockey(r: &mut Registry<HockeyEnv>) -> Result<(), RegistryError>
         .input_or::<f64>("speed", 0.3, "m/s"),
         Arc::new(|a| Ok(Box::new(Slow(a.input("speed")?)))),
     )?;
-    super::policy::register(r, false)?;
-    super::agent::register(r)?;
+    super::policy::register(r, false, &())?;
+    super::agent::register(r, &())?;
     Ok(())
 }
 
