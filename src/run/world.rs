@@ -271,7 +271,7 @@ impl WorldDoc {
         };
         if let Some(k) = map.remove("kind") {
             let (l, c) = positions.get("kind").copied().unwrap_or((1, 1));
-            self.check_kind(&k).map_err(|m| at(l, c, m))?;
+            self.check_kind(&k).map_err(|e| at(l, c, e.to_string()))?;
         }
         if let Some(base) = map.remove("scene") {
             let Value::String(b) = base else {
@@ -303,16 +303,14 @@ impl WorldDoc {
     }
 
     /// A scene file's `kind:` is a kind's name, and the tree's where the tree names one.
-    fn check_kind(&self, k: &Value) -> Result<(), String> {
+    fn check_kind(&self, k: &Value) -> Result<(), KindError> {
         match (k.as_str(), self.kind) {
-            (Some(k), Some(want)) if k != want => Err(format!(
-                "this scene is of kind `{k}`, and the tree's `task:` runs a `{want}` scene"
-            )),
+            (Some(k), Some(want)) if k != want => Err(KindError::Other {
+                found: k.to_owned(),
+                want,
+            }),
             (Some(_), _) => Ok(()),
-            (None, _) => Err(format!(
-                "`kind` expects the scene's kind by name ({})",
-                crate::run::kind_names()
-            )),
+            (None, _) => Err(KindError::NotAName),
         }
     }
 
@@ -491,6 +489,20 @@ fn with_suggestion(message: &str) -> String {
         Some(s) => format!("{message}; did you mean `{s}`?"),
         None => message.to_owned(),
     }
+}
+
+/// A scene file's `kind:` that cannot be.
+#[derive(Debug, thiserror::Error)]
+enum KindError {
+    /// Another kind than the tree's.
+    #[error("this scene is of kind `{found}`, and the tree's `task:` runs a `{want}` scene")]
+    Other { found: String, want: &'static str },
+    /// Not a name.
+    #[error(
+        "`kind` expects the scene's kind by name ({})",
+        crate::run::kind_names()
+    )]
+    NotAName,
 }
 
 /// A scene file's text: no more than the limit and one byte is read (a device, `/dev/zero`,

@@ -1,8 +1,9 @@
-//! What a learned leaf observes and commands in an arm scene: the features (`ee_to_cubeA`,
-//! `grip_position`, …) and the action (dx, dy, dz, grip, dyaw), as `learn::PolicyScene` asks.
+//! What a learned leaf observes and commands in an arm world: the features (`ee_to_cubeA`,
+//! `grip_position`, …) and the action (dx, dy, dz, grip, dyaw), as `learn::PolicyScene` asks,
+//! for any world that gives the robot's view (`task::ArmView`).
 
 use crate::learn::{FeatureError, PolicyScene, indexed, xyz};
-use crate::task::{ArmCommand, ArmEnv, ArmView};
+use crate::task::{ArmCommand, ArmView};
 
 /// An observation of the arm scene.
 #[derive(Clone, Debug, PartialEq)]
@@ -48,7 +49,9 @@ impl Default for ArmLayout {
 
 const ARM_FEATURES: &str = "ee_to_<object>, <object>_position, misalignment_<object>, face_yaw_<object>, goal_face_yaw_<object>, grip_position, grip_height, gripper_fingers, joint_positions, joint_velocities";
 
-impl PolicyScene for ArmEnv {
+/// Every arm world is observed and commanded through what its robot observes
+/// ([`ArmView`]): arbor's Rapier scene, or a world it does not simulate.
+impl<V: ArmView + 'static> PolicyScene for V {
     type Feature = ArmFeature;
     type Layout = ArmLayout;
     type Command = (ArmCommand, f64);

@@ -27,8 +27,12 @@ impl Context for ArmEnv {
     }
 }
 
-/// Registers every arm leaf for arms of `layout` (the learned leaves' feature widths).
-pub fn register_arm(r: &mut Registry<ArmEnv>, layout: &ArmLayout) -> Result<(), RegistryError> {
+/// Registers every arm leaf for arms of `layout` (the learned leaves' feature widths), in any
+/// world that gives the robot's view: arbor's Rapier scene, or one it does not simulate.
+pub fn register_arm<E: ArmContext>(
+    r: &mut Registry<E>,
+    layout: &ArmLayout,
+) -> Result<(), RegistryError> {
     motion::register(r)?;
     gripper::register(r)?;
     conditions::register(r)?;

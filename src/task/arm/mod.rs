@@ -173,16 +173,6 @@ impl ArmEnv {
         self.ticks
     }
 
-    /// Counts a learned action the policy guard refused.
-    pub(crate) fn count_refused_action(&mut self) {
-        self.actions_refused += 1;
-    }
-
-    /// Learned actions the policy guard refused so far.
-    pub fn refused_actions(&self) -> u64 {
-        self.actions_refused
-    }
-
     /// Forgets the cached grip point and fingers, as a physics step does (benches tick leaves
     /// without stepping, and must pay the forward kinematics every tick as a real tick does).
     #[doc(hidden)]

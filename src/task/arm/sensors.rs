@@ -194,6 +194,14 @@ impl ArmView for ArmEnv {
         ArmEnv::align_fingers_with(self, name);
     }
 
+    fn count_refused_action(&mut self) {
+        self.actions_refused += 1;
+    }
+
+    fn refused_actions(&self) -> u64 {
+        self.actions_refused
+    }
+
     fn finger_yaw_to(&self, name: &str, goal: bool) -> f64 {
         ArmEnv::finger_yaw_to(self, name, goal)
     }

@@ -93,6 +93,10 @@ pub trait ArmView {
     fn finger_yaw_to(&self, name: &str, goal: bool) -> f64;
     /// How far (rad) the fingers now are from closing across a face of the named object.
     fn finger_misalignment(&self, name: &str) -> f64;
+    /// Counts a learned action the policy guard refused (it never reaches the robot).
+    fn count_refused_action(&mut self);
+    /// Learned actions the policy guard refused so far.
+    fn refused_actions(&self) -> u64;
 
     /// Keeps the gripper as it is and sets the motion.
     fn set_motion(&mut self, delta: [f64; 3]) {
