@@ -20,8 +20,8 @@ pub use arm::{
 pub use faults::{FaultState, Faults};
 pub use goal::{Condition, Goal, Unresolved};
 pub use hockey::{
-    HockeyCommand, HockeyConfig, HockeyEnv, HockeyOutcome, HockeyTask, HockeyTrace, ServeOutcome,
-    VIOLATION_KINDS,
+    HockeyCommand, HockeyConfig, HockeyEnv, HockeyOutcome, HockeyTask, HockeyTrace, HockeyView,
+    ServeOutcome, VIOLATION_KINDS,
 };
 pub use named::{Named, OneOf};
 pub use puck::{PuckModel, PuckState};

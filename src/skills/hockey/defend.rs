@@ -1,8 +1,9 @@
 //! `defend`: wait on the catch line and meet the incoming puck head-on at the catching speed
 //! (or swing onto its line with a sideways slide), then hold it in the own half.
 
+use super::HockeyContext;
 use crate::bt::{Input, Leaf, LeafContext, Status};
-use crate::task::{HockeyEnv, PuckState};
+use crate::task::{HockeyView, PuckState};
 
 use super::V2;
 use super::path::*;
@@ -63,7 +64,7 @@ impl Swing {
     /// that stays inside the workspace and reach and clear of the puck, and its path.
     fn onto(
         &self,
-        env: &HockeyEnv,
+        env: &impl HockeyView,
         c: &Catch,
         d: V2,
         clear_of_puck: &dyn Fn(&Path) -> bool,
@@ -117,7 +118,7 @@ impl Defend {
     /// workspace.
     pub(super) fn choose(
         &self,
-        env: &HockeyEnv,
+        env: &impl HockeyView,
         x_catch: f64,
         (p, v): (V2, V2),
     ) -> (Vec<PuckState>, Option<(Catch, Path)>) {
@@ -211,7 +212,7 @@ impl Defend {
     }
 
     /// The mallet path of a catch, if the mallet can be waiting in time.
-    pub(super) fn plan(env: &HockeyEnv, c: &Catch) -> Option<Path> {
+    pub(super) fn plan(env: &impl HockeyView, c: &Catch) -> Option<Path> {
         let now = env.now();
         let (ref_p, ref_v) = env.mallet_reference();
         let ta = accel_s(&c.vel);
@@ -238,8 +239,8 @@ impl Defend {
     }
 }
 
-impl Leaf<HockeyEnv> for Defend {
-    fn on_start(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
+impl<E: HockeyContext> Leaf<E> for Defend {
+    fn on_start(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
         self.contact = None;
         self.path = Path::default();
         self.planned_from = (V2::zeros(), f64::NEG_INFINITY);
@@ -247,7 +248,7 @@ impl Leaf<HockeyEnv> for Defend {
         self.on_running(cx)
     }
 
-    fn on_running(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
         let (Ok(x_catch), Ok(reactive)) = (self.x_catch.get(cx.bb), self.reactive.get(cx.bb))
         else {
             return Status::Failure;

@@ -1,8 +1,9 @@
 //! `hit`: approach behind the puck on the line to the goal (or a bank off a side rim), then
 //! strike through it.
 
+use super::HockeyContext;
 use crate::bt::{Input, Leaf, LeafContext, Status};
-use crate::task::HockeyEnv;
+use crate::task::HockeyView;
 
 use super::V2;
 use super::path::*;
@@ -25,7 +26,7 @@ pub(super) struct Hit {
 impl Hit {
     /// Plans a strike through the puck toward the opponent's goal (directly, or banked off a
     /// side rim when the direct line has no room behind the puck). None: no strike fits.
-    pub(super) fn plan(&mut self, env: &HockeyEnv, v_max: f64) -> Option<()> {
+    pub(super) fn plan(&mut self, env: &impl HockeyView, v_max: f64) -> Option<()> {
         let p = env.puck_position();
         let c = env.config();
         let (lx, ly) = (c.table_size[0] / 2.0, c.table_size[1] / 2.0);
@@ -101,8 +102,8 @@ impl Hit {
     }
 }
 
-impl Leaf<HockeyEnv> for Hit {
-    fn on_start(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
+impl<E: HockeyContext> Leaf<E> for Hit {
+    fn on_start(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
         let Ok(v) = self.speed.get(cx.bb) else {
             return Status::Failure;
         };
@@ -112,7 +113,7 @@ impl Leaf<HockeyEnv> for Hit {
         self.on_running(cx)
     }
 
-    fn on_running(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
         let env = &mut *cx.ctx;
         let now = env.now();
         // The end of the scene's perception chain: under a noisy camera, its estimate, so

@@ -16,8 +16,8 @@ use std::sync::Arc;
 
 use nalgebra::Vector2;
 
-use crate::bt::{KindSpec, Registry, RegistryError};
-use crate::task::HockeyEnv;
+use crate::bt::{Context, KindSpec, Registry, RegistryError};
+use crate::task::{HockeyEnv, HockeyView};
 
 mod defend;
 mod features;
@@ -28,8 +28,15 @@ mod reward;
 
 pub use features::HockeyFeature;
 
+/// What a hockey leaf runs against: the robot's observed view (`task::HockeyView`) and the
+/// engine's clock. The scripted leaves and conditions are written over it, so they cannot read
+/// the truth, and any world that supplies the view runs them.
+pub trait HockeyContext: HockeyView + Context + 'static {}
+
+impl<T: HockeyView + Context + 'static> HockeyContext for T {}
+
 // Where the scene meets its leaves: the engine reads only its clock.
-impl crate::bt::Context for HockeyEnv {
+impl Context for HockeyEnv {
     fn now_s(&self) -> f64 {
         self.now()
     }

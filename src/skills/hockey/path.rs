@@ -2,7 +2,7 @@
 //! arm's reach, moves from the last commanded reference, and following a path one control
 //! period ahead through the scene's IK.
 
-use crate::task::HockeyEnv;
+use crate::task::HockeyView;
 
 use super::V2;
 
@@ -74,7 +74,13 @@ impl Path {
 
 /// How many times slower the path between `t0` and `t1` must run for its joint velocities and
 /// accelerations (through IK, by finite differences) to stay within `fraction` of the limits.
-pub(super) fn time_scale(env: &HockeyEnv, path: &Path, t0: f64, t1: f64, fraction: f64) -> f64 {
+pub(super) fn time_scale(
+    env: &impl HockeyView,
+    path: &Path,
+    t0: f64,
+    t1: f64,
+    fraction: f64,
+) -> f64 {
     let (vl, al) = env.joint_rate_limits();
     let dt = 0.01;
     let n = ((t1 - t0) / dt).ceil().max(2.0) as usize;
@@ -117,7 +123,7 @@ pub(super) fn move_time(d: f64, v0: f64) -> f64 {
 /// joints can follow it within 85 % of their limits. Returns its end time.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn push_feasible(
-    env: &HockeyEnv,
+    env: &impl HockeyView,
     path: &mut Path,
     t0: f64,
     t: f64,
@@ -144,7 +150,7 @@ pub(super) fn push_feasible(
 }
 
 /// A move from the current reference to `to` at rest, starting now.
-pub(super) fn move_to(env: &HockeyEnv, to: V2) -> Path {
+pub(super) fn move_to(env: &impl HockeyView, to: V2) -> Path {
     let (p, v) = env.mallet_reference();
     let now = env.now();
     let mut path = Path::default();
@@ -185,7 +191,7 @@ pub(super) fn move_to(env: &HockeyEnv, to: V2) -> Path {
 }
 
 /// Commands the path's point one control period ahead.
-pub(super) fn follow(env: &mut HockeyEnv, path: &Path) {
+pub(super) fn follow(env: &mut impl HockeyView, path: &Path) {
     let t = env.now() + env.control_dt_s();
     if let Some((p, v)) = path.sample(t) {
         env.command_mallet(p, v);
@@ -222,7 +228,7 @@ pub(super) fn rejoin(path: &Path, now: f64, p: V2, v: V2) -> Path {
     out
 }
 
-pub(super) fn inside(env: &HockeyEnv, p: &V2, margin: f64) -> bool {
+pub(super) fn inside(env: &impl HockeyView, p: &V2, margin: f64) -> bool {
     let ([x_min, x_max], y_max) = env.workspace();
     p.x >= x_min + margin && p.x <= x_max - margin && p.y.abs() <= y_max - margin
 }

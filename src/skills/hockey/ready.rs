@@ -1,8 +1,8 @@
 //! `ready`: the mallet back home, and the conditions on the puck (`puck_in_own_half`,
 //! `puck_approaching`, `puck_slow`).
 
+use super::HockeyContext;
 use crate::bt::{Input, Leaf, LeafContext, Status};
-use crate::task::HockeyEnv;
 
 use super::path::*;
 
@@ -10,14 +10,14 @@ pub(super) struct Ready {
     pub(super) path: Path,
 }
 
-impl Leaf<HockeyEnv> for Ready {
-    fn on_start(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
+impl<E: HockeyContext> Leaf<E> for Ready {
+    fn on_start(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
         let home = cx.ctx.home();
         self.path = move_to(cx.ctx, home);
         self.on_running(cx)
     }
 
-    fn on_running(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
         let env = &mut *cx.ctx;
         follow(env, &self.path);
         let home = env.home();
@@ -33,23 +33,23 @@ impl Leaf<HockeyEnv> for Ready {
 }
 
 pub(super) struct InOwnHalf;
-impl Leaf<HockeyEnv> for InOwnHalf {
-    fn on_running(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
+impl<E: HockeyContext> Leaf<E> for InOwnHalf {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
         Status::from_bool(cx.ctx.puck_in_play() && cx.ctx.puck_position().x < 0.0)
     }
 }
 
 pub(super) struct Approaching(pub(super) Input<f64>);
-impl Leaf<HockeyEnv> for Approaching {
-    fn on_running(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
+impl<E: HockeyContext> Leaf<E> for Approaching {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
         let s = self.0.get(cx.bb).unwrap_or(f64::INFINITY);
         Status::from_bool(cx.ctx.puck_in_play() && cx.ctx.puck_velocity().x < -s)
     }
 }
 
 pub(super) struct Slow(pub(super) Input<f64>);
-impl Leaf<HockeyEnv> for Slow {
-    fn on_running(&mut self, cx: &mut LeafContext<'_, HockeyEnv>) -> Status {
+impl<E: HockeyContext> Leaf<E> for Slow {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
         let s = self.0.get(cx.bb).unwrap_or(0.0);
         Status::from_bool(cx.ctx.puck_in_play() && cx.ctx.puck_velocity().norm() < s)
     }

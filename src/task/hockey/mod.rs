@@ -10,9 +10,11 @@ mod mallet;
 mod observe;
 mod referee;
 mod step;
+mod view;
 
 pub use config::{HockeyConfig, HockeyTask};
 pub use referee::{HockeyOutcome, ServeOutcome, VIOLATION_KINDS};
+pub use view::HockeyView;
 
 use std::sync::Arc;
 
