@@ -469,8 +469,11 @@ fn joint_features_are_as_wide_as_the_scenes_arm() {
     let five = [
         "robot.arm_joints=[right_j0, right_j1, right_j2, right_j3, right_j4]".to_string(),
         "robot.q0=[0, -1.18, 0, 2.18, 0]".to_string(),
+        "robot.osc.torque_limits=[]".to_string(),
     ];
-    assert!(arbor::run::load(&tree, &five).is_ok());
+    if let Err(e) = arbor::run::load(&tree, &five) {
+        panic!("five joints, five inputs: {e}");
+    }
     let e = arbor::run::load(&tree, &[])
         .err()
         .expect("seven joints, five inputs");

@@ -371,6 +371,35 @@ fn values_no_episode_can_run_with_are_refused_at_load() {
     }
 }
 
+/// An arm driving fewer joints than the scene's torque limits name is refused at load naming
+/// both counts, not at the first episode's build; without limits it takes the URDF's.
+#[test]
+fn torque_limits_must_match_the_arm_joints() {
+    let five = [
+        "robot.arm_joints=[right_j0, right_j1, right_j2, right_j3, right_j4]".to_string(),
+        "robot.q0=[0, -1.18, 0, 2.18, 0]".to_string(),
+    ];
+    let e = match arbor::run::load(Path::new("trees/stack.yaml"), &five) {
+        Ok(_) => panic!("five arm joints with seven torque limits loaded"),
+        Err(e) => e.to_string(),
+    };
+    assert!(
+        e.contains("scenes/stack.yaml:27:5: `robot.osc.torque_limits`")
+            && e.contains("7 values for 5 arm joints"),
+        "{e}"
+    );
+    let mut none = five.to_vec();
+    none.push("robot.osc.torque_limits=[]".to_string());
+    let setup = arbor::run::load_arm(
+        Path::new("trees/stack.yaml"),
+        &none.iter().map(String::as_str).collect::<Vec<_>>(),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let mut env = setup.scene(0, 1).unwrap_or_else(|e| panic!("{e}"));
+    env.step_period();
+    assert!(env.fault().is_none());
+}
+
 /// A `--world` value merged beside the key it meant to replace (a box given a sphere) gets an
 /// error that says how to remove the other one.
 #[test]

@@ -139,7 +139,20 @@ impl ArmScene {
             c.non_negative("q0_noise_rad", r.q0_noise_rad);
             c.non_negative("friction", r.friction);
             c.under("hand", |c| r.hand.check(c));
-            c.under("osc", |c| r.osc.check(c));
+            c.under("osc", |c| {
+                r.osc.check(c);
+                // Empty: the URDF's effort limits, one per arm joint.
+                let n = r.osc.torque_limits.len();
+                if n != 0 && n != r.arm_joints.len() {
+                    c.fail(
+                        "torque_limits",
+                        format!(
+                            "{n} values for {} arm joints (or none: the URDF's effort limits)",
+                            r.arm_joints.len()
+                        ),
+                    );
+                }
+            });
             c.under("gripper", |c| r.gripper.check(c));
         });
     }
