@@ -10,6 +10,7 @@ mod agent_env;
 mod alloc;
 mod btcpp;
 mod cli;
+mod controller;
 mod dataset;
 mod docs;
 mod export;

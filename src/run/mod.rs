@@ -5,6 +5,7 @@
 //! `session`) whose outputs beside the report are sinks (`sink/`); reports, plots, validate,
 //! replay and diff. The command line is a thin layer over this.
 
+pub mod controller;
 pub mod env;
 mod episode;
 pub mod kinds;
@@ -18,6 +19,7 @@ mod sink;
 mod task;
 pub mod world;
 
+pub use controller::{ControlError, Controller};
 pub use env::{AgentEnv, Ending, EnvError, EnvSpec, EpisodeEnd, StepOut};
 pub use episode::{
     Episode, EpisodeOf, FrameKeep, Keep, Recording, Watchers, episode, episode_ending,
