@@ -2,7 +2,7 @@
 //! features (`puck_position`, `puck_at_x-0.6`, …) and the action (x, y, vx, vy).
 
 use crate::learn::{FeatureError, PolicyScene, indexed};
-use crate::task::HockeyEnv;
+use crate::task::{HockeyEnv, HockeyView};
 
 /// An observation of the air-hockey scene (table frame, m and m/s).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -117,49 +117,7 @@ impl PolicyScene for HockeyEnv {
     }
 
     fn observe(&self, f: &HockeyFeature, out: &mut Vec<f32>) -> Result<(), FeatureError> {
-        use HockeyFeature::*;
-        let v2 =
-            |out: &mut Vec<f32>, v: nalgebra::Vector2<f64>| out.extend([v.x as f32, v.y as f32]);
-        match f {
-            PuckPosition => v2(out, self.puck_position()),
-            PuckVelocity => v2(out, self.puck_velocity()),
-            MalletPosition => v2(out, self.mallet_position()),
-            MalletVelocity => v2(out, self.mallet_velocity()),
-            MalletReference => {
-                let (p, v) = self.mallet_reference();
-                v2(out, p);
-                v2(out, v);
-            }
-            JointPositions | JointVelocities => {
-                let (q, qd) = self.joints();
-                let v = if *f == JointPositions { q } else { qd };
-                out.extend(v.iter().map(|&x| x as f32));
-            }
-            MalletToPuckLine => {
-                let (p, v) = self.puck_estimate();
-                let off = self.mallet_reference().0 - p;
-                let speed = v.norm();
-                let (along, across) = if speed < 0.05 {
-                    (off.norm(), 0.0)
-                } else {
-                    let d = v / speed;
-                    (d.dot(&off), d.x * off.y - d.y * off.x)
-                };
-                out.extend([along as f32, across as f32]);
-            }
-            PuckAtX(line) => {
-                let (p, v) = self.puck_estimate();
-                let path = self
-                    .puck_model()
-                    .predict(p, v, CROSSING_STEP_S, CROSSING_HORIZON_S);
-                let s = path
-                    .iter()
-                    .take_while(|s| !(s.p.x > 0.0 && s.v.x > 0.0 && s.t > 0.0))
-                    .find(|s| s.p.x <= *line);
-                let (y, u, t) = s.map_or((p.y, v, CROSSING_HORIZON_S), |s| (s.p.y, s.v, s.t));
-                out.extend([y as f32, u.x as f32, u.y as f32, t as f32]);
-            }
-        }
+        observe_feature(self, f, out);
         Ok(())
     }
 
@@ -200,5 +158,52 @@ impl PolicyScene for HockeyEnv {
 
     fn actions_refused(&self) -> u64 {
         self.actions_refused
+    }
+}
+
+/// Appends feature `f` of the world `view` gives, as its robot observes it: what the learned
+/// leaves read in arbor's table or in a world arbor does not simulate.
+pub fn observe_feature(view: &impl HockeyView, f: &HockeyFeature, out: &mut Vec<f32>) {
+    use HockeyFeature::*;
+    let v2 = |out: &mut Vec<f32>, v: nalgebra::Vector2<f64>| out.extend([v.x as f32, v.y as f32]);
+    match f {
+        PuckPosition => v2(out, view.puck_position()),
+        PuckVelocity => v2(out, view.puck_velocity()),
+        MalletPosition => v2(out, view.mallet_position()),
+        MalletVelocity => v2(out, view.mallet_velocity()),
+        MalletReference => {
+            let (p, v) = view.mallet_reference();
+            v2(out, p);
+            v2(out, v);
+        }
+        JointPositions | JointVelocities => {
+            let (q, qd) = view.joints();
+            let v = if *f == JointPositions { q } else { qd };
+            out.extend(v.iter().map(|&x| x as f32));
+        }
+        MalletToPuckLine => {
+            let (p, v) = view.puck_estimate();
+            let off = view.mallet_reference().0 - p;
+            let speed = v.norm();
+            let (along, across) = if speed < 0.05 {
+                (off.norm(), 0.0)
+            } else {
+                let d = v / speed;
+                (d.dot(&off), d.x * off.y - d.y * off.x)
+            };
+            out.extend([along as f32, across as f32]);
+        }
+        PuckAtX(line) => {
+            let (p, v) = view.puck_estimate();
+            let path = view
+                .puck_model()
+                .predict(p, v, CROSSING_STEP_S, CROSSING_HORIZON_S);
+            let s = path
+                .iter()
+                .take_while(|s| !(s.p.x > 0.0 && s.v.x > 0.0 && s.t > 0.0))
+                .find(|s| s.p.x <= *line);
+            let (y, u, t) = s.map_or((p.y, v, CROSSING_HORIZON_S), |s| (s.p.y, s.v, s.t));
+            out.extend([y as f32, u.x as f32, u.y as f32, t as f32]);
+        }
     }
 }

@@ -26,7 +26,7 @@ mod path;
 mod ready;
 mod reward;
 
-pub use features::HockeyFeature;
+pub use features::{HockeyFeature, observe_feature};
 
 /// What a hockey leaf runs against: the robot's observed view (`task::HockeyView`) and the
 /// engine's clock. The scripted leaves and conditions are written over it, so they cannot read

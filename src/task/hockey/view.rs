@@ -36,6 +36,8 @@ pub trait HockeyView {
     fn mallet_position(&self) -> Vector2<f64>;
     /// The mallet's velocity by the encoders, m/s.
     fn mallet_velocity(&self) -> Vector2<f64>;
+    /// The encoders: joint positions, rad, and velocities, rad/s.
+    fn joints(&self) -> (Vec<f64>, Vec<f64>);
     /// The Cartesian reference last commanded: position and velocity.
     fn mallet_reference(&self) -> (Vector2<f64>, Vector2<f64>);
     /// Mallet radius plus puck radius: the centres' distance at contact, m.
@@ -88,6 +90,9 @@ impl HockeyView for HockeyEnv {
     }
     fn mallet_velocity(&self) -> Vector2<f64> {
         HockeyEnv::mallet_velocity(self)
+    }
+    fn joints(&self) -> (Vec<f64>, Vec<f64>) {
+        HockeyEnv::joints(self)
     }
     fn mallet_reference(&self) -> (Vector2<f64>, Vector2<f64>) {
         HockeyEnv::mallet_reference(self)
