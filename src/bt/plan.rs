@@ -553,7 +553,7 @@ impl<'a> Expander<'a> {
                         }),
                         Direction::Out => {
                             let what = format!("output port `{}` of `{}`", p.name, doc.kind);
-                            self.provide(s, port.ty, &p.location, &path, &what);
+                            self.provide(s, port.ty, &p.location, path, &what);
                         }
                     }
                     Source::Slot(s)

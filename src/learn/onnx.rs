@@ -311,7 +311,7 @@ fn compile(
         detail: format!("{e:#}"),
     };
     guarded(path, "loading the model", || {
-        let parsed = onnx.parse(&proto, dir.to_str()).map_err(tract_err)?;
+        let parsed = onnx.parse(proto, dir.to_str()).map_err(tract_err)?;
         if !parsed.unresolved_inputs.is_empty() {
             return Err(PolicyError::Tract {
                 path: p(),

@@ -305,25 +305,21 @@ fn find_root<'a>(
         .collect();
     match roots.as_slice() {
         [r] => Ok(*r),
-        [] => {
-            return Err(UrdfError::Invalid {
-                file: file.to_path_buf(),
-                line: 0,
-                col: 0,
-                what: format!("robot `{}`", robot.name),
-                message: "no root link: the joints form a loop".into(),
-            });
-        }
-        many => {
-            return Err(loc.err(
-                "link",
-                many[1],
-                format!(
-                    "several root links ({}); every link but one needs a parent joint",
-                    many.join(", ")
-                ),
-            ));
-        }
+        [] => Err(UrdfError::Invalid {
+            file: file.to_path_buf(),
+            line: 0,
+            col: 0,
+            what: format!("robot `{}`", robot.name),
+            message: "no root link: the joints form a loop".into(),
+        }),
+        many => Err(loc.err(
+            "link",
+            many[1],
+            format!(
+                "several root links ({}); every link but one needs a parent joint",
+                many.join(", ")
+            ),
+        )),
     }
 }
 

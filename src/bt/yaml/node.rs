@@ -125,12 +125,12 @@ impl Parser<'_> {
         let mut attempted = Vec::new();
         match body {
             None => {}
-            Some(Y::Mapping(m)) => attempted = self.params(&spec, m, &kind_yp, &path, node, &[]),
+            Some(Y::Mapping(m)) => attempted = self.params(spec, m, kind_yp, path, node, &[]),
             Some(other) => {
-                let l = self.loc_value(&kind_yp);
+                let l = self.loc_value(kind_yp);
                 self.err(
                     l,
-                    Some(&path),
+                    Some(path),
                     format!(
                         "`{kind}` is a leaf and takes a map of parameters; found {}",
                         describe(other)
@@ -139,7 +139,7 @@ impl Parser<'_> {
                 return None;
             }
         }
-        self.check_required(&spec, node, &location, &path, &attempted);
+        self.check_required(spec, node, location, path, &attempted);
         Some(())
     }
 
@@ -157,13 +157,13 @@ impl Parser<'_> {
         let kids: Option<(&Y, String)> = match body {
             Some(s @ Y::Sequence(_)) => Some((s, kind_yp.to_owned())),
             Some(Y::Mapping(m)) => {
-                attempted = self.params(&spec, m, &kind_yp, &path, node, &["children"]);
+                attempted = self.params(spec, m, kind_yp, path, node, &["children"]);
                 match m.get("children") {
-                    Some(c) => Some((c, join(&kind_yp, "children"))),
+                    Some(c) => Some((c, join(kind_yp, "children"))),
                     None => {
                         self.err(
                             location.clone(),
-                            Some(&path),
+                            Some(path),
                             format!(
                                 "`{kind}` needs `children: [...]` ({})",
                                 spec.arity.describe()
@@ -176,16 +176,16 @@ impl Parser<'_> {
             None => {
                 self.err(
                     location.clone(),
-                    Some(&path),
+                    Some(path),
                     format!("`{kind}` needs {}; found none", spec.arity.describe()),
                 );
                 None
             }
             Some(other) => {
-                let l = self.loc_value(&kind_yp);
+                let l = self.loc_value(kind_yp);
                 self.err(
                     l,
-                    Some(&path),
+                    Some(path),
                     format!(
                         "`{kind}` expects a list of children; found {}",
                         describe(other)
@@ -199,7 +199,7 @@ impl Parser<'_> {
                 let l = self.loc_value(&list_yp);
                 self.err(
                     l,
-                    Some(&path),
+                    Some(path),
                     format!(
                         "`children` expects a list of nodes; found {}",
                         describe(list)
@@ -210,7 +210,7 @@ impl Parser<'_> {
             if !spec.arity.allows(items.len()) {
                 self.err(
                     location.clone(),
-                    Some(&path),
+                    Some(path),
                     format!(
                         "`{kind}` takes {}; found {}",
                         spec.arity.describe(),
@@ -225,8 +225,8 @@ impl Parser<'_> {
                 }
             }
         }
-        self.check_required(&spec, node, &location, &path, &attempted);
-        self.check_structure(node, &path);
+        self.check_required(spec, node, location, path, &attempted);
+        self.check_structure(node, path);
         Some(())
     }
 
@@ -246,21 +246,21 @@ impl Parser<'_> {
             .filter(|m| m.contains_key("child"));
         let child = match (long, body) {
             (Some(m), _) => {
-                attempted = self.params(&spec, m, &kind_yp, &path, node, &["child"]);
-                m.get("child").map(|c| (c, join(&kind_yp, "child")))
+                attempted = self.params(spec, m, kind_yp, path, node, &["child"]);
+                m.get("child").map(|c| (c, join(kind_yp, "child")))
             }
             (None, Some(b)) => Some((b, kind_yp.to_owned())),
             (None, None) => None,
         };
         match child {
             Some((c, cyp)) => {
-                if let Some(c) = self.node(c, &cyp, &path) {
+                if let Some(c) = self.node(c, &cyp, path) {
                     node.children.push(c);
                 }
             }
             None => self.err(
                 location.clone(),
-                Some(&path),
+                Some(path),
                 format!("`{kind}` needs exactly 1 child; found none"),
             ),
         }
@@ -273,15 +273,15 @@ impl Parser<'_> {
                 .collect();
             self.err(
                 location.clone(),
-                Some(&path),
+                Some(path),
                 format!(
                     "`{kind}` needs parameter `{}`: write `{kind}: {{{}: ..., child: ...}}`",
                     names[0], names[0]
                 ),
             );
         } else {
-            self.check_required(&spec, node, &location, &path, &attempted);
-            self.check_structure(node, &path);
+            self.check_required(spec, node, location, path, &attempted);
+            self.check_structure(node, path);
         }
     }
 
