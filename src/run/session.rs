@@ -38,10 +38,6 @@ impl RunError {
     }
 }
 
-fn failed(e: impl std::fmt::Display) -> RunError {
-    RunError::failed(e)
-}
-
 /// Leaves labelled by their last three path segments: `pick/sequence[1]/descend`.
 pub fn leaf_labels(plan: &Plan) -> Vec<String> {
     plan.nodes
@@ -76,7 +72,7 @@ pub(super) fn run_clock(
             run.tree.display()
         )));
     }
-    let mut tree = plan.build(registry).map_err(failed)?;
+    let mut tree = plan.build(registry).map_err(RunError::failed)?;
     if o.tick_log.any() {
         tree.record_ticks();
     }
@@ -183,7 +179,7 @@ pub fn run_scene<S: RunScene>(
             stop: run.stop.clone(),
             ..keep
         };
-        let e = isolated(|| setup.episode(i, keep, run.seed)).map_err(failed)?;
+        let e = isolated(|| setup.episode(i, keep, run.seed)).map_err(RunError::failed)?;
         reruns.insert(i, e);
     }
     let mut notes = Vec::new();

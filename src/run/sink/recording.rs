@@ -60,13 +60,12 @@ impl<S: RunScene> Sink<S> for Recorded {
         &self,
         _setup: &Setup<S>,
         _run: &RunPlan,
-        done: &mut [EpisodeOf<S>],
+        _done: &mut [EpisodeOf<S>],
         reruns: &Reruns<S>,
     ) -> Result<Vec<String>, RunError> {
-        Ok(self
-            .chosen::<S>(done)
-            .into_iter()
-            .filter_map(|i| reruns.get(&i))
+        // Only this sink's reruns record: the files are those of the episodes it chose.
+        Ok(reruns
+            .values()
             .flat_map(|e| e.recordings.iter())
             .map(|p| format!("recording: {}", p.display()))
             .collect())
