@@ -31,6 +31,7 @@ __all__ = [
     "make_env",
     "VecEnv",
     "world_overrides",
+    "Controller",
 ]
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -172,3 +173,6 @@ def VecEnv(path: PathLike, num_envs: int, seed: int = 0, reward: str = "goal", w
     from .vector import TreeVecEnv
 
     return TreeVecEnv(path, num_envs=num_envs, seed=seed, reward=reward, world=world)
+
+
+from .outside import Controller  # noqa: E402 - it imports _reraise and world_overrides from here

@@ -561,6 +561,111 @@ impl Policy {
     }
 }
 
+/// A tree controlling a world arbor does not simulate (docs/worlds.md): the scene file's
+/// `outside:` section maps the world's observations, and each control period `act` ticks the
+/// tree once against one observation and gives back the world's action.
+#[pyclass(module = "arbor._arbor")]
+struct Controller {
+    run: Mutex<arbor::run::OutsideRun>,
+}
+
+fn outside_error(e: arbor::run::OutsideError) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+type Obs = std::collections::HashMap<String, Vec<f64>>;
+
+#[pymethods]
+impl Controller {
+    #[new]
+    #[pyo3(signature = (tree, scene, world=Vec::new(), tick_log=false))]
+    fn new(
+        py: Python<'_>,
+        tree: PathBuf,
+        scene: PathBuf,
+        world: Vec<String>,
+        tick_log: bool,
+    ) -> PyResult<Controller> {
+        let mut run = py
+            .detach(|| arbor::run::OutsideRun::open(&tree, &scene, &world))
+            .map_err(|e| tree_error(py, &e))?;
+        run.keep_tick_log(tick_log);
+        Ok(Controller {
+            run: Mutex::new(run),
+        })
+    }
+
+    /// The command's level: `task_space` or `torque`.
+    fn level(&self) -> String {
+        match locked(&self.run).view().outside().command.level {
+            arbor::task::Level::TaskSpace => "task_space".into(),
+            arbor::task::Level::Torque => "torque".into(),
+        }
+    }
+
+    /// The observation keys the scene maps (the only ones `act` reads).
+    fn keys(&self) -> Vec<String> {
+        locked(&self.run).view().outside().keys()
+    }
+
+    /// Starts an episode at the world's first observation.
+    #[pyo3(signature = (obs, seed=0))]
+    fn reset(&self, py: Python<'_>, obs: Obs, seed: u64) -> PyResult<()> {
+        py.detach(|| locked(&self.run).reset(&obs, seed))
+            .map_err(outside_error)
+    }
+
+    /// One control period: the world's action for its observation.
+    fn act(&self, py: Python<'_>, obs: Obs) -> PyResult<Vec<f64>> {
+        py.detach(|| locked(&self.run).act(&obs))
+            .map_err(outside_error)
+    }
+
+    /// Torque level: the arm's joint torques for the observation's joint state, one physics
+    /// step of `dt_s` on.
+    fn torques(&self, py: Python<'_>, obs: Obs, dt_s: f64) -> PyResult<Vec<f64>> {
+        py.detach(|| locked(&self.run).torques(&obs, dt_s))
+            .map_err(outside_error)
+    }
+
+    /// Ends the episode as the world judged it; a tree still running is halted, once.
+    #[pyo3(signature = (success, detail="the world's success check"))]
+    fn close(&self, success: bool, detail: &str) {
+        locked(&self.run).close(success, detail);
+    }
+
+    /// The tree's status (`running`, `success`, `failure`), or None before the first reset.
+    fn status(&self) -> Option<String> {
+        locked(&self.run).status().map(|s| s.to_string())
+    }
+
+    /// Control periods ticked in this episode.
+    fn ticks(&self) -> u64 {
+        locked(&self.run).view().ticks()
+    }
+
+    /// The grip point and the OSC's position goal now, world frame, m.
+    fn grip_and_goal(&self) -> (Vec<f64>, Vec<f64>) {
+        let run = locked(&self.run);
+        let v = run.view();
+        let p = arbor::task::ArmView::grip_position(v);
+        let g = v.goal();
+        (vec![p.x, p.y, p.z], vec![g.x, g.y, g.z])
+    }
+
+    /// The report of the episodes closed so far, as run-tree's `--json` (text) and its table.
+    #[pyo3(signature = (seed=0))]
+    fn report(&self, seed: u64) -> (String, String) {
+        let r = locked(&self.run).report(seed);
+        (r.json.to_string(), r.text)
+    }
+
+    /// Episode `k`'s tick log as JSON lines, if tick logs were kept.
+    fn tick_log(&self, k: usize) -> Option<String> {
+        locked(&self.run).tick_log_jsonl(k)
+    }
+}
+
 #[pymodule]
 fn _arbor(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("TreeError", m.py().get_type::<TreeError>())?;
@@ -573,5 +678,6 @@ fn _arbor(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Env>()?;
     m.add_class::<VecEnv>()?;
     m.add_class::<Policy>()?;
+    m.add_class::<Controller>()?;
     Ok(())
 }

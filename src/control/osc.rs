@@ -226,6 +226,11 @@ impl Osc {
         self.goal_rotation
     }
 
+    /// The orientation goal as it has turned so far (toward [`Osc::goal_rotation`]).
+    pub fn rotation_now(&self) -> UnitQuaternion<f64> {
+        self.rotation_now
+    }
+
     /// Sets the goal position, kept inside `position_limits`.
     pub fn set_goal(&mut self, p: Vector3<f64>) {
         self.goal_position = match self.gains.position_limits {

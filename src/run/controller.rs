@@ -8,7 +8,8 @@
 //! This is the runner's episode loop (`episode.rs`) turned inside out. There the runner steps
 //! arbor's own scene between ticks; here whoever owns the world steps it.
 
-use crate::bt::{Context, LoadErrors, OutcomeCounter, Plan, Registry, Status, Tree};
+use crate::bt::{Context, LoadErrors, NodeState, Observer, OutcomeCounter, Plan, Registry};
+use crate::bt::{Status, TickRecorder, Tree};
 
 /// Why a controller cannot do what it was asked.
 #[derive(Debug, thiserror::Error)]
@@ -26,6 +27,31 @@ pub struct Controller<E: Context + 'static> {
     plan: Plan,
     registry: Registry<E>,
     episode: Option<Running<E>>,
+    /// Keep each episode's status changes (the tick log).
+    tick_log: bool,
+}
+
+/// The tree's observer: its outcome counts, and its status changes if kept.
+struct Watching {
+    counter: OutcomeCounter,
+    log: Option<TickRecorder>,
+}
+
+impl Observer for Watching {
+    fn on_change(
+        &mut self,
+        tick: u64,
+        t_s: f64,
+        node: usize,
+        path: &str,
+        from: NodeState,
+        to: NodeState,
+    ) {
+        self.counter.on_change(tick, t_s, node, path, from, to);
+        if let Some(l) = self.log.as_mut() {
+            l.on_change(tick, t_s, node, path, from, to);
+        }
+    }
 }
 
 /// The episode under way: its tree, how it stands, and its leaves' outcomes so far.
@@ -44,7 +70,18 @@ impl<E: Context + 'static> Controller<E> {
             plan,
             registry,
             episode: None,
+            tick_log: false,
         })
+    }
+
+    /// Keeps each episode's status changes from the next `reset` on ([`Controller::tick_log`]).
+    pub fn keep_tick_log(&mut self, keep: bool) {
+        self.tick_log = keep;
+    }
+
+    /// The episode's status changes so far, if [`Controller::keep_tick_log`] asked for them.
+    pub fn tick_log(&mut self) -> Option<TickRecorder> {
+        self.watching(|w| w.log.clone()).flatten()
     }
 
     /// The tree it ticks.
@@ -57,7 +94,10 @@ impl<E: Context + 'static> Controller<E> {
     pub fn reset(&mut self, world: &mut E) -> Result<(), ControlError> {
         self.close(world);
         let mut tree = self.plan.build(&self.registry)?;
-        tree.set_observer(Box::new(OutcomeCounter::new(tree.len())));
+        tree.set_observer(Box::new(Watching {
+            counter: OutcomeCounter::new(tree.len()),
+            log: self.tick_log.then(TickRecorder::default),
+        }));
         self.episode = Some(Running {
             tree,
             status: Status::Running,
@@ -90,6 +130,12 @@ impl<E: Context + 'static> Controller<E> {
         Some(e.status)
     }
 
+    /// The tree's last status in the episode under way or last closed (`None` before the
+    /// first reset).
+    pub fn status(&self) -> Option<Status> {
+        self.episode.as_ref().map(|e| e.status)
+    }
+
     /// Control periods ticked in this episode.
     pub fn ticks(&self) -> u64 {
         self.episode.as_ref().map_or(0, |e| e.tree.ticks())
@@ -98,19 +144,19 @@ impl<E: Context + 'static> Controller<E> {
     /// Per node (pre-order) how its activations in this episode ended so far:
     /// `[successes, failures, halts]`.
     pub fn outcomes(&mut self) -> Vec<[u32; 3]> {
-        let Some(e) = self.episode.as_mut() else {
-            return Vec::new();
-        };
-        // The counter is the tree's observer: taken out to be read, then put back.
-        let Some(watch) = e.tree.take_observer() else {
-            return Vec::new();
-        };
+        self.watching(|w| w.counter.counts.clone())
+            .unwrap_or_default()
+    }
+
+    /// `f` of the tree's observer, if an episode was started.
+    fn watching<T>(&mut self, f: impl FnOnce(&Watching) -> T) -> Option<T> {
+        let e = self.episode.as_mut()?;
+        // The observer is taken out to be read, then put back.
+        let watch = e.tree.take_observer()?;
         let any: Box<dyn std::any::Any> = watch;
-        let counter = any
-            .downcast::<OutcomeCounter>()
-            .expect("reset sets an OutcomeCounter");
-        let counts = counter.counts.clone();
-        e.tree.set_observer(counter);
-        counts
+        let w = any.downcast::<Watching>().expect("reset sets a Watching");
+        let out = f(&w);
+        e.tree.set_observer(w);
+        Some(out)
     }
 }

@@ -11,6 +11,7 @@ mod episode;
 pub mod kinds;
 mod loaded;
 mod logs;
+pub mod outside;
 mod plan;
 pub mod plot;
 mod report;
@@ -29,6 +30,7 @@ pub use kinds::{
 };
 pub use loaded::{Loaded, Setup};
 pub use logs::{diff, load_errors_json, read_tick_log, replay, validate};
+pub use outside::{OutsideError, OutsideRun};
 pub use plan::{
     Dagger, DatasetFormat, DatasetPlan, Episodes, NoSuchShard, Outputs, Recordings, RunPlan, Shard,
     TickLogs, Watch,

@@ -17,6 +17,10 @@ pub use arm::{
     ArmCommand, ArmEnv, ArmRobot, ArmScene, ArmTruth, ArmView, Beside, Bin, Clutter, Fixture, Hand,
     Object, Placement, PlacementRules, Region, RegionSpec, Rule, Shape, Start, Table, Trace,
 };
+pub use arm::{
+    CommandMap, Level, Observation, ObservationError, ObservationMap, ObservedArm, Outside,
+    QuaternionOrder, Slot,
+};
 pub use faults::{FaultState, Faults};
 pub use goal::{Condition, Goal, Unresolved};
 pub use hockey::{

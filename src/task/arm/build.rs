@@ -41,6 +41,13 @@ struct Statics {
     regions: Vec<(String, Region)>,
 }
 
+/// The fixed world without its bodies: sizes, fixtures' poses (by name), regions.
+pub(super) struct Known {
+    pub sizes: HashMap<String, [f64; 3]>,
+    pub poses: Vec<(String, Isometry3<f64>)>,
+    pub regions: Vec<(String, Region)>,
+}
+
 /// The objects as placed.
 struct Placed {
     /// Body of every object in the world (an object starting in hand is added later).
@@ -85,6 +92,22 @@ impl ArmScene {
         }
         env.observe();
         Ok(env)
+    }
+
+    /// The fixed world as the scene file gives it, for a world from outside: every fixture's
+    /// size and pose, and the regions (a bin's inside is one).
+    pub(super) fn statics(&self) -> Known {
+        let mut world = World::new(&self.sim);
+        let st = self.add_statics(&mut world);
+        let mut poses: Vec<(String, Isometry3<f64>)> = (st.fixed.iter())
+            .map(|(n, id)| (n.clone(), world.object_pose(*id)))
+            .collect();
+        poses.sort_by(|a, b| a.0.cmp(&b.0));
+        Known {
+            sizes: st.sizes,
+            poses,
+            regions: st.regions,
+        }
     }
 
     /// The tables, the regions (marked on the table if asked) and the fixtures.

@@ -113,6 +113,9 @@ impl ArmScene {
         self.check_objects(&mut c);
         self.check_statics(&mut c);
         self.check_start_and_goal(&mut c);
+        if let Some(o) = &self.outside {
+            c.under("outside", |c| o.check(self, c));
+        }
         c.finish()
     }
 

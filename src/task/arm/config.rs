@@ -428,6 +428,10 @@ pub struct ArmScene {
     /// Faults, each off by default.
     #[serde(default)]
     pub faults: crate::task::Faults,
+    /// A world from outside: what its observations mean and what command it takes
+    /// (`outside.rs`). Without it the scene is arbor's own Rapier world.
+    #[serde(default)]
+    pub outside: Option<super::outside::Outside>,
 }
 
 fn default_hz() -> f64 {

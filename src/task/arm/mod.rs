@@ -15,16 +15,20 @@
 //! | `build.rs` | one seed's world: fixtures, placement, robot, a start in hand |
 //! | `view.rs` | the observed view ([`ArmView`]): what a leaf may read and command |
 //! | `sensors.rs` | the view for this world, and the perception chain's step after each period |
-//! | `grasp.rs` | turning the fingers square to an object, from the observed view |
+//! | `hand.rs` | the hand from the model and the encoders: pads, reach, holding, squaring turns |
+//! | `grasp.rs` | arbor's world's hand: turning the fingers square to an object |
 //! | `truth.rs` | the true view ([`ArmTruth`]) and the referee (`judge`) |
 //! | `predicates.rs` | the geometry both views test the same way |
 //! | `step.rs` | one control period: command, OSC, gripper, physics, faults, observation |
+//! | `outside.rs` | a world from outside: its observation map, command, and [`ObservedArm`] |
 //! | `trace.rs` | what an episode's plots are drawn from |
 
 mod build;
 mod check;
 mod config;
 mod grasp;
+mod hand;
+mod outside;
 mod predicates;
 mod sensors;
 mod step;
@@ -44,6 +48,10 @@ use crate::sim::{ObjectId, RobotId, World};
 pub use config::{
     ArmRobot, ArmScene, Beside, Bin, Clutter, Fixture, MAX_HORIZON, MAX_SUBSTEPS, Object,
     Placement, PlacementRules, RegionSpec, Rule, Shape, Start, Table,
+};
+pub use outside::{
+    CommandMap, Level, Observation, ObservationError, ObservationMap, ObservedArm, Outside,
+    QuaternionOrder, Slot,
 };
 pub use trace::Trace;
 pub use truth::ArmTruth;

@@ -43,51 +43,11 @@ impl ArmView for ArmEnv {
     }
 
     fn fingers_z(&self) -> [f64; 2] {
-        use crate::robot::ShapeKind;
-        let k = self.kinematics();
-        let to_tool = k.tool.inverse();
-        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for &b in self.gripper.fingers() {
-            for shape in &self.model.bodies[b].shapes {
-                let e = match shape.kind {
-                    ShapeKind::Box(full) => Vector3::from(full) / 2.0,
-                    ShapeKind::Capsule { radius, length } => {
-                        Vector3::new(radius, radius, length / 2.0 + radius)
-                    }
-                    ShapeKind::Cylinder { radius, length } => {
-                        Vector3::new(radius, radius, length / 2.0)
-                    }
-                    ShapeKind::Sphere(r) => Vector3::repeat(r),
-                };
-                let pose = to_tool * k.poses.bodies[b] * shape.pose;
-                for corner in 0..8 {
-                    let c = Vector3::new(
-                        if corner & 1 == 0 { -e.x } else { e.x },
-                        if corner & 2 == 0 { -e.y } else { e.y },
-                        if corner & 4 == 0 { -e.z } else { e.z },
-                    );
-                    let z = (pose * nalgebra::Point3::from(c)).z;
-                    lo = lo.min(z);
-                    hi = hi.max(z);
-                }
-            }
-        }
-        if lo > hi { [0.0, 0.0] } else { [lo, hi] }
+        self.hand_geometry().fingers_z(self.kinematics())
     }
 
     fn pad_positions(&self) -> [f64; 2] {
-        let k = self.kinematics();
-        let axis = self.closing_in_tool.normalize();
-        let half = self.hand.open_gap_m / 2.0;
-        let mut pads = [-half, half];
-        for (n, &b) in self.gripper.fingers().iter().take(2).enumerate() {
-            // A finger whose travel is along +axis starts on the − side of the grip point.
-            let travel = k.tool.rotation.inverse()
-                * (k.poses.bodies[b].rotation * self.model.bodies[b].axis);
-            let side = -travel.dot(&axis).signum();
-            pads[n] = side * (half - k.fingers[n]);
-        }
-        pads
+        self.hand_geometry().pad_positions(self.kinematics())
     }
 
     fn arm_joints(&self) -> (Vec<f64>, Vec<f64>) {
@@ -227,14 +187,8 @@ impl ArmEnv {
                 f.observe(truth, n);
             }
         }
-        // The gripper's object detection: an object is held once the pads are on it under a
-        // closing command, and stays held while they are, whatever the command, so a release
-        // ends when the pads leave it and not at the command.
         let closing = self.closed_for > 0;
-        let grips = super::view::grips_among(self, &self.movable);
-        let held: Vec<bool> = (grips.iter().enumerate())
-            .map(|(k, &grips)| (closing || self.held.get(k).copied().unwrap_or(false)) && grips)
-            .collect();
+        let held = super::hand::detect_held(self, &self.movable, &self.held, closing);
         self.held = held;
         let noise = self.observation_noise_m();
         if noise > 0.0 {

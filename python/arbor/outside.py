@@ -1,0 +1,86 @@
+"""A tree controlling a world arbor does not simulate: robosuite, another simulator, a robot.
+
+The scene file's ``outside:`` section says what each of the world's observations means and what
+action it takes back (docs/worlds.md). Each control period the world hands its observation (a
+dict of arrays, e.g. robosuite's) to :meth:`Controller.act`, which ticks the tree once and returns
+the world's action; the world's own referee judges the episode (:meth:`Controller.close`).
+"""
+from __future__ import annotations
+
+import json
+import os
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Union
+
+import numpy as np
+
+from . import _arbor
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+
+class Controller:
+    """``tree`` (a tree file of arbor's arm world) against the outside world ``scene`` describes.
+
+    ``world`` overrides the scene as ``run-tree --world`` does; ``tick_log`` keeps each
+    episode's status changes (:meth:`tick_log`). Raises :class:`arbor.TreeError` naming the
+    file, line and column of a problem in either file.
+    """
+
+    def __init__(self, tree: PathLike, scene: PathLike, world: Optional[Iterable[str]] = None,
+                 tick_log: bool = False) -> None:
+        from . import _reraise, world_overrides
+
+        self._c = _reraise(_arbor.Controller, os.fspath(tree), os.fspath(scene),
+                           world=world_overrides(world), tick_log=tick_log)
+        self._keys = self._c.keys()
+        self.level: str = self._c.level()
+
+    def keys(self) -> List[str]:
+        """The observation keys the scene maps (the only ones read)."""
+        return list(self._keys)
+
+    def _obs(self, obs: Mapping[str, Any]) -> Dict[str, List[float]]:
+        return {k: np.asarray(obs[k], dtype=np.float64).ravel().tolist() for k in self._keys if k in obs}
+
+    def reset(self, obs: Mapping[str, Any], seed: int = 0) -> None:
+        """Starts an episode at the world's first observation (``seed``: the world's, for the
+        report). An episode left open is closed first and counts as failed."""
+        self._c.reset(self._obs(obs), seed)
+
+    def act(self, obs: Mapping[str, Any]) -> np.ndarray:
+        """One control period: the tree ticked once against ``obs``; the world's action."""
+        return np.asarray(self._c.act(self._obs(obs)), dtype=np.float64)
+
+    def torques(self, obs: Mapping[str, Any], dt_s: float) -> np.ndarray:
+        """Torque level: the arm's joint torques (N m) for ``obs``'s joint state, one physics
+        step of ``dt_s`` on."""
+        return np.asarray(self._c.torques(self._obs(obs), dt_s), dtype=np.float64)
+
+    def close(self, success: bool, detail: str = "the world's success check") -> None:
+        """Ends the episode as the world's referee judged it; a running tree is halted, once."""
+        self._c.close(bool(success), detail)
+
+    def status(self) -> Optional[str]:
+        """``running``, ``success`` or ``failure``: the tree's status (None before a reset)."""
+        return self._c.status()
+
+    def ticks(self) -> int:
+        """Control periods ticked in this episode."""
+        return self._c.ticks()
+
+    def grip_and_goal(self):
+        """The grip point and the OSC's position goal, world frame, m (for plots)."""
+        p, g = self._c.grip_and_goal()
+        return np.asarray(p), np.asarray(g)
+
+    def report(self, seed: int = 0) -> Dict[str, Any]:
+        """The closed episodes' report, as ``run-tree --json`` writes it."""
+        return json.loads(self._c.report(seed)[0])
+
+    def report_text(self, seed: int = 0) -> str:
+        """The same as ``run-tree``'s table."""
+        return self._c.report(seed)[1]
+
+    def tick_log(self, k: int) -> Optional[str]:
+        """Episode ``k``'s tick log as JSON lines (``tick_log=True``)."""
+        return self._c.tick_log(k)

@@ -1,0 +1,205 @@
+"""arbor's trees controlling robosuite's own Stack, judged by robosuite's own success check.
+
+    python -m arbor.robosuite trees/stack.yaml --episodes 100 --seed 7 [--range 0.15]
+        [--robot Sawyer|Panda] [--scene scenes/robosuite/stack.yaml] --json OUT
+
+robosuite 1.5.2 with MuJoCo 3.3.7 (``pip install robosuite==1.5.2 mujoco==3.3.7 "numpy<2"``).
+The env is robosuite's ``Stack``: its robot, its placement sampler (±0.08 m by default, ``--range``
+widens it to seed 001's ±0.15 m), its physics (2 ms MuJoCo steps), its OSC_POSE controller at
+its default gains (kp 150, damping ratio 1), ``control_freq=20``, ``horizon=1000``, cameras and
+renderers off. Each control period the observation goes through the scene file's ``outside:``
+map into :class:`arbor.Controller`, which ticks the tree once and gives back OSC_POSE's action.
+An episode succeeds when ``env._check_success()`` holds after any step (the env's own referee:
+cubeA lifted, touching cubeB, not grasped); it ends there, at the horizon, or 2 s after the tree
+has finished without success. The report is ``run-tree``'s JSON (``run-tree merge`` joins
+shards), with the conditions and arbor's own cost per period beside robosuite's ``env.step``.
+
+The one setting that differs from ``suite.make``'s defaults is ``hard_reset=False`` (the model
+is not recompiled between episodes; the physics is the same).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+from typing import Any, Dict, List, Optional
+
+import numpy as np
+
+from . import Controller
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+#: The scene file for each robot, relative to the repository (or installed package data).
+SCENES = {"Sawyer": "scenes/robosuite/stack.yaml", "Panda": "scenes/robosuite/panda_stack.yaml"}
+
+#: Control periods a finished tree is given for robosuite's check to hold before the episode
+#: counts as failed (2 s at 20 Hz): a release settles in well under that.
+AFTER_TREE = 40
+
+
+def episode_seed(seed: int, k: int) -> int:
+    """Episode ``k``'s own seed in a run seeded ``seed``: ``arbor::run::episode_seed``
+    (SplitMix64 of both), so the report's seeds are the ones ``run-tree`` would give."""
+    m = (1 << 64) - 1
+    z = (seed ^ ((k * 0x9E3779B97F4A7C15) & m)) & m
+    z = (z + 0x9E3779B97F4A7C15) & m
+    z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & m
+    z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & m
+    return z ^ (z >> 31)
+
+
+def make_env(robot: str = "Sawyer", range_m: float = 0.08, level: str = "command", seed: int = 0):
+    """robosuite's Stack as the module docstring states it."""
+    import robosuite as suite
+    from robosuite.controllers import load_composite_controller_config
+
+    config = load_composite_controller_config(controller="BASIC", robot=robot)
+    if level == "torque":
+        # arbor's OSC computes the torques; robosuite's JOINT_TORQUE passes them through.
+        config["body_parts"]["right"] = {
+            "type": "JOINT_TORQUE",
+            "input_max": 1,
+            "input_min": -1,
+            "output_max": 1,
+            "output_min": -1,
+            "interpolation": None,
+            "gripper": {"type": "GRIP"},
+        }
+    env = suite.make(
+        "Stack",
+        robots=robot,
+        controller_configs=config,
+        has_renderer=False,
+        has_offscreen_renderer=False,
+        use_camera_obs=False,
+        use_object_obs=True,
+        control_freq=20,
+        horizon=1000,
+        reward_shaping=False,
+        hard_reset=False,
+        seed=seed,
+    )
+    sampler = env.placement_initializer
+    sampler.x_range = [-range_m, range_m]
+    sampler.y_range = [-range_m, range_m]
+    return env
+
+
+def reseed(env, seed: int) -> None:
+    """Draws the next reset (placement, the robot's start noise) from ``seed`` alone."""
+    rng = np.random.default_rng(seed % (1 << 63))
+    env.rng = rng
+    env.placement_initializer.rng = rng
+
+
+def run_episode(env, ctl: Controller, seed: int, cost: List[float], step_cost: List[float]) -> bool:
+    """One episode of ``ctl``'s tree in ``env``; True if robosuite's check held after a step."""
+    reseed(env, seed)
+    obs = env.reset()
+    ctl.reset(obs, seed=seed)
+    success = False
+    after = 0
+    for _ in range(env.horizon):
+        t0 = time.perf_counter()
+        action = ctl.act(obs)
+        t1 = time.perf_counter()
+        obs, _, done, _ = env.step(np.asarray(action))
+        t2 = time.perf_counter()
+        cost.append(t1 - t0)
+        step_cost.append(t2 - t1)
+        if env._check_success():
+            success = True
+            break
+        if ctl.status() != "running":
+            after += 1
+            if after > AFTER_TREE:
+                break
+        if done:
+            break
+    ctl.close(success, "robosuite Stack._check_success()")
+    return success
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    p = argparse.ArgumentParser(prog="python -m arbor.robosuite", description=__doc__.splitlines()[0])
+    p.add_argument("tree")
+    p.add_argument("--episodes", type=int, default=20)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--range", type=float, default=0.08, help="placement half-range, m (robosuite: 0.08, seed 001: 0.15)")
+    p.add_argument("--robot", default="Sawyer", choices=sorted(SCENES))
+    p.add_argument("--scene", help="the outside scene file (default: the robot's in scenes/robosuite/)")
+    p.add_argument("--world", action="append", default=[], help="KEY=VALUE override of the scene, as run-tree's --world")
+    p.add_argument("--shard", help="K/N: run only the K-th (from 0) of N blocks of the episodes")
+    p.add_argument("--json", help="write the report here")
+    p.add_argument("--tick-log", help="write the first episode's tick log (JSON lines) here")
+    p.add_argument("--quiet", action="store_true")
+    a = p.parse_args(argv)
+    scene = a.scene or os.path.join(os.getcwd(), SCENES[a.robot])
+    ctl = Controller(a.tree, scene, world=a.world, tick_log=bool(a.tick_log))
+    level = ctl.level
+    env = make_env(a.robot, a.range, "torque" if level == "torque" else "command", a.seed)
+    first, last = 0, a.episodes
+    if a.shard:
+        k, n = (int(x) for x in a.shard.split("/"))
+        first, last = a.episodes * k // n, a.episodes * (k + 1) // n
+    cost: List[float] = []
+    step_cost: List[float] = []
+    wins = 0
+    for i in range(first, last):
+        ok = run_episode(env, ctl, episode_seed(a.seed, i), cost, step_cost)
+        wins += ok
+        if not a.quiet:
+            print(f"episode {i}: {'success' if ok else 'failure'} ({wins}/{i - first + 1})", file=sys.stderr)
+    report = ctl.report(a.seed)
+    report["episodes_requested"] = a.episodes
+    if a.shard:
+        report["shard"] = {"index": int(a.shard.split("/")[0]), "of": int(a.shard.split("/")[1])}
+    report["conditions"] = {
+        "robosuite": _version("robosuite"),
+        "mujoco": _version("mujoco"),
+        "robot": a.robot,
+        "placement_range_m": a.range,
+        "controller": "JOINT_TORQUE (arbor's OSC)" if level == "torque" else "OSC_POSE, robosuite's default gains",
+        "control_freq": 20,
+        "horizon": 1000,
+        "hard_reset": False,
+    }
+    report["cost"] = {
+        "arbor_per_period_s": float(np.mean(cost)) if cost else 0.0,
+        "env_step_s": float(np.mean(step_cost)) if step_cost else 0.0,
+        "ratio": float(np.sum(cost) / np.sum(step_cost)) if step_cost else 0.0,
+    }
+    if a.json:
+        _write(a.json, json.dumps(report, indent=1))
+    if a.tick_log:
+        log = ctl.tick_log(0)
+        if log:
+            _write(a.tick_log, log)
+    print(ctl.report_text(a.seed))
+    print(f"arbor per period {1e3 * report['cost']['arbor_per_period_s']:.3f} ms, robosuite env.step "
+          f"{1e3 * report['cost']['env_step_s']:.2f} ms ({100 * report['cost']['ratio']:.2f} %)")
+    return 0
+
+
+def _version(pkg: str) -> str:
+    try:
+        from importlib.metadata import version
+
+        return version(pkg)
+    except Exception:  # noqa: BLE001 - a version is only reported
+        return "unknown"
+
+
+def _write(path: str, text: str) -> None:
+    """Writes ``text`` whole or not at all (a temp file renamed over ``path``)."""
+    tmp = f"{path}.tmp{os.getpid()}"
+    with open(tmp, "w") as f:
+        f.write(text)
+    os.replace(tmp, path)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
