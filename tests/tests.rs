@@ -20,6 +20,7 @@ mod html;
 mod loader_errors;
 mod nodes;
 mod observed;
+mod outside;
 mod policy;
 mod props;
 mod python;

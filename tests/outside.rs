@@ -1,0 +1,224 @@
+//! A tree controlling a world from outside (`run::OutsideRun`, `task::ObservedArm`): arbor's own
+//! Rapier world plays the outside world. Each period the test writes its observation in the
+//! conventions the fixture scene states (scalar-last quaternions, robosuite's finger stops) and
+//! executes the action that comes back, so what is checked is the map both ways: the leaves'
+//! view from the observations is the view arbor's world gives them, the action moves the arm
+//! as the command asks, the episodes stack judged by arbor's referee, and a wrong map is refused
+//! naming its key.
+
+use std::path::Path;
+
+use arbor::run::{OutsideRun, load_arm};
+use arbor::task::{ArmEnv, ArmView, Observation, Scene};
+use nalgebra::{Isometry3, UnitQuaternion, Vector3};
+
+const TREE: &str = "trees/stack.yaml";
+const SCENE: &str = "tests/fixtures/outside/stack.yaml";
+
+fn xyzw(q: &UnitQuaternion<f64>) -> Vec<f64> {
+    vec![q.i, q.j, q.k, q.w]
+}
+
+fn pose_into(obs: &mut Observation, p: &str, o: &str, pose: &Isometry3<f64>) {
+    let t = pose.translation.vector;
+    obs.insert(p.into(), vec![t.x, t.y, t.z]);
+    obs.insert(o.into(), xyzw(&pose.rotation));
+}
+
+/// The world's observation, as the fixture's map reads it.
+fn observe(env: &ArmEnv) -> Observation {
+    let mut obs = Observation::new();
+    let (q, qd) = env.arm_joints();
+    obs.insert("q".into(), q);
+    obs.insert("qd".into(), qd);
+    // arbor's travel (0 open, positive closing) in robosuite's convention: value = open + travel · closing.
+    let f = env.fingers();
+    obs.insert("f".into(), vec![0.0115 - f[0], -0.0115 + f[1]]);
+    pose_into(&mut obs, "tool_pos", "tool_quat", &env.tool_pose());
+    let truth = env.truth();
+    for (name, p, o) in [("cubeA", "a_pos", "a_quat"), ("cubeB", "b_pos", "b_quat")] {
+        pose_into(&mut obs, p, o, &truth.pose(name).expect("a cube"));
+    }
+    obs
+}
+
+/// The world executes the action `[grip, dx, dy, dz, 0, 0, rz]` as robosuite's OSC_POSE would
+/// read it: the displacement at the fixture's 2.5 cm full scale, the turn about world z at
+/// 0.5 rad, the gripper's sign.
+fn execute(env: &mut ArmEnv, a: &[f64]) {
+    assert_eq!(a.len(), 7, "the fixture's action has 7 slots");
+    assert_eq!((a[4], a[5]), (0.0, 0.0), "the zero slots stay 0");
+    let to_arbor = 0.025 / env.osc_max_step();
+    env.set_command(arbor::task::ArmCommand {
+        delta: [a[1] * to_arbor, a[2] * to_arbor, a[3] * to_arbor],
+        grip: a[0],
+    });
+    let yaw = env.yaw_goal_now() + a[6] * 0.5;
+    env.set_yaw_goal(yaw);
+    env.step_period();
+}
+
+/// The leaves' view from the observations is the view arbor's world gives them, period by
+/// period through a whole stack (arbor's own tree commanding its world): the tool, each pad and
+/// the fingers' reach from the encoders through the model, the cubes, which cube the hand grips
+/// and holds, and how far the fingers are from square to each cube.
+#[test]
+fn the_view_from_observations_is_the_worlds_own() {
+    let setup = load_arm(Path::new(TREE), &[]).unwrap_or_else(|e| panic!("{e}"));
+    let mut run =
+        OutsideRun::open(Path::new(TREE), Path::new(SCENE), &[]).unwrap_or_else(|e| panic!("{e}"));
+    let mut env = setup.scene(0, 3).unwrap();
+    let mut ctl =
+        arbor::run::Controller::new(setup.plan.clone(), arbor::skills::arm_registry()).unwrap();
+    ctl.reset(&mut env).unwrap();
+    run.reset(&observe(&env), 3).unwrap();
+    let mut held = 0;
+    for tick in 0..200 {
+        ctl.act(&mut env).unwrap();
+        env.step_period();
+        run.act(&observe(&env)).unwrap();
+        let v = run.view();
+        let near = |a: Vector3<f64>, b: Vector3<f64>| (a - b).norm() < 1e-9;
+        assert!(
+            near(v.grip_position(), env.grip_position()),
+            "tick {tick}: grip point"
+        );
+        assert!(
+            v.tool_pose().rotation.angle_to(&env.tool_pose().rotation) < 1e-9,
+            "tick {tick}"
+        );
+        let (pv, pe) = (v.pad_positions(), env.pad_positions());
+        assert!(
+            (pv[0] - pe[0]).abs() < 1e-12 && (pv[1] - pe[1]).abs() < 1e-12,
+            "tick {tick}: pads {pv:?} {pe:?}"
+        );
+        assert_eq!(v.fingers_z(), env.fingers_z(), "tick {tick}");
+        for cube in ["cubeA", "cubeB"] {
+            assert!(
+                near(
+                    v.object_position(cube).unwrap(),
+                    env.object_position(cube).unwrap()
+                ),
+                "tick {tick}: {cube}"
+            );
+            assert_eq!(v.grips(cube), env.grips(cube), "tick {tick}: grips {cube}");
+            let (mv, me) = (v.finger_misalignment(cube), env.finger_misalignment(cube));
+            assert!(
+                (mv - me).abs() < 1e-9,
+                "tick {tick}: {cube} misalignment {mv} {me}"
+            );
+        }
+        held += usize::from(env.grips("cubeA"));
+    }
+    assert!(
+        held > 20,
+        "the stack got as far as gripping cubeA ({held} periods)"
+    );
+}
+
+/// arbor's tree commands the outside world through the action alone, and the episodes stack:
+/// cubeA on cubeB, released, by arbor's own referee (the world's, here). The run's report is
+/// run-tree's, with every leaf's attempts counted, and the tick log replays as run-tree's does.
+#[test]
+fn a_tree_stacks_in_a_world_it_only_observes() {
+    let setup = load_arm(Path::new(TREE), &[]).unwrap_or_else(|e| panic!("{e}"));
+    let mut run =
+        OutsideRun::open(Path::new(TREE), Path::new(SCENE), &[]).unwrap_or_else(|e| panic!("{e}"));
+    run.keep_tick_log(true);
+    let episodes = 6;
+    let mut stacked = 0;
+    for i in 0..episodes {
+        let mut env = setup.scene(i, 11).unwrap();
+        run.reset(&observe(&env), i as u64).unwrap();
+        let mut done = false;
+        for _ in 0..400 {
+            let a = run.act(&observe(&env)).unwrap();
+            execute(&mut env, &a);
+            let truth = env.truth();
+            done = truth.position("cubeA").unwrap().z > 0.86
+                && !env.grips("cubeA")
+                && run.status() != Some(arbor::bt::Status::Running);
+            if done || env.ended() {
+                break;
+            }
+        }
+        let verdict = env.judge(done, &mut |_| {});
+        stacked += usize::from(verdict.success);
+        run.close(verdict.success, "arbor's referee");
+        run.close(true, "a second close records nothing");
+    }
+    assert!(stacked >= episodes - 1, "{stacked} of {episodes} stacked");
+    let report = run.report(11);
+    assert_eq!(report.json["episodes"], episodes);
+    assert_eq!(report.json["successes"], stacked);
+    let prime = &report.json["subtasks"]["tree/sequence[0]/pick/sequence[0]/prime"];
+    assert_eq!(prime["attempts"], episodes, "{}", report.text);
+    let log = run.tick_log_jsonl(0).expect("kept");
+    assert!(log.lines().count() > 10 && log.contains("descend"), "{log}");
+}
+
+/// A wrong map is refused at once, naming what to fix: a quaternion order that is not the
+/// world's disagrees with the forward kinematics by the tool's own turn; a key the world does
+/// not give is named with the keys it does give; a scene without `outside:` and an object the
+/// scene lacks are refused at load with the file and field.
+#[test]
+fn a_wrong_map_is_refused_naming_its_key() {
+    let setup = load_arm(Path::new(TREE), &[]).unwrap_or_else(|e| panic!("{e}"));
+    let env = setup.scene(0, 3).unwrap();
+    let wxyz = ["outside.quaternion=wxyz".to_string()];
+    let mut run = OutsideRun::open(Path::new(TREE), Path::new(SCENE), &wxyz).unwrap();
+    let e = run.reset(&observe(&env), 0).unwrap_err().to_string();
+    assert!(
+        e.contains("tool_quat") && e.contains("outside.quaternion"),
+        "{e}"
+    );
+
+    let mut run = OutsideRun::open(Path::new(TREE), Path::new(SCENE), &[]).unwrap();
+    let mut obs = observe(&env);
+    obs.remove("a_pos");
+    let e = run.reset(&obs, 0).unwrap_err().to_string();
+    assert!(
+        e.contains("`a_pos`") && e.contains("cubeA") && e.contains("b_pos"),
+        "{e}"
+    );
+    obs = observe(&env);
+    obs.insert("q".into(), vec![0.0; 6]);
+    let e = run.reset(&obs, 0).unwrap_err().to_string();
+    assert!(
+        e.contains("`q`") && e.contains("6 values; expected 7"),
+        "{e}"
+    );
+
+    let e = OutsideRun::open(Path::new(TREE), Path::new("scenes/stack.yaml"), &[])
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        e.contains("scenes/stack.yaml") && e.contains("outside:"),
+        "{e}"
+    );
+    let e = OutsideRun::open(
+        Path::new(TREE),
+        Path::new(SCENE),
+        &["outside.observation.objects.cubeC={position: c, orientation: cq}".into()],
+    )
+    .err()
+    .unwrap()
+    .to_string();
+    assert!(
+        e.contains("outside.observation.objects.cubeC") && e.contains("no movable object"),
+        "{e}"
+    );
+    let e = OutsideRun::open(
+        Path::new(TREE),
+        Path::new(SCENE),
+        &["outside.command.level=torque".into()],
+    )
+    .err()
+    .unwrap()
+    .to_string();
+    assert!(
+        e.contains("outside.command.action") && e.contains("torque"),
+        "{e}"
+    );
+}
