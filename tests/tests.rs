@@ -26,6 +26,7 @@ mod props;
 mod python;
 mod record;
 mod reliability;
+mod robosuite;
 mod robot_dynamics;
 mod robustness;
 mod scene_values;

@@ -33,7 +33,12 @@ from . import Controller
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 #: The scene file for each robot, relative to the repository (or installed package data).
-SCENES = {"Sawyer": "scenes/robosuite/stack.yaml", "Panda": "scenes/robosuite/panda_stack.yaml"}
+SCENES = {
+    ("Sawyer", "command"): "scenes/robosuite/stack.yaml",
+    ("Panda", "command"): "scenes/robosuite/panda_stack.yaml",
+    ("Sawyer", "torque"): "scenes/robosuite/stack_torque.yaml",
+    ("Panda", "torque"): "scenes/robosuite/panda_stack_torque.yaml",
+}
 
 #: Control periods a finished tree is given for robosuite's check to hold before the episode
 #: counts as failed (2 s at 20 Hz): a release settles in well under that.
@@ -53,12 +58,20 @@ def episode_seed(seed: int, k: int) -> int:
 
 def make_env(robot: str = "Sawyer", range_m: float = 0.08, level: str = "command", seed: int = 0):
     """robosuite's Stack as the module docstring states it."""
+    import logging
+
     import robosuite as suite
     from robosuite.controllers import load_composite_controller_config
+    from robosuite.utils.log_utils import ROBOSUITE_DEFAULT_LOGGER
+
+    # robosuite warns at every reset of the controller parts a Sawyer or a Panda lacks.
+    ROBOSUITE_DEFAULT_LOGGER.setLevel(logging.ERROR)
 
     config = load_composite_controller_config(controller="BASIC", robot=robot)
     if level == "torque":
-        # arbor's OSC computes the torques; robosuite's JOINT_TORQUE passes them through.
+        # robosuite's JOINT_TORQUE controller, with its goal replaced each physics step by
+        # arbor's OSC (drive_with_arbor) and no gravity compensation of its own: arbor's model
+        # supplies it.
         config["body_parts"]["right"] = {
             "type": "JOINT_TORQUE",
             "input_max": 1,
@@ -66,6 +79,7 @@ def make_env(robot: str = "Sawyer", range_m: float = 0.08, level: str = "command
             "output_max": 1,
             "output_min": -1,
             "interpolation": None,
+            "use_torque_compensation": False,
             "gripper": {"type": "GRIP"},
         }
     env = suite.make(
@@ -88,6 +102,41 @@ def make_env(robot: str = "Sawyer", range_m: float = 0.08, level: str = "command
     return env
 
 
+def drive_with_arbor(env, ctl: Controller) -> None:
+    """Torque level: each physics step robosuite's arm controller asks arbor's OSC for the
+    joint torques of the joint state it has just read (the gripper stays robosuite's)."""
+    robot = env.robots[0]
+    part = robot.part_controllers["right"]
+    data = env.sim.data
+    dt = env.model_timestep
+    lo, hi = part.torque_limits
+    grip_q = robot._ref_gripper_joint_pos_indexes["right"]
+    grip_v = robot._ref_gripper_joint_vel_indexes["right"]
+
+    def run_controller():
+        part.update()
+        state = {
+            "robot0_joint_pos": data.qpos[robot._ref_joint_pos_indexes],
+            "robot0_joint_vel": data.qvel[robot._ref_joint_vel_indexes],
+            "robot0_gripper_qpos": data.qpos[grip_q],
+            "robot0_gripper_qvel": data.qvel[grip_v],
+        }
+        part.torques = np.clip(ctl.torques(state, dt), lo, hi)
+        return part.torques
+
+    part.run_controller = run_controller
+
+
+def free_sawyer_base(env) -> None:
+    """Takes robosuite 1.5.2's Sawyer arm-base collision box out of collisions: it
+    interpenetrates the first link's (a 300 N contact at every start), whose friction locks
+    joint j0 against 24 N m. A stated condition of the runs that use it (``--free-base``)."""
+    m = env.sim.model
+    g = m.geom_name2id("robot0_base_col")
+    m.geom_contype[g] = 0
+    m.geom_conaffinity[g] = 0
+
+
 def reseed(env, seed: int) -> None:
     """Draws the next reset (placement, the robot's start noise) from ``seed`` alone."""
     rng = np.random.default_rng(seed % (1 << 63))
@@ -99,6 +148,9 @@ def run_episode(env, ctl: Controller, seed: int, cost: List[float], step_cost: L
     """One episode of ``ctl``'s tree in ``env``; True if robosuite's check held after a step."""
     reseed(env, seed)
     obs = env.reset()
+    if ctl.level == "torque":
+        # robosuite makes its controllers afresh at each reset.
+        drive_with_arbor(env, ctl)
     ctl.reset(obs, seed=seed)
     success = False
     after = 0
@@ -129,18 +181,24 @@ def main(argv: Optional[List[str]] = None) -> int:
     p.add_argument("--episodes", type=int, default=20)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--range", type=float, default=0.08, help="placement half-range, m (robosuite: 0.08, seed 001: 0.15)")
-    p.add_argument("--robot", default="Sawyer", choices=sorted(SCENES))
+    p.add_argument("--robot", default="Sawyer", choices=["Sawyer", "Panda"])
+    p.add_argument("--level", default="command", choices=["command", "torque"],
+                   help="command: robosuite's OSC_POSE executes arbor's task-space command; torque: arbor's OSC drives the joints")
     p.add_argument("--scene", help="the outside scene file (default: the robot's in scenes/robosuite/)")
     p.add_argument("--world", action="append", default=[], help="KEY=VALUE override of the scene, as run-tree's --world")
     p.add_argument("--shard", help="K/N: run only the K-th (from 0) of N blocks of the episodes")
+    p.add_argument("--free-base", action="store_true",
+                   help="Sawyer: take its arm-base collision box out of collisions (it locks joint j0; see free_sawyer_base)")
     p.add_argument("--json", help="write the report here")
     p.add_argument("--tick-log", help="write the first episode's tick log (JSON lines) here")
     p.add_argument("--quiet", action="store_true")
     a = p.parse_args(argv)
-    scene = a.scene or os.path.join(os.getcwd(), SCENES[a.robot])
+    scene = a.scene or os.path.join(os.getcwd(), SCENES[(a.robot, a.level)])
     ctl = Controller(a.tree, scene, world=a.world, tick_log=bool(a.tick_log))
     level = ctl.level
     env = make_env(a.robot, a.range, "torque" if level == "torque" else "command", a.seed)
+    if a.free_base:
+        free_sawyer_base(env)
     first, last = 0, a.episodes
     if a.shard:
         k, n = (int(x) for x in a.shard.split("/"))
@@ -166,6 +224,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         "control_freq": 20,
         "horizon": 1000,
         "hard_reset": False,
+        "free_base": bool(a.free_base),
     }
     report["cost"] = {
         "arbor_per_period_s": float(np.mean(cost)) if cost else 0.0,

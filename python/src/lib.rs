@@ -597,10 +597,13 @@ impl Controller {
 
     /// The command's level: `task_space` or `torque`.
     fn level(&self) -> String {
-        match locked(&self.run).view().outside().command.level {
-            arbor::task::Level::TaskSpace => "task_space".into(),
-            arbor::task::Level::Torque => "torque".into(),
-        }
+        locked(&self.run)
+            .view()
+            .outside()
+            .command
+            .level
+            .name()
+            .into()
     }
 
     /// The observation keys the scene maps (the only ones `act` reads).

@@ -25,11 +25,12 @@ outside:
       cubeB: { position: cubeB_pos, orientation: cubeB_quat }
   command:
     level: task_space
-    # OSC_POSE's delta action, then the gripper. Only the wrist's yaw is commanded: robosuite's
-    # OSC inverts the position and orientation blocks of the task inertia apart, so a command to
-    # level a small tilt (rx, ry) pushes the grip point sideways and stalls it 4 cm short of its
-    # goal; the tilt is left as robosuite's controller keeps it, as its OSC_POSITION does.
-    action: [dx, dy, dz, zero, zero, rz, grip]
+    # OSC_POSE's delta action (the turn that keeps the tool at the orientation the tree asks
+    # for: its start orientation turned about the vertical), then the gripper.
+    # robosuite 1.5.2's Sawyer as shipped: its arm base's collision box interpenetrates its first
+    # link's, and the contact's friction locks joint j0 (docs/worlds.md); `--free-base` takes the
+    # box out of collisions.
+    action: [dx, dy, dz, rx, ry, rz, grip]
     max_step_m: 0.05                         # robosuite's output_max for position
     max_rotation_rad: 0.5                    # … and for orientation
     grip: { close: 1.0, open: -1.0 }

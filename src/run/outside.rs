@@ -243,7 +243,7 @@ impl OutsideRun {
         r.json["world"] = serde_json::json!({
             "outside": self.arm.outside().world,
             "scene": self.scene.display().to_string(),
-            "level": format!("{:?}", self.arm.outside().command.level).to_lowercase(),
+            "level": self.arm.outside().command.level.name(),
         });
         r
     }

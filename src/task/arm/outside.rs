@@ -142,6 +142,16 @@ pub enum Level {
     Torque,
 }
 
+impl Level {
+    /// The level as the scene file writes it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Level::TaskSpace => "task_space",
+            Level::Torque => "torque",
+        }
+    }
+}
+
 /// One slot of the world's action vector.
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
