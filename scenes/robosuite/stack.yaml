@@ -23,6 +23,9 @@ outside:
     objects:
       cubeA: { position: cubeA_pos, orientation: cubeA_quat }
       cubeB: { position: cubeB_pos, orientation: cubeB_quat }
+  # MuJoCo's armature of each arm joint (robosuite's models: 5/(i+1) kg m² for joint i), which
+  # the URDF does not carry: arbor's OSC adds it to the mass matrix at the torque level.
+  armature: [5.0, 2.5, 1.6667, 1.25, 1.0, 0.8333, 0.7143]
   command:
     level: task_space
     # OSC_POSE's delta action (the turn that keeps the tool at the orientation the tree asks

@@ -18,7 +18,8 @@ impl Model {
     }
 
     /// The joint-space mass matrix M(q), dof × dof, symmetric positive definite:
-    /// M = Σ_b J_v,bᵀ m_b J_v,b + J_ω,bᵀ I_b J_ω,b with each body's Jacobian at its centre of mass.
+    /// M = Σ_b J_v,bᵀ m_b J_v,b + J_ω,bᵀ I_b J_ω,b with each body's Jacobian at its centre of mass,
+    /// plus each joint's armature on the diagonal.
     pub fn mass_matrix(&self, poses: &Poses) -> DMatrix<f64> {
         let n = self.dof();
         let mut m = DMatrix::zeros(n, n);
@@ -30,6 +31,11 @@ impl Model {
             let jv = j.fixed_rows::<3>(0);
             let jw = j.fixed_rows::<3>(3);
             m += jv.transpose() * jv * b.mass + jw.transpose() * self.inertia_world(poses, i) * jw;
+        }
+        for (i, b) in self.bodies.iter().enumerate() {
+            if b.armature != 0.0 {
+                m[(i, i)] += b.armature;
+            }
         }
         m
     }

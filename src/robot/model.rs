@@ -75,6 +75,9 @@ pub struct Body {
     pub limits: JointLimits,
     /// Viscous damping from `<dynamics damping>`, N m s/rad or N s/m.
     pub damping: f64,
+    /// Reflected rotor inertia of the joint's drive, kg m² (MuJoCo's `armature`): added to the
+    /// mass matrix's diagonal. URDF carries none, so 0 unless a scene gives it.
+    pub armature: f64,
     /// Parent body, or `None` for the base link.
     pub parent: Option<usize>,
     /// Parent body frame (or base frame) → this body frame at zero joint position.

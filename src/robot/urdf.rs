@@ -373,6 +373,7 @@ fn moving_body(
         axis: axis.normalize(),
         limits,
         damping: j.dynamics.as_ref().map_or(0.0, |d| d.damping),
+        armature: 0.0,
         parent,
         origin,
         mass: 0.0,

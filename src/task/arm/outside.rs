@@ -53,6 +53,11 @@ pub struct Outside {
     pub observation: ObservationMap,
     /// What arbor hands back each control period.
     pub command: CommandMap,
+    /// Each arm joint's reflected rotor inertia in the world's robot, kg m² (MuJoCo's
+    /// `armature`), in `robot.arm_joints`'s order: the URDF carries none, and arbor's OSC needs
+    /// the world's mass matrix at the torque level. Empty: none.
+    #[serde(default)]
+    pub armature: Vec<f64>,
 }
 
 /// Which observation key holds what.
@@ -267,6 +272,17 @@ impl Outside {
                 }
             }
         });
+        if !self.armature.is_empty() && self.armature.len() != scene.robot.arm_joints.len() {
+            c.fail(
+                "armature",
+                format!(
+                    "{} values for {} arm joints (robot.arm_joints)",
+                    self.armature.len(),
+                    scene.robot.arm_joints.len()
+                ),
+            );
+        }
+        c.non_negative_all("armature", &self.armature);
         if scene.clutter.count > 0 {
             c.fail("clutter.count", "a world from outside places its own objects: map them in `outside.observation.objects` instead of clutter");
         }
@@ -440,6 +456,16 @@ impl ObservedArm {
                 "the scene has no `outside:` section: arbor simulates it itself".into(),
             )
         })?;
+        let mut model = model;
+        if !outside.armature.is_empty() {
+            let mut m = (*model).clone();
+            for (name, &a) in scene.robot.arm_joints.iter().zip(&outside.armature) {
+                if let Some(i) = m.joint_index(name) {
+                    m.bodies[i].armature = a;
+                }
+            }
+            model = Arc::new(m);
+        }
         let know = knowledge(scene, model)?;
         let kinematics = kinematics_of(&know, know.q0.clone());
         let osc = osc_at(&know, &kinematics.q)?;
