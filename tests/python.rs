@@ -10,24 +10,7 @@ use std::process::Command;
 #[test]
 fn python_package_tests_pass() {
     let py = pyenv::python();
-    let install = Command::new(py)
-        .args([
-            "-m",
-            "pip",
-            "install",
-            "-q",
-            "--force-reinstall",
-            "--no-deps",
-            "./python",
-        ])
-        .output()
-        .expect("pip runs");
-    assert!(
-        install.status.success(),
-        "pip install ./python: {}{}",
-        String::from_utf8_lossy(&install.stdout),
-        String::from_utf8_lossy(&install.stderr)
-    );
+    pyenv::install_wheel(py);
     let out = Command::new(py)
         .args([
             "-m",

@@ -18,8 +18,8 @@ pub use arm::{
     Object, Placement, PlacementRules, Region, RegionSpec, Rule, Shape, Start, Table, Trace,
 };
 pub use arm::{
-    CommandMap, Level, Observation, ObservationError, ObservationMap, ObservedArm, Outside,
-    QuaternionOrder, Slot,
+    CommandMap, FingerKeys, GripValues, JointKeys, Level, Observation, ObservationError,
+    ObservationMap, ObservedArm, Outside, PoseKeys, QuaternionOrder, Slot, ToolKeys,
 };
 pub use faults::{FaultState, Faults};
 pub use goal::{Condition, Goal, Unresolved};

@@ -65,23 +65,30 @@ pub fn robosuite_python() -> &'static Path {
             "python/requirements-robosuite.txt",
             "import robosuite, mujoco",
         );
-        let out = Command::new(&py)
-            .args([
-                "-m",
-                "pip",
-                "install",
-                "-q",
-                "--force-reinstall",
-                "--no-deps",
-                "./python",
-            ])
-            .output()
-            .expect("pip runs");
-        assert!(
-            out.status.success(),
-            "pip install ./python: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        install_wheel(&py);
         py
     })
+}
+
+/// Installs this build's `arbor` wheel into the venv of `py` (maturin builds it into the same
+/// target folder, release profile, so it reuses this build).
+pub fn install_wheel(py: &Path) {
+    let out = Command::new(py)
+        .args([
+            "-m",
+            "pip",
+            "install",
+            "-q",
+            "--force-reinstall",
+            "--no-deps",
+            "./python",
+        ])
+        .output()
+        .expect("pip runs");
+    assert!(
+        out.status.success(),
+        "pip install ./python: {}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
