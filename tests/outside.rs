@@ -71,7 +71,7 @@ fn the_view_from_observations_is_the_worlds_own() {
     let mut ctl =
         arbor::run::Controller::new(setup.plan.clone(), arbor::skills::arm_registry()).unwrap();
     ctl.reset(&mut env).unwrap();
-    run.reset(&observe(&env), 3).unwrap();
+    run.reset(&observe(&env), 0, 3).unwrap();
     let mut held = 0;
     for tick in 0..200 {
         ctl.act(&mut env).unwrap();
@@ -129,7 +129,7 @@ fn a_tree_stacks_in_a_world_it_only_observes() {
     let mut stacked = 0;
     for i in 0..episodes {
         let mut env = setup.scene(i, 11).unwrap();
-        run.reset(&observe(&env), i as u64).unwrap();
+        run.reset(&observe(&env), i, i as u64).unwrap();
         let mut done = false;
         for _ in 0..400 {
             let a = run.act(&observe(&env)).unwrap();
@@ -167,7 +167,7 @@ fn a_wrong_map_is_refused_naming_its_key() {
     let env = setup.scene(0, 3).unwrap();
     let wxyz = ["outside.quaternion=wxyz".to_string()];
     let mut run = OutsideRun::open(Path::new(TREE), Path::new(SCENE), &wxyz).unwrap();
-    let e = run.reset(&observe(&env), 0).unwrap_err().to_string();
+    let e = run.reset(&observe(&env), 0, 0).unwrap_err().to_string();
     assert!(
         e.contains("tool_quat") && e.contains("outside.quaternion"),
         "{e}"
@@ -176,14 +176,14 @@ fn a_wrong_map_is_refused_naming_its_key() {
     let mut run = OutsideRun::open(Path::new(TREE), Path::new(SCENE), &[]).unwrap();
     let mut obs = observe(&env);
     obs.remove("a_pos");
-    let e = run.reset(&obs, 0).unwrap_err().to_string();
+    let e = run.reset(&obs, 0, 0).unwrap_err().to_string();
     assert!(
         e.contains("`a_pos`") && e.contains("cubeA") && e.contains("b_pos"),
         "{e}"
     );
     obs = observe(&env);
     obs.insert("q".into(), vec![0.0; 6]);
-    let e = run.reset(&obs, 0).unwrap_err().to_string();
+    let e = run.reset(&obs, 0, 0).unwrap_err().to_string();
     assert!(
         e.contains("`q`") && e.contains("6 values; expected 7"),
         "{e}"
@@ -221,4 +221,38 @@ fn a_wrong_map_is_refused_naming_its_key() {
         e.contains("outside.command.action") && e.contains("torque"),
         "{e}"
     );
+}
+
+/// Shards of an outside run merge as `run-tree`'s do: episodes keep their run-wide indices, the
+/// counts add up, and the world's settings, the same in every shard, are kept as they are.
+#[test]
+fn shards_of_an_outside_run_merge_as_run_trees_do() {
+    let setup = load_arm(Path::new(TREE), &[]).unwrap_or_else(|e| panic!("{e}"));
+    let shard = |k: usize| -> serde_json::Value {
+        let mut run = OutsideRun::open(Path::new(TREE), Path::new(SCENE), &[]).unwrap();
+        for i in 3 * k..3 * k + 3 {
+            let mut env = setup.scene(i, 5).unwrap();
+            run.reset(&observe(&env), i, i as u64).unwrap();
+            for _ in 0..5 {
+                let a = run.act(&observe(&env)).unwrap();
+                execute(&mut env, &a);
+            }
+            // The world's referee, made up: even episodes succeed.
+            run.close(i % 2 == 0, "a made-up check");
+        }
+        let mut json = run.report(5).json;
+        json["shard"] = serde_json::json!({"index": k, "of": 2, "first": 3 * k, "end": 3 * k + 3, "episodes_total": 6});
+        json
+    };
+    let merged = arbor::run::merge(&[shard(1), shard(0)]).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(merged.json["episodes"], 6);
+    assert_eq!(merged.json["successes"], 3);
+    assert_eq!(merged.json["failed_episodes"], serde_json::json!([1, 3, 5]));
+    assert_eq!(
+        merged.json["world"]["level"], "task_space",
+        "{}",
+        merged.json
+    );
+    let prime = &merged.json["subtasks"]["tree/sequence[0]/pick/sequence[0]/prime"];
+    assert_eq!(prime["attempts"], 6);
 }

@@ -42,10 +42,11 @@ class Controller:
     def _obs(self, obs: Mapping[str, Any]) -> Dict[str, List[float]]:
         return {k: np.asarray(obs[k], dtype=np.float64).ravel().tolist() for k in self._keys if k in obs}
 
-    def reset(self, obs: Mapping[str, Any], seed: int = 0) -> None:
-        """Starts an episode at the world's first observation (``seed``: the world's, for the
-        report). An episode left open is closed first and counts as failed."""
-        self._c.reset(self._obs(obs), seed)
+    def reset(self, obs: Mapping[str, Any], seed: int = 0, episode: Optional[int] = None) -> None:
+        """Starts episode ``episode`` (default: the next) at the world's first observation;
+        ``seed`` is the world's, for the report. An episode left open is closed first and
+        counts as failed."""
+        self._c.reset(self._obs(obs), seed, episode)
 
     def act(self, obs: Mapping[str, Any]) -> np.ndarray:
         """One control period: the tree ticked once against ``obs``; the world's action."""

@@ -102,9 +102,10 @@ def make_env(robot: str = "Sawyer", range_m: float = 0.08, level: str = "command
     return env
 
 
-def drive_with_arbor(env, ctl: Controller) -> None:
+def drive_with_arbor(env, ctl: Controller, spent: Optional[List[float]] = None) -> None:
     """Torque level: each physics step robosuite's arm controller asks arbor's OSC for the
-    joint torques of the joint state it has just read (the gripper stays robosuite's)."""
+    joint torques of the joint state it has just read (the gripper stays robosuite's). The
+    seconds arbor takes are added to ``spent[0]``."""
     robot = env.robots[0]
     part = robot.part_controllers["right"]
     data = env.sim.data
@@ -121,7 +122,10 @@ def drive_with_arbor(env, ctl: Controller) -> None:
             "robot0_gripper_qpos": data.qpos[grip_q],
             "robot0_gripper_qvel": data.qvel[grip_v],
         }
+        t0 = time.perf_counter()
         part.torques = np.clip(ctl.torques(state, dt), lo, hi)
+        if spent is not None:
+            spent[0] += time.perf_counter() - t0
         return part.torques
 
     part.run_controller = run_controller
@@ -144,24 +148,27 @@ def reseed(env, seed: int) -> None:
     env.placement_initializer.rng = rng
 
 
-def run_episode(env, ctl: Controller, seed: int, cost: List[float], step_cost: List[float]) -> bool:
+def run_episode(env, ctl: Controller, index: int, seed: int, cost: List[float], step_cost: List[float]) -> bool:
     """One episode of ``ctl``'s tree in ``env``; True if robosuite's check held after a step."""
     reseed(env, seed)
     obs = env.reset()
+    torque_s = [0.0]
     if ctl.level == "torque":
         # robosuite makes its controllers afresh at each reset.
-        drive_with_arbor(env, ctl)
-    ctl.reset(obs, seed=seed)
+        drive_with_arbor(env, ctl, torque_s)
+    ctl.reset(obs, seed=seed, episode=index)
     success = False
     after = 0
     for _ in range(env.horizon):
         t0 = time.perf_counter()
         action = ctl.act(obs)
         t1 = time.perf_counter()
+        torque_s[0] = 0.0
         obs, _, done, _ = env.step(np.asarray(action))
         t2 = time.perf_counter()
-        cost.append(t1 - t0)
-        step_cost.append(t2 - t1)
+        # At the torque level arbor's OSC runs inside env.step: its time is arbor's.
+        cost.append(t1 - t0 + torque_s[0])
+        step_cost.append(t2 - t1 - torque_s[0])
         if env._check_success():
             success = True
             break
@@ -207,14 +214,15 @@ def main(argv: Optional[List[str]] = None) -> int:
     step_cost: List[float] = []
     wins = 0
     for i in range(first, last):
-        ok = run_episode(env, ctl, episode_seed(a.seed, i), cost, step_cost)
+        ok = run_episode(env, ctl, i, episode_seed(a.seed, i), cost, step_cost)
         wins += ok
         if not a.quiet:
             print(f"episode {i}: {'success' if ok else 'failure'} ({wins}/{i - first + 1})", file=sys.stderr)
     report = ctl.report(a.seed)
-    report["episodes_requested"] = a.episodes
+    report["episodes_requested"] = last - first
     if a.shard:
-        report["shard"] = {"index": int(a.shard.split("/")[0]), "of": int(a.shard.split("/")[1])}
+        k, n = (int(x) for x in a.shard.split("/"))
+        report["shard"] = {"index": k, "of": n, "first": first, "end": last, "episodes_total": a.episodes}
     report["conditions"] = {
         "robosuite": _version("robosuite"),
         "mujoco": _version("mujoco"),

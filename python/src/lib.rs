@@ -611,11 +611,15 @@ impl Controller {
         locked(&self.run).view().outside().keys()
     }
 
-    /// Starts an episode at the world's first observation.
-    #[pyo3(signature = (obs, seed=0))]
-    fn reset(&self, py: Python<'_>, obs: Obs, seed: u64) -> PyResult<()> {
-        py.detach(|| locked(&self.run).reset(&obs, seed))
-            .map_err(outside_error)
+    /// Starts episode `episode` (default: the next) at the world's first observation.
+    #[pyo3(signature = (obs, seed=0, episode=None))]
+    fn reset(&self, py: Python<'_>, obs: Obs, seed: u64, episode: Option<usize>) -> PyResult<()> {
+        py.detach(|| {
+            let mut run = locked(&self.run);
+            let k = episode.unwrap_or_else(|| run.next_episode());
+            run.reset(&obs, k, seed)
+        })
+        .map_err(outside_error)
     }
 
     /// One control period: the world's action for its observation.

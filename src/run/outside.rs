@@ -44,8 +44,8 @@ pub struct OutsideRun {
     controller: Controller<ObservedArm>,
     arm: ObservedArm,
     episodes: Vec<Episode>,
-    /// The episode under way: its seed, as the world reports it.
-    current: Option<u64>,
+    /// The episode under way: its index in the run and its seed, as the world gives them.
+    current: Option<(usize, u64)>,
     /// Each finished episode's tick log, if kept.
     tick_logs: Vec<TickRecorder>,
     started: std::time::Instant,
@@ -113,9 +113,15 @@ impl OutsideRun {
         self.controller.keep_tick_log(keep);
     }
 
-    /// Starts an episode at the world's first observation. `seed` is the world's own seed of
-    /// it, for the report. An episode still open is closed first, unjudged: it counts as failed.
-    pub fn reset(&mut self, obs: &Observation, seed: u64) -> Result<(), OutsideError> {
+    /// Starts episode `episode` of the run (its index in the report; a shard's first is the
+    /// shard's first) at the world's first observation. `seed` is the world's own seed of it.
+    /// An episode still open is closed first, unjudged: it counts as failed.
+    pub fn reset(
+        &mut self,
+        obs: &Observation,
+        episode: usize,
+        seed: u64,
+    ) -> Result<(), OutsideError> {
         if self.current.is_some() {
             self.close(false, "reset before the world judged it");
         }
@@ -123,7 +129,7 @@ impl OutsideRun {
             .reset(obs)
             .map_err(|error| OutsideError::Observation { tick: 0, error })?;
         self.controller.reset(&mut self.arm)?;
-        self.current = Some(seed);
+        self.current = Some((episode, seed));
         Ok(())
     }
 
@@ -169,7 +175,7 @@ impl OutsideRun {
     /// Ends the episode as the world's referee judged it (`success`, and `detail`: what it
     /// checked): a tree still running is halted, once. Nothing happens without an episode.
     pub fn close(&mut self, success: bool, detail: &str) {
-        let Some(seed) = self.current.take() else {
+        let Some((index, seed)) = self.current.take() else {
             return;
         };
         let status = self
@@ -195,7 +201,7 @@ impl OutsideRun {
             .collect();
         let ticks = self.arm.ticks();
         self.episodes.push(Episode {
-            index: self.episodes.len(),
+            index,
             seed,
             success,
             status,
@@ -215,6 +221,11 @@ impl OutsideRun {
             actions_refused: self.arm.refused_actions(),
             diagnostics: Vec::new(),
         });
+    }
+
+    /// The index the next episode takes by default: one past the last finished.
+    pub fn next_episode(&self) -> usize {
+        self.episodes.last().map_or(0, |e| e.index + 1)
     }
 
     /// Episodes finished so far.
@@ -248,8 +259,8 @@ impl OutsideRun {
         r
     }
 
-    /// Episode `k`'s tick log as JSON lines (the header names the tree, the seed and the
-    /// episode), if tick logs were kept.
+    /// The `k`-th finished episode's tick log as JSON lines (the header names the tree, the
+    /// seed and the episode), if tick logs were kept.
     pub fn tick_log_jsonl(&self, k: usize) -> Option<String> {
         let rec = self.tick_logs.get(k)?;
         let e = self.episodes.get(k)?;
@@ -257,7 +268,7 @@ impl OutsideRun {
             arbor_tick_log: crate::record::TICK_LOG_VERSION,
             tree: self.tree.display().to_string(),
             seed: e.seed,
-            episode: k,
+            episode: e.index,
             world: vec![format!("outside={}", self.scene.display())],
         };
         let paths: Vec<String> = self.plan().nodes.iter().map(|n| n.path.clone()).collect();

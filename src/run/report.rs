@@ -443,8 +443,21 @@ pub fn merge(shards: &[serde_json::Value]) -> Result<Report, MergeError> {
         if core.contains(key) || key == "shard" {
             continue;
         }
-        if v.is_object() {
+        let all_counts = shards.iter().all(|s| {
+            s[key]
+                .as_object()
+                .is_none_or(|o| o.values().all(Value::is_u64))
+        });
+        if v.is_object() && all_counts {
             json[key.as_str()] = counts(key).unwrap_or(json!({}));
+        } else if v.is_object() {
+            // Settings beside the counts (a world's conditions): kept where every shard has
+            // the same, else each shard's in order.
+            json[key.as_str()] = if shards.iter().all(|s| &s[key] == v) {
+                v.clone()
+            } else {
+                json!({ "shards": shards.iter().map(|s| s[key].clone()).collect::<Vec<_>>() })
+            };
         } else if v.is_array() {
             json[key.as_str()] = json!(by_episode(key));
         }
