@@ -200,7 +200,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     p.add_argument("--tick-log", help="write the first episode's tick log (JSON lines) here")
     p.add_argument("--quiet", action="store_true")
     a = p.parse_args(argv)
-    scene = a.scene or os.path.join(os.getcwd(), SCENES[(a.robot, a.level)])
+    scene = a.scene or SCENES[(a.robot, a.level)]
     ctl = Controller(a.tree, scene, world=a.world, tick_log=bool(a.tick_log))
     level = ctl.level
     env = make_env(a.robot, a.range, "torque" if level == "torque" else "command", a.seed)

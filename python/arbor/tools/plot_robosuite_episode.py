@@ -20,7 +20,7 @@ from arbor.robosuite import SCENES, episode_seed, free_sawyer_base, make_env, re
 
 def trace(tree: str, robot: str, seed: int, episode: int, free: bool, periods: int) -> Dict[str, np.ndarray]:
     """The episode's per-period grip point, goal, joint j0, tilt and the env's success."""
-    ctl = Controller(tree, os.path.join(os.getcwd(), SCENES[(robot, "command")]))
+    ctl = Controller(tree, SCENES[(robot, "command")])
     env = make_env(robot, 0.08, "command", seed)
     if free:
         free_sawyer_base(env)
