@@ -95,4 +95,5 @@ fn arbors_osc_drives_robosuites_panda_at_the_torque_level() {
 /// The rates measured over 1,000 episodes (docs/worlds.md has the commands).
 /// 1,000 of 1,000 on seed 7001: 99.7 % is the lower end of its 95 % interval.
 const PANDA_COMMAND_RATE: f64 = 0.997;
-const PANDA_TORQUE_RATE: f64 = 0.97;
+/// 1,000 of 1,000 on seed 7003, likewise.
+const PANDA_TORQUE_RATE: f64 = 0.997;
