@@ -256,3 +256,26 @@ fn shards_of_an_outside_run_merge_as_run_trees_do() {
     let prime = &merged.json["subtasks"]["tree/sequence[0]/pick/sequence[0]/prime"];
     assert_eq!(prime["attempts"], 6);
 }
+
+/// A tick log recorded in an outside world is refused by `run-tree replay` (which reruns
+/// arbor's own world), naming the world; `run-tree diff` still compares it.
+#[test]
+fn an_outside_tick_log_is_not_replayed_in_arbors_world() {
+    let setup = load_arm(Path::new(TREE), &[]).unwrap_or_else(|e| panic!("{e}"));
+    let mut run = OutsideRun::open(Path::new(TREE), Path::new(SCENE), &[]).unwrap();
+    run.keep_tick_log(true);
+    let mut env = setup.scene(0, 2).unwrap();
+    run.reset(&observe(&env), 0, 2).unwrap();
+    for _ in 0..20 {
+        let a = run.act(&observe(&env)).unwrap();
+        execute(&mut env, &a);
+    }
+    run.close(false, "stopped early");
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"));
+    let log = dir.join("outside-tick-log.jsonl");
+    std::fs::write(&log, run.tick_log_jsonl(0).unwrap()).unwrap();
+    let e = arbor::run::replay(&log).err().expect("refused").to_string();
+    assert!(e.contains("does not simulate") && e.contains(SCENE), "{e}");
+    let (_, _, divergence) = arbor::run::diff(&log, &log).unwrap_or_else(|e| panic!("{e}"));
+    assert!(divergence.is_none(), "a log equals itself");
+}

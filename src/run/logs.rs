@@ -57,6 +57,16 @@ pub fn replay(log: &Path) -> Result<(TickLog, TickLog, Option<Divergence>), RunE
     ));
     let tree = PathBuf::from(&h.tree);
     let context = |e: String| RunError::Failed(format!("replaying {}: {e}", log.display()));
+    if let Some(scene) = h
+        .world
+        .iter()
+        .find_map(|w| w.strip_prefix(super::outside::OUTSIDE_MARK))
+    {
+        return Err(context(format!(
+            "it was recorded in a world arbor does not simulate ({scene}); replay reruns arbor's \
+             own world, so compare two such logs with `run-tree diff` instead"
+        )));
+    }
     let (plan, reg) = plan_tree(&tree).map_err(|e| context(e.to_string()))?;
     let loaded = load_plan(plan, reg, &h.world).map_err(|e| context(e.to_string()))?;
     let mut run = RunPlan::new(tree);

@@ -269,7 +269,7 @@ impl OutsideRun {
             tree: self.tree.display().to_string(),
             seed: e.seed,
             episode: e.index,
-            world: vec![format!("outside={}", self.scene.display())],
+            world: vec![format!("{OUTSIDE_MARK}{}", self.scene.display())],
         };
         let paths: Vec<String> = self.plan().nodes.iter().map(|n| n.path.clone()).collect();
         Some(crate::record::tick_log_jsonl(
@@ -280,6 +280,10 @@ impl OutsideRun {
         ))
     }
 }
+
+/// How an outside run's tick log names its world in the header's `world` list: `outside=` and
+/// the scene file.
+pub(crate) const OUTSIDE_MARK: &str = "outside=";
 
 /// Points the tree's `world:` at `scene` (an absolute path, so the tree's folder leaves it as
 /// it is).

@@ -132,12 +132,8 @@ impl ObservedArm {
         self.refused = 0;
         self.held = vec![false; self.know.movable.len()];
         self.observe(obs)?;
-        self.osc =
-            osc_at(&self.know, &self.kinematics.q).map_err(|e| ObservationError::Missing {
-                key: self.outside.observation.joints.position.clone(),
-                what: format!("the arm's joints: {e}"),
-                have: String::new(),
-            })?;
+        // The joints and the tool frame were found when the view was made.
+        self.osc = osc_at(&self.know, &self.kinematics.q).expect("the OSC was made once already");
         Ok(())
     }
 
