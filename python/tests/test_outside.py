@@ -43,3 +43,37 @@ def test_an_observation_without_a_mapped_key_is_refused_naming_it():
     with pytest.raises(ValueError) as e:
         ctl.reset(obs)
     assert "`f`" in str(e.value) and "finger" in str(e.value), str(e.value)
+
+
+def _still_world():
+    """A world that never moves: the Sawyer at its start pose, the hand open, two cubes apart."""
+    return {
+        "q": [0.0, -1.18, 0.0, 2.18, 0.0, 0.57, -1.57],
+        "qd": [0.0] * 7,
+        "f": [0.0115, -0.0115],
+        "a_pos": [0.05, 0.05, 0.82], "a_quat": [0.0, 0.0, 0.0, 1.0],
+        "b_pos": [-0.05, -0.05, 0.825], "b_quat": [0.0, 0.0, 0.0, 1.0],
+    }
+
+
+def test_an_episode_closed_early_is_halted_once_and_reported_once():
+    # The still world reports no tool pose, so the map's tool check is taken out.
+    ctl = arbor.Controller(TREE, SCENE, world=["outside.observation.tool=~"])
+    obs = _still_world()
+    ctl.reset(obs, seed=3)
+    for _ in range(10):
+        action = ctl.act(obs)
+        assert len(action) == 7 and action[0] == -1.0, "the hand stays open while it primes"
+    assert ctl.status() == "running" and ctl.ticks() == 10
+    ctl.close(False, "stopped by the test")
+    ctl.close(True, "a second close records nothing")
+    report = ctl.report(seed=3)
+    assert report["episodes"] == 1 and report["successes"] == 0
+    prime = report["subtasks"]["tree/sequence[0]/pick/sequence[0]/prime"]
+    assert prime == {"node": prime["node"], "attempts": 1, "successes": 0}, "halted once, not succeeded"
+    assert report["failures"][0]["goal"].startswith("the world's own check")
+    # A reset without a close closes the open episode first, as failed.
+    ctl.reset(obs)
+    ctl.act(obs)
+    ctl.reset(obs)
+    assert ctl.report()["episodes"] == 2
