@@ -279,3 +279,39 @@ fn an_outside_tick_log_is_not_replayed_in_arbors_world() {
     let (_, _, divergence) = arbor::run::diff(&log, &log).unwrap_or_else(|e| panic!("{e}"));
     assert!(divergence.is_none(), "a log equals itself");
 }
+
+/// The OSC's workspace box holds in a world from outside too: the action asks for the
+/// displacement to the OSC's goal, which `robot.osc.position_limits` keeps inside the box, so
+/// a leaf that asks to rise past its ceiling is sent down to it instead.
+#[test]
+fn the_workspace_box_holds_in_a_world_from_outside() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"));
+    let tree = dir.join("outside-rise.yaml");
+    let scene = std::fs::canonicalize("scenes/stack.yaml").unwrap();
+    std::fs::write(
+        &tree,
+        format!(
+            "version: 1\ntask: stack\nrate_hz: 20\nblackboard: {{ source: cubeA, target: cubeB }}\nworld:\n  scene: {}\n  robot: {{ osc: {{ position_limits: [[-0.5, -0.5, 0.7], [0.5, 0.5, 1.015]] }} }}\n\
+             tree:\n  ascend: {{ height: 0.5 }}\n",
+            scene.display()
+        ),
+    )
+    .unwrap();
+    let setup = load_arm(Path::new(TREE), &[]).unwrap_or_else(|e| panic!("{e}"));
+    let env = setup.scene(0, 3).unwrap();
+    let start_z = env.grip_position().z;
+    assert!(
+        start_z > 1.01,
+        "the Sawyer starts above the ceiling ({start_z} m)"
+    );
+    let mut run = OutsideRun::open(&tree, Path::new(SCENE), &[]).unwrap_or_else(|e| panic!("{e}"));
+    run.reset(&observe(&env), 0, 3).unwrap();
+    let a = run.act(&observe(&env)).unwrap();
+    // The fixture's action is [grip, dx, dy, dz, 0, 0, rz] at a 2.5 cm full scale.
+    let expected = ((1.015 - start_z) / 0.025).max(-1.0);
+    assert!(
+        (a[3] - expected).abs() < 1e-9,
+        "dz {} (to the ceiling: {expected})",
+        a[3]
+    );
+}

@@ -210,8 +210,9 @@ impl ObservedArm {
         Ok((full_q, full_qd))
     }
 
-    /// The world's action for the command the tree has just set, one control period: the
-    /// grip point's displacement rescaled to the world controller's step, the turn that takes
+    /// The world's action for the command the tree has just set, once a control period: the
+    /// grip point's displacement to the OSC's goal (kept in `robot.osc.position_limits`'s box)
+    /// as a fraction of the world controller's step, the turn that takes
     /// the tool to the OSC's orientation goal (the start orientation turned by the yaw asked
     /// for, at its rate limit), and the gripper; each in the robot base's frame.
     pub fn action(&mut self) -> Vec<f64> {
@@ -224,17 +225,10 @@ impl ObservedArm {
             self.osc.advance(self.know.control_dt_s);
         }
         let to_base = self.know.base.rotation.inverse();
-        let scale =
-            self.know.gains.max_step_m / cm.max_step_m.unwrap_or(self.know.gains.max_step_m);
-        let delta = to_base
-            * Vector3::from(c.delta.map(|x| {
-                if x.is_finite() {
-                    x.clamp(-1.0, 1.0)
-                } else {
-                    0.0
-                }
-            }))
-            * scale;
+        // The displacement to the OSC's goal, which `robot.osc.position_limits` keeps in its
+        // box: a learned leaf that wanders stops at the box's walls here too.
+        let full_scale = cm.max_step_m.unwrap_or(self.know.gains.max_step_m);
+        let delta = to_base * (self.osc.goal() - grip) / full_scale;
         let turn = to_base
             * (self.osc.rotation_now() * self.kinematics.tool.rotation.inverse()).scaled_axis()
             / cm.max_rotation_rad.unwrap_or(1.0);
