@@ -274,7 +274,7 @@ fn an_outside_tick_log_is_not_replayed_in_arbors_world() {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR"));
     let log = dir.join("outside-tick-log.jsonl");
     std::fs::write(&log, run.tick_log_jsonl(0).unwrap()).unwrap();
-    let e = arbor::run::replay(&log).err().expect("refused").to_string();
+    let e = arbor::run::replay(&log).expect_err("refused").to_string();
     assert!(e.contains("does not simulate") && e.contains(SCENE), "{e}");
     let (_, _, divergence) = arbor::run::diff(&log, &log).unwrap_or_else(|e| panic!("{e}"));
     assert!(divergence.is_none(), "a log equals itself");

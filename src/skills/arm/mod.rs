@@ -27,6 +27,12 @@ impl Context for ArmEnv {
     }
 }
 
+impl Context for crate::task::ObservedArm {
+    fn now_s(&self) -> f64 {
+        ArmView::now(self)
+    }
+}
+
 /// Registers every arm leaf for arms of `layout` (the learned leaves' feature widths), in any
 /// world that gives the robot's view: arbor's Rapier scene, or one it does not simulate.
 pub fn register_arm<E: ArmContext>(

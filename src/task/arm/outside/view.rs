@@ -6,12 +6,6 @@ use nalgebra::{Isometry3, Vector3};
 use super::ObservedArm;
 use crate::task::arm::{ArmCommand, ArmView, Region};
 
-impl crate::bt::Context for ObservedArm {
-    fn now_s(&self) -> f64 {
-        self.now()
-    }
-}
-
 impl ArmView for ObservedArm {
     fn now(&self) -> f64 {
         self.ticks as f64 * self.know.control_dt_s
