@@ -9,7 +9,7 @@
 use std::path::Path;
 
 use arbor::run::{OutsideRun, load_arm};
-use arbor::task::{ArmEnv, ArmView, Observation, Scene};
+use arbor::task::{ArmEnv, ArmView, Observation, ObservedArm, Scene};
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
 const TREE: &str = "trees/stack.yaml";
@@ -65,8 +65,8 @@ fn execute(env: &mut ArmEnv, a: &[f64]) {
 #[test]
 fn the_view_from_observations_is_the_worlds_own() {
     let setup = load_arm(Path::new(TREE), &[]).unwrap_or_else(|e| panic!("{e}"));
-    let mut run =
-        OutsideRun::open(Path::new(TREE), Path::new(SCENE), &[]).unwrap_or_else(|e| panic!("{e}"));
+    let mut run = OutsideRun::<ObservedArm>::open(Path::new(TREE), Path::new(SCENE), &[])
+        .unwrap_or_else(|e| panic!("{e}"));
     let mut env = setup.scene(0, 3).unwrap();
     let mut ctl =
         arbor::run::Controller::new(setup.plan.clone(), arbor::skills::arm_registry()).unwrap();
@@ -122,8 +122,8 @@ fn the_view_from_observations_is_the_worlds_own() {
 #[test]
 fn a_tree_stacks_in_a_world_it_only_observes() {
     let setup = load_arm(Path::new(TREE), &[]).unwrap_or_else(|e| panic!("{e}"));
-    let mut run =
-        OutsideRun::open(Path::new(TREE), Path::new(SCENE), &[]).unwrap_or_else(|e| panic!("{e}"));
+    let mut run = OutsideRun::<ObservedArm>::open(Path::new(TREE), Path::new(SCENE), &[])
+        .unwrap_or_else(|e| panic!("{e}"));
     run.keep_tick_log(true);
     let episodes = 6;
     let mut stacked = 0;
@@ -166,14 +166,15 @@ fn a_wrong_map_is_refused_naming_its_key() {
     let setup = load_arm(Path::new(TREE), &[]).unwrap_or_else(|e| panic!("{e}"));
     let env = setup.scene(0, 3).unwrap();
     let wxyz = ["outside.quaternion=wxyz".to_string()];
-    let mut run = OutsideRun::open(Path::new(TREE), Path::new(SCENE), &wxyz).unwrap();
+    let mut run =
+        OutsideRun::<ObservedArm>::open(Path::new(TREE), Path::new(SCENE), &wxyz).unwrap();
     let e = run.reset(&observe(&env), 0, 0).unwrap_err().to_string();
     assert!(
         e.contains("tool_quat") && e.contains("outside.quaternion"),
         "{e}"
     );
 
-    let mut run = OutsideRun::open(Path::new(TREE), Path::new(SCENE), &[]).unwrap();
+    let mut run = OutsideRun::<ObservedArm>::open(Path::new(TREE), Path::new(SCENE), &[]).unwrap();
     let mut obs = observe(&env);
     obs.remove("a_pos");
     let e = run.reset(&obs, 0, 0).unwrap_err().to_string();
@@ -189,7 +190,7 @@ fn a_wrong_map_is_refused_naming_its_key() {
         "{e}"
     );
 
-    let e = OutsideRun::open(Path::new(TREE), Path::new("scenes/stack.yaml"), &[])
+    let e = OutsideRun::<ObservedArm>::open(Path::new(TREE), Path::new("scenes/stack.yaml"), &[])
         .err()
         .unwrap()
         .to_string();
@@ -197,7 +198,7 @@ fn a_wrong_map_is_refused_naming_its_key() {
         e.contains("scenes/stack.yaml") && e.contains("outside:"),
         "{e}"
     );
-    let e = OutsideRun::open(
+    let e = OutsideRun::<ObservedArm>::open(
         Path::new(TREE),
         Path::new(SCENE),
         &["outside.observation.objects.cubeC={position: c, orientation: cq}".into()],
@@ -209,7 +210,7 @@ fn a_wrong_map_is_refused_naming_its_key() {
         e.contains("outside.observation.objects.cubeC") && e.contains("no movable object"),
         "{e}"
     );
-    let e = OutsideRun::open(
+    let e = OutsideRun::<ObservedArm>::open(
         Path::new(TREE),
         Path::new(SCENE),
         &["outside.command.level=torque".into()],
@@ -229,7 +230,8 @@ fn a_wrong_map_is_refused_naming_its_key() {
 fn shards_of_an_outside_run_merge_as_run_trees_do() {
     let setup = load_arm(Path::new(TREE), &[]).unwrap_or_else(|e| panic!("{e}"));
     let shard = |k: usize| -> serde_json::Value {
-        let mut run = OutsideRun::open(Path::new(TREE), Path::new(SCENE), &[]).unwrap();
+        let mut run =
+            OutsideRun::<ObservedArm>::open(Path::new(TREE), Path::new(SCENE), &[]).unwrap();
         for i in 3 * k..3 * k + 3 {
             let mut env = setup.scene(i, 5).unwrap();
             run.reset(&observe(&env), i, i as u64).unwrap();
@@ -262,7 +264,7 @@ fn shards_of_an_outside_run_merge_as_run_trees_do() {
 #[test]
 fn an_outside_tick_log_is_not_replayed_in_arbors_world() {
     let setup = load_arm(Path::new(TREE), &[]).unwrap_or_else(|e| panic!("{e}"));
-    let mut run = OutsideRun::open(Path::new(TREE), Path::new(SCENE), &[]).unwrap();
+    let mut run = OutsideRun::<ObservedArm>::open(Path::new(TREE), Path::new(SCENE), &[]).unwrap();
     run.keep_tick_log(true);
     let mut env = setup.scene(0, 2).unwrap();
     run.reset(&observe(&env), 0, 2).unwrap();
@@ -304,7 +306,8 @@ fn the_workspace_box_holds_in_a_world_from_outside() {
         start_z > 1.01,
         "the Sawyer starts above the ceiling ({start_z} m)"
     );
-    let mut run = OutsideRun::open(&tree, Path::new(SCENE), &[]).unwrap_or_else(|e| panic!("{e}"));
+    let mut run = OutsideRun::<ObservedArm>::open(&tree, Path::new(SCENE), &[])
+        .unwrap_or_else(|e| panic!("{e}"));
     run.reset(&observe(&env), 0, 3).unwrap();
     let a = run.act(&observe(&env)).unwrap();
     // The fixture's action is [grip, dx, dy, dz, 0, 0, rz] at a 2.5 cm full scale.

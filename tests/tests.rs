@@ -21,6 +21,7 @@ mod loader_errors;
 mod nodes;
 mod observed;
 mod outside;
+mod outside_table;
 mod policy;
 mod props;
 mod python;

@@ -19,7 +19,8 @@ PathLike = Union[str, "os.PathLike[str]"]
 
 
 class Controller:
-    """``tree`` (a tree file of arbor's arm world) against the outside world ``scene`` describes.
+    """``tree`` (a tree file of arbor's arm or hockey world) against the outside world ``scene``
+    describes (an arm world for an arm tree, a table for a hockey tree).
 
     ``world`` overrides the scene as ``run-tree --world`` does; ``tick_log`` keeps each
     episode's status changes (:meth:`tick_log`). Raises :class:`arbor.TreeError` naming the
@@ -34,6 +35,7 @@ class Controller:
                            world=world_overrides(world), tick_log=tick_log)
         self._keys = self._c.keys()
         self.level: str = self._c.level()
+        self.kind: str = self._c.kind()
 
     def keys(self) -> List[str]:
         """The observation keys the scene maps (the only ones read)."""
@@ -57,9 +59,12 @@ class Controller:
         step of ``dt_s`` on."""
         return np.asarray(self._c.torques(self._obs(obs), dt_s), dtype=np.float64)
 
-    def close(self, success: bool, detail: str = "the world's success check") -> None:
-        """Ends the episode as the world's referee judged it; a running tree is halted, once."""
-        self._c.close(bool(success), detail)
+    def close(self, success: bool, detail: str = "the world's success check",
+              violations: Iterable[str] = ()) -> None:
+        """Ends the episode as the world's referee judged it; a running tree is halted, once.
+        ``violations``: the constraint kinds the world's own functions found violated in the
+        episode (a table's ``joint_position``, ``joint_velocity``, ``ee_position``)."""
+        self._c.close(bool(success), detail, list(violations))
 
     def status(self) -> Optional[str]:
         """``running``, ``success`` or ``failure``: the tree's status (None before a reset)."""
@@ -73,6 +78,13 @@ class Controller:
         """The grip point and the OSC's position goal, world frame, m (for plots)."""
         p, g = self._c.grip_and_goal()
         return np.asarray(p), np.asarray(g)
+
+    def table_view(self) -> Dict[str, np.ndarray]:
+        """A table's view now, table frame (m, m/s, rad): ``puck_position``, ``puck_velocity``,
+        ``mallet_position``, ``mallet_velocity`` (forward kinematics of the observed joints),
+        ``mallet_reference`` (x, y, vx, vy last commanded), ``joint_positions``,
+        ``joint_velocities``."""
+        return {k: np.asarray(v) for k, v in self._c.table_view().items()}
 
     def report(self, seed: int = 0) -> Dict[str, Any]:
         """The closed episodes' report, as ``run-tree --json`` writes it."""

@@ -566,7 +566,40 @@ impl Policy {
 /// tree once against one observation and gives back the world's action.
 #[pyclass(module = "arbor._arbor")]
 struct Controller {
-    run: Mutex<arbor::run::OutsideRun>,
+    run: Mutex<OutsideAny>,
+}
+
+/// An outside run of either kind: an arm tree against an arm world, a hockey tree against a
+/// table.
+enum OutsideAny {
+    Arm(arbor::run::OutsideRun<arbor::task::ObservedArm>),
+    Table(arbor::run::OutsideRun<arbor::task::ObservedTable>),
+}
+
+/// `$body` with `$r` bound to the run, whichever its kind.
+macro_rules! each_run {
+    ($run:expr, $r:ident => $body:expr) => {
+        match $run {
+            OutsideAny::Arm($r) => $body,
+            OutsideAny::Table($r) => $body,
+        }
+    };
+}
+
+impl OutsideAny {
+    fn open(
+        tree: &Path,
+        scene: &Path,
+        world: &[String],
+    ) -> Result<OutsideAny, arbor::bt::LoadErrors> {
+        use arbor::run::OutsideRun;
+        let (_, kind) = arbor::run::plan_tree(tree)?;
+        Ok(if kind.name() == "hockey" {
+            OutsideAny::Table(OutsideRun::open(tree, scene, world)?)
+        } else {
+            OutsideAny::Arm(OutsideRun::open(tree, scene, world)?)
+        })
+    }
 }
 
 fn outside_error(e: arbor::run::OutsideError) -> PyErr {
@@ -587,89 +620,132 @@ impl Controller {
         tick_log: bool,
     ) -> PyResult<Controller> {
         let mut run = py
-            .detach(|| arbor::run::OutsideRun::open(&tree, &scene, &world))
+            .detach(|| OutsideAny::open(&tree, &scene, &world))
             .map_err(|e| tree_error(py, &e))?;
-        run.keep_tick_log(tick_log);
+        each_run!(&mut run, r => r.keep_tick_log(tick_log));
         Ok(Controller {
             run: Mutex::new(run),
         })
     }
 
-    /// The command's level: `task_space` or `torque`.
+    /// The command's level: `task_space` or `torque` (an arm), `joint_reference` (a table).
     fn level(&self) -> String {
-        locked(&self.run)
-            .view()
-            .outside()
-            .command
-            .level
-            .name()
-            .into()
+        use arbor::run::OutsideWorld;
+        each_run!(&*locked(&self.run), r => r.view().level_name().into())
+    }
+
+    /// The scene kind: `arm` or `hockey`.
+    fn kind(&self) -> String {
+        match &*locked(&self.run) {
+            OutsideAny::Arm(_) => "arm".into(),
+            OutsideAny::Table(_) => "hockey".into(),
+        }
     }
 
     /// The observation keys the scene maps (the only ones `act` reads).
     fn keys(&self) -> Vec<String> {
-        locked(&self.run).view().outside().keys()
+        use arbor::run::OutsideWorld;
+        each_run!(&*locked(&self.run), r => r.view().keys())
     }
 
     /// Starts episode `episode` (default: the next) at the world's first observation.
     #[pyo3(signature = (obs, seed=0, episode=None))]
     fn reset(&self, py: Python<'_>, obs: Obs, seed: u64, episode: Option<usize>) -> PyResult<()> {
         py.detach(|| {
-            let mut run = locked(&self.run);
-            let k = episode.unwrap_or_else(|| run.next_episode());
-            run.reset(&obs, k, seed)
+            each_run!(&mut *locked(&self.run), run => {
+                let k = episode.unwrap_or_else(|| run.next_episode());
+                run.reset(&obs, k, seed)
+            })
         })
         .map_err(outside_error)
     }
 
     /// One control period: the world's action for its observation.
     fn act(&self, py: Python<'_>, obs: Obs) -> PyResult<Vec<f64>> {
-        py.detach(|| locked(&self.run).act(&obs))
+        py.detach(|| each_run!(&mut *locked(&self.run), r => r.act(&obs)))
             .map_err(outside_error)
     }
 
     /// Torque level: the arm's joint torques for the observation's joint state, one physics
     /// step of `dt_s` on.
     fn torques(&self, py: Python<'_>, obs: Obs, dt_s: f64) -> PyResult<Vec<f64>> {
-        py.detach(|| locked(&self.run).torques(&obs, dt_s))
-            .map_err(outside_error)
+        py.detach(|| match &mut *locked(&self.run) {
+            OutsideAny::Arm(r) => r.torques(&obs, dt_s).map_err(outside_error),
+            OutsideAny::Table(_) => Err(PyValueError::new_err(
+                "a table's command is its joint reference; it takes no torques from arbor",
+            )),
+        })
     }
 
     /// Ends the episode as the world judged it; a tree still running is halted, once.
-    #[pyo3(signature = (success, detail="the world's success check"))]
-    fn close(&self, success: bool, detail: &str) {
-        locked(&self.run).close(success, detail);
+    /// `violations`: the constraint kinds the world's own functions found violated.
+    #[pyo3(signature = (success, detail="the world's success check", violations=Vec::new()))]
+    fn close(&self, success: bool, detail: &str, violations: Vec<String>) -> PyResult<()> {
+        each_run!(&mut *locked(&self.run), r => r.close_judged(success, detail, &violations))
+            .map_err(PyValueError::new_err)
     }
 
     /// The tree's status (`running`, `success`, `failure`), or None before the first reset.
     fn status(&self) -> Option<String> {
-        locked(&self.run).status().map(|s| s.to_string())
+        each_run!(&*locked(&self.run), r => r.status().map(|s| s.to_string()))
     }
 
     /// Control periods ticked in this episode.
     fn ticks(&self) -> u64 {
-        locked(&self.run).view().ticks()
+        use arbor::run::OutsideWorld;
+        each_run!(&*locked(&self.run), r => r.view().ticks())
     }
 
-    /// The grip point and the OSC's position goal now, world frame, m.
-    fn grip_and_goal(&self) -> (Vec<f64>, Vec<f64>) {
-        let run = locked(&self.run);
-        let v = run.view();
-        let p = arbor::task::ArmView::grip_position(v);
-        let g = v.goal();
-        (vec![p.x, p.y, p.z], vec![g.x, g.y, g.z])
+    /// The grip point and the OSC's position goal now, world frame, m (an arm world).
+    fn grip_and_goal(&self) -> PyResult<(Vec<f64>, Vec<f64>)> {
+        match &*locked(&self.run) {
+            OutsideAny::Arm(run) => {
+                let v = run.view();
+                let p = arbor::task::ArmView::grip_position(v);
+                let g = v.goal();
+                Ok((vec![p.x, p.y, p.z], vec![g.x, g.y, g.z]))
+            }
+            OutsideAny::Table(_) => Err(PyValueError::new_err("a table has no grip point")),
+        }
+    }
+
+    /// A table's view now, table frame: the puck's position and velocity, the mallet's
+    /// centre (forward kinematics of the observed joints) and its Cartesian reference, the
+    /// joints.
+    fn table_view(&self) -> PyResult<std::collections::HashMap<String, Vec<f64>>> {
+        use arbor::task::HockeyView;
+        match &*locked(&self.run) {
+            OutsideAny::Table(run) => {
+                let v = run.view();
+                let (r, rv) = v.mallet_reference();
+                let (q, qd) = v.joints();
+                Ok([
+                    ("puck_position", v.puck_position().as_slice().to_vec()),
+                    ("puck_velocity", v.puck_velocity().as_slice().to_vec()),
+                    ("mallet_position", v.mallet_position().as_slice().to_vec()),
+                    ("mallet_velocity", v.mallet_velocity().as_slice().to_vec()),
+                    ("mallet_reference", vec![r.x, r.y, rv.x, rv.y]),
+                    ("joint_positions", q),
+                    ("joint_velocities", qd),
+                ]
+                .into_iter()
+                .map(|(k, v)| (k.to_owned(), v))
+                .collect())
+            }
+            OutsideAny::Arm(_) => Err(PyValueError::new_err("an arm world has no table")),
+        }
     }
 
     /// The report of the episodes closed so far, as run-tree's `--json` (text) and its table.
     #[pyo3(signature = (seed=0))]
     fn report(&self, seed: u64) -> (String, String) {
-        let r = locked(&self.run).report(seed);
+        let r = each_run!(&*locked(&self.run), run => run.report(seed));
         (r.json.to_string(), r.text)
     }
 
     /// Episode `k`'s tick log as JSON lines, if tick logs were kept.
     fn tick_log(&self, k: usize) -> Option<String> {
-        locked(&self.run).tick_log_jsonl(k)
+        each_run!(&*locked(&self.run), r => r.tick_log_jsonl(k))
     }
 }
 

@@ -246,6 +246,11 @@ impl JointPd {
         self.limited_steps
     }
 
+    /// The gains and limits it was made with.
+    pub fn gains(&self) -> &PdGains {
+        &self.gains
+    }
+
     /// Advances the reference by one physics step `dt_s` and returns the joint torques for the
     /// state (q, q̇) with model poses `poses` and bias torques `bias` (Coriolis and gravity).
     pub fn torques(
@@ -257,6 +262,22 @@ impl JointPd {
         bias: &DVector<f64>,
         dt_s: f64,
     ) -> DVector<f64> {
+        self.advance(model, dt_s);
+        let m = model.mass_matrix(poses);
+        let qdd = DVector::from_column_slice(&self.ref_qdd);
+        let mut tau = &m * qdd + bias;
+        for (i, b) in self.bounds.iter().enumerate() {
+            tau[i] += self.gains.kp[i] * (self.ref_q[i] - q[i])
+                + self.gains.kd[i] * (self.ref_qd[i] - qd[i]);
+            tau[i] = tau[i].clamp(-b.torque, b.torque);
+        }
+        tau
+    }
+
+    /// Advances the limited reference by one physics step `dt_s` (the interpolator, the
+    /// limiter and the safety filter) without computing torques: for a world whose own
+    /// controller tracks the reference (the Air Hockey Challenge's PD).
+    pub fn advance(&mut self, model: &Model, dt_s: f64) {
         self.t_s = (self.t_s + dt_s).min(self.period_s);
         let w = self.gains.rejoin_rad_s;
         let mut limited = false;
@@ -302,14 +323,5 @@ impl JointPd {
             self.ref_qd.copy_from_slice(&self.next[1]);
             self.ref_qdd.copy_from_slice(&self.next[2]);
         }
-        let m = model.mass_matrix(poses);
-        let qdd = DVector::from_column_slice(&self.ref_qdd);
-        let mut tau = &m * qdd + bias;
-        for (i, b) in self.bounds.iter().enumerate() {
-            tau[i] += self.gains.kp[i] * (self.ref_q[i] - q[i])
-                + self.gains.kd[i] * (self.ref_qd[i] - qd[i]);
-            tau[i] = tau[i].clamp(-b.torque, b.torque);
-        }
-        tau
     }
 }

@@ -30,7 +30,7 @@ pub use kinds::{
 };
 pub use loaded::{Loaded, Setup};
 pub use logs::{diff, load_errors_json, read_tick_log, replay, validate};
-pub use outside::{OutsideError, OutsideRun};
+pub use outside::{OutsideError, OutsideRun, OutsideWorld};
 pub use plan::{
     Dagger, DatasetFormat, DatasetPlan, Episodes, NoSuchShard, Outputs, Recordings, RunPlan, Shard,
     TickLogs, Watch,

@@ -1,5 +1,6 @@
-//! An arm tree run against a world arbor does not simulate, episode by episode, and reported as
-//! `run-tree` reports its own runs. The tree file is the one arbor's world runs; the scene file
+//! A tree run against a world arbor does not simulate, episode by episode, and reported as
+//! `run-tree` reports its own runs: an arm tree against an arm world ([`ObservedArm`]: robosuite),
+//! a hockey tree against a table ([`ObservedTable`]: the Air Hockey Challenge). The tree file is the one arbor's world runs; the scene file
 //! given beside it has an `outside:` section (what the world's observations mean, the command it
 //! takes back) and names arbor's model of that world as its base scene, so the robot, the hand
 //! and the objects' sizes are the ones the tree already knows. The world steps itself: each
@@ -10,11 +11,196 @@
 
 use std::path::{Path, PathBuf};
 
-use super::kinds::{ArmKind, SceneKind};
+use super::kinds::{ArmKind, HockeyKind, SceneKind};
 use super::loaded::file_error;
 use super::{Controller, Episode, Report, Summary};
-use crate::bt::{LoadErrors, NodeClass, Plan, Registry, Status, TickRecorder};
-use crate::task::{ArmView, Level, Observation, ObservationError, ObservedArm};
+use crate::bt::{Context, LoadErrors, NodeClass, Plan, Registry, Status, TickRecorder};
+use crate::task::{
+    ArmCommand, ArmView, HockeyOutcome, HockeyView, Level, Observation, ObservationError,
+    ObservedArm, ObservedTable, Outcome, VIOLATION_KINDS,
+};
+
+/// One scene kind's view of a world from outside, as an outside run drives it.
+pub trait OutsideWorld: Context + Sized + 'static {
+    /// What an episode carries of the world's own judgement beyond success.
+    type Outcome: Outcome;
+    /// The scene kind whose trees it runs.
+    const KIND: &'static str;
+    /// The view of the world the scene file (already named by `plan`'s `world:`) describes,
+    /// and the kind's leaves registered for it.
+    fn open(plan: &Plan, overrides: &[String]) -> Result<(Self, Registry<Self>), LoadErrors>;
+    /// Starts an episode at the world's first observation.
+    fn reset(&mut self, obs: &Observation) -> Result<(), ObservationError>;
+    /// Takes in one control period's observation.
+    fn observe(&mut self, obs: &Observation) -> Result<(), ObservationError>;
+    /// Ends the control period after the tree's tick (`running`: it is still running); the
+    /// world's action.
+    fn finish_period(&mut self, running: bool) -> Vec<f64>;
+    /// Control periods taken in this episode.
+    fn ticks(&self) -> u64;
+    /// The control period, s.
+    fn period_s(&self) -> f64;
+    /// The world's name (the scene's `outside.world`).
+    fn world_name(&self) -> &str;
+    /// The command's level as the scene file writes it.
+    fn level_name(&self) -> &'static str;
+    /// The observation keys the scene maps.
+    fn keys(&self) -> Vec<String>;
+    /// Where the objects are, as last observed.
+    fn final_positions(&self) -> Vec<(String, [f64; 3])>;
+    /// Learned actions the policy guard refused this episode.
+    fn refused_actions(&self) -> u64;
+    /// The episode's outcome given the constraint kinds the world's own functions found
+    /// violated; an error names a kind the scene kind does not have.
+    fn outcome(&self, violations: &[String]) -> Result<Self::Outcome, String>;
+}
+
+impl OutsideWorld for ObservedArm {
+    type Outcome = ();
+    const KIND: &'static str = ArmKind::NAME;
+
+    fn open(plan: &Plan, overrides: &[String]) -> Result<(Self, Registry<Self>), LoadErrors> {
+        let (config, model) =
+            ArmKind::read(plan, Some(&ArmKind::default_scene()), overrides, false)?;
+        let mut registry = Registry::new();
+        crate::skills::register_arm(&mut registry, &ArmKind::layout(&config, &model))
+            .expect("arm leaves have distinct names");
+        let arm = ObservedArm::new(&config, model).map_err(|e| no_outside(plan, e))?;
+        Ok((arm, registry))
+    }
+    fn reset(&mut self, obs: &Observation) -> Result<(), ObservationError> {
+        ObservedArm::reset(self, obs)
+    }
+    fn observe(&mut self, obs: &Observation) -> Result<(), ObservationError> {
+        ObservedArm::observe(self, obs)
+    }
+    fn finish_period(&mut self, running: bool) -> Vec<f64> {
+        if !running {
+            // A finished tree commands nothing more: the hand holds where it is.
+            let c = self.command();
+            self.set_command(ArmCommand {
+                delta: [0.0; 3],
+                ..c
+            });
+        }
+        self.advance();
+        self.action()
+    }
+    fn ticks(&self) -> u64 {
+        ObservedArm::ticks(self)
+    }
+    fn period_s(&self) -> f64 {
+        self.control_dt_s()
+    }
+    fn world_name(&self) -> &str {
+        &self.outside().world
+    }
+    fn level_name(&self) -> &'static str {
+        self.outside().command.level.name()
+    }
+    fn keys(&self) -> Vec<String> {
+        self.outside().keys()
+    }
+    fn final_positions(&self) -> Vec<(String, [f64; 3])> {
+        (self.object_names().into_iter())
+            .filter_map(|n| self.object_position(&n).map(|p| (n, [p.x, p.y, p.z])))
+            .collect()
+    }
+    fn refused_actions(&self) -> u64 {
+        ArmView::refused_actions(self)
+    }
+    fn outcome(&self, violations: &[String]) -> Result<(), String> {
+        match violations.first() {
+            None => Ok(()),
+            Some(v) => Err(format!(
+                "an arm world has no constraint kinds; `{v}` was given"
+            )),
+        }
+    }
+}
+
+impl OutsideWorld for ObservedTable {
+    type Outcome = HockeyOutcome;
+    const KIND: &'static str = HockeyKind::NAME;
+
+    fn open(plan: &Plan, overrides: &[String]) -> Result<(Self, Registry<Self>), LoadErrors> {
+        let (config, model) =
+            HockeyKind::read(plan, Some(&HockeyKind::default_scene()), overrides, false)?;
+        let mut registry = Registry::new();
+        crate::skills::register_hockey(&mut registry).expect("hockey leaves have distinct names");
+        let table = ObservedTable::new(&config, model).map_err(|e| no_outside(plan, e))?;
+        Ok((table, registry))
+    }
+    fn reset(&mut self, obs: &Observation) -> Result<(), ObservationError> {
+        ObservedTable::reset(self, obs)
+    }
+    fn observe(&mut self, obs: &Observation) -> Result<(), ObservationError> {
+        ObservedTable::observe(self, obs)
+    }
+    fn finish_period(&mut self, _running: bool) -> Vec<f64> {
+        // A finished tree commands nothing: the control layer brings the arm to rest.
+        self.advance()
+    }
+    fn ticks(&self) -> u64 {
+        ObservedTable::ticks(self)
+    }
+    fn period_s(&self) -> f64 {
+        self.control_dt_s()
+    }
+    fn world_name(&self) -> &str {
+        &self.outside().world
+    }
+    fn level_name(&self) -> &'static str {
+        self.outside().command.level.name()
+    }
+    fn keys(&self) -> Vec<String> {
+        self.outside().keys()
+    }
+    fn final_positions(&self) -> Vec<(String, [f64; 3])> {
+        let p = self.observed_puck();
+        vec![("puck".into(), [p.x, p.y, 0.0])]
+    }
+    fn refused_actions(&self) -> u64 {
+        self.actions_refused
+    }
+    fn outcome(&self, violations: &[String]) -> Result<HockeyOutcome, String> {
+        let mut kinds = Vec::new();
+        for v in violations {
+            match VIOLATION_KINDS.iter().find(|k| **k == v.as_str()) {
+                Some(k) if !kinds.contains(k) => kinds.push(*k),
+                Some(_) => {}
+                None => {
+                    return Err(format!(
+                        "`{v}` is not a constraint kind; the table's are {}",
+                        VIOLATION_KINDS.join(", ")
+                    ));
+                }
+            }
+        }
+        kinds.sort_by_key(|k| VIOLATION_KINDS.iter().position(|x| x == k));
+        Ok(HockeyOutcome {
+            violations: kinds,
+            serves: Vec::new(),
+        })
+    }
+}
+
+/// The scene file named no outside world (the error names the tree's `world:`).
+fn no_outside(plan: &Plan, e: crate::task::TaskError) -> LoadErrors {
+    let scene = plan
+        .world
+        .as_ref()
+        .and_then(|w| w.get("scene"))
+        .and_then(|s| s.as_str())
+        .unwrap_or("the scene");
+    file_error(
+        Path::new(scene),
+        format!(
+            "{e}: the scene has no `outside:` section: say what the world's observations mean \
+             and what command it takes (docs/worlds.md)"
+        ),
+    )
+}
 
 /// Why a step of an outside run failed.
 #[derive(Debug, thiserror::Error)]
@@ -38,12 +224,12 @@ pub enum OutsideError {
 }
 
 /// A tree controlling an outside world, and the episodes it has finished.
-pub struct OutsideRun {
+pub struct OutsideRun<W: OutsideWorld = ObservedArm> {
     tree: PathBuf,
     scene: PathBuf,
-    controller: Controller<ObservedArm>,
-    arm: ObservedArm,
-    episodes: Vec<Episode>,
+    controller: Controller<W>,
+    world: W,
+    episodes: Vec<Episode<(), W::Outcome>>,
     /// The episode under way: its index in the run and its seed, as the world gives them.
     current: Option<(usize, u64)>,
     /// Each finished episode's tick log, if kept.
@@ -51,46 +237,34 @@ pub struct OutsideRun {
     started: std::time::Instant,
 }
 
-impl OutsideRun {
+impl<W: OutsideWorld> OutsideRun<W> {
     /// The tree at `tree` against the world `scene` describes (a scene file with `outside:`),
     /// with `overrides` (`--world KEY=VALUE`) on top. The tree's own `world:` settings apply
     /// over the scene; its `scene:` is replaced by `scene`.
-    pub fn open(tree: &Path, scene: &Path, overrides: &[String]) -> Result<OutsideRun, LoadErrors> {
+    pub fn open(tree: &Path, scene: &Path, overrides: &[String]) -> Result<Self, LoadErrors> {
         let (mut plan, kind) = super::plan_tree(tree)?;
-        if kind.name() != ArmKind::NAME {
+        if kind.name() != W::KIND {
             return Err(file_error(
                 tree,
                 format!(
-                    "a world from outside runs arm trees; this tree's task is of kind `{}`",
+                    "this world from outside runs {} trees; this tree's task is of kind `{}`",
+                    W::KIND,
                     kind.name()
                 ),
             ));
         }
         let scene_path = std::path::absolute(scene).unwrap_or_else(|_| scene.to_path_buf());
         point_at(&mut plan, &scene_path);
-        let (config, model) =
-            ArmKind::read(&plan, Some(&ArmKind::default_scene()), overrides, false)?;
-        if config.outside.is_none() {
-            return Err(file_error(
-                scene,
-                "the scene has no `outside:` section: say what the world's observations mean \
-                 and what command it takes (docs/worlds.md)"
-                    .into(),
-            ));
-        }
-        let mut registry = Registry::new();
-        crate::skills::register_arm(&mut registry, &ArmKind::layout(&config, &model))
-            .expect("arm leaves have distinct names");
+        let (world, registry) = W::open(&plan, overrides)?;
         let controller = Controller::new(plan, registry).map_err(|e| match e {
             super::ControlError::Build(e) => e,
             other => file_error(tree, other.to_string()),
         })?;
-        let arm = ObservedArm::new(&config, model).map_err(|e| file_error(scene, e.to_string()))?;
         Ok(OutsideRun {
             tree: tree.to_path_buf(),
             scene: scene.to_path_buf(),
             controller,
-            arm,
+            world,
             episodes: Vec::new(),
             current: None,
             tick_logs: Vec::new(),
@@ -103,9 +277,10 @@ impl OutsideRun {
         self.controller.plan()
     }
 
-    /// The world's view as arbor sees it now (its tool, objects, command).
-    pub fn view(&self) -> &ObservedArm {
-        &self.arm
+    /// The world's view as arbor sees it now (an arm's tool, objects and command; a table's
+    /// puck and mallet).
+    pub fn view(&self) -> &W {
+        &self.world
     }
 
     /// Keeps each episode's tick log from the next reset on ([`OutsideRun::tick_log_jsonl`]).
@@ -125,45 +300,24 @@ impl OutsideRun {
         if self.current.is_some() {
             self.close(false, "reset before the world judged it");
         }
-        self.arm
+        self.world
             .reset(obs)
             .map_err(|error| OutsideError::Observation { tick: 0, error })?;
-        self.controller.reset(&mut self.arm)?;
+        self.controller.reset(&mut self.world)?;
         self.current = Some((episode, seed));
         Ok(())
     }
 
     /// One control period: takes in the observation, ticks the tree once (while it runs) and
-    /// gives back the world's action. After the tree has finished, the action holds the hand
+    /// gives back the world's action. After the tree has finished, the action holds the arm
     /// still, as the tree's last command left it.
     pub fn act(&mut self, obs: &Observation) -> Result<Vec<f64>, OutsideError> {
-        let tick = self.arm.ticks();
-        self.arm
+        let tick = self.world.ticks();
+        self.world
             .observe(obs)
             .map_err(|error| OutsideError::Observation { tick, error })?;
-        let status = self.controller.act(&mut self.arm)?;
-        if status != Status::Running {
-            // A finished tree commands nothing more: the hand holds where it is.
-            let c = self.arm.command();
-            self.arm.set_command(crate::task::ArmCommand {
-                delta: [0.0; 3],
-                ..c
-            });
-        }
-        self.arm.advance();
-        Ok(self.arm.action())
-    }
-
-    /// Torque level: the arm's joint torques for the observation's joint state, one physics
-    /// step of `dt_s` on.
-    pub fn torques(&mut self, obs: &Observation, dt_s: f64) -> Result<Vec<f64>, OutsideError> {
-        if self.arm.outside().command.level != Level::Torque {
-            return Err(OutsideError::NotTorque);
-        }
-        let tick = self.arm.ticks();
-        self.arm
-            .torques(obs, dt_s)
-            .map_err(|error| OutsideError::Observation { tick, error })
+        let status = self.controller.act(&mut self.world)?;
+        Ok(self.world.finish_period(status == Status::Running))
     }
 
     /// The tree's status now (`None` before the first reset).
@@ -175,12 +329,26 @@ impl OutsideRun {
     /// Ends the episode as the world's referee judged it (`success`, and `detail`: what it
     /// checked): a tree still running is halted, once. Nothing happens without an episode.
     pub fn close(&mut self, success: bool, detail: &str) {
+        self.close_judged(success, detail, &[])
+            .expect("no constraint kinds given");
+    }
+
+    /// [`OutsideRun::close`], with the constraint kinds the world's own functions found
+    /// violated in the episode (the table's `joint_position`, `joint_velocity`,
+    /// `ee_position`); an unknown kind is refused and the episode stays open.
+    pub fn close_judged(
+        &mut self,
+        success: bool,
+        detail: &str,
+        violations: &[String],
+    ) -> Result<(), String> {
+        let outcome = self.world.outcome(violations)?;
         let Some((index, seed)) = self.current.take() else {
-            return;
+            return Ok(());
         };
         let status = self
             .controller
-            .close(&mut self.arm)
+            .close(&mut self.world)
             .unwrap_or(Status::Failure);
         let counts = self.controller.outcomes();
         let plan = self.controller.plan();
@@ -196,31 +364,29 @@ impl OutsideRun {
         if let Some(log) = self.controller.tick_log() {
             self.tick_logs.push(log);
         }
-        let final_positions = (self.arm.object_names().into_iter())
-            .filter_map(|n| self.arm.object_position(&n).map(|p| (n, [p.x, p.y, p.z])))
-            .collect();
-        let ticks = self.arm.ticks();
+        let ticks = self.world.ticks();
         self.episodes.push(Episode {
             index,
             seed,
             success,
             status,
             ticks,
-            sim_s: ticks as f64 * self.arm.control_dt_s(),
+            sim_s: ticks as f64 * self.world.period_s(),
             leaf_outcomes,
-            goal_detail: format!("{}: {detail}", self.arm.outside().world),
+            goal_detail: format!("{}: {detail}", self.world.world_name()),
             failed: (!success).then(|| format!("the world's own check ({detail}) was false")),
-            final_positions,
-            outcome: (),
+            final_positions: self.world.final_positions(),
+            outcome,
             trace: None,
             tick_log: None,
             tick_hashes: Vec::new(),
             recordings: Vec::new(),
             active_leaf: Vec::new(),
             frames: None,
-            actions_refused: self.arm.refused_actions(),
+            actions_refused: self.world.refused_actions(),
             diagnostics: Vec::new(),
         });
+        Ok(())
     }
 
     /// The index the next episode takes by default: one past the last finished.
@@ -229,7 +395,7 @@ impl OutsideRun {
     }
 
     /// Episodes finished so far.
-    pub fn episodes(&self) -> &[Episode] {
+    pub fn episodes(&self) -> &[Episode<(), W::Outcome>] {
         &self.episodes
     }
 
@@ -252,9 +418,9 @@ impl OutsideRun {
             wall,
         );
         r.json["world"] = serde_json::json!({
-            "outside": self.arm.outside().world,
+            "outside": self.world.world_name(),
             "scene": self.scene.display().to_string(),
-            "level": self.arm.outside().command.level.name(),
+            "level": self.world.level_name(),
         });
         r
     }
@@ -278,6 +444,20 @@ impl OutsideRun {
             &[],
             &paths,
         ))
+    }
+}
+
+impl OutsideRun<ObservedArm> {
+    /// Torque level: the arm's joint torques for the observation's joint state, one physics
+    /// step of `dt_s` on.
+    pub fn torques(&mut self, obs: &Observation, dt_s: f64) -> Result<Vec<f64>, OutsideError> {
+        if self.world.outside().command.level != Level::Torque {
+            return Err(OutsideError::NotTorque);
+        }
+        let tick = self.world.ticks();
+        self.world
+            .torques(obs, dt_s)
+            .map_err(|error| OutsideError::Observation { tick, error })
     }
 }
 

@@ -10,6 +10,7 @@ mod faults;
 mod goal;
 mod hockey;
 mod named;
+mod observed;
 mod puck;
 mod scene;
 
@@ -18,16 +19,18 @@ pub use arm::{
     Object, Placement, PlacementRules, Region, RegionSpec, Rule, Shape, Start, Table, Trace,
 };
 pub use arm::{
-    CommandMap, FingerKeys, GripValues, JointKeys, Level, Observation, ObservationError,
-    ObservationMap, ObservedArm, Outside, PoseKeys, QuaternionOrder, Slot, ToolKeys,
+    CommandMap, FingerKeys, GripValues, JointKeys, Level, ObservationMap, ObservedArm, Outside,
+    PoseKeys, QuaternionOrder, Slot, ToolKeys,
 };
 pub use faults::{FaultState, Faults};
 pub use goal::{Condition, Goal, Unresolved};
 pub use hockey::{
     HockeyCommand, HockeyConfig, HockeyEnv, HockeyOutcome, HockeyTask, HockeyTrace, HockeyView,
-    ServeOutcome, VIOLATION_KINDS,
+    Indexed, ObservedTable, ServeOutcome, TableCommand, TableKeys, TableLevel, TableOutside,
+    VIOLATION_KINDS,
 };
 pub use named::{Named, OneOf};
+pub use observed::{Observation, ObservationError};
 pub use puck::{PuckModel, PuckState};
 pub use scene::{Fault, Outcome, Scene, Verdict};
 

@@ -2,7 +2,7 @@
 //! features (`puck_position`, `puck_at_x-0.6`, …) and the action (x, y, vx, vy).
 
 use crate::learn::{FeatureError, PolicyScene, indexed};
-use crate::task::{HockeyEnv, HockeyView};
+use crate::task::{HockeyEnv, HockeyView, ObservedTable};
 
 /// An observation of the air-hockey scene (table frame, m and m/s).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -49,117 +49,129 @@ const HOCKEY_FEATURES: [&str; 8] = [
     "mallet_to_puck_line",
 ];
 
-impl PolicyScene for HockeyEnv {
-    type Feature = HockeyFeature;
-    /// The table's arm is the challenge's 3-joint planar arm, checked when the scene is built.
-    type Layout = ();
-    type Command = crate::task::HockeyCommand;
+/// The learned leaves' side of a table: arbor's own and one from outside read the same features
+/// through [`HockeyView`] and command the same control layer.
+macro_rules! hockey_policy_scene {
+    ($table:ty) => {
+        impl PolicyScene for $table {
+            type Feature = HockeyFeature;
+            /// The table's arm is the challenge's 3-joint planar arm, checked when the scene is built.
+            type Layout = ();
+            type Command = crate::task::HockeyCommand;
 
-    fn layout(&self) {}
+            fn layout(&self) {}
 
-    fn command_state(&self) -> crate::task::HockeyCommand {
-        self.command_state()
-    }
+            fn command_state(&self) -> crate::task::HockeyCommand {
+                self.command_state()
+            }
 
-    fn restore_command(&mut self, c: &crate::task::HockeyCommand) {
-        self.restore_command(c);
-    }
+            fn restore_command(&mut self, c: &crate::task::HockeyCommand) {
+                self.restore_command(c);
+            }
 
-    fn shadow_command(&self, _own: &crate::task::HockeyCommand) -> crate::task::HockeyCommand {
-        // The scripted hockey leaves plan from the reference last commanded: in shadow they
-        // plan from the learner's, so a label is the expert's way on from where the learner
-        // took the mallet (a correction), not the next point of the expert's own path.
-        self.command_state()
-    }
+            fn shadow_command(
+                &self,
+                _own: &crate::task::HockeyCommand,
+            ) -> crate::task::HockeyCommand {
+                // The scripted hockey leaves plan from the reference last commanded: in shadow they
+                // plan from the learner's, so a label is the expert's way on from where the learner
+                // took the mallet (a correction), not the next point of the expert's own path.
+                self.command_state()
+            }
 
-    fn feature(name: &str, _: &()) -> Result<(HockeyFeature, Vec<String>), FeatureError> {
-        use HockeyFeature::*;
-        let f = match name {
-            "puck_position" => PuckPosition,
-            "puck_velocity" => PuckVelocity,
-            "mallet_position" => MalletPosition,
-            "mallet_velocity" => MalletVelocity,
-            "mallet_reference" => MalletReference,
-            "joint_positions" => JointPositions,
-            "joint_velocities" => JointVelocities,
-            "mallet_to_puck_line" => MalletToPuckLine,
-            _ if name.starts_with("puck_at_x") => {
-                let x = &name["puck_at_x".len()..];
-                match x.parse::<f64>() {
-                    Ok(x) if x.is_finite() => PuckAtX(x),
-                    _ => {
-                        return Err(FeatureError::Line(name.to_owned()));
+            fn feature(name: &str, _: &()) -> Result<(HockeyFeature, Vec<String>), FeatureError> {
+                use HockeyFeature::*;
+                let f = match name {
+                    "puck_position" => PuckPosition,
+                    "puck_velocity" => PuckVelocity,
+                    "mallet_position" => MalletPosition,
+                    "mallet_velocity" => MalletVelocity,
+                    "mallet_reference" => MalletReference,
+                    "joint_positions" => JointPositions,
+                    "joint_velocities" => JointVelocities,
+                    "mallet_to_puck_line" => MalletToPuckLine,
+                    _ if name.starts_with("puck_at_x") => {
+                        let x = &name["puck_at_x".len()..];
+                        match x.parse::<f64>() {
+                            Ok(x) if x.is_finite() => PuckAtX(x),
+                            _ => {
+                                return Err(FeatureError::Line(name.to_owned()));
+                            }
+                        }
                     }
-                }
+                    _ => {
+                        return Err(FeatureError::Unknown {
+                            name: name.to_owned(),
+                            scene: "air-hockey",
+                            known: format!("{}, puck_at_x<X>", HOCKEY_FEATURES.join(", ")),
+                        });
+                    }
+                };
+                let comps = match f {
+                    MalletReference => ["x", "y", "vx", "vy"]
+                        .iter()
+                        .map(|c| format!("{name}.{c}"))
+                        .collect(),
+                    JointPositions | JointVelocities => indexed(name, 3),
+                    MalletToPuckLine => vec![format!("{name}.along"), format!("{name}.across")],
+                    PuckAtX(_) => ["y", "vx", "vy", "t"]
+                        .iter()
+                        .map(|c| format!("{name}.{c}"))
+                        .collect(),
+                    _ => vec![format!("{name}.x"), format!("{name}.y")],
+                };
+                Ok((f, comps))
             }
-            _ => {
-                return Err(FeatureError::Unknown {
-                    name: name.to_owned(),
-                    scene: "air-hockey",
-                    known: format!("{}, puck_at_x<X>", HOCKEY_FEATURES.join(", ")),
-                });
+
+            fn observe(&self, f: &HockeyFeature, out: &mut Vec<f32>) -> Result<(), FeatureError> {
+                observe_feature(self, f, out);
+                Ok(())
             }
-        };
-        let comps = match f {
-            MalletReference => ["x", "y", "vx", "vy"]
-                .iter()
-                .map(|c| format!("{name}.{c}"))
-                .collect(),
-            JointPositions | JointVelocities => indexed(name, 3),
-            MalletToPuckLine => vec![format!("{name}.along"), format!("{name}.across")],
-            PuckAtX(_) => ["y", "vx", "vy", "t"]
-                .iter()
-                .map(|c| format!("{name}.{c}"))
-                .collect(),
-            _ => vec![format!("{name}.x"), format!("{name}.y")],
-        };
-        Ok((f, comps))
-    }
 
-    fn observe(&self, f: &HockeyFeature, out: &mut Vec<f32>) -> Result<(), FeatureError> {
-        observe_feature(self, f, out);
-        Ok(())
-    }
+            fn recorded_features(&self) -> Vec<String> {
+                // The defaults, and the puck's crossing of the scripted defend's catch line.
+                HOCKEY_FEATURES
+                    .iter()
+                    .map(|s| s.to_string())
+                    .chain(std::iter::once("puck_at_x-0.6".to_owned()))
+                    .collect()
+            }
 
-    fn recorded_features(&self) -> Vec<String> {
-        // The defaults, and the puck's crossing of the scripted defend's catch line.
-        HOCKEY_FEATURES
-            .iter()
-            .map(|s| s.to_string())
-            .chain(std::iter::once("puck_at_x-0.6".to_owned()))
-            .collect()
-    }
+            fn action_names() -> &'static [&'static str] {
+                &["x", "y", "vx", "vy"]
+            }
 
-    fn action_names() -> &'static [&'static str] {
-        &["x", "y", "vx", "vy"]
-    }
+            fn action_bounds() -> &'static [(f32, f32)] {
+                // The table is 1.948 × 1.038 m; the fastest mallet moves at about 3 m/s.
+                &[(-1.2, 1.2), (-0.7, 0.7), (-8.0, 8.0), (-8.0, 8.0)]
+            }
 
-    fn action_bounds() -> &'static [(f32, f32)] {
-        // The table is 1.948 × 1.038 m; the fastest mallet moves at about 3 m/s.
-        &[(-1.2, 1.2), (-0.7, 0.7), (-8.0, 8.0), (-8.0, 8.0)]
-    }
+            fn action(&self) -> Vec<f32> {
+                let (p, v) = self.mallet_reference();
+                vec![p.x as f32, p.y as f32, v.x as f32, v.y as f32]
+            }
 
-    fn action(&self) -> Vec<f32> {
-        let (p, v) = self.mallet_reference();
-        vec![p.x as f32, p.y as f32, v.x as f32, v.y as f32]
-    }
+            fn act(&mut self, a: &[f32]) {
+                let f = |i: usize| f64::from(a[i]);
+                self.command_mallet(
+                    nalgebra::Vector2::new(f(0), f(1)),
+                    nalgebra::Vector2::new(f(2), f(3)),
+                );
+            }
 
-    fn act(&mut self, a: &[f32]) {
-        let f = |i: usize| f64::from(a[i]);
-        self.command_mallet(
-            nalgebra::Vector2::new(f(0), f(1)),
-            nalgebra::Vector2::new(f(2), f(3)),
-        );
-    }
+            fn refuse_action(&mut self) {
+                self.actions_refused += 1;
+            }
 
-    fn refuse_action(&mut self) {
-        self.actions_refused += 1;
-    }
-
-    fn actions_refused(&self) -> u64 {
-        self.actions_refused
-    }
+            fn actions_refused(&self) -> u64 {
+                self.actions_refused
+            }
+        }
+    };
 }
+
+hockey_policy_scene!(HockeyEnv);
+hockey_policy_scene!(ObservedTable);
 
 /// Appends feature `f` of the world `view` gives, as its robot observes it: what the learned
 /// leaves read in arbor's table or in a world arbor does not simulate.

@@ -17,7 +17,8 @@ use std::sync::Arc;
 use nalgebra::Vector2;
 
 use crate::bt::{Context, KindSpec, Registry, RegistryError};
-use crate::task::{HockeyEnv, HockeyView};
+use crate::learn::PolicyScene;
+use crate::task::{HockeyEnv, HockeyView, ObservedTable};
 
 mod defend;
 mod features;
@@ -42,6 +43,13 @@ impl Context for HockeyEnv {
     }
 }
 
+// A table from outside: its clock counts the observations taken in.
+impl Context for ObservedTable {
+    fn now_s(&self) -> f64 {
+        HockeyView::now(self)
+    }
+}
+
 use defend::*;
 use hit::*;
 use path::*;
@@ -49,8 +57,11 @@ use ready::*;
 
 type V2 = Vector2<f64>;
 
-/// Registers the air-hockey leaves.
-pub fn register_hockey(r: &mut Registry<HockeyEnv>) -> Result<(), RegistryError> {
+/// Registers the air-hockey leaves, scripted and learned, for a table `E` (arbor's own or one
+/// from outside).
+pub fn register_hockey<E: HockeyContext + PolicyScene<Layout = ()>>(
+    r: &mut Registry<E>,
+) -> Result<(), RegistryError> {
     r.register(
         KindSpec::action("hit", "strikes the puck into the opponent's goal, banking off a side rim if the direct line has no room")
             .input_or::<f64>("speed", 1.2, "largest mallet speed at contact, m/s"),

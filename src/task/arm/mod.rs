@@ -50,8 +50,8 @@ pub use config::{
     Placement, PlacementRules, RegionSpec, Rule, Shape, Start, Table,
 };
 pub use outside::{
-    CommandMap, FingerKeys, GripValues, JointKeys, Level, Observation, ObservationError,
-    ObservationMap, ObservedArm, Outside, PoseKeys, QuaternionOrder, Slot, ToolKeys,
+    CommandMap, FingerKeys, GripValues, JointKeys, Level, ObservationMap, ObservedArm, Outside,
+    PoseKeys, QuaternionOrder, Slot, ToolKeys,
 };
 pub use trace::Trace;
 pub use truth::ArmTruth;

@@ -4,7 +4,7 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use nalgebra::{Isometry3, Vector2, Vector3};
+use nalgebra::{Isometry3, Vector3};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -111,6 +111,9 @@ pub struct HockeyConfig {
     pub defend_heading: f64,
     /// Largest spin, rad/s. Default 10.
     pub defend_spin: f64,
+    /// A table arbor does not simulate: what its observations mean and what it takes back
+    /// (`outside.rs`, docs/worlds.md). None for arbor's own.
+    pub outside: Option<super::outside::TableOutside>,
 }
 
 impl Default for HockeyConfig {
@@ -147,6 +150,7 @@ impl Default for HockeyConfig {
             defend_speed: [1.0, 3.0],
             defend_heading: 0.5,
             defend_spin: 10.0,
+            outside: None,
         }
     }
 }
@@ -247,6 +251,9 @@ impl HockeyConfig {
         }
         c.non_negative("defend_heading", self.defend_heading);
         c.non_negative("defend_spin", self.defend_spin);
+        if let Some(o) = &self.outside {
+            c.under("outside", |c| o.check(c, self.q0.len()));
+        }
         c.finish()
     }
 
@@ -284,7 +291,7 @@ impl HockeyConfig {
         Ok(Arc::new(Model::from_urdf(&root.join(&self.robot))?))
     }
 
-    fn puck_model(&self) -> PuckModel {
+    pub(super) fn puck_model(&self) -> PuckModel {
         PuckModel {
             damping: [self.puck_damping[0], self.puck_damping[1]],
             restitution: self.rim_restitution,
@@ -323,7 +330,7 @@ impl HockeyConfig {
 
     /// The joint PD chain (with the safety filter keeping the mallet inside the rims, if on)
     /// and the mallet's position IK within the PD's share of the joint limits.
-    fn controllers(
+    pub(super) fn controllers(
         &self,
         model: &Arc<Model>,
         base: &Isometry3<f64>,
@@ -353,6 +360,25 @@ impl HockeyConfig {
         Ok((pd, ik))
     }
 
+    /// The arm's base pose and its mallet frame.
+    pub(super) fn base_and_mallet(
+        &self,
+        model: &Model,
+    ) -> Result<(Isometry3<f64>, Frame), TaskError> {
+        let mallet = model
+            .frame(&self.mallet_frame)
+            .ok_or_else(|| {
+                TaskError::Config(format!(
+                    "robot `{}` has no frame `{}`",
+                    self.robot, self.mallet_frame
+                ))
+            })?
+            .clone();
+        let base =
+            Isometry3::translation(self.robot_base[0], self.robot_base[1], self.robot_base[2]);
+        Ok((base, mallet))
+    }
+
     /// Builds the scene of `seed`.
     pub fn build(&self, model: Arc<Model>, seed: u64) -> Result<HockeyEnv, TaskError> {
         self.check().map_err(TaskError::Fields)?;
@@ -363,15 +389,7 @@ impl HockeyConfig {
                 model.dof()
             )));
         }
-        let mallet = model
-            .frame(&self.mallet_frame)
-            .ok_or_else(|| {
-                TaskError::Config(format!(
-                    "robot `{}` has no frame `{}`",
-                    self.robot, self.mallet_frame
-                ))
-            })?
-            .clone();
+        let (base, mallet) = self.base_and_mallet(&model)?;
         let substeps = (1.0 / (self.control_hz * self.sim.dt_s)).round().max(1.0) as usize;
         let mut world = World::new(&self.sim);
         self.add_rims(&mut world);
@@ -384,24 +402,13 @@ impl HockeyConfig {
             self.puck_damping,
         );
         world.name_object(puck, "puck");
-        let base =
-            Isometry3::translation(self.robot_base[0], self.robot_base[1], self.robot_base[2]);
         let robot = world.add_robot(model.clone(), &base, &self.q0, 0.0);
         world.set_robot_restitution(robot, self.mallet_restitution);
-        let (pd, ik) = self.controllers(&model, &base, &mallet)?;
-        let home3 = model
-            .frame_pose(&model.forward(&base, &self.q0), &mallet)
-            .translation
-            .vector;
-        let home = Vector2::new(home3.x, home3.y);
+        let arm = super::mallet::MalletControl::new(self, model, base, mallet)?;
         let mut env = HockeyEnv {
             world,
-            model,
             robot,
-            base,
-            pd,
-            ik,
-            mallet,
+            arm,
             puck,
             puck_model: self.puck_model(),
             config: self.clone(),
@@ -410,8 +417,6 @@ impl HockeyConfig {
             rng: ChaCha8Rng::seed_from_u64(seed),
             violated: [false; 3],
             violation_steps: [0; 3],
-            mallet_ref: (home, Vector2::zeros()),
-            home,
             serve_tick: 0,
             crossed: false,
             outcomes: Vec::new(),
@@ -420,7 +425,6 @@ impl HockeyConfig {
             trace: None,
             commands_refused: 0,
             actions_refused: 0,
-            commanded: false,
             fault: None,
             worst_tracking_m: 0.0,
             faults: self.faults.any().then_some(faults),

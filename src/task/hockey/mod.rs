@@ -7,25 +7,29 @@
 
 mod config;
 mod mallet;
+
+use mallet::MalletControl;
 mod observe;
+mod outside;
 mod referee;
 mod step;
 mod view;
 
 pub use config::{HockeyConfig, HockeyTask};
+pub use outside::{Indexed, ObservedTable, TableCommand, TableKeys, TableLevel, TableOutside};
 pub use referee::{HockeyOutcome, ServeOutcome, VIOLATION_KINDS};
 pub use view::HockeyView;
 
 use std::sync::Arc;
 
-use nalgebra::{Isometry3, Vector2, Vector3};
+use nalgebra::{Vector2, Vector3};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
 use super::TaskError;
 use super::puck::PuckModel;
 use crate::control::JointPd;
-use crate::robot::{Frame, Model, PositionIk};
+use crate::robot::Model;
 use crate::sim::{ObjectId, RobotId, World};
 
 /// What the plots of an air-hockey episode are drawn from, one entry a control period.
@@ -60,12 +64,9 @@ pub struct HockeyCommand {
 /// An air-hockey scene.
 pub struct HockeyEnv {
     world: World,
-    model: Arc<Model>,
     robot: RobotId,
-    base: Isometry3<f64>,
-    pd: JointPd,
-    ik: PositionIk,
-    mallet: Frame,
+    /// The arm's control layer: its model, IK, joint PD chain and Cartesian reference.
+    arm: MalletControl,
     puck: ObjectId,
     puck_model: PuckModel,
     config: HockeyConfig,
@@ -75,9 +76,6 @@ pub struct HockeyEnv {
     /// Violated kinds this episode, and control periods in violation per kind.
     violated: [bool; 3],
     violation_steps: [u64; 3],
-    /// The Cartesian reference last commanded (position, velocity).
-    mallet_ref: (Vector2<f64>, Vector2<f64>),
-    home: Vector2<f64>,
     /// The current serve: its first control period, whether the puck has crossed into the
     /// opponent's half, and the outcomes of finished serves.
     serve_tick: u64,
@@ -90,8 +88,6 @@ pub struct HockeyEnv {
     commands_refused: u64,
     /// Learned actions the policy guard refused.
     pub(crate) actions_refused: u64,
-    /// A command was set since the last step.
-    commanded: bool,
     /// Why the simulation can no longer be trusted, once it happened (see `Scene::fault`).
     fault: Option<super::Fault>,
     /// The scene's faults, if any is on.
@@ -192,13 +188,13 @@ impl super::SceneView for HockeyEnv {
     }
 
     fn target_and_actual(&self) -> (Vector3<f64>, Vector3<f64>) {
-        let (r, _) = self.mallet_ref;
+        let (r, _) = self.arm.mallet_ref;
         let m = self.mallet_position();
         (Vector3::new(r.x, r.y, 0.0), Vector3::new(m.x, m.y, 0.0))
     }
 
     fn command_values(&self) -> Vec<f64> {
-        let (q, qd) = self.pd.command();
+        let (q, qd) = self.arm.pd.command();
         q.iter().chain(qd).copied().collect()
     }
 }
@@ -241,7 +237,10 @@ impl super::Scene for HockeyEnv {
             ("tracking_error_max_m", self.worst_tracking_m),
             (
                 "safety_interventions",
-                self.pd.safety().map_or(0.0, |f| f.interventions() as f64),
+                self.arm
+                    .pd
+                    .safety()
+                    .map_or(0.0, |f| f.interventions() as f64),
             ),
         ]
     }

@@ -94,7 +94,7 @@ impl HockeyEnv {
     pub(super) fn check_constraints(&mut self) {
         let s = self.world.robot_state(self.robot);
         let mut now = [false; 3];
-        for (i, b) in self.model.bodies.iter().enumerate() {
+        for (i, b) in self.arm.model.bodies.iter().enumerate() {
             let mid = 0.5 * (b.limits.lower + b.limits.upper);
             let half = 0.5 * (b.limits.upper - b.limits.lower);
             now[0] |= (s.q[i] - mid).abs() > 0.95 * half;

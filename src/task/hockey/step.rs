@@ -2,8 +2,6 @@
 //! faults, Rapier's step, the constraints counted, the serve's outcome, the camera's
 //! observation; and the trace the plots are drawn from.
 
-use nalgebra::Vector2;
-
 use super::{HockeyEnv, HockeyTrace};
 
 impl HockeyEnv {
@@ -12,11 +10,7 @@ impl HockeyEnv {
         if self.fault.is_some() {
             return;
         }
-        if !std::mem::take(&mut self.commanded) {
-            // Nobody commanded this period (the tree has finished): come to rest.
-            self.pd.stop();
-            self.mallet_ref.1 = Vector2::zeros();
-        }
+        self.arm.begin_period();
         let dt = self.world.dt_s();
         for _ in 0..self.substeps {
             let mut s = match self.world.sound_robot_state(self.robot) {
@@ -26,27 +20,32 @@ impl HockeyEnv {
                     return;
                 }
             };
-            let poses = self.model.forward(&self.base, &s.q);
+            let poses = self.arm.model.forward(&self.arm.base, &s.q);
             let measured = self
+                .arm
                 .model
-                .frame_pose(&poses, &self.mallet)
+                .frame_pose(&poses, &self.arm.mallet)
                 .translation
                 .vector;
-            let reference = self.mallet_pose(self.pd.reference().0);
+            let reference = self.mallet_pose(self.arm.pd.reference().0);
             self.worst_tracking_m = self
                 .worst_tracking_m
                 .max((measured - reference).xy().norm());
             let poses = match self.faults.as_mut() {
                 Some(f) if f.faults.joint_noise_rad > 0.0 => {
                     f.add_joint_noise(&mut s.q);
-                    self.model.forward(&self.base, &s.q)
+                    self.arm.model.forward(&self.arm.base, &s.q)
                 }
                 _ => poses,
             };
             let bias = self
+                .arm
                 .model
                 .bias_torques(&poses, &s.qd, &crate::robot::GRAVITY);
-            let mut tau = self.pd.torques(&self.model, &poses, &s.q, &s.qd, &bias, dt);
+            let mut tau = self
+                .arm
+                .pd
+                .torques(&self.arm.model, &poses, &s.q, &s.qd, &bias, dt);
             if let Some(f) = &self.faults {
                 tau *= f.faults.torque_scale;
             }
@@ -70,8 +69,8 @@ impl HockeyEnv {
 
     /// Starts recording a trace for plots.
     pub fn record_trace(&mut self) {
-        let q_limit = [0, 1, 2].map(|i| self.model.bodies[i].limits.upper);
-        let qd_limit = [0, 1, 2].map(|i| self.model.bodies[i].limits.velocity);
+        let q_limit = [0, 1, 2].map(|i| self.arm.model.bodies[i].limits.upper);
+        let qd_limit = [0, 1, 2].map(|i| self.arm.model.bodies[i].limits.velocity);
         self.trace = Some(HockeyTrace {
             q_limit,
             qd_limit,
@@ -89,7 +88,7 @@ impl HockeyEnv {
         let t = self.world.time_s();
         let p = self.true_puck_position();
         let m = self.mallet_position();
-        let r = self.mallet_ref.0;
+        let r = self.arm.mallet_ref.0;
         let s = self.world.robot_state(self.robot);
         if let Some(tr) = self.trace.as_mut() {
             tr.t_s.push(t);

@@ -1,15 +1,12 @@
 //! The `outside:` section of an arm scene file, typed and checked against its scene: which
 //! observation key holds what, the quaternion order, the world's action vector.
 
-use std::collections::{BTreeMap, HashMap};
+use std::collections::BTreeMap;
 
 use serde::Deserialize;
 
 use crate::task::arm::ArmScene;
 use crate::util::Checker;
-
-/// One observation of the world: its named arrays (robosuite's observation dict).
-pub type Observation = HashMap<String, Vec<f64>>;
 
 /// The order a quaternion's four numbers come in.
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]

@@ -18,7 +18,7 @@
 //! | file | job |
 //! | --- | --- |
 //! | `map.rs` | the section's types and checks |
-//! | `read.rs` | one observation's arrays and poses, and the errors naming their keys |
+//! | `read.rs` | a pose from one observation, in the stated quaternion order |
 //! | `view.rs` | the [`ArmView`] of it |
 
 mod map;
@@ -30,18 +30,19 @@ use std::sync::Arc;
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
+use crate::task::observed::{Observation, ObservationError};
 pub use map::{
-    CommandMap, FingerKeys, GripValues, JointKeys, Level, Observation, ObservationMap, Outside,
-    PoseKeys, QuaternionOrder, Slot, ToolKeys,
+    CommandMap, FingerKeys, GripValues, JointKeys, Level, ObservationMap, Outside, PoseKeys,
+    QuaternionOrder, Slot, ToolKeys,
 };
-pub use read::ObservationError;
 
 use super::hand::{HandGeometry, detect_held};
 use super::{ArmCommand, ArmScene, ArmView, Hand, Kinematics, Region};
 use crate::control::{Osc, OscGains};
 use crate::robot::{Frame, Model};
 use crate::task::TaskError;
-use read::{array, pose};
+use crate::task::observed::array;
+use read::pose;
 
 /// The robot as arbor models it, and the scene file's knowledge of the world.
 struct Knowledge {
