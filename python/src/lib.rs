@@ -572,8 +572,8 @@ struct Controller {
 /// An outside run of either kind: an arm tree against an arm world, a hockey tree against a
 /// table.
 enum OutsideAny {
-    Arm(arbor::run::OutsideRun<arbor::task::ObservedArm>),
-    Table(arbor::run::OutsideRun<arbor::task::ObservedTable>),
+    Arm(Box<arbor::run::OutsideRun<arbor::task::ObservedArm>>),
+    Table(Box<arbor::run::OutsideRun<arbor::task::ObservedTable>>),
 }
 
 /// `$body` with `$r` bound to the run, whichever its kind.
@@ -595,9 +595,9 @@ impl OutsideAny {
         use arbor::run::OutsideRun;
         let (_, kind) = arbor::run::plan_tree(tree)?;
         Ok(if kind.name() == "hockey" {
-            OutsideAny::Table(OutsideRun::open(tree, scene, world)?)
+            OutsideAny::Table(Box::new(OutsideRun::open(tree, scene, world)?))
         } else {
-            OutsideAny::Arm(OutsideRun::open(tree, scene, world)?)
+            OutsideAny::Arm(Box::new(OutsideRun::open(tree, scene, world)?))
         })
     }
 }
@@ -692,7 +692,6 @@ impl Controller {
 
     /// Control periods ticked in this episode.
     fn ticks(&self) -> u64 {
-        use arbor::run::OutsideWorld;
         each_run!(&*locked(&self.run), r => r.view().ticks())
     }
 
