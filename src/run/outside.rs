@@ -1,9 +1,10 @@
 //! A tree run against a world arbor does not simulate, episode by episode, and reported as
-//! `run-tree` reports its own runs: an arm tree against an arm world ([`ObservedArm`]: robosuite),
-//! a hockey tree against a table ([`ObservedTable`]: the Air Hockey Challenge). The tree file is the one arbor's world runs; the scene file
-//! given beside it has an `outside:` section (what the world's observations mean, the command it
-//! takes back) and names arbor's model of that world as its base scene, so the robot, the hand
-//! and the objects' sizes are the ones the tree already knows. The world steps itself: each
+//! `run-tree` reports its own runs: an arm tree against an arm world ([`ObservedArm`]:
+//! robosuite), a hockey tree against a table ([`ObservedTable`]: the Air Hockey Challenge). The
+//! tree file is the one arbor's world runs; the scene file given beside it has an `outside:`
+//! section (what the world's observations mean, the command it takes back) and names arbor's
+//! model of that world as its base scene, so the robot, the hand and the objects' sizes are
+//! the ones the tree already knows. The world steps itself: each
 //! control period its observation goes into [`OutsideRun::act`], which ticks the tree once and
 //! gives back the world's action. The world's own referee judges the episode
 //! ([`OutsideRun::close`]); the report (per-leaf table, JSON) and the tick log are `run-tree`'s,
