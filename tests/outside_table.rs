@@ -13,6 +13,15 @@ use nalgebra::Vector2;
 
 const SCENE: &str = "scenes/air_hockey_challenge/3dof.yaml";
 
+/// The scene's puck model is the challenge's (measured in its env); here the world is arbor's
+/// own table, so the view predicts with arbor's table's.
+fn arbors_puck() -> Vec<String> {
+    vec![
+        "puck_damping=[0.2125, 0.2562, 0.4]".into(),
+        "rim_restitution=0.79".into(),
+    ]
+}
+
 /// The challenge's observation of arbor's table: puck x y yaw, vx vy ω, q1..q3, dq1..dq3, in
 /// the robot's base frame (x + 1.51).
 fn observe(env: &HockeyEnv) -> Observation {
@@ -37,8 +46,9 @@ fn execute(env: &mut HockeyEnv, a: &[f64]) {
 /// the world's.
 fn from_outside(tree: &str, seed: u64, n: usize) -> (Vec<bool>, f64) {
     let setup = load_hockey(Path::new(tree), &[]).unwrap_or_else(|e| panic!("{e}"));
-    let mut run = OutsideRun::<ObservedTable>::open(Path::new(tree), Path::new(SCENE), &[])
-        .unwrap_or_else(|e| panic!("{e}"));
+    let mut run =
+        OutsideRun::<ObservedTable>::open(Path::new(tree), Path::new(SCENE), &arbors_puck())
+            .unwrap_or_else(|e| panic!("{e}"));
     let mut wins = Vec::new();
     let mut gap: f64 = 0.0;
     for k in 0..n {

@@ -113,3 +113,27 @@ def test_the_challenges_constraint_names_are_refused_for_arbors():
     r = ctl.report()
     assert r["violations"] == {"ee_position": 1, "joint_position": 0, "joint_velocity": 1}, r["violations"]
     assert r["world"]["outside"].startswith("Air Hockey Challenge")
+
+
+def test_the_scenes_puck_model_is_the_challenges_decay():
+    # The leaves predict the puck with the scene's model; between recorded frames where the
+    # puck slides free its velocity must decay at the scene's rate (the challenge's 0.005 N s/m
+    # slide damping on a 0.01 kg puck: 0.5 /s), not arbor's own table's 0.21 /s.
+    import re
+
+    text = open(SCENE).read()
+    kx, ky = (float(v) for v in re.search(r"^puck_damping: \[([^,]+), ([^,]+),", text, re.M).groups())
+    rates = []
+    for e in episodes():
+        f = e["frames"]
+        for a, b in zip(f, f[1:]):
+            va, vb = np.asarray(a["obs"][3:5]), np.asarray(b["obs"][3:5])
+            dt = 0.02 * (b["step"] - a["step"])
+            # Free flight: fast enough to measure, each component's sign kept and its speed
+            # changed by under 10 % (a rim or the mallet flips or halves it).
+            if (np.all(np.abs(va) > 0.3) and np.all(np.sign(va) == np.sign(vb))
+                    and np.all(np.abs(vb - va) < 0.1 * np.abs(va))):
+                rates.append(np.log(np.abs(va) / np.abs(vb)) / dt)
+    assert len(rates) >= 5, "the fixture must hold free-sliding pucks"
+    measured = np.median(np.array(rates), axis=0)
+    assert abs(measured[0] - kx) < 0.02 and abs(measured[1] - ky) < 0.02, (measured, kx, ky)

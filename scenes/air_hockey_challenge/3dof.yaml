@@ -6,6 +6,13 @@
 # action it takes. Run a tree against it with `python -m arbor.air_hockey TREE` (docs/worlds.md).
 kind: hockey
 scene: ../hockey.yaml
+# The challenge's puck as its env moves it (measured there: python/arbor/tools/measure_air_hockey_puck.py),
+# which the leaves' puck model predicts with. arbor's own table keeps the baseline agent's filter's
+# numbers (0.2125 and 0.2562 /s, 0.79), which this commit's MuJoCo model does not match: its
+# 0.005 N s/m slide damping on the 0.01 kg puck decays the velocity at 0.5 /s on both axes, and
+# its rims return 0.72-0.75 of the normal speed.
+puck_damping: [0.5, 0.5, 0.4]
+rim_restitution: 0.74
 outside:
   world: Air Hockey Challenge 3dof (commit 973b654)
   # The challenge observes in its robot's base frame: the base stands at (-1.51, 0) on the table.
