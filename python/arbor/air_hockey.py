@@ -29,7 +29,7 @@ from typing import Any, Dict, List, Optional, Tuple
 import numpy as np
 
 from . import Controller
-from .robosuite import _version, _write, episode_seed
+from .robosuite import _version, _write, episode_seed, shard_bounds, shard_report
 
 #: The scene file (relative to the repository).
 SCENE = "scenes/air_hockey_challenge/3dof.yaml"
@@ -163,10 +163,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         from baseline.baseline_agent.baseline_agent import build_agent
 
         baseline = build_agent(env.env_info)
-    first, last = 0, a.episodes
-    if a.shard:
-        k, n = (int(x) for x in a.shard.split("/"))
-        first, last = a.episodes * k // n, a.episodes * (k + 1) // n
+    first, last = shard_bounds(a.episodes, a.shard)
     ours: List[Judge] = []
     theirs: List[Judge] = []
     for i in range(first, last):
@@ -186,11 +183,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         if not a.quiet:
             wins = sum(j.success for j in ours)
             print(f"{line} ({wins}/{len(ours)})", file=sys.stderr)
-    report = ctl.report(a.seed)
-    report["episodes_requested"] = last - first
-    if a.shard:
-        k, n = (int(x) for x in a.shard.split("/"))
-        report["shard"] = {"index": k, "of": n, "first": first, "end": last, "episodes_total": a.episodes}
+    report = shard_report(ctl.report(a.seed), a.episodes, a.shard)
     report["conditions"] = {
         "air_hockey_challenge": COMMIT,
         "env": f"3dof-{task}",

@@ -206,10 +206,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     env = make_env(a.robot, a.range, "torque" if level == "torque" else "command", a.seed)
     if a.free_base:
         free_sawyer_base(env)
-    first, last = 0, a.episodes
-    if a.shard:
-        k, n = (int(x) for x in a.shard.split("/"))
-        first, last = a.episodes * k // n, a.episodes * (k + 1) // n
+    first, last = shard_bounds(a.episodes, a.shard)
     cost: List[float] = []
     step_cost: List[float] = []
     wins = 0
@@ -218,11 +215,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         wins += ok
         if not a.quiet:
             print(f"episode {i}: {'success' if ok else 'failure'} ({wins}/{i - first + 1})", file=sys.stderr)
-    report = ctl.report(a.seed)
-    report["episodes_requested"] = last - first
-    if a.shard:
-        k, n = (int(x) for x in a.shard.split("/"))
-        report["shard"] = {"index": k, "of": n, "first": first, "end": last, "episodes_total": a.episodes}
+    report = shard_report(ctl.report(a.seed), a.episodes, a.shard)
     report["conditions"] = {
         "robosuite": _version("robosuite"),
         "mujoco": _version("mujoco"),
@@ -249,6 +242,25 @@ def main(argv: Optional[List[str]] = None) -> int:
     print(f"arbor per period {1e3 * report['cost']['arbor_per_period_s']:.3f} ms, robosuite env.step "
           f"{1e3 * report['cost']['env_step_s']:.2f} ms ({100 * report['cost']['ratio']:.2f} %)")
     return 0
+
+
+def shard_bounds(episodes: int, shard: Optional[str]):
+    """The episodes ``--shard K/N`` runs of ``episodes``: the K-th (from 0) of N blocks."""
+    if not shard:
+        return 0, episodes
+    k, n = (int(x) for x in shard.split("/"))
+    return episodes * k // n, episodes * (k + 1) // n
+
+
+def shard_report(report: Dict[str, Any], episodes: int, shard: Optional[str]) -> Dict[str, Any]:
+    """``report`` with the episodes requested and, for a shard, which block it is (what
+    ``run-tree merge`` checks when it joins shards)."""
+    first, last = shard_bounds(episodes, shard)
+    report["episodes_requested"] = last - first
+    if shard:
+        k, n = (int(x) for x in shard.split("/"))
+        report["shard"] = {"index": k, "of": n, "first": first, "end": last, "episodes_total": episodes}
+    return report
 
 
 def _version(pkg: str) -> str:
