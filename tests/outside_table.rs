@@ -195,7 +195,8 @@ fn a_wrong_frame_or_map_is_refused_naming_the_key() {
     run.reset(&observe(&env), 0, 2).unwrap();
     let e = run
         .close_judged(false, "x", &["ee_constr".into()])
-        .unwrap_err();
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("ee_position"), "{e}");
     run.close_judged(false, "x", &["ee_position".into()])
         .unwrap();

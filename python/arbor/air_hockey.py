@@ -20,8 +20,6 @@ states in the same run. The report is ``run-tree``'s JSON (``run-tree merge`` jo
 from __future__ import annotations
 
 import argparse
-import json
-import os
 import sys
 import time
 from typing import Any, Dict, List, Optional, Tuple
@@ -29,7 +27,7 @@ from typing import Any, Dict, List, Optional, Tuple
 import numpy as np
 
 from . import Controller
-from .robosuite import _version, _write, episode_seed, shard_bounds, shard_report
+from .robosuite import _version, episode_seed, shard_bounds, shard_report, write_outputs
 
 #: The scene file (relative to the repository).
 SCENE = "scenes/air_hockey_challenge/3dof.yaml"
@@ -196,16 +194,10 @@ def main(argv: Optional[List[str]] = None) -> int:
     report["challenge"] = summary(ours)
     if theirs:
         report["baseline"] = summary(theirs)
-    if a.json:
-        _write(a.json, json.dumps(report, indent=1))
-    if a.tick_log:
-        log = ctl.tick_log(0)
-        if log:
-            _write(a.tick_log, log)
-    print(ctl.report_text(a.seed))
-    for name, js in (("arbor", ours), ("baseline", theirs)):
-        if js:
-            s = summary(js)
+    write_outputs(ctl, report, a.json, a.tick_log, a.seed)
+    for name, key in (("arbor", "challenge"), ("baseline", "baseline")):
+        if key in report:
+            s = report[key]
             print(f"{name}: {s['successes']}/{s['episodes']} success, violating episodes {s['violating_episodes']}, "
                   f"penalty {s['penalty_points']}, computation max {1e3 * s['computation_max_s']:.2f} ms")
     return 0

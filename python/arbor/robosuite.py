@@ -232,13 +232,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         "env_step_s": float(np.mean(step_cost)) if step_cost else 0.0,
         "ratio": float(np.sum(cost) / np.sum(step_cost)) if step_cost else 0.0,
     }
-    if a.json:
-        _write(a.json, json.dumps(report, indent=1))
-    if a.tick_log:
-        log = ctl.tick_log(0)
-        if log:
-            _write(a.tick_log, log)
-    print(ctl.report_text(a.seed))
+    write_outputs(ctl, report, a.json, a.tick_log, a.seed)
     print(f"arbor per period {1e3 * report['cost']['arbor_per_period_s']:.3f} ms, robosuite env.step "
           f"{1e3 * report['cost']['env_step_s']:.2f} ms ({100 * report['cost']['ratio']:.2f} %)")
     return 0
@@ -261,6 +255,19 @@ def shard_report(report: Dict[str, Any], episodes: int, shard: Optional[str]) ->
         k, n = (int(x) for x in shard.split("/"))
         report["shard"] = {"index": k, "of": n, "first": first, "end": last, "episodes_total": episodes}
     return report
+
+
+def write_outputs(ctl: Controller, report: Dict[str, Any], json_path: Optional[str],
+                  tick_log: Optional[str], seed: int) -> None:
+    """What an adapter's run writes: the report (``--json``), the first episode's tick log
+    (``--tick-log``), and run-tree's table on stdout."""
+    if json_path:
+        _write(json_path, json.dumps(report, indent=1))
+    if tick_log:
+        log = ctl.tick_log(0)
+        if log:
+            _write(tick_log, log)
+    print(ctl.report_text(seed))
 
 
 def _version(pkg: str) -> str:

@@ -682,7 +682,7 @@ impl Controller {
     #[pyo3(signature = (success, detail="the world's success check", violations=Vec::new()))]
     fn close(&self, success: bool, detail: &str, violations: Vec<String>) -> PyResult<()> {
         each_run!(&mut *locked(&self.run), r => r.close_judged(success, detail, &violations))
-            .map_err(PyValueError::new_err)
+            .map_err(outside_error)
     }
 
     /// The tree's status (`running`, `success`, `failure`), or None before the first reset.

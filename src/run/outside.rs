@@ -53,7 +53,7 @@ pub trait OutsideWorld: Context + Sized + 'static {
     fn refused_actions(&self) -> u64;
     /// The episode's outcome given the constraint kinds the world's own functions found
     /// violated; an error names a kind the scene kind does not have.
-    fn outcome(&self, violations: &[String]) -> Result<Self::Outcome, String>;
+    fn outcome(&self, violations: &[String]) -> Result<Self::Outcome, OutsideError>;
 }
 
 impl OutsideWorld for ObservedArm {
@@ -110,12 +110,14 @@ impl OutsideWorld for ObservedArm {
     fn refused_actions(&self) -> u64 {
         ArmView::refused_actions(self)
     }
-    fn outcome(&self, violations: &[String]) -> Result<(), String> {
+    fn outcome(&self, violations: &[String]) -> Result<(), OutsideError> {
         match violations.first() {
             None => Ok(()),
-            Some(v) => Err(format!(
-                "an arm world has no constraint kinds; `{v}` was given"
-            )),
+            Some(v) => Err(OutsideError::UnknownConstraint {
+                kind: v.clone(),
+                world: "an arm world",
+                known: "none".into(),
+            }),
         }
     }
 }
@@ -164,17 +166,18 @@ impl OutsideWorld for ObservedTable {
     fn refused_actions(&self) -> u64 {
         self.actions_refused
     }
-    fn outcome(&self, violations: &[String]) -> Result<HockeyOutcome, String> {
+    fn outcome(&self, violations: &[String]) -> Result<HockeyOutcome, OutsideError> {
         let mut kinds = Vec::new();
         for v in violations {
             match VIOLATION_KINDS.iter().find(|k| **k == v.as_str()) {
                 Some(k) if !kinds.contains(k) => kinds.push(*k),
                 Some(_) => {}
                 None => {
-                    return Err(format!(
-                        "`{v}` is not a constraint kind; the table's are {}",
-                        VIOLATION_KINDS.join(", ")
-                    ));
+                    return Err(OutsideError::UnknownConstraint {
+                        kind: v.clone(),
+                        world: "the table",
+                        known: VIOLATION_KINDS.join(", "),
+                    });
                 }
             }
         }
@@ -217,6 +220,16 @@ pub enum OutsideError {
     /// The controller refused (no episode started, a tree that no longer builds).
     #[error(transparent)]
     Control(#[from] super::ControlError),
+    /// A violated constraint kind the world's scene kind does not have.
+    #[error("`{kind}` is not a constraint kind of {world}; its kinds: {known}")]
+    UnknownConstraint {
+        /// The kind given.
+        kind: String,
+        /// The scene kind's world ("an arm world", "the table").
+        world: &'static str,
+        /// Its constraint kinds.
+        known: String,
+    },
     /// `torques` on a world whose command is task-space.
     #[error(
         "the scene's `outside.command.level` is task_space: the world's controller makes the torques"
@@ -342,7 +355,7 @@ impl<W: OutsideWorld> OutsideRun<W> {
         success: bool,
         detail: &str,
         violations: &[String],
-    ) -> Result<(), String> {
+    ) -> Result<(), OutsideError> {
         let outcome = self.world.outcome(violations)?;
         let Some((index, seed)) = self.current.take() else {
             return Ok(());

@@ -71,8 +71,11 @@ pub fn robosuite_python() -> &'static Path {
 }
 
 /// Installs this build's `arbor` wheel into the venv of `py` (maturin builds it into the same
-/// target folder, release profile, so it reuses this build).
+/// target folder, release profile, so it reuses this build). One at a time: two tests
+/// installing into their venvs at once would build the wheel into the same folders together.
 pub fn install_wheel(py: &Path) {
+    static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    let _turn = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let out = Command::new(py)
         .args([
             "-m",
