@@ -318,3 +318,152 @@ fn the_workspace_box_holds_in_a_world_from_outside() {
         a[3]
     );
 }
+
+/// One episode of `tree` in arbor's world seen from outside, recording frames labelled by the
+/// reactive stacking expert at β = `mix`: the world's actions, and whether cubeA ended on cubeB.
+fn shadowed_episode(tree: &str, mix: f64) -> (OutsideRun<ObservedArm>, Vec<Vec<f64>>, bool) {
+    let setup = load_arm(Path::new(TREE), &[]).unwrap_or_else(|e| panic!("{e}"));
+    let mut run = OutsideRun::<ObservedArm>::open(Path::new(tree), Path::new(SCENE), &[])
+        .unwrap_or_else(|e| panic!("{e}"));
+    run.record(&[], Some((Path::new("trees/stack_reactive.yaml"), mix)))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let mut env = setup.scene(0, 21).unwrap();
+    run.reset(&observe(&env), 0, 21).unwrap();
+    let mut actions = Vec::new();
+    let mut truths = Vec::new();
+    // The world's referee, after every period as robosuite's is: cubeA on cubeB, released.
+    let stacked = |env: &ArmEnv| {
+        let a = env.truth().position("cubeA").unwrap();
+        let b = env.truth().position("cubeB").unwrap();
+        (a.xy() - b.xy()).norm() < 0.02 && a.z > b.z + 0.03 && !env.grips("cubeA")
+    };
+    for _ in 0..300 {
+        let seen = observe(&env);
+        truths.push(env.object_position("cubeA").unwrap() - env.grip_position());
+        let a = run.act(&seen).unwrap();
+        execute(&mut env, &a);
+        actions.push(a);
+        if stacked(&env) || env.ended() {
+            break;
+        }
+    }
+    let stacked = stacked(&env);
+    run.close(stacked, "cubeA over cubeB, released");
+    // The observed grip-to-cube offset a frame holds is the world's at that period.
+    let frames = run.episodes()[0].frames.as_ref().expect("recorded");
+    let width = frames.obs.len() / frames.len();
+    for (k, truth) in truths.iter().enumerate().take(frames.len()) {
+        let seen = &frames.obs[k * width..k * width + 3];
+        for i in 0..3 {
+            assert!(
+                (f64::from(seen[i]) - truth[i]).abs() < 1e-5,
+                "frame {k}: ee_to_cubeA {seen:?} against the world's {truth:?}"
+            );
+        }
+    }
+    (run, actions, stacked)
+}
+
+/// DAgger from outside: frames recorded in a world arbor only observes carry the expert's
+/// command, ticked in shadow on the same observation. With β = 1 the expert's command is the
+/// one the world gets, so a learner that never moves still stacks, and each frame's label is
+/// the action the world executed (the same grip, the displacement in the same direction);
+/// with β = 0 the world gets the learner's (nothing moves) while the frames still say what the
+/// expert would have done (prime toward cubeA). The dataset is written as run-tree's, and what
+/// cannot be recorded is refused.
+#[test]
+fn dagger_labels_frames_from_outside_with_the_experts_command() {
+    let wait = "tests/fixtures/outside/wait.yaml";
+    let (mut run, actions, stacked) = shadowed_episode(wait, 1.0);
+    assert!(stacked, "the expert drove the stack at β = 1");
+    let frames = run.episodes()[0].frames.clone().expect("recorded");
+    assert_eq!(
+        frames.len(),
+        actions.len(),
+        "a frame every period the tree ran"
+    );
+    let n = frames.action.len() / frames.len();
+    assert_eq!(n, 5, "the arm's action: dx, dy, dz, grip, dyaw");
+    let mut compared = 0;
+    for (k, world) in actions.iter().enumerate() {
+        let label = &frames.action[k * n..(k + 1) * n];
+        assert_eq!(
+            label[3] > 0.0,
+            world[0] > 0.0,
+            "period {k}: grip {label:?} {world:?}"
+        );
+        // The world's slots hold the displacement to the OSC's goal, which the command's
+        // saturated delta moves: the same sign on every axis that moves.
+        for i in 0..3 {
+            if label[i].abs() > 0.05 {
+                assert_eq!(
+                    label[i] > 0.0,
+                    world[1 + i] > 0.0,
+                    "period {k}: {label:?} moved {world:?}"
+                );
+                compared += 1;
+            }
+        }
+    }
+    assert!(compared > 50, "{compared} moving axes compared");
+    let labels: Vec<&str> = frames.subtask.iter().map(|s| s.as_ref()).collect();
+    for leaf in ["prime", "descend", "grasp", "ascend", "ungrasp"] {
+        assert!(
+            labels
+                .iter()
+                .any(|l| l.starts_with("tree/") && l.ends_with(leaf)),
+            "the expert's {leaf} labels a frame"
+        );
+    }
+    let dir = std::env::temp_dir().join(format!("arbor-outside-dagger-{}", std::process::id()));
+    let npz = dir.join("frames.npz");
+    std::fs::create_dir_all(&dir).unwrap();
+    let line = run
+        .write_dataset(&npz, arbor::run::DatasetFormat::Npz, false)
+        .unwrap();
+    assert!(line.contains("(1 episodes, "), "{line}");
+    assert!(npz.metadata().unwrap().len() > 1000);
+    std::fs::remove_dir_all(&dir).ok();
+
+    let (run, actions, stacked) = shadowed_episode(wait, 0.0);
+    assert!(!stacked, "at β = 0 the learner, which waits, drives");
+    assert!(
+        actions.iter().all(|a| a[1..4].iter().all(|x| *x == 0.0)),
+        "nothing moved"
+    );
+    let frames = run.episodes()[0].frames.as_ref().unwrap();
+    assert!(
+        frames.subtask.iter().all(|l| l.ends_with("prime")),
+        "only prime, from where it stands"
+    );
+    let dx = Vector3::new(frames.action[0], frames.action[1], frames.action[2]);
+    assert!(
+        dx.norm() > 0.1,
+        "the expert's first label moves toward cubeA: {dx:?}"
+    );
+
+    let mut run = OutsideRun::<ObservedArm>::open(Path::new(wait), Path::new(SCENE), &[]).unwrap();
+    let e = run
+        .write_dataset(
+            Path::new("/nonexistent/x.npz"),
+            arbor::run::DatasetFormat::Npz,
+            false,
+        )
+        .unwrap_err();
+    assert!(e.to_string().contains("records no dataset"), "{e}");
+    let e = run
+        .record(&["ee_to_cubeZ".into()], None)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("wait.yaml") && e.contains("ee_to_cubeZ"), "{e}");
+    let e = run
+        .record(&[], Some((Path::new("trees/hockey_hit.yaml"), 0.0)))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("hockey_hit.yaml") && e.contains("task"), "{e}");
+    let e = run
+        .record(&[], Some((Path::new("trees/stack_reactive.yaml"), 1.5)))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("not a probability"), "{e}");
+}

@@ -97,3 +97,21 @@ class Controller:
     def tick_log(self, k: int) -> Optional[str]:
         """Episode ``k``'s tick log as JSON lines (``tick_log=True``)."""
         return self._c.tick_log(k)
+
+    def record(self, features: Iterable[str] = (), expert: Optional[PathLike] = None,
+               expert_mix: float = 0.0) -> None:
+        """Records a dataset frame each control period from the next episode on, as
+        ``run-tree --record`` does in arbor's world: the scene's features, those the tree's
+        learned leaves observe and ``features``; the action and the leaf that acted. With
+        ``expert`` (a tree file, e.g. ``trees/stack_reactive.yaml``) each frame carries that
+        tree's action instead, ticked in shadow on the same observation (DAgger's label), and
+        with probability ``expert_mix`` (β) each period its command is the one returned."""
+        from . import _reraise
+
+        _reraise(self._c.record, list(features), None if expert is None else os.fspath(expert),
+                 float(expert_mix))
+
+    def write_dataset(self, path: PathLike, all: bool = False) -> str:
+        """Writes the recorded episodes (the successful ones, or ``all``) as a LeRobot v3.0
+        folder, or one ``.npz`` if ``path`` ends so, whole or not at all; what it wrote."""
+        return self._c.write_dataset(os.fspath(path), all)

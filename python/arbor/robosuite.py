@@ -148,8 +148,10 @@ def reseed(env, seed: int) -> None:
     env.placement_initializer.rng = rng
 
 
-def run_episode(env, ctl: Controller, index: int, seed: int, cost: List[float], step_cost: List[float]) -> bool:
-    """One episode of ``ctl``'s tree in ``env``; True if robosuite's check held after a step."""
+def run_episode(env, ctl: Controller, index: int, seed: int, cost: List[float], step_cost: List[float],
+                max_steps: Optional[int] = None) -> bool:
+    """One episode of ``ctl``'s tree in ``env``; True if robosuite's check held after a step.
+    ``max_steps`` cuts it short of the horizon (recording only: a report's episodes run to it)."""
     reseed(env, seed)
     obs = env.reset()
     torque_s = [0.0]
@@ -159,7 +161,7 @@ def run_episode(env, ctl: Controller, index: int, seed: int, cost: List[float], 
     ctl.reset(obs, seed=seed, episode=index)
     success = False
     after = 0
-    for _ in range(env.horizon):
+    for _ in range(min(env.horizon, max_steps or env.horizon)):
         t0 = time.perf_counter()
         action = ctl.act(obs)
         t1 = time.perf_counter()
@@ -198,10 +200,24 @@ def main(argv: Optional[List[str]] = None) -> int:
                    help="Sawyer: take its arm-base collision box out of collisions (it locks joint j0; see free_sawyer_base)")
     p.add_argument("--json", help="write the report here")
     p.add_argument("--tick-log", help="write the first episode's tick log (JSON lines) here")
+    p.add_argument("--record", help="write a dataset here (a LeRobot folder, or .npz), as run-tree --record; "
+                   "give each --shard its own")
+    p.add_argument("--record-all", action="store_true", help="keep failed episodes in the dataset too")
+    p.add_argument("--record-feature", action="append", default=[], help="also record this feature (repeatable)")
+    p.add_argument("--expert", help="DAgger: label the frames with this tree's action, ticked in shadow")
+    p.add_argument("--expert-mix", type=float, default=0.0,
+                   help="DAgger's β: the probability each period that the expert's command drives robosuite")
+    p.add_argument("--max-steps", type=int, help="end an episode after this many periods (recording only)")
     p.add_argument("--quiet", action="store_true")
     a = p.parse_args(argv)
+    if not a.record and (a.expert or a.record_all or a.record_feature):
+        p.error("--expert, --record-all and --record-feature need --record DIR")
+    if a.max_steps and not a.record:
+        p.error("--max-steps cuts episodes short of robosuite's horizon: only for --record")
     scene = a.scene or SCENES[(a.robot, a.level)]
     ctl = Controller(a.tree, scene, world=a.world, tick_log=bool(a.tick_log))
+    if a.record:
+        ctl.record(a.record_feature, a.expert, a.expert_mix)
     level = ctl.level
     env = make_env(a.robot, a.range, "torque" if level == "torque" else "command", a.seed)
     if a.free_base:
@@ -211,7 +227,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     step_cost: List[float] = []
     wins = 0
     for i in range(first, last):
-        ok = run_episode(env, ctl, i, episode_seed(a.seed, i), cost, step_cost)
+        ok = run_episode(env, ctl, i, episode_seed(a.seed, i), cost, step_cost, a.max_steps)
         wins += ok
         if not a.quiet:
             print(f"episode {i}: {'success' if ok else 'failure'} ({wins}/{i - first + 1})", file=sys.stderr)
@@ -227,12 +243,17 @@ def main(argv: Optional[List[str]] = None) -> int:
         "hard_reset": False,
         "free_base": bool(a.free_base),
     }
+    if a.record:
+        report["conditions"]["recorded"] = {"expert": a.expert, "expert_mix": a.expert_mix,
+                                            "max_steps": a.max_steps}
     report["cost"] = {
         "arbor_per_period_s": float(np.mean(cost)) if cost else 0.0,
         "env_step_s": float(np.mean(step_cost)) if step_cost else 0.0,
         "ratio": float(np.sum(cost) / np.sum(step_cost)) if step_cost else 0.0,
     }
     write_outputs(ctl, report, a.json, a.tick_log, a.seed)
+    if a.record:
+        print(ctl.write_dataset(a.record, all=a.record_all))
     print(f"arbor per period {1e3 * report['cost']['arbor_per_period_s']:.3f} ms, robosuite env.step "
           f"{1e3 * report['cost']['env_step_s']:.2f} ms ({100 * report['cost']['ratio']:.2f} %)")
     return 0

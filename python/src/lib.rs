@@ -746,6 +746,42 @@ impl Controller {
     fn tick_log(&self, k: usize) -> Option<String> {
         each_run!(&*locked(&self.run), r => r.tick_log_jsonl(k))
     }
+
+    /// Records a dataset frame each control period from the next episode on, as `run-tree
+    /// --record` does: the scene's features, the learned leaves' and `features`, the action
+    /// and the leaf that acted. With `expert` (a tree file) the frames carry that tree's
+    /// action, ticked in shadow (DAgger), and with probability `expert_mix` each period its
+    /// command drives the world.
+    #[pyo3(signature = (features=Vec::new(), expert=None, expert_mix=0.0))]
+    fn record(
+        &self,
+        py: Python<'_>,
+        features: Vec<String>,
+        expert: Option<PathBuf>,
+        expert_mix: f64,
+    ) -> PyResult<()> {
+        let x = expert.as_deref().map(|p| (p, expert_mix));
+        if x.is_none() && expert_mix != 0.0 {
+            return Err(PyValueError::new_err(
+                "expert_mix mixes in an expert: give expert=",
+            ));
+        }
+        each_run!(&mut *locked(&self.run), r => r.record(&features, x))
+            .map_err(|e| tree_error(py, &e))
+    }
+
+    /// Writes the recorded episodes (the successful ones, or `all`) as a LeRobot v3.0 folder,
+    /// or one `.npz` if `path` ends in `.npz`; what it wrote, in a line.
+    #[pyo3(signature = (path, all=false))]
+    fn write_dataset(&self, py: Python<'_>, path: PathBuf, all: bool) -> PyResult<String> {
+        let format = if path.extension().is_some_and(|e| e == "npz") {
+            arbor::run::DatasetFormat::Npz
+        } else {
+            arbor::run::DatasetFormat::Lerobot
+        };
+        py.detach(|| each_run!(&mut *locked(&self.run), r => r.write_dataset(&path, format, all)))
+            .map_err(outside_error)
+    }
 }
 
 #[pymodule]

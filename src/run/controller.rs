@@ -141,6 +141,17 @@ impl<E: Context + 'static> Controller<E> {
         self.episode.as_ref().map_or(0, |e| e.tree.ticks())
     }
 
+    /// The leaves' registry, for a second tree over the same world (a DAgger expert).
+    pub(crate) fn registry(&self) -> &Registry<E> {
+        &self.registry
+    }
+
+    /// The deepest of `leaves` running in this episode's tree.
+    pub(crate) fn deepest_running(&self, leaves: &[usize]) -> Option<usize> {
+        let e = self.episode.as_ref()?;
+        super::label::deepest_running(&e.tree, leaves)
+    }
+
     /// Per node (pre-order) how its activations in this episode ended so far:
     /// `[successes, failures, halts]`.
     pub fn outcomes(&mut self) -> Vec<[u32; 3]> {

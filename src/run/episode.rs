@@ -8,6 +8,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use super::EpisodeError;
+use super::label::{Labeller, deepest_running};
 use super::plan::Dagger;
 use crate::bt::{Context, Tree};
 use crate::bt::{NodeClass, OutcomeCounter, Plan, Registry, Status, TickRecorder};
@@ -178,39 +179,7 @@ struct Ticking<E: PolicyScene> {
     hashes: Vec<TickHashes>,
     recorder: Option<EpisodeRecorder>,
     paths: Vec<String>,
-    dataset: Option<Frames<E>>,
-}
-
-/// Dataset frames being recorded, and the expert tree that labels them, if any.
-struct Frames<E: PolicyScene> {
-    /// The scene's recorded features and their widths.
-    features: Vec<(E::Feature, usize)>,
-    frames: EpisodeFrames,
-    expert: Option<Expert<E>>,
-    /// Leaf paths as shared labels, by pre-order index.
-    labels: Vec<Arc<str>>,
-    last: Option<usize>,
-    obs: Vec<f32>,
-}
-
-/// The tree that labels frames in shadow (DAgger).
-struct Expert<E: PolicyScene> {
-    tree: Tree<E>,
-    leaves: Vec<usize>,
-    labels: Vec<Arc<str>>,
-    /// Its own last command, put back before it ticks.
-    command: Option<E::Command>,
-    /// The leaf that acted last.
-    last: Option<usize>,
-    /// β, and the draws that decide who commands each period.
-    mix: f64,
-    rng: rand_chacha::ChaCha8Rng,
-}
-
-fn action_leaves(plan: &Plan) -> Vec<usize> {
-    (0..plan.nodes.len())
-        .filter(|&i| plan.nodes[i].class == NodeClass::Action)
-        .collect()
+    dataset: Option<Labeller<E>>,
 }
 
 impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
@@ -223,38 +192,12 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
     ) -> Result<Self, EpisodeError> {
         let failed = |e: &dyn std::fmt::Display| EpisodeError::Failed(e.to_string());
         let mut tree = plan.build(registry).map_err(|e| failed(&e))?;
-        let dataset = if let Some(fk) = &keep.frames {
-            let mut features = Vec::new();
-            for name in crate::learn::recorded_features(env, &fk.features) {
-                let (f, comps) = E::feature(&name, &env.layout()).map_err(|e| failed(&e))?;
-                features.push((f, comps.len()));
-            }
-            let labels = |p: &Plan| -> Vec<Arc<str>> {
-                p.nodes.iter().map(|n| Arc::from(n.path.as_str())).collect()
-            };
-            let expert = match &fk.expert {
-                Some(x) => Some(Expert {
-                    tree: x.plan.build(registry).map_err(|e| failed(&e))?,
-                    leaves: action_leaves(&x.plan),
-                    labels: labels(&x.plan),
-                    command: None,
-                    last: None,
-                    mix: x.mix,
-                    // Its own stream: mixing draws must not shift the scene's randomness.
-                    rng: rand::SeedableRng::seed_from_u64(seed ^ 0xDA66_E12B_E7A0_0001),
-                }),
-                None => None,
-            };
-            Some(Frames {
-                features,
-                frames: EpisodeFrames::default(),
-                expert,
-                labels: labels(plan),
-                last: None,
-                obs: Vec::new(),
-            })
-        } else {
-            None
+        let dataset = match &keep.frames {
+            Some(fk) => Some(
+                Labeller::new(plan, registry, &fk.features, fk.expert.as_ref(), env, seed)
+                    .map_err(|e| failed(&e))?,
+            ),
+            None => None,
         };
         let n = tree.len();
         let title = format!("{}, episode seed {seed}", plan.file.display());
@@ -303,65 +246,10 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
             .then(|| (env.now_s(), env.observation_hashes()));
         let s = match self.dataset.as_mut() {
             Some(d) => {
-                d.obs.clear();
-                for (f, width) in &d.features {
-                    let at = d.obs.len();
-                    if let Err(e) = env.observe(f, &mut d.obs) {
-                        // Keep every frame the same width: NaN marks what was not observed.
-                        tracing::warn!("recording: {e}");
-                        d.obs.truncate(at);
-                        d.obs.resize(at + width, f32::NAN);
-                    }
-                }
                 let t_s = env.now_s() as f32;
-                let expert_frame = match d.expert.as_mut() {
-                    Some(x) => {
-                        // The expert acts on its own last command, the learner on its.
-                        let learner = env.command_state();
-                        if let Some(c) = x.command.as_ref() {
-                            let c = env.shadow_command(c);
-                            env.restore_command(&c);
-                        }
-                        let st = x.tree.tick(env);
-                        let a = env.action();
-                        x.command = Some(env.command_state());
-                        env.restore_command(&learner);
-                        // Between a finish and the restart no leaf runs: the last one labels
-                        // the frame, so frames stay one control period apart.
-                        let now = deepest_running(&x.tree, &x.leaves).or(x.last);
-                        x.last = now;
-                        let label = now.map(|i| x.labels[i].clone());
-                        if st != Status::Running {
-                            // Done or failed: it starts over on the next tick, from wherever
-                            // the learner has taken the scene.
-                            x.tree.halt(env);
-                        }
-                        Some((a, label))
-                    }
-                    None => None,
-                };
+                d.before(env);
                 let s = self.tree.tick(env);
-                if let Some(x) = d.expert.as_mut()
-                    && x.mix > 0.0
-                    && rand::Rng::random::<f64>(&mut x.rng) < x.mix
-                    && let Some(c) = x.command.as_ref()
-                {
-                    env.restore_command(c);
-                }
-                let frame = match expert_frame {
-                    Some((a, label)) => label.map(|l| (a, l)),
-                    None => {
-                        let now = deepest_running(&self.tree, &self.leaves).or(d.last);
-                        d.last = now;
-                        now.map(|i| (env.action(), d.labels[i].clone()))
-                    }
-                };
-                if let Some((a, label)) = frame {
-                    d.frames.t_s.push(t_s);
-                    d.frames.obs.extend_from_slice(&d.obs);
-                    d.frames.action.extend(a);
-                    d.frames.subtask.push(label);
-                }
+                d.after(env, deepest_running(&self.tree, &self.leaves), t_s);
                 s
             }
             None => self.tree.tick(env),
@@ -429,7 +317,8 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
             active_leaf: self.active,
             tick_hashes: self.hashes,
             recordings,
-            dataset: self.dataset.map(|d| d.frames),
+            // Stamped with the episode once it is judged.
+            dataset: self.dataset.map(|d| d.finish(0, 0, false)),
         })
     }
 }
@@ -566,12 +455,4 @@ where
         actions_refused: env.actions_refused(),
         diagnostics: env.diagnostics(),
     })
-}
-
-fn deepest_running<E>(tree: &Tree<E>, leaves: &[usize]) -> Option<usize> {
-    leaves
-        .iter()
-        .rev()
-        .copied()
-        .find(|&i| tree.state(i) == crate::bt::NodeState::Running)
 }

@@ -9,6 +9,7 @@ pub mod controller;
 pub mod env;
 mod episode;
 pub mod kinds;
+mod label;
 mod loaded;
 mod logs;
 pub mod outside;

@@ -13,16 +13,18 @@
 use std::path::{Path, PathBuf};
 
 use super::kinds::{ArmKind, HockeyKind, SceneKind};
+use super::label::Labeller;
 use super::loaded::file_error;
-use super::{Controller, Episode, Report, Summary};
+use super::{Controller, Dagger, DatasetFormat, Episode, Report, Summary};
 use crate::bt::{Context, LoadErrors, NodeClass, Plan, Registry, Status, TickRecorder};
+use crate::learn::PolicyScene;
 use crate::task::{
     ArmCommand, ArmView, HockeyOutcome, HockeyView, Level, Observation, ObservationError,
     ObservedArm, ObservedTable, Outcome, VIOLATION_KINDS,
 };
 
 /// One scene kind's view of a world from outside, as an outside run drives it.
-pub trait OutsideWorld: Context + Sized + 'static {
+pub trait OutsideWorld: Context + PolicyScene + Sized + 'static {
     /// What an episode carries of the world's own judgement beyond success.
     type Outcome: Outcome;
     /// The scene kind whose trees it runs.
@@ -47,6 +49,8 @@ pub trait OutsideWorld: Context + Sized + 'static {
     fn level_name(&self) -> &'static str;
     /// The observation keys the scene maps.
     fn keys(&self) -> Vec<String>;
+    /// The robot's name (a dataset's `robot_type`).
+    fn robot_name(&self) -> &str;
     /// Where the objects are, as last observed.
     fn final_positions(&self) -> Vec<(String, [f64; 3])>;
     /// Learned actions the policy guard refused this episode.
@@ -101,6 +105,9 @@ impl OutsideWorld for ObservedArm {
     }
     fn keys(&self) -> Vec<String> {
         self.outside().keys()
+    }
+    fn robot_name(&self) -> &str {
+        Self::robot_name(self)
     }
     fn final_positions(&self) -> Vec<(String, [f64; 3])> {
         (self.object_names().into_iter())
@@ -158,6 +165,9 @@ impl OutsideWorld for ObservedTable {
     }
     fn keys(&self) -> Vec<String> {
         self.outside().keys()
+    }
+    fn robot_name(&self) -> &str {
+        Self::robot_name(self)
     }
     fn final_positions(&self) -> Vec<(String, [f64; 3])> {
         let p = self.observed_puck();
@@ -230,6 +240,17 @@ pub enum OutsideError {
         /// Its constraint kinds.
         known: String,
     },
+    /// `write_dataset` of a run that was not recording.
+    #[error("the run records no dataset: call record(...) before the first episode")]
+    NotRecording,
+    /// A dataset that could not be written.
+    #[error("cannot write the dataset {path}: {error}")]
+    Dataset {
+        /// Where.
+        path: PathBuf,
+        /// Why.
+        error: String,
+    },
     /// `torques` on a world whose command is task-space.
     #[error(
         "the scene's `outside.command.level` is task_space: the world's controller makes the torques"
@@ -248,7 +269,20 @@ pub struct OutsideRun<W: OutsideWorld = ObservedArm> {
     current: Option<(usize, u64)>,
     /// Each finished episode's tick log, if kept.
     tick_logs: Vec<TickRecorder>,
+    /// What dataset frames record, if the run records them ([`OutsideRun::record`]).
+    recording: Option<Recording>,
+    /// The episode's frames being recorded.
+    labeller: Option<Labeller<W>>,
+    /// The tree's action and condition leaves, pre-order (who acted, for a frame's label).
+    leaves: Vec<usize>,
     started: std::time::Instant,
+}
+
+/// What an outside run's dataset records: the features beyond the scene's own and those the
+/// tree's learned leaves observe, and the DAgger expert that labels the frames, if any.
+struct Recording {
+    features: Vec<String>,
+    expert: Option<Dagger>,
 }
 
 impl<W: OutsideWorld> OutsideRun<W> {
@@ -274,6 +308,15 @@ impl<W: OutsideWorld> OutsideRun<W> {
             super::ControlError::Build(e) => e,
             other => file_error(tree, other.to_string()),
         })?;
+        let plan = controller.plan();
+        let leaves = (0..plan.nodes.len())
+            .filter(|&i| {
+                matches!(
+                    plan.nodes[i].class,
+                    NodeClass::Action | NodeClass::Condition
+                )
+            })
+            .collect();
         Ok(OutsideRun {
             tree: tree.to_path_buf(),
             scene: scene.to_path_buf(),
@@ -282,8 +325,108 @@ impl<W: OutsideWorld> OutsideRun<W> {
             episodes: Vec::new(),
             current: None,
             tick_logs: Vec::new(),
+            recording: None,
+            labeller: None,
+            leaves,
             started: std::time::Instant::now(),
         })
+    }
+
+    /// Records a dataset frame each control period from the next episode on, as `run-tree
+    /// --record` does in arbor's world: the scene's recorded features, those the tree's learned
+    /// leaves observe and `features`, then the action and the leaf that acted. With `expert`
+    /// (a tree file and β) the frames are labelled with that tree's action, ticked in shadow
+    /// on the same observation (DAgger), and with probability β each period its command is
+    /// the one the world gets. Refused: a feature the scene kind has not, an expert of another
+    /// task or whose leaves do not build here.
+    pub fn record(
+        &mut self,
+        features: &[String],
+        expert: Option<(&Path, f64)>,
+    ) -> Result<(), LoadErrors> {
+        let mut names = crate::skills::observed_features(self.controller.plan());
+        for name in features {
+            // Parsed, then read once: an object the scene lacks is refused here, not recorded
+            // as NaN.
+            let refuse = |e: crate::learn::FeatureError| {
+                file_error(&self.tree, format!("recorded feature `{name}`: {e}"))
+            };
+            let (f, _) = W::feature(name, &self.world.layout()).map_err(refuse)?;
+            PolicyScene::observe(&self.world, &f, &mut Vec::new()).map_err(refuse)?;
+            if !names.contains(name) {
+                names.push(name.clone());
+            }
+        }
+        let expert = match expert {
+            Some((path, mix)) => {
+                let (mut plan, _) = super::plan_tree(path)?;
+                if plan.task != self.controller.plan().task {
+                    return Err(file_error(
+                        path,
+                        format!(
+                            "the expert's task {:?} is not the run's {:?}",
+                            plan.task,
+                            self.controller.plan().task
+                        ),
+                    ));
+                }
+                if !(0.0..=1.0).contains(&mix) {
+                    return Err(file_error(
+                        path,
+                        format!("the expert's mix β = {mix} is not a probability in [0, 1]"),
+                    ));
+                }
+                plan.world = self.controller.plan().world.clone();
+                plan.build(self.controller.registry())?;
+                Some(Dagger {
+                    plan: std::sync::Arc::new(plan),
+                    mix,
+                })
+            }
+            None => None,
+        };
+        self.recording = Some(Recording {
+            features: names,
+            expert,
+        });
+        Ok(())
+    }
+
+    /// Writes the recorded episodes' frames (the successful ones, or `all`) as a LeRobot v3.0
+    /// folder or one `.npz` at `path`, whole or not at all; what it wrote, in a line.
+    pub fn write_dataset(
+        &mut self,
+        path: &Path,
+        format: DatasetFormat,
+        all: bool,
+    ) -> Result<String, OutsideError> {
+        let rec = self.recording.as_ref().ok_or(OutsideError::NotRecording)?;
+        let fail = |error: String| OutsideError::Dataset {
+            path: path.to_path_buf(),
+            error,
+        };
+        let spec = crate::learn::dataset_spec(
+            &self.world,
+            &rec.features,
+            1.0 / self.world.period_s(),
+            self.world.robot_name(),
+        )
+        .map_err(|e| fail(e.to_string()))?;
+        let kept: Vec<_> = (self.episodes.iter())
+            .filter(|e| e.success || all)
+            .filter_map(|e| e.frames.clone())
+            .collect();
+        let frames: usize = kept.iter().map(|e| e.len()).sum();
+        match format {
+            DatasetFormat::Lerobot => crate::record::dataset::write_lerobot(path, &spec, &kept),
+            DatasetFormat::Npz => crate::record::dataset::write_npz(path, &spec, &kept),
+        }
+        .map_err(|e| fail(e.to_string()))?;
+        Ok(format!(
+            "dataset: {} ({} episodes, {frames} frames)",
+            path.display(),
+            kept.len()
+        ))
     }
 
     /// The tree.
@@ -318,6 +461,21 @@ impl<W: OutsideWorld> OutsideRun<W> {
             .reset(obs)
             .map_err(|error| OutsideError::Observation { tick: 0, error })?;
         self.controller.reset(&mut self.world)?;
+        self.labeller = match &self.recording {
+            Some(r) => Some(
+                Labeller::new(
+                    self.controller.plan(),
+                    self.controller.registry(),
+                    &r.features,
+                    r.expert.as_ref(),
+                    &self.world,
+                    seed,
+                )
+                .map_err(|e| file_error(&self.tree, e))
+                .map_err(|e| OutsideError::Control(super::ControlError::Build(e)))?,
+            ),
+            None => None,
+        };
         self.current = Some((episode, seed));
         Ok(())
     }
@@ -327,10 +485,21 @@ impl<W: OutsideWorld> OutsideRun<W> {
     /// still, as the tree's last command left it.
     pub fn act(&mut self, obs: &Observation) -> Result<Vec<f64>, OutsideError> {
         let tick = self.world.ticks();
-        self.world
-            .observe(obs)
+        OutsideWorld::observe(&mut self.world, obs)
             .map_err(|error| OutsideError::Observation { tick, error })?;
-        let status = self.controller.act(&mut self.world)?;
+        let ticks = self.controller.status() == Some(Status::Running) && self.current.is_some();
+        let label = self.labeller.as_mut().filter(|_| ticks);
+        let t_s = (tick as f64 * self.world.period_s()) as f32;
+        let status = match label {
+            Some(l) => {
+                l.before(&mut self.world);
+                let s = self.controller.act(&mut self.world)?;
+                let running = self.controller.deepest_running(&self.leaves);
+                l.after(&mut self.world, running, t_s);
+                s
+            }
+            None => self.controller.act(&mut self.world)?,
+        };
         Ok(self.world.finish_period(status == Status::Running))
     }
 
@@ -379,6 +548,7 @@ impl<W: OutsideWorld> OutsideRun<W> {
             self.tick_logs.push(log);
         }
         let ticks = self.world.ticks();
+        let frames = self.labeller.take().map(|l| l.finish(index, seed, success));
         self.episodes.push(Episode {
             index,
             seed,
@@ -396,7 +566,7 @@ impl<W: OutsideWorld> OutsideRun<W> {
             tick_hashes: Vec::new(),
             recordings: Vec::new(),
             active_leaf: Vec::new(),
-            frames: None,
+            frames,
             actions_refused: self.world.refused_actions(),
             diagnostics: Vec::new(),
         });

@@ -185,6 +185,11 @@ impl ObservedTable {
         })
     }
 
+    /// The robot's name in arbor's model of it (a dataset's `robot_type`).
+    pub fn robot_name(&self) -> &str {
+        &self.model.name
+    }
+
     /// The scene file's `outside:` section.
     pub fn outside(&self) -> &TableOutside {
         &self.outside

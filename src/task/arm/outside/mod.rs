@@ -119,6 +119,11 @@ impl ObservedArm {
         })
     }
 
+    /// The robot's name in arbor's model of it (a dataset's `robot_type`).
+    pub fn robot_name(&self) -> &str {
+        &self.know.model.name
+    }
+
     /// The scene's `outside:` section.
     pub fn outside(&self) -> &Outside {
         &self.outside
