@@ -452,10 +452,15 @@ fn dagger_labels_frames_from_outside_with_the_experts_command() {
         .unwrap_err();
     assert!(e.to_string().contains("records no dataset"), "{e}");
     let e = run
-        .record(&["ee_to_cubeZ".into()], None)
+        .record(&["cubeB_speed".into()], None)
         .unwrap_err()
         .to_string();
-    assert!(e.contains("wait.yaml") && e.contains("ee_to_cubeZ"), "{e}");
+    assert!(e.contains("wait.yaml") && e.contains("cubeB_speed"), "{e}");
+    // An object the world does not report is refused at its first observation.
+    run.record(&["ee_to_cubeZ".into()], None).unwrap();
+    let env = load_arm(Path::new(TREE), &[]).unwrap().scene(0, 1).unwrap();
+    let e = run.reset(&observe(&env), 0, 1).unwrap_err().to_string();
+    assert!(e.contains("ee_to_cubeZ") && e.contains("no object"), "{e}");
     let e = run
         .record(&[], Some((Path::new("trees/hockey_hit.yaml"), 0.0)))
         .unwrap_err()

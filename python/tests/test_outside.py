@@ -77,3 +77,38 @@ def test_an_episode_closed_early_is_halted_once_and_reported_once():
     ctl.act(obs)
     ctl.reset(obs)
     assert ctl.report()["episodes"] == 2
+
+
+def test_frames_recorded_from_outside_carry_the_experts_label_in_shadow(tmp_path):
+    import numpy as np
+
+    # A learner that only waits, labelled by the reactive expert (DAgger): the world gets the
+    # learner's command (nothing moves), the frames the expert's (prime toward cubeA).
+    ctl = arbor.Controller("tests/fixtures/outside/wait.yaml", SCENE, world=["outside.observation.tool=~"])
+    ctl.record(["cubeB_position"], expert="trees/stack_reactive.yaml")
+    obs = _still_world()
+    ctl.reset(obs, seed=5)
+    for _ in range(6):
+        action = ctl.act(obs)
+        assert list(action[1:4]) == [0.0, 0.0, 0.0], "the waiting learner commands nothing"
+    ctl.close(True, "kept")
+    line = ctl.write_dataset(tmp_path / "frames.npz")
+    assert "(1 episodes, 6 frames)" in line, line
+    d = np.load(tmp_path / "frames.npz")
+    assert d["action"].shape == (6, 5), "dx, dy, dz, grip, dyaw a period"
+    labels = [str(d["tasks"][i]) for i in d["task_index"]]
+    assert all(l.endswith("/prime") for l in labels), labels
+    ee = d["observation.ee_to_cubeA"][0]
+    assert np.sign(d["action"][0][0]) == np.sign(ee[0]) and np.sign(d["action"][0][1]) == np.sign(ee[1]), \
+        "the expert primes toward cubeA"
+    np.testing.assert_allclose(d["observation.cubeB_position"][0], [-0.05, -0.05, 0.825], atol=1e-6)
+    with pytest.raises(ValueError):
+        ctl.record(expert_mix=0.5)
+    with pytest.raises(arbor.TreeError) as e:
+        ctl.record(["cubeB_speed"])
+    assert "cubeB_speed" in str(e.value) and "unknown observation feature" in str(e.value), str(e.value)
+    # An object the world does not report is refused at its first observation.
+    ctl.record(["ee_to_cubeZ"])
+    with pytest.raises(ValueError) as e:
+        ctl.reset(obs)
+    assert "ee_to_cubeZ" in str(e.value) and "cubeZ" in str(e.value), str(e.value)

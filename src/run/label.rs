@@ -75,6 +75,11 @@ impl<E: Context + PolicyScene + 'static> Labeller<E> {
         let mut widths = Vec::new();
         for name in crate::learn::recorded_features(env, features) {
             let (f, comps) = E::feature(&name, &env.layout()).map_err(|e| e.to_string())?;
+            if features.contains(&name) {
+                // Asked for by name: one the world cannot give is refused, not recorded as NaN.
+                (env.observe(&f, &mut Vec::new()))
+                    .map_err(|e| format!("recorded feature `{name}`: {e}"))?;
+            }
             widths.push((f, comps.len()));
         }
         let expert = match expert {

@@ -240,6 +240,13 @@ pub enum OutsideError {
         /// Its constraint kinds.
         known: String,
     },
+    /// A recorded feature the world's first observation cannot give (an object it does not
+    /// report).
+    #[error("recording: {error}")]
+    Record {
+        /// Which feature, and why.
+        error: String,
+    },
     /// `write_dataset` of a run that was not recording.
     #[error("the run records no dataset: call record(...) before the first episode")]
     NotRecording,
@@ -346,13 +353,10 @@ impl<W: OutsideWorld> OutsideRun<W> {
     ) -> Result<(), LoadErrors> {
         let mut names = crate::skills::observed_features(self.controller.plan());
         for name in features {
-            // Parsed, then read once: an object the scene lacks is refused here, not recorded
-            // as NaN.
-            let refuse = |e: crate::learn::FeatureError| {
-                file_error(&self.tree, format!("recorded feature `{name}`: {e}"))
-            };
-            let (f, _) = W::feature(name, &self.world.layout()).map_err(refuse)?;
-            PolicyScene::observe(&self.world, &f, &mut Vec::new()).map_err(refuse)?;
+            // Parsed here; read once at the first observation (an object the world does not
+            // report is refused there, not recorded as NaN).
+            W::feature(name, &self.world.layout())
+                .map_err(|e| file_error(&self.tree, format!("recorded feature `{name}`: {e}")))?;
             if !names.contains(name) {
                 names.push(name.clone());
             }
@@ -471,8 +475,7 @@ impl<W: OutsideWorld> OutsideRun<W> {
                     &self.world,
                     seed,
                 )
-                .map_err(|e| file_error(&self.tree, e))
-                .map_err(|e| OutsideError::Control(super::ControlError::Build(e)))?,
+                .map_err(|error| OutsideError::Record { error })?,
             ),
             None => None,
         };

@@ -3,7 +3,8 @@
 arbor's world) adapted to a world arbor does not simulate. Each round rolls out the learned tree
 in robosuite through ``python -m arbor.robosuite`` and labels every state it visits with the
 scripted expert's command, ticked in shadow on the same observation (``--expert``; the reactive
-stacking tree by default, which chooses its primitive from the state alone), aggregates those
+stacking tree by default, trees/stack_labeller.yaml, which chooses its primitive from the
+state alone), aggregates those
 frames with arbor's demonstrations and the earlier rounds', and retrains both policies.
 
     python -m arbor.training.dagger_robosuite --demos data/demos15 --rounds 3 --rollouts 300 \\
@@ -70,8 +71,8 @@ def main(argv=None):
     ap.add_argument("--rollouts", type=int, default=300, help="robosuite episodes labelled per round")
     ap.add_argument("--mix", type=float, default=0.0,
                     help="β decay p: round r's rollouts are driven by the expert with probability p**r each period")
-    ap.add_argument("--max-steps", type=int, default=400, help="periods a recorded episode may take (20 s)")
-    ap.add_argument("--expert", default="trees/stack_reactive.yaml")
+    ap.add_argument("--max-steps", type=int, default=300, help="periods a recorded episode may take (15 s)")
+    ap.add_argument("--expert", default="trees/stack_labeller.yaml")
     ap.add_argument("--tree", default="trees/stack_cloned.yaml")
     ap.add_argument("--seed", type=int, default=7100, help="round r's rollouts use seed + r, its evaluation seed + 50 + r")
     ap.add_argument("--eval", type=int, default=100, help="robosuite episodes to evaluate each round on")
