@@ -63,6 +63,16 @@ case!(
     "tests/bad/dup_lib.yaml:3:3: duplicate subtree `pick`; first defined at tests/bad/duplicate_subtree.yaml:6:3"
 );
 case!(
+    a_subtree_port_it_never_uses_is_refused_at_its_default,
+    "unused_port.yaml",
+    "tests/bad/unused_port.yaml:6:36: tree/waiter: subtree `waiter` declares port `sconds`, which it never uses"
+);
+case!(
+    a_call_of_the_wrong_type_for_a_ports_default_names_both,
+    "port_default_type.yaml",
+    "tests/bad/port_default_type.yaml:9:24: tree/waiter/wait: parameter `seconds` of `wait` expects a float, but blackboard key `{seconds}` holds a string (set at tests/bad/port_default_type.yaml:4:12)"
+);
+case!(
     duplicate_key_in_a_map,
     "duplicate_key.yaml",
     "tests/bad/duplicate_key.yaml:5:5: duplicate key `seconds` in this mapping"

@@ -110,4 +110,7 @@ pub struct SubtreeDoc {
     pub location: Location,
     /// Its root.
     pub root: NodeDoc,
+    /// `ports:` of the long form (`name: { ports: {...}, tree: node }`): each port's default,
+    /// the literal a call that does not remap it gets.
+    pub defaults: Vec<BlackboardEntry>,
 }

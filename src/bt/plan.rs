@@ -454,10 +454,15 @@ impl<'a> Expander<'a> {
             location: doc.location.clone(),
             params: Vec::new(),
             children: Vec::new(),
-            remaps: call
-                .remaps
-                .iter()
+            // A default is the call's literal remap of a port it leaves out, as an export
+            // writes it.
+            remaps: (call.remaps.iter())
                 .map(|r| (r.name.clone(), r.value.clone()))
+                .chain(
+                    (def.defaults.iter())
+                        .filter(|d| !call.remaps.iter().any(|r| r.name == d.key))
+                        .map(|d| (d.key.clone(), ParamValue::Literal(d.value.clone()))),
+                )
                 .collect(),
         });
         let child_scope = self.scopes.len();
@@ -483,11 +488,41 @@ impl<'a> Expander<'a> {
             };
             self.scopes[child_scope].keys.insert(r.name.clone(), s);
         }
+        for d in &def.defaults {
+            if call.remaps.iter().any(|r| r.name == d.key) {
+                continue;
+            }
+            let name = format!("{path}:{}", d.key);
+            let s = self.new_slot(
+                name,
+                Some(d.value.ty()),
+                Some(d.value.clone()),
+                Some(d.location.clone()),
+            );
+            self.scopes[child_scope].keys.insert(d.key.clone(), s);
+        }
         let root_path = format!("{path}/{}", label(&def.root));
         if let Some(c) = self.node(&def.root, child_scope, root_path) {
             self.nodes[id as usize].children.push(c);
         }
         self.unused_remaps(call, child_scope, &path);
+        let unused: Vec<_> = (def.defaults.iter())
+            .filter(|d| !self.scopes[child_scope].used.contains(&d.key))
+            .map(|d| (d.location.clone(), d.key.clone()))
+            .collect();
+        for (l, k) in unused {
+            let m = format!(
+                "subtree `{}` declares port `{k}`, which it never uses",
+                call.name
+            );
+            if !self
+                .errors
+                .iter()
+                .any(|e| e.location == l && e.message == m)
+            {
+                err(&mut self.errors, &l, &path, m);
+            }
+        }
         Some(id)
     }
 

@@ -101,7 +101,8 @@ def main(argv=None):
             wins, done = rate([json.load(open(p)) for p in reports])
         else:
             wins, done = rate(robosuite(tree, a.rollouts, a.seed + r, a.jobs, record, a.work, f"rollouts{r}"))
-        print(f"round {r}: rollouts of the round {r - 1} tree (β = {beta:.3f}) stacked {wins}/{done}", flush=True)
+        print(f"round {r}: rollouts of the round {r - 1} tree (β = {beta:.3f}) stacked {wins}/{done} "
+              f"within {a.max_steps} periods", flush=True)
         data += recs
         tree = dagger.train(data, os.path.join(a.work, f"round{r}"), a.demo_episodes, hidden="64,64")
         if a.eval:

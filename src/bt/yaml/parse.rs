@@ -320,6 +320,47 @@ impl<'a> Parser<'a> {
         }
     }
 
+    /// A subtree's `ports:`: each port's default, a literal as `blackboard:` takes it.
+    fn ports(&mut self, v: &Y, yp: &str, subtree: &str) -> Vec<BlackboardEntry> {
+        let Some(m) = v.as_mapping() else {
+            let l = self.loc_value(yp);
+            let m = format!(
+                "`ports` of subtree `{subtree}` expects a map of port: default; found {}",
+                describe(v)
+            );
+            self.err(l, None, m);
+            return Vec::new();
+        };
+        let mut out = Vec::new();
+        for (k, val) in self.keys_of(m, yp, None) {
+            let kp = join(yp, k);
+            let location = self.loc_value(&kp);
+            if !matches!(reference(&format!("{{{k}}}")), Some(Ok(_))) {
+                let l = self.loc_key(&kp);
+                let m = format!(
+                    "port `{k}` of subtree `{subtree}` is not a valid key: letters, digits and `_`"
+                );
+                self.err(l, None, m);
+                continue;
+            }
+            match infer(val) {
+                Some(value) => out.push(BlackboardEntry {
+                    key: k.to_owned(),
+                    value,
+                    location,
+                }),
+                None => {
+                    let m = format!(
+                        "port `{k}` of subtree `{subtree}` expects a default bool, number, string or list of numbers; found {}",
+                        describe(val)
+                    );
+                    self.err(location, None, m);
+                }
+            }
+        }
+        out
+    }
+
     fn includes(&mut self, v: &Y, base: &std::path::Path, doc: &mut TreeDoc) {
         let items: Vec<(String, &Y)> = match v {
             Y::Sequence(s) => s
@@ -381,11 +422,27 @@ impl<'a> Parser<'a> {
                 continue;
             }
             let path = format!("subtrees/{name}");
-            if let Some(root) = self.node(body, &yp, &path) {
+            // The long form, `{ ports: {...}, tree: node }`, gives its ports' defaults.
+            let long = body.as_mapping().filter(|m| {
+                m.contains_key("tree")
+                    && m.keys()
+                        .all(|k| matches!(k.as_str(), Some("tree" | "ports")))
+            });
+            let (body, yp_root, defaults) = match long {
+                Some(m) => {
+                    let ports = m
+                        .get("ports")
+                        .map(|p| self.ports(p, &join(&yp, "ports"), name));
+                    (&m["tree"], join(&yp, "tree"), ports.unwrap_or_default())
+                }
+                None => (body, yp.clone(), Vec::new()),
+            };
+            if let Some(root) = self.node(body, &yp_root, &path) {
                 doc.subtrees.push(SubtreeDoc {
                     name: name.to_owned(),
                     location,
                     root,
+                    defaults,
                 });
             }
         }
