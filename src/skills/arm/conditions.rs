@@ -141,12 +141,12 @@ struct Descended(DescendPorts);
 
 impl<E: ArmContext> Leaf<E> for Descended {
     fn on_running(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
-        let Some((onto, carry, tol)) = self.0.read(cx.bb, "descended") else {
+        let Some(d) = self.0.read(cx.bb, "descended") else {
             return Status::Failure;
         };
         Status::from_bool(
-            descend_target(cx.ctx, &onto, &carry)
-                .is_some_and(|t| (t - cx.ctx.grip_position()).norm() < tol),
+            descend_target(cx.ctx, &d.onto, &d.carrying, d.offset)
+                .is_some_and(|t| (t - cx.ctx.grip_position()).norm() < d.tolerance),
         )
     }
 }

@@ -75,8 +75,13 @@ impl<V: ArmView + 'static> PolicyScene for V {
         // The yaw goal is where the wrist is being turned to, and the learner has turned it:
         // the expert's turn (its dyaw label) is from there, as the learner observes it
         // (`goal_face_yaw_`), not from the yaw the expert last asked for, which can sit a face
-        // pair away from the learner's.
-        (own.0, self.yaw_goal())
+        // pair away from the learner's. The gripper, likewise, is the learner's: the expert's
+        // motions keep the gripper as they find it and its grasp and ungrasp set it, so a
+        // motion's label carries the gripper the hand has, not one the expert last set from a
+        // state the learner has since left (an expert that had let go in shadow labelled the
+        // learner's carry "open" and taught the place to drop its cube).
+        let grip = self.command().grip;
+        (ArmCommand { grip, ..own.0 }, self.yaw_goal())
     }
 
     fn feature(name: &str, layout: &ArmLayout) -> Result<(ArmFeature, Vec<String>), FeatureError> {
