@@ -72,3 +72,45 @@ fn the_readme_shows_the_shipped_files() {
         assert_eq!(shown, file, "README's {name}");
     }
 }
+
+/// docs/trees.md's example over the subtree library loads as written (its `include:` pointed at
+/// the library): a remapped clearance and the library's defaults side by side.
+#[test]
+fn the_library_example_in_the_tree_docs_loads() {
+    let doc = std::fs::read_to_string("docs/trees.md").unwrap();
+    let block = yaml_blocks(&doc)
+        .into_iter()
+        .find(|b| b.contains("include: [lib/place.yaml]"))
+        .expect("docs/trees.md shows the library");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = root.join("target/doc-examples/trees");
+    std::fs::create_dir_all(&dir).unwrap();
+    let tree = dir.join("library.yaml");
+    let head = format!(
+        "version: 1\ntask: stack\nworld: {{ scene: {} }}\n",
+        root.join("scenes/tower3.yaml").display()
+    );
+    let body = block.replace(
+        "lib/place.yaml",
+        &root.join("trees/lib/place.yaml").display().to_string(),
+    );
+    let body = body.replace(
+        "tree:\n",
+        "blackboard: { base: cubeB, middle: cubeA, top: cubeC }\ntree:\n",
+    );
+    std::fs::write(&tree, head + &body).unwrap();
+    let plan = arbor::run::plan_tree(&tree)
+        .unwrap_or_else(|e| panic!("{e}"))
+        .0;
+    let calls: Vec<_> = (plan.nodes.iter())
+        .filter(|n| n.kind == "subtree" && n.label == "stack_on")
+        .collect();
+    let clearance = |n: &&arbor::bt::PlanNode| {
+        let (_, v) = n.remaps.iter().find(|(k, _)| k == "clearance").unwrap();
+        v.to_string()
+    };
+    assert_eq!(calls.len(), 2);
+    assert_eq!(clearance(&calls[0]), "0.03", "the library's default");
+    assert_eq!(clearance(&calls[1]), "0.05", "the example's own");
+    arbor::run::load_arm(&tree, &[]).unwrap_or_else(|e| panic!("{e}"));
+}

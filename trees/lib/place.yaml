@@ -7,7 +7,8 @@ task: stack
 include: [pick.yaml]
 subtrees:
   # Prime the held object `height` above `on`, descend until it is just over `on`'s top face
-  # (`offset` higher), release, back up to `lift` above the table or clear of the stack.
+  # (`offset` higher), release, back up to `lift` above the table or clear of the stack (2 s at
+  # most).
   place:
     ports: { height: 0.06, lift: 0.15, clearance: 0.03, offset: 0.0 }
     tree:
@@ -15,7 +16,15 @@ subtrees:
         - prime: { above: "{on}", height: "{height}", carrying: "{object}", clearance: "{clearance}" }
         - descend: { onto: "{on}", carrying: "{object}", offset: "{offset}" }
         - ungrasp: {}
-        - ascend: { height: "{lift}", clearance: "{clearance}" }
+        # Released on `on`, the place is done: backing up that stalls against a tall stack
+        # (the arm far out over the table's corner) must not fail it into a second pick of the
+        # cube just placed.
+        - force_success:
+            child:
+              timeout:
+                seconds: 2.0
+                child:
+                  ascend: { height: "{lift}", clearance: "{clearance}" }
   # Pick `object` (5 tries), then place it on `on` (3 tries, 8 s each); a cube dropped on the
   # way is picked up again and placed once more.
   stack_on:
