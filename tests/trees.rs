@@ -129,6 +129,7 @@ fn the_library_towers_of_four_and_five_stack() {
     }
 }
 
-/// PLACEHOLDER rates, set from the 1,000-episode runs.
-const TOWER4_RATE: f64 = 0.0;
-const TOWER5_RATE: f64 = 0.0;
+/// 999 / 1,000 on seed 15: 99.4 % is the lower end of its 95 % interval.
+const TOWER4_RATE: f64 = 0.994;
+/// 936 / 1,000 on seed 14: 91.9 %, likewise.
+const TOWER5_RATE: f64 = 0.919;
