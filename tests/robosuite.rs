@@ -190,5 +190,6 @@ fn robosuite_frames_are_labelled_by_the_expert_in_shadow() {
 const PANDA_COMMAND_RATE: f64 = 0.997;
 /// 1,000 of 1,000 on seed 7003, likewise.
 const PANDA_TORQUE_RATE: f64 = 0.997;
-/// The cloned stack after DAgger in robosuite: PLACEHOLDER over 1,000 episodes on seed 7030.
-const CLONED_DAGGER_RATE: f64 = 0.0;
+/// The cloned stack after DAgger in robosuite: 988 of 1,000 on seed 7030; 97.9 % is the lower
+/// end of its 95 % interval.
+const CLONED_DAGGER_RATE: f64 = 0.979;
