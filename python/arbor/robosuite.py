@@ -2,6 +2,7 @@
 
     python -m arbor.robosuite trees/stack.yaml --episodes 100 --seed 7 [--range 0.15]
         [--robot Sawyer|Panda] [--scene scenes/robosuite/stack.yaml] --json OUT
+        [--record DIR [--record-all] [--expert TREE [--expert-mix β]] [--max-steps N]]
 
 robosuite 1.5.2 with MuJoCo 3.3.7 (``pip install robosuite==1.5.2 mujoco==3.3.7 "numpy<2"``).
 The env is robosuite's ``Stack``: its robot, its placement sampler (±0.08 m by default, ``--range``

@@ -9,6 +9,7 @@ that need them, when they run.
 - :mod:`~arbor.training.train_rl`: PPO, SAC or TD3 of a tree's ``agent`` leaf (Stable-Baselines3).
 - :mod:`~arbor.training.finetune_rl`: PPO fine-tuning of a cloned residual policy in its tree.
 - :mod:`~arbor.training.dagger`: DAgger for the learned stacking trees.
+- :mod:`~arbor.training.dagger_robosuite`: DAgger for the cloned stack in robosuite's own Stack.
 - :mod:`~arbor.training.dagger_defend`: the learned air-hockey defend, cloning then DAgger.
 - :mod:`~arbor.training.data_efficiency`: cloning and DAgger against the labelled episodes.
 - :mod:`~arbor.training.defend_catches`: how a defend meets the puck, from recordings.
