@@ -68,6 +68,11 @@ case!(
     "tests/bad/unused_port.yaml:6:36: tree/waiter: subtree `waiter` declares port `sconds`, which it never uses"
 );
 case!(
+    ports_without_tree_says_where_the_node_goes,
+    "ports_without_tree.yaml",
+    "tests/bad/ports_without_tree.yaml:6:5: subtree `waiter` gives `ports:`; its node then goes under `tree:` (`waiter: { ports: {...}, tree: <node> }`)"
+);
+case!(
     a_call_of_the_wrong_type_for_a_ports_default_names_both,
     "port_default_type.yaml",
     "tests/bad/port_default_type.yaml:9:24: tree/waiter/wait: parameter `seconds` of `wait` expects a float, but blackboard key `{seconds}` holds a string (set at tests/bad/port_default_type.yaml:4:12)"

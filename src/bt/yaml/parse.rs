@@ -428,6 +428,14 @@ impl<'a> Parser<'a> {
                     && m.keys()
                         .all(|k| matches!(k.as_str(), Some("tree" | "ports")))
             });
+            if long.is_none() && body.as_mapping().is_some_and(|m| m.contains_key("ports")) {
+                let l = self.loc_key(&join(&yp, "ports"));
+                let m = format!(
+                    "subtree `{name}` gives `ports:`; its node then goes under `tree:` (`{name}: {{ ports: {{...}}, tree: <node> }}`)"
+                );
+                self.err(l, None, m);
+                continue;
+            }
             let (body, yp_root, defaults) = match long {
                 Some(m) => {
                     let ports = m
