@@ -108,11 +108,27 @@ def main(argv=None):
     rate = evaluate(tree, args.eval)
     print(json.dumps({"tree": tree, "success_rate": rate}))
     if args.out:
-        import shutil
-        d = os.path.dirname(tree)
-        for f in os.listdir(d):
-            if f.endswith((".onnx", ".onnx.data", ".norm.json")):
-                shutil.copy(os.path.join(d, f), os.path.join(args.out, f))
+        copy_models(os.path.dirname(tree), args.out)
+
+
+def copy_models(src, out, suffix=""):
+    """Copies the policies `train` wrote into `src` (``pick`` and ``place``: ONNX, its external
+    data, its normalisation) to `out`, each named ``<name><suffix>``; with a suffix the ONNX is
+    saved again so that it names its renamed data file."""
+    import shutil
+
+    for name in ("pick", "place"):
+        to = os.path.join(out, f"{name}{suffix}")
+        shutil.copy(os.path.join(src, f"{name}.norm.json"), f"{to}.norm.json")
+        if not suffix:
+            for ext in (".onnx", ".onnx.data"):
+                shutil.copy(os.path.join(src, name + ext), to + ext)
+            continue
+        import onnx
+
+        model = onnx.load(os.path.join(src, f"{name}.onnx"))
+        onnx.save_model(model, f"{to}.onnx", save_as_external_data=True, all_tensors_to_one_file=True,
+                        location=os.path.basename(to) + ".onnx.data", size_threshold=0)
 
 
 if __name__ == "__main__":

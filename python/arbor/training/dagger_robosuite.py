@@ -78,7 +78,8 @@ def main(argv=None):
     ap.add_argument("--eval", type=int, default=100, help="robosuite episodes to evaluate each round on")
     ap.add_argument("--jobs", type=int, default=2, help="robosuite processes at once")
     ap.add_argument("--work", default="/tmp/arbor-dagger-robosuite")
-    ap.add_argument("--out", default=None, help="copy the last round's models here (e.g. models)")
+    ap.add_argument("--out", default=None,
+                    help="write the last round's models here as pick_robosuite.onnx and place_robosuite.onnx (e.g. models)")
     a = ap.parse_args(argv)
 
     dagger.PICK_OBS, dagger.PLACE_OBS = PICK_OBS, PLACE_OBS
@@ -112,12 +113,8 @@ def main(argv=None):
                   flush=True)
     print(json.dumps({"tree": tree, "rounds": history}))
     if a.out:
-        import shutil
-
-        d = os.path.dirname(tree)
-        for f in os.listdir(d):
-            if f.endswith((".onnx", ".onnx.data", ".norm.json")):
-                shutil.copy(os.path.join(d, f), os.path.join(a.out, f))
+        # As trees/stack_cloned_robosuite.yaml names them, beside the shipped clone's.
+        dagger.copy_models(os.path.dirname(tree), a.out, suffix="_robosuite")
 
 
 if __name__ == "__main__":
