@@ -12,6 +12,23 @@ use crate::bt::{Context, NodeClass, NodeState, Plan, Registry, Status, Tree};
 use crate::learn::PolicyScene;
 use crate::record::dataset::EpisodeFrames;
 
+/// Why an episode's frames cannot be recorded.
+#[derive(Debug, thiserror::Error)]
+pub enum LabelError {
+    /// A recorded feature this world cannot give (an object it does not have).
+    #[error("recorded feature `{name}`: {source}")]
+    Feature {
+        /// The feature.
+        name: String,
+        /// Why.
+        #[source]
+        source: crate::learn::FeatureError,
+    },
+    /// The expert's tree does not build here.
+    #[error("the expert tree: {0}")]
+    Expert(#[source] crate::bt::LoadErrors),
+}
+
 /// One episode's frames being recorded, with the expert that labels them, if any.
 pub(crate) struct Labeller<E: PolicyScene> {
     /// The recorded features and their widths.
@@ -71,20 +88,23 @@ impl<E: Context + PolicyScene + 'static> Labeller<E> {
         expert: Option<&Dagger>,
         env: &E,
         seed: u64,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, LabelError> {
         let mut widths = Vec::new();
         for name in crate::learn::recorded_features(env, features) {
-            let (f, comps) = E::feature(&name, &env.layout()).map_err(|e| e.to_string())?;
+            let refuse = |source| LabelError::Feature {
+                name: name.clone(),
+                source,
+            };
+            let (f, comps) = E::feature(&name, &env.layout()).map_err(refuse)?;
             if features.contains(&name) {
                 // Asked for by name: one the world cannot give is refused, not recorded as NaN.
-                (env.observe(&f, &mut Vec::new()))
-                    .map_err(|e| format!("recorded feature `{name}`: {e}"))?;
+                env.observe(&f, &mut Vec::new()).map_err(refuse)?;
             }
             widths.push((f, comps.len()));
         }
         let expert = match expert {
             Some(x) => Some(Expert {
-                tree: x.plan.build(registry).map_err(|e| e.to_string())?,
+                tree: x.plan.build(registry).map_err(LabelError::Expert)?,
                 leaves: action_leaves(&x.plan),
                 labels: labels(&x.plan),
                 command: None,

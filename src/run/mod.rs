@@ -29,6 +29,7 @@ pub use episode::{
 pub use kinds::{
     ArmKind, HockeyKind, KINDS, Kind, KindOf, SceneKind, UnknownKind, kind_for, kind_names,
 };
+pub use label::LabelError;
 pub use loaded::{Loaded, Setup};
 pub use logs::{diff, load_errors_json, read_tick_log, replay, validate};
 pub use outside::{OutsideError, OutsideRun, OutsideWorld};

@@ -242,11 +242,8 @@ pub enum OutsideError {
     },
     /// A recorded feature the world's first observation cannot give (an object it does not
     /// report).
-    #[error("recording: {error}")]
-    Record {
-        /// Which feature, and why.
-        error: String,
-    },
+    #[error("recording: {0}")]
+    Record(#[source] super::label::LabelError),
     /// `write_dataset` of a run that was not recording.
     #[error("the run records no dataset: call record(...) before the first episode")]
     NotRecording,
@@ -475,7 +472,7 @@ impl<W: OutsideWorld> OutsideRun<W> {
                     &self.world,
                     seed,
                 )
-                .map_err(|error| OutsideError::Record { error })?,
+                .map_err(OutsideError::Record)?,
             ),
             None => None,
         };
