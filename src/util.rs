@@ -177,6 +177,36 @@ mod tests {
         assert!(e[1].message.contains("reversed"));
         assert_eq!(e.len(), 2);
     }
+
+    #[test]
+    fn a_rate_must_be_a_whole_number_of_physics_steps() {
+        assert_eq!(substeps_unwhole(20.0, 0.005), None);
+        assert_eq!(substeps_unwhole(50.0, 0.001), None);
+        let why = substeps_unwhole(30.0, 0.005).expect("6.67 steps");
+        assert!(
+            why.contains("6.667") && why.contains("33.3333 Hz (6 steps) or 28.5714 Hz (7 steps)"),
+            "{why}"
+        );
+    }
+}
+
+/// Why a control rate of `hz` is not a whole number of physics steps of `dt_s`, if it is not
+/// (30 Hz on 5 ms steps is 6.67 steps a period, which would run at 28.6 Hz): with the two
+/// rates nearest it that are.
+pub fn substeps_unwhole(hz: f64, dt_s: f64) -> Option<String> {
+    let n = 1.0 / (hz * dt_s);
+    if !n.is_finite() || n < 1.0 || (n - n.round()).abs() <= 1e-6 * n {
+        return None;
+    }
+    let rate = |k: f64| 1.0 / (k * dt_s);
+    Some(format!(
+        "{hz} Hz is {n:.3} physics steps of {dt_s} s a period, and a period is a whole number \
+         of them: give {:.4} Hz ({} steps) or {:.4} Hz ({} steps), or another `sim.dt_s`",
+        rate(n.floor()),
+        n.floor(),
+        rate(n.ceil()),
+        n.ceil()
+    ))
 }
 
 /// The candidate closest to `name` by edit distance, if within a third of its length (at least

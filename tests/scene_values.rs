@@ -413,8 +413,9 @@ fn two_shapes_given_says_how_to_remove_one() {
     };
     assert!(
         e.contains("objects.cubeA.shape")
-            && e.contains("found `box` and `sphere`")
-            && e.contains("`box: ~`"),
+            && e.contains("found `box` (")
+            && e.contains("and `sphere` (set by --world)")
+            && e.contains("`--world objects.cubeA.shape.box=~`"),
         "{e}"
     );
 }

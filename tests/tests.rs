@@ -26,6 +26,7 @@ mod policy;
 mod props;
 mod python;
 mod record;
+mod refusals;
 mod reliability;
 mod robosuite;
 mod robot_dynamics;

@@ -16,6 +16,8 @@ pub struct TreeDoc {
     pub task: Option<String>,
     /// `rate_hz:` — control rate at which the tree is ticked. Default 20.
     pub rate_hz: f64,
+    /// Where `rate_hz:` is written, if it is: a scene that ticks at another rate refuses it.
+    pub rate_at: Option<Location>,
     /// `world:` — the world's parameters (scene, physics, controllers), read by the world, not
     /// by the engine.
     pub world: Option<serde_yaml::Value>,

@@ -73,6 +73,18 @@ pub struct PortSpec {
     pub description: String,
     /// Control-node parameters are structural and take literals only.
     pub literal_only: bool,
+    /// What of the world the port's string names, if anything: the world checks each name a
+    /// tree gives at load, so a misspelt object is refused there rather than failing at run.
+    pub names: Option<Names>,
+}
+
+/// A thing of the world a string port names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Names {
+    /// Something a leaf can see: a movable object or a fixture.
+    Object,
+    /// A region of the scene.
+    Region,
 }
 
 impl PortSpec {
@@ -205,7 +217,18 @@ impl KindSpec {
             default,
             description: description.to_owned(),
             literal_only: matches!(self.class, NodeClass::Control | NodeClass::Decorator),
+            names: None,
         });
+        self
+    }
+
+    /// Marks the port declared last as naming a thing of the world (an empty string, a
+    /// default's "none", names nothing).
+    #[must_use]
+    pub fn naming(mut self, what: Names) -> Self {
+        if let Some(p) = self.ports.last_mut() {
+            p.names = Some(what);
+        }
         self
     }
 

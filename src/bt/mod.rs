@@ -14,6 +14,7 @@ pub mod export;
 mod kind;
 mod leaf;
 mod log;
+mod names;
 mod nodes;
 mod plan;
 mod registry;
@@ -28,10 +29,11 @@ pub use doc::{ParamValue, TreeDoc};
 pub use error::{LoadError, LoadErrors, Location};
 pub use leaf::{Leaf, LeafContext};
 pub use log::{Observer, OutcomeCounter, TickRecorder, Transition, btcpp_order};
+pub use names::NameUse;
 pub use plan::{Plan, PlanNode, PlanParam, SlotInfo};
 pub use registry::{
-    Arity, Direction, KindSpec, LeafArgs, LeafBuilder, LeafError, Learned, NodeClass, PortSpec,
-    Registry, RegistryError, suggest,
+    Arity, Direction, KindSpec, LeafArgs, LeafBuilder, LeafError, Learned, Names, NodeClass,
+    PortSpec, Registry, RegistryError, suggest,
 };
 pub use status::{NodeState, Status};
 pub use tree::Tree;

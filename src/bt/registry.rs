@@ -6,7 +6,8 @@ use std::collections::BTreeMap;
 
 pub(crate) use super::kind::camel_case;
 pub use super::kind::{
-    Arity, Direction, KindSpec, LeafArgs, LeafBuilder, LeafError, Learned, NodeClass, PortSpec,
+    Arity, Direction, KindSpec, LeafArgs, LeafBuilder, LeafError, Learned, Names, NodeClass,
+    PortSpec,
 };
 use super::nodes::builtin_leaves;
 

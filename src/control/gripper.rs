@@ -33,6 +33,16 @@ impl GripperGains {
         c.non_negative("squeeze_n", self.squeeze_n);
         c.non_negative("kp_open", self.kp_open);
         c.positive("max_force_n", self.max_force_n);
+        if self.max_force_n > 0.0 && self.squeeze_n > self.max_force_n {
+            c.fail(
+                "squeeze_n",
+                format!(
+                    "{} N is more than the fingers' force limit, max_force_n ({} N), which would \
+                     cut it",
+                    self.squeeze_n, self.max_force_n
+                ),
+            );
+        }
     }
 }
 

@@ -142,6 +142,10 @@ pub type EpisodeOf<S> = Episode<<S as Scene>::Trace, <S as Scene>::Outcome>;
 /// Observes the tree for both statistics and, optionally, the full tick log.
 struct Watch {
     counter: OutcomeCounter,
+    /// Which nodes are leaves (pre-order), and the last leaf to fail: where a failed tree
+    /// failed, since its parents reset its state.
+    leaf: Vec<bool>,
+    last_failed: Option<usize>,
     log: Option<TickRecorder>,
     groot: Option<crate::live::GrootObserver>,
     live: Option<crate::live::FoxgloveObserver>,
@@ -158,6 +162,9 @@ impl crate::bt::Observer for Watch {
         to: crate::bt::NodeState,
     ) {
         self.counter.on_change(tick, t_s, node, path, from, to);
+        if to == crate::bt::NodeState::Failure && self.leaf[node] {
+            self.last_failed = Some(node);
+        }
         if let Some(l) = self.log.as_mut() {
             l.on_change(tick, t_s, node, path, from, to);
         }
@@ -209,8 +216,17 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
             env,
         )
         .map_err(|e| EpisodeError::Record(Arc::new(e)))?;
+        // `always_failure` is how a tree gives up; the leaf that failed before it is why.
+        let leaf = (plan.nodes.iter())
+            .map(|p| {
+                matches!(p.class, NodeClass::Action | NodeClass::Condition)
+                    && p.kind != "always_failure"
+            })
+            .collect();
         tree.set_observer(Box::new(Watch {
             counter: OutcomeCounter::new(n),
+            leaf,
+            last_failed: None,
             log: (keep.ticks || recorder.is_some()).then(TickRecorder::default),
             groot: keep.watch.groot.as_ref().map(|g| g.observer()),
             live: keep.watch.live.as_ref().map(|l| {
@@ -313,6 +329,7 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
         let tick_log = if self.keep.ticks { watch.log } else { None };
         Ok(Finished {
             leaf_outcomes: outcomes,
+            last_failed: watch.last_failed,
             tick_log,
             active_leaf: self.active,
             tick_hashes: self.hashes,
@@ -323,9 +340,27 @@ impl<E: Context + SceneView + PolicyScene + 'static> Ticking<E> {
     }
 }
 
+/// How a tree that did not succeed ended, for the report: failed (naming the last leaf to
+/// fail), or still running after `periods` control periods (naming the deepest running leaf).
+fn unsuccessful(status: Status, periods: u64, leaf: Option<&str>) -> String {
+    match (status, leaf) {
+        (Status::Running, Some(l)) => {
+            format!(
+                "the tree was still running at the horizon ({periods} control periods), in `{l}`"
+            )
+        }
+        (Status::Running, None) => {
+            format!("the tree was still running at the horizon ({periods} control periods)")
+        }
+        (_, Some(l)) => format!("the tree failed (the last leaf to fail: `{l}`)"),
+        (_, None) => "the tree failed".to_owned(),
+    }
+}
+
 /// What is left of a tree once its episode is over.
 struct Finished {
     leaf_outcomes: Vec<(usize, [u32; 3])>,
+    last_failed: Option<usize>,
     tick_log: Option<TickRecorder>,
     active_leaf: Vec<Option<usize>>,
     tick_hashes: Vec<TickHashes>,
@@ -419,7 +454,8 @@ where
             std::thread::sleep(due.saturating_duration_since(std::time::Instant::now()));
         }
     }
-    let verdict = match env.fault() {
+    let running = deepest_running(&ticking.tree, &ticking.leaves);
+    let mut verdict = match env.fault() {
         // Nothing after a blow-up is physics: no hold, no referee.
         Some(why) => crate::task::Verdict {
             success: false,
@@ -432,7 +468,20 @@ where
         }),
     };
     end(&env);
+    let paths = ticking.paths.clone();
     let f = ticking.finish(&mut env, status)?;
+    if verdict.failed.as_deref() == Some(crate::task::TREE_UNSUCCESSFUL) {
+        let leaf = if status == Status::Running {
+            running
+        } else {
+            f.last_failed
+        };
+        verdict.failed = Some(unsuccessful(
+            status,
+            env.control_ticks(),
+            leaf.map(|i| paths[i].as_str()),
+        ));
+    }
     let success = verdict.success;
     Ok(Episode {
         index,

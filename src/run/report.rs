@@ -79,11 +79,10 @@ pub fn report<T, O: Outcome>(
     let mut why: BTreeMap<String, usize> = BTreeMap::new();
     for e in episodes.iter().filter(|e| !e.success) {
         let reason = e.failed.clone().unwrap_or_else(|| "unknown".into());
-        let key = reason
-            .split(" became false")
-            .next()
-            .unwrap_or(&reason)
-            .to_owned();
+        let key = match reason.split_once(" became false") {
+            Some((cond, _)) => format!("{cond} became false during the hold"),
+            None => reason,
+        };
         *why.entry(key).or_default() += 1;
     }
     let subs: serde_json::Map<String, serde_json::Value> = subtasks

@@ -41,6 +41,9 @@ pub struct WorldDoc {
     tree: Arc<PathBuf>,
     /// The scene kind the tree runs; a scene file that says another `kind:` is refused.
     kind: Option<&'static str>,
+    /// The files in the order they were merged (a base scene first, the tree last), so that of
+    /// two keys the earlier writer is known.
+    layers: Vec<Arc<PathBuf>>,
 }
 
 fn slash_path(dotted: &str) -> String {
@@ -170,6 +173,7 @@ impl WorldDoc {
             origins: HashMap::new(),
             tree: tree.clone(),
             kind,
+            layers: Vec::new(),
         };
         let mut world = plan
             .world
@@ -208,6 +212,7 @@ impl WorldDoc {
             return Err(dotted_key_error(&tree, pos, &field, &k));
         }
         merge(&mut doc.value, world, "", &mut doc.origins);
+        doc.layers.push(tree.clone());
         for (k, (line, col)) in at {
             if k != "scene" && !k.starts_with("scene/") {
                 doc.origins
@@ -294,6 +299,7 @@ impl WorldDoc {
             return Err(dotted_key_error(&file, pos, &k.replace('/', "."), &k));
         }
         merge(&mut self.value, value, "", &mut self.origins);
+        self.layers.push(file.clone());
         for (k, (l, c)) in positions {
             if k != "scene" && k != "kind" {
                 self.origins.insert(k, Origin::File(file.clone(), l, c));
@@ -339,15 +345,17 @@ impl WorldDoc {
                 m.insert(Value::String((*p).to_owned()), over);
                 over = Value::Mapping(m);
             }
-            let path = parts.join("/");
             if let Some(at) = first_non_map(&self.value, &parts) {
                 return Err(flag(format!("--world {set}: `{at}` is not a map")));
             }
+            // Maps merge, so what the flag leaves of a base's map keeps its origin; every key
+            // the flag writes is its.
+            let mut written = Vec::new();
+            key_paths(&over, "", &mut written);
             merge(&mut self.value, over, "", &mut self.origins);
-            let under = format!("{path}/");
-            self.origins
-                .retain(|k, _| *k != path && !k.starts_with(&under));
-            self.origins.insert(path, Origin::Flag);
+            for k in written {
+                self.origins.insert(k, Origin::Flag);
+            }
         }
         Ok(())
     }
@@ -428,7 +436,7 @@ impl WorldDoc {
                 path.clear();
             }
             let inner = e.into_inner().to_string();
-            let message = with_suggestion(&inner);
+            let message = self.two_keys(&path, &with_suggestion(&inner));
             // An unknown key is reported where it is written.
             let field = match unknown_name(&inner) {
                 Some(k) if inner.starts_with("unknown field") && !path.ends_with(k) => {
@@ -444,6 +452,79 @@ impl WorldDoc {
         })
     }
 
+    /// A map of one key given two (`found `all` and `any``, from `OneOf`) by two layers: which
+    /// layer wrote each, and how to remove the earlier one where the later is written. Maps
+    /// merge key by key, so a tree's `any` lands beside its base scene's `all` instead of
+    /// replacing it.
+    fn two_keys(&self, field: &str, message: &str) -> String {
+        let keys = message.split_once("; found `").and_then(|(head, rest)| {
+            let (a, rest) = rest.split_once("` and `")?;
+            let (b, _) = rest.split_once('`')?;
+            Some((head, a, b))
+        });
+        let Some((head, a, b)) = keys else {
+            return message.to_owned();
+        };
+        let slash = slash_path(field);
+        let at = |k: &str| self.origins.get(&format!("{slash}/{k}")).cloned();
+        let (Some(oa), Some(ob)) = (at(a), at(b)) else {
+            return message.to_owned();
+        };
+        let rank = |o: &Origin| match o {
+            Origin::File(f, ..) => self.layers.iter().position(|l| l == f).unwrap_or(0),
+            Origin::Flag => usize::MAX,
+        };
+        if rank(&oa) == rank(&ob) {
+            return message.to_owned();
+        }
+        let ((early, eo), (late, lo)) = if rank(&oa) < rank(&ob) {
+            ((a, oa), (b, ob))
+        } else {
+            ((b, ob), (a, oa))
+        };
+        let show = |o: &Origin| match o {
+            Origin::File(f, line, col) => format!("{}:{line}:{col}", f.display()),
+            Origin::Flag => "set by --world".to_owned(),
+        };
+        let remove = match lo {
+            Origin::Flag => format!("`--world {field}.{early}=~`"),
+            Origin::File(..) => format!("`{early}: ~` beside `{late}`"),
+        };
+        format!(
+            "{head}; found `{early}` ({}) and `{late}` ({}). Maps merge key by key, so `{late}` \
+             was added beside the base's `{early}` instead of replacing it: remove that with \
+             {remove}",
+            show(&eo),
+            show(&lo)
+        )
+    }
+
+    /// A tree's `rate_hz:`, where it writes one, is its scene's control rate `control_hz`: the
+    /// scene ticks the tree once a control period, so another rate would be silently ignored.
+    pub fn check_rate(&self, plan: &Plan, control_hz: f64) -> Result<(), LoadErrors> {
+        let Some(at) = plan.docs.first().and_then(|d| d.rate_at.clone()) else {
+            return Ok(());
+        };
+        if (plan.rate_hz - control_hz).abs() <= 1e-9 * control_hz.abs() {
+            return Ok(());
+        }
+        let from = match self.origins.get("control_hz") {
+            Some(Origin::File(f, line, col)) => format!("{}:{line}:{col}", f.display()),
+            Some(Origin::Flag) => "set by --world".to_owned(),
+            None => "the default".to_owned(),
+        };
+        Err(LoadErrors(vec![LoadError {
+            location: at,
+            node_path: None,
+            message: format!(
+                "`rate_hz`: the tree says {} Hz, and its scene ticks it once a control period, \
+                 at {control_hz} Hz (`control_hz`, {from}); remove `rate_hz`, or set the scene's \
+                 rate: `world: {{ control_hz: {} }}`",
+                plan.rate_hz, plan.rate_hz
+            ),
+        }]))
+    }
+
     /// The field errors of a check, each located.
     pub fn field_errors(&self, errors: Vec<FieldError>) -> LoadErrors {
         LoadErrors(
@@ -452,6 +533,18 @@ impl WorldDoc {
                 .map(|e| self.error(&e.field, &e.message))
                 .collect(),
         )
+    }
+}
+
+/// The slash path of every key in `v`, nested maps' keys included.
+fn key_paths(v: &Value, path: &str, out: &mut Vec<String>) {
+    if let Value::Mapping(m) = v {
+        for (k, child) in m {
+            let Value::String(s) = k else { continue };
+            let p = crate::bt::yaml::spans::join(path, s);
+            key_paths(child, &p, out);
+            out.push(p);
+        }
     }
 }
 

@@ -277,6 +277,14 @@ impl World {
         rb.set_angvel(vec(angvel), true);
     }
 
+    /// Makes an object fixed where it is, at rest: taken out of play (it fell off its table).
+    pub fn freeze_object(&mut self, id: ObjectId) {
+        let rb = &mut self.bodies[self.objects[id.0].body];
+        rb.set_linvel(rapier3d::glamx::Vec3::ZERO, false);
+        rb.set_angvel(rapier3d::glamx::Vec3::ZERO, false);
+        rb.set_body_type(RigidBodyType::Fixed, true);
+    }
+
     /// A fixed box (e.g. a table) with half extents `half` (m).
     pub fn add_fixed_box(
         &mut self,

@@ -204,11 +204,13 @@ where
     );
     spec = action_port::<S>(spec);
     if with_align {
-        spec = spec.input_or::<String>(
-            "align",
-            String::new(),
-            "keep the fingers square to this object's faces (empty: hold the current yaw)",
-        );
+        spec = spec
+            .input_or::<String>(
+                "align",
+                String::new(),
+                "keep the fingers square to this object's faces (empty: hold the current yaw)",
+            )
+            .naming(crate::bt::Names::Object);
     }
     r.register(spec, Arc::new(builder::<S>(with_align, layout.clone())))
 }

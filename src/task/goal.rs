@@ -261,6 +261,16 @@ impl Condition {
         match self {
             Condition::Lifted { height, .. } => c.non_negative("height", *height),
             Condition::Upright { tolerance_rad, .. } => c.positive("tolerance_rad", *tolerance_rad),
+            Condition::All(cs) if cs.is_empty() => c.fail(
+                "all",
+                "an empty `all` always holds, so a tree that does nothing would succeed; \
+                 give it at least one condition",
+            ),
+            Condition::Any(cs) if cs.is_empty() => c.fail(
+                "any",
+                "an empty `any` never holds, so no episode could succeed; give it at least one \
+                 condition",
+            ),
             Condition::All(cs) | Condition::Any(cs) => {
                 for (i, x) in cs.iter().enumerate() {
                     c.under(&format!("{i}"), |c| x.check(c));

@@ -32,7 +32,7 @@ pub use hockey::{
 pub use named::{Named, OneOf};
 pub use observed::{Observation, ObservationError};
 pub use puck::{PuckModel, PuckState};
-pub use scene::{Fault, Outcome, Scene, Verdict};
+pub use scene::{Fault, Outcome, Scene, TREE_UNSUCCESSFUL, Verdict};
 
 /// What recordings and tick logs read of a scene, whatever its task: the world, the robot, the
 /// tool's target, and hashes of what the leaves observe and of what they command.

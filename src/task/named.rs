@@ -62,8 +62,9 @@ impl<'de, T: Deserialize<'de>> Deserialize<'de> for Named<T> {
 }
 
 /// The one value given, by key, or an error naming what may be given. Two given is usually a
-/// `--world` value merged into the file's map beside the key it meant to replace, so the error
-/// says how to remove that one (`box: ~`).
+/// layer (a tree's `world:`, a `--world` value) merged into its base's map beside the key it
+/// meant to replace; the world's reader then says which layer gave each and how to remove the
+/// base's (`box: ~`).
 pub(crate) fn one_of<T, const N: usize>(
     all: [(&'static str, Option<T>); N],
     what: &'static str,
@@ -87,11 +88,7 @@ pub enum OneOf {
         what: &'static str,
     },
     /// Two (or more) keys.
-    #[error(
-        "give only one of {what}; found `{a}` and `{b}`. A `--world` value is merged into the \
-         file's map, so to replace one with the other remove it: `{a}: ~` \
-         (`--world <this field>.{a}=~`)"
-    )]
+    #[error("give only one of {what}; found `{a}` and `{b}`: remove one")]
     Two {
         /// The keys it may give.
         what: &'static str,
@@ -119,7 +116,7 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(
-            two.contains("found `box` and `sphere`") && two.contains("`box: ~`"),
+            two.contains("found `box` and `sphere`: remove one"),
             "{two}"
         );
     }

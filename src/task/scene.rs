@@ -23,6 +23,11 @@ pub enum Fault {
     BlowUp(String),
 }
 
+/// The referee's reason when the goal was not judged because the tree did not succeed; the
+/// runner, which knows how the tree ended, says which way (failed, or running at the horizon)
+/// and in which leaf.
+pub const TREE_UNSUCCESSFUL: &str = "the tree did not succeed";
+
 /// The referee's verdict on an episode.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Verdict {

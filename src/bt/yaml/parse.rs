@@ -153,6 +153,7 @@ impl<'a> Parser<'a> {
             file: self.file.clone(),
             task: None,
             rate_hz: 20.0,
+            rate_at: None,
             world: None,
             world_at: Default::default(),
             blackboard: Vec::new(),
@@ -246,7 +247,10 @@ impl<'a> Parser<'a> {
                 }
             },
             "rate_hz" => match v.as_f64() {
-                Some(r) if r.is_finite() && r > 0.0 => doc.rate_hz = r,
+                Some(r) if r.is_finite() && r > 0.0 => {
+                    doc.rate_hz = r;
+                    doc.rate_at = Some(self.loc_value(yp));
+                }
                 _ => {
                     let l = self.loc_value(yp);
                     self.err(

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use super::SceneKind;
-use crate::bt::{LoadErrors, Plan, Registry};
+use crate::bt::{LoadError, LoadErrors, NameUse, Names, Plan, Registry};
 use crate::robot::Model;
 use crate::run::world::WorldDoc;
 use crate::skills::ArmLayout;
@@ -41,6 +41,7 @@ impl SceneKind for ArmKind {
         alone: bool,
     ) -> Result<(ArmScene, Arc<Model>), LoadErrors> {
         let (doc, mut scene) = read_doc(plan, default, overrides)?;
+        doc.check_rate(plan, scene.control_hz)?;
         if !alone && let Some(c) = &scene.goal.condition {
             let resolved = c
                 .resolve(&|k| plan.blackboard_string(k))
@@ -57,6 +58,47 @@ impl SceneKind for ArmKind {
         })?;
         scene.check_robot(&model).map_err(|e| doc.field_errors(e))?;
         Ok((scene, model))
+    }
+
+    fn check_names(scene: &ArmScene, uses: &[NameUse]) -> Result<(), LoadErrors> {
+        let (seen, regions) = (scene.sighted_names(), scene.region_names());
+        let errors: Vec<LoadError> = uses
+            .iter()
+            .filter_map(|u| {
+                let (known, what) = match u.what {
+                    Names::Object => (&seen, "an object or fixture"),
+                    Names::Region => (&regions, "a region"),
+                };
+                if known.contains(&u.name) {
+                    return None;
+                }
+                let given = match &u.key {
+                    Some(k) => format!("`{}` (from the blackboard's `{k}`)", u.port),
+                    None => format!("`{}`", u.port),
+                };
+                let hint = crate::util::suggest(&u.name, known.iter().map(String::as_str))
+                    .map(|s| format!("; did you mean `{s}`?"))
+                    .unwrap_or_default();
+                Some(LoadError {
+                    location: u.location.clone(),
+                    node_path: Some(u.node_path.clone()),
+                    message: format!(
+                        "{given}: `{}` is not {what} of the scene (it has {}){hint}",
+                        u.name,
+                        if known.is_empty() {
+                            "none".to_owned()
+                        } else {
+                            known.join(", ")
+                        }
+                    ),
+                })
+            })
+            .collect();
+        if errors.is_empty() {
+            Ok(())
+        } else {
+            Err(LoadErrors(errors))
+        }
     }
 }
 

@@ -38,6 +38,7 @@ impl SceneKind for HockeyKind {
         doc.resolve_path("robot");
         let config: HockeyConfig = doc.parse()?;
         config.check().map_err(|e| doc.field_errors(e))?;
+        doc.check_rate(plan, config.control_hz)?;
         let model = config.load_model(Path::new("")).map_err(|e| {
             LoadErrors(vec![doc.error("robot", &format!("loading the robot: {e}"))])
         })?;

@@ -51,6 +51,15 @@ pub trait SceneKind: Send + Sync + 'static {
         overrides: &[String],
         alone: bool,
     ) -> Result<(<Self::Env as Scene>::Config, Arc<Model>), LoadErrors>;
+
+    /// Checks the names of world things the tree's ports give (`prime: {above: cubeZ}`)
+    /// against the scene `config`; a kind whose leaves name none has nothing to check.
+    fn check_names(
+        _config: &<Self::Env as Scene>::Config,
+        _uses: &[crate::bt::NameUse],
+    ) -> Result<(), LoadErrors> {
+        Ok(())
+    }
 }
 
 /// The layout of kind `K`'s worlds.
@@ -136,6 +145,7 @@ where
     fn load(&self, plan: Plan, overrides: &[String]) -> Result<Loaded, LoadErrors> {
         let (config, model) = K::read(&plan, Some(&K::default_scene()), overrides, false)?;
         let registry = K::registry(&K::layout(&config, &model));
+        K::check_names(&config, &plan.names_used(&registry))?;
         plan.build(&registry)?;
         Ok(Loaded::new(Setup {
             plan,

@@ -21,7 +21,7 @@ use std::sync::Arc;
 use super::super::read_str;
 use super::ArmContext;
 use super::motion::{DescendPorts, descend_target};
-use crate::bt::{Input, KindSpec, Leaf, LeafContext, Registry, RegistryError, Status};
+use crate::bt::{Input, KindSpec, Leaf, LeafContext, Names, Registry, RegistryError, Status};
 use crate::task::ArmView;
 
 struct Holding(Input<String>);
@@ -157,7 +157,8 @@ pub(super) fn register<E: ArmContext>(r: &mut Registry<E>) -> Result<(), Registr
             "holding",
             "succeeds while the gripper holds the object (the pads on its faces)",
         )
-        .input::<String>("object", "object name"),
+        .input::<String>("object", "object name")
+        .naming(Names::Object),
         Arc::new(|a| Ok(Box::new(Holding(a.input("object")?)))),
     )?;
     r.register(
@@ -171,7 +172,9 @@ pub(super) fn register<E: ArmContext>(r: &mut Registry<E>) -> Result<(), Registr
     r.register(
         KindSpec::condition("on_top", "succeeds while `object` rests on `on`")
             .input::<String>("object", "the upper object")
-            .input::<String>("on", "the lower object"),
+            .naming(Names::Object)
+            .input::<String>("on", "the lower object")
+            .naming(Names::Object),
         Arc::new(|a| Ok(Box::new(OnTop(a.input("object")?, a.input("on")?)))),
     )?;
     r.register(
@@ -180,10 +183,12 @@ pub(super) fn register<E: ArmContext>(r: &mut Registry<E>) -> Result<(), Registr
             "succeeds while `object`'s centre is inside the scene's region `region`",
         )
         .input::<String>("object", "object name")
+        .naming(Names::Object)
         .input::<String>(
             "region",
             "a region of the scene (`regions:`, or a bin's name)",
-        ),
+        )
+        .naming(Names::Region),
         Arc::new(|a| Ok(Box::new(InRegion(a.input("object")?, a.input("region")?)))),
     )?;
     r.register(
@@ -192,6 +197,7 @@ pub(super) fn register<E: ArmContext>(r: &mut Registry<E>) -> Result<(), Registr
             "succeeds while `object`'s centre is `height` above where it rests on the table",
         )
         .input::<String>("object", "object name")
+        .naming(Names::Object)
         .input_or::<f64>("height", 0.05, "height above its resting height, m"),
         Arc::new(|a| Ok(Box::new(Lifted(a.input("object")?, a.input("height")?)))),
     )?;
@@ -201,6 +207,7 @@ pub(super) fn register<E: ArmContext>(r: &mut Registry<E>) -> Result<(), Registr
             "succeeds while `object`'s z axis is within `tolerance_rad` of the vertical",
         )
         .input::<String>("object", "object name")
+        .naming(Names::Object)
         .input_or::<f64>("tolerance_rad", 0.1, "largest tilt, rad"),
         Arc::new(|a| {
             Ok(Box::new(Upright(
@@ -214,12 +221,13 @@ pub(super) fn register<E: ArmContext>(r: &mut Registry<E>) -> Result<(), Registr
             "over",
             "succeeds while the grip point (or the carried object's centre) is within `tolerance` of the object's vertical axis, above its centre",
         )
-        .input::<String>("object", "object name")
+        .input::<String>("object", "object name").naming(Names::Object)
         .input_or::<String>(
             "carrying",
             String::new(),
             "the object held, whose centre must be over it (empty: the grip point)",
         )
+        .naming(Names::Object)
         .input_or::<f64>("tolerance", 0.01, "horizontal distance that counts as over it, m"),
         Arc::new(|a| {
             Ok(Box::new(Over {

@@ -9,7 +9,7 @@ use std::sync::Arc;
 
 use super::super::read_str;
 use super::ArmContext;
-use crate::bt::{Input, KindSpec, Leaf, LeafContext, Registry, RegistryError, Status};
+use crate::bt::{Input, KindSpec, Leaf, LeafContext, Names, Registry, RegistryError, Status};
 
 struct Grasp {
     object: Input<String>,
@@ -60,7 +60,8 @@ pub(super) fn register<E: ArmContext>(r: &mut Registry<E>) -> Result<(), Registr
             "grasp",
             "closes the gripper on an object, holding the arm still",
         )
-        .input::<String>("object", "object name"),
+        .input::<String>("object", "object name")
+        .naming(Names::Object),
         Arc::new(|a| {
             Ok(Box::new(Grasp {
                 object: a.input("object")?,

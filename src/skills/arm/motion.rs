@@ -20,7 +20,8 @@ use nalgebra::Vector3;
 use super::super::read_str;
 use super::ArmContext;
 use crate::bt::{
-    Blackboard, Input, KindSpec, Leaf, LeafArgs, LeafContext, Registry, RegistryError, Status,
+    Blackboard, Input, KindSpec, Leaf, LeafArgs, LeafContext, Names, Registry, RegistryError,
+    Status,
 };
 use crate::task::ArmView;
 
@@ -231,11 +232,13 @@ impl DescendPorts {
     /// Declares `onto`, `carrying` and `tolerance` on a kind.
     pub(crate) fn declare(spec: KindSpec) -> KindSpec {
         spec.input::<String>("onto", "object name")
+            .naming(Names::Object)
             .input_or::<String>(
                 "carrying",
                 String::new(),
                 "the object held, to stack it on top (empty: none)",
             )
+            .naming(Names::Object)
             .input_or::<f64>("tolerance", 0.005, "distance that counts as arrived, m")
             .input_or::<f64>(
                 "offset",
@@ -376,12 +379,14 @@ pub(super) fn register<E: ArmContext>(r: &mut Registry<E>) -> Result<(), Registr
     r.register(
         KindSpec::action("prime", "moves the grip point to `height` above an object")
             .input::<String>("above", "object name")
+            .naming(Names::Object)
             .input_or::<f64>("height", 0.10, "height above the object's centre, m")
             .input_or::<String>(
                 "carrying",
                 String::new(),
                 "the object held: bring its centre, not the grip point, above (empty: none)",
             )
+            .naming(Names::Object)
             .input_or::<f64>("tolerance", 0.01, "distance that counts as arrived, m")
             .input_or::<bool>(
                 "align",
@@ -416,6 +421,7 @@ pub(super) fn register<E: ArmContext>(r: &mut Registry<E>) -> Result<(), Registr
         KindSpec::action("ascend", "raises the grip point to `height` above the table; with `holding`, fails if that object is dropped")
             .input_or::<f64>("height", 0.15, "height above the table top, m")
             .input_or::<String>("holding", String::new(), "object that must stay held (empty: none)")
+            .naming(Names::Object)
             .input_or::<f64>("clearance", 0.0, "and at least this far above the tallest object under the hand, m (0: the height alone)"),
         Arc::new(|a| Ok(Box::new(Ascend { height: a.input("height")?, holding: a.input("holding")?, clearance: a.input("clearance")?, target: Vector3::zeros() }))),
     )?;

@@ -253,7 +253,8 @@ impl ArmScene {
     }
 
     /// Where object `name` starts (its centre, lifted by `drop_m`): on or beside an object
-    /// placed before it, at a point, or drawn in its region away from those placed before.
+    /// placed before it, on a fixture, at a point, or drawn in its region away from those
+    /// placed before.
     fn position(
         &self,
         name: &str,
@@ -268,7 +269,16 @@ impl ArmScene {
         let find = |n: &str| placed.iter().find(|p| p.0 == n).cloned();
         let region = match &pl.rule {
             Rule::On(on) => {
-                let (_, x, y, t) = find(on).expect("checked: placed before");
+                let (x, y, t) = match self.fixtures.get(on) {
+                    Some(f) => {
+                        let ([x, y, t], _) = f.support(top);
+                        (x, y, t)
+                    }
+                    None => {
+                        let (_, x, y, t) = find(on).expect("checked: placed before");
+                        (x, y, t)
+                    }
+                };
                 return Ok((x, y, t + half[2] + rules.drop_m));
             }
             Rule::Beside(b) => {
@@ -430,6 +440,7 @@ impl ArmScene {
             estimates: Default::default(),
             held: Vec::new(),
             applied: open,
+            fallen: Vec::new(),
         }
     }
 

@@ -111,6 +111,7 @@ impl ArmScene {
         self.check_tables(&mut c);
         self.check_placement(&mut c);
         self.check_objects(&mut c);
+        self.check_starts(&mut c);
         self.check_statics(&mut c);
         self.check_start_and_goal(&mut c);
         if let Some(o) = &self.outside {
@@ -236,11 +237,27 @@ impl ArmScene {
                         Rule::At(a) => {
                             c.finite_all("at", a);
                         }
-                        Rule::On(on) => {
-                            if !placed_before(on) {
-                                c.fail("on", format!("`{on}` {not_before}"));
+                        Rule::On(on) => match self.fixtures.get(on) {
+                            Some(f) => {
+                                let top = self.tables.0.first().map_or(0.0, |(_, t)| t.top_z);
+                                let (_, room) = f.support(top);
+                                let rad = o.shape.radius_xy();
+                                if rad > room {
+                                    c.fail(
+                                        "on",
+                                        format!(
+                                            "`{name}` reaches {rad:.3} m from its centre at some \
+                                             yaw and does not fit on `{on}`, whose surface \
+                                             reaches {room:.3} m from its centre at its narrowest"
+                                        ),
+                                    );
+                                }
                             }
-                        }
+                            None if !placed_before(on) => {
+                                c.fail("on", format!("`{on}` {not_before}, nor a fixture"));
+                            }
+                            None => {}
+                        },
                         Rule::Beside(b) => {
                             if !placed_before(&b.object) {
                                 c.fail("beside.object", format!("`{}` {not_before}", b.object));
@@ -250,6 +267,43 @@ impl ArmScene {
                     }
                 });
             });
+        }
+    }
+
+    /// Every object drawn in a region or set at a point starts on the first table and clear
+    /// of the fixtures standing on it (the default region's objects and the clutter are the
+    /// `placement.range_m` rule's).
+    fn check_starts(&self, c: &mut Checker) {
+        let Some(default) = self.default_region() else {
+            return;
+        };
+        let held = self.start.in_hand.as_deref();
+        let mut default_failed = false;
+        let clutter = (self.clutter.count > 0).then(|| ("clutter0", &self.clutter.shape));
+        let objects = self
+            .objects
+            .iter()
+            .filter(|(n, _)| Some(*n) != held)
+            .map(|(n, o)| (n, &o.shape, Some(&o.placement.rule)));
+        for (name, shape, rule) in objects.chain(clutter.map(|(n, s)| (n, s, None))) {
+            let (field, area) = match rule {
+                Some(Rule::Uniform(Some(r))) => (format!("objects.{name}.placement.region"), *r),
+                Some(Rule::At([x, y])) => {
+                    (format!("objects.{name}.placement.at"), [[*x, *x], [*y, *y]])
+                }
+                Some(Rule::Uniform(None)) | None if !default_failed => {
+                    ("placement.range_m".to_owned(), default)
+                }
+                _ => continue,
+            };
+            // Non-finite values are their own field's error.
+            if area.iter().flatten().any(|v| !v.is_finite()) || area[0][0] > area[0][1] {
+                continue;
+            }
+            if let Some(why) = self.start_unsafe(name, shape, &area) {
+                default_failed |= field == "placement.range_m";
+                c.fail(&field, why);
+            }
         }
     }
 
@@ -287,8 +341,28 @@ impl ArmScene {
             if names.iter().any(|n| n == name) {
                 c.fail(&format!("fixtures.{name}"), "an object has the same name");
             }
+            if self.tables.get(name).is_some() {
+                c.fail(&format!("fixtures.{name}"), "a table has the same name");
+            }
+        }
+        for (name, _) in self.objects.iter() {
+            if self.tables.get(name).is_some() {
+                c.fail(
+                    &format!("objects.{name}"),
+                    "a table has the same name (a leaf or goal naming it would mean either)",
+                );
+            }
         }
         for (name, r) in self.regions.iter() {
+            if let Some(Fixture::Bin(_)) = self.fixtures.get(name) {
+                c.fail(
+                    &format!("regions.{name}"),
+                    format!(
+                        "the bin `{name}` gives a region of this name already (its inside), \
+                         which this one would shadow; name it otherwise"
+                    ),
+                );
+            }
             c.under(&format!("regions.{name}"), |c| {
                 c.finite_all("centre", &r.centre);
                 c.non_negative_all("half", &r.half);
@@ -308,13 +382,25 @@ impl ArmScene {
         {
             c.fail("focus", format!("`{f}` is not an object of the scene"));
         }
-        if let Some(h) = &self.start.in_hand
-            && !self.objects.iter().any(|(n, _)| n == h)
-        {
-            c.fail(
-                "start.in_hand",
-                format!("`{h}` is not an object of the scene"),
-            );
+        if let Some(h) = &self.start.in_hand {
+            match self.objects.get(h) {
+                None => c.fail(
+                    "start.in_hand",
+                    format!("`{h}` is not an object of the scene"),
+                ),
+                // It starts with its y along the closing axis, between the open pads.
+                Some(o) if 2.0 * o.shape.half()[1] >= self.robot.hand.open_gap_m => c.fail(
+                    "start.in_hand",
+                    format!(
+                        "`{h}` is {:.4} m wide across the fingers (twice its half size along \
+                         y), and the open hand's pads are {} m apart (robot.hand.open_gap_m): \
+                         it cannot start between them",
+                        2.0 * o.shape.half()[1],
+                        self.robot.hand.open_gap_m
+                    ),
+                ),
+                Some(_) => {}
+            }
         }
         c.under("goal", |c| {
             c.non_negative("hold_s", self.goal.hold_s);
@@ -334,7 +420,9 @@ impl ArmScene {
             }
         });
         c.positive("control_hz", self.control_hz);
-        if self.horizon > MAX_HORIZON {
+        if self.horizon == 0 {
+            c.fail("horizon", "0 control periods: an episode runs at least one");
+        } else if self.horizon > MAX_HORIZON {
             c.fail(
                 "horizon",
                 format!("{} control periods: at most {MAX_HORIZON}", self.horizon),
@@ -359,6 +447,9 @@ impl ArmScene {
                         self.control_hz
                     ),
                 );
+            } else if let Some(why) = crate::util::substeps_unwhole(self.control_hz, self.sim.dt_s)
+            {
+                c.fail("control_hz", why);
             }
         }
         if let Some(g) = self.goal.condition.as_ref() {

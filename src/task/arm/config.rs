@@ -171,7 +171,8 @@ pub enum Rule {
     /// `placement.range_m` square around the first table's centre. Drawn again while too close
     /// to an object placed before.
     Uniform(Option<[[f64; 2]; 2]>),
-    /// On top of this object (placed earlier in the file), centred.
+    /// On top of this object (placed earlier in the file) or fixture (a box's top, a bin's
+    /// floor), centred.
     On(String),
     /// Beside an object.
     Beside(Beside),
@@ -457,6 +458,18 @@ impl ArmScene {
         v
     }
 
+    /// Every name a leaf can see: the movable objects, the fixtures and each bin's walls.
+    pub fn sighted_names(&self) -> Vec<String> {
+        let mut v = self.object_names();
+        for (name, f) in self.fixtures.iter() {
+            v.push(name.to_owned());
+            if let Fixture::Bin(_) = f {
+                v.extend(["x+", "x-", "y+", "y-"].map(|s| format!("{name}_wall{s}")));
+            }
+        }
+        v
+    }
+
     /// Every region name: the `regions:` and each bin's.
     pub fn region_names(&self) -> Vec<String> {
         let mut v: Vec<String> = self.regions.iter().map(|(n, _)| n.to_owned()).collect();
@@ -482,7 +495,7 @@ mod tests {
     /// A placement is one rule; none given is the scene's default region; two given is refused
     /// with how to remove the one a `--world` value merged in beside the other.
     #[test]
-    fn a_placement_is_one_rule_and_two_say_which_to_remove() {
+    fn a_placement_is_one_rule_and_two_are_named() {
         let on: Placement = serde_yaml::from_str("{ on: cubeB }").unwrap();
         assert_eq!(on.rule, Rule::On("cubeB".into()));
         let default: Placement = serde_yaml::from_str("{ yaw: [0.0, 1.0] }").unwrap();
@@ -492,7 +505,7 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(
-            e.contains("give only one of") && e.contains("`on: ~`"),
+            e.contains("give only one of") && e.contains("found `on` and `at`: remove one"),
             "{e}"
         );
     }

@@ -12,6 +12,7 @@
 //! | --- | --- |
 //! | `config.rs` | the scene file's typed configuration |
 //! | `check.rs` | every value of it checked, naming its field |
+//! | `places.rs` | where an object may start: on the table, clear of fixtures, or on one |
 //! | `build.rs` | one seed's world: fixtures, placement, robot, a start in hand |
 //! | `view.rs` | the observed view ([`ArmView`]): what a leaf may read and command |
 //! | `sensors.rs` | the view for this world, and the perception chain's step after each period |
@@ -29,6 +30,7 @@ mod config;
 mod grasp;
 mod hand;
 mod outside;
+mod places;
 mod predicates;
 mod sensors;
 mod step;
@@ -118,6 +120,9 @@ pub struct ArmEnv {
     held: Vec<bool>,
     /// The command the controllers last acted on (what a lost command leaves in place).
     applied: ArmCommand,
+    /// The movable objects that fell off the table, and when: each is out of play, held
+    /// where it fell (`step.rs`).
+    fallen: Vec<(String, f64)>,
 }
 
 /// A box-shaped region of the world: centre and half extents, m.

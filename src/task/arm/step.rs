@@ -4,7 +4,29 @@
 
 use super::{ArmEnv, ArmView};
 
+/// How far below the table's top an object's centre is off the table, m: nothing resting on
+/// it, in a bin on it or held over it gets there.
+const FALLEN_BELOW_TOP_M: f64 = 0.1;
+
 impl ArmEnv {
+    /// Takes every movable object that fell off the table out of play: held where it is, and
+    /// remembered for the referee. Left to fall, it would reach 100 m/s after 10 s and read as
+    /// a numerical blow-up, which it is not; an episode whose objects stay on the table is
+    /// untouched by this, bit for bit.
+    fn take_out_fallen(&mut self) {
+        let low = self.table_top_z - FALLEN_BELOW_TOP_M;
+        for name in &self.movable {
+            let Some(&id) = self.objects.get(name) else {
+                continue;
+            };
+            let z = self.world.object_pose(id).translation.z;
+            if z < low && !self.fallen.iter().any(|(n, _)| n == name) {
+                self.world.freeze_object(id);
+                self.fallen.push((name.clone(), self.world.time_s()));
+            }
+        }
+    }
+
     /// Advances one control period under the current command.
     pub fn step(&mut self) {
         if self.fault.is_some() {
@@ -71,6 +93,7 @@ impl ArmEnv {
             self.world.step();
         }
         self.ticks += 1;
+        self.take_out_fallen();
         if self.fault.is_none() {
             self.fault = self.world.blow_up().map(crate::task::Fault::BlowUp);
         }

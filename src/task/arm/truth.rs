@@ -107,13 +107,13 @@ impl ArmEnv {
             return Verdict {
                 success: tree_succeeded,
                 detail: String::new(),
-                failed: (!tree_succeeded).then(|| "the tree did not succeed".to_owned()),
+                failed: (!tree_succeeded).then(|| crate::task::TREE_UNSUCCESSFUL.to_owned()),
             };
         };
         let mut failed = if tree_succeeded {
             cond.why_not(&self.truth()).map(|c| format!("{c} is false"))
         } else {
-            Some("the tree did not succeed".to_owned())
+            Some(crate::task::TREE_UNSUCCESSFUL.to_owned())
         };
         if failed.is_none() && goal.hold_s > 0.0 {
             if goal.release {
@@ -144,6 +144,11 @@ impl ArmEnv {
                         goal.hold_s
                     ));
                 }
+            }
+        }
+        if let Some(why) = failed.as_mut() {
+            for (name, t) in &self.fallen {
+                why.push_str(&format!("; `{name}` fell off the table at t = {t:.2} s"));
             }
         }
         let mut detail = Vec::new();

@@ -217,7 +217,9 @@ impl HockeyConfig {
         c.fraction("rim_restitution", self.rim_restitution);
         c.fraction("mallet_restitution", self.mallet_restitution);
         c.positive("control_hz", self.control_hz);
-        if self.horizon > super::super::arm::MAX_HORIZON {
+        if self.horizon == 0 {
+            c.fail("horizon", "0 control periods: an episode runs at least one");
+        } else if self.horizon > super::super::arm::MAX_HORIZON {
             c.fail(
                 "horizon",
                 format!(
@@ -239,6 +241,9 @@ impl HockeyConfig {
                         super::super::arm::MAX_SUBSTEPS
                     ),
                 );
+            } else if let Some(why) = crate::util::substeps_unwhole(self.control_hz, self.sim.dt_s)
+            {
+                c.fail("control_hz", why);
             }
         }
         c.under("pd", |c| self.pd.check(c));
