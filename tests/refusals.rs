@@ -27,10 +27,11 @@ fn a_leaf_naming_no_object_or_region_of_the_scene_is_refused_at_its_node() {
     let e = refusal(&fixture("leaf_names.yaml"), &[]);
     let want = [
         "tests/fixtures/refusals/leaf_names.yaml:8:7: tree/sequence[0]/prime: `above`: `cubeZ` \
-         is not an object or fixture of the scene (it has cubeB, cubeA); did you mean `cubeB`?",
+         is not an object, fixture or region of the scene (it has cubeB, cubeA); did you mean \
+         `cubeB`?",
         "tests/fixtures/refusals/leaf_names.yaml:9:7: tree/sequence[1]/descend: `onto` (from \
-         the blackboard's `other`): `cubeQ` is not an object or fixture of the scene (it has \
-         cubeB, cubeA); did you mean `cubeB`?",
+         the blackboard's `other`): `cubeQ` is not an object, fixture or region of the scene \
+         (it has cubeB, cubeA); did you mean `cubeB`?",
         "tests/fixtures/refusals/leaf_names.yaml:10:7: tree/sequence[2]/in_region: `region`: \
          `bon` is not a region of the scene (it has none)",
     ];
@@ -38,7 +39,10 @@ fn a_leaf_naming_no_object_or_region_of_the_scene_is_refused_at_its_node() {
     // A bin's floor and walls are things a leaf can see; its inside is a region.
     let bin = refusal(&fixture("leaf_names_bin.yaml"), &[]);
     assert_eq!(bin.lines().count(), 2, "{bin}");
-    assert!(bin.contains("(it has cubeA, bin, bin_wallx+, bin_wallx-, bin_wally+, bin_wally-)"));
+    assert!(
+        bin.contains("(it has cubeA, bin, bin_wallx+, bin_wallx-, bin_wally+, bin_wally-)"),
+        "{bin}"
+    );
     assert!(bin.contains("`bon` is not a region of the scene (it has bin); did you mean `bin`?"));
 }
 

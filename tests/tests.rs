@@ -15,6 +15,7 @@ mod dataset;
 mod docs;
 mod export;
 mod fuzz_regressions;
+mod goals;
 mod hockey;
 mod html;
 mod loader_errors;

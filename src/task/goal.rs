@@ -1,5 +1,6 @@
 //! The goal of an arm scene, as its file writes it: a condition built from the same tests the
-//! trees' condition leaves make (`on_top`, `holding`, `in_region`, `lifted`, `upright`) joined
+//! trees' condition leaves make (`on_top`, `touching`, `holding`, `in_region`, `lifted`,
+//! `upright`) joined
 //! by `all`, `any` and `not`, and a hold time: the referee checks it once the tree has
 //! succeeded, then at every control period of the hold. Object names may be blackboard keys
 //! (`"{source}"`), resolved against the tree's initial blackboard before the run.
@@ -21,6 +22,13 @@ fn default_upright() -> f64 {
 struct ObjectOn {
     object: String,
     on: String,
+}
+
+#[derive(Clone, Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ObjectWith {
+    object: String,
+    with: String,
 }
 
 #[derive(Clone, Debug, serde::Deserialize)]
@@ -58,6 +66,7 @@ struct ObjectTilt {
 #[serde(deny_unknown_fields)]
 struct ConditionSpec {
     on_top: Option<ObjectOn>,
+    touching: Option<ObjectWith>,
     holding: Option<ObjectOnly>,
     in_region: Option<ObjectRegion>,
     lifted: Option<ObjectHeight>,
@@ -77,6 +86,13 @@ impl TryFrom<ConditionSpec> for Condition {
                     s.on_top.map(|a| Condition::OnTop {
                         object: a.object,
                         on: a.on,
+                    }),
+                ),
+                (
+                    "touching",
+                    s.touching.map(|a| Condition::Touching {
+                        object: a.object,
+                        with: a.with,
                     }),
                 ),
                 (
@@ -108,7 +124,8 @@ impl TryFrom<ConditionSpec> for Condition {
                 ("any", s.any.map(Condition::Any)),
                 ("not", s.not.map(Condition::Not)),
             ],
-            "`on_top`, `holding`, `in_region`, `lifted`, `upright`, `all`, `any` or `not`",
+            "`on_top`, `touching`, `holding`, `in_region`, `lifted`, `upright`, `all`, `any` or \
+             `not`",
         )
     }
 }
@@ -123,6 +140,13 @@ pub enum Condition {
         object: String,
         /// The lower object.
         on: String,
+    },
+    /// `object` and `with` are in contact (within the 1 mm the world counts as touching).
+    Touching {
+        /// One object.
+        object: String,
+        /// The other (an object or a fixture).
+        with: String,
     },
     /// Both pads touch `object`.
     Holding {
@@ -172,6 +196,7 @@ impl fmt::Display for Condition {
         };
         match self {
             Condition::OnTop { object, on } => write!(f, "on_top({object}, on: {on})"),
+            Condition::Touching { object, with } => write!(f, "touching({object}, with: {with})"),
             Condition::Holding { object } => write!(f, "holding({object})"),
             Condition::InRegion { object, region } => {
                 write!(f, "in_region({object}, region: {region})")
@@ -216,6 +241,10 @@ impl Condition {
                 object: r(object)?,
                 on: r(on)?,
             },
+            Condition::Touching { object, with } => Condition::Touching {
+                object: r(object)?,
+                with: r(with)?,
+            },
             Condition::Holding { object } => Condition::Holding { object: r(object)? },
             Condition::InRegion { object, region } => Condition::InRegion {
                 object: r(object)?,
@@ -242,6 +271,7 @@ impl Condition {
     pub fn names(&self, objects: &mut Vec<String>, regions: &mut Vec<String>) {
         match self {
             Condition::OnTop { object, on } => objects.extend([object.clone(), on.clone()]),
+            Condition::Touching { object, with } => objects.extend([object.clone(), with.clone()]),
             Condition::Holding { object }
             | Condition::Lifted { object, .. }
             | Condition::Upright { object, .. } => objects.push(object.clone()),
@@ -292,6 +322,7 @@ impl Condition {
         let leaf = |ok: bool| (!ok).then(|| self.to_string());
         match self {
             Condition::OnTop { object, on } => leaf(env.on_top(object, on)),
+            Condition::Touching { object, with } => leaf(env.touching(object, with)),
             Condition::Holding { object } => leaf(env.holding(object)),
             Condition::InRegion { object, region } => leaf(env.in_region(object, region)),
             Condition::Lifted { object, height } => leaf(env.lifted(object, *height)),

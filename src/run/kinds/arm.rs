@@ -61,12 +61,21 @@ impl SceneKind for ArmKind {
     }
 
     fn check_names(scene: &ArmScene, uses: &[NameUse]) -> Result<(), LoadErrors> {
-        let (seen, regions) = (scene.sighted_names(), scene.region_names());
+        let regions = scene.region_names();
+        // A region is a place target too (`descend: {onto: mat}` sets down on its floor).
+        let mut seen = scene.sighted_names();
+        seen.extend(
+            regions
+                .iter()
+                .filter(|r| !seen.contains(r))
+                .cloned()
+                .collect::<Vec<_>>(),
+        );
         let errors: Vec<LoadError> = uses
             .iter()
             .filter_map(|u| {
                 let (known, what) = match u.what {
-                    Names::Object => (&seen, "an object or fixture"),
+                    Names::Object => (&seen, "an object, fixture or region"),
                     Names::Region => (&regions, "a region"),
                 };
                 if known.contains(&u.name) {

@@ -60,6 +60,20 @@ impl<E: ArmContext> Leaf<E> for OnTop {
     }
 }
 
+struct Touching(Input<String>, Input<String>);
+
+impl<E: ArmContext> Leaf<E> for Touching {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
+        match (
+            read_str(&self.0, cx.bb, "touching: `object`"),
+            read_str(&self.1, cx.bb, "touching: `with`"),
+        ) {
+            (Some(a), Some(b)) => Status::from_bool(cx.ctx.touching(&a, &b)),
+            _ => Status::Failure,
+        }
+    }
+}
+
 struct InRegion(Input<String>, Input<String>);
 
 impl<E: ArmContext> Leaf<E> for InRegion {
@@ -176,6 +190,17 @@ pub(super) fn register<E: ArmContext>(r: &mut Registry<E>) -> Result<(), Registr
             .input::<String>("on", "the lower object")
             .naming(Names::Object),
         Arc::new(|a| Ok(Box::new(OnTop(a.input("object")?, a.input("on")?)))),
+    )?;
+    r.register(
+        KindSpec::condition(
+            "touching",
+            "succeeds while `object` and `with` are seen in contact (their boxes within 1 mm, widened by the sensor's noise)",
+        )
+        .input::<String>("object", "object name")
+        .naming(Names::Object)
+        .input::<String>("with", "the other object or fixture")
+        .naming(Names::Object),
+        Arc::new(|a| Ok(Box::new(Touching(a.input("object")?, a.input("with")?)))),
     )?;
     r.register(
         KindSpec::condition(

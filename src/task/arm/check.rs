@@ -467,7 +467,8 @@ impl ArmScene {
             names.sort();
             names.dedup();
         }
-        let (known, known_regions) = (self.object_names(), self.region_names());
+        // A fixture is a thing to rest on or touch (`on_top: {on: shelf}`, `touching`).
+        let (known, known_regions) = (self.sighted_names(), self.region_names());
         for o in objects
             .iter()
             .filter(|o| !o.starts_with('{') && !known.contains(o))
@@ -475,7 +476,7 @@ impl ArmScene {
             c.fail(
                 "goal.condition",
                 format!(
-                    "`{o}` is not an object of the scene (it has {})",
+                    "`{o}` is not an object or fixture of the scene (it has {})",
                     known.join(", ")
                 ),
             );

@@ -54,6 +54,34 @@ pub(crate) fn upright(pose: Option<Isometry3<f64>>, tolerance_rad: f64) -> bool 
     })
 }
 
+/// How far apart two objects may be and touch, m: the 1 mm the true view counts as touching,
+/// and 3 σ of the sensor's noise on each of the two positions.
+pub(crate) fn touching_within(noise_m: f64) -> f64 {
+    1e-3 + 2.0 * 3.0 * noise_m
+}
+
+/// The distance between two boxes of half extents `ha`, `hb` at poses `pa`, `pb`, m (0 when
+/// they overlap): the separating-axis bound, exact for boxes whose faces are parallel (a
+/// stack, cubes side by side) and a lower bound otherwise.
+pub(crate) fn boxes_apart(
+    pa: &Isometry3<f64>,
+    ha: &[f64; 3],
+    pb: &Isometry3<f64>,
+    hb: &[f64; 3],
+) -> f64 {
+    let d = pb.translation.vector - pa.translation.vector;
+    let axes_a: Vec<Vector3<f64>> = (0..3).map(|i| pa.rotation * Vector3::ith(i, 1.0)).collect();
+    let axes_b: Vec<Vector3<f64>> = (0..3).map(|i| pb.rotation * Vector3::ith(i, 1.0)).collect();
+    let reach = |axis: &Vector3<f64>, axes: &[Vector3<f64>], h: &[f64; 3]| -> f64 {
+        (0..3).map(|i| h[i] * axes[i].dot(axis).abs()).sum()
+    };
+    axes_a
+        .iter()
+        .chain(&axes_b)
+        .map(|n| d.dot(n).abs() - reach(n, &axes_a, ha) - reach(n, &axes_b, hb))
+        .fold(0.0, f64::max)
+}
+
 /// How far off the stacked height a stack's upper object may be, m.
 const STACKED_M: f64 = 0.005;
 /// How far above the stacked height an object may be seen and still rest on the one below, m:
@@ -390,6 +418,31 @@ mod tests {
 
     /// A cube seen 3 mm over its place is not yet on it; at 0.5 mm it is; 4 mm in is still on
     /// it (soft contacts), off its top face it is not.
+    #[test]
+    fn boxes_are_apart_by_the_gap_between_their_faces() {
+        let h = [0.02; 3];
+        // Side by side, 1 cm between faces; stacked, touching; one inside the other.
+        let d = boxes_apart(&at(0.0, 0.0, 0.0, 0.0), &h, &at(0.05, 0.0, 0.0, 0.0), &h);
+        assert!((d - 0.01).abs() < 1e-12, "{d}");
+        let d = boxes_apart(&at(0.0, 0.0, 0.0, 0.0), &h, &at(0.0, 0.0, 0.04, 0.3), &h);
+        assert!(d.abs() < 1e-12, "{d}");
+        assert_eq!(
+            boxes_apart(&at(0.0, 0.0, 0.0, 0.0), &h, &at(0.01, 0.0, 0.0, 0.0), &h),
+            0.0
+        );
+        // Turned 45° about z, the corner reaches 2√2 cm toward the other's face 5 cm away.
+        let d = boxes_apart(
+            &at(0.0, 0.0, 0.0, 0.0),
+            &h,
+            &at(0.05, 0.0, 0.0, std::f64::consts::FRAC_PI_4),
+            &h,
+        );
+        assert!(
+            (d - (0.05 - 0.02 - 0.02 * 2f64.sqrt())).abs() < 1e-12,
+            "{d}"
+        );
+    }
+
     #[test]
     fn a_cube_rests_on_another_only_at_the_stacked_height() {
         let b = Some(Vector3::new(0.0, 0.0, 0.825));

@@ -6,6 +6,7 @@
 
 use nalgebra::{Isometry3, Vector3};
 
+use super::view::region_target;
 use super::{ArmCommand, ArmEnv, ArmView, Region};
 
 impl ArmView for ArmEnv {
@@ -64,7 +65,8 @@ impl ArmView for ArmEnv {
     }
 
     fn object_half(&self, name: &str) -> Option<[f64; 3]> {
-        self.sizes.get(name).copied()
+        (self.sizes.get(name).copied())
+            .or_else(|| Some(region_target(&self.region(name)?, self.table_top_z).1))
     }
 
     fn object_names(&self) -> Vec<String> {
@@ -93,8 +95,11 @@ impl ArmView for ArmEnv {
             let then = f.observed.get(self.movable.len()).copied();
             return Some((*p, then.unwrap_or_else(|| self.kinematics().tool)));
         }
-        let id = self.objects.get(name)?;
-        Some((self.world.object_pose(*id), self.kinematics().tool))
+        let pose = match self.objects.get(name) {
+            Some(id) => self.world.object_pose(*id),
+            None => region_target(&self.region(name)?, self.table_top_z).0,
+        };
+        Some((pose, self.kinematics().tool))
     }
 
     fn observation_noise_m(&self) -> f64 {

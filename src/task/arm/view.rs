@@ -178,6 +178,24 @@ pub trait ArmView {
         predicates::upright(self.object_pose(object), tolerance_rad)
     }
 
+    /// True if `a` and `b` touch as the camera sees them: their bounding boxes at the observed
+    /// poses within the 1 mm the referee counts as touching, widened by the sensor's noise (3 σ
+    /// on each of the two positions).
+    fn touching(&self, a: &str, b: &str) -> bool {
+        match (
+            self.object_pose(a),
+            self.object_pose(b),
+            self.object_half(a),
+            self.object_half(b),
+        ) {
+            (Some(pa), Some(pb), Some(ha), Some(hb)) => {
+                predicates::boxes_apart(&pa, &ha, &pb, &hb)
+                    <= predicates::touching_within(self.observation_noise_m())
+            }
+            _ => false,
+        }
+    }
+
     /// True if `a` rests on `b` as the camera sees them: centred over its top face and at the
     /// stacked height, not above it by more than the 1 mm the referee counts as touching.
     fn on_top(&self, a: &str, b: &str) -> bool {
@@ -189,6 +207,17 @@ pub trait ArmView {
             predicates::resting_above(self.observation_noise_m()),
         )
     }
+}
+
+/// A region as a place target: a patch of no height at its floor (its bottom, or the table's
+/// top where it reaches below it), centred, unturned, as wide as the region; so `prime` comes
+/// above its centre and `descend` sets what it carries on its floor.
+pub(super) fn region_target(r: &Region, table_top_z: f64) -> (Isometry3<f64>, [f64; 3]) {
+    let floor = (r.centre.z - r.half.z).max(table_top_z);
+    (
+        Isometry3::translation(r.centre.x, r.centre.y, floor),
+        [r.half.x, r.half.y, 0.0],
+    )
 }
 
 /// The hand as the encoders give it this period: what testing an object between the pads

@@ -63,7 +63,11 @@ impl ArmView for ObservedArm {
     }
 
     fn object_half(&self, name: &str) -> Option<[f64; 3]> {
-        self.know.sizes.get(name).copied()
+        (self.know.sizes.get(name).copied()).or_else(|| {
+            Some(
+                crate::task::arm::view::region_target(&self.region(name)?, self.know.table_top_z).1,
+            )
+        })
     }
 
     fn object_names(&self) -> Vec<String> {
@@ -87,7 +91,13 @@ impl ArmView for ObservedArm {
             (self.know.fixtures.iter())
                 .find(|(n, _)| n == name)
                 .map(|(_, p)| *p)
-        })?;
+        });
+        let p = match p {
+            Some(p) => p,
+            None => {
+                crate::task::arm::view::region_target(&self.region(name)?, self.know.table_top_z).0
+            }
+        };
         Some((p, self.kinematics.tool))
     }
 
