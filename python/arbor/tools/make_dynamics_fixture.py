@@ -2,13 +2,14 @@
 implementation, for tests/robot_dynamics.rs.
 
 Not part of CI. Run: pip install pin numpy && python3 -m arbor.tools.make_dynamics_fixture [ROBOT] [--out FILE]
-ROBOT is sawyer (the default) or panda. Writes tests/fixtures/ROBOT_pinocchio.json from
+ROBOT is sawyer (the default), panda, ur5e or iiwa. Writes tests/fixtures/ROBOT_pinocchio.json from
 robots/ROBOT.urdf: for 12 seeded random configurations (q within the joint limits, random
 velocities and accelerations), the grip point's world pose and 6 x n Jacobian (LOCAL_WORLD_ALIGNED:
 linear rows then angular, world axes, about the grip point), the mass matrix (CRBA), gravity
 torques, and RNEA torques. The base is placed where the stacking scene puts it: robosuite's Stack
-puts both robots' bases at (-0.56, 0, 0.912) (base_xpos_offset["table"] of a 0.8 m table, on the
-Rethink mount), the table top at z = 0.8 with its centre at the origin.
+puts each of these robots' bases at (-0.56, 0, 0.912) (base_xpos_offset["table"] of a 0.8 m table,
+on the Rethink mount), the table top at z = 0.8 with its centre at the origin. A <mimic> tag (the
+Robotiq's second finger) is read as the plain joint it is to arbor, which ignores mimic.
 """
 import argparse
 import json
@@ -35,7 +36,7 @@ def repo_root():
     return os.getcwd()
 
 
-BASES = {"sawyer": [-0.56, 0.0, 0.912], "panda": [-0.56, 0.0, 0.912]}
+BASES = {name: [-0.56, 0.0, 0.912] for name in ("sawyer", "panda", "ur5e", "iiwa")}
 
 
 def main(argv=None):
@@ -51,6 +52,9 @@ def main(argv=None):
     with open(URDF) as f:
         xml = f.read().replace("<capsule ", "<cylinder ")
     model = pin.buildModelFromXML(xml)
+    if model.nq != model.nv or model.nv != model.njoints - 1:
+        raise SystemExit(f"{URDF}: Pinocchio reads {model.nq} positions for {model.njoints - 1} joints "
+                         "(a continuous joint, or a mimic read as one); the fixture wants one number a joint")
     masses = sum(i.mass for i in model.inertias)
     print("total moving mass", masses)
     # Place the fixed base in the world: the universe-to-first-joint placement carries it.

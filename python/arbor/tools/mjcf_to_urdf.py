@@ -1,8 +1,14 @@
 """Writes a URDF for arbor from a robosuite robot model and its gripper model (MJCF).
 
-Run: python3 -m arbor.tools.mjcf_to_urdf ROBOT [--robosuite PATH] [--out FILE]   (numpy only;
-also by its path, python3 python/arbor/tools/mjcf_to_urdf.py, without arbor installed)
-ROBOT is a key of ROBOTS below; the URDF goes to robots/ROBOT.urdf unless --out says otherwise.
+Run: python3 -m arbor.tools.mjcf_to_urdf ROBOT [--robosuite PATH] [--out FILE]
+  or python3 -m arbor.tools.mjcf_to_urdf --arm ARM --gripper GRIPPER [--name NAME] [...]
+(numpy only; also by its path, python3 python/arbor/tools/mjcf_to_urdf.py, without arbor
+installed). ROBOT is a key of ROBOTS below (panda, sawyer, ur5e, iiwa: an arm and a gripper
+each); ARM a key of ARMS (robosuite's class names: Panda, Sawyer, UR5e, IIWA, Jaco, Kinova3) and
+GRIPPER of GRIPPERS (PandaGripper, RethinkGripper, Robotiq85Gripper, Robotiq140Gripper). The URDF
+goes to robots/NAME.urdf unless --out says otherwise; NAME is ROBOT, the ROBOTS key of that arm
+and gripper, or ARM_GRIPPER in lower case (ur5e_panda). A pair this converter cannot do is
+refused naming what is missing (docs/robots.md has the table of pairs).
 PATH is robosuite's package directory (the one holding models/assets/); by default the installed
 robosuite package, found without importing it. robosuite's files are read, never copied.
 
@@ -14,6 +20,8 @@ diaginertia or fullinertia); geoms that collide (contype or conaffinity non-zero
 file's default classes): box, sphere, capsule, cylinder, and meshes (see below); motor actuators'
 ctrlrange (arm joint effort) and position actuators' ctrlrange and forcerange (finger travel and
 effort). MuJoCo quaternions (w, x, y, z) become URDF roll-pitch-yaw, inertias full tensors.
+The gripper's file is read in its robot's compiler angle (robosuite merges it into the robot's).
+A hinge without a range becomes a continuous joint (Kinova3's).
 
 Conventions, as robots/sawyer.urdf's:
 - Links are robosuite's body names. A root link `base`, a fixed `base_mount` to the arm's first
@@ -30,6 +38,23 @@ Conventions, as robots/sawyer.urdf's:
 - Fingers: one prismatic joint each, q = 0 fully open and positive closing (MuJoCo's ranges,
   which run the other way for one finger, are flipped and shifted), q from 0 to the travel: the
   part of the joint range that the finger's position actuator can command.
+- Hinged fingers (the Robotiq 2F-85 and 2F-140): each finger a 4-bar, a hinge driven by its
+  position actuator (the outer knuckle) carrying the pad's body (the inner finger) on a passive
+  hinge, with a second bar (the inner knuckle) that closes the parallelogram. arbor's gripper is
+  two pads closing along one axis, so each finger becomes one prismatic joint named as its
+  driven hinge, its link the pad's body: the pad keeps its orientation (the passive hinge turned
+  back by the driven angle, as the parallelogram does; the files' tendons and equalities, which
+  tie the joints otherwise, are reported and not read), and the travel is the pad's move across
+  the gripper over the actuator's range, computed from the file's kinematics (the 2F-85: 42.25 mm
+  a finger, open gap 85.4 mm). Departure: the pad's arc becomes a straight closing path, through
+  the pad's closed position (where robosuite puts the grip site); the open pad is really higher,
+  toward the wrist (the 2F-85: 13.9 mm; 2 mm at a 40 mm grasp). The linkage's other bodies (the
+  knuckles) lend their masses to their side's finger and lose their shapes (they turn; a finger
+  link only slides). The second finger's joint carries <mimic> of the first, as documentation:
+  robosuite drives both with one command; arbor's loader ignores mimic, so each is a joint.
+  The fingers get the entry's finger_effort (the actuator's limit is a torque) and finger_damping.
+  Any other jointed gripper (three fingers, joints off the pads' chains, hinges not parallel) is
+  refused.
 Departures from the MJCF, each for a reason:
 - Finger inertias from a box: robosuite's mass and centre of mass (the finger body and its tip
   body together), the rotational inertia of a solid box, the box bounding the finger's collision
@@ -44,7 +69,15 @@ Departures from the MJCF, each for a reason:
   meshes everywhere but at the finger pads; without this its arm, hand and fingers would have no
   shape at all.)
 - Placeholder bodies (no joint, mass 1e-4 kg or less) lose their mass; their collision shapes stay.
+- Bodies with collision geoms but no inertial, whose mass MuJoCo infers from the geoms (density
+  1000, a mesh's convex hull): welded to the fixed base (UR5e's and IIWA's fixed_base_link) they
+  fold in massless, since no joint moves them and the dynamics never see their mass; anywhere
+  else they are refused, unless the entry gives the inertial (`inertials`: MuJoCo's inference
+  read off robosuite's compiled model, the Robotiq 2F-140's root body), as this converter does
+  not infer one.
 - Velocity limits come from the robot's entry (MJCF has none): the maker's data sheet.
+- Hinged fingers' damping from the gripper's entry (finger_damping: 100 N s/m, robosuite's slide
+  fingers' value; the Robotiq's hinges have none, and an undamped finger chatters in arbor's world).
 Kept as robosuite has them though they are not a real arm's: every mass and inertia but the
 fingers' (the Panda's links carry round placeholders, e.g. 0.3 kg m^2 on a 3 kg link, and its
 gripper body 0.09 kg m^2 at 0.17 m out), because robosuite's controllers and physics run on them.
@@ -80,43 +113,155 @@ def repo_root():
             return d
     return os.getcwd()
 
-# Per robot: the MJCF files (under robosuite/models/assets/), the hand body the gripper mounts on,
-# the finger pad geoms (left, right: the gripper class's `_important_geoms` fingerpads), velocity
-# limits, and the departures particular to it.
-ROBOTS = {
-    "panda": dict(
+# The arms, by robosuite's class name: the MJCF file (under robosuite/models/assets/), the hand
+# body the gripper mounts on (robosuite's eef_name), velocity limits (MJCF has none: the maker's
+# data sheet), and the departures particular to it: mesh_fit (geom name: (box or capsule, 1 or
+# 2 pieces)), drop_bodies, drop_geoms, box_geoms (cylinders written as their bounding box),
+# inertia_from_box (links whose inertia is their shapes' bounding box's), finger_inertial,
+# inertials (body name: dict(mass, pos, quat, diaginertia) for a body the file gives none).
+# An arm whose MJCF cannot be read here would be listed with `refused`, the reason.
+ARMS = {
+    "Panda": dict(
         robot="robots/panda/robot.xml",
-        gripper="grippers/panda_gripper.xml",
         hand="right_hand",
-        pads=("finger1_pad_collision", "finger2_pad_collision"),
-        # Franka Emika Panda data sheet, rad/s; finger: franka_description's hand, m/s.
+        # Franka Emika Panda data sheet, rad/s.
         velocity=(2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61),
-        finger_velocity=0.2,
-        # robosuite's Panda collides with meshes only, but for the finger pads. Two boxes bound
-        # each mesh more tightly than one or two capsules (1.2-2.1 times its volume, against 1.8-3.6).
-        mesh_fit={name: ("box", 2) for name in
-                  [f"link{i}_collision" for i in range(8)] + ["hand_collision", "finger1_collision", "finger2_collision"]},
+        # robosuite's Panda collides with meshes only. Two boxes bound each mesh more tightly than
+        # one or two capsules (1.2-2.1 times its volume, against 1.8-3.6).
+        mesh_fit={f"link{i}_collision": ("box", 2) for i in range(8)},
     ),
-    "sawyer": dict(
+    "Sawyer": dict(
         robot="robots/sawyer/robot.xml",
-        gripper="grippers/rethink_gripper.xml",
         hand="right_hand",
-        pads=("l_fingerpad_g0", "r_fingerpad_g0"),
         # Rethink's Sawyer URDF (intera), rad/s.
         velocity=(1.74, 1.328, 1.957, 1.957, 3.485, 3.485, 4.545),
+        # No head (the display, 1.58 kg on right_l0), as robots/sawyer.urdf chose by hand.
+        drop_bodies=("head",),
+    ),
+    "UR5e": dict(
+        robot="robots/ur5e/robot.xml",
+        hand="right_hand",
+        # Universal Robots' UR5e data sheet: 180 deg/s at every joint.
+        velocity=(3.14159265,) * 6,
+        # robosuite's UR5e collides with meshes only (and a 1 cm box inside wrist3's mesh). Two
+        # boxes bound each mesh in the least volume of one or two boxes or capsules (0.90-0.98
+        # times one box's, 0.64-0.79 times one capsule's).
+        mesh_fit={name: ("box", 2) for name in ["base_col", "shoulder_col", "upperarm_col", "forearm_col",
+                                                 "wrist1_col", "wrist2_col", "wrist3_col"]},
+        drop_geoms=("wrist3_col2",),
+    ),
+    "IIWA": dict(
+        robot="robots/iiwa/robot.xml",
+        hand="right_hand",
+        # KUKA LBR iiwa 7 R800 data sheet: 98, 98, 100, 130, 140, 180, 180 deg/s.
+        velocity=(1.71042267, 1.71042267, 1.74532925, 2.26892803, 2.44346095, 3.14159265, 3.14159265),
+        # Meshes only; two boxes each, as the UR5e's (the least volume of the four fits but for
+        # link_6, where one capsule is 4 % less).
+        mesh_fit={f"link_{i}_collision": ("box", 2) for i in range(8)},
+    ),
+    "Jaco": dict(
+        robot="robots/jaco/robot.xml",
+        hand="right_hand",
+        # Kinova's j2s7s300 URDF (kinova-ros): 36 deg/s for the first four joints, 48 for the wrist.
+        velocity=(0.62831853,) * 4 + (0.83775804,) * 3,
+        mesh_fit={name: ("box", 2) for name in ["base_collision", "s_collision", "ah1_collision", "ah2_collision",
+                                                 "f_collision", "ws1_collision", "ws2_collision"]},
+    ),
+    "Kinova3": dict(
+        robot="robots/kinova3/robot.xml",
+        hand="right_hand",
+        # Kinova's Gen3 URDF (kortex_description): 1.3963 rad/s large actuators, 1.2218 small.
+        velocity=(1.3963,) * 4 + (1.2218,) * 3,
+        mesh_fit={name: ("box", 2) for name in ["base_collision", "s_collision", "ha1_collision", "ha2_collision",
+                                                 "f_collision", "w1_collision", "w2_collision", "b_collision"]},
+    ),
+}
+
+# The grippers, by robosuite's class name: the MJCF file, the finger pad geoms (left, right: the
+# gripper class's `_important_geoms` fingerpads), the fingers' velocity limit, m/s, and for a
+# gripper whose fingers are hinged (a parallel linkage, below) each finger's force limit, N.
+GRIPPERS = {
+    "PandaGripper": dict(
+        gripper="grippers/panda_gripper.xml",
+        pads=("finger1_pad_collision", "finger2_pad_collision"),
+        finger_velocity=0.2,  # franka_description's hand, m/s
+        # Meshes everywhere but at the finger pads, fitted as the Panda arm's.
+        mesh_fit={name: ("box", 2) for name in ["hand_collision", "finger1_collision", "finger2_collision"]},
+    ),
+    "RethinkGripper": dict(
+        gripper="grippers/rethink_gripper.xml",
+        pads=("l_fingerpad_g0", "r_fingerpad_g0"),
         finger_velocity=0.2,
         # What robots/sawyer.urdf (python/make_sawyer_urdf.py) chose by hand, kept so that this
-        # reproduces it: no head (the display, 1.58 kg on right_l0); the knuckle boxes g1 lie inside
-        # the gripper base's box and the fingertip boxes duplicate the pads; the gripper base's
-        # cylinder as its bounding box and its inertia (a 3e-8 kg m^2 placeholder) from that box;
-        # the fingers' centre of mass and inertia box picked by hand.
-        drop_bodies=("head",),
+        # reproduces it: the knuckle boxes g1 lie inside the gripper base's box and the fingertip
+        # boxes duplicate the pads; the gripper base's cylinder as its bounding box and its
+        # inertia (a 3e-8 kg m^2 placeholder) from that box; the fingers' centre of mass and
+        # inertia box picked by hand.
         drop_geoms=("l_finger_g1", "r_finger_g1", "l_fingertip_g0", "r_fingertip_g0"),
         box_geoms=("gripper_base_col",),
         inertia_from_box=("gripper_base",),
         finger_inertial={"com": (0.0, 0.011, 0.05), "box": (0.01, 0.0135, 0.075)},
     ),
+    "Robotiq85Gripper": dict(
+        gripper="grippers/robotiq_gripper_85.xml",
+        pads=("left_fingerpad_collision", "right_fingerpad_collision"),
+        # Robotiq 2F-85 data sheet: closing speed 20-150 mm/s, grip force 20-235 N.
+        finger_velocity=0.15,
+        finger_effort=235.0,
+        # The file's hinges have no damping; robosuite's slide fingers (Panda, Rethink) have 100
+        # N s/m. Undamped, the 74 g finger squeezing at 10 N chatters in arbor's world and shakes
+        # the held cube (the UR5e's stack: 66 of 100 at kp 1500; 100 of 100 with 10 or 100).
+        finger_damping=100.0,
+        # The base's mesh as two boxes, each inner finger's as one; the fingertip boxes lie
+        # behind the pads (0.3 mm back), so the pads are what touches.
+        mesh_fit={name: ("box", 2) for name in ["hand_collision", "left_inner_finger_collision",
+                                                 "right_inner_finger_collision"]},
+        drop_geoms=("left_fingertip_collision", "right_fingertip_collision"),
+    ),
+    "Robotiq140Gripper": dict(
+        gripper="grippers/robotiq_gripper_140.xml",
+        pads=("left_fingerpad_collision", "right_fingerpad_collision"),
+        # Robotiq 2F-140 data sheet: closing speed 30-250 mm/s, grip force 10-125 N.
+        finger_velocity=0.25,
+        finger_effort=125.0,
+        finger_damping=100.0,  # as the 2F-85's
+        # Its root body collides but has no inertial: MuJoCo 3.3.7 infers one from the hand's
+        # mesh (its convex hull at density 1000). Read off robosuite's compiled model
+        # (body_mass, body_ipos, body_iquat, body_inertia), since this converter does not infer.
+        inertials={"right_gripper": dict(mass=0.561562, pos=(6.29453e-05, 1.0767e-07, -0.0960734),
+                                         quat=(0.706797, 0.0051479, 0.00513523, 0.707379),
+                                         diaginertia=(5.02449e-04, 4.32899e-04, 3.47758e-04))},
+        mesh_fit={name: ("box", 2) for name in ["hand_collision", "left_inner_finger_collision",
+                                                 "right_inner_finger_collision"]},
+        drop_geoms=("left_fingertip_collision", "right_fingertip_collision"),
+    ),
 }
+
+# The robots shipped in robots/, each an arm and a gripper: `arbor.tools.mjcf_to_urdf NAME`
+# writes robots/NAME.urdf.
+ROBOTS = {
+    "panda": ("Panda", "PandaGripper"),
+    "sawyer": ("Sawyer", "RethinkGripper"),
+    "ur5e": ("UR5e", "Robotiq85Gripper"),
+    "iiwa": ("IIWA", "PandaGripper"),
+}
+
+
+def options(arm, gripper):
+    """One robot's options: its arm's and its gripper's entries merged (mesh_fit and drop_geoms
+    joined), with the file names."""
+    if arm not in ARMS:
+        raise SystemExit(f"arm {arm!r} is not known here; known: {', '.join(sorted(ARMS))}")
+    if gripper not in GRIPPERS:
+        raise SystemExit(f"gripper {gripper!r} is not known here; known: {', '.join(sorted(GRIPPERS))}")
+    a, g = ARMS[arm], GRIPPERS[gripper]
+    if "refused" in a:
+        raise SystemExit(f"arm {arm}: {a['refused']}")
+    opts = {**a, **g, "arm": arm, "gripper_name": gripper}
+    opts["mesh_fit"] = {**a.get("mesh_fit", {}), **g.get("mesh_fit", {})}
+    opts["drop_geoms"] = tuple(a.get("drop_geoms", ())) + tuple(g.get("drop_geoms", ()))
+    return opts
+
 
 PLACEHOLDER_MASS = 1e-4
 
@@ -187,11 +332,13 @@ def numbers(s):
 class Mjcf:
     """One MJCF file: its default classes and its bodies."""
 
-    def __init__(self, path):
+    def __init__(self, path, angle=None):
+        """`angle` overrides the file's compiler angle: robosuite merges a gripper's file (which
+        says none, MuJoCo's default being degrees) into its robot's, whose angle then holds."""
         self.path = path
         self.root = ET.parse(path).getroot()
         comp = self.root.find("compiler")
-        self.angle = comp.get("angle", "degree") if comp is not None else "degree"
+        self.angle = angle or (comp.get("angle", "degree") if comp is not None else "degree")
         self.defaults = {}
         for d in self.root.findall("default"):
             self._read_defaults(d, {})
@@ -256,9 +403,9 @@ class Mjcf:
                 body["geoms"].append(a)
             elif child.tag == "body":
                 body["children"].append(self._body(child, childclass))
-        if body["inertial"] is None and body["geoms"]:
-            raise SystemExit(f"{self.path}: body {body['name']} has collision geoms but no inertial "
-                             "(MuJoCo would infer one from the geoms; not supported)")
+        # A body with collision geoms and no inertial gets its mass from its geoms in MuJoCo
+        # (density 1000). Welded to the fixed base it moves nothing; convert() checks which.
+        body["inferred_mass"] = body["inertial"] is None and bool(body["geoms"])
         return body
 
     def actuators(self):
@@ -267,6 +414,18 @@ class Mjcf:
         for a in (act if act is not None else []):
             out[a.get("joint")] = dict(kind=a.tag, ctrlrange=numbers(a.get("ctrlrange", "0 0")),
                                        forcerange=numbers(a.get("forcerange")) if "forcerange" in a.attrib else None)
+        return out
+
+    def couplings(self):
+        """Names of the joints tied by tendons or equality constraints (the file's own coupling
+        of a linkage's joints; reported, not used)."""
+        out = []
+        for tag in ("tendon", "equality"):
+            sec = self.root.find(tag)
+            for el in (sec if sec is not None else []):
+                tied = [j.get("joint") for j in el.findall("joint")] or [
+                    el.get(k) for k in ("joint1", "joint2", "tendon1", "tendon2", "body1", "body2") if el.get(k)]
+                out.append((tag, el.get("name"), tied))
         return out
 
 
@@ -508,19 +667,187 @@ class Link:
         self.inertial = None  # (mass, com, inertia) once settled
 
 
-def convert(robot_name, robosuite_dir):
-    opts = ROBOTS[robot_name]
+def rot_axis(a, q):
+    """The rotation by q about the axis a."""
+    a = np.asarray(a, dtype=float) / np.linalg.norm(a)
+    k = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+    return np.eye(3) + math.sin(q) * k + (1 - math.cos(q)) * k @ k
+
+
+def parallel_linkage(gripper_root, grip, actuators, opts):
+    """Replaces hinged fingers by prismatic ones (see the docstring's "Hinged fingers"), in the
+    gripper's body tree; returns what it did per finger, or None for a gripper whose fingers
+    slide already. Refuses, naming what is missing, a gripper that is neither."""
+    gname, gfile = opts["gripper_name"], opts["gripper"]
+    pose = {id(b): t for b, t in walk(gripper_root, np.linalg.inv(gripper_root["tf"]))}
+    parent = {id(c): b for b, _ in walk(gripper_root) for c in b["children"]}
+
+    def chain(body):
+        out = []
+        while body is not gripper_root:
+            out.append(body)
+            body = parent[id(body)]
+        return out[::-1]
+
+    holders = []
+    for pad in opts["pads"]:
+        found = [b for b, _ in walk(gripper_root) if any(g.get("name") == pad for g in b["geoms"])]
+        if not found:
+            raise SystemExit(f"gripper {gname}: {gfile} has no collision geom {pad} (the entry's pads)")
+        holders.append(found[0])
+    jointed = [[b for b in chain(h) if b["joints"]] for h in holders]
+    kinds = [[j["kind"] for b in c for j in b["joints"]] for c in jointed]
+    if all(k == ["slide"] for k in kinds):
+        return None
+    fingers = []
+    for pad, h, c, k in zip(opts["pads"], holders, jointed, kinds):
+        names = [j["name"] for b in c for j in b["joints"]]
+        if k != ["hinge", "hinge"]:
+            raise SystemExit(
+                f"gripper {gname}: the pad {pad} hangs from the joints {names} ({', '.join(k) or 'none'}); "
+                "this converter takes fingers on one slide joint each, or a parallel linkage: a hinge "
+                "driven by a position actuator carrying the pad's body on one passive hinge")
+        driven, passive = c
+        jd, jp = driven["joints"][0], passive["joints"][0]
+        act = actuators.get(jd["name"])
+        if act is None or act["kind"] != "position":
+            raise SystemExit(f"gripper {gname}: the pad {pad}'s first hinge {jd['name']} has no position "
+                             "actuator; a parallel linkage is driven at its first hinge")
+        if "finger_effort" not in opts:
+            raise SystemExit(f"gripper {gname}: its fingers are hinged; its GRIPPERS entry must give "
+                             "finger_effort (N: the actuator's limit is a torque)")
+        t_d = pose[id(driven)]
+        t_dp = np.linalg.inv(t_d) @ pose[id(passive)]
+        a_d = jd["axis"] / np.linalg.norm(jd["axis"])
+        a_p = jp["axis"] / np.linalg.norm(jp["axis"])
+        s = float(a_d @ (t_dp[:3, :3] @ a_p))
+        if abs(abs(s) - 1) > 1e-6:
+            raise SystemExit(f"gripper {gname}: the hinges {jd['name']} and {jp['name']} are not parallel; "
+                             "a parallel linkage turns its pad's body back by the driven angle")
+        s = math.copysign(1.0, s)
+        geom = next(g for g in h["geoms"] if g.get("name") == pad)
+        pad_tf = (np.linalg.inv(pose[id(passive)]) @ pose[id(h)]
+                  @ tf(numbers(geom.get("pos", "0 0 0")), quat_to_matrix(*numbers(geom.get("quat", "1 0 0 0")))))
+
+        def body_at(q, t_d=t_d, a_d=a_d, t_dp=t_dp, a_p=a_p, s=s):
+            # The passive hinge turned back by the driven angle: the pad's body keeps its turn.
+            return t_d @ tf(rot=rot_axis(a_d, q)) @ t_dp @ tf(rot=rot_axis(a_p, -s * q))
+
+        lo = max(jd["range"][0], act["ctrlrange"][0]) if jd["range"] else act["ctrlrange"][0]
+        hi = min(jd["range"][1], act["ctrlrange"][1]) if jd["range"] else act["ctrlrange"][1]
+        fingers.append(dict(pad=pad, driven=driven, passive=passive, holder=h, joint=jd, passive_joint=jp,
+                            lo=lo, hi=hi, body_at=body_at, pad_tf=pad_tf, geom=geom))
+
+    def pad_at(f, q):
+        return (f["body_at"](q) @ f["pad_tf"])[:3, 3]
+
+    mids = [pad_at(f, (f["lo"] + f["hi"]) / 2) for f in fingers]
+    for i, f in enumerate(fingers):
+        d = [np.linalg.norm(pad_at(f, q) - mids[1 - i]) for q in (f["lo"], f["hi"])]
+        f["q_open"], f["q_closed"] = (f["lo"], f["hi"]) if d[0] > d[1] else (f["hi"], f["lo"])
+    closing = pad_at(fingers[0], fingers[0]["q_open"]) - pad_at(fingers[1], fingers[1]["q_open"])
+    closing /= np.linalg.norm(closing)
+    for i, f in enumerate(fingers):
+        u = -closing if i == 0 else closing  # toward the other finger
+        p_open, p_closed = pad_at(f, f["q_open"]), pad_at(f, f["q_closed"])
+        travel = float((p_closed - p_open) @ u)
+        if travel <= 0:
+            raise SystemExit(f"gripper {gname}: the pad {f['pad']} does not close over its actuator's range")
+        f["travel"] = travel
+        # The arc's departure from the straight path, which runs through the closed end.
+        qs = np.linspace(f["q_open"], f["q_closed"], 201)
+        off = [pad_at(f, q) - p_closed - ((pad_at(f, q) - p_closed) @ u) * u for q in qs]
+        f["arc_offset"] = p_open - p_closed - ((p_open - p_closed) @ u) * u
+        f["arc_max"] = max(float(np.linalg.norm(o)) for o in off)
+        # The finger body at arbor's q = 0: turned as the pad's body always is, where the closed
+        # pad is less the travel along u.
+        t0 = f["body_at"](f["q_closed"]).copy()
+        t0[:3, 3] -= travel * u
+        f["tf0"] = t0
+
+    # The linkage's other bodies: each hinged body nearest the gripper root (a driven hinge, an
+    # inner knuckle) and what hangs from it, but the pads' bodies. Their masses join the finger
+    # on their side (a finger's driven body its finger's, the others by where their hinge is);
+    # their shapes are dropped: they turn, and a finger link only slides.
+    tops = [b for b, _ in walk(gripper_root) if b["joints"] and not any(x["joints"] for x in chain(b)[:-1])]
+    driving = [j["name"] for b, _ in walk(gripper_root) for j in b["joints"]
+               if j["name"] in actuators and not any(j is f["joint"] for f in fingers)]
+    if driving:
+        raise SystemExit(f"gripper {gname}: the actuated joints {driving} drive neither pad; arbor's gripper "
+                         "is two fingers closing along one axis")
+    kept = {id(x) for f in fingers for x, _ in walk(f["passive"])}
+    parts = [[], []]
+    dropped = []
+    for top in tops:
+        side = next((i for i, f in enumerate(fingers) if f["driven"] is top), None)
+        if side is None:
+            side = 0 if pose[id(top)][:3, 3] @ closing > 0 else 1
+        inv0 = np.linalg.inv(fingers[side]["tf0"])
+        for b, _ in walk(top):
+            if id(b) in kept:
+                continue
+            if b["inferred_mass"]:
+                raise SystemExit(f"gripper {gname}: the linkage body {b['name']} has collision geoms "
+                                 "but no inertial (MuJoCo infers its mass from them; this converter does not)")
+            dropped.extend(g.get("name", "?") for g in b["geoms"])
+            if b["inertial"] is not None:
+                m, com, inertia = b["inertial"]
+                t = inv0 @ pose[id(b)]
+                parts[side].append((m, t[:3, :3] @ com + t[:3, 3], t[:3, :3] @ inertia @ t[:3, :3].T))
+    for i, f in enumerate(fingers):
+        u = -closing if i == 0 else closing
+        jd = f["joint"]
+        own = [f["passive"]["inertial"]] if f["passive"]["inertial"] is not None else []
+        f["body"] = dict(f["passive"], tf=f["tf0"], inferred_mass=False,
+                         inertial=combine(own + parts[i]) if own + parts[i] else None,
+                         joints=[dict(name=jd["name"], kind="slide", axis=f["tf0"][:3, :3].T @ u,
+                                      range=[0.0, f["travel"]], damping=opts.get("finger_damping", jd["damping"]))])
+        actuators[jd["name"]] = dict(kind="position", ctrlrange=[0.0, f["travel"]],
+                                     forcerange=[-opts["finger_effort"], opts["finger_effort"]])
+    removed = {id(t) for t in tops}
+    for b, _ in list(walk(gripper_root)):
+        b["children"] = [c for c in b["children"] if id(c) not in removed]
+    gripper_root["children"].extend(f["body"] for f in fingers)
+    return dict(fingers=fingers, closing=closing, dropped=dropped, couplings=grip.couplings())
+
+
+def convert(robot_name, robosuite_dir, opts=None):
+    opts = opts or options(*ROBOTS[robot_name])
     assets = os.path.join(robosuite_dir, "models", "assets")
     arm = Mjcf(os.path.join(assets, opts["robot"]))
-    grip = Mjcf(os.path.join(assets, opts["gripper"]))
     if arm.angle != "radian":
         raise SystemExit(f"{arm.path}: compiler angle {arm.angle}; robosuite's robots use radian")
+    grip = Mjcf(os.path.join(assets, opts["gripper"]), angle=arm.angle)
     actuators = {**arm.actuators(), **grip.actuators()}
     (root,) = arm.bodies()
     gripper_root, = grip.bodies()
-    hand = next(b for b, _ in walk(root) if b["name"] == opts["hand"])
+    hands = [b for b, _ in walk(root) if b["name"] == opts["hand"]]
+    if not hands:
+        raise SystemExit(f"arm {opts['arm']}: {opts['robot']} has no body {opts['hand']} (the entry's hand)")
+    hand = hands[0]
+    eefs = [b for b, _ in walk(gripper_root) if b["name"] == "eef"]
+    if not eefs:
+        raise SystemExit(f"gripper {opts['gripper_name']}: {opts['gripper']} has no body eef (robosuite's grip site)")
+    eef = eefs[0]
+    for b, _ in list(walk(root)) + list(walk(gripper_root)):
+        given = opts.get("inertials", {}).get(b["name"])
+        if given:
+            rot = quat_to_matrix(*given["quat"])
+            b["inertial"] = (given["mass"], np.array(given["pos"]), rot @ np.diag(given["diaginertia"]) @ rot.T)
+            b["inferred_mass"] = False
+    linkage = parallel_linkage(gripper_root, grip, actuators, opts)
     hand["children"].append(gripper_root)
-    eef = next(b for b, _ in walk(gripper_root) if b["name"] == "eef")
+
+    # Bodies whose mass MuJoCo infers from their geoms: only where it moves nothing.
+    def check_inferred(body, moving):
+        moving = moving or bool(body["joints"])
+        if body["inferred_mass"] and moving and body["name"] not in opts.get("drop_bodies", ()):
+            raise SystemExit(f"{body['file'].path}: body {body['name']} has collision geoms but no inertial: MuJoCo "
+                             "infers its mass from the geoms (density 1000), which this converter does not; "
+                             "such a body is taken only welded to the fixed base, where its mass moves nothing")
+        for c in body["children"]:
+            check_inferred(c, moving)
+    check_inferred(root, False)
 
     # The fingers: bodies of the gripper with a slide joint, in the order of the pads.
     poses = dict((b["name"], (b, t)) for b, t in walk(gripper_root, np.linalg.inv(gripper_root["tf"])))
@@ -529,8 +856,10 @@ def convert(robot_name, robosuite_dir):
         holder = next(b for b, _ in walk(gripper_root) if any(g.get("name") == pad for g in b["geoms"]))
         finger = next(b for b, _ in walk(gripper_root) if b["joints"] and any(holder is d for d, _ in walk(b)))
         (j,) = finger["joints"]
-        assert j["kind"] == "slide", finger["name"]
-        act = actuators[j["name"]]
+        act = actuators.get(j["name"])
+        if act is None or act["kind"] != "position" or not act["forcerange"]:
+            raise SystemExit(f"gripper {opts['gripper_name']}: the finger joint {j['name']} has no position "
+                             "actuator with a forcerange (its travel and effort)")
         lo, hi = max(j["range"][0], act["ctrlrange"][0]), min(j["range"][1], act["ctrlrange"][1])
         geom = next(g for g in holder["geoms"] if g.get("name") == pad)
         # Pad centre in the gripper root's frame as a function of q, and the pad's half-size.
@@ -538,6 +867,11 @@ def convert(robot_name, robosuite_dir):
         pad_tf = holder_in_finger @ tf(numbers(geom.get("pos", "0 0 0")), quat_to_matrix(*numbers(geom.get("quat", "1 0 0 0"))))
         fingers.append(dict(body=finger, joint=j, lo=lo, hi=hi, pad_tf=pad_tf,
                             pad_half=np.array(numbers(geom["size"])), actuator=act))
+    finger_ids = {id(f["body"]) for f in fingers}
+    others = [j["name"] for b, _ in walk(gripper_root) if id(b) not in finger_ids for j in b["joints"]]
+    if others:
+        raise SystemExit(f"gripper {opts['gripper_name']}: joints {others} are neither a pad's finger nor "
+                         "part of a parallel linkage; arbor's gripper is two fingers closing along one axis")
 
     def pad_centre(f, q):
         t = poses[f["body"]["name"]][1] @ tf(f["joint"]["axis"] * q) @ f["pad_tf"]
@@ -560,7 +894,9 @@ def convert(robot_name, robosuite_dir):
 
     c0, c1 = pad_centre(fingers[0], fingers[0]["open"])[0], pad_centre(fingers[1], fingers[1]["open"])[0]
     closing = (c0 - c1) / np.linalg.norm(c0 - c1)
-    assert abs(closing[2]) < 1e-6, "the fingers must close across the gripper's z"
+    if abs(closing[2]) > 1e-6:
+        raise SystemExit(f"gripper {opts['gripper_name']}: its open pads lie {closing[2]:+.3g} apart along the "
+                         "gripper's z per unit of their distance; arbor's fingers close across the gripper's z")
     theta = math.atan2(closing[1], closing[0]) - math.pi / 2
     quarter = round(theta / (math.pi / 2)) * math.pi / 2
     if abs(theta - quarter) < 1e-4:
@@ -606,13 +942,23 @@ def convert(robot_name, robosuite_dir):
                                    lower=0.0, upper=f["travel"],
                                    effort=max(abs(x) for x in f["actuator"]["forcerange"]),
                                    velocity=opts["finger_velocity"], damping=j["damping"] or 0.0))
+                if linkage and f is fingers[1]:
+                    joints[-1]["mimic"] = fingers[0]["joint"]["name"]
             else:
-                act = actuators[j["name"]]
-                assert act["kind"] == "motor", j["name"]
+                act = actuators.get(j["name"])
+                if act is None or act["kind"] != "motor":
+                    raise SystemExit(f"arm {opts['arm']}: joint {j['name']} has no motor actuator "
+                                     "(its torque limit); robosuite's arms drive every joint by torque")
+                if len(arm_joints) >= len(opts["velocity"]):
+                    raise SystemExit(f"arm {opts['arm']}: more joints than the entry's {len(opts['velocity'])} velocity limits")
                 arm_joints.append(j["name"])
-                joints.append(dict(name=j["name"], type="revolute" if j["kind"] == "hinge" else "prismatic",
+                kind = "revolute" if j["kind"] == "hinge" else "prismatic"
+                if j["range"] is None and kind == "prismatic":
+                    raise SystemExit(f"arm {opts['arm']}: slide joint {j['name']} has no range")
+                joints.append(dict(name=j["name"], type=kind if j["range"] else "continuous",
                                    parent=parent_link.name, child=name, tf=t, axis=j["axis"],
-                                   lower=j["range"][0], upper=j["range"][1],
+                                   lower=j["range"][0] if j["range"] else None,
+                                   upper=j["range"][1] if j["range"] else None,
                                    effort=max(abs(x) for x in act["ctrlrange"]),
                                    velocity=opts["velocity"][len(arm_joints) - 1],
                                    damping=0.1 if j["damping"] is None else j["damping"]))
@@ -662,7 +1008,7 @@ def convert(robot_name, robosuite_dir):
         m, com, _ = link.inertial
         link.inertial = (m, com, box_inertia(m, pts.max(0) - pts.min(0)))
     info = dict(gripper_info, arm_joints=arm_joints, links=links, joints=joints,
-                finger_joints=[f["joint"]["name"] for f in fingers])
+                finger_joints=[f["joint"]["name"] for f in fingers], linkage=linkage)
     return info
 
 
@@ -703,8 +1049,11 @@ def joint_xml(j):
     if j["type"] != "fixed":
         a = clean(j["axis"])
         out += (f'<axis xyz="{fmt(a[0])} {fmt(a[1])} {fmt(a[2])}"/>'
-                f'<limit lower="{fmt(j["lower"])}" upper="{fmt(j["upper"])}" effort="{fmt(j["effort"])}" velocity="{fmt(j["velocity"])}"/>'
+                + (f'<limit lower="{fmt(j["lower"])}" upper="{fmt(j["upper"])}" ' if j["lower"] is not None else '<limit ')
+                + f'effort="{fmt(j["effort"])}" velocity="{fmt(j["velocity"])}"/>'
                 f'<dynamics damping="{fmt(j["damping"])}"/>')
+    if "mimic" in j:
+        out += f'<mimic joint="{j["mimic"]}" multiplier="1" offset="0"/>'
     return out + "</joint>"
 
 
@@ -713,10 +1062,10 @@ def robosuite_version(path):
     return m.group(1) if m else "unknown"
 
 
-def write(robot_name, info, robosuite_dir, out):
-    opts = ROBOTS[robot_name]
+def write(robot_name, info, robosuite_dir, out, command=None):
+    opts = info["opts"]
     lines = ['<?xml version="1.0"?>',
-             f'<!-- Generated by arbor.tools.mjcf_to_urdf {robot_name} from robosuite {robosuite_version(robosuite_dir)}\'s '
+             f'<!-- Generated by arbor.tools.mjcf_to_urdf {command or robot_name} from robosuite {robosuite_version(robosuite_dir)}\'s '
              f'{opts["robot"]} and {opts["gripper"]}. -->',
              f'<robot name="{robot_name}">']
     joint_to = {j["child"]: j for j in info["joints"]}
@@ -739,24 +1088,54 @@ def summary(robot_name, info):
     print(f"  gripper_base is the gripper root turned {math.degrees(info['theta']):.6g} deg about z; closes along its y")
     print(f"  total mass {mass:.6g} kg; effort limits "
           f"{[j['effort'] for j in info['joints'] if j['name'] in info['arm_joints']]}")
+    lk = info.get("linkage")
+    if lk:
+        for f in lk["fingers"]:
+            off = f["arc_offset"]
+            print(f"  {f['joint']['name']}: a parallel linkage, {f['joint']['name']} {f['q_open']:.4g} -> "
+                  f"{f['q_closed']:.4g} rad moves the pad {f['travel'] * 1000:.4g} mm across and "
+                  f"{np.linalg.norm(off) * 1000:.4g} mm along the fingers (the arc's height change; "
+                  f"the straight path runs through the closed end)")
+        print(f"  the linkage's shapes dropped: {lk['dropped']}")
+        for tag, name, js in lk["couplings"]:
+            print(f"  the file's {tag} {name} ties {js} (not read: the pads are kept parallel)")
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("robot", choices=sorted(ROBOTS))
+    ap.add_argument("robot", nargs="?", choices=sorted(ROBOTS),
+                    help="a shipped robot (an arm and a gripper, ROBOTS); or give --arm and --gripper")
+    ap.add_argument("--arm", help=f"robosuite's arm: {', '.join(ARMS)}")
+    ap.add_argument("--gripper", help=f"robosuite's gripper: {', '.join(GRIPPERS)}")
+    ap.add_argument("--name", help="the robot's name (default ROBOT, or ARM_GRIPPER in lower case)")
     ap.add_argument("--robosuite", help="robosuite's package directory (default: the installed one)")
-    ap.add_argument("--out", help="URDF to write (default robots/ROBOT.urdf)")
+    ap.add_argument("--out", help="URDF to write (default robots/NAME.urdf)")
     args = ap.parse_args(argv)
+    if args.robot and (args.arm or args.gripper):
+        ap.error("give ROBOT, or --arm and --gripper, not both")
+    if args.robot:
+        arm, gripper = ROBOTS[args.robot]
+        name, command = args.name or args.robot, args.robot
+    elif args.arm and args.gripper:
+        arm, gripper = args.arm, args.gripper
+        preset = next((k for k, v in ROBOTS.items() if v == (arm, gripper)), None)
+        name = args.name or preset or f"{arm}_{gripper.replace('Gripper', '')}".lower()
+        # (no "--" in an XML comment)
+        command = preset if preset and not args.name else f"for arm {arm} and gripper {gripper}"
+    else:
+        ap.error("give ROBOT, or --arm and --gripper")
     path = args.robosuite
     if path is None:
         spec = importlib.util.find_spec("robosuite")
         if spec is None or not spec.submodule_search_locations:
             sys.exit("robosuite is not installed here; pass --robosuite PATH (its package directory)")
         path = list(spec.submodule_search_locations)[0]
-    out = args.out or os.path.join(repo_root(), "robots", f"{args.robot}.urdf")
-    info = convert(args.robot, path)
-    write(args.robot, info, path, out)
-    summary(args.robot, info)
+    out = args.out or os.path.join(repo_root(), "robots", f"{name}.urdf")
+    opts = options(arm, gripper)
+    info = convert(name, path, opts)
+    info["opts"] = opts
+    write(name, info, path, out, command)
+    summary(name, info)
     print("wrote", os.path.normpath(out))
 
 
