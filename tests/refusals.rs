@@ -159,7 +159,7 @@ fn a_hand_and_gripper_that_cannot_start_are_refused() {
     );
     assert!(
         wide.contains(
-            "trees/place.yaml:6:48: `world.start.in_hand`: `cubeA` is 0.0800 m wide across the fingers (twice its half size \
+            "trees/place.yaml:8:48: `world.start.in_hand`: `cubeA` is 0.0800 m wide across the fingers (twice its half size \
              along y), and the open hand's pads are 0.0596 m apart (robot.hand.open_gap_m)"
         ),
         "{wide}"

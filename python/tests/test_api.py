@@ -45,7 +45,7 @@ def test_load_shows_and_lists_nodes():
     kinds = [n["kind"] for n in nodes]
     assert kinds.count("prime") == 2 and "grasp" in kinds and "ungrasp" in kinds
     prime = next(n for n in nodes if n["kind"] == "prime")
-    assert prime["file"].endswith("trees/pick.yaml") and prime["line"] > 0
+    assert prime["file"].endswith("trees/lib/pick.yaml") and prime["line"] > 0  # the library's pick
     assert prime["ports"]["above"] == "{object}"
     assert "prime" in t.show() and t.show().count("\n") >= len(nodes)
 

@@ -470,17 +470,18 @@ where
     end(&env);
     let paths = ticking.paths.clone();
     let f = ticking.finish(&mut env, status)?;
-    if verdict.failed.as_deref() == Some(crate::task::TREE_UNSUCCESSFUL) {
+    // The referee's reason, perhaps with what it noticed after it (an object fallen).
+    if let Some(rest) = (verdict.failed.as_deref())
+        .and_then(|f| f.strip_prefix(crate::task::TREE_UNSUCCESSFUL))
+        .map(str::to_owned)
+    {
         let leaf = if status == Status::Running {
             running
         } else {
             f.last_failed
         };
-        verdict.failed = Some(unsuccessful(
-            status,
-            env.control_ticks(),
-            leaf.map(|i| paths[i].as_str()),
-        ));
+        let how = unsuccessful(status, env.control_ticks(), leaf.map(|i| paths[i].as_str()));
+        verdict.failed = Some(how + &rest);
     }
     let success = verdict.success;
     Ok(Episode {

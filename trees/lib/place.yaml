@@ -10,7 +10,7 @@ subtrees:
   # (`offset` higher), release, back up to `lift` above the table or clear of the stack (2 s at
   # most).
   place:
-    ports: { height: 0.06, lift: 0.15, clearance: 0.03, offset: 0.0 }
+    ports: { height: 0.14, lift: 0.15, clearance: 0.0, offset: 0.0 }
     tree:
       sequence:
         - prime: { above: "{on}", height: "{height}", carrying: "{object}", clearance: "{clearance}" }
@@ -26,9 +26,11 @@ subtrees:
                 child:
                   ascend: { height: "{lift}", clearance: "{clearance}" }
   # Pick `object` (5 tries), then place it on `on` (3 tries, 8 s each); a cube dropped on the
-  # way is picked up again and placed once more.
+  # way is picked up again and placed once more. Every motion clears the tower by `clearance`;
+  # the place primes `place_height` over its target (low, so a tall tower's top is not far to
+  # come down).
   stack_on:
-    ports: { clearance: 0.03 }
+    ports: { clearance: 0.03, place_height: 0.06 }
     tree:
       sequence:
         - retry:
@@ -48,6 +50,7 @@ subtrees:
                       object: "{object}"
                       on: "{on}"
                       clearance: "{clearance}"
+                      height: "{place_height}"
                 - sequence:
                     - subtree: try_pick
                       object: "{object}"
