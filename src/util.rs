@@ -160,36 +160,6 @@ impl Checker {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_check_names_the_field_under_its_prefix() {
-        let mut c = Checker::new("robot");
-        c.under("osc", |c| c.positive("kp", f64::NAN));
-        c.range("x", [3.0, 1.0]);
-        c.fraction("f", 0.5);
-        let e = c.finish().unwrap_err();
-        assert_eq!(e[0].field, "robot.osc.kp");
-        assert!(e[0].message.contains("not a finite number"));
-        assert_eq!(e[1].field, "robot.x");
-        assert!(e[1].message.contains("reversed"));
-        assert_eq!(e.len(), 2);
-    }
-
-    #[test]
-    fn a_rate_must_be_a_whole_number_of_physics_steps() {
-        assert_eq!(substeps_unwhole(20.0, 0.005), None);
-        assert_eq!(substeps_unwhole(50.0, 0.001), None);
-        let why = substeps_unwhole(30.0, 0.005).expect("6.67 steps");
-        assert!(
-            why.contains("6.667") && why.contains("33.3333 Hz (6 steps) or 28.5714 Hz (7 steps)"),
-            "{why}"
-        );
-    }
-}
-
 /// Why a control rate of `hz` is not a whole number of physics steps of `dt_s`, if it is not
 /// (30 Hz on 5 ms steps is 6.67 steps a period, which would run at 28.6 Hz): with the two
 /// rates nearest it that are.
@@ -219,4 +189,34 @@ pub fn suggest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) ->
         .filter(|(d, _)| *d <= limit)
         .min_by_key(|(d, _)| *d)
         .map(|(_, c)| c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_check_names_the_field_under_its_prefix() {
+        let mut c = Checker::new("robot");
+        c.under("osc", |c| c.positive("kp", f64::NAN));
+        c.range("x", [3.0, 1.0]);
+        c.fraction("f", 0.5);
+        let e = c.finish().unwrap_err();
+        assert_eq!(e[0].field, "robot.osc.kp");
+        assert!(e[0].message.contains("not a finite number"));
+        assert_eq!(e[1].field, "robot.x");
+        assert!(e[1].message.contains("reversed"));
+        assert_eq!(e.len(), 2);
+    }
+
+    #[test]
+    fn a_rate_must_be_a_whole_number_of_physics_steps() {
+        assert_eq!(substeps_unwhole(20.0, 0.005), None);
+        assert_eq!(substeps_unwhole(50.0, 0.001), None);
+        let why = substeps_unwhole(30.0, 0.005).expect("6.67 steps");
+        assert!(
+            why.contains("6.667") && why.contains("33.3333 Hz (6 steps) or 28.5714 Hz (7 steps)"),
+            "{why}"
+        );
+    }
 }

@@ -279,7 +279,7 @@ impl ArmScene {
         };
         let held = self.start.in_hand.as_deref();
         let mut default_failed = false;
-        let clutter = (self.clutter.count > 0).then(|| ("clutter0", &self.clutter.shape));
+        let clutter = (self.clutter.count > 0).then_some(("clutter0", &self.clutter.shape));
         let objects = self
             .objects
             .iter()
