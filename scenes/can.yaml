@@ -1,9 +1,13 @@
 # A can set upright on a coaster: a standing cylinder (5 cm across, 7 cm tall, 150 g) and an
 # 8 × 8 × 1 cm coaster on the table, picked and placed by the UR5e with its Robotiq 2F-85
-# (scenes/ur5e_stack.yaml). The Sawyer's 7 mm pads let a round can slide out along them while
-# the hand carries it (docs/results.md); the 2F-85's 20 mm pads hold it.
+# (scenes/ur5e_stack.yaml). The Sawyer's 7 mm pads let a round can slide along them while the
+# hand carries it (docs/results.md: 97.1 %); the 2F-85's 20 mm pads hold it.
 kind: arm
 scene: ur5e_stack.yaml
+placement:
+  # The coaster reaches 5.7 cm from its centre at a turn, the can 2.5 cm: drawn closer, the can
+  # could start on the coaster's edge and tip over.
+  min_separation_m: 0.09
 objects:
   cubeB: ~
   cubeA: ~

@@ -72,13 +72,33 @@ fn a_cube_is_placed_on_a_region() {
     }
 }
 
-/// A standing can set upright on a coaster by the UR5e's Robotiq 2F-85 (99.2 % over 1,000 on
-/// seed 41): at least 11 of 12 stand within 0.1 rad of the vertical, on the coaster, released.
+/// A standing can set upright on a coaster by the UR5e's Robotiq 2F-85 (3,000 / 3,000 over
+/// seeds 41, 42 and 44): every one of 12 stands within 0.1 rad of the vertical on the coaster,
+/// released; and a viewer draws the can, which collides as a 32-sided prism, as the cylinder
+/// the scene says.
 #[test]
 fn a_can_is_set_upright_on_a_coaster() {
     let eps = episodes("trees/can_upright.yaml", &[], 12, 5);
     let ok: Vec<bool> = eps.iter().map(|e| e.success).collect();
-    assert!(ok.iter().filter(|s| **s).count() >= 11, "{ok:?}");
+    assert!(ok.iter().all(|s| *s), "{ok:?}");
+    let setup = load_arm(Path::new("trees/can_upright.yaml"), &[]).unwrap();
+    let env = setup.scene(0, 5).unwrap();
+    let bodies = arbor::task::SceneView::world(&env).bodies_view();
+    let can = bodies.iter().find(|b| b.name == "can").unwrap();
+    match &can.shapes[..] {
+        [
+            (
+                _,
+                arbor::sim::ShapeView::Cylinder {
+                    radius,
+                    half_height,
+                },
+            ),
+        ] => {
+            assert!((radius - 0.025).abs() < 1e-6 && (half_height - 0.035).abs() < 1e-6)
+        }
+        other => panic!("the can is drawn as {other:?}"),
+    }
     let e = eps.iter().find(|e| e.success).unwrap();
     assert!(
         e.goal_detail

@@ -65,6 +65,23 @@ fn shape_view(c: &rapier3d::prelude::Collider) -> Option<(Isometry3<f64>, ShapeV
         };
         return Some((pose, v));
     }
+    // A movable cylinder collides as a prism standing along z (`World::add_shape`): drawn as
+    // the cylinder it stands for.
+    if let Some(p) = s.as_convex_polyhedron() {
+        let pts = p.points();
+        let radius = pts
+            .iter()
+            .map(|v| v.x.hypot(v.y) as f64)
+            .fold(0.0, f64::max);
+        let half_height = pts.iter().map(|v| v.z.abs() as f64).fold(0.0, f64::max);
+        return Some((
+            local,
+            ShapeView::Cylinder {
+                radius,
+                half_height,
+            },
+        ));
+    }
     if let Some(cap) = s.as_capsule() {
         let (a, b) = (cap.segment.a, cap.segment.b);
         let mid = Vector3::new(

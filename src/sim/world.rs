@@ -109,6 +109,11 @@ pub const BLOW_UP: BlowUp = BlowUp {
     spin_rad_s: 1.0e3,
 };
 
+/// The sides of the prism a movable cylinder collides as: its faces lie within 0.5 % of the
+/// radius (cos(π/32) = 0.9952), and its vertical edges and faces hold a pad's contact along
+/// their length.
+const CYLINDER_SIDES: usize = 32;
+
 /// The simulation stopped being numbers: what went first, where and when.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{0}")]
@@ -329,16 +334,21 @@ impl World {
             None => RigidBodyBuilder::fixed().pose(pose(at)),
         }
         .build();
-        let upright = Pose::from_parts(
-            Vector::ZERO,
-            rapier3d::glamx::Quat::from_rotation_x(std::f32::consts::FRAC_PI_2),
-        );
         let c = match shape {
             BodyShape::Box(half) => return self.add_object(rb, half, mass, friction),
             BodyShape::Ball(r) => ColliderBuilder::ball(r as f32),
-            // Rapier's cylinder stands along y: turned onto z.
+            // A prism, not Rapier's cylinder: a flat pad on a cylinder's side touches it along
+            // one line, and that contact held no turn about the closing axis (a can turned 18°
+            // between a Robotiq's pads as the hand came down; as this prism, 2–4°).
             BodyShape::Cylinder(r, h) => {
-                ColliderBuilder::cylinder(h as f32, r as f32).position(upright)
+                let sides = (0..CYLINDER_SIDES).flat_map(|i| {
+                    let a = std::f64::consts::TAU * i as f64 / CYLINDER_SIDES as f64;
+                    [-h, h]
+                        .map(|z| Vector::new((r * a.cos()) as f32, (r * a.sin()) as f32, z as f32))
+                });
+                let points: Vec<Vector> = sides.collect();
+                ColliderBuilder::convex_hull(&points)
+                    .expect("a prism of 32 sides and positive size has a hull")
             }
             BodyShape::Capsule(r, h) => ColliderBuilder::capsule_z(h as f32, r as f32),
         };
