@@ -347,8 +347,15 @@ impl World {
                         .map(|z| Vector::new((r * a.cos()) as f32, (r * a.sin()) as f32, z as f32))
                 });
                 let points: Vec<Vector> = sides.collect();
-                ColliderBuilder::convex_hull(&points)
-                    .expect("a prism of 32 sides and positive size has a hull")
+                // A size too small for a hull in f32 (the check refuses only non-positive ones)
+                // takes Rapier's cylinder, which stands along y: turned onto z.
+                ColliderBuilder::convex_hull(&points).unwrap_or_else(|| {
+                    let upright = Pose::from_parts(
+                        Vector::ZERO,
+                        rapier3d::glamx::Quat::from_rotation_x(std::f32::consts::FRAC_PI_2),
+                    );
+                    ColliderBuilder::cylinder(h as f32, r as f32).position(upright)
+                })
             }
             BodyShape::Capsule(r, h) => ColliderBuilder::capsule_z(h as f32, r as f32),
         };
