@@ -1,5 +1,6 @@
 # The stacking scene with four clutter bricks (4 cm, like cubeA) on the table around the two
 # cubes, placed at seed 001's ±0.15 m so that six objects keep 6.4 cm apart.
+kind: arm
 scene: stack.yaml
 placement: { range_m: 0.15 }
 clutter:

@@ -2,6 +2,7 @@
 # World frame = table frame (centre of the playing area, x toward the opponent). The referee
 # (hit: into the opponent's goal; defend: stopped in the own half; play: several serves) and
 # the challenge's constraint accounting are the `task:`'s. docs/scenes.md is the reference.
+kind: hockey
 task: hit                         # hit | defend | play
 serves: 5                         # pucks served in a play episode
 robot: ../robots/planar_3dof.urdf
@@ -36,3 +37,12 @@ defend_y: 0.4
 defend_speed: [1.0, 3.0]
 defend_heading: 0.5
 defend_spin: 10.0
+faults:                           # each off by default; docs/scenes.md#faults
+  obs_noise_m: 0.0                # Gaussian noise on the puck position leaves and policies observe, m
+  joint_noise_rad: 0.0            # encoder noise on the joints the controllers measure, rad
+  latency_periods: 0              # the puck observed this many control periods late
+  drop_rate: 0.0                  # fraction of control periods whose command is lost
+  torque_scale: 1.0               # every joint torque times this
+  mass_scale: [1.0, 1.0]          # the puck mass times a factor drawn from this range per episode
+  puck_speed_noise: 0.0           # a served puck's speed times 1 + this × N(0, 1)
+  seed: 0                         # mixed into the faults' own stream

@@ -1,6 +1,7 @@
 # The stacking scene with a Franka Emika Panda instead of the Sawyer: robosuite's Stack with its
-# Panda (robots/panda.urdf, generated from robosuite's MJCF by python/mjcf_to_urdf.py), on the
+# Panda (robots/panda.urdf, generated from robosuite's MJCF by python/arbor/tools/mjcf_to_urdf.py), on the
 # same mount and at the same base as the Sawyer. Everything but the robot is scenes/stack.yaml.
+kind: arm
 scene: stack.yaml
 robot:
   urdf: ../robots/panda.urdf

@@ -1,5 +1,6 @@
 # A cube into a bin: the stacking scene's cubeA alone on the table, and a bin built from boxes
 # (a floor and four walls, 12 × 12 cm inside, 5 cm high) beside the table centre.
+kind: arm
 scene: stack.yaml
 objects:
   cubeB: ~                          # the stacking scene's second cube is not here

@@ -1,6 +1,7 @@
 # Seed 001's stacking scene: robosuite's Stack with a Sawyer (shared/reference/stack-robosuite.md).
 # The red cubeA is picked and stacked on the green cubeB. Trees name this file from `world:`
 # (`scene: ../scenes/stack.yaml`) and may override any field; docs/scenes.md is the reference.
+kind: arm
 robot:
   urdf: ../robots/sawyer.urdf
   base: [-0.56, 0.0, 0.912]
@@ -26,6 +27,10 @@ robot:
     torque_limits: [80.0, 80.0, 40.0, 40.0, 9.0, 9.0, 9.0]   # the URDF's effort limits
     singularity_damping: 0.0
     max_yaw_rate: 1.5
+    # The goal's box (robosuite's position_limits): 10 cm beyond the table's edges, from 10 cm
+    # below its top (a grasp presses down through its goal; at the top itself the SAC pick picks
+    # 899 of 1,000 instead of 921) to 60 cm above. A learned leaf that wanders stops at its walls.
+    position_limits: [[-0.5, -0.5, 0.7], [0.5, 0.5, 1.4]]
   gripper: { squeeze_n: 10.0, kp_open: 2000.0, max_force_n: 20.0 }
 tables:
   table: { centre: [0.0, 0.0], top_z: 0.8, half: [0.4, 0.4, 0.025], friction: 1.0 }
@@ -55,7 +60,19 @@ goal:
   hold_s: 0.5
 control_hz: 20
 horizon: 1000
-sim: { dt_s: 0.002, gravity: [0.0, 0.0, -9.81], contact_frequency_hz: 300.0, contact_damping_ratio: 10.0, solver_iterations: 4 }
+# 5 ms steps of 2 substeps (2.5 ms of integration; robosuite's MuJoCo steps 2 ms): 3.2x the
+# control steps of 2 ms x 4, with every arm task's 1,000-episode rate kept (docs/performance.md).
+sim: { dt_s: 0.005, gravity: [0.0, 0.0, -9.81], contact_frequency_hz: 300.0, contact_damping_ratio: 10.0, solver_iterations: 2 }
+faults:                           # each off by default; docs/scenes.md#faults
+  obs_noise_m: 0.0                # Gaussian noise on the object positions leaves and policies observe, m
+  obs_noise_rad: 0.0              # ... and on their orientations, rad
+  joint_noise_rad: 0.0            # encoder noise on the joints the controllers measure, rad
+  latency_periods: 0              # objects observed this many control periods late
+  drop_rate: 0.0                  # fraction of control periods whose command is lost
+  torque_scale: 1.0               # every joint torque times this
+  mass_scale: [1.0, 1.0]          # each object's mass times a factor drawn from this range per episode
+  friction_scale: [1.0, 1.0]      # each object's friction times a factor drawn per episode
+  seed: 0                         # mixed into the faults' own stream
 --world
 placement.range_m=0.15
 robot.osc.kp=1500

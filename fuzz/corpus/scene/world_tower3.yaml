@@ -1,5 +1,6 @@
 # Three cubes for a tower: the stacking scene with a blue cubeC beside cubeA and cubeB. The
 # tower is built bottom up: cubeA onto cubeB, then cubeC onto cubeA.
+kind: arm
 scene: stack.yaml
 objects:
   cubeC:

@@ -1,4 +1,6 @@
-# The pick subtask: prime above the object, descend onto it, grasp, ascend holding it.
+# The pick subtask: prime above the object, descend onto it, grasp, ascend holding it: the
+# library's `pick` (trees/lib/pick.yaml) at its defaults, seed 001's heights. A tree that
+# includes this file calls `pick` and `try_pick` from the library.
 version: 1
 task: stack
 rate_hz: 20
@@ -11,13 +13,7 @@ world:
         - lifted: { object: "{source}", height: 0.05 }
     hold_s: 0
 blackboard: { source: cubeA }
+include: [lib/pick.yaml]
 tree:
   subtree: pick
   object: "{source}"
-subtrees:
-  pick:
-    sequence:
-      - prime: { above: "{object}", height: 0.10 }
-      - descend: { onto: "{object}" }
-      - grasp: { object: "{object}" }
-      - ascend: { height: 0.15, holding: "{object}" }

@@ -1,6 +1,6 @@
 # Seed 001's learned stacking: the pick policy acts until the gripper has been commanded closed
 # for 70 control periods, then the place policy acts until cubeA rests on cubeB, released.
-# Both are 5-32-4 networks cloned from trees/stack.yaml (python/train_bc.py); the wrist yaw is
+# Both are 5-32-4 networks cloned from trees/stack.yaml (python/arbor/training/train_bc.py); the wrist yaw is
 # the control layer's, kept square to cubeA while picking (`align`), as the scripted leaves do.
 version: 1
 task: stack

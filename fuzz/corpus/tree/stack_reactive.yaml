@@ -64,7 +64,7 @@ subtrees:
           - keep_running_until_failure: { child: { ungrasp: {} } }
       # Held over the target: go down onto it.
       - reactive_sequence:
-          - over: { object: "{on}", tolerance: 0.01 }
+          - over: { object: "{on}", carrying: "{object}", tolerance: 0.01 }
           - keep_running_until_failure:
               child:
                 descend: { onto: "{on}", carrying: "{object}" }

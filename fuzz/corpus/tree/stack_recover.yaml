@@ -30,13 +30,3 @@ tree:
                 - subtree: try_pick           # so the retry places it once more
                   object: "{source}"
                 - always_failure
-subtrees:
-  try_pick:
-    sequence:
-      - ungrasp: {}
-      - ascend: { height: 0.12 }
-      - timeout:
-          seconds: 6.0
-          child:
-            subtree: pick
-            object: "{object}"

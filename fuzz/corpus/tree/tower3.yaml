@@ -1,7 +1,8 @@
 # A tower of three, built bottom up: cubeA onto cubeB, then cubeC onto cubeA
-# (scenes/tower3.yaml). Each pick and each place recovers as trees/stack_recover.yaml's do: a
-# pick that closes on nothing or stalls is retried from above with the gripper open; a place
-# that stalls or drops its cube picks it up again and places it once more.
+# (scenes/tower3.yaml), each level the library's stack_on (trees/lib/place.yaml) with seed
+# 001's straight motions: a pick that closes on nothing or stalls is retried from above with
+# the gripper open; a place that stalls or drops its cube picks it up again and places it once
+# more.
 version: 1
 task: stack
 rate_hz: 20
@@ -16,37 +17,10 @@ tree:
     - subtree: stack_on
       object: "{middle}"
       on: "{base}"
+      clearance: 0.0
+      place_height: 0.14
     - subtree: stack_on
       object: "{top}"
       on: "{middle}"
-subtrees:
-  stack_on:
-    sequence:
-      - retry:
-          n: 5
-          child:
-            subtree: try_pick
-            object: "{object}"
-      - retry:
-          n: 3
-          child:
-            fallback:
-              - timeout:
-                  seconds: 8.0
-                  child:
-                    subtree: place
-                    object: "{object}"
-                    on: "{on}"
-              - sequence:                       # dropped on the way: pick it up again, then
-                  - subtree: try_pick           # fail so the retry places it once more
-                    object: "{object}"
-                  - always_failure
-  try_pick:
-    sequence:
-      - ungrasp: {}
-      - ascend: { height: 0.12 }
-      - timeout:
-          seconds: 6.0
-          child:
-            subtree: pick
-            object: "{object}"
+      clearance: 0.0
+      place_height: 0.14

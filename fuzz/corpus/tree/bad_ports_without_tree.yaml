@@ -1,0 +1,7 @@
+version: 1
+tree:
+  subtree: waiter
+subtrees:
+  waiter:
+    ports: { seconds: 0.1 }
+    wait: { seconds: "{seconds}" }

@@ -1,0 +1,22 @@
+# A tower of four over the subtree library (trees/lib/): each level is the library's stack_on,
+# whose pick and place clear the tower already built (scenes/tower4.yaml).
+version: 1
+task: stack
+rate_hz: 20
+world:
+  scene: ../scenes/tower4.yaml
+  robot: { osc: { kp: 1500, kp_orientation: 1500 } }
+  horizon: 2400
+blackboard: { base: cubeB, middle: cubeA, top: cubeC, crown: cubeD }
+include: [lib/place.yaml]
+tree:
+  sequence:
+    - subtree: stack_on
+      object: "{middle}"
+      on: "{base}"
+    - subtree: stack_on
+      object: "{top}"
+      on: "{middle}"
+    - subtree: stack_on
+      object: "{crown}"
+      on: "{top}"
