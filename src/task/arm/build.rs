@@ -289,13 +289,9 @@ impl ArmScene {
             Rule::At([x, y]) => return Ok((*x, *y, lifted)),
             Rule::Uniform(region) => *region,
         };
-        let centre = self.tables.0[0].1.centre;
-        let r = rules.range_m;
-        let default_region = [
-            [centre[0] - r, centre[0] + r],
-            [centre[1] - r, centre[1] + r],
-        ];
-        let [rx, ry] = region.unwrap_or(default_region);
+        let [rx, ry] = region
+            .or_else(|| self.default_region())
+            .expect("checked: a scene has a table");
         let far = |p: (f64, f64)| {
             placed.iter().all(|q| {
                 ((p.0 - q.1).powi(2) + (p.1 - q.2).powi(2)).sqrt() >= rules.min_separation_m

@@ -59,12 +59,7 @@ impl ArmScene {
         if !sep.is_finite() || sep <= 0.0 {
             return None;
         }
-        let (_, t0) = self.tables.0.first()?;
-        let r = self.placement.range_m;
-        let default = [
-            [t0.centre[0] - r, t0.centre[0] + r],
-            [t0.centre[1] - r, t0.centre[1] + r],
-        ];
+        let default = self.default_region()?;
         // Each object's area (a point is an area of no size); None where it depends on another.
         let clutter = (0..self.clutter.count).map(|i| (format!("clutter{i}"), Some(default), true));
         let areas: Vec<(String, Option<[[f64; 2]; 2]>, bool)> = self
