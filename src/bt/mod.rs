@@ -10,6 +10,7 @@ mod build;
 mod context;
 pub mod doc;
 mod error;
+mod expand;
 pub mod export;
 mod kind;
 mod leaf;
