@@ -247,7 +247,7 @@ fn impossible_commands_never_take_the_arm_past_the_limits() {
     }
     // Joint commands bypass the mallet's workspace, but not the safety filter below them: no
     // kind trips, the mallet included.
-    assert_eq!(env.violations(), [false, false, false]);
+    assert_eq!(env.violations(), [false; 4]);
     assert!(env.controller().limited_steps() > 0);
     assert!(env.controller().safety().unwrap().interventions() > 0);
     // A non-finite command is refused and counted, and ends the episode as a fault.
@@ -279,7 +279,7 @@ fn mallet_commands_at_speed_into_a_bound_never_leave_the_table() {
             env.command_mallet(p, v);
             env.step();
         }
-        assert_eq!(env.violations(), [false, false, false], "toward {dir:?}");
+        assert_eq!(env.violations(), [false; 4], "toward {dir:?}");
         // And it got there: on the bound the path ran into, not stopped short.
         let ([x_min, _], y_max) = env.workspace();
         let m = env.mallet_position();

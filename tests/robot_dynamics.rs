@@ -158,6 +158,44 @@ fn the_iiwa_matches_pinocchio() {
     against_pinocchio(&m, "tests/fixtures/iiwa_pinocchio.json");
 }
 
+/// The Air Hockey Challenge's KUKA iiwa14 with its rod and mallet (arbor.tools.ahc_iiwa_urdf),
+/// against Pinocchio reading the same URDF, at the challenge's base; and at the challenge's start
+/// joints its end effector, elbow and wrist where the challenge's MuJoCo model puts them
+/// (`mj_forward` on iiwa_only.xml, robot frame: research notes in docs/hockey.md).
+#[test]
+fn the_hockey_iiwa14_matches_pinocchio_and_the_challenge() {
+    let m =
+        Model::from_urdf(Path::new("robots/iiwa14_hockey.urdf")).expect("iiwa14_hockey.urdf loads");
+    assert_eq!(m.dof(), 7);
+    against_pinocchio(&m, "tests/fixtures/iiwa14_hockey_pinocchio.json");
+    let q0 = [
+        0.0,
+        -0.1960673452,
+        0.0,
+        -1.8436389809,
+        0.0,
+        0.9704222379,
+        0.0,
+    ];
+    let poses = m.forward(&Isometry3::identity(), &q0);
+    let at = |frame: &str| {
+        m.frame_pose(&poses, m.frame(frame).unwrap())
+            .translation
+            .vector
+    };
+    for (frame, want) in [
+        ("mallet", Vector3::new(0.65, 0.0, 0.1645)),
+        ("link_4", Vector3::new(-0.0818, 0.0, 0.7720)),
+        ("link_7", Vector3::new(0.3575, 0.0, 0.6711)),
+    ] {
+        assert!(
+            (at(frame) - want).norm() < 1e-4,
+            "{frame} at {:?}, the challenge's {want:?}",
+            at(frame)
+        );
+    }
+}
+
 fn against_pinocchio(m: &Model, fixture: &str) {
     let fixture: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(fixture).unwrap()).unwrap();
@@ -168,7 +206,11 @@ fn against_pinocchio(m: &Model, fixture: &str) {
         .map(|n| m.joint_index(n).unwrap_or_else(|| panic!("joint {n}")))
         .collect();
     let n = m.dof();
-    let frame = m.frame("grip_point").unwrap();
+    let frame = m
+        .frame(fixture["frame"].as_str().unwrap_or("grip_point"))
+        .unwrap();
+    let t: Vec<f64> = vector(&fixture["base_translation"]);
+    let base = Isometry3::translation(t[0], t[1], t[2]);
     let cases = fixture["cases"].as_array().unwrap();
     assert_eq!(cases.len(), 12);
     for (k, c) in cases.iter().enumerate() {
@@ -180,7 +222,7 @@ fn against_pinocchio(m: &Model, fixture: &str) {
             v[i] = vector(&c["v"])[p];
             a[i] = vector(&c["a"])[p];
         }
-        let poses = m.forward(&base(), &q);
+        let poses = m.forward(&base, &q);
         let grip = m.frame_pose(&poses, frame);
         let t = vector(&c["grip_translation"]);
         assert!(

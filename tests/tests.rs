@@ -18,6 +18,7 @@ mod fuzz_regressions;
 mod goals;
 mod hockey;
 mod html;
+mod iiwa_hockey;
 mod loader_errors;
 mod nodes;
 mod observed;

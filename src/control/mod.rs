@@ -11,7 +11,7 @@ mod safety;
 pub use gripper::{Gripper, GripperGains};
 pub use osc::{Osc, OscGains};
 pub use pd::{JointPd, PdGains};
-pub use safety::{SafetyBox, SafetyFilter};
+pub use safety::{SafetyBox, SafetyFilter, SafetyHeight};
 
 /// Why a controller cannot be built for a model.
 #[derive(Debug, thiserror::Error)]

@@ -26,6 +26,11 @@ pub struct PdGains {
     /// Bandwidth (rad/s) with which the limited reference rejoins the cubic after saturating,
     /// near it; farther off, the rejoin is bounded by braking. Default 60.
     pub rejoin_rad_s: f64,
+    /// The weight of each physics step's measured joint velocity in the filtered velocity the D
+    /// term and the bias use: q̇_f ← a q̇ + (1 − a) q̇_f. Default 1 (unfiltered); the challenge's
+    /// 7-DoF arm uses 0.274, without which its light wrist and the coaxial joints 1 and 3 near
+    /// joint 2 = 0 ring at the physics rate under the D gains.
+    pub velocity_filter: f64,
 }
 
 impl Default for PdGains {
@@ -37,6 +42,7 @@ impl Default for PdGains {
             acceleration_limits: vec![2.0 * PI, 2.0 * PI, 8.0 * PI / 3.0],
             limit_fraction: 0.9,
             rejoin_rad_s: 60.0,
+            velocity_filter: 1.0,
         }
     }
 }
@@ -55,6 +61,13 @@ impl PdGains {
             );
         }
         c.positive("rejoin_rad_s", self.rejoin_rad_s);
+        c.fraction("velocity_filter", self.velocity_filter);
+        if self.velocity_filter == 0.0 {
+            c.fail(
+                "velocity_filter",
+                "0 never lets a measured velocity in: give a weight in (0, 1]",
+            );
+        }
     }
 }
 
@@ -121,6 +134,8 @@ pub struct JointPd {
     safety: Option<SafetyFilter>,
     /// The limiter's candidate reference for the coming step.
     next: [Vec<f64>; 3],
+    /// The filtered joint velocity (see [`PdGains::velocity_filter`]).
+    qd_filtered: Vec<f64>,
 }
 
 impl JointPd {
@@ -177,7 +192,8 @@ impl JointPd {
             ref_qdd: zeros.clone(),
             limited_steps: 0,
             safety: None,
-            next: [zeros.clone(), zeros.clone(), zeros],
+            next: [zeros.clone(), zeros.clone(), zeros.clone()],
+            qd_filtered: zeros,
         })
     }
 
@@ -249,6 +265,24 @@ impl JointPd {
     /// The gains and limits it was made with.
     pub fn gains(&self) -> &PdGains {
         &self.gains
+    }
+
+    /// Takes one physics step's measured joint velocity into the filter and returns the filtered
+    /// velocity, which the D term and the bias torques use (the measured one when unfiltered).
+    pub fn filter_velocity(&mut self, qd: &[f64]) -> Vec<f64> {
+        let a = self.gains.velocity_filter;
+        if a == 1.0 {
+            return qd.to_vec();
+        }
+        for (f, v) in self.qd_filtered.iter_mut().zip(qd) {
+            *f = a * v + (1.0 - a) * *f;
+        }
+        self.qd_filtered.clone()
+    }
+
+    /// The filtered joint velocity as of the last physics step.
+    pub fn filtered_velocity(&self) -> &[f64] {
+        &self.qd_filtered
     }
 
     /// Advances the reference by one physics step `dt_s` and returns the joint torques for the

@@ -1,6 +1,7 @@
 //! The safety filter of the joint control chain, below every leaf: it keeps the reference the
 //! PD tracks inside the joint position bounds and one frame (the air-hockey mallet) inside a
-//! planar box, by construction rather than by tuning.
+//! planar box — for an arm moving in space also inside a height band, with chosen frames (the
+//! elbow, the wrist) above a least height — by construction rather than by tuning.
 //!
 //! The invariant is that the reference is *viable*: braking every joint at once, each at its
 //! acceleration bound, the frame stays inside the box and every joint inside its bounds until
@@ -26,6 +27,19 @@ pub struct SafetyBox {
     pub hi: [f64; 2],
     /// How far inside the region the reference stays: the tracking error it allows, m.
     pub margin_m: f64,
+    /// For an arm moving in space: the frame's height band and frames kept above a height.
+    pub height: Option<SafetyHeight>,
+}
+
+/// The heights an arm moving in space keeps (the 7-DoF air-hockey arm's constraints).
+#[derive(Clone, Debug)]
+pub struct SafetyHeight {
+    /// The frame's world z stays in [band[0], band[1]] (less the margin), m.
+    pub band: [f64; 2],
+    /// Frames whose world z stays above `link_min` (plus the margin).
+    pub links: Vec<Frame>,
+    /// Their least height, m.
+    pub link_min: f64,
 }
 
 /// The filter: the box shrunk by its margin, and each joint's reach (a bound on how fast the
@@ -37,6 +51,8 @@ pub struct SafetyFilter {
     lo: [f64; 2],
     hi: [f64; 2],
     reach: Vec<f64>,
+    /// The height band (shrunk by the margin) and the frames kept above `link_min` (raised by it).
+    height: Option<SafetyHeight>,
     /// Each joint's braking deceleration and position bounds (the limiter's).
     pub(crate) acc: Vec<f64>,
     pub(crate) lower: Vec<f64>,
@@ -72,6 +88,11 @@ impl SafetyFilter {
             lo: [b.lo[0] + b.margin_m, b.lo[1] + b.margin_m],
             hi: [b.hi[0] - b.margin_m, b.hi[1] - b.margin_m],
             reach,
+            height: b.height.clone().map(|h| SafetyHeight {
+                band: [h.band[0] + b.margin_m, h.band[1] - b.margin_m],
+                link_min: h.link_min + b.margin_m,
+                ..h
+            }),
             acc: vec![f64::INFINITY; model.dof()],
             lower: vec![f64::NEG_INFINITY; model.dof()],
             upper: vec![f64::INFINITY; model.dof()],
@@ -79,26 +100,32 @@ impl SafetyFilter {
         }
     }
 
-    /// The frame's x–y position at joint positions `q`.
-    fn point(&self, model: &Model, q: &[f64]) -> [f64; 2] {
-        let p = model
-            .frame_pose(&model.forward(&self.base, q), &self.frame)
-            .translation
-            .vector;
-        [p.x, p.y]
-    }
-
-    /// Inside the shrunk box with `slack` to spare on every side.
-    fn inside(&self, p: [f64; 2], slack: f64) -> bool {
-        (0..2).all(|k| p[k] >= self.lo[k] + slack && p[k] <= self.hi[k] - slack)
+    /// How far inside the shrunk box the arm at joint positions `q` is (and inside the height
+    /// band, and its link frames above their height): the least distance to a side, m (negative
+    /// outside).
+    fn room(&self, model: &Model, q: &[f64]) -> f64 {
+        let poses = model.forward(&self.base, q);
+        let p = model.frame_pose(&poses, &self.frame).translation.vector;
+        let mut room = (0..2)
+            .map(|k| (p[k] - self.lo[k]).min(self.hi[k] - p[k]))
+            .fold(f64::INFINITY, f64::min);
+        if let Some(h) = &self.height {
+            room = room.min(p.z - h.band[0]).min(h.band[1] - p.z);
+            // A link frame is nearer the base than the mallet along the chain, so it moves no
+            // faster than the mallet's bound: the same allowance covers it.
+            for f in &h.links {
+                room = room.min(model.frame_pose(&poses, f).translation.vector.z - h.link_min);
+            }
+        }
+        room
     }
 
     /// Whether braking from (q, v), each joint at its deceleration bound, keeps the frame in the
     /// box and every joint inside its bounds until the arm stands still.
     pub fn viable(&self, model: &Model, q: &[f64], v: &[f64]) -> bool {
-        let (acc, lower, upper) = (&self.acc, &self.lower, &self.upper);
+        let (lower, upper) = (&self.lower, &self.upper);
         let n = q.len();
-        let stop: Vec<f64> = (0..n).map(|i| v[i].abs() / acc[i]).collect();
+        let (decel, stop) = self.braking(v);
         let t_end = stop.iter().copied().fold(0.0, f64::max);
         for i in 0..n {
             let end = q[i] + 0.5 * v[i] * stop[i];
@@ -111,11 +138,11 @@ impl SafetyFilter {
         // nearer of two points checked h apart.
         let speed: f64 = (0..n).map(|i| self.reach[i] * v[i].abs()).sum();
         let length = speed * t_end;
-        let start = self.point(model, q);
-        if !self.inside(start, 0.0) {
+        let room = self.room(model, q);
+        if room < 0.0 {
             return false;
         }
-        if self.inside(start, length) {
+        if room >= length {
             return true;
         }
         let samples = ((length / (2.0 * RESOLUTION_M)).ceil() as usize).clamp(1, MAX_SAMPLES);
@@ -126,27 +153,51 @@ impl SafetyFilter {
             let t = k as f64 * h;
             for i in 0..n {
                 let s = t.min(stop[i]);
-                qk[i] = q[i] + v[i] * s - 0.5 * v[i].signum() * acc[i] * s * s;
+                qk[i] = q[i] + v[i] * s - 0.5 * v[i].signum() * decel[i] * s * s;
             }
-            if !self.inside(self.point(model, &qk), slack) {
+            if self.room(model, &qk) < slack {
                 return false;
             }
         }
         true
     }
 
-    /// Advances (q, v) one step `dt` braking every joint at `acc`, writing the acceleration to
-    /// `a`; a joint that stops within the step is put exactly at its stop.
-    pub fn brake(&self, q: &mut [f64], v: &mut [f64], a: &mut [f64], dt: f64) {
+    /// Each joint's deceleration and time to rest braking from velocities `v`. A planar arm
+    /// brakes every joint at its bound, each stopping when it can. An arm in space brakes them
+    /// together, all stopping at once (each at the share of its bound that takes): the joints
+    /// then retrace the line they were moving along, to first order the surface the IK holds
+    /// the mallet on, so the brake leaves the mallet's height by the path's curvature only
+    /// (joints braking alone turn the path off it at once). Either way a braking step's state
+    /// brakes along the rest of the same path (uniform deceleration is time-consistent).
+    fn braking(&self, v: &[f64]) -> (Vec<f64>, Vec<f64>) {
         let acc = &self.acc;
+        let n = v.len();
+        if self.height.is_none() {
+            let stop = (0..n).map(|i| v[i].abs() / acc[i]).collect();
+            return (acc.clone(), stop);
+        }
+        let t = (0..n).map(|i| v[i].abs() / acc[i]).fold(0.0, f64::max);
+        if t == 0.0 {
+            return (vec![0.0; n], vec![0.0; n]);
+        }
+        let decel = (0..n).map(|i| v[i].abs() / t).collect();
+        let stop = (0..n).map(|i| if v[i] == 0.0 { 0.0 } else { t }).collect();
+        (decel, stop)
+    }
+
+    /// Advances (q, v) one step `dt` braking every joint as [`SafetyFilter::viable`] assumes,
+    /// writing the acceleration to `a`; a joint that stops within the step is put exactly at its
+    /// stop.
+    pub fn brake(&self, q: &mut [f64], v: &mut [f64], a: &mut [f64], dt: f64) {
+        let (decel, stops) = self.braking(v);
         for i in 0..q.len() {
-            let stop = v[i].abs() / acc[i];
+            let stop = stops[i];
             if stop <= dt {
                 q[i] += 0.5 * v[i] * stop;
                 a[i] = -v[i] / dt;
                 v[i] = 0.0;
             } else {
-                a[i] = -v[i].signum() * acc[i];
+                a[i] = -v[i].signum() * decel[i];
                 let vn = v[i] + a[i] * dt;
                 q[i] += 0.5 * (v[i] + vn) * dt;
                 v[i] = vn;

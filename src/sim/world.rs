@@ -268,6 +268,37 @@ impl World {
         self.insert_object(rb, c, Some(damping))
     }
 
+    /// A mallet's disc moved by its arm, not by contact (kinematic): a ball of `radius` at `at`
+    /// with restitution `restitution` (combined as the larger), which the rims and the robots
+    /// pass through as they pass through a mallet on the arm. Moved with
+    /// [`World::move_kinematic`].
+    pub fn add_kinematic_ball(
+        &mut self,
+        at: &Vector3<f64>,
+        radius: f64,
+        restitution: f64,
+    ) -> ObjectId {
+        let rb = RigidBodyBuilder::kinematic_position_based()
+            .translation(vec(at))
+            .build();
+        let c = ColliderBuilder::ball(radius as f32)
+            .friction(0.0)
+            .restitution(restitution as f32)
+            .restitution_combine_rule(CoefficientCombineRule::Max)
+            .collision_groups(InteractionGroups::new(
+                Group::GROUP_2,
+                Group::ALL.difference(Group::GROUP_2),
+                InteractionTestMode::And,
+            ));
+        self.insert_object(rb, c, None)
+    }
+
+    /// Where a kinematic object is at the end of the coming step: the step moves it there at
+    /// the velocity that takes, and contacts see that velocity.
+    pub fn move_kinematic(&mut self, id: ObjectId, position: &Vector3<f64>) {
+        self.bodies[self.objects[id.0].body].set_next_kinematic_translation(vec(position));
+    }
+
     /// Moves an object to `position` with velocities `linvel` and `angvel` (world frame).
     pub fn set_object_state(
         &mut self,
@@ -449,6 +480,16 @@ impl World {
     /// True if two objects touch.
     pub fn objects_touch(&self, a: ObjectId, b: ObjectId) -> bool {
         self.colliders_touch(self.objects[a.0].collider, self.objects[b.0].collider)
+    }
+
+    /// The distance (m) between two objects' shapes (0 when touching).
+    pub fn object_distance(&self, a: ObjectId, b: ObjectId) -> f64 {
+        let (a, b) = (
+            &self.colliders[self.objects[a.0].collider],
+            &self.colliders[self.objects[b.0].collider],
+        );
+        rapier3d::parry::query::distance(a.position(), a.shape(), b.position(), b.shape())
+            .map_or(f64::INFINITY, |d| d.distance as f64)
     }
 
     /// The smallest distance (m) from robot link `body`'s shapes to `object` (0 when touching).

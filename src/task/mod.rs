@@ -26,8 +26,8 @@ pub use faults::{FaultState, Faults};
 pub use goal::{Condition, Goal, Unresolved};
 pub use hockey::{
     HockeyCommand, HockeyConfig, HockeyEnv, HockeyOutcome, HockeyTask, HockeyTrace, HockeyView,
-    Indexed, ObservedTable, ServeOutcome, TableCommand, TableKeys, TableLevel, TableOutside,
-    VIOLATION_KINDS,
+    Indexed, ObservedTable, ServeOutcome, Spatial, TableCommand, TableKeys, TableLevel,
+    TableOutside, VIOLATION_KINDS,
 };
 pub use named::{Named, OneOf};
 pub use observed::{Observation, ObservationError};

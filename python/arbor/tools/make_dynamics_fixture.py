@@ -2,7 +2,7 @@
 implementation, for tests/robot_dynamics.rs.
 
 Not part of CI. Run: pip install pin numpy && python3 -m arbor.tools.make_dynamics_fixture [ROBOT] [--out FILE]
-ROBOT is sawyer (the default), panda, ur5e or iiwa. Writes tests/fixtures/ROBOT_pinocchio.json from
+ROBOT is sawyer (the default), panda, ur5e, iiwa or iiwa14_hockey (its point the mallet frame, its base\nthe Air Hockey Challenge's (-1.51, 0, -0.1)). Writes tests/fixtures/ROBOT_pinocchio.json from
 robots/ROBOT.urdf: for 12 seeded random configurations (q within the joint limits, random
 velocities and accelerations), the grip point's world pose and 6 x n Jacobian (LOCAL_WORLD_ALIGNED:
 linear rows then angular, world axes, about the grip point), the mass matrix (CRBA), gravity
@@ -37,6 +37,10 @@ def repo_root():
 
 
 BASES = {name: [-0.56, 0.0, 0.912] for name in ("sawyer", "panda", "ur5e", "iiwa")}
+# The air-hockey iiwa14 stands where the Air Hockey Challenge puts robot 1 (table frame); its
+# point is the mallet frame (the universal joint's centre, the challenge's end effector).
+BASES["iiwa14_hockey"] = [-1.51, 0.0, -0.1]
+FRAMES = {"iiwa14_hockey": "mallet"}
 
 
 def main(argv=None):
@@ -62,7 +66,7 @@ def main(argv=None):
         if model.parents[j] == 0:
             model.jointPlacements[j] = pin.SE3(np.eye(3), np.array(BASE)) * model.jointPlacements[j]
     data = model.createData()
-    frame = model.getFrameId("grip_point")
+    frame = model.getFrameId(FRAMES.get(args.robot, "grip_point"))
     rng = np.random.default_rng(20261214)
     cases = []
     for _ in range(12):
@@ -87,7 +91,8 @@ def main(argv=None):
         })
     doc = {
         "generator": f"arbor.tools.make_dynamics_fixture, pinocchio {pin.__version__}",
-        "urdf": f"robots/{args.robot}.urdf", "base_translation": BASE, "gravity": [0, 0, -9.81],
+        "urdf": f"robots/{args.robot}.urdf", "base_translation": BASE,
+        "frame": FRAMES.get(args.robot, "grip_point"), "gravity": [0, 0, -9.81],
         "joints": [model.names[j] for j in range(1, model.njoints)],
         "cases": cases,
     }

@@ -25,12 +25,12 @@ pub fn plot_hockey(
             (
                 "joint positions, rad (limits solid, 95 % dashed)",
                 &tr.q,
-                tr.q_limit,
+                &tr.q_limit,
             ),
             (
                 "joint velocities, rad/s (limits solid, 95 % dashed)",
                 &tr.qd,
-                tr.qd_limit,
+                &tr.qd_limit,
             ),
         ]
         .into_iter()
@@ -105,43 +105,68 @@ fn table_panel(
     Ok(())
 }
 
-/// Three joints' positions or velocities over time against their limits (solid) and the
-/// challenge's 95 % (dashed).
+/// Each joint's position or velocity over time against its limits (solid) and the challenge's
+/// 95 % (dashed). Three joints are drawn in their own units; more (the 7-DoF arm) as fractions of
+/// their limits, so one scale shows them all.
 fn joint_panel(
     area: &Area<'_>,
     title: &str,
-    series: &[[f64; 3]],
-    limits: [f64; 3],
+    series: &[Vec<f64>],
+    limits: &[f64],
     t_s: &[f64],
     text: bool,
 ) -> DrawResult<()> {
     let t_end = t_s.last().copied().unwrap_or(1.0).max(1e-3);
-    let colors = [RED, GREEN, BLUE];
-    let top = limits.iter().copied().fold(0.0, f64::max) * 1.05;
-    let mut c = panel(area, title, 50, text);
+    let colors = [
+        RED,
+        GREEN,
+        BLUE,
+        CYAN,
+        MAGENTA,
+        RGBColor(230, 140, 0),
+        BLACK,
+    ];
+    let n = limits.len();
+    let scaled = n > 3;
+    let unit = |i: usize| if scaled { 1.0 / limits[i] } else { 1.0 };
+    let top = if scaled {
+        1.05
+    } else {
+        limits.iter().copied().fold(0.0, f64::max) * 1.05
+    };
+    let title = if scaled {
+        format!("{title}, as fractions of the limits")
+    } else {
+        title.to_string()
+    };
+    let mut c = panel(area, &title, 50, text);
     let mut ch = c.build_cartesian_2d(0.0..t_end, -top..top)?;
     if text {
         ch.configure_mesh().x_desc("t, s").draw()?;
     }
-    for i in 0..3 {
-        for sign in [-1.0, 1.0] {
-            ch.draw_series(LineSeries::new(
-                vec![(0.0, sign * limits[i]), (t_end, sign * limits[i])],
-                colors[i].mix(0.5),
-            ))?;
-            ch.draw_series(DashedLineSeries::new(
-                vec![
-                    (0.0, sign * 0.95 * limits[i]),
-                    (t_end, sign * 0.95 * limits[i]),
-                ],
-                6,
-                4,
-                colors[i].mix(0.5).into(),
-            ))?;
+    for i in 0..n {
+        let col = colors[i % colors.len()];
+        let limit = limits[i] * unit(i);
+        if !scaled || i == 0 {
+            for sign in [-1.0, 1.0] {
+                ch.draw_series(LineSeries::new(
+                    vec![(0.0, sign * limit), (t_end, sign * limit)],
+                    col.mix(0.5),
+                ))?;
+                ch.draw_series(DashedLineSeries::new(
+                    vec![(0.0, sign * 0.95 * limit), (t_end, sign * 0.95 * limit)],
+                    6,
+                    4,
+                    col.mix(0.5).into(),
+                ))?;
+            }
         }
-        let col = colors[i];
         ch.draw_series(LineSeries::new(
-            t_s.iter().copied().zip(series.iter().map(|q| q[i])),
+            t_s.iter().copied().zip(
+                series
+                    .iter()
+                    .map(|q| q.get(i).copied().unwrap_or(0.0) * unit(i)),
+            ),
             col.stroke_width(2),
         ))?
         .label(format!("joint {}", i + 1))

@@ -31,75 +31,117 @@ impl Hit {
         let c = env.config();
         let (lx, ly) = (c.table_size[0] / 2.0, c.table_size[1] / 2.0);
         let bank = 2.0 * (ly - c.puck_radius);
-        let r = env.contact_distance();
-        let now = env.now();
-        let (ref_p, ref_v) = env.mallet_reference();
         for aim in [V2::new(lx, 0.0), V2::new(lx, bank), V2::new(lx, -bank)] {
             let u = (aim - p).normalize();
-            for back in [0.22, 0.18, 0.14, 0.11, 0.08, 0.05, 0.03] {
-                let s0 = p - u * (r + back);
-                if !inside(env, &s0, 0.0) {
-                    continue;
-                }
-                // Stop after the contact within reach and the workspace.
-                let contact = p - u * r;
-                let Some(follow) = [0.14, 0.10, 0.07, 0.05].into_iter().find(|f| {
-                    let e = contact + u * *f;
-                    inside(env, &e, 0.0) && env.reaches(&e)
-                }) else {
-                    continue;
-                };
-                // Constant acceleration over `back` to the strike speed, ≤ 4 m/s².
-                let v = v_max.min((2.0 * 4.0 * back).sqrt());
-                let mut path = Path::default();
-                // Go round behind the puck if the straight move would brush it.
-                let via = s0 - u * 0.12;
-                let t_a = if segment_distance(&ref_p, &s0, &p) < r + 0.03 && inside(env, &via, 0.0)
-                {
-                    let t = move_time((via - ref_p).norm(), ref_v.norm());
-                    let t1 = push_feasible(env, &mut path, now, t, ref_p, ref_v, via, V2::zeros());
-                    push_feasible(
-                        env,
-                        &mut path,
-                        t1,
-                        move_time(0.12, 0.0),
-                        via,
-                        V2::zeros(),
-                        s0,
-                        V2::zeros(),
-                    )
-                } else {
-                    let t = move_time((s0 - ref_p).norm(), ref_v.norm());
-                    push_feasible(env, &mut path, now, t, ref_p, ref_v, s0, V2::zeros())
-                };
-                let t_s = t_a + 0.08;
-                path.push(t_a, t_s, s0, V2::zeros(), s0, V2::zeros());
-                // The strike, slowed until the joints can follow it exactly (the limiter would
-                // bend it off the aim line).
-                let mut v = v;
-                for _ in 0..3 {
-                    let mut strike = Path::default();
-                    let t_c = t_s + 2.0 * back / v;
-                    strike.push(t_s, t_c, s0, V2::zeros(), contact, u * v);
-                    let k = time_scale(env, &strike, t_s, t_c, 0.8);
-                    if k <= 1.0 {
-                        break;
-                    }
-                    v /= k * 1.02;
-                }
-                let t_c = t_s + 2.0 * back / v;
-                path.push(t_s, t_c, s0, V2::zeros(), contact, u * v);
-                let t_e = t_c + 2.0 * follow / v;
-                path.push(t_c, t_e, contact, u * v, contact + u * follow, V2::zeros());
-                self.path = path;
+            if let Some(s) = plan_strike(env, p, u, v_max, &HIT_STROKE) {
+                self.path = s.path;
                 self.planned_at = p;
-                self.contact_t = t_c;
+                self.contact_t = s.contact_t;
                 self.phase = HitPhase::Approach;
                 return Some(());
             }
         }
         None
     }
+}
+
+/// Where a strike may start and how far it may run on after the contact.
+pub(super) struct Stroke {
+    /// The start behind the puck must be within the arm's reach (not only the workspace's).
+    pub(super) start_in_reach: bool,
+    /// Run-up distances behind the puck tried, longest first, m.
+    pub(super) back: &'static [f64],
+    /// Run-on distances after the contact tried, longest first, m.
+    pub(super) follow: &'static [f64],
+}
+
+/// A hit's stroke: a long run-on, which a fast strike needs to stop in.
+pub(super) const HIT_STROKE: Stroke = Stroke {
+    start_in_reach: false,
+    back: &[0.22, 0.18, 0.14, 0.11, 0.08, 0.05, 0.03],
+    follow: &[0.14, 0.10, 0.07, 0.05],
+};
+
+/// A planned strike: the mallet's path from its reference to behind the puck, through the
+/// puck along the strike line and to rest after it, and when it meets the puck.
+pub(super) struct Strike {
+    pub(super) path: Path,
+    pub(super) contact_t: f64,
+    /// The mallet's speed at contact, m/s.
+    pub(super) speed: f64,
+}
+
+/// Plans a strike through the puck at `p` along `u` at up to `v_max` at contact: from the
+/// reference to a start behind the puck (round it if the straight move would brush it), a
+/// pause, a run-up accelerating at ≤ 4 m/s², and a stop after the contact within reach and the
+/// workspace; the run-up slowed until the joints follow it exactly (the limiter would bend it
+/// off the line). None: no start behind the puck or stop after it fits the workspace.
+pub(super) fn plan_strike(
+    env: &impl HockeyView,
+    p: V2,
+    u: V2,
+    v_max: f64,
+    stroke: &Stroke,
+) -> Option<Strike> {
+    let r = env.contact_distance();
+    let now = env.now();
+    let (ref_p, ref_v) = env.mallet_reference();
+    for &back in stroke.back {
+        let s0 = p - u * (r + back);
+        if !inside(env, &s0, 0.0) || (stroke.start_in_reach && !env.reaches(&s0)) {
+            continue;
+        }
+        let contact = p - u * r;
+        let Some(follow) = stroke.follow.iter().copied().find(|f| {
+            let e = contact + u * *f;
+            inside(env, &e, 0.0) && env.reaches(&e)
+        }) else {
+            continue;
+        };
+        let v = v_max.min((2.0 * 4.0 * back).sqrt());
+        let mut path = Path::default();
+        let via = s0 - u * 0.12;
+        let t_a = if segment_distance(&ref_p, &s0, &p) < r + 0.03 && inside(env, &via, 0.0) {
+            let t = move_time((via - ref_p).norm(), ref_v.norm());
+            let t1 = push_feasible(env, &mut path, now, t, ref_p, ref_v, via, V2::zeros());
+            push_feasible(
+                env,
+                &mut path,
+                t1,
+                move_time(0.12, 0.0),
+                via,
+                V2::zeros(),
+                s0,
+                V2::zeros(),
+            )
+        } else {
+            let t = move_time((s0 - ref_p).norm(), ref_v.norm());
+            push_feasible(env, &mut path, now, t, ref_p, ref_v, s0, V2::zeros())
+        };
+        let t_s = t_a + 0.08;
+        path.push(t_a, t_s, s0, V2::zeros(), s0, V2::zeros());
+        let mut v = v;
+        for _ in 0..3 {
+            let mut strike = Path::default();
+            let t_c = t_s + 2.0 * back / v;
+            strike.push(t_s, t_c, s0, V2::zeros(), contact, u * v);
+            let k = time_scale(env, &strike, t_s, t_c, 0.8);
+            if k <= 1.0 {
+                break;
+            }
+            v /= k * 1.02;
+        }
+        let t_c = t_s + 2.0 * back / v;
+        path.push(t_s, t_c, s0, V2::zeros(), contact, u * v);
+        let t_e = t_c + 2.0 * follow / v;
+        path.push(t_c, t_e, contact, u * v, contact + u * follow, V2::zeros());
+        return Some(Strike {
+            path,
+            contact_t: t_c,
+            speed: v,
+        });
+    }
+    None
 }
 
 impl<E: HockeyContext> Leaf<E> for Hit {

@@ -1,4 +1,4 @@
-//! Air-hockey leaves: `hit`, `defend`, `ready` and the conditions `puck_in_own_half`,
+//! Air-hockey leaves: `hit`, `defend`, `prepare`, `ready` and the conditions `puck_in_own_half`,
 //! `puck_approaching`, `puck_slow`. Each plans a mallet path on the table from the reference
 //! last commanded (so leaves hand over without a jump), re-plans from the observed puck every
 //! tick, and commands the point of its path one control period ahead through the scene's IK.
@@ -7,6 +7,7 @@
 //! | --- | --- | --- | --- |
 //! | hit | the puck leaves the strike moving toward the opponent's end | the strike ended and the puck did not | approaching, striking |
 //! | defend | the puck is slow (< 0.1 m/s) in the own half | the puck escaped into the opponent's half | waiting, catching |
+//! | prepare | the pushed puck leaves the mallet | no push fits, or the push ended and the puck did not move | approaching, pushing |
 //! | ready | the mallet is home and still | — | moving |
 //! | puck_in_own_half | puck centre x < 0 | otherwise | — |
 //! | puck_approaching | puck moving toward the own goal faster than `speed` | otherwise | — |
@@ -24,6 +25,7 @@ mod defend;
 mod features;
 mod hit;
 mod path;
+mod prepare;
 mod ready;
 mod reward;
 
@@ -53,6 +55,7 @@ impl Context for ObservedTable {
 use defend::*;
 use hit::*;
 use path::*;
+use prepare::*;
 use ready::*;
 
 type V2 = Vector2<f64>;
@@ -94,6 +97,20 @@ pub fn register_hockey<E: HockeyContext + PolicyScene<Layout = ()>>(
                 path: Path::default(),
                 contact: None,
                 planned_from: (V2::zeros(), f64::NEG_INFINITY),
+            }))
+        }),
+    )?;
+    r.register(
+        KindSpec::action(
+            "prepare",
+            "pushes a resting puck from where no strike fits (the own side rim, an own corner) to rest within a hit's width in the own half",
+        ),
+        Arc::new(|_| {
+            Ok(Box::new(Prepare {
+                path: Path::default(),
+                planned_at: V2::zeros(),
+                contact_t: 0.0,
+                puck_speed: 0.0,
             }))
         }),
     )?;

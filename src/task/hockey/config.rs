@@ -27,6 +27,42 @@ pub enum HockeyTask {
     Defend,
     /// `serves` pucks from the defend distribution, one after another.
     Play,
+    /// A puck at rest against the own side rim or in an own corner, where no strike fits;
+    /// success: it ends slow in the own half within the width a hit starts from (the
+    /// challenge's 7dof-prepare).
+    Prepare,
+}
+
+/// The prepare task's start regions and goal (the challenge's env_prepare.py).
+#[derive(Clone, Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PrepareTask {
+    /// The side region: x range and |y| range, m. Default [−0.8, −0.2] and [0.39105, 0.48535].
+    pub side_x: [f64; 2],
+    /// |y| range of the side region, m.
+    pub side_y: [f64; 2],
+    /// The corner region: x range, m. Default [−0.94, −0.8].
+    pub corner_x: [f64; 2],
+    /// |y| range of the corner region, m. Default [0.125, 0.48535].
+    pub corner_y: [f64; 2],
+    /// Success: the puck slow (x velocity below 0.1 m/s) with x in this range... Default
+    /// (−0.8, −0.2].
+    pub goal_x: [f64; 2],
+    /// ...and |y| below this, m. Default 0.39105.
+    pub goal_y: f64,
+}
+
+impl Default for PrepareTask {
+    fn default() -> Self {
+        PrepareTask {
+            side_x: [-0.8, -0.2],
+            side_y: [0.39105, 0.48535],
+            corner_x: [-0.94, -0.8],
+            corner_y: [0.125, 0.48535],
+            goal_x: [-0.8, -0.2],
+            goal_y: 0.39105,
+        }
+    }
 }
 
 /// The safety filter of the arm's joint control chain (`control::SafetyFilter`): the mallet's
@@ -51,6 +87,37 @@ impl Default for Safety {
     }
 }
 
+/// What an arm moving in space (the challenge's 7-DoF KUKA iiwa14) must hold that a planar arm
+/// holds by construction: the mallet frame's height over the table (the IK holds it, the
+/// challenge's end-effector constraint counts it) and frames kept above the table (the
+/// challenge's link constraint). The mallet's disc then hangs vertically under the frame, as the
+/// challenge's universal-joint plugin keeps it (`mod.rs`, `MalletDisc`).
+#[derive(Clone, Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Spatial {
+    /// The mallet frame (the universal joint's centre) over the table's surface, m. The
+    /// challenge's 0.0645.
+    pub height_m: f64,
+    /// How far the measured frame may leave that height before the challenge counts an
+    /// end-effector violation, m. The challenge's 0.02.
+    #[serde(default = "Spatial::default_tolerance")]
+    pub height_tolerance_m: f64,
+    /// Frames of the robot kept above `link_height_m` (the challenge's elbow `link_4` and wrist
+    /// `link_7`).
+    #[serde(default)]
+    pub links: Vec<String>,
+    /// Their least height over the table's surface, m. The challenge's 0.25 in the robot frame,
+    /// 0.15 over the table.
+    #[serde(default)]
+    pub link_height_m: f64,
+}
+
+impl Spatial {
+    fn default_tolerance() -> f64 {
+        0.02
+    }
+}
+
 /// The air-hockey scene's parameters. Defaults are the reference's.
 #[derive(Clone, Debug, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -64,9 +131,11 @@ pub struct HockeyConfig {
     /// Base position, m. Default (−1.51, 0, −0.1).
     pub robot_base: [f64; 3],
     /// Start joints, rad. Default [−1.1557, 1.3002, 1.4428] (the mallet at (−0.86, 0)).
-    pub q0: [f64; 3],
+    pub q0: Vec<f64>,
     /// The mallet frame. Default `mallet`.
     pub mallet_frame: String,
+    /// An arm moving in space (see [`Spatial`]); none for a planar arm (the default).
+    pub spatial: Option<Spatial>,
     /// Mallet radius, m. Default 0.04815.
     pub mallet_radius: f64,
     /// Playing area, m. Default 1.948 × 1.038.
@@ -111,6 +180,8 @@ pub struct HockeyConfig {
     pub defend_heading: f64,
     /// Largest spin, rad/s. Default 10.
     pub defend_spin: f64,
+    /// The prepare task's start regions and goal.
+    pub prepare: PrepareTask,
     /// A table arbor does not simulate: what its observations mean and what it takes back
     /// (`outside.rs`, docs/worlds.md). None for arbor's own.
     pub outside: Option<super::outside::TableOutside>,
@@ -123,8 +194,9 @@ impl Default for HockeyConfig {
             serves: 5,
             robot: "robots/planar_3dof.urdf".into(),
             robot_base: [-1.51, 0.0, -0.1],
-            q0: [-1.1557, 1.3002, 1.4428],
+            q0: vec![-1.1557, 1.3002, 1.4428],
             mallet_frame: "mallet".into(),
+            spatial: None,
             mallet_radius: 0.04815,
             table_size: [1.948, 1.038],
             goal_width: 0.25,
@@ -150,6 +222,7 @@ impl Default for HockeyConfig {
             defend_speed: [1.0, 3.0],
             defend_heading: 0.5,
             defend_spin: 10.0,
+            prepare: PrepareTask::default(),
             outside: None,
         }
     }
@@ -164,6 +237,25 @@ impl HockeyConfig {
         }
         c.finite_all("robot_base", &self.robot_base);
         c.finite_all("q0", &self.q0);
+        if let Some(sp) = &self.spatial {
+            c.under("spatial", |c| {
+                c.positive("height_m", sp.height_m);
+                c.positive("height_tolerance_m", sp.height_tolerance_m);
+                c.non_negative("link_height_m", sp.link_height_m);
+                if sp.height_m.is_finite()
+                    && sp.height_tolerance_m.is_finite()
+                    && self.safety.margin_m >= sp.height_tolerance_m
+                {
+                    c.fail(
+                        "height_tolerance_m",
+                        format!(
+                            "{} m leaves the safety filter's {} m margin no room: give more than the margin",
+                            sp.height_tolerance_m, self.safety.margin_m
+                        ),
+                    );
+                }
+            });
+        }
         c.positive("mallet_radius", self.mallet_radius);
         c.non_negative("safety.margin_m", self.safety.margin_m);
         self.faults.check(&mut c);
@@ -256,6 +348,19 @@ impl HockeyConfig {
         }
         c.non_negative("defend_heading", self.defend_heading);
         c.non_negative("defend_spin", self.defend_spin);
+        c.under("prepare", |c| {
+            let pr = &self.prepare;
+            for (f, r) in [
+                ("side_x", pr.side_x),
+                ("side_y", pr.side_y),
+                ("corner_x", pr.corner_x),
+                ("corner_y", pr.corner_y),
+                ("goal_x", pr.goal_x),
+            ] {
+                c.range(f, r);
+            }
+            c.non_negative("goal_y", pr.goal_y);
+        });
         if let Some(o) = &self.outside {
             c.under("outside", |c| o.check(c, self.q0.len()));
         }
@@ -266,15 +371,45 @@ impl HockeyConfig {
     /// mallet frame, so a wrong robot or a misspelt frame is refused at load.
     pub fn check_robot(&self, model: &Model) -> Result<(), Vec<crate::util::FieldError>> {
         let mut c = crate::util::Checker::new("");
-        if model.dof() != 3 {
-            c.fail(
+        match &self.spatial {
+            None if model.dof() != 3 => c.fail(
                 "robot",
                 format!(
-                    "air hockey needs a 3-joint planar arm; `{}` has {} joints",
+                    "air hockey needs a 3-joint planar arm, or `spatial:` for an arm moving in space; `{}` has {} joints",
                     self.robot,
                     model.dof()
                 ),
+            ),
+            Some(_) if model.dof() < 3 => c.fail(
+                "robot",
+                format!(
+                    "`{}` has {} joints: the mallet's x, y and height take at least 3",
+                    self.robot,
+                    model.dof()
+                ),
+            ),
+            _ => {}
+        }
+        if self.q0.len() != model.dof() {
+            c.fail(
+                "q0",
+                format!(
+                    "{} values for the {} joints of `{}`",
+                    self.q0.len(),
+                    model.dof(),
+                    self.robot
+                ),
             );
+        }
+        if let Some(sp) = &self.spatial {
+            for (i, l) in sp.links.iter().enumerate() {
+                if model.frame(l).is_none() {
+                    c.fail(
+                        &format!("spatial.links[{i}]"),
+                        format!("robot `{}` has no frame `{l}`", self.robot),
+                    );
+                }
+            }
         }
         if model.frame(&self.mallet_frame).is_none() {
             let names: Vec<&str> = model.frames.iter().map(|f| f.name.as_str()).collect();
@@ -351,13 +486,31 @@ impl HockeyConfig {
                 lo: [-lx + self.mallet_radius, -y],
                 hi: [f64::INFINITY, y],
                 margin_m: self.safety.margin_m,
+                height: self.spatial.as_ref().map(|sp| {
+                    let links = sp
+                        .links
+                        .iter()
+                        .filter_map(|l| model.frame(l).cloned())
+                        .collect();
+                    crate::control::SafetyHeight {
+                        band: [
+                            sp.height_m - sp.height_tolerance_m,
+                            sp.height_m + sp.height_tolerance_m,
+                        ],
+                        links,
+                        link_min: sp.link_height_m,
+                    }
+                }),
             };
             pd = pd.with_safety(SafetyFilter::new(model, *base, &b));
         }
         let f = self.pd.limit_fraction;
         let ik = PositionIk {
             frame: mallet.clone(),
-            axes: vec![0, 1],
+            axes: match self.spatial {
+                None => vec![0, 1],
+                Some(_) => vec![0, 1, 2],
+            },
             rest: self.q0.to_vec(),
             lower: model.bodies.iter().map(|b| f * b.limits.lower).collect(),
             upper: model.bodies.iter().map(|b| f * b.limits.upper).collect(),
@@ -387,13 +540,7 @@ impl HockeyConfig {
     /// Builds the scene of `seed`.
     pub fn build(&self, model: Arc<Model>, seed: u64) -> Result<HockeyEnv, TaskError> {
         self.check().map_err(TaskError::Fields)?;
-        if model.dof() != 3 {
-            return Err(TaskError::Config(format!(
-                "air hockey needs a 3-joint planar arm; `{}` has {} joints",
-                self.robot,
-                model.dof()
-            )));
-        }
+        self.check_robot(&model).map_err(TaskError::Fields)?;
         let (base, mallet) = self.base_and_mallet(&model)?;
         let substeps = (1.0 / (self.control_hz * self.sim.dt_s)).round().max(1.0) as usize;
         let mut world = World::new(&self.sim);
@@ -410,6 +557,17 @@ impl HockeyConfig {
         let robot = world.add_robot(model.clone(), &base, &self.q0, 0.0);
         world.set_robot_restitution(robot, self.mallet_restitution);
         let arm = super::mallet::MalletControl::new(self, model, base, mallet)?;
+        // An arm in space: the mallet's disc, kept vertical under the frame, at the puck's height.
+        let disc = self.spatial.as_ref().map(|_| {
+            let m = arm.mallet_pose(&self.q0);
+            let id = world.add_kinematic_ball(
+                &Vector3::new(m.x, m.y, 0.01),
+                self.mallet_radius,
+                self.mallet_restitution,
+            );
+            world.name_object(id, "mallet");
+            id
+        });
         let mut env = HockeyEnv {
             world,
             robot,
@@ -420,8 +578,9 @@ impl HockeyConfig {
             substeps,
             ticks: 0,
             rng: ChaCha8Rng::seed_from_u64(seed),
-            violated: [false; 3],
-            violation_steps: [0; 3],
+            disc,
+            violated: [false; 4],
+            violation_steps: [0; 4],
             serve_tick: 0,
             crossed: false,
             outcomes: Vec::new(),

@@ -30,6 +30,9 @@ pub(crate) struct MalletControl {
     table_size: [f64; 2],
     mallet_radius: f64,
     period_s: f64,
+    /// The height the IK holds the mallet frame at (an arm in space; a planar arm's IK sets
+    /// only x and y), m.
+    height: f64,
 }
 
 impl MalletControl {
@@ -58,6 +61,7 @@ impl MalletControl {
             table_size: config.table_size,
             mallet_radius: config.mallet_radius,
             period_s: 1.0 / config.control_hz,
+            height: config.spatial.as_ref().map_or(0.0, |sp| sp.height_m),
         })
     }
 
@@ -102,7 +106,7 @@ impl MalletControl {
         let (sol, qd) = self.ik.solve_with_velocity(
             &self.model,
             &self.base,
-            &Vector3::new(pc.x, pc.y, 0.0),
+            &Vector3::new(pc.x, pc.y, self.height),
             &Vector3::new(v.x, v.y, 0.0),
             &seed,
         );
@@ -189,7 +193,7 @@ impl MalletControl {
         let sol = self.ik.solve(
             &self.model,
             &self.base,
-            &Vector3::new(p.x, p.y, 0.0),
+            &Vector3::new(p.x, p.y, self.height),
             self.pd.command().0,
         );
         let m = self.mallet_pose(&sol.q);
@@ -200,7 +204,12 @@ impl MalletControl {
     pub(super) fn mallet_ik(&self, p: &Vector2<f64>, seed: Option<&[f64]>) -> Vec<f64> {
         let seed = seed.unwrap_or(self.pd.command().0);
         self.ik
-            .solve(&self.model, &self.base, &Vector3::new(p.x, p.y, 0.0), seed)
+            .solve(
+                &self.model,
+                &self.base,
+                &Vector3::new(p.x, p.y, self.height),
+                seed,
+            )
             .q
     }
 
@@ -246,8 +255,13 @@ impl HockeyEnv {
 
     /// Gap between the mallet's and the puck's collision shapes, m (0 in contact).
     pub fn mallet_puck_gap(&self) -> f64 {
-        let last = self.arm.model.dof() - 1;
-        self.world.link_distance(self.robot, last, self.puck)
+        match self.disc {
+            Some(disc) => self.world.object_distance(disc, self.puck),
+            None => {
+                let last = self.arm.model.dof() - 1;
+                self.world.link_distance(self.robot, last, self.puck)
+            }
+        }
     }
 
     /// Mallet radius plus puck radius: centre distance at contact, m.

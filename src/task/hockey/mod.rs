@@ -15,7 +15,7 @@ mod referee;
 mod step;
 mod view;
 
-pub use config::{HockeyConfig, HockeyTask};
+pub use config::{HockeyConfig, HockeyTask, Spatial};
 pub use outside::{Indexed, ObservedTable, TableCommand, TableKeys, TableLevel, TableOutside};
 pub use referee::{HockeyOutcome, ServeOutcome, VIOLATION_KINDS};
 pub use view::HockeyView;
@@ -44,13 +44,13 @@ pub struct HockeyTrace {
     /// Mallet reference the leaf commanded.
     pub mallet_ref: Vec<[f64; 2]>,
     /// Joint positions and velocities, measured.
-    pub q: Vec<[f64; 3]>,
+    pub q: Vec<Vec<f64>>,
     /// Joint velocities, measured.
-    pub qd: Vec<[f64; 3]>,
+    pub qd: Vec<Vec<f64>>,
     /// Joint position and velocity limits (the model's).
-    pub q_limit: [f64; 3],
+    pub q_limit: Vec<f64>,
     /// Joint velocity limits.
-    pub qd_limit: [f64; 3],
+    pub qd_limit: Vec<f64>,
 }
 
 /// A snapshot of the air-hockey control layer's command (see [`HockeyEnv::command_state`]).
@@ -68,14 +68,16 @@ pub struct HockeyEnv {
     /// The arm's control layer: its model, IK, joint PD chain and Cartesian reference.
     arm: MalletControl,
     puck: ObjectId,
+    /// An arm moving in space: its mallet's disc, a kinematic ball kept under the mallet frame.
+    disc: Option<ObjectId>,
     puck_model: PuckModel,
     config: HockeyConfig,
     substeps: usize,
     ticks: u64,
     rng: ChaCha8Rng,
     /// Violated kinds this episode, and control periods in violation per kind.
-    violated: [bool; 3],
-    violation_steps: [u64; 3],
+    violated: [bool; 4],
+    violation_steps: [u64; 4],
     /// The current serve: its first control period, whether the puck has crossed into the
     /// opponent's half, and the outcomes of finished serves.
     serve_tick: u64,
@@ -114,7 +116,8 @@ impl HockeyEnv {
         );
     }
 
-    /// Places the next puck: at rest for `hit`, moving toward the own goal otherwise.
+    /// Places the next puck: at rest for `hit` and `prepare`, moving toward the own goal
+    /// otherwise.
     fn serve(&mut self) {
         let c = &self.config;
         let (p, v, w) = match c.task {
@@ -122,6 +125,23 @@ impl HockeyEnv {
                 let x = self.rng.random_range(c.hit_x[0]..=c.hit_x[1]);
                 let y = self.rng.random_range(-c.hit_y..=c.hit_y);
                 (Vector2::new(x, y), Vector2::zeros(), 0.0)
+            }
+            HockeyTask::Prepare => {
+                // The side region or the corner, in proportion to their areas; then the point;
+                // then the side of the table (the challenge's order of draws).
+                let pr = &c.prepare;
+                let area = |x: [f64; 2], y: [f64; 2]| (x[1] - x[0]) * (y[1] - y[0]);
+                let side = area(pr.side_x, pr.side_y);
+                let corner = area(pr.corner_x, pr.corner_y);
+                let (rx, ry) = if self.rng.random::<f64>() < side / (side + corner) {
+                    (pr.side_x, pr.side_y)
+                } else {
+                    (pr.corner_x, pr.corner_y)
+                };
+                let x = self.rng.random_range(rx[0]..=rx[1]);
+                let y = self.rng.random_range(ry[0]..=ry[1]);
+                let s = if self.rng.random::<bool>() { 1.0 } else { -1.0 };
+                (Vector2::new(x, s * y), Vector2::zeros(), 0.0)
             }
             HockeyTask::Defend | HockeyTask::Play => {
                 let x = self.rng.random_range(c.defend_x[0]..=c.defend_x[1]);
@@ -260,6 +280,7 @@ impl super::Scene for HockeyEnv {
         let want = match self.config.task {
             HockeyTask::Hit => "the puck in the opponent's goal",
             HockeyTask::Defend => "the puck stopped in the own half",
+            HockeyTask::Prepare => "the puck stopped in the own half within a hit's width",
             HockeyTask::Play => "no serve conceded and one scored",
         };
         super::Verdict {
@@ -287,6 +308,7 @@ impl super::Scene for HockeyEnv {
         HockeyOutcome {
             violations: super::Scene::violations(self),
             serves: self.outcomes.clone(),
+            counted: self.counted_kinds(),
         }
     }
 

@@ -176,7 +176,7 @@ impl ObservedTable {
             arm,
             puck_model: config.puck_model(),
             q: config.q0.to_vec(),
-            qd: vec![0.0; 3],
+            qd: vec![0.0; config.q0.len()],
             puck: (Vector2::zeros(), Vector2::zeros()),
             ticks: 0,
             substeps,
@@ -200,7 +200,7 @@ impl ObservedTable {
     pub fn reset(&mut self, obs: &Observation) -> Result<(), ObservationError> {
         self.read(obs)?;
         let mut start = self.config.clone();
-        start.q0 = [self.q[0], self.q[1], self.q[2]];
+        start.q0 = self.q.clone();
         let (base, mallet) = start
             .base_and_mallet(&self.model)
             .expect("the model was checked when the view was made");

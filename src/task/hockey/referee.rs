@@ -6,8 +6,15 @@ use nalgebra::Vector3;
 
 use super::{HockeyEnv, HockeyTask};
 
-/// The constraint kinds the challenge counts, in report order.
-pub const VIOLATION_KINDS: [&str; 3] = ["joint_position", "joint_velocity", "ee_position"];
+/// The constraint kinds the challenge counts, in report order: the last (the elbow and the wrist
+/// above the table) only for an arm moving in space, as the challenge counts it only for the
+/// 7-DoF arm.
+pub const VIOLATION_KINDS: [&str; 4] = [
+    "joint_position",
+    "joint_velocity",
+    "ee_position",
+    "link_position",
+];
 
 /// How a served puck ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -16,7 +23,7 @@ pub enum ServeOutcome {
     Scored,
     /// In the own goal.
     Conceded,
-    /// Stopped in the own half by the defend rule.
+    /// Stopped in the own half by the defend rule (prepare: within its width, too).
     Stopped,
     /// Anything else (out, stuck, time).
     Other,
@@ -36,12 +43,14 @@ impl ServeOutcome {
 
 /// What an air-hockey episode tells beside success: the constraint kinds it violated and how
 /// each served puck ended.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct HockeyOutcome {
     /// The constraint kinds violated, in [`VIOLATION_KINDS`] order.
     pub violations: Vec<&'static str>,
     /// Each serve's end, in order.
     pub serves: Vec<ServeOutcome>,
+    /// The kinds the scene counts (a planar arm's, or all four).
+    pub counted: &'static [&'static str],
 }
 
 impl crate::task::Outcome for HockeyOutcome {
@@ -49,7 +58,11 @@ impl crate::task::Outcome for HockeyOutcome {
     /// kinds, and the serves' ends counted over the run.
     fn report(episodes: &[(usize, &Self)]) -> serde_json::Map<String, serde_json::Value> {
         use serde_json::json;
-        let violations: std::collections::BTreeMap<&str, usize> = VIOLATION_KINDS
+        // The kinds every episode's scene counts (one scene per run).
+        let counted = episodes
+            .first()
+            .map_or(&VIOLATION_KINDS[..3], |(_, o)| o.counted);
+        let violations: std::collections::BTreeMap<&str, usize> = counted
             .iter()
             .map(|k| {
                 (
@@ -90,21 +103,61 @@ impl crate::task::Outcome for HockeyOutcome {
     }
 }
 
+impl Default for HockeyOutcome {
+    fn default() -> Self {
+        HockeyOutcome {
+            violations: Vec::new(),
+            serves: Vec::new(),
+            counted: &VIOLATION_KINDS[..3],
+        }
+    }
+}
+
 impl HockeyEnv {
+    /// The constraint kinds this scene counts.
+    pub fn counted_kinds(&self) -> &'static [&'static str] {
+        match self.config.spatial {
+            None => &VIOLATION_KINDS[..3],
+            Some(_) => &VIOLATION_KINDS,
+        }
+    }
+
+    /// The challenge's constraints on the measured joints (`constraints.py`): joint positions
+    /// and velocities within 95 % of their limits; the mallet frame inside the table and at its
+    /// height; for an arm in space, the link frames (elbow, wrist) above their height.
     pub(super) fn check_constraints(&mut self) {
         let s = self.world.robot_state(self.robot);
-        let mut now = [false; 3];
+        // The challenge counts the velocity it observes: filtered, where its arm filters it.
+        let qd = if self.arm.pd.gains().velocity_filter < 1.0 {
+            self.arm.pd.filtered_velocity()
+        } else {
+            &s.qd
+        };
+        let mut now = [false; 4];
         for (i, b) in self.arm.model.bodies.iter().enumerate() {
             let mid = 0.5 * (b.limits.lower + b.limits.upper);
             let half = 0.5 * (b.limits.upper - b.limits.lower);
             now[0] |= (s.q[i] - mid).abs() > 0.95 * half;
-            now[1] |= s.qd[i].abs() > 0.95 * b.limits.velocity;
+            now[1] |= qd[i].abs() > 0.95 * b.limits.velocity;
         }
         let m = self.mallet_pose(&s.q);
         let lx = self.config.table_size[0] / 2.0;
         let x_min = -lx + self.config.mallet_radius;
         let y_max = self.config.table_size[1] / 2.0 - self.config.mallet_radius;
-        now[2] = m.x < x_min || m.y.abs() > y_max || m.z.abs() > 0.02;
+        let (height, tolerance) = self
+            .config
+            .spatial
+            .as_ref()
+            .map_or((0.0, 0.02), |sp| (sp.height_m, sp.height_tolerance_m));
+        now[2] = m.x < x_min || m.y.abs() > y_max || (m.z - height).abs() > tolerance;
+        if let Some(sp) = &self.config.spatial {
+            let poses = self.arm.model.forward(&self.arm.base, &s.q);
+            now[3] = sp.links.iter().any(|l| {
+                self.arm.model.frame(l).is_some_and(|f| {
+                    self.arm.model.frame_pose(&poses, f).translation.vector.z < sp.link_height_m
+                })
+            });
+        }
         for (k, &now) in now.iter().enumerate() {
             if now {
                 self.violated[k] = true;
@@ -146,6 +199,8 @@ impl HockeyEnv {
                 // Back on the robot's side after crossing: the hit has failed.
                 HockeyTask::Hit => p.x > 0.0 && v.x < 0.0,
                 HockeyTask::Defend => (p.x > 0.0 && v.x > 0.0) || slow,
+                // The challenge ends a prepare when the puck reaches the table's long axis.
+                HockeyTask::Prepare => p.x > 0.0 || p.y.abs() < 0.01,
                 // A stopped puck stays in play (the tree hits it) unless out of reach.
                 HockeyTask::Play => p.x > 0.0 && slow,
             };
@@ -155,6 +210,8 @@ impl HockeyEnv {
             } else if out && p.x < -lx && p.y.abs() < goal {
                 ServeOutcome::Conceded
             } else if self.config.task == HockeyTask::Defend && self.stopped_in_own_half() {
+                ServeOutcome::Stopped
+            } else if self.config.task == HockeyTask::Prepare && self.prepared() {
                 ServeOutcome::Stopped
             } else {
                 ServeOutcome::Other
@@ -185,6 +242,14 @@ impl HockeyEnv {
         -0.8 < p.x && p.x <= -0.2 && v.x < 0.1
     }
 
+    /// The prepare task's goal: slow along x, in its x range and within its width.
+    fn prepared(&self) -> bool {
+        let p = self.true_puck_position();
+        let v = self.true_puck_velocity();
+        let pr = &self.config.prepare;
+        pr.goal_x[0] < p.x && p.x <= pr.goal_x[1] && p.y.abs() < pr.goal_y && v.x < 0.1
+    }
+
     /// True once the episode is over (every serve finished).
     pub fn ended(&self) -> bool {
         self.ended
@@ -201,12 +266,12 @@ impl HockeyEnv {
     }
 
     /// Whether each constraint kind was violated this episode ([`VIOLATION_KINDS`] order).
-    pub fn violations(&self) -> [bool; 3] {
+    pub fn violations(&self) -> [bool; 4] {
         self.violated
     }
 
     /// Control periods spent violating each kind.
-    pub fn violation_steps(&self) -> [u64; 3] {
+    pub fn violation_steps(&self) -> [u64; 4] {
         self.violation_steps
     }
 
@@ -220,7 +285,9 @@ impl HockeyEnv {
     pub fn success(&self) -> bool {
         match self.config.task {
             HockeyTask::Hit => self.outcomes.last() == Some(&ServeOutcome::Scored),
-            HockeyTask::Defend => self.outcomes.last() == Some(&ServeOutcome::Stopped),
+            HockeyTask::Defend | HockeyTask::Prepare => {
+                self.outcomes.last() == Some(&ServeOutcome::Stopped)
+            }
             HockeyTask::Play => {
                 !self.outcomes.contains(&ServeOutcome::Conceded)
                     && self.outcomes.contains(&ServeOutcome::Scored)

@@ -31,6 +31,13 @@ impl HockeyEnv {
             self.worst_tracking_m = self
                 .worst_tracking_m
                 .max((measured - reference).xy().norm());
+            // The disc hangs vertically under the frame (the challenge's plugin keeps the mallet
+            // vertical), at the puck's height: where the arm's motion takes the frame by the
+            // step's end.
+            let disc_at = self.disc.map(|_| {
+                let v = self.arm.mallet_velocity(&s.q, &s.qd);
+                nalgebra::Vector3::new(measured.x + v.x * dt, measured.y + v.y * dt, 0.01)
+            });
             let poses = match self.faults.as_mut() {
                 Some(f) if f.faults.joint_noise_rad > 0.0 => {
                     f.add_joint_noise(&mut s.q);
@@ -38,18 +45,22 @@ impl HockeyEnv {
                 }
                 _ => poses,
             };
+            let qd = self.arm.pd.filter_velocity(&s.qd);
             let bias = self
                 .arm
                 .model
-                .bias_torques(&poses, &s.qd, &crate::robot::GRAVITY);
+                .bias_torques(&poses, &qd, &crate::robot::GRAVITY);
             let mut tau = self
                 .arm
                 .pd
-                .torques(&self.arm.model, &poses, &s.q, &s.qd, &bias, dt);
+                .torques(&self.arm.model, &poses, &s.q, &qd, &bias, dt);
             if let Some(f) = &self.faults {
                 tau *= f.faults.torque_scale;
             }
             self.world.set_joint_torques(self.robot, tau.as_slice());
+            if let (Some(disc), Some(at)) = (self.disc, disc_at) {
+                self.world.move_kinematic(disc, &at);
+            }
             self.world.step();
         }
         self.ticks += 1;
@@ -69,8 +80,20 @@ impl HockeyEnv {
 
     /// Starts recording a trace for plots.
     pub fn record_trace(&mut self) {
-        let q_limit = [0, 1, 2].map(|i| self.arm.model.bodies[i].limits.upper);
-        let qd_limit = [0, 1, 2].map(|i| self.arm.model.bodies[i].limits.velocity);
+        let q_limit = self
+            .arm
+            .model
+            .bodies
+            .iter()
+            .map(|b| b.limits.upper)
+            .collect();
+        let qd_limit = self
+            .arm
+            .model
+            .bodies
+            .iter()
+            .map(|b| b.limits.velocity)
+            .collect();
         self.trace = Some(HockeyTrace {
             q_limit,
             qd_limit,
@@ -95,8 +118,8 @@ impl HockeyEnv {
             tr.puck.push([p.x, p.y]);
             tr.mallet.push([m.x, m.y]);
             tr.mallet_ref.push([r.x, r.y]);
-            tr.q.push([s.q[0], s.q[1], s.q[2]]);
-            tr.qd.push([s.qd[0], s.qd[1], s.qd[2]]);
+            tr.q.push(s.q);
+            tr.qd.push(s.qd);
         }
     }
 }

@@ -1,0 +1,119 @@
+//! The 7-DoF air-hockey scene (the Air Hockey Challenge's KUKA iiwa14): the arm starts where the
+//! challenge starts it, its mallet's disc meets the puck where the kinematics put the universal
+//! joint, the safety filter keeps every constraint the challenge counts for this arm (the
+//! mallet's height, the elbow and wrist above the table) whatever is commanded, and seeded hit,
+//! defend and prepare episodes succeed without a violation.
+
+use std::path::Path;
+
+use arbor::task::{HockeyEnv, HockeyView, Scene};
+use nalgebra::Vector2;
+
+use crate::claim::min_successes;
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn setup(tree: &str, world: &[&str]) -> arbor::run::Setup<HockeyEnv> {
+    arbor::run::load_hockey(&root().join(tree), world).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn scene(world: &[&str], seed: u64) -> HockeyEnv {
+    let s = setup("trees/iiwa_hit.yaml", world);
+    s.config.build(s.model.clone(), seed).unwrap()
+}
+
+#[test]
+fn the_iiwa_starts_where_the_challenge_starts_it_and_its_disc_meets_the_puck_there() {
+    let mut env = scene(&[], 1);
+    // The challenge's start: the universal joint at (0.65, 0, 0.1645) in the robot frame.
+    let m = env.mallet_position();
+    assert!(
+        (m.x + 0.86).abs() < 1e-6 && m.y.abs() < 1e-6,
+        "home at {m:?}"
+    );
+    let r = env.config().mallet_radius + env.config().puck_radius;
+    for dir in [0.0f64, 1.0, 2.0, 3.0, 4.0, 5.0] {
+        let u = Vector2::new(dir.cos(), dir.sin());
+        env.set_puck(m + u * (r + 0.01), Vector2::zeros(), 0.0);
+        env.step();
+        let gap = env.mallet_puck_gap();
+        assert!((gap - 0.01).abs() < 2e-4, "direction {dir}: gap {gap}");
+    }
+    // Holding still, nothing is violated and the mallet stays at its height.
+    for _ in 0..50 {
+        env.step();
+    }
+    assert_eq!(env.violations(), [false; 4]);
+}
+
+/// Commands far beyond every joint limit, flipping sides every half second, for 3 s.
+fn hostile(env: &mut HockeyEnv) {
+    let model = env.model().clone();
+    for k in 0..150 {
+        let s = if (k / 25) % 2 == 0 { 1.0 } else { -1.0 };
+        let q: Vec<f64> = model
+            .bodies
+            .iter()
+            .enumerate()
+            .map(|(i, b)| if i % 2 == 0 { s } else { -s } * 3.0 * b.limits.upper)
+            .collect();
+        let qd: Vec<f64> = model
+            .bodies
+            .iter()
+            .map(|b| s * 10.0 * b.limits.velocity)
+            .collect();
+        env.set_joint_command(&q, &qd);
+        env.step();
+    }
+}
+
+#[test]
+fn the_safety_filter_keeps_the_mallet_height_and_the_elbow_and_wrist_up_whatever_is_commanded() {
+    // Without the filter the same commands break the constraints the 7-DoF arm adds: so the
+    // filter, not the commands, keeps them.
+    let mut off = scene(&["safety.filter=false"], 1);
+    hostile(&mut off);
+    let v = off.violations();
+    assert!(v[2] || v[3], "unfiltered: {v:?}");
+    let mut env = scene(&[], 1);
+    hostile(&mut env);
+    assert_eq!(env.violations(), [false; 4]);
+    assert!(env.controller().safety().unwrap().interventions() > 0);
+}
+
+/// Ten seeded episodes of `tree`: at least the share `rate` succeed, none violates a
+/// constraint.
+fn assert_tree(tree: &str, rate: f64) {
+    let eps = setup(tree, &[]).episodes(5, 10, 2).unwrap();
+    let ok = eps.iter().filter(|e| e.success).count();
+    assert!(ok >= min_successes(rate, 10), "{tree}: {ok}/10");
+    for e in &eps {
+        assert!(e.outcome.violations.is_empty(), "{tree}: {:?}", e.outcome);
+        assert_eq!(
+            e.outcome.counted.len(),
+            4,
+            "the 7-DoF arm counts the link kind"
+        );
+    }
+}
+
+/// The scripted prepare's measured success rate (docs/hockey.md).
+const PREPARE_RATE: f64 = 0.77;
+
+#[test]
+fn seeded_iiwa_hits_score_without_violations() {
+    assert_tree("trees/iiwa_hit.yaml", 0.99);
+}
+
+#[test]
+fn seeded_iiwa_defends_stop_the_puck_without_violations() {
+    assert_tree("trees/iiwa_defend.yaml", 0.95);
+}
+
+#[test]
+fn seeded_iiwa_prepares_leave_the_puck_hittable_without_violations() {
+    // The rate measured over 1,000 episodes (docs/hockey.md), short of the 90 %.
+    assert_tree("trees/iiwa_prepare.yaml", PREPARE_RATE);
+}
