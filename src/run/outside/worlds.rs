@@ -147,10 +147,7 @@ impl OutsideWorld for ObservedTable {
         Ok(HockeyOutcome {
             violations: kinds,
             serves: Vec::new(),
-            counted: match self.config().spatial {
-                None => &VIOLATION_KINDS[..3],
-                Some(_) => &VIOLATION_KINDS,
-            },
+            counted: self.config().counted_kinds(),
         })
     }
 }

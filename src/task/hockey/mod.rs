@@ -12,6 +12,7 @@ use mallet::MalletControl;
 mod observe;
 mod outside;
 mod referee;
+mod settings;
 mod step;
 mod view;
 

@@ -116,10 +116,7 @@ impl Default for HockeyOutcome {
 impl HockeyEnv {
     /// The constraint kinds this scene counts.
     pub fn counted_kinds(&self) -> &'static [&'static str] {
-        match self.config.spatial {
-            None => &VIOLATION_KINDS[..3],
-            Some(_) => &VIOLATION_KINDS,
-        }
+        self.config.counted_kinds()
     }
 
     /// The challenge's constraints on the measured joints (`constraints.py`): joint positions
