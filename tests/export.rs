@@ -108,3 +108,31 @@ fn a_constant_duration_and_the_initial_blackboard_reach_btcpp() {
     let log = btcpp_xml(&plan, &common::registry(), XmlFlavor::LogHeader);
     assert!(!log.contains("<Script"));
 }
+
+#[test]
+fn a_chooser_exports_as_a_custom_control_node_with_its_ports() {
+    let src = "tree:\n  choose_by:\n    rechoose: tick\n    children:\n      - flag: {id: f, key: true}\n      - always_success\n";
+    let (plan, _) = common::tree(src);
+    let xml = btcpp_xml(&plan, &common::registry(), XmlFlavor::Export);
+    let doc = roxmltree::Document::parse(&xml).unwrap();
+    let node = doc
+        .descendants()
+        .find(|n| n.has_tag_name("ChooseBy") && n.ancestors().any(|a| a.has_tag_name("BehaviorTree")))
+        .expect("the node is written under its BT.CPP ID");
+    assert_eq!(node.attribute("rechoose"), Some("tick"));
+    assert_eq!(
+        node.children().filter(|c| c.is_element()).count(),
+        2,
+        "with its children"
+    );
+    let model = doc
+        .descendants()
+        .find(|n| n.has_tag_name("Control") && n.attribute("ID") == Some("ChooseBy"))
+        .expect("TreeNodesModel declares the chooser as a Control");
+    let ports: Vec<(&str, Option<&str>)> = model
+        .children()
+        .filter(|c| c.has_tag_name("input_port"))
+        .map(|c| (c.attribute("name").unwrap(), c.attribute("default")))
+        .collect();
+    assert_eq!(ports, [("rechoose", Some("end"))]);
+}

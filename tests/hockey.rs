@@ -553,7 +553,7 @@ fn an_expert_in_shadow_plans_from_the_learner_s_reference() {
 #[test]
 fn puck_at_x_is_where_and_when_the_simulated_puck_crosses_the_line_after_a_rim() {
     use arbor::learn::PolicyScene;
-    let (f, comps) = arbor::task::HockeyEnv::feature("puck_at_x-0.6", &()).unwrap();
+    let (f, comps) = arbor::task::HockeyEnv::feature("puck_at_x-0.6", &Default::default()).unwrap();
     assert_eq!(
         comps,
         [
@@ -608,7 +608,7 @@ fn puck_at_x_is_where_and_when_the_simulated_puck_crosses_the_line_after_a_rim()
     assert_eq!(seen[3], 3.0);
     assert!((f64::from(seen[0]) - 0.15).abs() < 1e-6 && (f64::from(seen[1]) - 1.0).abs() < 1e-6);
 
-    let err = arbor::task::HockeyEnv::feature("puck_at_xabc", &())
+    let err = arbor::task::HockeyEnv::feature("puck_at_xabc", &Default::default())
         .unwrap_err()
         .to_string();
     assert!(err.contains("puck_at_x-0.6"), "{err}");
@@ -617,7 +617,7 @@ fn puck_at_x_is_where_and_when_the_simulated_puck_crosses_the_line_after_a_rim()
 #[test]
 fn mallet_to_puck_line_is_the_mallet_s_place_in_the_frame_of_the_puck_s_motion() {
     use arbor::learn::PolicyScene;
-    let (f, comps) = arbor::task::HockeyEnv::feature("mallet_to_puck_line", &()).unwrap();
+    let (f, comps) = arbor::task::HockeyEnv::feature("mallet_to_puck_line", &Default::default()).unwrap();
     assert_eq!(
         comps,
         ["mallet_to_puck_line.along", "mallet_to_puck_line.across"]

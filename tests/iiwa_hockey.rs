@@ -6,7 +6,7 @@
 
 use std::path::Path;
 
-use arbor::task::{HockeyEnv, HockeyView, Scene};
+use arbor::task::HockeyEnv;
 use nalgebra::Vector2;
 
 use crate::claim::min_successes;

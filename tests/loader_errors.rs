@@ -171,3 +171,14 @@ fn errors_carry_structured_locations() {
     assert_eq!((e.location.line, e.location.col), (5, 7));
     assert_eq!(e.node_path.as_deref(), Some("tree/sequence[1]/sequnce"));
 }
+
+case!(
+    a_choice_asked_neither_at_the_end_nor_every_tick,
+    "choose_rechoose.yaml",
+    "tests/bad/choose_rechoose.yaml:3:3: tree/choose_by: `choose_by` `rechoose: sometimes` must be `end` (ask when the chosen child finishes) or `tick` (ask every tick)"
+);
+case!(
+    a_choice_of_one_child,
+    "choose_one_child.yaml",
+    "tests/bad/choose_one_child.yaml:3:3: tree/choose_by: `choose_by` takes at least 2 children; found 1"
+);

@@ -399,3 +399,80 @@ fn included_files_provide_subtrees() {
     assert_eq!(t.tick(&mut ctx), S);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn choose_asked_every_tick_halts_the_child_it_leaves_exactly_once() {
+    let (_, mut t) = tree(
+        "tree:\n  choose_by:\n    rechoose: tick\n    children:\n      - script: {id: a, results: R}\n      - script: {id: b, results: R}\n",
+    );
+    let mut ctx = TestCtx::default();
+    for choice in [0, 0, 1, 1, 0] {
+        ctx.choice = Some(choice);
+        assert_eq!(t.tick(&mut ctx), R);
+    }
+    assert_eq!(ctx.asked.get(), 5, "asked at every tick");
+    assert_eq!(
+        ctx.calls("a"),
+        [start("a"), running("a"), halted("a"), start("a")],
+        "left once, halted once, started afresh when chosen again"
+    );
+    assert_eq!(ctx.calls("b"), [start("b"), running("b"), halted("b")]);
+    check_contract(&ctx).unwrap();
+}
+
+#[test]
+fn choose_asked_at_the_end_keeps_its_child_until_it_finishes() {
+    let (_, mut t) = tree(
+        "tree:\n  keep_running_until_failure:\n    choose_by:\n      children:\n        - script: {id: a, results: RRS}\n        - script: {id: b, results: S}\n",
+    );
+    let mut ctx = TestCtx::default();
+    ctx.choice = Some(0);
+    assert_eq!(t.tick(&mut ctx), R);
+    // A new answer is not asked for while `a` runs.
+    ctx.choice = Some(1);
+    assert_eq!(t.tick(&mut ctx), R);
+    assert_eq!(t.tick(&mut ctx), R); // `a` succeeds, the node with it; the loop goes on
+    assert_eq!(ctx.asked.get(), 1);
+    assert_eq!(t.tick(&mut ctx), R); // a new activation asks again and runs `b`
+    assert_eq!(ctx.asked.get(), 2);
+    assert_eq!(ctx.calls("a"), [start("a"), running("a"), running("a")]);
+    assert_eq!(ctx.calls("b"), [start("b")]);
+    assert_eq!(
+        ctx.count(halted("a")),
+        0,
+        "a child that finished is not halted"
+    );
+    check_contract(&ctx).unwrap();
+}
+
+#[test]
+fn choose_fails_when_its_chooser_names_no_child() {
+    let src = "tree:\n  choose_by:\n    children:\n      - script: {id: a, results: R}\n      - script: {id: b, results: R}\n";
+    for choice in [None, Some(2)] {
+        let (_, mut t) = tree(src);
+        let mut ctx = TestCtx::default();
+        ctx.choice = choice;
+        assert_eq!(t.tick(&mut ctx), F, "{choice:?}");
+        assert!(ctx.log.is_empty(), "no child runs");
+    }
+}
+
+#[test]
+fn choose_halted_from_above_halts_its_running_child_once() {
+    let (_, mut t) = tree(
+        "blackboard: {ok: true}\ntree:\n  reactive_sequence:\n    - flag: {id: c, key: \"{ok}\"}\n    - choose_by:\n        rechoose: tick\n        children:\n          - script: {id: a, results: R}\n          - script: {id: b, results: R}\n",
+    );
+    let mut ctx = TestCtx::default();
+    ctx.choice = Some(1);
+    assert_eq!(t.tick(&mut ctx), R);
+    let ok = t.blackboard().slot("ok").unwrap();
+    t.blackboard_mut().set(ok, &Value::Bool(false));
+    assert_eq!(t.tick(&mut ctx), F);
+    assert_eq!(ctx.calls("b"), [start("b"), halted("b")]);
+    // Chosen afresh after the halt: the node kept no choice.
+    t.blackboard_mut().set(ok, &Value::Bool(true));
+    ctx.choice = Some(0);
+    assert_eq!(t.tick(&mut ctx), R);
+    assert_eq!(ctx.calls("a"), [start("a")]);
+    check_contract(&ctx).unwrap();
+}

@@ -1,10 +1,12 @@
-"""A tree with an ``agent`` leaf as a Gymnasium environment.
+"""A tree with an ``agent`` leaf (or a ``choose`` node) as a Gymnasium environment.
 
 The tree runs as ``run-tree`` runs it. When it ticks an ``agent`` leaf, :meth:`TreeEnv.step`
 returns with that leaf's observation; the action given to the next ``step`` is what the leaf
 commands, and the tree ticks on (control periods of the scene, scripted leaves and all) until an
 agent leaf is ticked again or the episode ends. So an algorithm trains one leaf while the tree
-does the rest.
+does the rest. A tree whose ``choose`` nodes the agent fills instead has a ``Discrete`` action
+space: the action is the index of the child to run, asked when the node asks its chooser
+(``rechoose: tick`` every tick, ``end`` when the chosen child has finished).
 
 * ``terminated``: the tree finished (Success or Failure), the goal held at the agent's turn, or
   the physics faulted; ``truncated``: the scene's horizon.
@@ -35,9 +37,12 @@ def arbor_error(message):
     return _arbor.EpisodeError(message)
 
 
-def _spaces(spec: Dict[str, Any]) -> Tuple[gym.spaces.Box, gym.spaces.Box]:
+def _spaces(spec: Dict[str, Any]) -> Tuple[gym.spaces.Box, gym.spaces.Space]:
     n = len(spec["observation"])
     obs = gym.spaces.Box(-np.inf, np.inf, shape=(n,), dtype=np.float32)
+    if spec.get("choices") is not None:
+        # The agent fills ``choose`` nodes: its action is the index of the child to run.
+        return obs, gym.spaces.Discrete(int(spec["choices"]))
     act = gym.spaces.Box(
         np.asarray(spec["action_low"], dtype=np.float32),
         np.asarray(spec["action_high"], dtype=np.float32),

@@ -237,6 +237,7 @@ fn spec_dict<'py>(py: Python<'py>, env: &AgentEnv) -> PyResult<Bound<'py, PyDict
         "action_high",
         s.action_range.iter().map(|r| r.1).collect::<Vec<_>>(),
     )?;
+    d.set_item("choices", s.choices)?;
     d.set_item("agents", s.agents.clone())?;
     d.set_item("control_period_s", s.control_period_s)?;
     Ok(d)

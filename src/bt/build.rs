@@ -4,7 +4,8 @@
 use super::blackboard::{Blackboard, Source};
 use super::error::{LoadError, LoadErrors};
 use super::nodes::{
-    Control, Delay, Fallback, IfThenElse, Parallel, Repeat, Retry, RunOnce, Sequence, Timeout,
+    Choose, Control, Delay, Fallback, IfThenElse, Parallel, Repeat, Retry, RunOnce, Sequence,
+    Timeout,
 };
 use super::plan::{Plan, PlanNode};
 use super::registry::{LeafArgs, NodeClass, Registry};
@@ -32,6 +33,16 @@ fn lit_float(n: &PlanNode, name: &str) -> f64 {
             _ => None,
         })
         .unwrap_or(0.0)
+}
+
+fn lit_str(n: &PlanNode, name: &str) -> Option<String> {
+    n.params
+        .iter()
+        .find(|p| p.name == name)
+        .and_then(|p| match &p.source {
+            Source::Literal(Value::Str(s)) => Some(s.clone()),
+            _ => None,
+        })
 }
 
 fn control(n: &PlanNode) -> Control {
@@ -68,35 +79,43 @@ impl Plan {
         let mut children = Vec::new();
         let mut errors = Vec::new();
         for n in &self.nodes {
-            let body = match n.class {
-                NodeClass::SubTree => Body::Control(Control::SubTree),
-                NodeClass::Control | NodeClass::Decorator => Body::Control(control(n)),
-                NodeClass::Action | NodeClass::Condition => {
-                    let ports: Vec<(String, Source)> = n
-                        .params
-                        .iter()
-                        .map(|p| (p.name.clone(), p.source.clone()))
-                        .collect();
-                    let args = LeafArgs {
-                        path: &n.path,
-                        file: n.location.path(),
-                        ports: &ports,
-                    };
-                    let built = match registry.builder(&n.kind) {
-                        Some(b) => b(&args),
-                        None => Err(super::kind::LeafError::Unregistered(n.kind.clone())),
-                    };
-                    match built {
-                        Ok(leaf) => Body::Leaf(leaf),
-                        Err(e) => {
-                            errors.push(LoadError {
-                                location: n.location.clone(),
-                                node_path: Some(n.path.clone()),
-                                message: e.to_string(),
-                            });
-                            continue;
-                        }
+            let ports: Vec<(String, Source)> = n
+                .params
+                .iter()
+                .map(|p| (p.name.clone(), p.source.clone()))
+                .collect();
+            let args = LeafArgs {
+                path: &n.path,
+                file: n.location.path(),
+                ports: &ports,
+                children: n.children.len(),
+            };
+            let built = match n.class {
+                NodeClass::SubTree => Ok(Body::Control(Control::SubTree)),
+                NodeClass::Control if let Some(build) = registry.chooser(&n.kind) => {
+                    match lit_str(n, "rechoose").as_deref().unwrap_or("end") {
+                        "end" => build(&args).map(|c| Body::Choose(Choose::new(false), c)),
+                        "tick" => build(&args).map(|c| Body::Choose(Choose::new(true), c)),
+                        other => Err(super::kind::LeafError::Conflict(format!(
+                            "`rechoose: {other}`: expected `end` (ask when the chosen child finishes) or `tick` (ask every tick)"
+                        ))),
                     }
+                }
+                NodeClass::Control | NodeClass::Decorator => Ok(Body::Control(control(n))),
+                NodeClass::Action | NodeClass::Condition => match registry.builder(&n.kind) {
+                    Some(b) => b(&args).map(Body::Leaf),
+                    None => Err(super::kind::LeafError::Unregistered(n.kind.clone())),
+                },
+            };
+            let body = match built {
+                Ok(body) => body,
+                Err(e) => {
+                    errors.push(LoadError {
+                        location: n.location.clone(),
+                        node_path: Some(n.path.clone()),
+                        message: e.to_string(),
+                    });
+                    continue;
                 }
             };
             nodes.push(Node {

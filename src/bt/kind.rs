@@ -196,6 +196,17 @@ impl KindSpec {
         k
     }
 
+    /// Starts the declaration of a control kind that runs the child its chooser picks
+    /// ([`crate::bt::Registry::register_chooser`]), at least two children, with the engine's
+    /// `rechoose` port (`end`: ask when the chosen child finishes; `tick`: ask every tick).
+    pub fn chooser(name: &str, btcpp: &str, description: &str) -> KindSpec {
+        KindSpec::control(name, btcpp, description, Arity::AtLeast(2)).input_or::<String>(
+            "rechoose",
+            "end".to_owned(),
+            "when the chooser is asked: `end` (when the chosen child finishes) or `tick` (every tick, halting the child it leaves)",
+        )
+    }
+
     pub(crate) fn decorator(name: &str, btcpp: &str, description: &str) -> KindSpec {
         let mut k = KindSpec::new(name, NodeClass::Decorator, description, Arity::One);
         k.btcpp_id = btcpp.to_owned();
@@ -281,9 +292,15 @@ pub struct LeafArgs<'a> {
     pub(crate) path: &'a str,
     pub(crate) file: &'a std::path::Path,
     pub(crate) ports: &'a [(String, Source)],
+    pub(crate) children: usize,
 }
 
 impl LeafArgs<'_> {
+    /// How many children the node has (a leaf none; a `choose` node the choices it has).
+    pub fn children(&self) -> usize {
+        self.children
+    }
+
     /// The node path of the leaf being built, for messages.
     pub fn path(&self) -> &str {
         self.path
@@ -395,3 +412,7 @@ impl LeafError {
 /// leaf's location.
 pub type LeafBuilder<C> =
     Arc<dyn Fn(&LeafArgs<'_>) -> Result<Box<dyn Leaf<C>>, LeafError> + Send + Sync>;
+
+/// Builds a `choose` node's chooser from its resolved ports (the node's own, as a leaf's).
+pub type ChooserBuilder<C> =
+    Arc<dyn Fn(&LeafArgs<'_>) -> Result<Box<dyn super::leaf::Chooser<C>>, LeafError> + Send + Sync>;

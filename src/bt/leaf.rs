@@ -27,3 +27,12 @@ pub trait Leaf<C>: Send {
     /// The leaf was `Running` and has been interrupted; release what `on_start` took.
     fn on_halted(&mut self, _cx: &mut LeafContext<'_, C>) {}
 }
+
+/// What picks the child a `choose` node runs: a learned policy over the context's observation,
+/// or an outside agent's discrete action. Registered with its kind
+/// ([`crate::bt::Registry::register_chooser`]); the engine asks it and keeps its answer.
+pub trait Chooser<C>: Send {
+    /// The child to run, of `children` (0-based); `None` when no choice can be made (the agent
+    /// went away, the model failed), which fails the node.
+    fn choose(&mut self, ctx: &C, children: usize) -> Option<usize>;
+}

@@ -28,13 +28,13 @@ pub use blackboard::{Blackboard, Input, Output, PortError, SlotId};
 pub use context::{Context, ManualClock};
 pub use doc::{ParamValue, TreeDoc};
 pub use error::{LoadError, LoadErrors, Location};
-pub use leaf::{Leaf, LeafContext};
+pub use leaf::{Chooser, Leaf, LeafContext};
 pub use log::{Observer, OutcomeCounter, TickRecorder, Transition, btcpp_order};
 pub use names::NameUse;
 pub use plan::{Plan, PlanNode, PlanParam, SlotInfo};
 pub use registry::{
-    Arity, Direction, KindSpec, LeafArgs, LeafBuilder, LeafError, Learned, Names, NodeClass,
-    PortSpec, Registry, RegistryError, suggest,
+    Arity, ChooserBuilder, Direction, KindSpec, LeafArgs, LeafBuilder, LeafError, Learned, Names,
+    NodeClass, PortSpec, Registry, RegistryError, suggest,
 };
 pub use status::{NodeState, Status};
 pub use tree::Tree;

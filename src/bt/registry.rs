@@ -6,8 +6,8 @@ use std::collections::BTreeMap;
 
 pub(crate) use super::kind::camel_case;
 pub use super::kind::{
-    Arity, Direction, KindSpec, LeafArgs, LeafBuilder, LeafError, Learned, Names, NodeClass,
-    PortSpec,
+    Arity, ChooserBuilder, Direction, KindSpec, LeafArgs, LeafBuilder, LeafError, Learned, Names,
+    NodeClass, PortSpec,
 };
 use super::nodes::builtin_leaves;
 
@@ -15,6 +15,8 @@ use super::nodes::builtin_leaves;
 pub struct Registry<C> {
     kinds: BTreeMap<String, KindSpec>,
     builders: BTreeMap<String, LeafBuilder<C>>,
+    /// Control kinds whose choice of child comes from outside the engine (`choose`).
+    choosers: BTreeMap<String, ChooserBuilder<C>>,
 }
 
 impl<C> Clone for Registry<C> {
@@ -22,6 +24,7 @@ impl<C> Clone for Registry<C> {
         Registry {
             kinds: self.kinds.clone(),
             builders: self.builders.clone(),
+            choosers: self.choosers.clone(),
         }
     }
 }
@@ -41,6 +44,9 @@ pub enum RegistryError {
     /// No leaf kind of that name is registered.
     #[error("no leaf kind `{0}` is registered")]
     Unknown(String),
+    /// A chooser kind must be a control kind (it has children to choose among).
+    #[error("node kind `{0}` has a chooser, so it must be declared a control kind")]
+    NotControl(String),
     /// The name is not `snake_case` ASCII.
     #[error("node kind `{0}` is not a snake_case name")]
     BadName(String),
@@ -53,6 +59,7 @@ impl<C: super::Context + 'static> Registry<C> {
         let mut r = Registry {
             kinds: BTreeMap::new(),
             builders: BTreeMap::new(),
+            choosers: BTreeMap::new(),
         };
         for k in super::nodes::builtin_kinds() {
             r.kinds.insert(k.name.clone(), k);
@@ -68,6 +75,44 @@ impl<C: super::Context + 'static> Registry<C> {
 impl<C> Registry<C> {
     /// Registers a leaf kind with its constructor.
     pub fn register(&mut self, spec: KindSpec, build: LeafBuilder<C>) -> Result<(), RegistryError> {
+        self.check_new(&spec)?;
+        self.builders.insert(spec.name.clone(), build);
+        self.kinds.insert(spec.name.clone(), spec);
+        Ok(())
+    }
+
+    /// Registers a control kind that runs the child its chooser picks (`choose`), with the
+    /// chooser's constructor. `spec` must be a control kind.
+    pub fn register_chooser(
+        &mut self,
+        spec: KindSpec,
+        build: ChooserBuilder<C>,
+    ) -> Result<(), RegistryError> {
+        if spec.class != NodeClass::Control {
+            return Err(RegistryError::NotControl(spec.name));
+        }
+        self.check_new(&spec)?;
+        self.choosers.insert(spec.name.clone(), build);
+        self.kinds.insert(spec.name.clone(), spec);
+        Ok(())
+    }
+
+    /// Gives a registered chooser kind another chooser (an embedding attaching its agent).
+    pub fn rebind_chooser(
+        &mut self,
+        name: &str,
+        build: ChooserBuilder<C>,
+    ) -> Result<(), RegistryError> {
+        match self.choosers.get_mut(name) {
+            Some(b) => {
+                *b = build;
+                Ok(())
+            }
+            None => Err(RegistryError::Unknown(name.to_owned())),
+        }
+    }
+
+    fn check_new(&self, spec: &KindSpec) -> Result<(), RegistryError> {
         let ok = !spec.name.is_empty()
             && spec.name.starts_with(|c: char| c.is_ascii_lowercase())
             && spec
@@ -75,13 +120,11 @@ impl<C> Registry<C> {
                 .chars()
                 .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_');
         if !ok {
-            return Err(RegistryError::BadName(spec.name));
+            return Err(RegistryError::BadName(spec.name.clone()));
         }
         if self.kinds.contains_key(&spec.name) || spec.name == "subtree" {
-            return Err(RegistryError::Duplicate(spec.name));
+            return Err(RegistryError::Duplicate(spec.name.clone()));
         }
-        self.builders.insert(spec.name.clone(), build);
-        self.kinds.insert(spec.name.clone(), spec);
         Ok(())
     }
 
@@ -109,6 +152,10 @@ impl<C> Registry<C> {
 
     pub(crate) fn builder(&self, name: &str) -> Option<&LeafBuilder<C>> {
         self.builders.get(name)
+    }
+
+    pub(crate) fn chooser(&self, name: &str) -> Option<&ChooserBuilder<C>> {
+        self.choosers.get(name)
     }
 
     /// The registered name closest to `name`, if one is close enough to be a likely typo.

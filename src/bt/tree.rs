@@ -6,14 +6,16 @@
 
 use super::Context;
 use super::blackboard::Blackboard;
-use super::leaf::{Leaf, LeafContext};
+use super::leaf::{Chooser, Leaf, LeafContext};
 use super::log::{Observer, TickRecorder};
-use super::nodes::{Control, Kids};
+use super::nodes::{Choose, Control, Kids};
 use super::status::{NodeState, Status};
 
 pub(crate) enum Body<C> {
     Control(Control),
     Leaf(Box<dyn Leaf<C>>),
+    /// A control node whose choice of child comes from its chooser (`choose`).
+    Choose(Choose, Box<dyn Chooser<C>>),
 }
 
 pub(crate) struct Node<C> {
@@ -159,9 +161,39 @@ fn tick_at<C>(nodes: &mut [Node<C>], id: usize, sh: &mut Shared<'_, C>) -> Statu
             }
             tick_control(c, me.first, me.count, rest, id, sh)
         }
+        Body::Choose(rule, chooser) => {
+            sh.set_state(&mut me.state, id, NodeState::Running);
+            tick_choose(rule, chooser.as_mut(), me.first, me.count, rest, id, sh)
+        }
     };
     sh.set_state(&mut me.state, id, status.into());
     status
+}
+
+#[inline(never)]
+fn tick_choose<C>(
+    rule: &mut Choose,
+    chooser: &mut dyn Chooser<C>,
+    first: u32,
+    count: u32,
+    rest: &mut [Node<C>],
+    id: usize,
+    sh: &mut Shared<'_, C>,
+) -> Status {
+    let choice = if rule.asks() {
+        chooser.choose(&*sh.ctx, count as usize)
+    } else {
+        None
+    };
+    let mut kids = KidsAt::new(first, count, rest, id, sh);
+    let s = rule.tick(&mut kids, choice);
+    if s.is_done() {
+        rule.reset();
+        for k in 0..kids.len() {
+            kids.halt(k);
+        }
+    }
+    s
 }
 
 #[inline(never)]
@@ -215,6 +247,13 @@ fn halt_running<C>(nodes: &mut [Node<C>], id: usize, sh: &mut Shared<'_, C>) {
                 kids.halt(k);
             }
             c.reset();
+        }
+        Body::Choose(rule, _) => {
+            let mut kids = KidsAt::new(me.first, me.count, rest, id, sh);
+            for k in 0..kids.len() {
+                kids.halt(k);
+            }
+            rule.reset();
         }
     }
     sh.set_state(&mut me.state, id, NodeState::Idle);

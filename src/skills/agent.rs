@@ -110,11 +110,12 @@ where
 }
 
 /// Makes `agent` leaves of trees built from `r` (for worlds of `layout`) act through `agent`
-/// instead of their model.
+/// instead of their model, and `choose` nodes choose by its discrete action.
 pub fn attach<S: PolicyScene>(r: &mut Registry<S>, agent: Arc<dyn Agent<S>>, layout: S::Layout)
 where
     S::Feature: Send,
 {
+    super::choose::attach(r, agent.clone(), layout.clone());
     let build: LeafBuilder<S> = Arc::new(move |a: &LeafArgs<'_>| {
         let (features, names) = declared::<S>(a, &layout)?;
         Ok(Box::new(Slot::<S> {

@@ -5,16 +5,19 @@
 //! Each primitive is a closed-loop feedback policy on the current observation, so it can act from
 //! any state a learned policy leaves behind, and fails when its goal becomes impossible. This is
 //! where the engine's `Context` is implemented for the scenes. A kind's leaves, its observation
-//! features and its rewards live in its folder (`arm/`, `hockey/`); `policy` and `agent` serve
-//! every kind.
+//! features and its rewards live in its folder (`arm/`, `hockey/`); `policy`, `agent` and the
+//! learned choice among subtrees, `choose`, serve every kind.
 
 pub mod agent;
 pub mod arm;
+pub mod choose;
 pub mod hockey;
 mod policy;
 
 pub use arm::{ArmFeature, ArmLayout, arm_registry, arm_registry_for, register_arm};
-pub use hockey::{HockeyFeature, hockey_registry, register_hockey};
+pub use hockey::{
+    HockeyFeature, HockeyLayout, hockey_registry, hockey_registry_for, register_hockey,
+};
 
 use crate::learn::list_items;
 

@@ -20,7 +20,7 @@ use crate::learn::{
 };
 
 /// Models already loaded, by resolved path, observation width and action width.
-type Cache = Arc<Mutex<HashMap<(PathBuf, usize, usize), Arc<OnnxPolicy>>>>;
+pub(super) type Cache = Arc<Mutex<HashMap<(PathBuf, usize, usize), Arc<OnnxPolicy>>>>;
 
 struct Policy<S: PolicyScene> {
     features: Arc<Vec<S::Feature>>,
@@ -66,7 +66,7 @@ pub(super) fn command<S: PolicyScene>(scene: &mut S, a: &[f32], leaf: &str, kind
 }
 
 /// Resolves a model path against the folder of the tree file that names it.
-fn resolve(file: &Path, model: &str) -> PathBuf {
+pub(super) fn resolve(file: &Path, model: &str) -> PathBuf {
     let m = Path::new(model);
     if m.is_absolute() {
         m.to_owned()
@@ -106,32 +106,13 @@ where
         )));
     }
     let path = resolve(a.file(), &model);
-    let key = (path.clone(), names.len(), width);
-    let policy = {
-        // A thread that panicked while loading left nothing half-inserted: the map is whole.
-        let mut c = cache
-            .lock()
-            .unwrap_or_else(std::sync::PoisonError::into_inner);
-        match c.get(&key) {
-            Some(p) => p.clone(),
-            None => {
-                let actions = &S::action_names()[..width];
-                let p = Arc::new(
-                    OnnxPolicy::load(
-                        &path,
-                        names.len(),
-                        &declared,
-                        actions.len(),
-                        &format!("action [{}]", actions.join(", ")),
-                    )
-                    .map_err(|e| LeafError::Model(Box::new(e)))?,
-                );
-                tracing::info!(model = %path.display(), load_s = p.load_s, "policy loaded");
-                c.insert(key, p.clone());
-                p
-            }
-        }
-    };
+    let actions = &S::action_names()[..width];
+    let policy = load_cached(
+        cache,
+        &path,
+        (names.len(), &declared),
+        (width, &format!("action [{}]", actions.join(", "))),
+    )?;
     Ok(Box::new(Policy::<S> {
         features: Arc::new(features),
         session: policy
@@ -141,6 +122,31 @@ where
         align,
         path: a.path().to_owned(),
     }))
+}
+
+/// The model at `path` taking `inputs` (its width and what they are, for messages) and giving
+/// `outputs`, loaded once per cache.
+pub(super) fn load_cached(
+    cache: &Cache,
+    path: &Path,
+    inputs: (usize, &str),
+    outputs: (usize, &str),
+) -> Result<Arc<OnnxPolicy>, LeafError> {
+    let key = (path.to_owned(), inputs.0, outputs.0);
+    // A thread that panicked while loading left nothing half-inserted: the map is whole.
+    let mut c = cache
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    if let Some(p) = c.get(&key) {
+        return Ok(p.clone());
+    }
+    let p = Arc::new(
+        OnnxPolicy::load(path, inputs.0, inputs.1, outputs.0, outputs.1)
+            .map_err(|e| LeafError::Model(Box::new(e)))?,
+    );
+    tracing::info!(model = %path.display(), load_s = p.load_s, "policy loaded");
+    c.insert(key, p.clone());
+    Ok(p)
 }
 
 /// The action width a learned leaf's `action` port declares (absent: the scene's default).

@@ -5,7 +5,8 @@
 use std::sync::Arc;
 
 use arbor::bt::{
-    Context, Input, KindSpec, Leaf, LeafContext, LeafError, Loader, Plan, Registry, Status, Tree,
+    Chooser, Context, Input, KindSpec, Leaf, LeafContext, LeafError, Loader, Plan, Registry,
+    Status, Tree,
 };
 
 /// One hook call of a test leaf.
@@ -23,6 +24,20 @@ pub struct TestCtx {
     pub log: Vec<Call>,
     /// What each call returned, parallel to `log` (None for halts).
     pub results: Vec<Option<Status>>,
+    /// What the test's chooser answers a `choose_by` node (set between ticks).
+    pub choice: Option<usize>,
+    /// How many times a `choose_by` node has asked its chooser.
+    pub asked: std::cell::Cell<usize>,
+}
+
+/// The test's chooser: the context's `choice`, counted.
+struct Picker;
+
+impl Chooser<TestCtx> for Picker {
+    fn choose(&mut self, ctx: &TestCtx, _children: usize) -> Option<usize> {
+        ctx.asked.set(ctx.asked.get() + 1);
+        ctx.choice
+    }
 }
 
 impl Context for TestCtx {
@@ -184,6 +199,15 @@ pub fn registry() -> Registry<TestCtx> {
                 to: a.output("to")?,
             }))
         }),
+    )
+    .unwrap();
+    r.register_chooser(
+        KindSpec::chooser(
+            "choose_by",
+            "ChooseBy",
+            "runs the child the context's `choice` names",
+        ),
+        Arc::new(|_| Ok(Box::new(Picker) as Box<dyn Chooser<TestCtx>>)),
     )
     .unwrap();
     r

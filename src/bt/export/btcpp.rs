@@ -270,11 +270,14 @@ pub fn btcpp_xml<C>(plan: &Plan, registry: &Registry<C>, flavor: XmlFlavor) -> S
             root,
         );
     }
-    // Models of every non-built-in leaf kind used.
+    // Models of every non-built-in leaf kind used, and of every chooser kind (a custom control).
     let used: BTreeSet<&str> = plan
         .nodes
         .iter()
-        .filter(|n| matches!(n.class, NodeClass::Action | NodeClass::Condition))
+        .filter(|n| {
+            matches!(n.class, NodeClass::Action | NodeClass::Condition)
+                || registry.chooser(&n.kind).is_some()
+        })
         .map(|n| n.kind.as_str())
         .collect();
     w.out.push_str("  <TreeNodesModel>\n");

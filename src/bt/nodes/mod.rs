@@ -6,6 +6,7 @@
 //! every child is reset to idle.
 
 mod always;
+mod choose;
 mod delay;
 mod fallback;
 mod force;
@@ -23,6 +24,7 @@ mod timeout;
 mod wait;
 mod while_do_else;
 
+pub(crate) use choose::Choose;
 pub(crate) use delay::Delay;
 pub(crate) use fallback::Fallback;
 pub(crate) use if_then_else::IfThenElse;

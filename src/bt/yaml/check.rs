@@ -40,7 +40,13 @@ impl Parser<'_> {
             ("timeout" | "delay", _, Some(Value::Float(v))) if !(v.is_finite() && v >= 0.0) => {
                 Some(format!("`{kind}` `seconds: {v}` must be a finite number of 0 or more"))
             }
-            _ => None,
+            _ => match lit("rechoose") {
+                // The engine's port of every chooser kind (`KindSpec::chooser`).
+                Some(Value::Str(r)) if n > 0 && r != "end" && r != "tick" => Some(format!(
+                    "`{kind}` `rechoose: {r}` must be `end` (ask when the chosen child finishes) or `tick` (ask every tick)"
+                )),
+                _ => None,
+            },
         };
         if let Some(m) = message {
             self.err(node.location.clone(), Some(path), m);

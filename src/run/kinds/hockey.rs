@@ -1,5 +1,5 @@
-//! The air-hockey kind: the Air Hockey Challenge's planar 3-DoF arm at its table
-//! (`scenes/hockey.yaml`). Its scene is `task::HockeyConfig`, its leaves `skills::hockey`.
+//! The air-hockey kind: the Air Hockey Challenge's planar 3-DoF arm (`scenes/hockey.yaml`) or
+//! its 7-DoF iiwa14 (`scenes/iiwa_hockey.yaml`) at its table. Its scene is `task::HockeyConfig`, its leaves `skills::hockey`.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -8,6 +8,7 @@ use super::SceneKind;
 use crate::bt::{LoadErrors, Plan, Registry};
 use crate::robot::Model;
 use crate::run::world::WorldDoc;
+use crate::skills::HockeyLayout;
 use crate::task::{HockeyConfig, HockeyEnv};
 
 /// The air-hockey table (`kind: hockey`; trees write `task: hockey`).
@@ -18,11 +19,16 @@ impl SceneKind for HockeyKind {
     const TASKS: &'static [&'static str] = &["hockey"];
     type Env = HockeyEnv;
 
-    fn registry(_: &()) -> Registry<HockeyEnv> {
-        crate::skills::hockey_registry()
+    fn registry(layout: &HockeyLayout) -> Registry<HockeyEnv> {
+        crate::skills::hockey_registry_for(layout)
     }
 
-    fn layout(_: &HockeyConfig, _: &Model) {}
+    fn layout(config: &HockeyConfig, _: &Model) -> HockeyLayout {
+        // The arm's joints, as many as its start `q0` (checked against the URDF when read).
+        HockeyLayout {
+            joints: config.q0.len(),
+        }
+    }
 
     fn default_scene() -> PathBuf {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/hockey.yaml")

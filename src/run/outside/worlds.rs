@@ -89,7 +89,8 @@ impl OutsideWorld for ObservedTable {
         let (config, model) =
             HockeyKind::read(plan, Some(&HockeyKind::default_scene()), overrides, false)?;
         let mut registry = Registry::new();
-        crate::skills::register_hockey(&mut registry).expect("hockey leaves have distinct names");
+        crate::skills::register_hockey(&mut registry, &HockeyKind::layout(&config, &model))
+            .expect("hockey leaves have distinct names");
         let table = ObservedTable::new(&config, model).map_err(|e| no_outside(plan, e))?;
         Ok((table, registry))
     }

@@ -44,6 +44,7 @@ pub fn register_arm<E: ArmContext>(
     conditions::register(r)?;
     super::policy::register(r, true, layout)?;
     super::agent::register(r, layout)?;
+    super::choose::register(r, layout)?;
     Ok(())
 }
 

@@ -17,9 +17,9 @@ pub enum HockeyFeature {
     MalletVelocity,
     /// `mallet_reference`: the last commanded position and velocity (4).
     MalletReference,
-    /// `joint_positions`: the three joints, rad.
+    /// `joint_positions`: the arm's joints, base to mallet, rad; as many as the layout's arm has.
     JointPositions,
-    /// `joint_velocities`: the three joints, rad/s.
+    /// `joint_velocities`: the arm's joints, base to mallet, rad/s.
     JointVelocities,
     /// `puck_at_x<X>` (`puck_at_x-0.6`): where and when the puck, as the scene's puck model
     /// predicts it from the observed state, first reaches x ≤ X (y, vx, vy, t in s); if it does
@@ -32,6 +32,21 @@ pub enum HockeyFeature {
     /// catch that stops the puck must meet it with `across` within millimetres of 0. A puck
     /// slower than 5 cm/s has no line: the distance to it and 0.
     MalletToPuckLine,
+}
+
+/// What of a table shapes its features: how many joints the arm has (the planar arm's 3, the
+/// iiwa14's 7), so `joint_positions` is as wide as the arm that records or runs it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct HockeyLayout {
+    /// The arm's joints.
+    pub joints: usize,
+}
+
+impl Default for HockeyLayout {
+    /// The seed's planar arm: three joints.
+    fn default() -> Self {
+        HockeyLayout { joints: 3 }
+    }
 }
 
 /// How far ahead `puck_at_x` looks, s, and its step.
@@ -55,11 +70,14 @@ macro_rules! hockey_policy_scene {
     ($table:ty) => {
         impl PolicyScene for $table {
             type Feature = HockeyFeature;
-            /// The table's arm is the challenge's 3-joint planar arm, checked when the scene is built.
-            type Layout = ();
+            type Layout = HockeyLayout;
             type Command = crate::task::HockeyCommand;
 
-            fn layout(&self) {}
+            fn layout(&self) -> HockeyLayout {
+                HockeyLayout {
+                    joints: self.joints().0.len(),
+                }
+            }
 
             fn command_state(&self) -> crate::task::HockeyCommand {
                 self.command_state()
@@ -79,7 +97,10 @@ macro_rules! hockey_policy_scene {
                 self.command_state()
             }
 
-            fn feature(name: &str, _: &()) -> Result<(HockeyFeature, Vec<String>), FeatureError> {
+            fn feature(
+                name: &str,
+                layout: &HockeyLayout,
+            ) -> Result<(HockeyFeature, Vec<String>), FeatureError> {
                 use HockeyFeature::*;
                 let f = match name {
                     "puck_position" => PuckPosition,
@@ -112,7 +133,7 @@ macro_rules! hockey_policy_scene {
                         .iter()
                         .map(|c| format!("{name}.{c}"))
                         .collect(),
-                    JointPositions | JointVelocities => indexed(name, 3),
+                    JointPositions | JointVelocities => indexed(name, layout.joints),
                     MalletToPuckLine => vec![format!("{name}.along"), format!("{name}.across")],
                     PuckAtX(_) => ["y", "vx", "vy", "t"]
                         .iter()

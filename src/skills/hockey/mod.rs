@@ -29,7 +29,7 @@ mod prepare;
 mod ready;
 mod reward;
 
-pub use features::{HockeyFeature, observe_feature};
+pub use features::{HockeyFeature, HockeyLayout, observe_feature};
 
 /// What a hockey leaf runs against: the robot's observed view (`task::HockeyView`) and the
 /// engine's clock. The scripted leaves and conditions are written over it, so they cannot read
@@ -61,9 +61,10 @@ use ready::*;
 type V2 = Vector2<f64>;
 
 /// Registers the air-hockey leaves, scripted and learned, for a table `E` (arbor's own or one
-/// from outside).
-pub fn register_hockey<E: HockeyContext + PolicyScene<Layout = ()>>(
+/// from outside) whose arm has `layout` (the learned leaves' feature widths).
+pub fn register_hockey<E: HockeyContext + PolicyScene<Layout = HockeyLayout>>(
     r: &mut Registry<E>,
+    layout: &HockeyLayout,
 ) -> Result<(), RegistryError> {
     r.register(
         KindSpec::action("hit", "strikes the puck into the opponent's goal, banking off a side rim if the direct line has no room")
@@ -148,15 +149,21 @@ pub fn register_hockey<E: HockeyContext + PolicyScene<Layout = ()>>(
         .input_or::<f64>("speed", 0.3, "m/s"),
         Arc::new(|a| Ok(Box::new(Slow(a.input("speed")?)))),
     )?;
-    super::policy::register(r, false, &())?;
-    super::agent::register(r, &())?;
+    super::policy::register(r, false, layout)?;
+    super::agent::register(r, layout)?;
+    super::choose::register(r, layout)?;
     Ok(())
 }
 
-/// A registry with the built-in nodes and every air-hockey leaf.
+/// A registry with the built-in nodes and every air-hockey leaf, for the seed's planar arm.
 pub fn hockey_registry() -> Registry<HockeyEnv> {
+    hockey_registry_for(&HockeyLayout::default())
+}
+
+/// [`hockey_registry`] for arms of `layout`.
+pub fn hockey_registry_for(layout: &HockeyLayout) -> Registry<HockeyEnv> {
     let mut r = Registry::new();
-    register_hockey(&mut r).expect("hockey leaves have distinct names");
+    register_hockey(&mut r, layout).expect("hockey leaves have distinct names");
     r
 }
 

@@ -1,0 +1,5 @@
+version: 1
+tree:
+  choose_by:
+    children:
+      - always_success
