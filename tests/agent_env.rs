@@ -100,3 +100,54 @@ fn calls_out_of_order_and_bad_actions_are_errors() {
         Ok(_) => panic!("the hit reward fitted an arm scene"),
     }
 }
+
+/// The play's learned choice: its model's choice, acted as the agent's discrete action in place
+/// of the node's model, gives the episode `run-tree` runs with the model in the node; the serves
+/// reward sums to the episode's score, and a play ends after its last serve, not at its first
+/// goal.
+#[test]
+fn a_choose_nodes_model_as_the_agent_gives_run_trees_episode_and_the_serves_reward_its_score() {
+    use arbor::task::ServeOutcome;
+    let setup = arbor::run::load_hockey(Path::new("trees/hockey_play_choose.yaml"), &[]).unwrap();
+    let model = std::sync::Arc::new(
+        OnnxPolicy::load(Path::new("models/play_choice.onnx"), 8, "obs", 4, "scores").unwrap(),
+    );
+    let mut policy = model.session().unwrap();
+    let mut env = AgentEnv::open(
+        Path::new("trees/hockey_play_choose.yaml"),
+        &[],
+        Reward::Serves,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(env.spec().choices, Some(4));
+    assert_eq!(env.spec().action, ["choice"]);
+    for index in [0, 3] {
+        let mut out = env.reset(11, index).unwrap();
+        let mut score = 0.0;
+        while out.end.is_none() {
+            let s = policy.run(&out.obs).unwrap();
+            // The chooser's rule: the first of the largest scores.
+            let k = (0..s.len()).fold(0, |b, k| if s[k] > s[b] { k } else { b });
+            out = env.step(&[k as f32]).unwrap();
+            score += out.reward;
+        }
+        let end = out.end.unwrap();
+        let e = setup
+            .episode(index, arbor::run::Keep::default(), 11)
+            .unwrap();
+        assert_eq!(end.success, e.success, "episode {index}");
+        assert_eq!(end.ticks, e.ticks, "episode {index}");
+        assert_eq!(end.sim_s.to_bits(), e.sim_s.to_bits(), "episode {index}");
+        let count = |o| e.outcome.serves.iter().filter(|&&s| s == o).count() as f64;
+        assert_eq!(
+            score,
+            count(ServeOutcome::Scored) - count(ServeOutcome::Conceded),
+            "episode {index}: the return is the score"
+        );
+        assert_eq!(e.outcome.serves.len(), 5, "five serves an episode");
+    }
+    // An action that names no child fails the node; the play's loop asks again next tick.
+    env.reset(11, 0).unwrap();
+    let out = env.step(&[7.0]).unwrap();
+    assert!(out.end.is_none() && out.subtask.is_some());
+}

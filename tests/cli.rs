@@ -758,6 +758,32 @@ fn an_agent_leaf_without_a_model_is_refused_with_its_place() {
     assert!(e.contains("arbor.make_env"), "{e}");
 }
 
+#[test]
+fn a_choose_node_without_a_model_is_refused_with_its_place() {
+    let tree = tmp("choose.yaml");
+    std::fs::write(
+        &tree,
+        "version: 1\ntask: hockey\nrate_hz: 50\nworld: { task: play }\ntree:\n  choose:\n    observation: puck_position\n    children: [ { hit: {} }, { ready: {} } ]\n",
+    )
+    .unwrap();
+    let o = run_tree(&["validate", tree.to_str().unwrap()]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "a slot for Python is a valid tree: {}",
+        text(&o.stderr)
+    );
+    let o = run_tree(&[tree.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = text(&o.stderr);
+    assert!(
+        e.contains(&format!("{}:6:3", tree.display()))
+            && e.contains("the `choose` node")
+            && e.contains("arbor.make_env"),
+        "{e}"
+    );
+}
+
 /// A flag that needs another is refused before the tree loads or anything runs, saying which
 /// flag to add; nothing is written.
 #[test]

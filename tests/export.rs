@@ -117,7 +117,9 @@ fn a_chooser_exports_as_a_custom_control_node_with_its_ports() {
     let doc = roxmltree::Document::parse(&xml).unwrap();
     let node = doc
         .descendants()
-        .find(|n| n.has_tag_name("ChooseBy") && n.ancestors().any(|a| a.has_tag_name("BehaviorTree")))
+        .find(|n| {
+            n.has_tag_name("ChooseBy") && n.ancestors().any(|a| a.has_tag_name("BehaviorTree"))
+        })
         .expect("the node is written under its BT.CPP ID");
     assert_eq!(node.attribute("rechoose"), Some("tick"));
     assert_eq!(

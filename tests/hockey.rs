@@ -617,7 +617,8 @@ fn puck_at_x_is_where_and_when_the_simulated_puck_crosses_the_line_after_a_rim()
 #[test]
 fn mallet_to_puck_line_is_the_mallet_s_place_in_the_frame_of_the_puck_s_motion() {
     use arbor::learn::PolicyScene;
-    let (f, comps) = arbor::task::HockeyEnv::feature("mallet_to_puck_line", &Default::default()).unwrap();
+    let (f, comps) =
+        arbor::task::HockeyEnv::feature("mallet_to_puck_line", &Default::default()).unwrap();
     assert_eq!(
         comps,
         ["mallet_to_puck_line.along", "mallet_to_puck_line.across"]

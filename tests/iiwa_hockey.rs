@@ -117,3 +117,15 @@ fn seeded_iiwa_prepares_leave_the_puck_hittable_without_violations() {
     // The rate measured over 1,000 episodes (docs/hockey.md), short of the 90 %.
     assert_tree("trees/iiwa_prepare.yaml", PREPARE_RATE);
 }
+
+#[test]
+fn seeded_learned_iiwa_hits_score_without_violations() {
+    // models/iiwa_hit.onnx: 910 / 1,000 on seed 7100 (docs/learned.md).
+    assert_tree("trees/iiwa_hit_learned.yaml", 0.91);
+}
+
+#[test]
+fn seeded_learned_iiwa_defends_stop_the_puck_without_violations() {
+    // models/defend.onnx through the iiwa's control layer: 870 / 1,000 on seed 7200.
+    assert_tree("trees/iiwa_defend_learned.yaml", 0.87);
+}

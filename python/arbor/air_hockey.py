@@ -1,11 +1,13 @@
-"""arbor's hockey trees controlling the Air Hockey Challenge's own 3-DoF envs, judged by its own checks.
+"""arbor's hockey trees controlling the Air Hockey Challenge's own 3-DoF and 7-DoF envs, judged by its own checks.
 
     python -m arbor.air_hockey trees/hockey_hit.yaml --episodes 100 --seed 7 [--baseline] --json OUT
 
 The challenge (github.com/AirHockeyChallenge/air_hockey_challenge, commit 973b654) is not in a
 package registry: clone it and install it beside arbor (docs/worlds.md gives the commands; it
 needs ``mushroom-rl`` 1.10, ``dm_control`` and ``mujoco``). The env is the challenge's own
-``AirHockeyChallengeWrapper("3dof-hit" | "3dof-defend")`` at its defaults: its MuJoCo table at
+``AirHockeyChallengeWrapper("3dof-hit" | "3dof-defend")`` for a tree on the planar arm's scene,
+``"7dof-hit" | "7dof-defend" | "7dof-prepare"`` for one on the iiwa14's (a scene whose ``q0`` has
+seven joints), at its defaults: its MuJoCo table at
 1 ms steps, its start-state sampler, its action (interpolation order 3: the desired joint
 positions and velocities at the end of each 20 ms, a cubic toward them, its feed-forward PD), its
 500-step horizon. Each control period the observation goes through the scene file's
@@ -29,24 +31,28 @@ import numpy as np
 from . import Controller
 from .robosuite import _version, episode_seed, shard_bounds, shard_report, write_outputs
 
-#: The scene file (relative to the repository).
-SCENE = "scenes/air_hockey_challenge/3dof.yaml"
+#: The outside scene file of each arm (relative to the repository), by its joints.
+SCENES = {3: "scenes/air_hockey_challenge/3dof.yaml", 7: "scenes/air_hockey_challenge/7dof.yaml"}
+
+#: The challenge's tasks of each arm.
+TASKS = {3: ("hit", "defend"), 7: ("hit", "defend", "prepare")}
 
 #: The challenge's constraint functions, by the name arbor's table gives the same constraint.
 CONSTRAINTS = {
     "joint_pos_constr": "joint_position",
     "joint_vel_constr": "joint_velocity",
     "ee_constr": "ee_position",
+    "link_constr": "link_position",
 }
 
 #: The challenge's penalty points (framework/evaluate_agent.py's PENALTY_POINTS).
-PENALTY = {"ee_constr": 3, "joint_pos_constr": 2, "joint_vel_constr": 1}
+PENALTY = {"ee_constr": 3, "joint_pos_constr": 2, "joint_vel_constr": 1, "link_constr": 3}
 
 COMMIT = "973b6544ef029577b404c9dd70169c0d86b19175"
 
 
-def make_env(task: str):
-    """The challenge's ``3dof-<task>`` env at its defaults."""
+def make_env(task: str, dof: int = 3):
+    """The challenge's ``<dof>dof-<task>`` env at its defaults."""
     try:
         from air_hockey_challenge.framework import AirHockeyChallengeWrapper
     except ImportError as e:  # pragma: no cover - depends on the user's install
@@ -57,19 +63,40 @@ def make_env(task: str):
             "pip install mushroom-rl==1.10.2 dm_control==1.0.34 mujoco==3.3.7 && "
             f"pip install --no-deps -e air_hockey_challenge  ({e})"
         )
-    return AirHockeyChallengeWrapper(f"3dof-{task}")
+    try:
+        return AirHockeyChallengeWrapper(f"{dof}dof-{task}")
+    except ValueError as e:
+        if "link_7.stl" in str(e):
+            raise SystemExit(
+                f"the challenge's 7-DoF model names a mesh its copy here lacks ({e}); the mesh is "
+                "drawn only (no contact, no inertia): copy environments/data/iiwas/meshes/collision/link_7.stl "
+                "to environments/data/iiwas/assets/link_7.stl in the challenge's checkout (docs/worlds.md)"
+            )
+        raise
 
 
-def task_of(ctl_tree: str) -> str:
-    """``hit`` or ``defend``: the tree's ``world: {task: ...}``."""
+def task_of(ctl_tree: str) -> Tuple[str, int]:
+    """The tree's ``world: {task: ...}`` and its arm's joints (its scene's ``q0``; the planar
+    arm's 3 when the scene does not say)."""
+    import os
+
     import yaml
 
     with open(ctl_tree) as f:
         doc = yaml.safe_load(f)
-    task = (doc.get("world") or {}).get("task", "hit")
-    if task not in ("hit", "defend"):
-        raise SystemExit(f"{ctl_tree}: world.task is `{task}`; the challenge's 3-DoF envs are hit and defend")
-    return task
+    world = doc.get("world") or {}
+    task = world.get("task", "hit")
+    dof = 3
+    if world.get("scene"):
+        with open(os.path.join(os.path.dirname(ctl_tree), world["scene"])) as f:
+            dof = len((yaml.safe_load(f) or {}).get("q0") or [0] * 3)
+    if dof not in TASKS:
+        raise SystemExit(f"{ctl_tree}: its scene's arm has {dof} joints; the challenge's arms have 3 or 7")
+    if task not in TASKS[dof]:
+        raise SystemExit(
+            f"{ctl_tree}: world.task is `{task}`; the challenge's {dof}-DoF envs are {' and '.join(TASKS[dof])}"
+        )
+    return task, dof
 
 
 def start(env, seed: int) -> np.ndarray:
@@ -129,14 +156,18 @@ def run_episode(env, policy, obs: np.ndarray) -> Tuple[Judge, Dict[str, Any]]:
     return judge, {"obs": obs, "info": info}
 
 
-def arbor_policy(ctl: Controller):
-    return lambda obs: ctl.act({"obs": obs}).reshape(2, 3)
+def arbor_policy(ctl: Controller, dof: int):
+    return lambda obs: ctl.act({"obs": obs}).reshape(2, dof)
 
 
 def detail_of(task: str, end: Dict[str, Any], judge: Judge) -> str:
     p = end["obs"]
     x, y, vx = p[0] - 1.51, p[1], p[3]
-    want = "puck in the opponent's goal" if task == "hit" else "puck stopped at -0.8 < x <= -0.2, vx < 0.1"
+    want = {
+        "hit": "puck in the opponent's goal",
+        "defend": "puck stopped at -0.8 < x <= -0.2, vx < 0.1",
+        "prepare": "puck at -0.8 < x <= -0.2, |y| < 0.39105, vx < 0.1",
+    }[task]
     return f"info['success'] at step {judge.steps} ({want}): puck at ({x:.3f}, {y:.3f}), vx {vx:.2f}"
 
 
@@ -145,7 +176,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     p.add_argument("tree")
     p.add_argument("--episodes", type=int, default=20)
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--scene", default=SCENE, help="the outside scene file")
+    p.add_argument("--scene", help="the outside scene file (default: the challenge's for the tree's arm)")
     p.add_argument("--world", action="append", default=[], help="KEY=VALUE override of the scene, as run-tree's --world")
     p.add_argument("--shard", help="K/N: run only the K-th (from 0) of N blocks of the episodes")
     p.add_argument("--baseline", action="store_true", help="also run the challenge's baseline agent on the same start states")
@@ -153,9 +184,9 @@ def main(argv: Optional[List[str]] = None) -> int:
     p.add_argument("--tick-log", help="write the first episode's tick log (JSON lines) here")
     p.add_argument("--quiet", action="store_true")
     a = p.parse_args(argv)
-    task = task_of(a.tree)
-    ctl = Controller(a.tree, a.scene, world=a.world, tick_log=bool(a.tick_log))
-    env = make_env(task)
+    task, dof = task_of(a.tree)
+    ctl = Controller(a.tree, a.scene or SCENES[dof], world=a.world, tick_log=bool(a.tick_log))
+    env = make_env(task, dof)
     baseline = None
     if a.baseline:
         from baseline.baseline_agent.baseline_agent import build_agent
@@ -168,7 +199,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         seed = episode_seed(a.seed, i)
         obs = start(env, seed)
         ctl.reset({"obs": obs}, seed=seed, episode=i)
-        judge, end = run_episode(env, arbor_policy(ctl), obs)
+        judge, end = run_episode(env, arbor_policy(ctl, dof), obs)
         ctl.close(judge.success, detail_of(task, end, judge), judge.violations())
         ours.append(judge)
         line = f"episode {i}: {'success' if judge.success else 'failure'}"
@@ -184,7 +215,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     report = shard_report(ctl.report(a.seed), a.episodes, a.shard)
     report["conditions"] = {
         "air_hockey_challenge": COMMIT,
-        "env": f"3dof-{task}",
+        "env": f"{dof}dof-{task}",
         "mujoco": _version("mujoco"),
         "mushroom_rl": _version("mushroom-rl"),
         "interpolation_order": 3,

@@ -3,6 +3,7 @@
 import math
 import pathlib
 
+import gymnasium as gym
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
@@ -214,3 +215,27 @@ def test_an_agent_that_turns_the_wrist_has_a_five_wide_action(tmp_path):
     assert abs(abs(obs[6] - start) - 0.45) < 0.05
     with pytest.raises(ValueError, match="dyaw"):
         env.step(np.zeros(4, dtype=np.float32))
+
+
+def test_a_choose_node_is_a_discrete_choice_and_the_serves_reward_is_the_score():
+    env = arbor.make_env("trees/hockey_play_choose.yaml", reward="serves")
+    assert isinstance(env.action_space, gym.spaces.Discrete) and env.action_space.n == 4
+    check_env(env, skip_render_check=True)
+    # Always getting ready (child 3) only waits at home; the scripted choice of
+    # trees/hockey_play.yaml through the node strikes and catches, and scores more.
+    def scripted(obs):
+        x, vx, speed = obs[0], obs[2], math.hypot(obs[2], obs[3])
+        return 0 if vx < -0.1 else (1 if x < 0.0 and speed < 0.3 else 3)
+
+    def score(policy):
+        total, wins = 0.0, 0
+        for k in range(4):
+            steps, info = play(env, policy, seed=5, episode=k, limit=20000)
+            total += sum(r for _, r, _, _ in steps)
+            wins += bool(info["is_success"])
+        return total, wins
+
+    assert score(lambda obs: 3)[0] < score(scripted)[0]
+    steps, _ = play(env, scripted, seed=5, limit=20000)
+    # A play is judged after its last serve: five serves, each +1, -1 or 0.
+    assert abs(sum(r for _, r, _, _ in steps)) <= 5

@@ -134,3 +134,45 @@ def test_groot2_client_follows_a_running_tree(run_tree, tmp_path):
     long_runs = [n for _, n, d in runs if d >= 0.1]
     it = iter(seen)
     assert all(any(s == l for s in it) for l in long_runs), f"missed: seen {seen}\nlong {long_runs}"
+
+
+def test_groot2_shows_a_learned_choice_as_a_custom_control_node(run_tree):
+    port = free_port()
+    proc = subprocess.Popen(
+        [run_tree, "trees/hockey_play_choose.yaml", "--episodes", "1", "--world", "serves=1",
+         "--groot", str(port), "--realtime"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    client = None
+    try:
+        deadline = time.time() + 30
+        while True:
+            client = Groot(port)
+            try:
+                _, (xml_bytes,) = client.request("T")
+                break
+            except zmq.Again:
+                client.close()
+                assert time.time() < deadline and proc.poll() is None, proc.stderr.read().decode()
+        root = ET.fromstring(xml_bytes.decode())
+        choose = [e for e in root.iter("Choose") if e.get("_uid")]
+        assert len(choose) == 1, "the node is in the tree under its BT.CPP ID"
+        assert choose[0].get("rechoose") == "tick"
+        assert [c.tag for c in choose[0]] == ["Defend", "Hit", "Prepare", "Ready"]
+        models = [m for m in root.iter("Control") if m.get("ID") == "Choose"]
+        assert models and {p.get("name") for p in models[0].iter("input_port")} == {"rechoose", "observation", "model"}
+        uid = int(choose[0].get("_uid"))
+        seen = set()
+        while proc.poll() is None:
+            try:
+                _, (body,) = client.request("S")
+            except zmq.Again:
+                break
+            seen.add(statuses(body)[uid])
+            time.sleep(0.02)
+        assert proc.wait(timeout=60) == 0, proc.stderr.read().decode()
+        assert RUNNING in seen, "the choice is seen running live"
+    finally:
+        if client:
+            client.close()
+        if proc.poll() is None:
+            proc.kill()

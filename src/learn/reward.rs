@@ -13,7 +13,9 @@ use crate::task::Scene;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RewardError {
     /// A name that is none of the rewards.
-    #[error("reward `{0}` is not one of: goal, stack, stack:OBJECT:ON, stack:OBJECT:ON:C1, hit")]
+    #[error(
+        "reward `{0}` is not one of: goal, stack, stack:OBJECT:ON, stack:OBJECT:ON:C1, hit, serves"
+    )]
     Unknown(String),
     /// A stack reward's steepness that is not a positive number.
     #[error("reward `{reward}`: the reach steepness `{c}` is not a number above 0")]
@@ -54,6 +56,9 @@ pub enum Reward {
     /// Seed 002: the mallet's x ahead of the puck's at both ends of the step, −9000 for a
     /// violated constraint.
     Hit,
+    /// Air-hockey play: +1 for each serve scored and −1 for each conceded in the step (the
+    /// change of scored − conceded), so an episode's return is its score.
+    Serves,
 }
 
 /// Seed 001's shaping constants: c1 for reaching, c2 for aligning, c3 for the distance term.
@@ -67,8 +72,8 @@ pub const HIT_PENALTY: f64 = -9000.0;
 pub const LIFT_M: f64 = 0.04;
 
 impl Reward {
-    /// Parses `goal`, `stack` (cubeA onto cubeB), `stack:OBJECT:ON`, `stack:OBJECT:ON:C1` or
-    /// `hit`.
+    /// Parses `goal`, `stack` (cubeA onto cubeB), `stack:OBJECT:ON`, `stack:OBJECT:ON:C1`,
+    /// `hit` or `serves`.
     pub fn parse(s: &str) -> Result<Reward, RewardError> {
         let parts: Vec<&str> = s.split(':').collect();
         let stack = |a: &str, b: &str, reach_c: f64| Reward::Stack {
@@ -80,6 +85,7 @@ impl Reward {
         match parts.as_slice() {
             ["goal"] => Ok(Reward::Goal),
             ["hit"] => Ok(Reward::Hit),
+            ["serves"] => Ok(Reward::Serves),
             ["stack"] => Ok(stack("cubeA", "cubeB", c1)),
             ["stack", a, b] if !a.is_empty() && !b.is_empty() => Ok(stack(a, b, c1)),
             ["stack", a, b, c] if !a.is_empty() && !b.is_empty() => match c.parse::<f64>() {
@@ -96,6 +102,11 @@ impl Reward {
     /// The hit reward sums both ends of a step.
     pub fn over_both_states(&self) -> bool {
         *self == Reward::Hit
+    }
+
+    /// The serves reward pays the change of its value over a step.
+    pub fn pays_increments(&self) -> bool {
+        *self == Reward::Serves
     }
 }
 

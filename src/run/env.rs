@@ -548,7 +548,9 @@ impl AgentEnv {
         if !stepped {
             return 0.0;
         }
-        if self.reward.over_both_states() {
+        if self.reward.pays_increments() {
+            s.value - last
+        } else if self.reward.over_both_states() {
             let penalty = if s.violating > violating {
                 crate::learn::HIT_PENALTY
             } else {

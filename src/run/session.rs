@@ -236,8 +236,15 @@ fn check_run(plan: &Plan) -> Result<(), RunError> {
         .find(|n| n.literal_str("model").is_none_or(str::is_empty))
     {
         return Err(RunError::Input(format!(
-            "{}: the `agent` leaf {} has no agent here: it is filled from Python (arbor.make_env); give it `model:` to run an exported policy in its place",
-            n.location, n.path
+            "{}: the `{}` {} {} has no agent here: it is filled from Python (arbor.make_env); give it `model:` to run an exported policy in its place",
+            n.location,
+            n.kind,
+            if n.kind == crate::skills::choose::CHOOSE {
+                "node"
+            } else {
+                "leaf"
+            },
+            n.path
         )));
     }
     Ok(())

@@ -15,7 +15,7 @@ from typing import List
 
 import numpy as np
 
-from ..air_hockey import SCENE, make_env, start, task_of
+from ..air_hockey import SCENES, make_env, start, task_of
 from ..outside import Controller
 from ..robosuite import episode_seed
 
@@ -36,7 +36,7 @@ def run(ctl: Controller, env, seed: int, index: int):
         speed.append(np.linalg.norm(v["puck_velocity"]))
         mallet.append(v["mallet_position"])
         ref.append(v["mallet_reference"][:2])
-        obs, _, absorbing, info = env.step(a.reshape(2, 3))
+        obs, _, absorbing, info = env.step(a.reshape(2, -1))
         if absorbing:
             break
     puck.append(obs[:2] - [1.51, 0.0])
@@ -56,12 +56,12 @@ def main(argv: List[str] = None) -> int:
     p.add_argument("tree")
     p.add_argument("--seed", type=int, default=0, help="the run's seed (python -m arbor.air_hockey --seed)")
     p.add_argument("--episodes", type=int, nargs="+", default=[0], help="episode indices in that run")
-    p.add_argument("--scene", default=SCENE)
+    p.add_argument("--scene", help="the outside scene file (default: the challenge's for the tree's arm)")
     p.add_argument("--out", required=True)
     a = p.parse_args(argv)
-    task = task_of(a.tree)
-    ctl = Controller(a.tree, a.scene)
-    env = make_env(task)
+    task, dof = task_of(a.tree)
+    ctl = Controller(a.tree, a.scene or SCENES[dof])
+    env = make_env(task, dof)
     fig, axes = plt.subplots(len(a.episodes), 2, figsize=(13, 4.2 * len(a.episodes)), squeeze=False)
     for row, k in zip(axes, a.episodes):
         ok, puck, mallet, ref, speed = run(ctl, env, episode_seed(a.seed, k), k)

@@ -26,7 +26,7 @@ from typing import Any, Dict, List
 
 import numpy as np
 
-from ..air_hockey import COMMIT, SCENE, make_env, start
+from ..air_hockey import COMMIT, SCENES, make_env, start
 from ..outside import Controller
 from ..robosuite import _write, episode_seed
 
@@ -39,7 +39,7 @@ def record(task: str, episodes: int, seed: int, every: int, steps: int) -> List[
     env = make_env(task)
     info_robot = env.env_info["robot"]
     base = info_robot["base_frame"][0]
-    ctl = Controller(TREES[task], SCENE)
+    ctl = Controller(TREES[task], SCENES[3])
     data = env.base_env._data
     out = []
     for k in range(episodes):

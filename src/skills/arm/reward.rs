@@ -16,6 +16,10 @@ impl RewardScene for ArmEnv {
                 reward: "hit",
                 scene: "the air-hockey table's",
             }),
+            Reward::Serves => Err(RewardError::Scene {
+                reward: "serves",
+                scene: "the air-hockey table's",
+            }),
             Reward::Stack {
                 object,
                 on,
