@@ -49,6 +49,20 @@ class Groot:
         self.ctx.term()
 
 
+def fetch_tree(port, proc):
+    """A client connected to the run on `port` and the tree's id and XML, once the server
+    answers (it binds before the episode starts)."""
+    deadline = time.time() + 30
+    while True:
+        client = Groot(port)
+        try:
+            tree_id, (xml_bytes,) = client.request("T")
+            return client, tree_id, xml_bytes
+        except zmq.Again:
+            client.close()
+            assert time.time() < deadline and proc.poll() is None, proc.stderr.read().decode()
+
+
 def statuses(body):
     assert len(body) % 3 == 0
     return {struct.unpack_from("<H", body, i)[0]: body[i + 2] for i in range(0, len(body), 3)}
@@ -63,16 +77,7 @@ def test_groot2_client_follows_a_running_tree(run_tree, tmp_path):
         stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     client = None
     try:
-        # The server binds before the episode starts; connect and ask for the tree.
-        deadline = time.time() + 30
-        while True:
-            client = Groot(port)
-            try:
-                tree_id, (xml_bytes,) = client.request("T")
-                break
-            except zmq.Again:
-                client.close()
-                assert time.time() < deadline and proc.poll() is None, proc.stderr.read().decode()
+        client, tree_id, xml_bytes = fetch_tree(port, proc)
         root = ET.fromstring(xml_bytes.decode())
         paths = {int(e.get("_uid")): e.get("_fullpath") for e in root.iter() if e.get("_uid")}
         assert paths, "the tree XML carries _uid attributes"
@@ -144,15 +149,7 @@ def test_groot2_shows_a_learned_choice_as_a_custom_control_node(run_tree):
         stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     client = None
     try:
-        deadline = time.time() + 30
-        while True:
-            client = Groot(port)
-            try:
-                _, (xml_bytes,) = client.request("T")
-                break
-            except zmq.Again:
-                client.close()
-                assert time.time() < deadline and proc.poll() is None, proc.stderr.read().decode()
+        client, _, xml_bytes = fetch_tree(port, proc)
         root = ET.fromstring(xml_bytes.decode())
         choose = [e for e in root.iter("Choose") if e.get("_uid")]
         assert len(choose) == 1, "the node is in the tree under its BT.CPP ID"

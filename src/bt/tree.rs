@@ -188,10 +188,9 @@ fn tick_choose<C>(
     let mut kids = KidsAt::new(first, count, rest, id, sh);
     let s = rule.tick(&mut kids, choice);
     if s.is_done() {
+        // The contract, as for every control node (`tick_control`).
         rule.reset();
-        for k in 0..kids.len() {
-            kids.halt(k);
-        }
+        kids.halt_all();
     }
     s
 }
@@ -208,12 +207,11 @@ fn tick_control<C>(
     let mut kids = KidsAt::new(first, count, rest, id, sh);
     let s = c.tick(&mut kids);
     if s.is_done() {
-        // The one place the contract is kept: a finished node halts what still runs
-        // beneath it and leaves every child idle for its next activation.
+        // Where the contract is kept (and for a choice, `tick_choose`): a finished node
+        // halts what still runs beneath it and leaves every child idle for its next
+        // activation.
         c.reset();
-        for k in 0..kids.len() {
-            kids.halt(k);
-        }
+        kids.halt_all();
     }
     s
 }
@@ -242,17 +240,11 @@ fn halt_running<C>(nodes: &mut [Node<C>], id: usize, sh: &mut Shared<'_, C>) {
             leaf.on_halted(&mut cx);
         }
         Body::Control(c) => {
-            let mut kids = KidsAt::new(me.first, me.count, rest, id, sh);
-            for k in 0..kids.len() {
-                kids.halt(k);
-            }
+            KidsAt::new(me.first, me.count, rest, id, sh).halt_all();
             c.reset();
         }
         Body::Choose(rule, _) => {
-            let mut kids = KidsAt::new(me.first, me.count, rest, id, sh);
-            for k in 0..kids.len() {
-                kids.halt(k);
-            }
+            KidsAt::new(me.first, me.count, rest, id, sh).halt_all();
             rule.reset();
         }
     }

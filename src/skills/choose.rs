@@ -50,6 +50,22 @@ pub fn declared<S: PolicyScene>(
     })
 }
 
+/// The node's observation of `scene` into `obs`, or `false` (said) when it cannot be made.
+fn observe<S: PolicyScene>(
+    scene: &S,
+    features: &[S::Feature],
+    obs: &mut Vec<f32>,
+    node: &str,
+) -> bool {
+    match observe_all(scene, features, obs) {
+        Ok(()) => true,
+        Err(e) => {
+            tracing::warn!(node, "choose: {e}");
+            false
+        }
+    }
+}
+
 struct ModelChoice<S: PolicyScene> {
     features: Vec<S::Feature>,
     session: PolicySession,
@@ -62,8 +78,7 @@ where
     S::Feature: Send,
 {
     fn choose(&mut self, scene: &S, children: usize) -> Option<usize> {
-        if let Err(e) = observe_all(scene, &self.features, &mut self.obs) {
-            tracing::warn!(node = %self.path, "choose: {e}");
+        if !observe(scene, &self.features, &mut self.obs, &self.path) {
             return None;
         }
         let scores = match self.session.run(&self.obs) {
@@ -106,8 +121,7 @@ where
     S::Feature: Send,
 {
     fn choose(&mut self, scene: &S, children: usize) -> Option<usize> {
-        if let Err(e) = observe_all(scene, &self.features, &mut self.obs) {
-            tracing::warn!(node = %self.path, "choose: {e}");
+        if !observe(scene, &self.features, &mut self.obs, &self.path) {
             return None;
         }
         let a = self.agent.act(scene, &self.path, &self.obs)?;

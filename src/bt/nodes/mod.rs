@@ -53,6 +53,13 @@ pub(crate) trait Kids {
     fn halt(&mut self, k: usize);
     /// The context's clock.
     fn now_s(&self) -> f64;
+    /// Halts every running child and leaves every child idle: what a finished node does
+    /// beneath it (the contract above), and what halting a node does.
+    fn halt_all(&mut self) {
+        for k in 0..self.len() {
+            self.halt(k);
+        }
+    }
     /// Halts every child other than `keep` and resets the finished ones to idle, as BT.CPP's
     /// reactive nodes do when a child runs: an earlier child that succeeded starts afresh on
     /// the next tick.
