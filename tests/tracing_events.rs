@@ -44,6 +44,10 @@ fn status_changes_are_trace_events_with_the_node_path() {
             .with_filter(tracing_subscriber::filter::LevelFilter::TRACE),
     );
     tracing::subscriber::with_default(subscriber, || {
+        // Callsites cache whether any subscriber wants them; another test's scoped subscriber,
+        // set and dropped on another thread meanwhile, can leave this one's cached as unwanted.
+        // Asked again here, with this subscriber in place.
+        tracing::callsite::rebuild_interest_cache();
         let r: Registry<ManualClock> = Registry::new();
         let src = "version: 1\ntree:\n  sequence:\n    - always_success\n    - inverter: always_failure\n";
         let plan = Loader::new(&r).plan_str("t.yaml", src).unwrap();
