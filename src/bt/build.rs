@@ -35,16 +35,6 @@ fn lit_float(n: &PlanNode, name: &str) -> f64 {
         .unwrap_or(0.0)
 }
 
-fn lit_str(n: &PlanNode, name: &str) -> Option<String> {
-    n.params
-        .iter()
-        .find(|p| p.name == name)
-        .and_then(|p| match &p.source {
-            Source::Literal(Value::Str(s)) => Some(s.clone()),
-            _ => None,
-        })
-}
-
 fn control(n: &PlanNode) -> Control {
     let kids = n.children.len();
     match n.kind.as_str() {
@@ -93,7 +83,7 @@ impl Plan {
             let built = match n.class {
                 NodeClass::SubTree => Ok(Body::Control(Control::SubTree)),
                 NodeClass::Control if let Some(build) = registry.chooser(&n.kind) => {
-                    match lit_str(n, "rechoose").as_deref().unwrap_or("end") {
+                    match n.literal_str("rechoose").unwrap_or("end") {
                         "end" => build(&args).map(|c| Body::Choose(Choose::new(false), c)),
                         "tick" => build(&args).map(|c| Body::Choose(Choose::new(true), c)),
                         other => Err(super::kind::LeafError::Conflict(format!(
