@@ -320,6 +320,26 @@ fn seeded_hits_score_without_violations() {
     }
 }
 
+#[test]
+fn a_sliding_puck_is_struck_where_it_will_be() {
+    // Pucks sliding at 0.1-0.3 m/s in any heading. The hit meets each where the puck model
+    // predicts it at the contact, along the normal that sends it to the aim with its own
+    // velocity added. (Planned on the puck as if at rest, the approach chased it: re-aimed
+    // every period, it never struck.) Some pucks slide out of reach before a strike fits.
+    let eps = run_in("trees/hockey_hit.yaml", &["hit_speed=[0.1, 0.3]"], 11, 20);
+    let scored = eps.iter().filter(|e| e.success).count();
+    // docs/hockey.md's rate on sliding starts.
+    assert!(
+        scored >= min_successes(0.85, 20),
+        "{scored}/20 sliding pucks scored"
+    );
+    assert!(eps.iter().all(|e| e.outcome.violations.is_empty()));
+    for e in eps.iter().filter(|e| e.success) {
+        let [x, y, _] = e.final_positions[0].1;
+        assert!(x > 0.974 && y.abs() < 0.125, "scored at ({x}, {y})");
+    }
+}
+
 /// Ten seeded defends of `tree`: at least `rate` of them stopped, each where the defend rule
 /// says (in the own half, −0.8 < x ≤ −0.2), none breaking a constraint.
 fn assert_defends(tree: &str, rate: f64) {

@@ -110,6 +110,21 @@ def evaluate(tree, episodes, seed, act):
     return won / episodes, score / episodes
 
 
+def ConcedeWeight(venv, weight):
+    """The serves reward with a conceded serve weighted `weight` times a scored one."""
+    from stable_baselines3.common.vec_env import VecEnvWrapper
+
+    class Weighted(VecEnvWrapper):
+        def reset(self):
+            return self.venv.reset()
+
+        def step_wait(self):
+            obs, r, done, infos = self.venv.step_wait()
+            return obs, np.where(r < 0, r * weight, r), done, infos
+
+    return Weighted(venv)
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--tree", default="trees/hockey_play_choose.yaml")
@@ -123,6 +138,8 @@ def main():
     p.add_argument("--smoothing", type=float, default=0.0, help="label smoothing of the cloning")
     p.add_argument("--ent-coef", type=float, default=0.0, help="PPO's entropy bonus")
     p.add_argument("--lr", type=float, default=1e-4, help="PPO's learning rate")
+    p.add_argument("--concede-weight", type=float, default=1.0,
+                   help="PPO's reward for a serve conceded, in scored serves: one conceded fails a play, one scored is enough")
     p.add_argument("--eval-episodes", type=int, default=100)
     p.add_argument("--eval-seed", type=int, default=920)
     p.add_argument("--out", required=True)
@@ -147,6 +164,8 @@ def main():
         from stable_baselines3 import PPO
 
         venv = sb3(arbor.VecEnv(a.tree, num_envs=a.envs, reward="serves"))
+        if a.concede_weight != 1.0:
+            venv = ConcedeWeight(venv, a.concede_weight)
         venv.seed(a.ppo_seed)
         model = PPO("MlpPolicy", venv, n_steps=512, batch_size=1024, n_epochs=4, gamma=0.995,
                     gae_lambda=0.95, learning_rate=a.lr, ent_coef=a.ent_coef, clip_range=0.1, seed=0,

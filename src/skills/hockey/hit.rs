@@ -1,9 +1,10 @@
 //! `hit`: approach behind the puck on the line to the goal (or a bank off a side rim), then
-//! strike through it.
+//! strike through it. A moving puck is met where the puck model predicts it at the contact,
+//! and struck along the normal that sends it to the aim with its own velocity added.
 
 use super::HockeyContext;
 use crate::bt::{Input, Leaf, LeafContext, Status};
-use crate::task::HockeyView;
+use crate::task::{HockeyView, PuckState};
 
 use super::V2;
 use super::path::*;
@@ -17,31 +18,112 @@ pub(super) enum HitPhase {
 pub(super) struct Hit {
     pub(super) speed: Input<f64>,
     pub(super) path: Path,
-    /// Where the puck was when the strike was planned, and when the strike ends.
-    pub(super) planned_at: V2,
+    /// The puck's path predicted when the strike was planned (one state: at rest), from
+    /// `planned_t`; and when the strike meets it.
+    pub(super) track: Vec<PuckState>,
+    pub(super) planned_t: f64,
     pub(super) contact_t: f64,
     pub(super) phase: HitPhase,
 }
 
+/// A puck slower than this is struck where it is, m/s: a resting puck's estimate under a
+/// noisy camera moves a little.
+const AT_REST_M_S: f64 = 0.02;
+/// How far ahead a moving puck's path is predicted, s: beyond any approach to a strike.
+const TRACK_S: f64 = 4.0;
+/// Its step, s: fine enough that a rim bounce lands within a millimetre or two.
+const TRACK_STEP_S: f64 = 0.005;
+/// Plans made, at most, to meet a moving puck (each aimed where the last one met it).
+const MEET_ITERATIONS: usize = 8;
+/// The plan meets the puck when the puck's predicted centre at the contact is this near the
+/// point planned for, m.
+const MEET_M: f64 = 0.002;
+
+/// The puck's state `t` s after `track[0]` (linear between its states; held after the last).
+pub(super) fn track_at(track: &[PuckState], t: f64) -> (V2, V2) {
+    let Some(first) = track.first() else {
+        return (V2::zeros(), V2::zeros());
+    };
+    if track.len() == 1 || t <= 0.0 {
+        return (first.p, first.v);
+    }
+    let dt = track[1].t - first.t;
+    let k = (t / dt).floor() as usize;
+    if k + 1 >= track.len() {
+        let last = &track[track.len() - 1];
+        return (last.p, last.v);
+    }
+    let s = t / dt - k as f64;
+    let (a, b) = (&track[k], &track[k + 1]);
+    (a.p + (b.p - a.p) * s, a.v + (b.v - a.v) * s)
+}
+
+/// The strike direction (the contact normal, the mallet moving along it at `v`) that sends a
+/// puck moving at `w` along `d`: the puck keeps its velocity across the normal and leaves a
+/// much heavier mallet along it at (1 + e) times their closing speed.
+fn strike_normal(d: V2, w: V2, v: f64, e: f64) -> V2 {
+    let mut n = d;
+    for _ in 0..4 {
+        let out = w + n * ((1.0 + e) * (v - w.dot(&n)));
+        let turn = d.y.atan2(d.x) - out.y.atan2(out.x);
+        let (s, c) = turn.sin_cos();
+        n = V2::new(c * n.x - s * n.y, s * n.x + c * n.y);
+    }
+    n
+}
+
 impl Hit {
     /// Plans a strike through the puck toward the opponent's goal (directly, or banked off a
-    /// side rim when the direct line has no room behind the puck). None: no strike fits.
+    /// side rim when the direct line has no room behind the puck). A moving puck: planned at
+    /// where the puck is predicted at the last plan's contact, until the two agree. None: no
+    /// strike fits.
     pub(super) fn plan(&mut self, env: &impl HockeyView, v_max: f64) -> Option<()> {
-        let p = env.puck_position();
+        let (p0, w0) = (env.puck_position(), env.puck_velocity());
+        let now = env.now();
         let c = env.config();
+        let e = c.mallet_restitution;
+        let moving = w0.norm() >= AT_REST_M_S;
+        let track = if moving {
+            env.puck_model().predict(p0, w0, TRACK_STEP_S, TRACK_S)
+        } else {
+            vec![PuckState {
+                t: 0.0,
+                p: p0,
+                v: V2::zeros(),
+            }]
+        };
         let (lx, ly) = (c.table_size[0] / 2.0, c.table_size[1] / 2.0);
-        let bank = 2.0 * (ly - c.puck_radius);
+        // The aim that banks a puck off a side rim to the goal's centre: the rim returns
+        // `rim_restitution` of the normal speed, so the path after it is flatter than the
+        // mirror image, whose aim would be 2 (ly - r).
+        let e_rim = c.rim_restitution.max(0.05);
+        let bank = (ly - c.puck_radius) * (1.0 + e_rim) / e_rim;
         for aim in [V2::new(lx, 0.0), V2::new(lx, bank), V2::new(lx, -bank)] {
-            let u = (aim - p).normalize();
-            if let Some(s) = plan_strike(env, p, u, v_max, &HIT_STROKE) {
-                self.path = s.path;
-                self.planned_at = p;
-                self.contact_t = s.contact_t;
-                self.phase = HitPhase::Approach;
-                return Some(());
+            let (mut p, mut w, mut v) = (p0, w0, v_max);
+            for _ in 0..MEET_ITERATIONS {
+                let d = (aim - p).normalize();
+                let u = if moving { strike_normal(d, w, v, e) } else { d };
+                let Some(s) = plan_strike(env, p, u, v_max, &HIT_STROKE) else {
+                    break;
+                };
+                let (q, wq) = track_at(&track, s.contact_t - now);
+                if (q - p).norm() < MEET_M {
+                    self.path = s.path;
+                    self.track = track;
+                    self.planned_t = now;
+                    self.contact_t = s.contact_t;
+                    self.phase = HitPhase::Approach;
+                    return Some(());
+                }
+                (p, w, v) = (q, wq, s.speed);
             }
         }
         None
+    }
+
+    /// Where the plan expects the puck at `t`, m.
+    fn expected(&self, t: f64) -> V2 {
+        track_at(&self.track, t - self.planned_t).0
     }
 }
 
@@ -164,8 +246,9 @@ impl<E: HockeyContext> Leaf<E> for Hit {
         if self.phase == HitPhase::Approach {
             if now >= self.contact_t - 0.25 {
                 self.phase = HitPhase::Strike;
-            } else if (p - self.planned_at).norm() > 0.005 {
-                // The puck moved before the strike: aim again from where it is.
+            } else if (p - self.expected(now)).norm() > 0.005 {
+                // The puck left the path planned for before the strike: aim again from where
+                // it is.
                 let Ok(v) = self.speed.get(cx.bb) else {
                     return Status::Failure;
                 };

@@ -73,7 +73,8 @@ pub fn register_hockey<E: HockeyContext + PolicyScene<Layout = HockeyLayout>>(
             Ok(Box::new(Hit {
                 speed: a.input("speed")?,
                 path: Path::default(),
-                planned_at: V2::zeros(),
+                track: Vec::new(),
+                planned_t: 0.0,
                 contact_t: 0.0,
                 phase: HitPhase::Approach,
             }))

@@ -108,6 +108,8 @@ pub struct HockeyConfig {
     pub hit_x: [f64; 2],
     /// Largest |y| of a hit start, m.
     pub hit_y: f64,
+    /// Hit start speed range, m/s, in a uniformly drawn heading. Default [0, 0]: at rest.
+    pub hit_speed: [f64; 2],
     /// Defend start: puck x range, m. Default [0.29, 0.65].
     pub defend_x: [f64; 2],
     /// Largest |y| of a defend start, m. Default 0.4.
@@ -155,6 +157,7 @@ impl Default for HockeyConfig {
             faults: crate::task::Faults::default(),
             hit_x: [-0.7, -0.2],
             hit_y: 0.39105,
+            hit_speed: [0.0, 0.0],
             defend_x: [0.29, 0.65],
             defend_y: 0.4,
             defend_speed: [1.0, 3.0],
@@ -287,6 +290,9 @@ impl HockeyConfig {
         c.under("pd", |c| self.pd.check(c));
         c.range("hit_x", self.hit_x);
         c.non_negative("hit_y", self.hit_y);
+        if c.range("hit_speed", self.hit_speed) && self.hit_speed[0] < 0.0 {
+            c.fail("hit_speed", "a speed is not negative");
+        }
         c.range("defend_x", self.defend_x);
         c.non_negative("defend_y", self.defend_y);
         if c.range("defend_speed", self.defend_speed) && self.defend_speed[0] < 0.0 {

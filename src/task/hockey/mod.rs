@@ -125,7 +125,18 @@ impl HockeyEnv {
             HockeyTask::Hit => {
                 let x = self.rng.random_range(c.hit_x[0]..=c.hit_x[1]);
                 let y = self.rng.random_range(-c.hit_y..=c.hit_y);
-                (Vector2::new(x, y), Vector2::zeros(), 0.0)
+                // A sliding start draws its speed and heading after the place; a puck at
+                // rest draws nothing more (the seeds' episodes stay as they were).
+                let v = if c.hit_speed[1] > 0.0 {
+                    let s = self.rng.random_range(c.hit_speed[0]..=c.hit_speed[1]);
+                    let a = self
+                        .rng
+                        .random_range(-std::f64::consts::PI..std::f64::consts::PI);
+                    Vector2::new(a.cos(), a.sin()) * s
+                } else {
+                    Vector2::zeros()
+                };
+                (Vector2::new(x, y), v, 0.0)
             }
             HockeyTask::Prepare => {
                 // The side region or the corner, in proportion to their areas; then the point;
