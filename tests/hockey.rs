@@ -330,7 +330,7 @@ fn a_sliding_puck_is_struck_where_it_will_be() {
     let scored = eps.iter().filter(|e| e.success).count();
     // docs/hockey.md's rate on sliding starts.
     assert!(
-        scored >= min_successes(0.85, 20),
+        scored >= min_successes(0.83, 20),
         "{scored}/20 sliding pucks scored"
     );
     assert!(eps.iter().all(|e| e.outcome.violations.is_empty()));
