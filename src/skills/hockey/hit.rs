@@ -40,7 +40,7 @@ const MEET_ITERATIONS: usize = 8;
 const MEET_M: f64 = 0.002;
 
 /// The puck's state `t` s after `track[0]` (linear between its states; held after the last).
-pub(super) fn track_at(track: &[PuckState], t: f64) -> (V2, V2) {
+fn track_at(track: &[PuckState], t: f64) -> (V2, V2) {
     let Some(first) = track.first() else {
         return (V2::zeros(), V2::zeros());
     };
