@@ -110,7 +110,7 @@ def evaluate(tree, episodes, seed, act):
     return won / episodes, score / episodes
 
 
-def ConcedeWeight(venv, weight):
+def concede_weighted(venv, weight):
     """The serves reward with a conceded serve weighted `weight` times a scored one."""
     from stable_baselines3.common.vec_env import VecEnvWrapper
 
@@ -165,7 +165,7 @@ def main():
 
         venv = sb3(arbor.VecEnv(a.tree, num_envs=a.envs, reward="serves"))
         if a.concede_weight != 1.0:
-            venv = ConcedeWeight(venv, a.concede_weight)
+            venv = concede_weighted(venv, a.concede_weight)
         venv.seed(a.ppo_seed)
         model = PPO("MlpPolicy", venv, n_steps=512, batch_size=1024, n_epochs=4, gamma=0.995,
                     gae_lambda=0.95, learning_rate=a.lr, ent_coef=a.ent_coef, clip_range=0.1, seed=0,
