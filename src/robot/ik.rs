@@ -35,6 +35,9 @@ pub struct IkSolution {
 /// not to have converged, and a target as out of reach.
 pub const REACHED_M: f64 = 1e-4;
 
+/// Gauss–Newton steps at most per descent.
+const MAX_STEPS: usize = 60;
+
 impl PositionIk {
     /// Solves from `seed` for the frame at `target` (only the selected axes count): full
     /// Gauss–Newton steps, which converge from a seed near the answer (the last command). From
@@ -72,7 +75,7 @@ impl PositionIk {
         best
     }
 
-    /// Up to 40 Gauss–Newton steps from `seed`; with `line_search` each must shrink the
+    /// Up to [`MAX_STEPS`] Gauss–Newton steps from `seed`; with `line_search` each must shrink the
     /// distance (see [`PositionIk::solve`]).
     fn descend(
         &self,
@@ -92,7 +95,9 @@ impl PositionIk {
         };
         let mut poses = model.forward(base, q.as_slice());
         let mut e = distance(&poses);
-        for _ in 0..40 {
+        let mut gain: f64 = 1.0;
+        let mut prev_pull: Option<DVector<f64>> = None;
+        for _ in 0..MAX_STEPS {
             let jf = model.frame_jacobian(&poses, &self.frame);
             let j = DMatrix::from_fn(m, n, |r, c| jf[(self.axes[r], c)]);
             // Damped pseudo-inverse: well defined at full stretch, exact away from it.
@@ -103,7 +108,19 @@ impl PositionIk {
             // A full step to the target and, in the null space, to the rest posture: exact for
             // a linear map, a few iterations for the arm.
             let task = &pinv * &e;
-            let dq = &task + null * (&rest - &q);
+            // The pull's full step overshoots where the arm is stretched (its curvature
+            // there is not in the linear step): the pull flips back, larger than half, and
+            // the iteration cycles between two postures short of either. Halving its gain
+            // each time makes it contract to the same fixed point.
+            let pull = null * (&rest - &q);
+            if prev_pull
+                .as_ref()
+                .is_some_and(|p: &DVector<f64>| p.dot(&pull) < -0.25 * p.norm_squared())
+            {
+                gain = (gain * 0.5).max(1.0 / 16.0);
+            }
+            let dq = &task + &pull * gain;
+            prev_pull = Some(pull);
             // The line search: the full step if the distance shrinks, else the step to the
             // target alone, halved until it does; the pull toward rest waits while it would
             // move the frame off the target.

@@ -157,7 +157,8 @@ pub(super) struct Strike {
 /// reference to a start behind the puck (round it if the straight move would brush it), a
 /// pause, a run-up accelerating at ≤ 4 m/s², and a stop after the contact within reach and the
 /// workspace; the run-up slowed until the joints follow it exactly (the limiter would bend it
-/// off the line). None: no start behind the puck or stop after it fits the workspace.
+/// off the line). None: no start behind the puck, way round it to the start, or stop after it
+/// fits the workspace.
 pub(super) fn plan_strike(
     env: &impl HockeyView,
     p: V2,
@@ -181,24 +182,21 @@ pub(super) fn plan_strike(
             continue;
         };
         let v = v_max.min((2.0 * 4.0 * back).sqrt());
+        let Some(via) = approach_via(env, ref_p, s0, p, u, r) else {
+            continue;
+        };
         let mut path = Path::default();
-        let via = s0 - u * 0.12;
-        let t_a = if segment_distance(&ref_p, &s0, &p) < r + 0.03 && inside(env, &via, 0.0) {
-            let t = move_time((via - ref_p).norm(), ref_v.norm());
-            let t1 = push_feasible(env, &mut path, now, t, ref_p, ref_v, via, V2::zeros());
-            push_feasible(
-                env,
-                &mut path,
-                t1,
-                move_time(0.12, 0.0),
-                via,
-                V2::zeros(),
-                s0,
-                V2::zeros(),
-            )
-        } else {
-            let t = move_time((s0 - ref_p).norm(), ref_v.norm());
-            push_feasible(env, &mut path, now, t, ref_p, ref_v, s0, V2::zeros())
+        let t_a = match via {
+            Some(via) => {
+                let t = move_time((via - ref_p).norm(), ref_v.norm());
+                let t1 = push_feasible(env, &mut path, now, t, ref_p, ref_v, via, V2::zeros());
+                let t = move_time((s0 - via).norm(), 0.0);
+                push_feasible(env, &mut path, t1, t, via, V2::zeros(), s0, V2::zeros())
+            }
+            None => {
+                let t = move_time((s0 - ref_p).norm(), ref_v.norm());
+                push_feasible(env, &mut path, now, t, ref_p, ref_v, s0, V2::zeros())
+            }
         };
         let t_s = t_a + 0.08;
         path.push(t_a, t_s, s0, V2::zeros(), s0, V2::zeros());
@@ -224,6 +222,50 @@ pub(super) fn plan_strike(
         });
     }
     None
+}
+
+/// How near the straight move to a strike's start may pass the puck before it goes round, m
+/// beyond contact; and how near a leg round it may pass.
+const BRUSH_M: f64 = 0.03;
+const ROUND_M: f64 = 0.02;
+
+/// The way from `from` to a strike's start `s0` behind the puck at `p` (struck along `u`, in
+/// contact at centre distance `r`): Some(None) straight, if that keeps clear of the puck; else
+/// Some(point) to pass through on the way, the shortest of behind the start or beside the puck
+/// on either side whose legs both keep clear and which lies in the workspace and in reach.
+/// None: no way fits (in a corner, the puck between the mallet and the start with no room
+/// round it), and an approach through the puck would strike it before the strike.
+fn approach_via(
+    env: &impl HockeyView,
+    from: V2,
+    s0: V2,
+    p: V2,
+    u: V2,
+    r: f64,
+) -> Option<Option<V2>> {
+    if segment_distance(&from, &s0, &p) >= r + BRUSH_M {
+        return Some(None);
+    }
+    let n = V2::new(-u.y, u.x);
+    let side = r + ROUND_M + 0.04;
+    let candidates = [
+        s0 - u * 0.12,
+        p + n * side,
+        p - n * side,
+        p + n * side - u * (s0 - p).norm(),
+        p - n * side - u * (s0 - p).norm(),
+    ];
+    candidates
+        .into_iter()
+        .filter(|v| {
+            inside(env, v, 0.0)
+                && env.reaches(v)
+                && segment_distance(&from, v, &p) >= r + ROUND_M
+                && segment_distance(v, &s0, &p) >= r + ROUND_M
+        })
+        .map(|v| ((v - from).norm() + (s0 - v).norm(), v))
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, v)| Some(v))
 }
 
 impl<E: HockeyContext> Leaf<E> for Hit {

@@ -119,11 +119,12 @@ pub fn register_hockey<E: HockeyContext + PolicyScene<Layout = HockeyLayout>>(
     r.register(
         KindSpec::action(
             "ready",
-            "returns the mallet to its home point and waits there",
+            "returns the mallet to its home point (round the puck, never through it) and waits there",
         ),
         Arc::new(|_| {
             Ok(Box::new(Ready {
                 path: Path::default(),
+                waiting: false,
             }))
         }),
     )?;

@@ -190,6 +190,74 @@ pub(super) fn move_to(env: &impl HockeyView, to: V2) -> Path {
     path
 }
 
+/// How near a repositioning move may close on the puck, m beyond contact.
+pub(super) const CLEAR_M: f64 = 0.01;
+
+/// Whether the mallet following `path` from now keeps clear of the puck as the puck model
+/// predicts it: it never closes on the puck nearer than contact plus `margin` (moving apart,
+/// as from a puck just struck, it may be nearer).
+pub(super) fn clears_puck(env: &impl HockeyView, path: &Path, margin: f64) -> bool {
+    if !env.puck_in_play() {
+        return true;
+    }
+    let now = env.now();
+    let (p, v) = (env.puck_position(), env.puck_velocity());
+    let horizon = (path.end() - now).max(0.0) + 0.02;
+    let near = env.contact_distance() + margin;
+    env.puck_model()
+        .predict(p, v, 0.02, horizon)
+        .iter()
+        .all(|s| match path.sample(now + s.t) {
+            Some((m, mv)) => {
+                let d = m - s.p;
+                d.norm() >= near || d.dot(&(mv - s.v)) >= 0.0
+            }
+            None => true,
+        })
+}
+
+/// A move to `to` at rest that keeps clear of the puck ([`clears_puck`]): the direct move, or
+/// through a point beside the puck on either side of the line, the shorter first. None: none
+/// clears now (a puck sliding across the way); the caller waits and asks again.
+pub(super) fn move_clear(env: &impl HockeyView, to: V2) -> Option<Path> {
+    let direct = move_to(env, to);
+    if clears_puck(env, &direct, CLEAR_M) {
+        return Some(direct);
+    }
+    let (from, from_v) = env.mallet_reference();
+    let q = env.puck_position();
+    let line = to - from;
+    let n = V2::new(-line.y, line.x) / line.norm().max(1e-9);
+    let side = env.contact_distance() + 0.06;
+    let mut vias: Vec<V2> = [1.0, -1.0]
+        .iter()
+        .map(|s| q + n * (s * side))
+        .filter(|v| inside(env, v, 0.0) && env.reaches(v))
+        .collect();
+    vias.sort_by(|a, b| {
+        let l = |v: &V2| (v - from).norm() + (to - v).norm();
+        l(a).total_cmp(&l(b))
+    });
+    let now = env.now();
+    vias.into_iter().find_map(|via| {
+        let mut path = Path::default();
+        let t = move_time((via - from).norm(), from_v.norm());
+        let t1 = push_feasible(env, &mut path, now, t, from, from_v, via, V2::zeros());
+        let t = move_time((to - via).norm(), 0.0);
+        push_feasible(env, &mut path, t1, t, via, V2::zeros(), to, V2::zeros());
+        clears_puck(env, &path, CLEAR_M).then_some(path)
+    })
+}
+
+/// The mallet brought to rest where it is going (a stop at `ACCEL` along its motion).
+pub(super) fn hold(env: &impl HockeyView) -> Path {
+    let (p, v) = env.mallet_reference();
+    let ([x_min, x_max], y_max) = env.workspace();
+    let stop = p + v * (v.norm() / (2.0 * ACCEL));
+    let stop = V2::new(stop.x.clamp(x_min, x_max), stop.y.clamp(-y_max, y_max));
+    move_to(env, stop)
+}
+
 /// Commands the path's point one control period ahead.
 pub(super) fn follow(env: &mut impl HockeyView, path: &Path) {
     let t = env.now() + env.control_dt_s();

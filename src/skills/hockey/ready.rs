@@ -1,4 +1,4 @@
-//! `ready`: the mallet back home, and the conditions on the puck (`puck_in_own_half`,
+//! `ready`: the mallet back home (round the puck, or waiting for it to pass), and the conditions on the puck (`puck_in_own_half`,
 //! `puck_approaching`, `puck_slow`).
 
 use super::HockeyContext;
@@ -8,17 +8,33 @@ use super::path::*;
 
 pub(super) struct Ready {
     pub(super) path: Path,
+    /// No move home cleared the puck: holding, and asking again each tick.
+    pub(super) waiting: bool,
+}
+
+impl Ready {
+    /// The move home round the puck, or a hold while the puck is in the way (a move home
+    /// through it would strike it: the puck just pushed out of a corner into the own goal).
+    fn plan(&mut self, env: &impl crate::task::HockeyView) {
+        let home = env.home();
+        match move_clear(env, home) {
+            Some(path) => (self.path, self.waiting) = (path, false),
+            None => (self.path, self.waiting) = (hold(env), true),
+        }
+    }
 }
 
 impl<E: HockeyContext> Leaf<E> for Ready {
     fn on_start(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
-        let home = cx.ctx.home();
-        self.path = move_to(cx.ctx, home);
+        self.plan(cx.ctx);
         self.on_running(cx)
     }
 
     fn on_running(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
         let env = &mut *cx.ctx;
+        if self.waiting {
+            self.plan(env);
+        }
         follow(env, &self.path);
         let home = env.home();
         if env.now() > self.path.end()
