@@ -464,6 +464,51 @@ fn every_allowed_reference_leaves_torque_for_tracking() {
 }
 
 #[test]
+fn the_mallet_goes_home_round_a_puck_in_its_way_never_through_it() {
+    // The mallet off to one side, a puck at rest on the straight line home: `ready` goes round
+    // it. (It went straight, and after a push out of a corner carried the puck into the goal.)
+    let (_, mut env) = scene(HockeyTask::Hit, 1);
+    let home = env.home();
+    let away = home + Vector2::new(0.3, -0.3);
+    let steps = 50;
+    for k in 1..=steps {
+        // A rest-to-rest cubic there in a second.
+        let s = k as f64 / steps as f64;
+        let p = home + (away - home) * (3.0 * s * s - 2.0 * s * s * s);
+        let v = (away - home) * (6.0 * s - 6.0 * s * s);
+        env.command_mallet(p, v);
+        env.step();
+    }
+    coast(&mut env, 0.5);
+    let puck = (env.mallet_position() + home) * 0.5;
+    env.set_puck(puck, Vector2::zeros(), 0.0);
+    let registry = arbor::skills::hockey_registry();
+    let plan = arbor::bt::Loader::new(&registry)
+        .plan_str(
+            "ready.yaml",
+            "version: 1\ntask: hockey\ntree:\n  ready: {}\n",
+        )
+        .unwrap();
+    let mut tree = plan.build(&registry).unwrap();
+    let mut status = arbor::bt::Status::Running;
+    for _ in 0..150 {
+        status = tree.tick(&mut env);
+        env.step();
+        assert!(
+            env.mallet_puck_gap() > 0.0,
+            "the mallet touched the puck at t = {:.2} s",
+            env.now()
+        );
+        if status != arbor::bt::Status::Running {
+            break;
+        }
+    }
+    assert_eq!(status, arbor::bt::Status::Success);
+    assert!((env.mallet_position() - home).norm() < 0.01);
+    assert!((env.puck_position() - puck).norm() < 1e-3, "the puck moved");
+}
+
+#[test]
 fn mallet_ik_reaches_the_workspace_from_any_posture() {
     // Seeds from the home posture and the corners of the joint box (where a learned leaf may
     // leave the command); targets wherever in the commanded workspace a posture inside the

@@ -48,6 +48,58 @@ fn the_iiwa_starts_where_the_challenge_starts_it_and_its_disc_meets_the_puck_the
     assert_eq!(env.violations(), [false; 4]);
 }
 
+#[test]
+fn the_iiwa_ik_follows_a_line_to_full_stretch_without_jumping_between_postures() {
+    // From home to beside the far side rim, 1.44 m from the base (a push's start there), in
+    // 1 mm steps, each solution seeded with the last, as a path is followed. Each puts the
+    // mallet on its point, is a fixed point (solved again from itself it stays), and moves no
+    // joint more than it may move in the 10 ms a mallet at 0.1 m/s takes for the millimetre:
+    // the arm can follow the line. (The rest pull's full step cycled there between two
+    // postures, and the fallback landed on another each time: 0.1-0.25 rad per 7 mm.)
+    let s = setup("trees/iiwa_prepare.yaml", &[]);
+    let env = s.config.build(s.model.clone(), 1).unwrap();
+    let model = env.model().clone();
+    let frame = model.frame(&s.config.mallet_frame).unwrap().clone();
+    let [bx, by, bz] = s.config.robot_base;
+    let base = nalgebra::Isometry3::translation(bx, by, bz);
+    let mallet_at = |q: &[f64]| {
+        let p = model
+            .frame_pose(&model.forward(&base, q), &frame)
+            .translation
+            .vector;
+        Vector2::new(p.x, p.y)
+    };
+    let (a, b) = (env.home(), Vector2::new(-0.143, 0.444));
+    let n = ((b - a).norm() / 0.001).ceil() as usize;
+    let limits: Vec<f64> = model.bodies.iter().map(|b| b.limits.velocity).collect();
+    let mut last: Option<Vec<f64>> = None;
+    for k in 0..=n {
+        let p = a + (b - a) * (k as f64 / n as f64);
+        let q = env.mallet_ik(&p, last.as_deref());
+        let miss = (mallet_at(&q) - p).norm();
+        assert!(miss < 1e-4, "at {p:?}: {miss} m off");
+        let again = env.mallet_ik(&p, Some(&q));
+        let drift = q
+            .iter()
+            .zip(&again)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        // To 10 µrad (10 µm at the mallet): the descent stops on steps below 1 nrad.
+        assert!(drift < 1e-5, "at {p:?}: solved again it moves {drift} rad");
+        if let Some(l) = &last {
+            for j in 0..q.len() {
+                let step = (q[j] - l[j]).abs();
+                assert!(
+                    step <= limits[j] * 0.01,
+                    "at {p:?}: joint {} moves {step:.4} rad in 1 mm",
+                    j + 1
+                );
+            }
+        }
+        last = Some(q);
+    }
+}
+
 /// Commands far beyond every joint limit, flipping sides every half second, for 3 s.
 fn hostile(env: &mut HockeyEnv) {
     let model = env.model().clone();

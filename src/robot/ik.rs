@@ -101,10 +101,19 @@ impl PositionIk {
             let jf = model.frame_jacobian(&poses, &self.frame);
             let j = DMatrix::from_fn(m, n, |r, c| jf[(self.axes[r], c)]);
             // Damped pseudo-inverse: well defined at full stretch, exact away from it.
-            let jjt = &j * j.transpose() + DMatrix::identity(m, m) * 1e-6;
-            let Some(inv) = jjt.try_inverse() else { break };
+            let jjt = &j * j.transpose();
+            let Some(inv) = (&jjt + DMatrix::identity(m, m) * 1e-6).try_inverse() else {
+                break;
+            };
             let pinv = j.transpose() * inv;
-            let null = DMatrix::identity(n, n) - &pinv * &j;
+            // The projector onto the null space is the exact one where it exists: the damped
+            // one leaks the pull into the task, and the fixed point would then depend on the
+            // pull's gain (below), so on the descent's history.
+            let null = DMatrix::identity(n, n)
+                - match jjt.try_inverse() {
+                    Some(exact) => j.transpose() * exact * &j,
+                    None => &pinv * &j,
+                };
             // A full step to the target and, in the null space, to the rest posture: exact for
             // a linear map, a few iterations for the arm.
             let task = &pinv * &e;
