@@ -139,7 +139,7 @@ impl Loaded {
         reward: crate::learn::Reward,
     ) -> Result<super::AgentEnv, super::EnvError> {
         match self.0 {
-            Inner::Clock(plan, _) => Err(super::env::usage(
+            Inner::Clock(plan, _) => Err(super::env_spec::usage(
                 &plan,
                 "the tree has no `task:`, so no scene for an agent to act in".into(),
             )),

@@ -7,6 +7,7 @@
 
 pub mod controller;
 pub mod env;
+mod env_spec;
 mod episode;
 pub mod kinds;
 mod label;
