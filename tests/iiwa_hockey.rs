@@ -151,8 +151,8 @@ fn assert_tree(tree: &str, rate: f64) {
     }
 }
 
-/// The scripted prepare's measured success rate (docs/hockey.md).
-const PREPARE_RATE: f64 = 0.77;
+/// The scripted prepare's measured success rate: 995 / 1,000 on seed 111 (docs/hockey.md).
+const PREPARE_RATE: f64 = 0.995;
 
 #[test]
 fn seeded_iiwa_hits_score_without_violations() {
@@ -166,7 +166,7 @@ fn seeded_iiwa_defends_stop_the_puck_without_violations() {
 
 #[test]
 fn seeded_iiwa_prepares_leave_the_puck_hittable_without_violations() {
-    // The rate measured over 1,000 episodes (docs/hockey.md), short of the issue's 90 %.
+    // The issue asks 90 %.
     assert_tree("trees/iiwa_prepare.yaml", PREPARE_RATE);
 }
 

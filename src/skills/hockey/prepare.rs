@@ -73,10 +73,18 @@ impl Prepare {
         let e = c.mallet_restitution;
         let now = env.now();
         let mut candidates = Vec::new();
+        // A push whose shortest run-up starts off the workspace (the mallet between the puck
+        // and the rim it lies against) is no candidate: ranked among them, such pushes (all
+        // straight off the rim, the best margins) filled the strikes tried.
+        let shortest =
+            env.contact_distance() + PUSH.back.iter().copied().fold(f64::INFINITY, f64::min);
         for (j, &speed) in PUCK_SPEEDS.iter().enumerate() {
             for k in 0..360 / FAN_DEG {
                 let a = (k * FAN_DEG) as f64 * std::f64::consts::PI / 180.0;
                 let u = V2::new(a.cos(), a.sin());
+                if !inside(env, &(p - u * shortest), 0.0) {
+                    continue;
+                }
                 if let Some(m) = prepare_margin(env, p, u * speed) {
                     candidates.push((m.min(0.05), j, k, u));
                 }
