@@ -1,6 +1,7 @@
 //! Speed of the air-hockey scene on one core: a control step (20 physics steps of 1 ms with the
 //! cubic, the limiter and the PD with feed-forward at each, and the constraint checks), the same
-//! with the puck bouncing and the arm moving, and whole scripted hit and defend episodes. The
+//! with the puck bouncing and the arm moving, whole scripted hit and defend episodes, and the
+//! scripted play's control step with its leaves' planning (timed over whole episodes). The
 //! challenge runs 1 kHz physics with 50 Hz control, so real time is 50 control steps a second.
 
 use std::path::Path;
@@ -70,6 +71,38 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
+    // The play's control step, with its leaves' planning (the hit's moving-puck plan, the
+    // defend's prediction, the IK checks of every path): whole episodes of the scripted play,
+    // timed per tick, beside the bare control step above.
+    let tree = "trees/hockey_play.yaml";
+    let registry = arbor::skills::hockey_registry();
+    let plan = Loader::new(&registry)
+        .plan(Path::new(tree))
+        .expect("tree loads");
+    let cfg = arbor::run::load_hockey(Path::new(tree), &[])
+        .expect("tree loads")
+        .config;
+    let mut i = 0;
+    g.bench_function("play_control_step", |b| {
+        b.iter_custom(|iters| {
+            let (mut ticks, t0) = (0u64, std::time::Instant::now());
+            while ticks < iters {
+                i += 1;
+                let e = episode(
+                    &plan,
+                    &registry,
+                    &cfg,
+                    model.clone(),
+                    i,
+                    episode_seed(0, i),
+                    Keep::default(),
+                )
+                .expect("episode");
+                ticks += e.ticks.max(1);
+            }
+            t0.elapsed().mul_f64(iters as f64 / ticks as f64)
+        })
+    });
     g.finish();
 }
 
