@@ -138,9 +138,14 @@ fn the_safety_filter_keeps_the_mallet_height_and_the_elbow_and_wrist_up_whatever
 /// Ten seeded episodes of `tree`: at least the share `rate` succeed, none violates a
 /// constraint.
 fn assert_tree(tree: &str, rate: f64) {
-    let eps = setup(tree, &[]).episodes(5, 10, 2).unwrap();
+    assert_tree_in(tree, &[], rate);
+}
+
+/// [`assert_tree`] with `--world` overrides.
+fn assert_tree_in(tree: &str, world: &[&str], rate: f64) {
+    let eps = setup(tree, world).episodes(5, 10, 2).unwrap();
     let ok = eps.iter().filter(|e| e.success).count();
-    assert!(ok >= min_successes(rate, 10), "{tree}: {ok}/10");
+    assert!(ok >= min_successes(rate, 10), "{tree} {world:?}: {ok}/10");
     for e in &eps {
         assert!(e.outcome.violations.is_empty(), "{tree}: {:?}", e.outcome);
         assert_eq!(
@@ -169,6 +174,22 @@ fn seeded_iiwa_prepares_leave_the_puck_hittable_without_violations() {
     // The issue asks 90 %.
     assert_tree("trees/iiwa_prepare.yaml", PREPARE_RATE);
 }
+
+#[test]
+fn seeded_iiwa_prepares_push_the_challenge_s_puck_too() {
+    // The challenge's env slows its puck 2.4 times as fast and its rims return less
+    // (scenes/air_hockey_challenge/7dof.yaml). There the best-ranked pushes were all straight
+    // off the rim the puck lies against, where the mallet cannot stand, and 17 of 40 starts found
+    // no push. docs/hockey.md's rate, 1,000 episodes on seed 113.
+    assert_tree_in(
+        "trees/iiwa_prepare.yaml",
+        &["puck_damping=[0.5, 0.5, 0.4]", "rim_restitution=0.74"],
+        PREPARE_RATE_CHALLENGE_PUCK,
+    );
+}
+
+/// The scripted prepare on the challenge's puck: 968 / 1,000 on seed 113 (docs/hockey.md).
+const PREPARE_RATE_CHALLENGE_PUCK: f64 = 0.968;
 
 #[test]
 fn seeded_learned_iiwa_hits_score_without_violations() {
