@@ -12,6 +12,44 @@ use arbor::task::{HockeyConfig, HockeyTask};
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::Vector2;
 
+/// A shipped tree's leaves, checked plan and scene.
+fn loaded(
+    tree: &str,
+) -> (
+    arbor::bt::Registry<arbor::task::HockeyEnv>,
+    arbor::bt::Plan,
+    HockeyConfig,
+) {
+    let registry = arbor::skills::hockey_registry();
+    let plan = Loader::new(&registry)
+        .plan(Path::new(tree))
+        .expect("tree loads");
+    let cfg = arbor::run::load_hockey(Path::new(tree), &[])
+        .expect("tree loads")
+        .config;
+    (registry, plan, cfg)
+}
+
+/// Episode `i` of seed 0's run.
+fn run_one(
+    plan: &arbor::bt::Plan,
+    registry: &arbor::bt::Registry<arbor::task::HockeyEnv>,
+    cfg: &HockeyConfig,
+    model: &std::sync::Arc<arbor::robot::Model>,
+    i: usize,
+) -> arbor::run::EpisodeOf<arbor::task::HockeyEnv> {
+    episode(
+        plan,
+        registry,
+        cfg,
+        model.clone(),
+        i,
+        episode_seed(0, i),
+        Keep::default(),
+    )
+    .expect("episode")
+}
+
 fn bench(c: &mut Criterion) {
     let config = HockeyConfig::default();
     let model = config.load_model(Path::new(".")).expect("robot loads");
@@ -46,58 +84,27 @@ fn bench(c: &mut Criterion) {
             HockeyTask::Defend,
         ),
     ] {
-        let registry = arbor::skills::hockey_registry();
-        let plan = Loader::new(&registry)
-            .plan(Path::new(tree))
-            .expect("tree loads");
-        let cfg = arbor::run::load_hockey(Path::new(tree), &[])
-            .expect("tree loads")
-            .config;
+        let (registry, plan, cfg) = loaded(tree);
         assert_eq!(cfg.task, task);
         let mut i = 0;
         g.bench_function(name, |b| {
             b.iter(|| {
                 i += 1;
-                episode(
-                    &plan,
-                    &registry,
-                    &cfg,
-                    model.clone(),
-                    i,
-                    episode_seed(0, i),
-                    Keep::default(),
-                )
-                .expect("episode")
+                run_one(&plan, &registry, &cfg, &model, i)
             })
         });
     }
     // The play's control step, with its leaves' planning (the hit's moving-puck plan, the
     // defend's prediction, the IK checks of every path): whole episodes of the scripted play,
     // timed per tick, beside the bare control step above.
-    let tree = "trees/hockey_play.yaml";
-    let registry = arbor::skills::hockey_registry();
-    let plan = Loader::new(&registry)
-        .plan(Path::new(tree))
-        .expect("tree loads");
-    let cfg = arbor::run::load_hockey(Path::new(tree), &[])
-        .expect("tree loads")
-        .config;
+    let (registry, plan, cfg) = loaded("trees/hockey_play.yaml");
     let mut i = 0;
     g.bench_function("play_control_step", |b| {
         b.iter_custom(|iters| {
             let (mut ticks, t0) = (0u64, std::time::Instant::now());
             while ticks < iters {
                 i += 1;
-                let e = episode(
-                    &plan,
-                    &registry,
-                    &cfg,
-                    model.clone(),
-                    i,
-                    episode_seed(0, i),
-                    Keep::default(),
-                )
-                .expect("episode");
+                let e = run_one(&plan, &registry, &cfg, &model, i);
                 ticks += e.ticks.max(1);
             }
             t0.elapsed().mul_f64(iters as f64 / ticks as f64)

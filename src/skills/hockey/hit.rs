@@ -243,7 +243,10 @@ fn approach_via(
     u: V2,
     r: f64,
 ) -> Option<Option<V2>> {
-    if segment_distance(&from, &s0, &p) >= r + BRUSH_M {
+    // A mallet already beside the puck (it has just caught it) may leave it: a leg from there
+    // need only never come nearer than it starts.
+    let start = (from - p).norm();
+    if segment_distance(&from, &s0, &p) >= (r + BRUSH_M).min(start) {
         return Some(None);
     }
     let n = V2::new(-u.y, u.x);
@@ -260,7 +263,7 @@ fn approach_via(
         .filter(|v| {
             inside(env, v, 0.0)
                 && env.reaches(v)
-                && segment_distance(&from, v, &p) >= r + ROUND_M
+                && segment_distance(&from, v, &p) >= (r + ROUND_M).min(start)
                 && segment_distance(v, &s0, &p) >= r + ROUND_M
         })
         .map(|v| ((v - from).norm() + (s0 - v).norm(), v))
