@@ -1,5 +1,5 @@
-//! `ready`: the mallet back home (round the puck, or waiting for it to pass), and the conditions on the puck (`puck_in_own_half`,
-//! `puck_approaching`, `puck_slow`).
+//! `ready`: the mallet back home (round the puck, or waiting for it to pass), and the
+//! conditions on the puck (`puck_in_own_half`, `puck_approaching`, `puck_slow`).
 
 use super::HockeyContext;
 use crate::bt::{Input, Leaf, LeafContext, Status};
