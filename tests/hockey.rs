@@ -508,6 +508,77 @@ fn the_mallet_goes_home_round_a_puck_in_its_way_never_through_it() {
     assert!((env.puck_position() - puck).norm() < 1e-3, "the puck moved");
 }
 
+/// One served puck at `p` moving at `v`, defended by `tree` until the serve ends (3 s at most):
+/// where and how the puck was moving when the mallet first touched it, and the outcome.
+fn defend_one(
+    tree: &str,
+    p: Vector2<f64>,
+    v: Vector2<f64>,
+) -> (
+    Option<(Vector2<f64>, Vector2<f64>)>,
+    Option<arbor::task::ServeOutcome>,
+) {
+    let (_, mut env) = scene(HockeyTask::Defend, 1);
+    env.set_puck(p, v, 0.0);
+    let registry = arbor::skills::hockey_registry();
+    let plan = arbor::bt::Loader::new(&registry)
+        .plan_str("defend.yaml", tree)
+        .unwrap();
+    let mut tree = plan.build(&registry).unwrap();
+    let mut touch = None;
+    // The puck as it moved before the step that brought the touch.
+    let mut before = (env.puck_position(), env.puck_velocity());
+    for _ in 0..150 {
+        tree.tick(&mut env);
+        env.step();
+        // Within 5 mm at the period's end: the contact's impulse parts them within the period.
+        if touch.is_none() && env.mallet_puck_gap() <= 0.005 {
+            touch = Some(before);
+        }
+        before = (env.puck_position(), env.puck_velocity());
+        if env.ended() {
+            break;
+        }
+    }
+    (touch, env.outcomes().last().copied())
+}
+
+#[test]
+fn a_fast_shot_at_the_goal_is_caught_on_its_way_in() {
+    // 2.2 m/s at the goal mouth's edge (seed 601's play, episode 28): the catch planned at the
+    // serve was dropped 0.2 s before it, when a re-plan could no longer fit it (a move takes
+    // 0.15 s at least) and took one after the post instead; the puck came off the post into
+    // the mallet and then into the goal.
+    let tree = "version: 1\ntask: hockey\ntree:\n  defend: { x_catch: -0.3 }\n";
+    let (touch, outcome) = defend_one(tree, Vector2::new(0.551, 0.104), Vector2::new(-2.15, -0.31));
+    let (p, v) = touch.expect("the mallet never met the puck");
+    assert!(
+        v.x < -1.0 && p.x > -0.85,
+        "first met at {p:?} moving {v:?}: not on its way in"
+    );
+    assert_ne!(outcome, Some(arbor::task::ServeOutcome::Conceded));
+}
+
+#[test]
+fn a_play_s_defend_lets_a_puck_go_that_comes_back_off_the_end_rim() {
+    // 2.8 m/s into the corner beside the goal (seed 601's play, episode 73): the only catch
+    // left is of the puck coming back off the end rim, moving away from the goal. The
+    // defend task's leaf takes it (to stop the puck in the own half); braked a little too
+    // hard, the puck goes back at the goal with the mallet now on its far side. With
+    // `rebounds: false` (the plays) the mallet never meets a puck moving away from the goal.
+    let (p0, v0) = (Vector2::new(0.531, -0.344), Vector2::new(-2.683, 0.904));
+    let play = "version: 1\ntask: hockey\ntree:\n  defend: { x_catch: -0.3, rebounds: false }\n";
+    let (touch, outcome) = defend_one(play, p0, v0);
+    if let Some((p, v)) = touch {
+        assert!(v.x < 0.0, "met at {p:?} moving {v:?}, away from the goal");
+    }
+    assert_ne!(outcome, Some(arbor::task::ServeOutcome::Conceded));
+    let task = "version: 1\ntask: hockey\ntree:\n  defend: { x_catch: -0.3 }\n";
+    let (touch, _) = defend_one(task, p0, v0);
+    let (p, v) = touch.expect("the defend task's leaf never met the puck");
+    assert!(v.x > 0.0, "met at {p:?} moving {v:?}: not on its way out");
+}
+
 #[test]
 fn mallet_ik_reaches_the_workspace_from_any_posture() {
     // Seeds from the home posture and the corners of the joint box (where a learned leaf may

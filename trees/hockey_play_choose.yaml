@@ -15,7 +15,7 @@ tree:
         observation: puck_position, puck_velocity, mallet_position, mallet_velocity
         model: ../models/play_choice.onnx
         children:
-          - defend: { x_catch: -0.3 }
+          - defend: { x_catch: -0.3, rebounds: false }
           - hit: { speed: 1.2 }
           - prepare: {}
           - ready: {}

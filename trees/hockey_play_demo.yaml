@@ -12,7 +12,7 @@ tree:
       reactive_fallback:
         - reactive_sequence:
             - puck_approaching: { speed: 0.1 }
-            - defend: { x_catch: -0.6 }
+            - defend: { x_catch: -0.6, rebounds: false }
         - reactive_sequence:
             - puck_in_own_half: {}
             - puck_slow: { speed: 0.3 }

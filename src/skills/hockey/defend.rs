@@ -15,6 +15,8 @@ pub(super) struct Defend {
     /// shadow the label is the way on from where the learner took the mallet, not the rest of
     /// a plan the learner left.
     pub(super) reactive: Input<bool>,
+    /// Catch a puck moving away from the own goal too (after the end rim).
+    pub(super) rebounds: Input<bool>,
     pub(super) path: Path,
     /// The predicted contact time of the catch being executed.
     pub(super) contact: Option<f64>,
@@ -120,6 +122,7 @@ impl Defend {
         &self,
         env: &impl HockeyView,
         x_catch: f64,
+        rebounds: bool,
         (p, v): (V2, V2),
     ) -> (Vec<PuckState>, Option<(Catch, Path)>) {
         let now = env.now();
@@ -135,7 +138,7 @@ impl Defend {
         for s in path[..until]
             .iter()
             .step_by(10)
-            .filter(|s| s.p.x <= x_catch && s.p.x >= -0.8)
+            .filter(|s| s.p.x <= x_catch && s.p.x >= -0.8 && (rebounds || s.v.x < 0.0))
         {
             let speed = s.v.norm();
             if speed < 0.05 {
@@ -249,8 +252,11 @@ impl<E: HockeyContext> Leaf<E> for Defend {
     }
 
     fn on_running(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
-        let (Ok(x_catch), Ok(reactive)) = (self.x_catch.get(cx.bb), self.reactive.get(cx.bb))
-        else {
+        let (Ok(x_catch), Ok(reactive), Ok(rebounds)) = (
+            self.x_catch.get(cx.bb),
+            self.reactive.get(cx.bb),
+            self.rebounds.get(cx.bb),
+        ) else {
             return Status::Failure;
         };
         let env = &mut *cx.ctx;
@@ -280,26 +286,51 @@ impl<E: HockeyContext> Leaf<E> for Defend {
         let mut planned_now = false;
         if !committed && changed {
             self.planned_from = (v, now);
-            let (predicted, choice) = self.choose(env, x_catch, (p, v));
+            let (predicted, choice) = self.choose(env, x_catch, rebounds, (p, v));
             self.expected = predicted
                 .into_iter()
                 .map(|s| PuckState { t: now + s.t, ..s })
                 .collect();
+            // A catch still ahead, on a puck still on its course, is kept against a later one
+            // or none: within 0.15 s of its wait no re-plan fits it again (a move takes at
+            // least that), and the first catch found then is one after the puck has passed.
+            let keep = !reactive
+                && !off_course
+                && self.contact.is_some_and(|t| {
+                    now < t - LEAD && choice.as_ref().is_none_or(|(c, _)| c.t > t + 0.02)
+                });
             match choice {
+                _ if keep => {}
                 Some((c, path)) => {
                     self.path = path;
                     self.contact = Some(c.t);
                     planned_now = true;
                 }
-                None if self.path.segments.is_empty() || now > self.path.end() || off_course => {
-                    // Nothing catchable: stand where the puck will cross the goal mouth.
-                    let cross = self
-                        .expected
-                        .iter()
-                        .find(|s| s.p.x <= -0.85 && s.v.x < 0.0)
-                        .map_or(p.y, |s| s.p.y);
-                    let y = cross.clamp(-0.12, 0.12);
-                    self.path = move_to(env, V2::new(-0.85, y));
+                None if self.contact.is_none()
+                    || self.path.segments.is_empty()
+                    || now > self.path.end()
+                    || off_course =>
+                {
+                    // Nothing catchable. A puck the model sends into the own goal is blocked
+                    // where it last crosses onto the mouth's line, as predicted now (a touch
+                    // or a bounce moves it). Any other is left to come off the end rim, the
+                    // mallet at home out of its way: stood beside the mouth, it was hit from
+                    // behind by the puck coming off the rim by the post, into the goal.
+                    let bound = env.puck_model().bound[0];
+                    let scores = self.expected.last().is_some_and(|s| s.p.x < -bound);
+                    self.path = if scores {
+                        let cross = self
+                            .expected
+                            .iter()
+                            .rev()
+                            .take_while(|s| s.p.x <= -0.85)
+                            .last()
+                            .map_or(p.y, |s| s.p.y);
+                        move_to(env, V2::new(-0.85, cross.clamp(-0.12, 0.12)))
+                    } else {
+                        let home = env.home();
+                        move_clear(env, home).unwrap_or_else(|| hold(env))
+                    };
                     self.contact = None;
                     planned_now = true;
                 }

@@ -90,12 +90,18 @@ pub fn register_hockey<E: HockeyContext + PolicyScene<Layout = HockeyLayout>>(
             "reactive",
             false,
             "plan every control period from the reference last commanded, and rejoin a kept plan from there (the DAgger expert: its action is a function of the state)",
+        )
+        .input_or::<bool>(
+            "rebounds",
+            true,
+            "also catch the puck on its way back out after the end rim, to stop it in the own half (the defend task); false lets it go (a play: a catch that brakes an outgoing puck too hard sends it back at the own goal)",
         ),
         Arc::new(|a| {
             Ok(Box::new(Defend {
                 expected: Vec::new(),
                 x_catch: a.input("x_catch")?,
                 reactive: a.input("reactive")?,
+                rebounds: a.input("rebounds")?,
                 path: Path::default(),
                 contact: None,
                 planned_from: (V2::zeros(), f64::NEG_INFINITY),
