@@ -518,7 +518,22 @@ fn defend_one(
     Option<(Vector2<f64>, Vector2<f64>)>,
     Option<arbor::task::ServeOutcome>,
 ) {
-    let (_, mut env) = scene(HockeyTask::Defend, 1);
+    defend_one_in(HockeyTask::Defend, tree, p, v, 150)
+}
+
+/// `defend_one` in a scene of `task`, for at most `ticks` control periods: the first serve's
+/// outcome.
+fn defend_one_in(
+    task: HockeyTask,
+    tree: &str,
+    p: Vector2<f64>,
+    v: Vector2<f64>,
+    ticks: usize,
+) -> (
+    Option<(Vector2<f64>, Vector2<f64>)>,
+    Option<arbor::task::ServeOutcome>,
+) {
+    let (_, mut env) = scene(task, 1);
     env.set_puck(p, v, 0.0);
     let registry = arbor::skills::hockey_registry();
     let plan = arbor::bt::Loader::new(&registry)
@@ -528,7 +543,7 @@ fn defend_one(
     let mut touch = None;
     // The puck as it moved before the step that brought the touch.
     let mut before = (env.puck_position(), env.puck_velocity());
-    for _ in 0..150 {
+    for _ in 0..ticks {
         tree.tick(&mut env);
         env.step();
         // Within 5 mm at the period's end: the contact's impulse parts them within the period.
@@ -536,11 +551,11 @@ fn defend_one(
             touch = Some(before);
         }
         before = (env.puck_position(), env.puck_velocity());
-        if env.ended() {
+        if !env.outcomes().is_empty() {
             break;
         }
     }
-    (touch, env.outcomes().last().copied())
+    (touch, env.outcomes().first().copied())
 }
 
 #[test]
@@ -577,6 +592,34 @@ fn a_play_s_defend_lets_a_puck_go_that_comes_back_off_the_end_rim() {
     let (touch, _) = defend_one(task, p0, v0);
     let (p, v) = touch.expect("the defend task's leaf never met the puck");
     assert!(v.x > 0.0, "met at {p:?} moving {v:?}: not on its way out");
+}
+
+#[test]
+fn a_slow_puck_drifting_into_the_goal_is_blocked_not_left() {
+    // A catch that left the puck at 0.08 m/s, 0.2 m before the mouth and sliding toward it
+    // (seed 601's play, episode 360): slower than 0.1 m/s, the defend took it as stopped and
+    // the mallet went home, where the puck passed it 1.4 cm clear, into the goal. The play's
+    // `puck_heading_in` sees it (the puck model, 5 s ahead) and the defend blocks it.
+    let (p0, v0) = (Vector2::new(-0.77, -0.15), Vector2::new(-0.08, 0.05));
+    let (_, mut env) = scene(HockeyTask::Play, 1);
+    env.set_puck(p0, v0, 0.0);
+    let registry = arbor::skills::hockey_registry();
+    let condition = |env: &mut arbor::task::HockeyEnv| {
+        let plan = arbor::bt::Loader::new(&registry)
+            .plan_str(
+                "in.yaml",
+                "version: 1\ntask: hockey\ntree:\n  puck_heading_in: {}\n",
+            )
+            .unwrap();
+        plan.build(&registry).unwrap().tick(env)
+    };
+    assert_eq!(condition(&mut env), arbor::bt::Status::Success);
+    env.set_puck(Vector2::new(-0.5, 0.3), Vector2::new(-0.08, 0.05), 0.0);
+    assert_eq!(condition(&mut env), arbor::bt::Status::Failure);
+    let tree = "version: 1\ntask: hockey\ntree:\n  defend: { x_catch: -0.3, rebounds: false }\n";
+    let (touch, outcome) = defend_one_in(HockeyTask::Play, tree, p0, v0, 400);
+    assert!(touch.is_some(), "the mallet never met the puck");
+    assert_ne!(outcome, Some(arbor::task::ServeOutcome::Conceded));
 }
 
 #[test]

@@ -11,7 +11,9 @@ tree:
     force_success:
       reactive_fallback:
         - reactive_sequence:
-            - puck_approaching: { speed: 0.1 }
+            - fallback:
+                - puck_approaching: { speed: 0.1 }
+                - puck_heading_in: {}
             - defend: { x_catch: -0.6, rebounds: false }
         - reactive_sequence:
             - puck_in_own_half: {}

@@ -32,6 +32,20 @@ pub struct PuckState {
 }
 
 impl PuckModel {
+    /// Whether the puck at (p, v) leaves the table through the goal at the negative-x end
+    /// (the robot's own) within `horizon` s, as predicted every 10 ms.
+    pub fn reaches_own_goal(&self, p: Vector2<f64>, v: Vector2<f64>, horizon: f64) -> bool {
+        self.predict(p, v, 0.01, horizon)
+            .last()
+            .is_some_and(|s| self.through_own_goal(s))
+    }
+
+    /// Whether a predicted state is out of the table through the own goal: the last state of a
+    /// [`PuckModel::predict`] that leaves through it.
+    pub fn through_own_goal(&self, s: &PuckState) -> bool {
+        s.p.x < -(self.bound[0] + self.radius)
+    }
+
     /// The states every `dt` s for `horizon` s from (p, v), stopping once the puck leaves the
     /// table through a goal.
     pub fn predict(

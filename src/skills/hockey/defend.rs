@@ -265,7 +265,14 @@ impl<E: HockeyContext> Leaf<E> for Defend {
         // along the puck model's path and smoothed, so the catch is planned from the puck and
         // not from the noise.
         let (p, v) = env.puck_estimate();
-        if v.norm() < 0.1 && p.x < 0.0 {
+        // Slow is not stopped while the puck drifts into the goal (a catch that left it
+        // sliding at 0.08 m/s toward the mouth, the mallet gone home beside its path).
+        if v.norm() < 0.1
+            && p.x < 0.0
+            && !env
+                .puck_model()
+                .reaches_own_goal(p, v, super::ready::HEADING_IN_S)
+        {
             return Status::Success;
         }
         if p.x > 0.0 && v.x > 0.0 {
@@ -311,16 +318,20 @@ impl<E: HockeyContext> Leaf<E> for Defend {
                     || now > self.path.end()
                     || off_course =>
                 {
-                    // Nothing catchable. A puck the model sends into the own goal is blocked
-                    // where it last crosses onto the mouth's line, as predicted now (a touch
-                    // or a bounce moves it). Any other is left to come off the end rim, the
-                    // mallet at home out of its way: stood beside the mouth, it was hit from
-                    // behind by the puck coming off the rim by the post, into the goal.
-                    let bound = env.puck_model().bound[0];
-                    let scores = self.expected.last().is_some_and(|s| s.p.x < -bound);
-                    self.path = if scores {
-                        let cross = self
-                            .expected
+                    // Nothing catchable. A puck the model sends into the own goal (5 s ahead:
+                    // a slow one drifts in) is blocked where it crosses onto the mouth's line,
+                    // as predicted now (a touch or a bounce moves it), while that is still
+                    // ahead of it. Any other is left to come off the end rim, the mallet at
+                    // home out of its way: stood beside the mouth, it was hit from behind by
+                    // the puck coming off the rim by the post, into the goal.
+                    let ahead = env
+                        .puck_model()
+                        .predict(p, v, 0.01, super::ready::HEADING_IN_S);
+                    let scores = ahead
+                        .last()
+                        .is_some_and(|s| env.puck_model().through_own_goal(s));
+                    self.path = if scores && p.x > -0.85 {
+                        let cross = ahead
                             .iter()
                             .rev()
                             .take_while(|s| s.p.x <= -0.85)

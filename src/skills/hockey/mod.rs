@@ -1,16 +1,17 @@
 //! Air-hockey leaves: `hit`, `defend`, `prepare`, `ready` and the conditions `puck_in_own_half`,
-//! `puck_approaching`, `puck_slow`. Each plans a mallet path on the table from the reference
+//! `puck_approaching`, `puck_heading_in`, `puck_slow`. Each plans a mallet path on the table from the reference
 //! last commanded (so leaves hand over without a jump), re-plans from the observed puck every
 //! tick, and commands the point of its path one control period ahead through the scene's IK.
 //!
 //! | leaf | Success | Failure | Running |
 //! | --- | --- | --- | --- |
 //! | hit | the puck leaves the strike moving toward the opponent's end | the strike ended and the puck did not | approaching, striking |
-//! | defend | the puck is slow (< 0.1 m/s) in the own half | the puck escaped into the opponent's half | waiting, catching |
+//! | defend | the puck is slow (< 0.1 m/s) in the own half, not drifting into the own goal | the puck escaped into the opponent's half | waiting, catching |
 //! | prepare | the pushed puck leaves the mallet | no push fits, or the push ended and the puck did not move | approaching, pushing |
 //! | ready | the mallet is home and still | — | moving |
 //! | puck_in_own_half | puck centre x < 0 | otherwise | — |
 //! | puck_approaching | puck moving toward the own goal faster than `speed` | otherwise | — |
+//! | puck_heading_in | the puck model sends the puck into the own goal within 5 s | otherwise | — |
 //! | puck_slow | puck slower than `speed` | otherwise | — |
 
 use std::sync::Arc;
@@ -148,6 +149,13 @@ pub fn register_hockey<E: HockeyContext + PolicyScene<Layout = HockeyLayout>>(
         )
         .input_or::<f64>("speed", 0.1, "m/s"),
         Arc::new(|a| Ok(Box::new(Approaching(a.input("speed")?)))),
+    )?;
+    r.register(
+        KindSpec::condition(
+            "puck_heading_in",
+            "succeeds while the puck model sends a puck in play into the robot's goal within 5 s (however slowly, after rims)",
+        ),
+        Arc::new(|_| Ok(Box::new(HeadingIn))),
     )?;
     r.register(
         KindSpec::condition(

@@ -1,5 +1,6 @@
 //! `ready`: the mallet back home (round the puck, or waiting for it to pass), and the
-//! conditions on the puck (`puck_in_own_half`, `puck_approaching`, `puck_slow`).
+//! conditions on the puck (`puck_in_own_half`, `puck_approaching`, `puck_heading_in`,
+//! `puck_slow`).
 
 use super::HockeyContext;
 use crate::bt::{Input, Leaf, LeafContext, Status};
@@ -60,6 +61,25 @@ impl<E: HockeyContext> Leaf<E> for Approaching {
     fn on_running(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
         let s = self.0.get(cx.bb).unwrap_or(f64::INFINITY);
         Status::from_bool(cx.ctx.puck_in_play() && cx.ctx.puck_velocity().x < -s)
+    }
+}
+
+/// How far ahead `puck_heading_in` and `defend` look for the puck entering the own goal, s: a
+/// puck drifting at 0.06 m/s from a catch 0.2 m before the mouth takes about 4 s.
+pub(super) const HEADING_IN_S: f64 = 5.0;
+
+pub(super) struct HeadingIn;
+impl<E: HockeyContext> Leaf<E> for HeadingIn {
+    fn on_running(&mut self, cx: &mut LeafContext<'_, E>) -> Status {
+        let env = &*cx.ctx;
+        Status::from_bool(
+            env.puck_in_play()
+                && env.puck_model().reaches_own_goal(
+                    env.puck_position(),
+                    env.puck_velocity(),
+                    HEADING_IN_S,
+                ),
+        )
     }
 }
 
