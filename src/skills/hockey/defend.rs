@@ -114,6 +114,11 @@ impl Swing {
     }
 }
 
+/// The puck's centre in a predicted path (absolute times) at time `t`.
+fn puck_at(path: &[PuckState], t: f64) -> Option<V2> {
+    path.get(path.partition_point(|s| s.t < t)).map(|s| s.p)
+}
+
 impl Defend {
     /// Picks the first predicted puck state, from the catch line back toward the own goal,
     /// where the mallet can be waiting on the puck's line in time, everything inside the
@@ -294,17 +299,22 @@ impl<E: HockeyContext> Leaf<E> for Defend {
         if !committed && changed {
             self.planned_from = (v, now);
             let (predicted, choice) = self.choose(env, x_catch, rebounds, (p, v));
+            let was = self.contact.and_then(|t| puck_at(&self.expected, t));
             self.expected = predicted
                 .into_iter()
                 .map(|s| PuckState { t: now + s.t, ..s })
                 .collect();
-            // A catch still ahead, on a puck still on its course, is kept against a later one
-            // or none: within 0.15 s of its wait no re-plan fits it again (a move takes at
-            // least that), and the first catch found then is one after the puck has passed.
+            // A catch still ahead is kept against a later one or none while the new prediction
+            // puts the puck where the catch expects it (5 mm): within 0.15 s of its wait no
+            // re-plan fits it again (a move takes at least that), and the first catch found
+            // then is one after the puck has passed. A prediction that moved (a late camera's
+            // estimate settling) takes the new catch.
             let keep = !reactive
                 && !off_course
-                && self.contact.is_some_and(|t| {
-                    now < t - LEAD && choice.as_ref().is_none_or(|(c, _)| c.t > t + 0.02)
+                && self.contact.zip(was).is_some_and(|(t, at)| {
+                    now < t - LEAD
+                        && puck_at(&self.expected, t).is_some_and(|q| (q - at).norm() < 0.005)
+                        && choice.as_ref().is_none_or(|(c, _)| c.t > t + 0.02)
                 });
             match choice {
                 _ if keep => {}
@@ -318,19 +328,30 @@ impl<E: HockeyContext> Leaf<E> for Defend {
                     || now > self.path.end()
                     || off_course =>
                 {
-                    // Nothing catchable. A puck the model sends into the own goal (5 s ahead:
-                    // a slow one drifts in) is blocked where it crosses onto the mouth's line,
-                    // as predicted now (a touch or a bounce moves it), while that is still
-                    // ahead of it. Any other is left to come off the end rim, the mallet at
-                    // home out of its way: stood beside the mouth, it was hit from behind by
-                    // the puck coming off the rim by the post, into the goal.
+                    // Nothing catchable. Catching rebounds, the mallet stands where the puck
+                    // will first cross the mouth's line (beside the post for a puck into the
+                    // corner: in place for the catch of what comes off the rim). Otherwise a
+                    // puck the model sends into the own goal (5 s ahead: a slow one drifts in)
+                    // is blocked where it crosses onto the mouth's line while that is still
+                    // ahead of it, and any other is left to come off the end rim, the mallet
+                    // at home out of its way: stood beside the mouth, it was hit from behind
+                    // by the puck coming off the rim by the post, into the goal.
                     let ahead = env
                         .puck_model()
                         .predict(p, v, 0.01, super::ready::HEADING_IN_S);
                     let scores = ahead
                         .last()
                         .is_some_and(|s| env.puck_model().through_own_goal(s));
-                    self.path = if scores && p.x > -0.85 {
+                    let first_cross = || {
+                        let cross = ahead
+                            .iter()
+                            .find(|s| s.p.x <= -0.85 && s.v.x < 0.0)
+                            .map_or(p.y, |s| s.p.y);
+                        move_to(env, V2::new(-0.85, cross.clamp(-0.12, 0.12)))
+                    };
+                    self.path = if rebounds {
+                        first_cross()
+                    } else if scores && p.x > -0.85 {
                         let cross = ahead
                             .iter()
                             .rev()
