@@ -202,3 +202,18 @@ fn seeded_learned_iiwa_defends_stop_the_puck_without_violations() {
     // models/defend.onnx through the iiwa's control layer: 870 / 1,000 on seed 7200.
     assert_tree("trees/iiwa_defend_learned.yaml", 0.87);
 }
+
+#[test]
+fn the_iiwa_plays_serves_by_its_scripted_and_its_learned_choice_without_violations() {
+    // The planar arm's learned choice (models/play_choice.onnx) on the iiwa, beside its
+    // scripted counterpart: two episodes of two serves each, every serve played out, none
+    // breaking a constraint the challenge counts for this arm (docs/hockey.md has 100 each).
+    for tree in ["trees/iiwa_play.yaml", "trees/iiwa_play_choose.yaml"] {
+        let eps = setup(tree, &["serves=2"]).episodes(9, 2, 2).unwrap();
+        for e in &eps {
+            assert!(e.outcome.violations.is_empty(), "{tree}: {:?}", e.outcome);
+            assert_eq!(e.outcome.counted.len(), 4);
+            assert_eq!(e.outcome.serves.len(), 2, "{tree}: {:?}", e.outcome.serves);
+        }
+    }
+}
