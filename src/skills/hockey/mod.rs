@@ -1,7 +1,8 @@
 //! Air-hockey leaves: `hit`, `defend`, `prepare`, `ready` and the conditions `puck_in_own_half`,
-//! `puck_approaching`, `puck_heading_in`, `puck_slow`. Each plans a mallet path on the table from the reference
-//! last commanded (so leaves hand over without a jump), re-plans from the observed puck every
-//! tick, and commands the point of its path one control period ahead through the scene's IK.
+//! `puck_approaching`, `puck_heading_in`, `puck_slow`. Each plans a mallet path on the table
+//! from the reference last commanded (so leaves hand over without a jump), re-plans from the
+//! observed puck every tick, and commands the point of its path one control period ahead
+//! through the scene's IK.
 //!
 //! | leaf | Success | Failure | Running |
 //! | --- | --- | --- | --- |
