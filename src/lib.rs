@@ -12,6 +12,7 @@ pub mod learn;
 pub mod live;
 pub mod record;
 pub mod robot;
+pub mod ros2;
 pub mod run;
 pub mod sim;
 pub mod skills;

@@ -84,6 +84,17 @@ impl<E: Context + 'static> Controller<E> {
         self.watching(|w| w.log.clone()).flatten()
     }
 
+    /// The status changes from the `from`-th of the episode on, if the tick log is kept.
+    pub fn changes_since(&mut self, from: usize) -> Vec<crate::bt::Transition> {
+        self.watching(|w| {
+            w.log
+                .as_ref()
+                .map(|l| l.transitions.get(from..).unwrap_or_default().to_vec())
+        })
+        .flatten()
+        .unwrap_or_default()
+    }
+
     /// The tree it ticks.
     pub fn plan(&self) -> &Plan {
         &self.plan

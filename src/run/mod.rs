@@ -17,6 +17,7 @@ pub mod outside;
 mod plan;
 pub mod plot;
 mod report;
+pub mod ros2;
 mod session;
 mod sink;
 mod task;

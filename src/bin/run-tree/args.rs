@@ -127,6 +127,13 @@ pub(crate) struct RunArgs {
     /// shards' --json reports into the whole run's.
     #[arg(long, value_name = "K/N", value_parser = parse_shard, conflicts_with = "episode")]
     pub(crate) shard: Option<(usize, usize)>,
+    /// Control a robot over ROS 2 instead of arbor's world: SCENE is the robot's scene file
+    /// (`outside:` and `ros2:` sections; docs/ros2.md). Episodes run one after another.
+    #[arg(long, value_name = "SCENE", conflicts_with = "shard")]
+    pub(crate) ros2: Option<PathBuf>,
+    /// With --ros2: tell the robot to stop serving when the run ends.
+    #[arg(long, requires = "ros2")]
+    pub(crate) stop_robot: bool,
 }
 
 /// `K/N`, counting from 1, as the 0-based shard and the count.
@@ -227,6 +234,24 @@ pub(crate) enum Command {
         /// Write the merged JSON here ("-" for stdout); the table goes to stdout either way.
         #[arg(short, long, value_name = "FILE")]
         output: Option<PathBuf>,
+    },
+    /// Serve a scene's world as a ROS 2 robot (joint states, /tf, /clock; it executes the
+    /// commands), episode by episode as a controller asks, until it says stop.
+    Serve {
+        /// Scene file (its `ros2:` section, or the defaults).
+        scene: PathBuf,
+        /// Over ROS 2 (DDS); the only transport.
+        #[arg(long, required = true)]
+        ros2: bool,
+        /// Stop after this many episodes have been judged.
+        #[arg(long)]
+        episodes: Option<usize>,
+        /// Stop when nothing comes from the controller for this long, s.
+        #[arg(long, default_value_t = 60.0)]
+        idle_s: f64,
+        /// Override a field of the scene (as `run-tree --world`). Repeatable.
+        #[arg(long = "world", value_name = "KEY=VALUE")]
+        world: Vec<String>,
     },
     /// Write a tree in another tool's format.
     Export {

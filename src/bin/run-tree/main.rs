@@ -179,9 +179,77 @@ fn tick_bar(bar: &indicatif::ProgressBar, ok: &std::sync::atomic::AtomicUsize, s
     bar.inc(1);
 }
 
+/// Writes a report as a run does: its table on stdout (unless `--json -`), its JSON.
+fn print_report(report: &arbor::run::Report, json: Option<&Path>) -> Result<()> {
+    if json != Some(Path::new("-")) {
+        emit(format_args!("{}", report.text), false);
+    }
+    if let Some(p) = json {
+        let pretty = serde_json::to_string_pretty(&report.json)?;
+        output(Some(p), &format!("{pretty}\n"))?;
+    }
+    Ok(())
+}
+
+/// `run-tree TREE --ros2 SCENE`: the tree controls a robot over ROS 2.
+fn run_ros2(args: &RunArgs, file: &Path, scene: &Path) -> Result<bool> {
+    let (first, count) = match args.episode {
+        Some(i) => (i, 1),
+        None => (0, args.episodes),
+    };
+    let bar = progress_bar(count);
+    let ok = std::sync::atomic::AtomicUsize::new(0);
+    let report = arbor::run::ros2::run_over_ros2(
+        file,
+        scene,
+        &args.world,
+        (first, count, args.seed),
+        args.stop_robot,
+        &|s| tick_bar(&bar, &ok, s),
+    );
+    bar.finish_and_clear();
+    let report = match report {
+        Ok(r) => r,
+        Err(arbor::run::ros2::Ros2Failure::Load(e)) => {
+            print_errors(&e);
+            return Err(Reported.into());
+        }
+        Err(e) => return Err(e.into()),
+    };
+    print_report(&report, args.json.as_deref())?;
+    Ok(report.all_succeeded)
+}
+
+/// `run-tree serve SCENE --ros2`.
+fn serve(scene: &Path, episodes: Option<usize>, idle_s: f64, world: &[String]) -> Result<bool> {
+    if !(idle_s.is_finite() && idle_s > 0.0) {
+        anyhow::bail!("--idle-s {idle_s}: expected a time above 0 s");
+    }
+    let idle = std::time::Duration::from_secs_f64(idle_s);
+    match arbor::run::ros2::serve(scene, world, episodes, idle) {
+        Ok(s) => {
+            let ok = s.verdicts.iter().filter(|v| v.success).count();
+            eprintln!(
+                "served {} episodes ({ok} succeeded), {} left unjudged",
+                s.verdicts.len(),
+                s.abandoned
+            );
+            Ok(true)
+        }
+        Err(arbor::run::ros2::ServeError::Load(e)) => {
+            print_errors(&e);
+            Err(Reported.into())
+        }
+        Err(e) => Err(e.into()),
+    }
+}
+
 /// Arguments → a run plan → one library call → the report → an exit code.
 fn run(args: &RunArgs) -> Result<bool> {
     let file = args.tree.as_deref().expect("clap requires a tree");
+    if let Some(scene) = &args.ros2 {
+        return run_ros2(args, file, scene);
+    }
     let mut run = args.run_plan(file)?;
     let (plan, reg) = plan(file)?;
     let loaded = arbor::run::load_plan(plan, reg, &args.world).map_err(|e| {
@@ -267,8 +335,12 @@ fn main() -> ExitCode {
         .with_env_filter(
             tracing_subscriber::EnvFilter::try_from_default_env()
                 // tract warns of every opset above 18, which PyTorch exports by default and tract runs.
-                // The live servers say where they listen.
-                .unwrap_or_else(|_| "warn,tract_onnx=error,arbor::live=info".into()),
+                // The live servers say where they listen. RustDDS logs its own teardown as
+                // errors (readers and writers removed after the participant) and ros2-client
+                // warns of an unset ROS_DISTRO, which a ROS-less machine has.
+                .unwrap_or_else(|_| {
+                    "warn,tract_onnx=error,arbor::live=info,rustdds=off,ros2_client=error".into()
+                }),
         )
         .with_writer(std::io::stderr)
         .init();
@@ -286,6 +358,13 @@ fn main() -> ExitCode {
         Some(Command::Replay { log }) => replay(log),
         Some(Command::Diff { a, b }) => diff(a, b),
         Some(Command::Merge { reports, output }) => merge(reports, output.as_deref()),
+        Some(Command::Serve {
+            scene,
+            ros2: _,
+            episodes,
+            idle_s,
+            world,
+        }) => serve(scene, *episodes, *idle_s, world),
         Some(Command::Export {
             file,
             to: ExportFormat::Btcpp,

@@ -255,3 +255,33 @@ pub fn kind_names() -> String {
         .collect::<Vec<_>>()
         .join(", ")
 }
+
+/// The kind a scene file names (`kind:`, or its base scene's), for a command given a scene
+/// alone (`run-tree serve`).
+pub fn scene_kind_of(scene: &Path) -> Result<&'static str, LoadErrors> {
+    let mut path = scene.to_path_buf();
+    for _ in 0..16 {
+        let src = std::fs::read_to_string(&path)
+            .map_err(|e| file_error(&path, format!("cannot read the scene file: {e}")))?;
+        let value: serde_yaml::Value = serde_yaml::from_str(&src)
+            .map_err(|e| file_error(&path, format!("not a YAML scene file: {e}")))?;
+        if let Some(k) = value.get("kind").and_then(serde_yaml::Value::as_str) {
+            return kind_for(Some(k))
+                .map(|k| k.name())
+                .map_err(|e| file_error(&path, format!("`kind`: {e}")));
+        }
+        match value.get("scene").and_then(serde_yaml::Value::as_str) {
+            Some(base) => path = path.parent().unwrap_or(Path::new("")).join(base),
+            None => {
+                return Err(file_error(
+                    &path,
+                    format!("the scene names no `kind:` (one of: {})", kind_names()),
+                ));
+            }
+        }
+    }
+    Err(file_error(
+        scene,
+        "its base scenes nest deeper than 16".into(),
+    ))
+}

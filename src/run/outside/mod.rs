@@ -53,6 +53,10 @@ pub trait OutsideWorld: Context + PolicyScene + Sized + 'static {
     fn final_positions(&self) -> Vec<(String, [f64; 3])>;
     /// Learned actions the policy guard refused this episode.
     fn refused_actions(&self) -> u64;
+    /// The scene file's `ros2:` section, if it has one (a world reached over ROS 2).
+    fn ros2(&self) -> Option<&crate::ros2::Ros2Settings> {
+        None
+    }
     /// The episode's outcome given the constraint kinds the world's own functions found
     /// violated; an error names a kind the scene kind does not have.
     fn outcome(&self, violations: &[String]) -> Result<Self::Outcome, OutsideError>;
@@ -343,6 +347,23 @@ impl<W: OutsideWorld> OutsideRun<W> {
             None => self.controller.act(&mut self.world)?,
         };
         Ok(self.world.finish_period(status == Status::Running))
+    }
+
+    /// The status changes of the episode from the `from`-th on (kept with
+    /// [`OutsideRun::keep_tick_log`]): node path, from, to.
+    pub fn changes_since(&mut self, from: usize) -> Vec<(String, String, String)> {
+        let changes = self.controller.changes_since(from);
+        let plan = self.controller.plan();
+        changes
+            .iter()
+            .map(|t| {
+                (
+                    plan.nodes[t.node as usize].path.clone(),
+                    format!("{:?}", t.from).to_uppercase(),
+                    format!("{:?}", t.to).to_uppercase(),
+                )
+            })
+            .collect()
     }
 
     /// The tree's status now (`None` before the first reset).

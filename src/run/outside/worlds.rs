@@ -100,6 +100,9 @@ impl OutsideWorld for ObservedTable {
     fn observe(&mut self, obs: &Observation) -> Result<(), ObservationError> {
         ObservedTable::observe(self, obs)
     }
+    fn ros2(&self) -> Option<&crate::ros2::Ros2Settings> {
+        ObservedTable::ros2(self)
+    }
     fn finish_period(&mut self, _running: bool) -> Vec<f64> {
         // A finished tree commands nothing: the control layer brings the arm to rest.
         self.advance()

@@ -125,6 +125,8 @@ pub struct HockeyConfig {
     /// A table arbor does not simulate: what its observations mean and what it takes back
     /// (`outside.rs`, docs/worlds.md). None for arbor's own.
     pub outside: Option<super::outside::TableOutside>,
+    /// The table over ROS 2: topics, frames, QoS (`run-tree --ros2`, docs/ros2.md).
+    pub ros2: Option<crate::ros2::Ros2Settings>,
 }
 
 impl Default for HockeyConfig {
@@ -165,6 +167,7 @@ impl Default for HockeyConfig {
             defend_spin: 10.0,
             prepare: PrepareTask::default(),
             outside: None,
+            ros2: None,
         }
     }
 }
@@ -315,6 +318,9 @@ impl HockeyConfig {
         });
         if let Some(o) = &self.outside {
             c.under("outside", |c| o.check(c, self.q0.len()));
+        }
+        if let Some(r) = &self.ros2 {
+            c.under("ros2", |c| r.check(c));
         }
         c.finish()
     }

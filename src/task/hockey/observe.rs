@@ -152,6 +152,11 @@ impl HockeyEnv {
         Vector2::new(p.x, p.y)
     }
 
+    /// Puck pose in the world, true (what a served table publishes on `/tf`).
+    pub fn true_puck_pose(&self) -> nalgebra::Isometry3<f64> {
+        self.world.object_pose(self.puck)
+    }
+
     /// Puck velocity, m/s, true.
     pub fn true_puck_velocity(&self) -> Vector2<f64> {
         let (v, _) = self.world.object_velocity(self.puck);

@@ -190,6 +190,11 @@ impl ObservedTable {
         &self.model.name
     }
 
+    /// The scene file's `ros2:` section, if it has one.
+    pub fn ros2(&self) -> Option<&crate::ros2::Ros2Settings> {
+        self.config.ros2.as_ref()
+    }
+
     /// The scene file's `outside:` section.
     pub fn outside(&self) -> &TableOutside {
         &self.outside

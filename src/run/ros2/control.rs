@@ -1,0 +1,427 @@
+//! arbor as the controller of a robot reached over ROS 2: the tree runs against the world the
+//! scene's `outside:` section describes ([`OutsideRun`]), its observation made from the robot's
+//! `JointState` and `/tf`, its action published as the robot's command. Each joint state is one
+//! control period: the tree is ticked once on it, and the command answers it (stamped with its
+//! time). No joint state for `timeout_s` fails the episode, and the robot is commanded to hold
+//! where it was last seen: never to go on moving on stale data.
+
+use std::collections::HashMap;
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+use super::protocol::{EpisodeRequest, TickReport, VerdictMsg};
+use crate::bt::{LoadErrors, Status};
+use crate::ros2::msg::{
+    Header, JointState, JointTrajectory, JointTrajectoryPoint, Text, TfMessage, Time,
+};
+use crate::ros2::{Node, Publisher, Ros2Error, Ros2Settings, Subscription};
+use crate::run::loaded::file_error;
+use crate::run::{OutsideError, OutsideRun, OutsideWorld, Report};
+use crate::task::Observation;
+
+/// How long the controller waits for the robot's first state of an episode: discovery, then
+/// the robot building its scene.
+const CONNECT: Duration = Duration::from_secs(20);
+/// How often an unanswered episode request is sent again.
+const RESEND: Duration = Duration::from_millis(200);
+
+/// Why a ROS 2 run stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum Ros2Run {
+    /// The ROS 2 side failed.
+    #[error(transparent)]
+    Ros2(#[from] Ros2Error),
+    /// The tree or the observation failed.
+    #[error(transparent)]
+    Outside(#[from] OutsideError),
+    /// The robot never answered an episode request.
+    #[error(
+        "no robot answered on `{topic}` within {secs:.0} s (is `run-tree serve` running, on domain {domain}?)"
+    )]
+    NoRobot {
+        /// The joint state topic.
+        topic: String,
+        /// Waited, s.
+        secs: f64,
+        /// The domain.
+        domain: u16,
+    },
+}
+
+/// A tree controlling a robot over ROS 2, episode by episode.
+pub struct Ros2Control<W: OutsideWorld> {
+    run: OutsideRun<W>,
+    /// The node: dropped, its participant and every topic below go with it.
+    _node: Node,
+    settings: Ros2Settings,
+    domain: u16,
+    joint_states: Subscription<JointState>,
+    tf: Subscription<TfMessage>,
+    verdict: Subscription<Text>,
+    episode: Publisher<Text>,
+    tree_state: Publisher<Text>,
+    command: Publisher<JointTrajectory>,
+    /// The observation needs poses from `/tf`.
+    needs_tf: bool,
+    /// Each frame's latest pose (stamp, position, orientation) and the one before it.
+    poses: HashMap<String, Pose>,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Pose {
+    t: f64,
+    p: [f64; 3],
+    q: [f64; 4],
+    /// The velocity from the frame's last two poses, m/s (zero for the first).
+    v: [f64; 3],
+}
+
+impl<W: OutsideWorld> Ros2Control<W> {
+    /// The tree at `tree` against the robot the scene file `scene` describes (its `outside:`
+    /// and `ros2:` sections), with `overrides`; its node on the scene's domain.
+    pub fn open(tree: &Path, scene: &Path, overrides: &[String]) -> Result<Self, LoadErrors> {
+        let mut run = OutsideRun::<W>::open(tree, scene, overrides)?;
+        run.keep_tick_log(true);
+        let settings = run.view().ros2().cloned().unwrap_or_default();
+        let level = run.view().level_name();
+        if level != "joint_reference" {
+            return Err(file_error(
+                scene,
+                format!(
+                    "`outside.command.level: {level}` is not yet spoken over ROS 2; \
+                     `joint_reference` (a trajectory_msgs/JointTrajectory) is"
+                ),
+            ));
+        }
+        let needs_tf = run.view().keys().iter().any(|k| k.starts_with("tf."));
+        let ros = |e: Ros2Error| file_error(scene, e.to_string());
+        let domain = settings.domain();
+        let mut node = Node::open("arbor_controller", domain, &settings.qos).map_err(ros)?;
+        Ok(Ros2Control {
+            joint_states: node.subscription(&settings.joint_states).map_err(ros)?,
+            tf: node.subscription(&settings.tf).map_err(ros)?,
+            verdict: node.subscription(&settings.verdict).map_err(ros)?,
+            episode: node.publisher(&settings.episode).map_err(ros)?,
+            tree_state: node.publisher(&settings.tree_state).map_err(ros)?,
+            command: node.publisher(&settings.command).map_err(ros)?,
+            _node: node,
+            run,
+            settings,
+            domain,
+            needs_tf,
+            poses: HashMap::new(),
+        })
+    }
+
+    /// The run's episodes so far.
+    pub fn outside(&self) -> &OutsideRun<W> {
+        &self.run
+    }
+
+    /// Runs episode `index` of a run of seed `seed` on the robot: asks it to reset, then ticks
+    /// the tree once per joint state until the robot's verdict. A robot that stops answering
+    /// fails the episode (and is commanded to hold).
+    pub fn episode(&mut self, index: usize, seed: u64) -> Result<(), Ros2Run> {
+        self.poses.clear();
+        while self.verdict.take()?.is_some() {}
+        while self.joint_states.take()?.is_some() {}
+        let request = EpisodeRequest::Reset {
+            index,
+            seed,
+            ticks_reported: true,
+        };
+        let text = Text {
+            data: serde_json::to_string(&request).expect("a request serialises"),
+        };
+        // The request is sent again until the robot's first state answers it: the first may
+        // go out before discovery has matched the robot's reader.
+        let start = Instant::now();
+        let first = loop {
+            self.episode.publish(text.clone())?;
+            if let Some(js) = self.joint_states.wait(RESEND)?
+                && js.header.stamp == Time::default()
+            {
+                break js;
+            }
+            if start.elapsed() > CONNECT {
+                return Err(Ros2Run::NoRobot {
+                    topic: self.settings.joint_states.clone(),
+                    secs: CONNECT.as_secs_f64(),
+                    domain: self.domain,
+                });
+            }
+        };
+        let mut state = first;
+        let obs = self.observation(&state)?;
+        self.run.reset(&obs, index, seed)?;
+        let mut changes = 0;
+        let mut obs = obs;
+        loop {
+            let action = self.run.act(&obs)?;
+            let tick = self.run.view().ticks().saturating_sub(1);
+            let new = self.run.changes_since(changes);
+            changes += new.len();
+            let status = match self.run.status() {
+                Some(Status::Success) => "SUCCESS",
+                Some(Status::Failure) => "FAILURE",
+                _ => "RUNNING",
+            };
+            self.tree_state.publish(Text {
+                data: serde_json::to_string(&TickReport {
+                    episode: index,
+                    tick,
+                    status: status.into(),
+                    changes: new,
+                })
+                .expect("a report serialises"),
+            })?;
+            self.command.publish(self.trajectory(&state, &action))?;
+            match self.next(index, &state)? {
+                Next::State(js) => {
+                    state = js;
+                    obs = self.observation(&state)?;
+                }
+                Next::Verdict(v) => {
+                    let detail = format!("{} ({} periods)", v.detail, v.ticks);
+                    self.run.close_judged(v.success, &detail, &v.violations)?;
+                    return Ok(());
+                }
+                Next::Lost => {
+                    self.hold(&state)?;
+                    let why = format!(
+                        "lost connection: no joint state on `{}` for {:.2} s; the robot was \
+                         commanded to hold",
+                        self.settings.joint_states, self.settings.timeout_s
+                    );
+                    tracing::warn!("{why}");
+                    self.run.close(false, &why);
+                    return Ok(());
+                }
+            }
+        }
+    }
+
+    /// Tells the robot the run is over.
+    pub fn stop(&mut self) -> Result<(), Ros2Run> {
+        let text = serde_json::to_string(&EpisodeRequest::Stop).expect("a request serialises");
+        self.episode.publish(Text { data: text })?;
+        Ok(())
+    }
+
+    /// The report of the episodes run, as `run-tree` reports its own.
+    pub fn report(&self, seed: u64) -> Report {
+        self.run.report(seed)
+    }
+
+    /// The next joint state newer than `last`, or the verdict of episode `index`, waiting up
+    /// to the timeout.
+    fn next(&mut self, index: usize, last: &JointState) -> Result<Next, Ros2Run> {
+        let deadline = Instant::now() + Duration::from_secs_f64(self.settings.timeout_s);
+        loop {
+            while let Some(v) = self.verdict.take()? {
+                if let Ok(v) = serde_json::from_str::<VerdictMsg>(&v.data)
+                    && v.episode == index
+                {
+                    return Ok(Next::Verdict(v));
+                }
+            }
+            let left = deadline.saturating_duration_since(Instant::now());
+            if left.is_zero() {
+                return Ok(Next::Lost);
+            }
+            if let Some(js) = self.joint_states.wait(left.min(Duration::from_millis(2)))?
+                && js.header.stamp.secs() > last.header.stamp.secs()
+            {
+                return Ok(Next::State(js));
+            }
+        }
+    }
+
+    /// The observation of joint state `js` and the poses seen on `/tf` up to its stamp: keys
+    /// `joint_states.position`, `joint_states.velocity`, and for each frame
+    /// `tf.<frame>.position`, `.orientation` (x y z w) and `.velocity` (from its last two
+    /// poses).
+    fn observation(&mut self, js: &JointState) -> Result<Observation, Ros2Run> {
+        let t = js.header.stamp.secs();
+        let deadline = Instant::now() + Duration::from_secs_f64(self.settings.timeout_s);
+        loop {
+            while let Some(m) = self.tf.take()? {
+                self.take_poses(&m);
+            }
+            let current = self.poses.values().any(|p| p.t >= t);
+            if !self.needs_tf || current || Instant::now() > deadline {
+                break;
+            }
+            if let Some(m) = self.tf.wait(Duration::from_millis(2))? {
+                self.take_poses(&m);
+            }
+        }
+        let order = self
+            .settings
+            .joints
+            .clone()
+            .unwrap_or_else(|| js.name.clone());
+        let mut position = Vec::with_capacity(order.len());
+        let mut velocity = Vec::with_capacity(order.len());
+        for name in &order {
+            let i = js.name.iter().position(|n| n == name);
+            position.push(
+                i.and_then(|i| js.position.get(i))
+                    .copied()
+                    .unwrap_or(f64::NAN),
+            );
+            velocity.push(
+                i.and_then(|i| js.velocity.get(i))
+                    .copied()
+                    .unwrap_or(f64::NAN),
+            );
+        }
+        let mut obs = Observation::new();
+        obs.insert("joint_states.position".into(), position);
+        obs.insert("joint_states.velocity".into(), velocity);
+        for (frame, p) in &self.poses {
+            obs.insert(format!("tf.{frame}.position"), p.p.to_vec());
+            obs.insert(format!("tf.{frame}.orientation"), p.q.to_vec());
+            obs.insert(format!("tf.{frame}.velocity"), p.v.to_vec());
+        }
+        Ok(obs)
+    }
+
+    fn take_poses(&mut self, m: &TfMessage) {
+        for tr in &m.transforms {
+            if tr.header.frame_id != self.settings.world_frame {
+                continue;
+            }
+            let t = tr.header.stamp.secs();
+            let a = tr.transform.translation;
+            let r = tr.transform.rotation;
+            let p = [a.x, a.y, a.z];
+            let v = match self.poses.get(&tr.child_frame_id) {
+                Some(old) if t > old.t => {
+                    let dt = t - old.t;
+                    [
+                        (p[0] - old.p[0]) / dt,
+                        (p[1] - old.p[1]) / dt,
+                        (p[2] - old.p[2]) / dt,
+                    ]
+                }
+                Some(old) if t == old.t => old.v,
+                Some(_) => continue, // older than what was seen
+                None => [0.0; 3],
+            };
+            self.poses.insert(
+                tr.child_frame_id.clone(),
+                Pose {
+                    t,
+                    p,
+                    q: [r.x, r.y, r.z, r.w],
+                    v,
+                },
+            );
+        }
+    }
+
+    /// The action `[q; q̇]` as a one-point trajectory for the period after `state`.
+    fn trajectory(&self, state: &JointState, action: &[f64]) -> JointTrajectory {
+        let n = action.len() / 2;
+        let names = self
+            .settings
+            .joints
+            .clone()
+            .unwrap_or_else(|| state.name.clone());
+        JointTrajectory {
+            header: Header {
+                stamp: state.header.stamp,
+                frame_id: String::new(),
+            },
+            joint_names: names,
+            points: vec![JointTrajectoryPoint {
+                positions: action[..n].to_vec(),
+                velocities: action[n..].to_vec(),
+                accelerations: Vec::new(),
+                effort: Vec::new(),
+                time_from_start: crate::ros2::msg::Duration::from_secs(self.run.view().period_s()),
+            }],
+        }
+    }
+
+    /// Commands the robot to hold where `state` saw it, at rest.
+    fn hold(&self, state: &JointState) -> Result<(), Ros2Error> {
+        let mut action = state.position.clone();
+        action.extend(std::iter::repeat_n(0.0, state.position.len()));
+        let mut cmd = self.trajectory(state, &action);
+        // Stamped zero: an answer to whatever state the robot is in.
+        cmd.header.stamp = Time::default();
+        self.command.publish(cmd)
+    }
+}
+
+enum Next {
+    State(JointState),
+    Verdict(VerdictMsg),
+    Lost,
+}
+
+/// Why `run-tree TREE --ros2 SCENE` could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum Ros2Failure {
+    /// The tree or the scene cannot run (exit 2).
+    #[error("{0}")]
+    Load(#[from] LoadErrors),
+    /// The run stopped.
+    #[error(transparent)]
+    Run(#[from] Ros2Run),
+}
+
+/// Runs episodes `first..first + count` of a run of seed `seed` of the tree at `tree` against
+/// the robot the scene `scene` describes, over ROS 2; the report, as `run-tree` reports.
+/// `stop` asks the robot to stop serving at the end.
+pub fn run_over_ros2(
+    tree: &Path,
+    scene: &Path,
+    overrides: &[String],
+    (first, count, seed): (usize, usize, u64),
+    stop: bool,
+    done: &dyn Fn(bool),
+) -> Result<Report, Ros2Failure> {
+    let (_, kind) = crate::run::plan_tree(tree)?;
+    match kind.name() {
+        "hockey" => run_kind::<crate::task::ObservedTable>(
+            tree,
+            scene,
+            overrides,
+            (first, count, seed),
+            stop,
+            done,
+        ),
+        other => Err(Ros2Failure::Load(file_error(
+            tree,
+            format!("a tree over ROS 2 is built for hockey trees; this tree is of kind `{other}`"),
+        ))),
+    }
+}
+
+fn run_kind<W: OutsideWorld>(
+    tree: &Path,
+    scene: &Path,
+    overrides: &[String],
+    (first, count, seed): (usize, usize, u64),
+    stop: bool,
+    done: &dyn Fn(bool),
+) -> Result<Report, Ros2Failure> {
+    let mut control = Ros2Control::<W>::open(tree, scene, overrides)?;
+    for i in first..first + count {
+        control.episode(i, seed)?;
+        done(
+            control
+                .outside()
+                .episodes()
+                .last()
+                .is_some_and(|e| e.success),
+        );
+    }
+    if stop {
+        control.stop()?;
+    }
+    Ok(control.report(seed))
+}

@@ -1,0 +1,376 @@
+//! arbor's own world as a ROS 2 robot driver: each control period it publishes the robot's
+//! joint states, the objects' poses and the sim clock, waits for the period's command, applies
+//! it through the scene's control layer and steps the physics; the scene's referee judges each
+//! episode and the verdict is published. Lockstep in sim time: the world never steps ahead of
+//! its controller, so a slow controller slows the run, never the physics.
+
+use std::path::Path;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use nalgebra::Isometry3;
+
+use super::protocol::{EpisodeRequest, TickReport, VerdictMsg};
+use crate::bt::LoadErrors;
+use crate::robot::Model;
+use crate::ros2::msg::{
+    Clock, Header, JointState, JointTrajectory, Quaternion, Text, TfMessage, Time, Transform,
+    TransformStamped, Vector3,
+};
+use crate::ros2::{Node, Publisher, Ros2Error, Ros2Settings, Subscription};
+use crate::task::Scene;
+
+/// Why serving stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum ServeError {
+    /// The scene file (or a `--world` override) cannot be served.
+    #[error("{0}")]
+    Load(#[from] LoadErrors),
+    /// The ROS 2 side failed.
+    #[error(transparent)]
+    Ros2(#[from] Ros2Error),
+    /// The scene could not be built.
+    #[error("building episode {index}'s scene: {error}")]
+    Build {
+        /// The episode.
+        index: usize,
+        /// Why.
+        error: String,
+    },
+    /// No request came for `--idle` seconds.
+    #[error("nothing came for {0:.1} s on `{1}`: the controller is gone")]
+    Idle(f64, String),
+}
+
+/// What a served run did.
+#[derive(Clone, Debug, Default)]
+pub struct ServeSummary {
+    /// Episodes served to their end, with their verdicts.
+    pub verdicts: Vec<VerdictMsg>,
+    /// Episodes left before their end (a new reset, the controller gone).
+    pub abandoned: usize,
+}
+
+/// A scene kind's world as a driver serves it: the robot's encoders, the objects' poses, and
+/// the command it executes.
+pub(super) trait Served: Scene {
+    /// Reads the scene at `scene` with `overrides` (`--world`), for serving.
+    fn read(
+        scene: &Path,
+        overrides: &[String],
+    ) -> Result<(Self::Config, Arc<Model>, Ros2Settings), LoadErrors>;
+    /// The arm's joint positions and velocities from the encoders, in the model's order.
+    fn encoders(&self) -> (Vec<f64>, Vec<f64>);
+    /// Each object's tf child frame name (scene name) and pose in the world frame.
+    fn poses(&self) -> Vec<(String, Isometry3<f64>)>;
+    /// Applies a joint reference (positions and velocities at the period's end, in the model's
+    /// order); false if refused.
+    fn joint_reference(&mut self, q: &[f64], qd: &[f64]) -> bool;
+    /// The scene plays on after the tree finishes.
+    fn plays(&self) -> bool {
+        self.plays_on()
+    }
+}
+
+/// The topics of a served robot.
+struct Wire {
+    joint_states: Publisher<JointState>,
+    tf: Publisher<TfMessage>,
+    clock: Publisher<Clock>,
+    verdict: Publisher<Text>,
+    command: Subscription<JointTrajectory>,
+    episode: Subscription<Text>,
+    tree_state: Subscription<Text>,
+}
+
+/// Serves the scene file `scene` (its `ros2:` section, or the defaults) as a ROS 2 robot until
+/// the controller says stop, `episodes` have ended, or no request comes for `idle`.
+pub fn serve(
+    scene: &Path,
+    overrides: &[String],
+    episodes: Option<usize>,
+    idle: Duration,
+) -> Result<ServeSummary, ServeError> {
+    let kind = super::super::kinds::scene_kind_of(scene)?;
+    match kind {
+        "hockey" => serve_kind::<crate::task::HockeyEnv>(scene, overrides, episodes, idle),
+        other => Err(ServeError::Load(super::super::loaded::file_error(
+            scene,
+            format!(
+                "serving over ROS 2 is built for hockey scenes; this scene is of kind `{other}`"
+            ),
+        ))),
+    }
+}
+
+fn serve_kind<S: Served>(
+    scene: &Path,
+    overrides: &[String],
+    episodes: Option<usize>,
+    idle: Duration,
+) -> Result<ServeSummary, ServeError> {
+    let (config, model, settings) = S::read(scene, overrides)?;
+    let names: Vec<String> = settings
+        .joints
+        .clone()
+        .unwrap_or_else(|| model.bodies.iter().map(|b| b.joint.clone()).collect());
+    let mut node = Node::open("arbor_robot", settings.domain(), &settings.qos)?;
+    let mut wire = Wire {
+        joint_states: node.publisher(&settings.joint_states)?,
+        tf: node.publisher(&settings.tf)?,
+        clock: node.publisher(&settings.clock)?,
+        verdict: node.publisher(&settings.verdict)?,
+        command: node.subscription(&settings.command)?,
+        episode: node.subscription(&settings.episode)?,
+        tree_state: node.subscription(&settings.tree_state)?,
+    };
+    let timeout = Duration::from_secs_f64(settings.timeout_s);
+    let mut summary = ServeSummary::default();
+    let mut pending = None;
+    // Episodes already judged: a request sent again for one (the controller resends until
+    // answered) is not a new episode.
+    let mut judged = std::collections::HashSet::new();
+    loop {
+        if episodes.is_some_and(|n| summary.verdicts.len() >= n) {
+            return Ok(summary);
+        }
+        let request = match pending.take() {
+            Some(r) => r,
+            None => match next_request(&mut wire.episode, idle)? {
+                Some(r) => r,
+                None => {
+                    return Err(ServeError::Idle(
+                        idle.as_secs_f64(),
+                        settings.episode.clone(),
+                    ));
+                }
+            },
+        };
+        let (index, seed, reported) = match request {
+            EpisodeRequest::Stop => return Ok(summary),
+            EpisodeRequest::Reset {
+                index,
+                seed,
+                ticks_reported,
+            } => (index, seed, ticks_reported),
+        };
+        if judged.contains(&(index, seed)) {
+            continue;
+        }
+        let mut env = S::build(
+            &config,
+            model.clone(),
+            super::super::episode_seed(seed, index),
+        )
+        .map_err(|e| ServeError::Build {
+            index,
+            error: e.to_string(),
+        })?;
+        // Commands of an earlier episode still queued are not this one's.
+        while wire.command.take()?.is_some() {}
+        while wire.tree_state.take()?.is_some() {}
+        match run_episode(
+            &mut env,
+            &mut wire,
+            &settings,
+            &names,
+            (index, seed),
+            reported,
+            (timeout, idle),
+        )? {
+            Ended::Judged(v) => {
+                judged.insert((index, seed));
+                wire.verdict.publish(Text {
+                    data: serde_json::to_string(&v).expect("a verdict serialises"),
+                })?;
+                summary.verdicts.push(v);
+            }
+            Ended::Interrupted(next) => {
+                summary.abandoned += 1;
+                pending = Some(next);
+            }
+        }
+    }
+}
+
+/// The next episode request, waiting up to `idle`; `None` if none came.
+fn next_request(
+    episode: &mut Subscription<Text>,
+    idle: Duration,
+) -> Result<Option<EpisodeRequest>, Ros2Error> {
+    let deadline = Instant::now() + idle;
+    loop {
+        let left = deadline.saturating_duration_since(Instant::now());
+        let Some(m) = episode.wait(left)? else {
+            return Ok(None);
+        };
+        match serde_json::from_str::<EpisodeRequest>(&m.data) {
+            Ok(r) => return Ok(Some(r)),
+            Err(e) => tracing::warn!("ignored an episode request that is not arbor's: {e}"),
+        }
+    }
+}
+
+enum Ended {
+    Judged(VerdictMsg),
+    Interrupted(EpisodeRequest),
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run_episode<S: Served>(
+    env: &mut S,
+    wire: &mut Wire,
+    settings: &Ros2Settings,
+    names: &[String],
+    (index, seed): (usize, u64),
+    reported: bool,
+    (timeout, idle): (Duration, Duration),
+) -> Result<Ended, ServeError> {
+    let mut refused = 0u64;
+    let mut tree_status = "RUNNING".to_owned();
+    loop {
+        publish_state(env, wire, settings, names)?;
+        let tick = env.control_ticks();
+        // The period's command, answering this state (stamped with it); meanwhile a new
+        // request ends the episode unjudged.
+        let stamp = Time::from_secs(env.time_s());
+        let asked = Instant::now();
+        let command = loop {
+            if asked.elapsed() > idle {
+                return Err(ServeError::Idle(
+                    idle.as_secs_f64(),
+                    settings.command.clone(),
+                ));
+            }
+            if let Some(m) = wire.episode.take()?
+                && let Ok(r) = serde_json::from_str::<EpisodeRequest>(&m.data)
+            {
+                let again = EpisodeRequest::Reset {
+                    index,
+                    seed,
+                    ticks_reported: reported,
+                };
+                if r != again {
+                    return Ok(Ended::Interrupted(r));
+                }
+            }
+            match wire.command.wait(timeout.min(Duration::from_millis(50)))? {
+                Some(c) if c.header.stamp == stamp || c.header.stamp == Time::default() => {
+                    break c;
+                }
+                Some(_) => continue, // an answer to an earlier state
+                None => continue,    // the controller is slow or gone: the world waits
+            }
+        };
+        if reported {
+            let deadline = Instant::now() + timeout;
+            loop {
+                let left = deadline.saturating_duration_since(Instant::now());
+                let Some(m) = wire.tree_state.wait(left)? else {
+                    break; // no report: the status stays as last reported
+                };
+                if let Ok(r) = serde_json::from_str::<TickReport>(&m.data)
+                    && r.episode == index
+                    && r.tick == tick
+                {
+                    tree_status = r.status;
+                    break;
+                }
+            }
+        }
+        match joint_reference(&command, names) {
+            Some((q, qd)) if env.joint_reference(&q, &qd) => {}
+            _ => refused += 1,
+        }
+        env.step_period();
+        let finished = tree_status != "RUNNING";
+        if env.ended() || env.fault().is_some() || (finished && !env.plays()) {
+            let verdict = match env.fault() {
+                Some(why) => crate::task::Verdict {
+                    success: false,
+                    detail: why.to_string(),
+                    failed: Some(why.to_string()),
+                },
+                None => env.judge(tree_status == "SUCCESS", &mut |_| {}),
+            };
+            return Ok(Ended::Judged(VerdictMsg {
+                episode: index,
+                success: verdict.success,
+                detail: verdict.detail,
+                failed: verdict.failed,
+                violations: env.violations().iter().map(|s| s.to_string()).collect(),
+                ticks: env.control_ticks(),
+                commands_refused: refused,
+            }));
+        }
+    }
+}
+
+/// The joint positions and velocities of a trajectory's first point in the model's joint
+/// order (`names`); `None` if it lacks a joint or its lengths disagree.
+fn joint_reference(c: &JointTrajectory, names: &[String]) -> Option<(Vec<f64>, Vec<f64>)> {
+    let point = c.points.first()?;
+    let n = c.joint_names.len();
+    if point.positions.len() != n || (point.velocities.len() != n && !point.velocities.is_empty()) {
+        return None;
+    }
+    let mut q = Vec::with_capacity(names.len());
+    let mut qd = Vec::with_capacity(names.len());
+    for name in names {
+        let i = c.joint_names.iter().position(|j| j == name)?;
+        q.push(point.positions[i]);
+        qd.push(point.velocities.get(i).copied().unwrap_or(0.0));
+    }
+    Some((q, qd))
+}
+
+fn publish_state<S: Served>(
+    env: &S,
+    wire: &mut Wire,
+    settings: &Ros2Settings,
+    names: &[String],
+) -> Result<(), Ros2Error> {
+    let stamp = Time::from_secs(env.time_s());
+    let (q, qd) = env.encoders();
+    let transforms = env
+        .poses()
+        .into_iter()
+        .map(|(name, pose)| {
+            let t = pose.translation.vector;
+            let r = pose.rotation;
+            TransformStamped {
+                header: Header {
+                    stamp,
+                    frame_id: settings.world_frame.clone(),
+                },
+                child_frame_id: settings.frame_of(&name).to_owned(),
+                transform: Transform {
+                    translation: Vector3 {
+                        x: t.x,
+                        y: t.y,
+                        z: t.z,
+                    },
+                    rotation: Quaternion {
+                        x: r.i,
+                        y: r.j,
+                        z: r.k,
+                        w: r.w,
+                    },
+                },
+            }
+        })
+        .collect();
+    // The clock and the poses first: a controller that wakes on the joint state finds them.
+    wire.clock.publish(Clock { clock: stamp })?;
+    wire.tf.publish(TfMessage { transforms })?;
+    wire.joint_states.publish(JointState {
+        header: Header {
+            stamp,
+            frame_id: String::new(),
+        },
+        name: names.to_vec(),
+        position: q,
+        velocity: qd,
+        effort: Vec::new(),
+    })
+}
