@@ -33,6 +33,7 @@ mod reliability;
 mod robosuite;
 mod robot_dynamics;
 mod robustness;
+mod ros2;
 mod scene_values;
 mod sim_robot;
 mod stack;

@@ -95,3 +95,16 @@ pub fn install_wheel(py: &Path) {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+/// The ROS 2 peer's venv (python/requirements-ros2.txt: Cyclone DDS's Python binding, rosbags).
+#[allow(dead_code)]
+pub fn ros2_python() -> &'static Path {
+    static PY: OnceLock<PathBuf> = OnceLock::new();
+    PY.get_or_init(|| {
+        venv(
+            "ros2-python",
+            "python/requirements-ros2.txt",
+            "import cyclonedds, rosbags, numpy",
+        )
+    })
+}

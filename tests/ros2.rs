@@ -1,0 +1,275 @@
+//! arbor over ROS 2 (`run-tree serve SCENE --ros2`, `run-tree TREE --ros2 SCENE`): the loop
+//! closed across two processes on loopback as it is in one; a robot that falls silent fails the
+//! episode and is told to hold; and a peer nobody here wrote (Eclipse Cyclone DDS's Python
+//! binding, with rosbags checking the bytes against ROS 2's type definitions) drives the served
+//! robot. Each test has a DDS domain of its own, so tests running at once never hear each other.
+
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+use arbor::ros2::msg::{Header, JointState, JointTrajectory, Text, TfMessage, Time};
+use arbor::ros2::{Node, Ros2Qos};
+
+const SCENE: &str = "scenes/ros2/hockey.yaml";
+
+fn run_tree(domain: u16) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_run-tree"));
+    c.env("ROS_DOMAIN_ID", domain.to_string());
+    c
+}
+
+/// `run-tree serve SCENE --ros2` in the background.
+fn serve(domain: u16, extra: &[&str]) -> Child {
+    run_tree(domain)
+        .args(["serve", SCENE, "--ros2", "--idle-s", "60"])
+        .args(extra)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run-tree serve starts")
+}
+
+fn json_of(o: &Output) -> serde_json::Value {
+    serde_json::from_slice(&o.stdout).unwrap_or_else(|e| {
+        panic!(
+            "not a JSON report ({e}): {}\n{}",
+            String::from_utf8_lossy(&o.stdout),
+            String::from_utf8_lossy(&o.stderr)
+        )
+    })
+}
+
+/// Waits for a child, killing it after `limit`.
+fn finish(mut child: Child, limit: Duration) -> Output {
+    let start = Instant::now();
+    while child.try_wait().expect("child").is_none() {
+        if start.elapsed() > limit {
+            let _ = child.kill();
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child.wait_with_output().expect("child output")
+}
+
+#[test]
+fn the_hockey_hit_runs_over_ros2_between_two_processes_as_it_runs_in_one() {
+    let domain = 61;
+    let robot = serve(domain, &["--episodes", "20"]);
+    let over = run_tree(domain)
+        .args(["trees/hockey_hit.yaml", "--ros2", SCENE])
+        .args(["--episodes", "20", "--seed", "11", "--json", "-"])
+        .output()
+        .expect("the controller runs");
+    let robot = finish(robot, Duration::from_secs(30));
+    let alone = Command::new(env!("CARGO_BIN_EXE_run-tree"))
+        .args([
+            "trees/hockey_hit.yaml",
+            "--episodes",
+            "20",
+            "--seed",
+            "11",
+            "--json",
+            "-",
+        ])
+        .output()
+        .expect("run-tree runs");
+    let (over, alone) = (json_of(&over), json_of(&alone));
+    assert!(
+        robot.status.success(),
+        "{}",
+        String::from_utf8_lossy(&robot.stderr)
+    );
+    assert!(
+        String::from_utf8_lossy(&robot.stderr).contains("served 20 episodes"),
+        "{}",
+        String::from_utf8_lossy(&robot.stderr)
+    );
+    // The referee is the served world's own: the same scenes (episode seeds), the same checks.
+    let ok = over["successes"].as_u64().unwrap();
+    assert!(ok >= 19, "{ok} / 20 over ROS 2: {over}");
+    for kind in ["joint_position", "joint_velocity", "ee_position"] {
+        assert_eq!(over["violations"][kind], 0, "{kind} over ROS 2: {over}");
+    }
+    // In one process the leaves read the puck's velocity from the scene's perception chain;
+    // over ROS 2 from its last two poses on /tf: an episode may part, not more.
+    let alone_ok = alone["successes"].as_u64().unwrap();
+    assert!(
+        ok.abs_diff(alone_ok) <= 1,
+        "{ok} over ROS 2, {alone_ok} in one process"
+    );
+    let hit = "tree/sequence[0]/hit";
+    assert_eq!(
+        over["subtasks"][hit]["attempts"],
+        alone["subtasks"][hit]["attempts"]
+    );
+}
+
+/// A robot in the test's own process: it answers the controller's reset with its state, plays
+/// `periods` periods, then falls silent.
+#[test]
+fn a_robot_that_falls_silent_fails_the_episode_and_is_commanded_to_hold() {
+    let domain = 62;
+    let controller = run_tree(domain)
+        .args(["trees/hockey_hit.yaml", "--ros2", SCENE, "--json", "-"])
+        .args(["--world", "ros2.timeout_s=0.3"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the controller starts");
+    let mut node = Node::open("silent_robot", domain, &Ros2Qos::default()).unwrap();
+    let states = node.publisher::<JointState>("/joint_states").unwrap();
+    let tf = node.publisher::<TfMessage>("/tf").unwrap();
+    let mut episode = node.subscription::<Text>("/arbor/episode").unwrap();
+    let mut command = node
+        .subscription::<JointTrajectory>("/arbor/joint_trajectory")
+        .unwrap();
+    let request = episode
+        .wait(Duration::from_secs(20))
+        .unwrap()
+        .expect("the controller asks for an episode");
+    assert!(request.data.contains("reset"), "{}", request.data);
+    let names: Vec<String> = (1..=3)
+        .map(|i| format!("planar_robot_1/joint_{i}"))
+        .collect();
+    let q = vec![-1.1557, 1.3002, 1.4428];
+    let state = |t: f64| JointState {
+        header: Header {
+            stamp: Time::from_secs(t),
+            frame_id: String::new(),
+        },
+        name: names.clone(),
+        position: q.clone(),
+        velocity: vec![0.0; 3],
+        effort: Vec::new(),
+    };
+    let puck = |t: f64| {
+        let mut tr = arbor::ros2::msg::TransformStamped::default();
+        tr.header.stamp = Time::from_secs(t);
+        tr.header.frame_id = "table".into();
+        tr.child_frame_id = "puck".into();
+        tr.transform.translation.x = -0.5;
+        TfMessage {
+            transforms: vec![tr],
+        }
+    };
+    let mut answered = 0;
+    for k in 0..3 {
+        let t = k as f64 * 0.02;
+        tf.publish(puck(t)).unwrap();
+        states.publish(state(t)).unwrap();
+        let c = command
+            .wait(Duration::from_secs(5))
+            .unwrap()
+            .expect("a command answers the state");
+        assert_eq!(
+            c.header.stamp,
+            Time::from_secs(t),
+            "the command answers its state"
+        );
+        answered += 1;
+    }
+    // Silence: the controller must give up and command a hold where it last saw the arm.
+    let hold = command
+        .wait(Duration::from_secs(5))
+        .unwrap()
+        .expect("a hold command after the silence");
+    let point = &hold.points[0];
+    assert_eq!(point.positions, q, "held where last seen");
+    assert!(
+        point.velocities.iter().all(|v| *v == 0.0),
+        "at rest: {point:?}"
+    );
+    let out = finish(controller, Duration::from_secs(20));
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "the task failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report = json_of(&out);
+    assert_eq!(report["successes"], 0);
+    let why = report.to_string();
+    assert!(why.contains("lost connection"), "{why}");
+    assert!(why.contains("/joint_states"), "{why}");
+    assert_eq!(answered, 3);
+}
+
+#[test]
+fn cyclone_dds_drives_the_served_robot_and_rosbags_reads_its_bytes() {
+    let domain = 63;
+    let robot = serve(domain, &[]);
+    let py = crate::pyenv::ros2_python();
+    let peer = Command::new(py)
+        .arg("python/arbor/tools/ros2_peer.py")
+        .args([
+            "--seed",
+            "3",
+            "--periods",
+            "50",
+            "--joint",
+            "0",
+            "--move",
+            "0.2",
+        ])
+        .env("ROS_DOMAIN_ID", domain.to_string())
+        .output()
+        .expect("the peer runs");
+    let robot = finish(robot, Duration::from_secs(20));
+    assert!(
+        peer.status.success(),
+        "{}\n{}",
+        String::from_utf8_lossy(&peer.stdout),
+        String::from_utf8_lossy(&peer.stderr)
+    );
+    let v = json_of(&peer);
+    assert!(
+        robot.status.success(),
+        "{}",
+        String::from_utf8_lossy(&robot.stderr)
+    );
+    assert_eq!(v["states_checked"], 50, "{v}");
+    assert_eq!(
+        v["mismatches"],
+        serde_json::json!([]),
+        "rosbags read arbor's JointState: {v}"
+    );
+    assert_eq!(v["sent_bytes_match_rosbags"], true, "{v}");
+    assert_eq!(
+        v["names"],
+        serde_json::json!([
+            "planar_robot_1/joint_1",
+            "planar_robot_1/joint_2",
+            "planar_robot_1/joint_3"
+        ])
+    );
+    let q0: Vec<f64> = serde_json::from_value(v["q0"].clone()).unwrap();
+    let q1: Vec<f64> = serde_json::from_value(v["q_end"].clone()).unwrap();
+    // The peer ramped joint 1 by 0.2 rad and held the others: the served arm's PD followed.
+    assert!(
+        (q1[0] - q0[0] - 0.2).abs() < 0.01,
+        "joint 1 moved {:.4} rad",
+        q1[0] - q0[0]
+    );
+    for j in 1..3 {
+        assert!(
+            (q1[j] - q0[j]).abs() < 0.005,
+            "joint {} moved {:.4}",
+            j + 1,
+            q1[j] - q0[j]
+        );
+    }
+}
+
+#[test]
+fn a_scene_whose_ros2_section_is_wrong_is_refused_naming_the_field() {
+    let o = run_tree(64)
+        .args(["trees/hockey_hit.yaml", "--ros2", SCENE])
+        .args(["--world", "ros2.command=arbor/relative"])
+        .output()
+        .expect("run-tree runs");
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("ros2.command"), "{err}");
+    assert!(err.contains("starting with `/`"), "{err}");
+}
