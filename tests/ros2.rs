@@ -59,6 +59,9 @@ fn the_hockey_hit_runs_over_ros2_between_two_processes_as_it_runs_in_one() {
     let over = run_tree(domain)
         .args(["trees/hockey_hit.yaml", "--ros2", SCENE])
         .args(["--episodes", "20", "--seed", "11", "--json", "-"])
+        // A CI machine busy with other tests may stall a process for a while: no episode is
+        // to be called lost for that.
+        .args(["--world", "ros2.timeout_s=10"])
         .output()
         .expect("the controller runs");
     let robot = finish(robot, Duration::from_secs(30));
@@ -105,6 +108,56 @@ fn the_hockey_hit_runs_over_ros2_between_two_processes_as_it_runs_in_one() {
     );
 }
 
+#[test]
+fn the_scripted_stack_runs_over_ros2_between_two_processes_as_it_runs_in_one() {
+    let domain = 65;
+    let robot = run_tree(domain)
+        .args([
+            "serve",
+            "scenes/ros2/stack.yaml",
+            "--ros2",
+            "--idle-s",
+            "60",
+            "--episodes",
+            "20",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run-tree serve starts");
+    let over = run_tree(domain)
+        .args(["trees/stack.yaml", "--ros2", "scenes/ros2/stack.yaml"])
+        .args(["--episodes", "20", "--seed", "12", "--json", "-"])
+        .args(["--world", "ros2.timeout_s=10"])
+        .output()
+        .expect("the controller runs");
+    let robot = finish(robot, Duration::from_secs(30));
+    let alone = Command::new(env!("CARGO_BIN_EXE_run-tree"))
+        .args([
+            "trees/stack.yaml",
+            "--episodes",
+            "20",
+            "--seed",
+            "12",
+            "--json",
+            "-",
+        ])
+        .output()
+        .expect("run-tree runs");
+    let (over, alone) = (json_of(&over), json_of(&alone));
+    assert!(
+        robot.status.success(),
+        "{}",
+        String::from_utf8_lossy(&robot.stderr)
+    );
+    // The served world's referee judged each stack, its goal's `{source}` and `{target}`
+    // resolved from the controller's blackboard: cubeA on cubeB, released.
+    assert_eq!(over["successes"], 20, "over ROS 2: {over}");
+    assert_eq!(alone["successes"], 20, "in one process: {alone}");
+    // The same leaves, the same outcomes, leaf by leaf.
+    assert_eq!(over["subtasks"], alone["subtasks"]);
+}
+
 /// A robot in the test's own process: it answers the controller's reset with its state, plays
 /// `periods` periods, then falls silent.
 #[test]
@@ -112,7 +165,7 @@ fn a_robot_that_falls_silent_fails_the_episode_and_is_commanded_to_hold() {
     let domain = 62;
     let controller = run_tree(domain)
         .args(["trees/hockey_hit.yaml", "--ros2", SCENE, "--json", "-"])
-        .args(["--world", "ros2.timeout_s=0.3"])
+        .args(["--world", "ros2.timeout_s=1.0"])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()

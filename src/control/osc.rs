@@ -211,6 +211,11 @@ impl Osc {
             UnitQuaternion::from_axis_angle(&Vector3::z_axis(), self.yaw_now) * self.start_rotation;
     }
 
+    /// The orientation the yaw is counted from (the tool's at the start).
+    pub fn start_rotation(&self) -> UnitQuaternion<f64> {
+        self.start_rotation
+    }
+
     /// The yaw asked for, from the start orientation, rad.
     pub fn yaw(&self) -> f64 {
         self.yaw

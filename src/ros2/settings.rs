@@ -50,6 +50,10 @@ pub struct Ros2Settings {
     /// The arm's joint names in the robot model's order (default: the model's).
     #[serde(default)]
     pub joints: Option<Vec<String>>,
+    /// The gripper's finger joints, if it has any: published after the arm's joints, observed
+    /// under `fingers.position` and `fingers.velocity`.
+    #[serde(default)]
+    pub fingers: Vec<String>,
     /// QoS of every topic.
     #[serde(default)]
     pub qos: Ros2Qos,

@@ -57,6 +57,11 @@ pub trait OutsideWorld: Context + PolicyScene + Sized + 'static {
     fn ros2(&self) -> Option<&crate::ros2::Ros2Settings> {
         None
     }
+    /// A task-space action as the coming period's displacement (m) and turn (rad), in the
+    /// robot's base frame, and the gripper's command value; `None` for other levels.
+    fn displacement_of(&self, _action: &[f64]) -> Option<([f64; 3], [f64; 3], f64)> {
+        None
+    }
     /// The episode's outcome given the constraint kinds the world's own functions found
     /// violated; an error names a kind the scene kind does not have.
     fn outcome(&self, violations: &[String]) -> Result<Self::Outcome, OutsideError>;

@@ -31,6 +31,12 @@ impl OutsideWorld for ObservedArm {
     fn observe(&mut self, obs: &Observation) -> Result<(), ObservationError> {
         ObservedArm::observe(self, obs)
     }
+    fn ros2(&self) -> Option<&crate::ros2::Ros2Settings> {
+        ObservedArm::ros2(self)
+    }
+    fn displacement_of(&self, action: &[f64]) -> Option<([f64; 3], [f64; 3], f64)> {
+        ObservedArm::displacement_of(self, action)
+    }
     fn finish_period(&mut self, running: bool) -> Vec<f64> {
         if !running {
             // A finished tree commands nothing more: the hand holds where it is.

@@ -12,7 +12,8 @@ use std::time::{Duration, Instant};
 use super::protocol::{EpisodeRequest, TickReport, VerdictMsg};
 use crate::bt::{LoadErrors, Status};
 use crate::ros2::msg::{
-    Header, JointState, JointTrajectory, JointTrajectoryPoint, Text, TfMessage, Time,
+    Float64MultiArray, Header, JointState, JointTrajectory, JointTrajectoryPoint, Text, TfMessage,
+    Time, Twist, TwistStamped, Vector3,
 };
 use crate::ros2::{Node, Publisher, Ros2Error, Ros2Settings, Subscription};
 use crate::run::loaded::file_error;
@@ -60,11 +61,24 @@ pub struct Ros2Control<W: OutsideWorld> {
     verdict: Subscription<Text>,
     episode: Publisher<Text>,
     tree_state: Publisher<Text>,
-    command: Publisher<JointTrajectory>,
+    command: CommandOut,
     /// The observation needs poses from `/tf`.
     needs_tf: bool,
     /// Each frame's latest pose (stamp, position, orientation) and the one before it.
     poses: HashMap<String, Pose>,
+}
+
+/// The command's publishers, by the scene's command level.
+enum CommandOut {
+    /// `joint_reference`: a one-point `JointTrajectory`.
+    Trajectory(Publisher<JointTrajectory>),
+    /// `task_space`: the period's twist (base frame) and the gripper's command.
+    Twist {
+        twist: Publisher<TwistStamped>,
+        gripper: Publisher<Float64MultiArray>,
+        /// The gripper's last command, which a hold keeps.
+        grip: f64,
+    },
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -83,27 +97,37 @@ impl<W: OutsideWorld> Ros2Control<W> {
         let mut run = OutsideRun::<W>::open(tree, scene, overrides)?;
         run.keep_tick_log(true);
         let settings = run.view().ros2().cloned().unwrap_or_default();
-        let level = run.view().level_name();
-        if level != "joint_reference" {
-            return Err(file_error(
-                scene,
-                format!(
-                    "`outside.command.level: {level}` is not yet spoken over ROS 2; \
-                     `joint_reference` (a trajectory_msgs/JointTrajectory) is"
-                ),
-            ));
-        }
         let needs_tf = run.view().keys().iter().any(|k| k.starts_with("tf."));
         let ros = |e: Ros2Error| file_error(scene, e.to_string());
         let domain = settings.domain();
         let mut node = Node::open("arbor_controller", domain, &settings.qos).map_err(ros)?;
+        let command = match run.view().level_name() {
+            "joint_reference" => {
+                CommandOut::Trajectory(node.publisher(&settings.command).map_err(ros)?)
+            }
+            "task_space" => CommandOut::Twist {
+                twist: node.publisher(&settings.command).map_err(ros)?,
+                gripper: node.publisher(&settings.gripper).map_err(ros)?,
+                grip: -1.0,
+            },
+            level => {
+                return Err(file_error(
+                    scene,
+                    format!(
+                        "`outside.command.level: {level}` is not spoken over ROS 2; \
+                         `joint_reference` (a JointTrajectory) and `task_space` (a \
+                         TwistStamped and a gripper command) are"
+                    ),
+                ));
+            }
+        };
         Ok(Ros2Control {
             joint_states: node.subscription(&settings.joint_states).map_err(ros)?,
             tf: node.subscription(&settings.tf).map_err(ros)?,
             verdict: node.subscription(&settings.verdict).map_err(ros)?,
             episode: node.publisher(&settings.episode).map_err(ros)?,
             tree_state: node.publisher(&settings.tree_state).map_err(ros)?,
-            command: node.publisher(&settings.command).map_err(ros)?,
+            command,
             _node: node,
             run,
             settings,
@@ -129,6 +153,7 @@ impl<W: OutsideWorld> Ros2Control<W> {
             index,
             seed,
             ticks_reported: true,
+            blackboard: super::protocol::blackboard_strings(self.run.plan()),
         };
         let text = Text {
             data: serde_json::to_string(&request).expect("a request serialises"),
@@ -166,7 +191,7 @@ impl<W: OutsideWorld> Ros2Control<W> {
                 Some(Status::Failure) => "FAILURE",
                 _ => "RUNNING",
             };
-            self.tree_state.publish(Text {
+            let report = Text {
                 data: serde_json::to_string(&TickReport {
                     episode: index,
                     tick,
@@ -174,8 +199,8 @@ impl<W: OutsideWorld> Ros2Control<W> {
                     changes: new,
                 })
                 .expect("a report serialises"),
-            })?;
-            self.command.publish(self.trajectory(&state, &action))?;
+            };
+            self.send(&state, &action, report)?;
             match self.next(index, &state)? {
                 Next::State(js) => {
                     state = js;
@@ -205,6 +230,8 @@ impl<W: OutsideWorld> Ros2Control<W> {
     pub fn stop(&mut self) -> Result<(), Ros2Run> {
         let text = serde_json::to_string(&EpisodeRequest::Stop).expect("a request serialises");
         self.episode.publish(Text { data: text })?;
+        // Delivered before the node goes (see `serve::LINGER`).
+        std::thread::sleep(super::serve::LINGER);
         Ok(())
     }
 
@@ -279,6 +306,24 @@ impl<W: OutsideWorld> Ros2Control<W> {
         let mut obs = Observation::new();
         obs.insert("joint_states.position".into(), position);
         obs.insert("joint_states.velocity".into(), velocity);
+        if !self.settings.fingers.is_empty() {
+            let (mut p, mut v) = (Vec::new(), Vec::new());
+            for name in &self.settings.fingers {
+                let i = js.name.iter().position(|n| n == name);
+                p.push(
+                    i.and_then(|i| js.position.get(i))
+                        .copied()
+                        .unwrap_or(f64::NAN),
+                );
+                v.push(
+                    i.and_then(|i| js.velocity.get(i))
+                        .copied()
+                        .unwrap_or(f64::NAN),
+                );
+            }
+            obs.insert("fingers.position".into(), p);
+            obs.insert("fingers.velocity".into(), v);
+        }
         for (frame, p) in &self.poses {
             obs.insert(format!("tf.{frame}.position"), p.p.to_vec());
             obs.insert(format!("tf.{frame}.orientation"), p.q.to_vec());
@@ -321,38 +366,108 @@ impl<W: OutsideWorld> Ros2Control<W> {
         }
     }
 
-    /// The action `[q; q̇]` as a one-point trajectory for the period after `state`.
-    fn trajectory(&self, state: &JointState, action: &[f64]) -> JointTrajectory {
-        let n = action.len() / 2;
-        let names = self
-            .settings
-            .joints
-            .clone()
-            .unwrap_or_else(|| state.name.clone());
-        JointTrajectory {
-            header: Header {
-                stamp: state.header.stamp,
-                frame_id: String::new(),
-            },
-            joint_names: names,
-            points: vec![JointTrajectoryPoint {
-                positions: action[..n].to_vec(),
-                velocities: action[n..].to_vec(),
-                accelerations: Vec::new(),
-                effort: Vec::new(),
-                time_from_start: crate::ros2::msg::Duration::from_secs(self.run.view().period_s()),
-            }],
+    /// Publishes the period's tick report and command, answering `state`: the gripper's
+    /// command first, the tick report, then the command the robot steps on.
+    fn send(&mut self, state: &JointState, action: &[f64], report: Text) -> Result<(), Ros2Run> {
+        let header = Header {
+            stamp: state.header.stamp,
+            frame_id: String::new(),
+        };
+        let dt = self.run.view().period_s();
+        match &mut self.command {
+            CommandOut::Trajectory(p) => {
+                self.tree_state.publish(report)?;
+                let n = action.len() / 2;
+                let names = (self.settings.joints.clone()).unwrap_or_else(|| state.name.clone());
+                p.publish(trajectory(header, names, &action[..n], &action[n..], dt))?;
+            }
+            CommandOut::Twist {
+                twist,
+                gripper,
+                grip,
+            } => {
+                let Some((d, r, g)) = self.run.view().displacement_of(action) else {
+                    unreachable!("a task-space world gives a displacement");
+                };
+                *grip = g;
+                gripper.publish(Float64MultiArray {
+                    data: vec![g],
+                    ..Default::default()
+                })?;
+                self.tree_state.publish(report)?;
+                let v = |a: [f64; 3]| Vector3 {
+                    x: a[0] / dt,
+                    y: a[1] / dt,
+                    z: a[2] / dt,
+                };
+                twist.publish(TwistStamped {
+                    header,
+                    twist: Twist {
+                        linear: v(d),
+                        angular: v(r),
+                    },
+                })?;
+            }
         }
+        Ok(())
     }
 
-    /// Commands the robot to hold where `state` saw it, at rest.
+    /// Commands the robot to hold where `state` saw it, at rest (stamped zero: an answer to
+    /// whatever state the robot is in); the gripper keeps its last command.
     fn hold(&self, state: &JointState) -> Result<(), Ros2Error> {
-        let mut action = state.position.clone();
-        action.extend(std::iter::repeat_n(0.0, state.position.len()));
-        let mut cmd = self.trajectory(state, &action);
-        // Stamped zero: an answer to whatever state the robot is in.
-        cmd.header.stamp = Time::default();
-        self.command.publish(cmd)
+        let header = Header::default();
+        match &self.command {
+            CommandOut::Trajectory(p) => {
+                let names = (self.settings.joints.clone()).unwrap_or_else(|| state.name.clone());
+                let order: Vec<usize> = (names.iter())
+                    .filter_map(|n| state.name.iter().position(|s| s == n))
+                    .collect();
+                let q: Vec<f64> = order.iter().map(|&i| state.position[i]).collect();
+                let rest = vec![0.0; q.len()];
+                p.publish(trajectory(
+                    header,
+                    names,
+                    &q,
+                    &rest,
+                    self.run.view().period_s(),
+                ))
+            }
+            CommandOut::Twist {
+                twist,
+                gripper,
+                grip,
+            } => {
+                gripper.publish(Float64MultiArray {
+                    data: vec![*grip],
+                    ..Default::default()
+                })?;
+                twist.publish(TwistStamped {
+                    header,
+                    twist: Twist::default(),
+                })
+            }
+        }
+    }
+}
+
+/// A one-point trajectory: the joints at `q`, moving at `qd`, one period `dt` on.
+fn trajectory(
+    header: Header,
+    names: Vec<String>,
+    q: &[f64],
+    qd: &[f64],
+    dt: f64,
+) -> JointTrajectory {
+    JointTrajectory {
+        header,
+        joint_names: names,
+        points: vec![JointTrajectoryPoint {
+            positions: q.to_vec(),
+            velocities: qd.to_vec(),
+            accelerations: Vec::new(),
+            effort: Vec::new(),
+            time_from_start: crate::ros2::msg::Duration::from_secs(dt),
+        }],
     }
 }
 
@@ -380,23 +495,19 @@ pub fn run_over_ros2(
     tree: &Path,
     scene: &Path,
     overrides: &[String],
-    (first, count, seed): (usize, usize, u64),
+    span: (usize, usize, u64),
     stop: bool,
     done: &dyn Fn(bool),
 ) -> Result<Report, Ros2Failure> {
     let (_, kind) = crate::run::plan_tree(tree)?;
     match kind.name() {
-        "hockey" => run_kind::<crate::task::ObservedTable>(
-            tree,
-            scene,
-            overrides,
-            (first, count, seed),
-            stop,
-            done,
-        ),
+        "hockey" => {
+            run_kind::<crate::task::ObservedTable>(tree, scene, overrides, span, stop, done)
+        }
+        "arm" => run_kind::<crate::task::ObservedArm>(tree, scene, overrides, span, stop, done),
         other => Err(Ros2Failure::Load(file_error(
             tree,
-            format!("a tree over ROS 2 is built for hockey trees; this tree is of kind `{other}`"),
+            format!("a tree over ROS 2 is built for arm and hockey trees, not `{other}`"),
         ))),
     }
 }

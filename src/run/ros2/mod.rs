@@ -16,6 +16,7 @@
 //! for them) and the robot answers each episode's end with its referee's verdict. A peer that
 //! only publishes commands (a stock ROS 2 node) drives the served robot all the same.
 
+mod arm;
 mod control;
 mod protocol;
 mod serve;

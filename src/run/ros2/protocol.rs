@@ -2,6 +2,15 @@
 
 use serde::{Deserialize, Serialize};
 
+/// The tree's blackboard strings, for a reset request: what a goal may name.
+pub(super) fn blackboard_strings(
+    plan: &crate::bt::Plan,
+) -> std::collections::BTreeMap<String, String> {
+    (plan.slots.iter())
+        .filter_map(|s| Some((s.name.clone(), plan.blackboard_string(&s.name)?)))
+        .collect()
+}
+
 /// Controller to robot, on the `episode` topic.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -16,6 +25,10 @@ pub enum EpisodeRequest {
         seed: u64,
         /// Tick reports come before each command.
         ticks_reported: bool,
+        /// The tree's blackboard strings a scene's goal may name (`on_top: {object:
+        /// "{source}"}`), which the robot's referee resolves it with.
+        #[serde(default)]
+        blackboard: std::collections::BTreeMap<String, String>,
     },
     /// The controller is done: the robot stops serving.
     Stop,

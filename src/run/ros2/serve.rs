@@ -14,11 +14,15 @@ use super::protocol::{EpisodeRequest, TickReport, VerdictMsg};
 use crate::bt::LoadErrors;
 use crate::robot::Model;
 use crate::ros2::msg::{
-    Clock, Header, JointState, JointTrajectory, Quaternion, Text, TfMessage, Time, Transform,
-    TransformStamped, Vector3,
+    Clock, Float64MultiArray, Header, JointState, JointTrajectory, Quaternion, Text, TfMessage,
+    Time, Transform, TransformStamped, TwistStamped, Vector3,
 };
 use crate::ros2::{Node, Publisher, Ros2Error, Ros2Settings, Subscription};
 use crate::task::Scene;
+
+/// How long a node stays after its last message, so it is delivered (RustDDS drops a
+/// writer's unacknowledged samples with it).
+pub(super) const LINGER: Duration = Duration::from_millis(500);
 
 /// Why serving stopped.
 #[derive(Debug, thiserror::Error)]
@@ -51,21 +55,50 @@ pub struct ServeSummary {
     pub abandoned: usize,
 }
 
+/// The command a served robot executes each period.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Drive {
+    /// A joint reference (`trajectory_msgs/JointTrajectory`, one point).
+    JointReference,
+    /// A task-space twist over the period (`geometry_msgs/TwistStamped`, base frame) and a
+    /// gripper command (`std_msgs/Float64MultiArray`, one value: > 0 closes).
+    Twist,
+}
+
 /// A scene kind's world as a driver serves it: the robot's encoders, the objects' poses, and
 /// the command it executes.
 pub(super) trait Served: Scene {
+    /// The command it takes.
+    const DRIVE: Drive;
     /// Reads the scene at `scene` with `overrides` (`--world`), for serving.
     fn read(
         scene: &Path,
         overrides: &[String],
     ) -> Result<(Self::Config, Arc<Model>, Ros2Settings), LoadErrors>;
-    /// The arm's joint positions and velocities from the encoders, in the model's order.
+    /// The scene with its goal's blackboard names (`{source}`) resolved from the controller's
+    /// tree; an error names what is missing.
+    fn resolve(
+        config: &Self::Config,
+        _blackboard: &std::collections::BTreeMap<String, String>,
+    ) -> Result<Option<Self::Config>, String> {
+        let _ = config;
+        Ok(None)
+    }
+    /// The names of the joints [`Served::encoders`] gives, from the robot model.
+    fn joint_names(&self, model: &Model) -> Vec<String>;
+    /// The joint positions and velocities from the encoders, as a driver publishes them.
     fn encoders(&self) -> (Vec<f64>, Vec<f64>);
     /// Each object's tf child frame name (scene name) and pose in the world frame.
     fn poses(&self) -> Vec<(String, Isometry3<f64>)>;
     /// Applies a joint reference (positions and velocities at the period's end, in the model's
     /// order); false if refused.
-    fn joint_reference(&mut self, q: &[f64], qd: &[f64]) -> bool;
+    fn joint_reference(&mut self, _q: &[f64], _qd: &[f64]) -> bool {
+        false
+    }
+    /// Applies a period's displacement and turn (base frame) and the gripper; false if refused.
+    fn displacement(&mut self, _d: [f64; 3], _turn: [f64; 3], _grip: f64) -> bool {
+        false
+    }
     /// The scene plays on after the tree finishes.
     fn plays(&self) -> bool {
         self.plays_on()
@@ -78,9 +111,71 @@ struct Wire {
     tf: Publisher<TfMessage>,
     clock: Publisher<Clock>,
     verdict: Publisher<Text>,
-    command: Subscription<JointTrajectory>,
+    command: Command,
     episode: Subscription<Text>,
     tree_state: Subscription<Text>,
+}
+
+/// The command's subscriptions.
+enum Command {
+    Trajectory(Subscription<JointTrajectory>),
+    Twist {
+        twist: Subscription<TwistStamped>,
+        gripper: Subscription<Float64MultiArray>,
+        /// The gripper's last command (open until one comes).
+        grip: f64,
+    },
+}
+
+/// One period's command, as received.
+enum Received {
+    Trajectory(JointTrajectory),
+    Twist(TwistStamped, f64),
+}
+
+impl Command {
+    /// The next command stamped `stamp` (or zero: a hold), waiting up to `wait`.
+    fn wait(&mut self, stamp: Time, wait: Duration) -> Result<Option<Received>, Ros2Error> {
+        let fits = |t: Time| t == stamp || t == Time::default();
+        match self {
+            Command::Trajectory(s) => Ok(s
+                .wait(wait)?
+                .filter(|c| fits(c.header.stamp))
+                .map(Received::Trajectory)),
+            Command::Twist {
+                twist,
+                gripper,
+                grip,
+            } => {
+                let Some(t) = twist.wait(wait)?.filter(|c| fits(c.header.stamp)) else {
+                    return Ok(None);
+                };
+                // The gripper's command is published before the twist: the latest one holds.
+                while let Some(g) = gripper.take()? {
+                    if let Some(&v) = g.data.first() {
+                        *grip = v;
+                    }
+                }
+                Ok(Some(Received::Twist(t, *grip)))
+            }
+        }
+    }
+
+    fn drain(&mut self) -> Result<(), Ros2Error> {
+        match self {
+            Command::Trajectory(s) => while s.take()?.is_some() {},
+            Command::Twist {
+                twist,
+                gripper,
+                grip,
+            } => {
+                while twist.take()?.is_some() {}
+                while gripper.take()?.is_some() {}
+                *grip = -1.0;
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Serves the scene file `scene` (its `ros2:` section, or the defaults) as a ROS 2 robot until
@@ -94,11 +189,10 @@ pub fn serve(
     let kind = super::super::kinds::scene_kind_of(scene)?;
     match kind {
         "hockey" => serve_kind::<crate::task::HockeyEnv>(scene, overrides, episodes, idle),
+        "arm" => serve_kind::<crate::task::ArmEnv>(scene, overrides, episodes, idle),
         other => Err(ServeError::Load(super::super::loaded::file_error(
             scene,
-            format!(
-                "serving over ROS 2 is built for hockey scenes; this scene is of kind `{other}`"
-            ),
+            format!("serving over ROS 2 is built for arm and hockey scenes, not `{other}`"),
         ))),
     }
 }
@@ -110,17 +204,25 @@ fn serve_kind<S: Served>(
     idle: Duration,
 ) -> Result<ServeSummary, ServeError> {
     let (config, model, settings) = S::read(scene, overrides)?;
-    let names: Vec<String> = settings
-        .joints
-        .clone()
-        .unwrap_or_else(|| model.bodies.iter().map(|b| b.joint.clone()).collect());
+    let mut names: Option<Vec<String>> = settings.joints.clone().map(|mut j| {
+        j.extend(settings.fingers.iter().cloned());
+        j
+    });
     let mut node = Node::open("arbor_robot", settings.domain(), &settings.qos)?;
+    let command = match S::DRIVE {
+        Drive::JointReference => Command::Trajectory(node.subscription(&settings.command)?),
+        Drive::Twist => Command::Twist {
+            twist: node.subscription(&settings.command)?,
+            gripper: node.subscription(&settings.gripper)?,
+            grip: -1.0,
+        },
+    };
     let mut wire = Wire {
         joint_states: node.publisher(&settings.joint_states)?,
         tf: node.publisher(&settings.tf)?,
         clock: node.publisher(&settings.clock)?,
         verdict: node.publisher(&settings.verdict)?,
-        command: node.subscription(&settings.command)?,
+        command,
         episode: node.subscription(&settings.episode)?,
         tree_state: node.subscription(&settings.tree_state)?,
     };
@@ -132,6 +234,9 @@ fn serve_kind<S: Served>(
     let mut judged = std::collections::HashSet::new();
     loop {
         if episodes.is_some_and(|n| summary.verdicts.len() >= n) {
+            // The last verdict must reach the controller before this node goes: a reliable
+            // writer dropped at once takes its unacknowledged samples with it.
+            let _ = next_request(&mut wire.episode, LINGER)?;
             return Ok(summary);
         }
         let request = match pending.take() {
@@ -146,34 +251,36 @@ fn serve_kind<S: Served>(
                 }
             },
         };
-        let (index, seed, reported) = match request {
+        let (index, seed, reported, blackboard) = match request {
             EpisodeRequest::Stop => return Ok(summary),
             EpisodeRequest::Reset {
                 index,
                 seed,
                 ticks_reported,
-            } => (index, seed, ticks_reported),
+                blackboard,
+            } => (index, seed, ticks_reported, blackboard),
         };
         if judged.contains(&(index, seed)) {
             continue;
         }
+        let build = |error: String| ServeError::Build { index, error };
+        let resolved = S::resolve(&config, &blackboard).map_err(build)?;
+        let episode_seed = super::super::episode_seed(seed, index);
         let mut env = S::build(
-            &config,
+            resolved.as_ref().unwrap_or(&config),
             model.clone(),
-            super::super::episode_seed(seed, index),
+            episode_seed,
         )
-        .map_err(|e| ServeError::Build {
-            index,
-            error: e.to_string(),
-        })?;
+        .map_err(|e| build(e.to_string()))?;
         // Commands of an earlier episode still queued are not this one's.
-        while wire.command.take()?.is_some() {}
+        wire.command.drain()?;
         while wire.tree_state.take()?.is_some() {}
+        let names = names.get_or_insert_with(|| env.joint_names(&model));
         match run_episode(
             &mut env,
             &mut wire,
             &settings,
-            &names,
+            names,
             (index, seed),
             reported,
             (timeout, idle),
@@ -245,21 +352,19 @@ fn run_episode<S: Served>(
             if let Some(m) = wire.episode.take()?
                 && let Ok(r) = serde_json::from_str::<EpisodeRequest>(&m.data)
             {
-                let again = EpisodeRequest::Reset {
-                    index,
-                    seed,
-                    ticks_reported: reported,
-                };
-                if r != again {
+                let again = matches!(&r, EpisodeRequest::Reset { index: i, seed: s, .. }
+                    if (*i, *s) == (index, seed));
+                if !again {
                     return Ok(Ended::Interrupted(r));
                 }
             }
-            match wire.command.wait(timeout.min(Duration::from_millis(50)))? {
-                Some(c) if c.header.stamp == stamp || c.header.stamp == Time::default() => {
-                    break c;
-                }
-                Some(_) => continue, // an answer to an earlier state
-                None => continue,    // the controller is slow or gone: the world waits
+            // None: an answer to an earlier state, or the controller is slow or gone (the
+            // world waits).
+            if let Some(c) = wire
+                .command
+                .wait(stamp, timeout.min(Duration::from_millis(50)))?
+            {
+                break c;
             }
         };
         if reported {
@@ -278,9 +383,21 @@ fn run_episode<S: Served>(
                 }
             }
         }
-        match joint_reference(&command, names) {
-            Some((q, qd)) if env.joint_reference(&q, &qd) => {}
-            _ => refused += 1,
+        let applied = match &command {
+            Received::Trajectory(c) => {
+                joint_reference(c, names).is_some_and(|(q, qd)| env.joint_reference(&q, &qd))
+            }
+            Received::Twist(t, grip) => {
+                let dt = env.control_period_s();
+                let (v, w) = (t.twist.linear, t.twist.angular);
+                let d = [v.x * dt, v.y * dt, v.z * dt];
+                let r = [w.x * dt, w.y * dt, w.z * dt];
+                tracing::debug!(tick, ?d, ?r, grip, "twist applied");
+                d.iter().chain(&r).all(|x| x.is_finite()) && env.displacement(d, r, *grip)
+            }
+        };
+        if !applied {
+            refused += 1;
         }
         env.step_period();
         let finished = tree_status != "RUNNING";

@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use nalgebra::Isometry3;
 
-use super::serve::Served;
+use super::serve::{Drive, Served};
 use crate::bt::LoadErrors;
 use crate::robot::Model;
 use crate::ros2::Ros2Settings;
@@ -14,6 +14,8 @@ use crate::run::kinds::{HockeyKind, Kind, KindOf};
 use crate::task::{HockeyEnv, HockeyView};
 
 impl Served for HockeyEnv {
+    const DRIVE: Drive = Drive::JointReference;
+
     fn read(
         scene: &Path,
         overrides: &[String],
@@ -28,6 +30,10 @@ impl Served for HockeyEnv {
         config.outside = None;
         let settings = config.ros2.clone().unwrap_or_default();
         Ok((config, model, settings))
+    }
+
+    fn joint_names(&self, model: &Model) -> Vec<String> {
+        model.bodies.iter().map(|b| b.joint.clone()).collect()
     }
 
     fn encoders(&self) -> (Vec<f64>, Vec<f64>) {

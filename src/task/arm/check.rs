@@ -112,6 +112,9 @@ impl ArmScene {
         if let Some(o) = &self.outside {
             c.under("outside", |c| o.check(self, c));
         }
+        if let Some(r) = &self.ros2 {
+            c.under("ros2", |c| r.check(c));
+        }
         c.finish()
     }
 

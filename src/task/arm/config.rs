@@ -433,6 +433,9 @@ pub struct ArmScene {
     /// (`outside.rs`). Without it the scene is arbor's own Rapier world.
     #[serde(default)]
     pub outside: Option<super::outside::Outside>,
+    /// The arm over ROS 2: topics, frames, QoS (`run-tree --ros2`, docs/ros2.md).
+    #[serde(default)]
+    pub ros2: Option<crate::ros2::Ros2Settings>,
 }
 
 fn default_hz() -> f64 {

@@ -177,6 +177,51 @@ impl ArmView for ArmEnv {
 }
 
 impl ArmEnv {
+    /// The encoders as a robot driver publishes them: the arm's joints, then the fingers', as
+    /// model joint indices with their positions and velocities.
+    pub fn encoder_state(&self) -> (Vec<usize>, Vec<f64>, Vec<f64>) {
+        let s = self.world.robot_state(self.robot);
+        let joints: Vec<usize> = (self.osc.joints().iter())
+            .chain(self.gripper.fingers())
+            .copied()
+            .collect();
+        let q = joints.iter().map(|&i| s.q[i]).collect();
+        let qd = joints.iter().map(|&i| s.qd[i]).collect();
+        (joints, q, qd)
+    }
+
+    /// Every movable object's true pose, world frame (what a served arm publishes on `/tf`).
+    pub fn true_object_poses(&self) -> Vec<(String, Isometry3<f64>)> {
+        let truth = self.truth();
+        (self.movable.iter())
+            .filter_map(|n| Some((n.clone(), truth.pose(n)?)))
+            .collect()
+    }
+
+    /// The robot's base in the world.
+    pub fn base_pose(&self) -> Isometry3<f64> {
+        self.base
+    }
+
+    /// Commands the coming period as a task-space driver takes it (robosuite's OSC_POSE delta,
+    /// MoveIt Servo's twist over one period): the grip point's displacement `d` (m) and the
+    /// tool's turn (axis-angle, rad), world frame, and the gripper (`grip` > 0 closes). The
+    /// displacement is a fraction of the OSC's step, as a leaf's; the turn's part about the
+    /// vertical turns the yaw goal (this arm's OSC keeps the start tilt, as its leaves do).
+    pub fn command_displacement(&mut self, d: &Vector3<f64>, turn: &Vector3<f64>, grip: f64) {
+        let step = self.osc.gains().max_step_m;
+        let delta = [d.x / step, d.y / step, d.z / step];
+        self.set_command(ArmCommand { delta, grip });
+        let tool = self.kinematics().tool.rotation;
+        let goal = nalgebra::UnitQuaternion::from_scaled_axis(*turn) * tool;
+        let (_, _, yaw) = (goal * self.osc.start_rotation().inverse()).euler_angles();
+        // Continued from the yaw now asked for, so a turn past ±π does not wrap back.
+        let now = self.osc.yaw();
+        let wrapped = now + (yaw - now + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+            - std::f64::consts::PI;
+        self.osc.set_yaw(wrapped);
+    }
+
     /// After each control period: hands the true poses of the movable objects to the faults'
     /// observer with the tool's pose of the same moment after them (the encoders', kept with
     /// the camera frame of its time stamp), updates the gripper's object detection, and takes

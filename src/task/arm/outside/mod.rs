@@ -69,6 +69,8 @@ struct Knowledge {
 pub struct ObservedArm {
     know: Knowledge,
     outside: Outside,
+    /// The scene's `ros2:` section, if any.
+    ros2: Option<crate::ros2::Ros2Settings>,
     /// The OSC's goals (the yaw turned at its rate limit); at the torque level its torques too.
     /// Made afresh from each episode's first observation, so it holds the start orientation
     /// and posture the world started in.
@@ -105,6 +107,7 @@ impl ObservedArm {
         let kinematics = kinematics_of(&know, know.q0.clone());
         let osc = osc_at(&know, &kinematics.q)?;
         Ok(ObservedArm {
+            ros2: scene.ros2.clone(),
             held: vec![false; know.movable.len()],
             qd: vec![0.0; know.model.dof()],
             know,
@@ -117,6 +120,38 @@ impl ObservedArm {
             closed_for: 0,
             refused: 0,
         })
+    }
+
+    /// The scene file's `ros2:` section, if it has one.
+    pub fn ros2(&self) -> Option<&crate::ros2::Ros2Settings> {
+        self.ros2.as_ref()
+    }
+
+    /// A task-space `action` (as [`ObservedArm::action`] gives it) as what it asks of the
+    /// coming period: the grip point's displacement (m) and the tool's turn (axis-angle, rad),
+    /// both in the robot's base frame, and the gripper's command value; `None` at the torque
+    /// level.
+    pub fn displacement_of(&self, action: &[f64]) -> Option<([f64; 3], [f64; 3], f64)> {
+        let cm = &self.outside.command;
+        if cm.level != Level::TaskSpace {
+            return None;
+        }
+        let step = cm.max_step_m.unwrap_or(self.know.gains.max_step_m);
+        let turn = cm.max_rotation_rad.unwrap_or(1.0);
+        let (mut d, mut r, mut grip) = ([0.0; 3], [0.0; 3], cm.grip.open);
+        for (s, &a) in cm.action.iter().zip(action) {
+            match s {
+                Slot::Dx => d[0] = a * step,
+                Slot::Dy => d[1] = a * step,
+                Slot::Dz => d[2] = a * step,
+                Slot::Rx => r[0] = a * turn,
+                Slot::Ry => r[1] = a * turn,
+                Slot::Rz => r[2] = a * turn,
+                Slot::Grip => grip = a,
+                Slot::Zero => {}
+            }
+        }
+        Some((d, r, grip))
     }
 
     /// The robot's name in arbor's model of it (a dataset's `robot_type`).
