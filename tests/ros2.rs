@@ -106,6 +106,13 @@ fn the_hockey_hit_runs_over_ros2_between_two_processes_as_it_runs_in_one() {
         over["subtasks"][hit]["attempts"],
         alone["subtasks"][hit]["attempts"]
     );
+    // The served referee's serve outcomes reach the report: one serve an episode.
+    let served: u64 = ["scored", "conceded", "stopped", "other"]
+        .iter()
+        .map(|k| over["serves"][k].as_u64().unwrap())
+        .sum();
+    assert_eq!(served, 20, "{over}");
+    assert!(over["serves"]["scored"].as_u64().unwrap() >= 19, "{over}");
 }
 
 #[test]
@@ -155,6 +162,58 @@ fn the_scripted_stack_runs_over_ros2_between_two_processes_as_it_runs_in_one() {
     assert_eq!(over["successes"], 20, "over ROS 2: {over}");
     assert_eq!(alone["successes"], 20, "in one process: {alone}");
     // The same leaves, the same outcomes, leaf by leaf.
+    assert_eq!(over["subtasks"], alone["subtasks"]);
+}
+
+/// The torque level: the served arm takes its joint torques each physics step, as a
+/// `ros2_control` effort controller does, from arbor's OSC in the controller.
+#[test]
+fn the_scripted_stack_runs_over_ros2_at_the_torque_level() {
+    let domain = 67;
+    let robot = run_tree(domain)
+        .args([
+            "serve",
+            "scenes/ros2/stack_torque.yaml",
+            "--ros2",
+            "--idle-s",
+            "60",
+        ])
+        .args(["--episodes", "10"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run-tree serve starts");
+    let over = run_tree(domain)
+        .args([
+            "trees/stack.yaml",
+            "--ros2",
+            "scenes/ros2/stack_torque.yaml",
+        ])
+        .args(["--episodes", "10", "--seed", "13", "--json", "-"])
+        .args(["--world", "ros2.timeout_s=10"])
+        .output()
+        .expect("the controller runs");
+    let robot = finish(robot, Duration::from_secs(30));
+    let alone = Command::new(env!("CARGO_BIN_EXE_run-tree"))
+        .args([
+            "trees/stack.yaml",
+            "--episodes",
+            "10",
+            "--seed",
+            "13",
+            "--json",
+            "-",
+        ])
+        .output()
+        .expect("run-tree runs");
+    let (over, alone) = (json_of(&over), json_of(&alone));
+    assert!(
+        robot.status.success(),
+        "{}",
+        String::from_utf8_lossy(&robot.stderr)
+    );
+    assert_eq!(over["world"]["level"], "torque", "{over}");
+    assert_eq!(over["successes"], 10, "over ROS 2: {over}");
     assert_eq!(over["subtasks"], alone["subtasks"]);
 }
 
@@ -246,6 +305,96 @@ fn a_robot_that_falls_silent_fails_the_episode_and_is_commanded_to_hold() {
     assert!(why.contains("lost connection"), "{why}");
     assert!(why.contains("/joint_states"), "{why}");
     assert_eq!(answered, 3);
+}
+
+/// A live robot (a driver that knows nothing of arbor's episodes): its clock far from zero, its
+/// joint states twice as fast as the control rate. The controller starts on its stream, ticks
+/// once a control period, and ends when the tree finishes, leaving the robot a hold.
+#[test]
+fn a_live_robot_is_controlled_from_its_stream_at_the_control_rate() {
+    let domain = 66;
+    let controller = run_tree(domain)
+        .args([
+            "tests/fixtures/ros2/ready.yaml",
+            "--ros2",
+            SCENE,
+            "--json",
+            "-",
+        ])
+        .args([
+            "--world",
+            "ros2.handshake=false",
+            "--world",
+            "ros2.timeout_s=10",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the controller starts");
+    let mut node = Node::open("live_robot", domain, &Ros2Qos::default()).unwrap();
+    let states = node.publisher::<JointState>("/joint_states").unwrap();
+    let tf = node.publisher::<TfMessage>("/tf").unwrap();
+    let mut episode = node.subscription::<Text>("/arbor/episode").unwrap();
+    let mut command = node
+        .subscription::<JointTrajectory>("/arbor/joint_trajectory")
+        .unwrap();
+    let names: Vec<String> = (1..=3)
+        .map(|i| format!("planar_robot_1/joint_{i}"))
+        .collect();
+    // The scene's start pose: the mallet at home, at rest.
+    let q = vec![-1.1557, 1.3002, 1.4428];
+    let mut commands = Vec::new();
+    let mut hold = None;
+    let start = Instant::now();
+    let mut t = 1000.0;
+    while hold.is_none() && start.elapsed() < Duration::from_secs(30) {
+        let mut tr = arbor::ros2::msg::TransformStamped::default();
+        tr.header.stamp = Time::from_secs(t);
+        tr.header.frame_id = "table".into();
+        tr.child_frame_id = "puck".into();
+        tr.transform.translation.x = 0.5;
+        tf.publish(TfMessage {
+            transforms: vec![tr],
+        })
+        .unwrap();
+        states
+            .publish(JointState {
+                header: Header {
+                    stamp: Time::from_secs(t),
+                    frame_id: String::new(),
+                },
+                name: names.clone(),
+                position: q.clone(),
+                velocity: vec![0.0; 3],
+                effort: Vec::new(),
+            })
+            .unwrap();
+        while let Some(c) = command.wait(Duration::from_millis(5)).unwrap() {
+            if c.header.stamp == Time::default() {
+                hold = Some(c);
+            } else {
+                commands.push(c.header.stamp.secs());
+            }
+        }
+        t += 0.01;
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let out = finish(controller, Duration::from_secs(20));
+    let report = json_of(&out);
+    assert_eq!(out.status.code(), Some(0), "{report}");
+    assert_eq!(report["successes"], 1, "{report}");
+    assert!(
+        episode.take().unwrap().is_none(),
+        "a live robot is asked for no episode"
+    );
+    let hold = hold.expect("a hold when the tree has finished");
+    assert_eq!(hold.points[0].positions, q);
+    assert!(!commands.is_empty(), "the tree ticked on the stream");
+    // One tick a control period (20 ms) of the robot's clock, not one a state (10 ms).
+    for w in commands.windows(2) {
+        assert!(w[1] - w[0] > 0.015, "ticks {:.3} s apart", w[1] - w[0]);
+    }
+    assert!(commands[0] >= 1000.0, "started on the stream's clock");
 }
 
 #[test]

@@ -57,6 +57,12 @@ pub struct Ros2Settings {
     /// QoS of every topic.
     #[serde(default)]
     pub qos: Ros2Qos,
+    /// The robot speaks arbor's episode protocol (arbor's served world, default): each
+    /// episode is asked for and judged by its referee. False: a live robot (a real driver):
+    /// the episode starts at its next joint state, whatever the stamp, and ends when the tree
+    /// finishes, judged by the tree's status.
+    #[serde(default = "d_handshake")]
+    pub handshake: bool,
     /// No joint state for this long fails the episode and commands a hold, s.
     #[serde(default = "d_timeout")]
     pub timeout_s: f64,
@@ -129,6 +135,9 @@ fn d_world_frame() -> String {
 }
 fn d_depth() -> u32 {
     10
+}
+fn d_handshake() -> bool {
+    true
 }
 fn d_timeout() -> f64 {
     1.0

@@ -15,8 +15,9 @@ mod puck;
 mod scene;
 
 pub use arm::{
-    ArmCommand, ArmEnv, ArmRobot, ArmScene, ArmTruth, ArmView, Beside, Bin, Clutter, Fixture, Hand,
-    Object, Placement, PlacementRules, Region, RegionSpec, Rule, Shape, Start, Table, Trace,
+    ArmCommand, ArmEnv, ArmRobot, ArmScene, ArmTruth, ArmView, Beside, Bin, Clutter, Drive,
+    Fixture, Hand, Object, Placement, PlacementRules, Region, RegionSpec, Rule, Shape, Start,
+    Table, Trace,
 };
 pub use arm::{
     CommandMap, FingerKeys, GripValues, JointKeys, Level, ObservationMap, ObservedArm, Outside,

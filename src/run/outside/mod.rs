@@ -53,9 +53,34 @@ pub trait OutsideWorld: Context + PolicyScene + Sized + 'static {
     fn final_positions(&self) -> Vec<(String, [f64; 3])>;
     /// Learned actions the policy guard refused this episode.
     fn refused_actions(&self) -> u64;
+    /// `outcome` with the world's serves (by their report names, `scored`); an error names
+    /// one the kind has not. A kind without serves refuses any.
+    fn with_serves(_outcome: &mut Self::Outcome, serves: &[String]) -> Result<(), OutsideError> {
+        match serves.first() {
+            None => Ok(()),
+            Some(s) => Err(OutsideError::UnknownServe(s.clone())),
+        }
+    }
     /// The scene file's `ros2:` section, if it has one (a world reached over ROS 2).
     fn ros2(&self) -> Option<&crate::ros2::Ros2Settings> {
         None
+    }
+    /// Torque level: the arm's joint torques for the observation's joint state, one physics
+    /// step of `dt_s` on; `None` for other levels.
+    fn joint_torques(
+        &mut self,
+        _obs: &Observation,
+        _dt_s: f64,
+    ) -> Option<Result<Vec<f64>, ObservationError>> {
+        None
+    }
+    /// The gripper's command value in `action`, if the world has a gripper.
+    fn grip_of(&self, _action: &[f64]) -> Option<f64> {
+        None
+    }
+    /// The world's physics step, s (the control period if arbor knows none).
+    fn physics_dt_s(&self) -> f64 {
+        self.period_s()
     }
     /// A task-space action as the coming period's displacement (m) and turn (rad), in the
     /// robot's base frame, and the gripper's command value; `None` for other levels.
@@ -106,6 +131,11 @@ pub enum OutsideError {
         /// Why.
         error: String,
     },
+    /// A serve outcome the world's kind has not.
+    #[error(
+        "`{0}` is not a serve outcome of this world (the table's: scored, conceded, stopped, other)"
+    )]
+    UnknownServe(String),
     /// `torques` on a world whose command is task-space.
     #[error(
         "the scene's `outside.command.level` is task_space: the world's controller makes the torques"
@@ -371,6 +401,16 @@ impl<W: OutsideWorld> OutsideRun<W> {
             .collect()
     }
 
+    /// Torque level, any world: the arm's joint torques for the observation's joint state,
+    /// one physics step of `dt_s` on.
+    pub fn torques_of(&mut self, obs: &Observation, dt_s: f64) -> Result<Vec<f64>, OutsideError> {
+        let tick = self.world.ticks();
+        match self.world.joint_torques(obs, dt_s) {
+            None => Err(OutsideError::NotTorque),
+            Some(r) => r.map_err(|error| OutsideError::Observation { tick, error }),
+        }
+    }
+
     /// The tree's status now (`None` before the first reset).
     pub fn status(&self) -> Option<Status> {
         self.current?;
@@ -393,7 +433,20 @@ impl<W: OutsideWorld> OutsideRun<W> {
         detail: &str,
         violations: &[String],
     ) -> Result<(), OutsideError> {
-        let outcome = self.world.outcome(violations)?;
+        self.close_served(success, detail, violations, &[])
+    }
+
+    /// [`OutsideRun::close_judged`], with how each serve ended as the world's referee saw it
+    /// (`scored`, `conceded`, …), for the report's serve counts.
+    pub fn close_served(
+        &mut self,
+        success: bool,
+        detail: &str,
+        violations: &[String],
+        serves: &[String],
+    ) -> Result<(), OutsideError> {
+        let mut outcome = self.world.outcome(violations)?;
+        W::with_serves(&mut outcome, serves)?;
         let Some((index, seed)) = self.current.take() else {
             return Ok(());
         };

@@ -37,6 +37,20 @@ impl OutsideWorld for ObservedArm {
     fn displacement_of(&self, action: &[f64]) -> Option<([f64; 3], [f64; 3], f64)> {
         ObservedArm::displacement_of(self, action)
     }
+    fn joint_torques(
+        &mut self,
+        obs: &Observation,
+        dt_s: f64,
+    ) -> Option<Result<Vec<f64>, ObservationError>> {
+        (self.outside().command.level == crate::task::Level::Torque)
+            .then(|| ObservedArm::torques(self, obs, dt_s))
+    }
+    fn grip_of(&self, action: &[f64]) -> Option<f64> {
+        Some(ObservedArm::grip_of(self, action))
+    }
+    fn physics_dt_s(&self) -> f64 {
+        ObservedArm::physics_dt_s(self)
+    }
     fn finish_period(&mut self, running: bool) -> Vec<f64> {
         if !running {
             // A finished tree commands nothing more: the hand holds where it is.
@@ -137,6 +151,21 @@ impl OutsideWorld for ObservedTable {
     }
     fn refused_actions(&self) -> u64 {
         self.actions_refused
+    }
+    fn with_serves(outcome: &mut HockeyOutcome, serves: &[String]) -> Result<(), OutsideError> {
+        use crate::task::ServeOutcome;
+        let all = [
+            ServeOutcome::Scored,
+            ServeOutcome::Conceded,
+            ServeOutcome::Stopped,
+            ServeOutcome::Other,
+        ];
+        for s in serves {
+            let o = (all.iter().find(|o| o.name() == s.as_str()))
+                .ok_or_else(|| OutsideError::UnknownServe(s.clone()))?;
+            outcome.serves.push(*o);
+        }
+        Ok(())
     }
     fn outcome(&self, violations: &[String]) -> Result<HockeyOutcome, OutsideError> {
         let mut kinds = Vec::new();

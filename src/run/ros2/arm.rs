@@ -13,21 +13,23 @@ use crate::bt::LoadErrors;
 use crate::robot::Model;
 use crate::ros2::Ros2Settings;
 use crate::run::kinds::{ArmKind, Kind, KindOf};
-use crate::task::ArmEnv;
+use crate::task::{ArmCommand, ArmEnv, ArmView, Level};
 
 impl Served for ArmEnv {
-    const DRIVE: Drive = Drive::Twist;
-
     fn read(
         scene: &Path,
         overrides: &[String],
-    ) -> Result<(Self::Config, Arc<Model>, Ros2Settings), LoadErrors> {
+    ) -> Result<(Self::Config, Arc<Model>, Ros2Settings, Drive), LoadErrors> {
         let (mut config, model) =
             super::read_scene::<ArmKind>(&KindOf::<ArmKind>::new() as &dyn Kind, scene, overrides)?;
-        // Served, the world is arbor's own: the `outside:` section is the controller's.
-        config.outside = None;
+        // Served, the world is arbor's own: the `outside:` section is the controller's, and
+        // its command level says what the robot takes.
+        let drive = match config.outside.take().map(|o| o.command.level) {
+            Some(Level::Torque) => Drive::Effort,
+            _ => Drive::Twist,
+        };
         let settings = config.ros2.clone().unwrap_or_default();
-        Ok((config, model, settings))
+        Ok((config, model, settings, drive))
     }
 
     fn resolve(
@@ -67,6 +69,15 @@ impl Served for ArmEnv {
 
     fn poses(&self) -> Vec<(String, Isometry3<f64>)> {
         self.true_object_poses()
+    }
+
+    fn drive_period(&mut self, grip: f64, drive: &mut crate::task::Drive<'_>) -> bool {
+        self.set_command(ArmCommand {
+            delta: [0.0; 3],
+            grip,
+        });
+        self.step_driven(Some(drive));
+        true
     }
 
     fn displacement(&mut self, d: [f64; 3], turn: [f64; 3], grip: f64) -> bool {

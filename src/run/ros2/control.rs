@@ -72,6 +72,12 @@ pub struct Ros2Control<W: OutsideWorld> {
 enum CommandOut {
     /// `joint_reference`: a one-point `JointTrajectory`.
     Trajectory(Publisher<JointTrajectory>),
+    /// `torque`: the arm's joint torques each physics step and the gripper's command.
+    Effort {
+        effort: Publisher<Float64MultiArray>,
+        gripper: Publisher<Float64MultiArray>,
+        grip: f64,
+    },
     /// `task_space`: the period's twist (base frame) and the gripper's command.
     Twist {
         twist: Publisher<TwistStamped>,
@@ -107,6 +113,11 @@ impl<W: OutsideWorld> Ros2Control<W> {
             }
             "task_space" => CommandOut::Twist {
                 twist: node.publisher(&settings.command).map_err(ros)?,
+                gripper: node.publisher(&settings.gripper).map_err(ros)?,
+                grip: -1.0,
+            },
+            "torque" => CommandOut::Effort {
+                effort: node.publisher(&settings.command).map_err(ros)?,
                 gripper: node.publisher(&settings.gripper).map_err(ros)?,
                 grip: -1.0,
             },
@@ -159,12 +170,16 @@ impl<W: OutsideWorld> Ros2Control<W> {
             data: serde_json::to_string(&request).expect("a request serialises"),
         };
         // The request is sent again until the robot's first state answers it: the first may
-        // go out before discovery has matched the robot's reader.
+        // go out before discovery has matched the robot's reader. A live robot is asked
+        // nothing: its next state starts the episode, whatever its stamp.
+        let live = !self.settings.handshake;
         let start = Instant::now();
         let first = loop {
-            self.episode.publish(text.clone())?;
+            if !live {
+                self.episode.publish(text.clone())?;
+            }
             if let Some(js) = self.joint_states.wait(RESEND)?
-                && js.header.stamp == Time::default()
+                && (live || js.header.stamp == Time::default())
             {
                 break js;
             }
@@ -177,11 +192,30 @@ impl<W: OutsideWorld> Ros2Control<W> {
             }
         };
         let mut state = first;
-        let obs = self.observation(&state)?;
+        let obs = self.observation(&state, true)?;
         self.run.reset(&obs, index, seed)?;
         let mut changes = 0;
         let mut obs = obs;
+        let torque = matches!(self.command, CommandOut::Effort { .. });
+        let (period, physics) = (self.run.view().period_s(), self.run.view().physics_dt_s());
+        // The tree ticks once a control period; at the torque level the joint states come
+        // each physics step, and each is answered with torques.
+        let mut ticked = state.header.stamp.secs();
+        let mut boundary = true;
         loop {
+            if !boundary {
+                self.effort(&obs, physics)?;
+                match self.next(index, &state, 0.5 * physics)? {
+                    Next::State(js) => {
+                        boundary = js.header.stamp.secs() >= ticked + period - 0.5 * physics;
+                        state = js;
+                        obs = self.observation(&state, boundary)?;
+                        continue;
+                    }
+                    other => return self.end(other, &state),
+                }
+            }
+            ticked = state.header.stamp.secs();
             let action = self.run.act(&obs)?;
             let tick = self.run.view().ticks().saturating_sub(1);
             let new = self.run.changes_since(changes);
@@ -201,29 +235,63 @@ impl<W: OutsideWorld> Ros2Control<W> {
                 .expect("a report serialises"),
             };
             self.send(&state, &action, report)?;
-            match self.next(index, &state)? {
+            if torque {
+                self.effort(&obs, physics)?;
+            }
+            if live && status != "RUNNING" {
+                // No referee on a live robot: the tree's own status is the verdict, and the
+                // robot is left holding where it is.
+                self.hold(&state)?;
+                let detail = format!("the tree's status, {status} (a live robot has no referee)");
+                self.run.close(status == "SUCCESS", &detail);
+                return Ok(());
+            }
+            // A quarter period of slack for a live clock's jitter.
+            let due = if torque { 0.5 * physics } else { 0.75 * period };
+            match self.next(index, &state, due)? {
                 Next::State(js) => {
+                    boundary = !torque || js.header.stamp.secs() >= ticked + period - 0.5 * physics;
                     state = js;
-                    obs = self.observation(&state)?;
+                    obs = self.observation(&state, boundary)?;
                 }
-                Next::Verdict(v) => {
-                    let detail = format!("{} ({} periods)", v.detail, v.ticks);
-                    self.run.close_judged(v.success, &detail, &v.violations)?;
-                    return Ok(());
-                }
-                Next::Lost => {
-                    self.hold(&state)?;
-                    let why = format!(
-                        "lost connection: no joint state on `{}` for {:.2} s; the robot was \
-                         commanded to hold",
-                        self.settings.joint_states, self.settings.timeout_s
-                    );
-                    tracing::warn!("{why}");
-                    self.run.close(false, &why);
-                    return Ok(());
-                }
+                other => return self.end(other, &state),
             }
         }
+    }
+
+    /// Ends the episode at the robot's verdict, or as lost (the robot commanded to hold where
+    /// `state` saw it).
+    fn end(&mut self, next: Next, state: &JointState) -> Result<(), Ros2Run> {
+        match next {
+            Next::State(_) => unreachable!("a state goes on"),
+            Next::Verdict(v) => {
+                let detail = format!("{} ({} periods)", v.detail, v.ticks);
+                (self.run).close_served(v.success, &detail, &v.violations, &v.serves)?;
+            }
+            Next::Lost => {
+                self.hold(state)?;
+                let why = format!(
+                    "lost connection: no joint state on `{}` for {:.2} s; the robot was \
+                     commanded to hold",
+                    self.settings.joint_states, self.settings.timeout_s
+                );
+                tracing::warn!("{why}");
+                self.run.close(false, &why);
+            }
+        }
+        Ok(())
+    }
+
+    /// Torque level: the arm's joint torques for `obs`, one physics step on, published.
+    fn effort(&mut self, obs: &Observation, physics: f64) -> Result<(), Ros2Run> {
+        let tau = self.run.torques_of(obs, physics)?;
+        if let CommandOut::Effort { effort, .. } = &self.command {
+            effort.publish(Float64MultiArray {
+                data: tau,
+                ..Default::default()
+            })?;
+        }
+        Ok(())
     }
 
     /// Tells the robot the run is over.
@@ -240,9 +308,9 @@ impl<W: OutsideWorld> Ros2Control<W> {
         self.run.report(seed)
     }
 
-    /// The next joint state newer than `last`, or the verdict of episode `index`, waiting up
-    /// to the timeout.
-    fn next(&mut self, index: usize, last: &JointState) -> Result<Next, Ros2Run> {
+    /// The next joint state at least `due` s newer than `last`, or the verdict of episode
+    /// `index`, waiting up to the timeout.
+    fn next(&mut self, index: usize, last: &JointState, due: f64) -> Result<Next, Ros2Run> {
         let deadline = Instant::now() + Duration::from_secs_f64(self.settings.timeout_s);
         loop {
             while let Some(v) = self.verdict.take()? {
@@ -256,8 +324,10 @@ impl<W: OutsideWorld> Ros2Control<W> {
             if left.is_zero() {
                 return Ok(Next::Lost);
             }
+            // One tick a control period of the robot's clock (a physics step at the torque
+            // level): a driver publishing faster is sampled.
             if let Some(js) = self.joint_states.wait(left.min(Duration::from_millis(2)))?
-                && js.header.stamp.secs() > last.header.stamp.secs()
+                && js.header.stamp.secs() >= last.header.stamp.secs() + due
             {
                 return Ok(Next::State(js));
             }
@@ -268,15 +338,18 @@ impl<W: OutsideWorld> Ros2Control<W> {
     /// `joint_states.position`, `joint_states.velocity`, and for each frame
     /// `tf.<frame>.position`, `.orientation` (x y z w) and `.velocity` (from its last two
     /// poses).
-    fn observation(&mut self, js: &JointState) -> Result<Observation, Ros2Run> {
+    fn observation(&mut self, js: &JointState, poses: bool) -> Result<Observation, Ros2Run> {
         let t = js.header.stamp.secs();
         let deadline = Instant::now() + Duration::from_secs_f64(self.settings.timeout_s);
         loop {
             while let Some(m) = self.tf.take()? {
                 self.take_poses(&m);
             }
+            // In lockstep the robot's poses of this state's time come with it; a live robot's
+            // camera keeps its own clock, and its latest poses are the observation.
             let current = self.poses.values().any(|p| p.t >= t);
-            if !self.needs_tf || current || Instant::now() > deadline {
+            let live = !self.settings.handshake;
+            if !self.needs_tf || !poses || current || live || Instant::now() > deadline {
                 break;
             }
             if let Some(m) = self.tf.wait(Duration::from_millis(2))? {
@@ -375,6 +448,14 @@ impl<W: OutsideWorld> Ros2Control<W> {
         };
         let dt = self.run.view().period_s();
         match &mut self.command {
+            CommandOut::Effort { gripper, grip, .. } => {
+                *grip = self.run.view().grip_of(action).unwrap_or(-1.0);
+                gripper.publish(Float64MultiArray {
+                    data: vec![*grip],
+                    ..Default::default()
+                })?;
+                self.tree_state.publish(report)?;
+            }
             CommandOut::Trajectory(p) => {
                 self.tree_state.publish(report)?;
                 let n = action.len() / 2;
@@ -445,6 +526,19 @@ impl<W: OutsideWorld> Ros2Control<W> {
                     header,
                     twist: Twist::default(),
                 })
+            }
+            // No torque holds an arm without its next joint state: an empty command leaves
+            // it to its driver's hold (arbor's served arm: gravity compensation).
+            CommandOut::Effort {
+                effort,
+                gripper,
+                grip,
+            } => {
+                gripper.publish(Float64MultiArray {
+                    data: vec![*grip],
+                    ..Default::default()
+                })?;
+                effort.publish(Float64MultiArray::default())
             }
         }
     }

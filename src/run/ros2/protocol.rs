@@ -60,6 +60,9 @@ pub struct VerdictMsg {
     pub failed: Option<String>,
     /// Constraint kinds violated.
     pub violations: Vec<String>,
+    /// How each serve ended (air hockey: `scored`, `conceded`, `stopped`, `other`).
+    #[serde(default)]
+    pub serves: Vec<String>,
     /// Control periods stepped.
     pub ticks: u64,
     /// Commands the robot refused (wrong joints, not finite).

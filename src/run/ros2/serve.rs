@@ -63,18 +63,26 @@ pub(super) enum Drive {
     /// A task-space twist over the period (`geometry_msgs/TwistStamped`, base frame) and a
     /// gripper command (`std_msgs/Float64MultiArray`, one value: > 0 closes).
     Twist,
+    /// The arm's joint torques each physics step (`std_msgs/Float64MultiArray`, as a
+    /// `ros2_control` effort controller takes them) and the gripper command: the joint state
+    /// is published at every physics step.
+    Effort,
 }
 
 /// A scene kind's world as a driver serves it: the robot's encoders, the objects' poses, and
 /// the command it executes.
 pub(super) trait Served: Scene {
-    /// The command it takes.
-    const DRIVE: Drive;
-    /// Reads the scene at `scene` with `overrides` (`--world`), for serving.
+    /// Reads the scene at `scene` with `overrides` (`--world`), for serving: its config, robot,
+    /// ROS 2 settings and the command it takes (by the file's `outside.command.level`).
     fn read(
         scene: &Path,
         overrides: &[String],
-    ) -> Result<(Self::Config, Arc<Model>, Ros2Settings), LoadErrors>;
+    ) -> Result<(Self::Config, Arc<Model>, Ros2Settings, Drive), LoadErrors>;
+    /// One control period under joint torques from outside at each physics step (`drive`),
+    /// the gripper commanded `grip`; false if the kind takes no torques.
+    fn drive_period(&mut self, _grip: f64, _drive: &mut crate::task::Drive<'_>) -> bool {
+        false
+    }
     /// The scene with its goal's blackboard names (`{source}`) resolved from the controller's
     /// tree; an error names what is missing.
     fn resolve(
@@ -98,6 +106,10 @@ pub(super) trait Served: Scene {
     /// Applies a period's displacement and turn (base frame) and the gripper; false if refused.
     fn displacement(&mut self, _d: [f64; 3], _turn: [f64; 3], _grip: f64) -> bool {
         false
+    }
+    /// How each serve of the episode ended, by name (none but for air hockey).
+    fn serves(&self) -> Vec<String> {
+        Vec::new()
     }
     /// The scene plays on after the tree finishes.
     fn plays(&self) -> bool {
@@ -125,6 +137,28 @@ enum Command {
         /// The gripper's last command (open until one comes).
         grip: f64,
     },
+    Effort {
+        effort: Subscription<Float64MultiArray>,
+        gripper: Subscription<Float64MultiArray>,
+        grip: f64,
+    },
+}
+
+impl Command {
+    /// The gripper's latest command (kept from the last period if none came).
+    fn latest_grip(&mut self) -> Result<f64, Ros2Error> {
+        match self {
+            Command::Trajectory(_) => Ok(-1.0),
+            Command::Twist { gripper, grip, .. } | Command::Effort { gripper, grip, .. } => {
+                while let Some(g) = gripper.take()? {
+                    if let Some(&v) = g.data.first() {
+                        *grip = v;
+                    }
+                }
+                Ok(*grip)
+            }
+        }
+    }
 }
 
 /// One period's command, as received.
@@ -142,6 +176,7 @@ impl Command {
                 .wait(wait)?
                 .filter(|c| fits(c.header.stamp))
                 .map(Received::Trajectory)),
+            Command::Effort { .. } => Ok(None),
             Command::Twist {
                 twist,
                 gripper,
@@ -164,6 +199,15 @@ impl Command {
     fn drain(&mut self) -> Result<(), Ros2Error> {
         match self {
             Command::Trajectory(s) => while s.take()?.is_some() {},
+            Command::Effort {
+                effort,
+                gripper,
+                grip,
+            } => {
+                while effort.take()?.is_some() {}
+                while gripper.take()?.is_some() {}
+                *grip = -1.0;
+            }
             Command::Twist {
                 twist,
                 gripper,
@@ -203,16 +247,21 @@ fn serve_kind<S: Served>(
     episodes: Option<usize>,
     idle: Duration,
 ) -> Result<ServeSummary, ServeError> {
-    let (config, model, settings) = S::read(scene, overrides)?;
+    let (config, model, settings, drive) = S::read(scene, overrides)?;
     let mut names: Option<Vec<String>> = settings.joints.clone().map(|mut j| {
         j.extend(settings.fingers.iter().cloned());
         j
     });
     let mut node = Node::open("arbor_robot", settings.domain(), &settings.qos)?;
-    let command = match S::DRIVE {
+    let command = match drive {
         Drive::JointReference => Command::Trajectory(node.subscription(&settings.command)?),
         Drive::Twist => Command::Twist {
             twist: node.subscription(&settings.command)?,
+            gripper: node.subscription(&settings.gripper)?,
+            grip: -1.0,
+        },
+        Drive::Effort => Command::Effort {
+            effort: node.subscription(&settings.command)?,
             gripper: node.subscription(&settings.gripper)?,
             grip: -1.0,
         },
@@ -338,6 +387,63 @@ fn run_episode<S: Served>(
     loop {
         publish_state(env, wire, settings, names)?;
         let tick = env.control_ticks();
+        if matches!(wire.command, Command::Effort { .. }) {
+            if reported && let Some(s) = tick_status(wire, index, tick, timeout)? {
+                tree_status = s;
+            }
+            let grip = wire.command.latest_grip()?;
+            let Wire {
+                joint_states,
+                command: Command::Effort { effort, .. },
+                ..
+            } = wire
+            else {
+                unreachable!("matched above");
+            };
+            let mut first = true;
+            let mut gone = false;
+            let mut drive = |t: f64, q: &[f64], qd: &[f64]| -> Option<Vec<f64>> {
+                // The period's first state went out with the poses; each later physics step's
+                // joint state goes out alone, and its torques answer it.
+                if !std::mem::take(&mut first) {
+                    let js = JointState {
+                        header: Header {
+                            stamp: Time::from_secs(t),
+                            frame_id: String::new(),
+                        },
+                        name: names.to_vec(),
+                        position: q.to_vec(),
+                        velocity: qd.to_vec(),
+                        effort: Vec::new(),
+                    };
+                    if joint_states.publish(js).is_err() {
+                        gone = true;
+                        return None;
+                    }
+                }
+                match effort.wait(idle) {
+                    Ok(Some(m)) => Some(m.data),
+                    _ => {
+                        gone = true;
+                        None
+                    }
+                }
+            };
+            if !env.drive_period(grip, &mut drive) {
+                refused += 1;
+            }
+            if gone {
+                return Err(ServeError::Idle(
+                    idle.as_secs_f64(),
+                    settings.command.clone(),
+                ));
+            }
+            let finished = tree_status != "RUNNING";
+            if env.ended() || env.fault().is_some() || (finished && !env.plays()) {
+                return Ok(Ended::Judged(judged(env, index, &tree_status, refused)));
+            }
+            continue;
+        }
         // The period's command, answering this state (stamped with it); meanwhile a new
         // request ends the episode unjudged.
         let stamp = Time::from_secs(env.time_s());
@@ -367,21 +473,8 @@ fn run_episode<S: Served>(
                 break c;
             }
         };
-        if reported {
-            let deadline = Instant::now() + timeout;
-            loop {
-                let left = deadline.saturating_duration_since(Instant::now());
-                let Some(m) = wire.tree_state.wait(left)? else {
-                    break; // no report: the status stays as last reported
-                };
-                if let Ok(r) = serde_json::from_str::<TickReport>(&m.data)
-                    && r.episode == index
-                    && r.tick == tick
-                {
-                    tree_status = r.status;
-                    break;
-                }
-            }
+        if reported && let Some(s) = tick_status(wire, index, tick, timeout)? {
+            tree_status = s;
         }
         let applied = match &command {
             Received::Trajectory(c) => {
@@ -402,24 +495,53 @@ fn run_episode<S: Served>(
         env.step_period();
         let finished = tree_status != "RUNNING";
         if env.ended() || env.fault().is_some() || (finished && !env.plays()) {
-            let verdict = match env.fault() {
-                Some(why) => crate::task::Verdict {
-                    success: false,
-                    detail: why.to_string(),
-                    failed: Some(why.to_string()),
-                },
-                None => env.judge(tree_status == "SUCCESS", &mut |_| {}),
-            };
-            return Ok(Ended::Judged(VerdictMsg {
-                episode: index,
-                success: verdict.success,
-                detail: verdict.detail,
-                failed: verdict.failed,
-                violations: env.violations().iter().map(|s| s.to_string()).collect(),
-                ticks: env.control_ticks(),
-                commands_refused: refused,
-            }));
+            return Ok(Ended::Judged(judged(env, index, &tree_status, refused)));
         }
+    }
+}
+
+/// The tree's status in the tick report of `tick`, waiting up to `timeout`; `None` if it did
+/// not come (the status stays as last reported).
+fn tick_status(
+    wire: &mut Wire,
+    index: usize,
+    tick: u64,
+    timeout: Duration,
+) -> Result<Option<String>, Ros2Error> {
+    let deadline = Instant::now() + timeout;
+    loop {
+        let left = deadline.saturating_duration_since(Instant::now());
+        let Some(m) = wire.tree_state.wait(left)? else {
+            return Ok(None);
+        };
+        if let Ok(r) = serde_json::from_str::<TickReport>(&m.data)
+            && r.episode == index
+            && r.tick == tick
+        {
+            return Ok(Some(r.status));
+        }
+    }
+}
+
+/// The referee's verdict of the episode, once it is over.
+fn judged<S: Served>(env: &mut S, index: usize, tree_status: &str, refused: u64) -> VerdictMsg {
+    let verdict = match env.fault() {
+        Some(why) => crate::task::Verdict {
+            success: false,
+            detail: why.to_string(),
+            failed: Some(why.to_string()),
+        },
+        None => env.judge(tree_status == "SUCCESS", &mut |_| {}),
+    };
+    VerdictMsg {
+        episode: index,
+        success: verdict.success,
+        detail: verdict.detail,
+        failed: verdict.failed,
+        violations: env.violations().iter().map(|s| s.to_string()).collect(),
+        serves: env.serves(),
+        ticks: env.control_ticks(),
+        commands_refused: refused,
     }
 }
 

@@ -14,12 +14,10 @@ use crate::run::kinds::{HockeyKind, Kind, KindOf};
 use crate::task::{HockeyEnv, HockeyView};
 
 impl Served for HockeyEnv {
-    const DRIVE: Drive = Drive::JointReference;
-
     fn read(
         scene: &Path,
         overrides: &[String],
-    ) -> Result<(Self::Config, Arc<Model>, Ros2Settings), LoadErrors> {
+    ) -> Result<(Self::Config, Arc<Model>, Ros2Settings, Drive), LoadErrors> {
         let (mut config, model) = super::read_scene::<HockeyKind>(
             &KindOf::<HockeyKind>::new() as &dyn Kind,
             scene,
@@ -29,7 +27,7 @@ impl Served for HockeyEnv {
         // controller's.
         config.outside = None;
         let settings = config.ros2.clone().unwrap_or_default();
-        Ok((config, model, settings))
+        Ok((config, model, settings, Drive::JointReference))
     }
 
     fn joint_names(&self, model: &Model) -> Vec<String> {
@@ -38,6 +36,11 @@ impl Served for HockeyEnv {
 
     fn encoders(&self) -> (Vec<f64>, Vec<f64>) {
         HockeyView::joints(self)
+    }
+
+    fn serves(&self) -> Vec<String> {
+        let outcome = crate::task::Scene::outcome(self);
+        outcome.serves.iter().map(|s| s.name().to_owned()).collect()
     }
 
     fn poses(&self) -> Vec<(String, Isometry3<f64>)> {

@@ -436,6 +436,7 @@ impl ArmScene {
             estimates: Default::default(),
             held: Vec::new(),
             applied: open,
+            torques_refused: 0,
             fallen: Vec::new(),
         }
     }

@@ -34,6 +34,7 @@ mod places;
 mod predicates;
 mod sensors;
 mod step;
+pub use step::Drive;
 mod trace;
 mod truth;
 mod view;
@@ -120,6 +121,9 @@ pub struct ArmEnv {
     held: Vec<bool>,
     /// The command the controllers last acted on (what a lost command leaves in place).
     applied: ArmCommand,
+    /// Physics steps whose torques from outside were missing or unusable
+    /// ([`ArmEnv::step_driven`]).
+    torques_refused: u64,
     /// The movable objects that fell off the table, and when: each is out of play, held
     /// where it fell (`step.rs`).
     fallen: Vec<(String, f64)>,

@@ -198,6 +198,11 @@ impl ArmEnv {
             .collect()
     }
 
+    /// Physics steps whose torques from outside were missing or unusable.
+    pub fn torques_refused(&self) -> u64 {
+        self.torques_refused
+    }
+
     /// The robot's base in the world.
     pub fn base_pose(&self) -> Isometry3<f64> {
         self.base

@@ -4,6 +4,10 @@
 
 use super::{ArmEnv, ArmView};
 
+/// The arm's joint torques from outside, per physics step: (time, positions, velocities) to
+/// torques (see [`ArmEnv::step_driven`]).
+pub type Drive<'a> = dyn FnMut(f64, &[f64], &[f64]) -> Option<Vec<f64>> + 'a;
+
 /// How far below the table's top an object's centre is off the table, m: nothing resting on
 /// it, in a bin on it or held over it gets there.
 const FALLEN_BELOW_TOP_M: f64 = 0.1;
@@ -29,6 +33,16 @@ impl ArmEnv {
 
     /// Advances one control period under the current command.
     pub fn step(&mut self) {
+        self.step_driven(None);
+    }
+
+    /// [`ArmEnv::step`], the arm's joint torques at each physics step given from outside (a
+    /// ROS 2 effort controller's command) instead of the OSC's: `drive` is called with the
+    /// step's time and the encoders (arm then fingers, as [`ArmEnv::encoder_state`] orders
+    /// them) and gives the arm's torques, N m, in its joints' order. `None`, or a wrong or
+    /// non-finite answer, leaves the arm only its gravity and Coriolis compensation for that
+    /// step, and is counted. The fingers stay the gripper's, from the command's grip.
+    pub fn step_driven(&mut self, mut drive: Option<&mut Drive<'_>>) {
         if self.fault.is_some() {
             return;
         }
@@ -78,7 +92,26 @@ impl ArmEnv {
             let bias = self
                 .model
                 .bias_torques(&poses, &s.qd, &crate::robot::GRAVITY);
-            let mut tau = self.osc.torques(&self.model, &poses, &s.q, &s.qd, &bias);
+            let mut tau = match drive.as_mut() {
+                None => self.osc.torques(&self.model, &poses, &s.q, &s.qd, &bias),
+                Some(d) => {
+                    let arm = self.osc.joints().to_vec();
+                    let joints: Vec<usize> =
+                        arm.iter().chain(self.gripper.fingers()).copied().collect();
+                    let q: Vec<f64> = joints.iter().map(|&i| s.q[i]).collect();
+                    let qd: Vec<f64> = joints.iter().map(|&i| s.qd[i]).collect();
+                    let mut tau: Vec<f64> = bias.iter().copied().collect();
+                    match d(self.world.time_s(), &q, &qd) {
+                        Some(t) if t.len() == arm.len() && t.iter().all(|x| x.is_finite()) => {
+                            for (k, &i) in arm.iter().enumerate() {
+                                tau[i] = t[k];
+                            }
+                        }
+                        _ => self.torques_refused += 1,
+                    }
+                    tau
+                }
+            };
             // Finger joints: Coriolis and gravity compensation of the fingers plus the squeeze.
             for &f in self.gripper.fingers() {
                 tau[f] = bias[f];

@@ -71,6 +71,9 @@ pub struct ObservedArm {
     outside: Outside,
     /// The scene's `ros2:` section, if any.
     ros2: Option<crate::ros2::Ros2Settings>,
+    /// The physics step of arbor's model of the world, s (a torque-level world over ROS 2 is
+    /// stepped at it).
+    physics_dt_s: f64,
     /// The OSC's goals (the yaw turned at its rate limit); at the torque level its torques too.
     /// Made afresh from each episode's first observation, so it holds the start orientation
     /// and posture the world started in.
@@ -108,6 +111,7 @@ impl ObservedArm {
         let osc = osc_at(&know, &kinematics.q)?;
         Ok(ObservedArm {
             ros2: scene.ros2.clone(),
+            physics_dt_s: scene.sim.dt_s,
             held: vec![false; know.movable.len()],
             qd: vec![0.0; know.model.dof()],
             know,
@@ -125,6 +129,19 @@ impl ObservedArm {
     /// The scene file's `ros2:` section, if it has one.
     pub fn ros2(&self) -> Option<&crate::ros2::Ros2Settings> {
         self.ros2.as_ref()
+    }
+
+    /// The physics step of arbor's model of the world, s.
+    pub fn physics_dt_s(&self) -> f64 {
+        self.physics_dt_s
+    }
+
+    /// The gripper's command value in `action` (its `grip` slot), at any level.
+    pub fn grip_of(&self, action: &[f64]) -> f64 {
+        let cm = &self.outside.command;
+        (cm.action.iter().zip(action))
+            .find(|(s, _)| **s == Slot::Grip)
+            .map_or(cm.grip.open, |(_, &a)| a)
     }
 
     /// A task-space `action` (as [`ObservedArm::action`] gives it) as what it asks of the
