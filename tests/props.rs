@@ -20,6 +20,33 @@ fn leaf() -> impl Strategy<Value = G> {
         .prop_map(|(r, end, more)| G::Leaf(format!("{r}{end}{more}")))
 }
 
+/// A reactive node ticks its children from the first every tick, so a child before the last
+/// that restarts its own wait each time (`delay`) keeps a later running child from ever
+/// finishing, as in BehaviorTree.CPP, which refuses more than one asynchronous child in a
+/// reactive sequence. Such trees do not finish by design, so only the last child keeps its
+/// delays. (Scripts do not restart: a halted script goes on from where it was.)
+fn reactive_safe(kind: &str, mut children: Vec<G>) -> Vec<G> {
+    if kind.starts_with("reactive_") {
+        let n = children.len();
+        for c in children.iter_mut().take(n.saturating_sub(1)) {
+            *c = without_delay(c.clone());
+        }
+    }
+    children
+}
+
+/// `g` with every `delay` replaced by its child.
+fn without_delay(g: G) -> G {
+    match g {
+        G::Decorator("delay", _, c) => without_delay(*c),
+        G::Decorator(k, p, c) => G::Decorator(k, p, Box::new(without_delay(*c))),
+        G::Composite(k, c) => G::Composite(k, c.into_iter().map(without_delay).collect()),
+        G::Branch(k, c) => G::Branch(k, c.into_iter().map(without_delay).collect()),
+        G::Parallel(s, f, c) => G::Parallel(s, f, c.into_iter().map(without_delay).collect()),
+        leaf @ G::Leaf(_) => leaf,
+    }
+}
+
 fn gen_tree() -> impl Strategy<Value = G> {
     leaf().prop_recursive(5, 60, 4, |inner| {
         prop_oneof![
@@ -32,7 +59,7 @@ fn gen_tree() -> impl Strategy<Value = G> {
                 ],
                 prop::collection::vec(inner.clone(), 1..4)
             )
-                .prop_map(|(k, c)| G::Composite(k, c)),
+                .prop_map(|(k, c)| G::Composite(k, reactive_safe(k, c))),
             (
                 prop::collection::vec(inner.clone(), 1..4),
                 any::<u8>(),

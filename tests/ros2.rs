@@ -52,42 +52,53 @@ fn finish(mut child: Child, limit: Duration) -> Output {
     child.wait_with_output().expect("child output")
 }
 
-#[test]
-fn the_hockey_hit_runs_over_ros2_between_two_processes_as_it_runs_in_one() {
-    let domain = 61;
-    let robot = serve(domain, &["--episodes", "20"]);
+/// A run over ROS 2 and the same run in one process: `run-tree serve SCENE --ros2 --episodes
+/// N` in the background, `run-tree TREE --ros2 SCENE` against it, then `run-tree TREE` alone.
+struct TwoWays {
+    /// The served robot's stderr (its summary line).
+    robot: String,
+    /// The controller's JSON report.
+    over: serde_json::Value,
+    /// The one-process run's.
+    alone: serde_json::Value,
+}
+
+fn two_ways(domain: u16, tree: &str, scene: &str, episodes: usize, seed: u64) -> TwoWays {
+    let n = episodes.to_string();
+    let robot = run_tree(domain)
+        .args(["serve", scene, "--ros2", "--idle-s", "60", "--episodes", &n])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run-tree serve starts");
+    let run = ["--episodes", &n, "--seed", &seed.to_string(), "--json", "-"];
     let over = run_tree(domain)
-        .args(["trees/hockey_hit.yaml", "--ros2", SCENE])
-        .args(["--episodes", "20", "--seed", "11", "--json", "-"])
+        .args([tree, "--ros2", scene])
+        .args(run)
         // A CI machine busy with other tests may stall a process for a while: no episode is
         // to be called lost for that.
         .args(["--world", "ros2.timeout_s=10"])
         .output()
         .expect("the controller runs");
-    let robot = finish(robot, Duration::from_secs(30));
+    let robot = finish(robot, Duration::from_secs(60));
     let alone = Command::new(env!("CARGO_BIN_EXE_run-tree"))
-        .args([
-            "trees/hockey_hit.yaml",
-            "--episodes",
-            "20",
-            "--seed",
-            "11",
-            "--json",
-            "-",
-        ])
+        .arg(tree)
+        .args(run)
         .output()
         .expect("run-tree runs");
-    let (over, alone) = (json_of(&over), json_of(&alone));
-    assert!(
-        robot.status.success(),
-        "{}",
-        String::from_utf8_lossy(&robot.stderr)
-    );
-    assert!(
-        String::from_utf8_lossy(&robot.stderr).contains("served 20 episodes"),
-        "{}",
-        String::from_utf8_lossy(&robot.stderr)
-    );
+    let stderr = String::from_utf8_lossy(&robot.stderr).into_owned();
+    assert!(robot.status.success(), "the served robot: {stderr}");
+    TwoWays {
+        robot: stderr,
+        over: json_of(&over),
+        alone: json_of(&alone),
+    }
+}
+
+#[test]
+fn the_hockey_hit_runs_over_ros2_between_two_processes_as_it_runs_in_one() {
+    let TwoWays { robot, over, alone } = two_ways(61, "trees/hockey_hit.yaml", SCENE, 20, 11);
+    assert!(robot.contains("served 20 episodes"), "{robot}");
     // The referee is the served world's own: the same scenes (episode seeds), the same checks.
     let ok = over["successes"].as_u64().unwrap();
     assert!(ok >= 19, "{ok} / 20 over ROS 2: {over}");
@@ -117,46 +128,8 @@ fn the_hockey_hit_runs_over_ros2_between_two_processes_as_it_runs_in_one() {
 
 #[test]
 fn the_scripted_stack_runs_over_ros2_between_two_processes_as_it_runs_in_one() {
-    let domain = 65;
-    let robot = run_tree(domain)
-        .args([
-            "serve",
-            "scenes/ros2/stack.yaml",
-            "--ros2",
-            "--idle-s",
-            "60",
-            "--episodes",
-            "20",
-        ])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("run-tree serve starts");
-    let over = run_tree(domain)
-        .args(["trees/stack.yaml", "--ros2", "scenes/ros2/stack.yaml"])
-        .args(["--episodes", "20", "--seed", "12", "--json", "-"])
-        .args(["--world", "ros2.timeout_s=10"])
-        .output()
-        .expect("the controller runs");
-    let robot = finish(robot, Duration::from_secs(30));
-    let alone = Command::new(env!("CARGO_BIN_EXE_run-tree"))
-        .args([
-            "trees/stack.yaml",
-            "--episodes",
-            "20",
-            "--seed",
-            "12",
-            "--json",
-            "-",
-        ])
-        .output()
-        .expect("run-tree runs");
-    let (over, alone) = (json_of(&over), json_of(&alone));
-    assert!(
-        robot.status.success(),
-        "{}",
-        String::from_utf8_lossy(&robot.stderr)
-    );
+    let TwoWays { over, alone, .. } =
+        two_ways(65, "trees/stack.yaml", "scenes/ros2/stack.yaml", 20, 12);
     // The served world's referee judged each stack, its goal's `{source}` and `{target}`
     // resolved from the controller's blackboard: cubeA on cubeB, released.
     assert_eq!(over["successes"], 20, "over ROS 2: {over}");
@@ -169,48 +142,12 @@ fn the_scripted_stack_runs_over_ros2_between_two_processes_as_it_runs_in_one() {
 /// `ros2_control` effort controller does, from arbor's OSC in the controller.
 #[test]
 fn the_scripted_stack_runs_over_ros2_at_the_torque_level() {
-    let domain = 67;
-    let robot = run_tree(domain)
-        .args([
-            "serve",
-            "scenes/ros2/stack_torque.yaml",
-            "--ros2",
-            "--idle-s",
-            "60",
-        ])
-        .args(["--episodes", "10"])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("run-tree serve starts");
-    let over = run_tree(domain)
-        .args([
-            "trees/stack.yaml",
-            "--ros2",
-            "scenes/ros2/stack_torque.yaml",
-        ])
-        .args(["--episodes", "10", "--seed", "13", "--json", "-"])
-        .args(["--world", "ros2.timeout_s=10"])
-        .output()
-        .expect("the controller runs");
-    let robot = finish(robot, Duration::from_secs(30));
-    let alone = Command::new(env!("CARGO_BIN_EXE_run-tree"))
-        .args([
-            "trees/stack.yaml",
-            "--episodes",
-            "10",
-            "--seed",
-            "13",
-            "--json",
-            "-",
-        ])
-        .output()
-        .expect("run-tree runs");
-    let (over, alone) = (json_of(&over), json_of(&alone));
-    assert!(
-        robot.status.success(),
-        "{}",
-        String::from_utf8_lossy(&robot.stderr)
+    let TwoWays { over, alone, .. } = two_ways(
+        67,
+        "trees/stack.yaml",
+        "scenes/ros2/stack_torque.yaml",
+        10,
+        13,
     );
     assert_eq!(over["world"]["level"], "torque", "{over}");
     assert_eq!(over["successes"], 10, "over ROS 2: {over}");
@@ -380,6 +317,11 @@ fn a_live_robot_is_controlled_from_its_stream_at_the_control_rate() {
         std::thread::sleep(Duration::from_millis(5));
     }
     let out = finish(controller, Duration::from_secs(20));
+    assert!(
+        hold.is_some(),
+        "no hold came; the controller said: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let report = json_of(&out);
     assert_eq!(out.status.code(), Some(0), "{report}");
     assert_eq!(report["successes"], 1, "{report}");
@@ -395,6 +337,97 @@ fn a_live_robot_is_controlled_from_its_stream_at_the_control_rate() {
         assert!(w[1] - w[0] > 0.015, "ticks {:.3} s apart", w[1] - w[0]);
     }
     assert!(commands[0] >= 1000.0, "started on the stream's clock");
+}
+
+/// A live robot whose `/clock` runs twice as fast as its joint states' stamps (a simulator
+/// stepping 20 ms a frame, its joint state broadcaster stamping 10 ms): with
+/// `ros2.follow_clock` the tree ticks once per 20 ms of the clock, so every joint state is
+/// answered.
+#[test]
+fn a_live_robot_s_clock_sets_the_ticks_when_followed() {
+    let domain = 68;
+    let controller = run_tree(domain)
+        .args([
+            "tests/fixtures/ros2/ready_long.yaml",
+            "--ros2",
+            SCENE,
+            "--json",
+            "-",
+        ])
+        .args([
+            "--world",
+            "ros2.handshake=false",
+            "--world",
+            "ros2.follow_clock=true",
+        ])
+        .args(["--world", "ros2.timeout_s=10"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the controller starts");
+    let mut node = Node::open("clocked_robot", domain, &Ros2Qos::default()).unwrap();
+    let states = node.publisher::<JointState>("/joint_states").unwrap();
+    let clock = node.publisher::<arbor::ros2::msg::Clock>("/clock").unwrap();
+    let tf = node.publisher::<TfMessage>("/tf").unwrap();
+    let mut command = node
+        .subscription::<JointTrajectory>("/arbor/joint_trajectory")
+        .unwrap();
+    let names: Vec<String> = (1..=3)
+        .map(|i| format!("planar_robot_1/joint_{i}"))
+        .collect();
+    let mut answered = Vec::new();
+    let start = Instant::now();
+    let mut k = 0u32;
+    while answered.len() < 12 && start.elapsed() < Duration::from_secs(30) {
+        let (t_clock, t_state) = (100.0 + 0.02 * k as f64, 500.0 + 0.01 * k as f64);
+        let mut tr = arbor::ros2::msg::TransformStamped::default();
+        tr.header.stamp = Time::from_secs(t_state);
+        tr.header.frame_id = "table".into();
+        tr.child_frame_id = "puck".into();
+        tr.transform.translation.x = 0.5;
+        tf.publish(TfMessage {
+            transforms: vec![tr],
+        })
+        .unwrap();
+        clock
+            .publish(arbor::ros2::msg::Clock {
+                clock: Time::from_secs(t_clock),
+            })
+            .unwrap();
+        states
+            .publish(JointState {
+                header: Header {
+                    stamp: Time::from_secs(t_state),
+                    frame_id: String::new(),
+                },
+                name: names.clone(),
+                position: vec![-1.1557, 1.3002, 1.4428],
+                velocity: vec![0.0; 3],
+                effort: Vec::new(),
+            })
+            .unwrap();
+        // Lockstep from the test's side: the next frame once this one is answered (or not).
+        if let Some(c) = command.wait(Duration::from_millis(200)).unwrap()
+            && c.header.stamp != Time::default()
+        {
+            answered.push(c.header.stamp.secs());
+        }
+        k += 1;
+    }
+    let mut controller = controller;
+    let _ = controller.kill();
+    let out = controller
+        .wait_with_output()
+        .expect("the controller's output");
+    assert!(
+        answered.len() >= 12,
+        "answered {answered:?}; the controller said: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // Each answered state is the next one: 10 ms of its stamps apart, every one of them.
+    for w in answered[1..].windows(2) {
+        assert!((w[1] - w[0] - 0.01).abs() < 1e-6, "answered {answered:?}");
+    }
 }
 
 #[test]

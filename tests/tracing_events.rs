@@ -1,60 +1,64 @@
-//! Every status change is a `tracing` event carrying the node path.
+//! Every status change is a `tracing` event carrying the node path: seen as a user sees them,
+//! in `run-tree`'s own log (`RUST_LOG=arbor::bt=trace`), in a process of its own. In this
+//! test binary a scoped subscriber shares the callsites' interest cache with every other
+//! test's thread, which could leave these callsites cached as unwanted (the clean-clone CI
+//! runs at 3e88cd1 and b0aac5e saw no events).
 
-use std::sync::{Arc, Mutex};
+use std::process::Command;
 
-use arbor::bt::{Loader, ManualClock, Registry};
-use tracing::field::{Field, Visit};
-use tracing_subscriber::Layer;
-use tracing_subscriber::layer::{Context, SubscriberExt};
-
-#[derive(Clone, Default)]
-struct Capture(Arc<Mutex<Vec<(String, String, String)>>>);
-
-struct Fields(String, String, String);
-impl Visit for Fields {
-    fn record_debug(&mut self, f: &Field, v: &dyn std::fmt::Debug) {
-        if f.name() == "node" {
-            self.0 = format!("{v:?}")
+/// `text` without its ANSI escape sequences (the log's colours).
+fn plain(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut chars = text.chars();
+    while let Some(c) = chars.next() {
+        if c == '\u{1b}' {
+            // CSI: ESC [ parameters, ended by a letter.
+            for d in chars.by_ref() {
+                if d.is_ascii_alphabetic() {
+                    break;
+                }
+            }
+        } else {
+            out.push(c);
         }
     }
-    fn record_str(&mut self, f: &Field, v: &str) {
-        match f.name() {
-            "from" => self.1 = v.to_owned(),
-            "to" => self.2 = v.to_owned(),
-            _ => {}
-        }
-    }
+    out
 }
 
-impl<S: tracing::Subscriber> Layer<S> for Capture {
-    fn on_event(&self, e: &tracing::Event<'_>, _: Context<'_, S>) {
-        if e.metadata().target() == "arbor::bt" {
-            let mut f = Fields(String::new(), String::new(), String::new());
-            e.record(&mut f);
-            self.0.lock().unwrap().push((f.0, f.1, f.2));
-        }
-    }
+/// `node=… from="…" to="…"` of each status line of `run-tree`'s trace log.
+fn status_changes(log: &str) -> Vec<(String, String, String)> {
+    let log = plain(log);
+    let field = |line: &str, key: &str| -> Option<String> {
+        let rest = &line[line.find(&format!(" {key}="))? + key.len() + 2..];
+        let v = rest.split(' ').next()?;
+        Some(v.trim_matches('"').to_owned())
+    };
+    log.lines()
+        .filter(|l| l.contains("arbor::bt") && l.contains(" status "))
+        .filter_map(|l| Some((field(l, "node")?, field(l, "from")?, field(l, "to")?)))
+        .collect()
 }
 
 #[test]
 fn status_changes_are_trace_events_with_the_node_path() {
-    let cap = Capture::default();
-    let subscriber = tracing_subscriber::registry().with(
-        cap.clone()
-            .with_filter(tracing_subscriber::filter::LevelFilter::TRACE),
+    let dir = std::env::temp_dir().join(format!("arbor-tracing-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let tree = dir.join("t.yaml");
+    let src =
+        "version: 1\ntree:\n  sequence:\n    - always_success\n    - inverter: always_failure\n";
+    std::fs::write(&tree, src).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_run-tree"))
+        .arg(&tree)
+        .env("RUST_LOG", "arbor::bt=trace")
+        .env("NO_COLOR", "1")
+        .output()
+        .expect("run-tree runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
     );
-    tracing::subscriber::with_default(subscriber, || {
-        // Callsites cache whether any subscriber wants them; another test's scoped subscriber,
-        // set and dropped on another thread meanwhile, can leave this one's cached as unwanted.
-        // Asked again here, with this subscriber in place.
-        tracing::callsite::rebuild_interest_cache();
-        let r: Registry<ManualClock> = Registry::new();
-        let src = "version: 1\ntree:\n  sequence:\n    - always_success\n    - inverter: always_failure\n";
-        let plan = Loader::new(&r).plan_str("t.yaml", src).unwrap();
-        let mut tree = plan.build(&r).unwrap();
-        tree.tick(&mut ManualClock::default());
-    });
-    let events = cap.0.lock().unwrap().clone();
+    let events = status_changes(&String::from_utf8_lossy(&out.stderr));
     let got: Vec<(&str, &str, &str)> = events
         .iter()
         .map(|(n, f, t)| (n.as_str(), f.as_str(), t.as_str()))

@@ -11,7 +11,7 @@ use ros2_client::{
 use rustdds::mio1::{Events, Interest, Poll, Token};
 
 use super::msg::RosMessage;
-use super::settings::{Reliability, Ros2Qos};
+use super::settings::{Reliability, Ros2Qos, split_topic};
 
 /// Why a ROS 2 operation failed.
 #[derive(Debug, thiserror::Error)]
@@ -44,22 +44,6 @@ pub enum Ros2Error {
         /// Why.
         error: String,
     },
-}
-
-/// A topic name split into its namespace and base name (`/arbor/episode`: `/arbor`,
-/// `episode`); a relative or empty name is refused.
-pub(crate) fn split_topic(topic: &str) -> Result<(String, String), String> {
-    let Some(rest) = topic.strip_prefix('/') else {
-        return Err(format!(
-            "`{topic}` is not absolute: expected a name starting with `/`"
-        ));
-    };
-    let (ns, base) = match rest.rfind('/') {
-        Some(i) => (format!("/{}", &rest[..i]), &rest[i + 1..]),
-        None => ("/".to_owned(), rest),
-    };
-    Name::new(&ns, base).map_err(|e| format!("`{topic}` is not a ROS 2 topic name: {e:?}"))?;
-    Ok((ns, base.to_owned()))
 }
 
 fn profile(q: &Ros2Qos) -> QosProfile {

@@ -7,6 +7,8 @@ use std::collections::BTreeMap;
 
 use serde::Deserialize;
 
+use ros2_client::Name;
+
 use crate::util::Checker;
 
 /// The `ros2:` section.
@@ -63,6 +65,10 @@ pub struct Ros2Settings {
     /// finishes, judged by the tree's status.
     #[serde(default = "d_handshake")]
     pub handshake: bool,
+    /// Tick on the robot's `/clock` (sim time, `use_sim_time`): once a control period of it,
+    /// on the latest joint state. False (default): on the joint states' stamps.
+    #[serde(default)]
+    pub follow_clock: bool,
     /// No joint state for this long fails the episode and commands a hold, s.
     #[serde(default = "d_timeout")]
     pub timeout_s: f64,
@@ -157,7 +163,7 @@ impl Ros2Settings {
             ("tree_state", &self.tree_state),
         ];
         for (field, topic) in topics {
-            if let Err(e) = super::node::split_topic(topic) {
+            if let Err(e) = split_topic(topic) {
                 c.fail(field, e);
             }
         }
@@ -178,4 +184,20 @@ impl Ros2Settings {
     pub fn frame_of<'a>(&'a self, name: &'a str) -> &'a str {
         self.frames.get(name).map_or(name, String::as_str)
     }
+}
+
+/// A topic name split into its namespace and base name (`/arbor/episode`: `/arbor`,
+/// `episode`); a relative or empty name is refused.
+pub(crate) fn split_topic(topic: &str) -> Result<(String, String), String> {
+    let Some(rest) = topic.strip_prefix('/') else {
+        return Err(format!(
+            "`{topic}` is not absolute: expected a name starting with `/`"
+        ));
+    };
+    let (ns, base) = match rest.rfind('/') {
+        Some(i) => (format!("/{}", &rest[..i]), &rest[i + 1..]),
+        None => ("/".to_owned(), rest),
+    };
+    Name::new(&ns, base).map_err(|e| format!("`{topic}` is not a ROS 2 topic name: {e:?}"))?;
+    Ok((ns, base.to_owned()))
 }

@@ -12,8 +12,8 @@ use std::time::{Duration, Instant};
 use super::protocol::{EpisodeRequest, TickReport, VerdictMsg};
 use crate::bt::{LoadErrors, Status};
 use crate::ros2::msg::{
-    Float64MultiArray, Header, JointState, JointTrajectory, JointTrajectoryPoint, Text, TfMessage,
-    Time, Twist, TwistStamped, Vector3,
+    Clock, Float64MultiArray, Header, JointState, JointTrajectory, JointTrajectoryPoint, Text,
+    TfMessage, Time, Twist, TwistStamped, Vector3,
 };
 use crate::ros2::{Node, Publisher, Ros2Error, Ros2Settings, Subscription};
 use crate::run::loaded::file_error;
@@ -58,12 +58,15 @@ pub struct Ros2Control<W: OutsideWorld> {
     domain: u16,
     joint_states: Subscription<JointState>,
     tf: Subscription<TfMessage>,
+    /// The robot's `/clock`, when the scene follows it (`ros2.follow_clock`), and its time at
+    /// the last tick.
+    clock: Option<(Subscription<Clock>, f64)>,
     verdict: Subscription<Text>,
     episode: Publisher<Text>,
     tree_state: Publisher<Text>,
     command: CommandOut,
-    /// The observation needs poses from `/tf`.
-    needs_tf: bool,
+    /// The tf child frames the observation maps (`tf.<frame>.position`).
+    frames: Vec<String>,
     /// Each frame's latest pose (stamp, position, orientation) and the one before it.
     poses: HashMap<String, Pose>,
 }
@@ -103,7 +106,11 @@ impl<W: OutsideWorld> Ros2Control<W> {
         let mut run = OutsideRun::<W>::open(tree, scene, overrides)?;
         run.keep_tick_log(true);
         let settings = run.view().ros2().cloned().unwrap_or_default();
-        let needs_tf = run.view().keys().iter().any(|k| k.starts_with("tf."));
+        let mut frames: Vec<String> = (run.view().keys().iter())
+            .filter_map(|k| Some(k.strip_prefix("tf.")?.rsplit_once('.')?.0.to_owned()))
+            .collect();
+        frames.sort();
+        frames.dedup();
         let ros = |e: Ros2Error| file_error(scene, e.to_string());
         let domain = settings.domain();
         let mut node = Node::open("arbor_controller", domain, &settings.qos).map_err(ros)?;
@@ -134,6 +141,13 @@ impl<W: OutsideWorld> Ros2Control<W> {
         };
         Ok(Ros2Control {
             joint_states: node.subscription(&settings.joint_states).map_err(ros)?,
+            clock: match settings.follow_clock {
+                true => Some((
+                    node.subscription(&settings.clock).map_err(ros)?,
+                    f64::NEG_INFINITY,
+                )),
+                false => None,
+            },
             tf: node.subscription(&settings.tf).map_err(ros)?,
             verdict: node.subscription(&settings.verdict).map_err(ros)?,
             episode: node.publisher(&settings.episode).map_err(ros)?,
@@ -143,7 +157,7 @@ impl<W: OutsideWorld> Ros2Control<W> {
             run,
             settings,
             domain,
-            needs_tf,
+            frames,
             poses: HashMap::new(),
         })
     }
@@ -192,6 +206,13 @@ impl<W: OutsideWorld> Ros2Control<W> {
             }
         };
         let mut state = first;
+        if let Some((clock, ticked)) = self.clock.as_mut() {
+            // The first tick is at the clock's time now (or the state's, before any clock).
+            *ticked = state.header.stamp.secs();
+            while let Some(c) = clock.take()? {
+                *ticked = c.clock.secs();
+            }
+        }
         let obs = self.observation(&state, true)?;
         self.run.reset(&obs, index, seed)?;
         let mut changes = 0;
@@ -312,6 +333,9 @@ impl<W: OutsideWorld> Ros2Control<W> {
     /// `index`, waiting up to the timeout.
     fn next(&mut self, index: usize, last: &JointState, due: f64) -> Result<Next, Ros2Run> {
         let deadline = Instant::now() + Duration::from_secs_f64(self.settings.timeout_s);
+        if self.clock.is_some() {
+            return self.next_on_clock(last, due, deadline);
+        }
         loop {
             while let Some(v) = self.verdict.take()? {
                 if let Ok(v) = serde_json::from_str::<VerdictMsg>(&v.data)
@@ -334,6 +358,47 @@ impl<W: OutsideWorld> Ros2Control<W> {
         }
     }
 
+    /// [`Ros2Control::next`] on the robot's `/clock`: the tick comes when the clock has gone
+    /// `due` s past the last tick's, on the latest joint state newer than `last` (a driver's
+    /// joint states may come at any rate, their stamps late or coarse).
+    fn next_on_clock(
+        &mut self,
+        last: &JointState,
+        due: f64,
+        deadline: Instant,
+    ) -> Result<Next, Ros2Run> {
+        let mut newest: Option<JointState> = None;
+        loop {
+            while let Some(js) = self.joint_states.take()? {
+                if js.header.stamp.secs() > last.header.stamp.secs() {
+                    newest = Some(js);
+                }
+            }
+            let Some((clock, ticked)) = self.clock.as_mut() else {
+                unreachable!("called with a clock");
+            };
+            let mut now = f64::NEG_INFINITY;
+            while let Some(c) = clock.take()? {
+                now = now.max(c.clock.secs());
+            }
+            if newest.is_some() && now >= *ticked + due {
+                *ticked = now;
+                return Ok(Next::State(newest.take().expect("checked")));
+            }
+            let left = deadline.saturating_duration_since(Instant::now());
+            if left.is_zero() {
+                return Ok(Next::Lost);
+            }
+            if let Some(c) = clock.wait(left.min(Duration::from_millis(2)))? {
+                let t = c.clock.secs();
+                if newest.is_some() && t >= *ticked + due {
+                    *ticked = t;
+                    return Ok(Next::State(newest.take().expect("checked")));
+                }
+            }
+        }
+    }
+
     /// The observation of joint state `js` and the poses seen on `/tf` up to its stamp: keys
     /// `joint_states.position`, `joint_states.velocity`, and for each frame
     /// `tf.<frame>.position`, `.orientation` (x y z w) and `.velocity` (from its last two
@@ -347,9 +412,12 @@ impl<W: OutsideWorld> Ros2Control<W> {
             }
             // In lockstep the robot's poses of this state's time come with it; a live robot's
             // camera keeps its own clock, and its latest poses are the observation.
+            // Every mapped frame must have been seen once (its first pose may come after the
+            // first joint state: another writer, matched in its own time).
+            let seen = self.frames.iter().all(|f| self.poses.contains_key(f));
             let current = self.poses.values().any(|p| p.t >= t);
             let live = !self.settings.handshake;
-            if !self.needs_tf || !poses || current || live || Instant::now() > deadline {
+            if seen && (!poses || current || live) || Instant::now() > deadline {
                 break;
             }
             if let Some(m) = self.tf.wait(Duration::from_millis(2))? {
@@ -361,39 +429,12 @@ impl<W: OutsideWorld> Ros2Control<W> {
             .joints
             .clone()
             .unwrap_or_else(|| js.name.clone());
-        let mut position = Vec::with_capacity(order.len());
-        let mut velocity = Vec::with_capacity(order.len());
-        for name in &order {
-            let i = js.name.iter().position(|n| n == name);
-            position.push(
-                i.and_then(|i| js.position.get(i))
-                    .copied()
-                    .unwrap_or(f64::NAN),
-            );
-            velocity.push(
-                i.and_then(|i| js.velocity.get(i))
-                    .copied()
-                    .unwrap_or(f64::NAN),
-            );
-        }
+        let (position, velocity) = joints_of(js, &order);
         let mut obs = Observation::new();
         obs.insert("joint_states.position".into(), position);
         obs.insert("joint_states.velocity".into(), velocity);
         if !self.settings.fingers.is_empty() {
-            let (mut p, mut v) = (Vec::new(), Vec::new());
-            for name in &self.settings.fingers {
-                let i = js.name.iter().position(|n| n == name);
-                p.push(
-                    i.and_then(|i| js.position.get(i))
-                        .copied()
-                        .unwrap_or(f64::NAN),
-                );
-                v.push(
-                    i.and_then(|i| js.velocity.get(i))
-                        .copied()
-                        .unwrap_or(f64::NAN),
-                );
-            }
+            let (p, v) = joints_of(js, &self.settings.fingers);
             obs.insert("fingers.position".into(), p);
             obs.insert("fingers.velocity".into(), v);
         }
@@ -542,6 +583,19 @@ impl<W: OutsideWorld> Ros2Control<W> {
             }
         }
     }
+}
+
+/// The positions and velocities of the joints `names` in joint state `js`, NaN for a joint it
+/// lacks (which the observation's check then refuses, naming the key).
+fn joints_of(js: &JointState, names: &[String]) -> (Vec<f64>, Vec<f64>) {
+    names
+        .iter()
+        .map(|name| {
+            let i = js.name.iter().position(|n| n == name);
+            let at = |v: &[f64]| i.and_then(|i| v.get(i)).copied().unwrap_or(f64::NAN);
+            (at(&js.position), at(&js.velocity))
+        })
+        .unzip()
 }
 
 /// A one-point trajectory: the joints at `q`, moving at `qd`, one period `dt` on.
