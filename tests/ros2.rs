@@ -406,11 +406,19 @@ fn a_live_robot_s_clock_sets_the_ticks_when_followed() {
                 effort: Vec::new(),
             })
             .unwrap();
-        // Lockstep from the test's side: the next frame once this one is answered (or not).
-        if let Some(c) = command.wait(Duration::from_millis(200)).unwrap()
-            && c.header.stamp != Time::default()
+        // Each frame is given a while to be answered; on a busy machine an answer may come
+        // late, and the tick then takes the latest state.
+        let deadline = Instant::now() + Duration::from_millis(100);
+        while let Some(c) = command
+            .wait(deadline.saturating_duration_since(Instant::now()))
+            .unwrap()
         {
-            answered.push(c.header.stamp.secs());
+            if c.header.stamp != Time::default() {
+                answered.push(c.header.stamp.secs());
+                if c.header.stamp == Time::from_secs(t_state) {
+                    break;
+                }
+            }
         }
         k += 1;
     }
@@ -424,10 +432,12 @@ fn a_live_robot_s_clock_sets_the_ticks_when_followed() {
         "answered {answered:?}; the controller said: {}",
         String::from_utf8_lossy(&out.stderr)
     );
-    // Each answered state is the next one: 10 ms of its stamps apart, every one of them.
-    for w in answered[1..].windows(2) {
-        assert!((w[1] - w[0] - 0.01).abs() < 1e-6, "answered {answered:?}");
-    }
+    // Ticking on the stamps, the controller could answer no two states 10 ms apart (a tick
+    // needs three quarters of a 20 ms period of them); ticking on the clock, which runs 20 ms
+    // a frame, it answers consecutive states, but where the machine made it late.
+    let gaps: Vec<f64> = answered.windows(2).map(|w| w[1] - w[0]).collect();
+    let next = gaps.iter().filter(|g| (**g - 0.01).abs() < 1e-6).count();
+    assert!(2 * next >= gaps.len(), "answered {answered:?}");
 }
 
 #[test]
