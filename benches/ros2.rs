@@ -9,11 +9,13 @@
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-use arbor::ros2::msg::{
-    Header, JointState, JointTrajectory, Text, TfMessage, Time, TransformStamped,
-};
+use arbor::ros2::msg::{JointState, JointTrajectory, Text, TfMessage, Time};
 use arbor::ros2::{Node, Publisher, Ros2Qos, Subscription};
 use criterion::{Criterion, criterion_group, criterion_main};
+
+#[path = "../tests/fake_robot.rs"]
+mod fake_robot;
+use fake_robot::{planar_state, puck_at};
 
 const DOMAIN: u16 = 90;
 
@@ -25,33 +27,6 @@ struct Robot {
     t: f64,
     _node: Node,
     controller: Child,
-}
-
-fn state(t: f64) -> JointState {
-    JointState {
-        header: Header {
-            stamp: Time::from_secs(t),
-            frame_id: String::new(),
-        },
-        name: (1..=3)
-            .map(|i| format!("planar_robot_1/joint_{i}"))
-            .collect(),
-        position: vec![-1.1557, 1.3002, 1.4428],
-        velocity: vec![0.0; 3],
-        effort: Vec::new(),
-    }
-}
-
-fn puck(t: f64) -> TfMessage {
-    let mut tr = TransformStamped::default();
-    tr.header.stamp = Time::from_secs(t);
-    tr.header.frame_id = "table".into();
-    tr.child_frame_id = "puck".into();
-    tr.transform.translation.x = -0.4;
-    tr.transform.translation.y = 0.1;
-    TfMessage {
-        transforms: vec![tr],
-    }
 }
 
 impl Robot {
@@ -88,8 +63,8 @@ impl Robot {
     fn round_trip(&mut self) -> Duration {
         let stamp = Time::from_secs(self.t);
         let start = Instant::now();
-        self.tf.publish(puck(self.t)).unwrap();
-        self.states.publish(state(self.t)).unwrap();
+        self.tf.publish(puck_at(self.t, -0.4, 0.1)).unwrap();
+        self.states.publish(planar_state(self.t)).unwrap();
         loop {
             let c = self
                 .commands
@@ -136,7 +111,7 @@ fn echo_pair() -> (
     let mut sub = node.subscription::<JointState>("/pong").unwrap();
     // Discovery: ping until the echo answers.
     loop {
-        publ.publish(state(0.0)).unwrap();
+        publ.publish(planar_state(0.0)).unwrap();
         if sub.wait(Duration::from_millis(100)).unwrap().is_some() {
             break;
         }
@@ -169,7 +144,7 @@ fn ros2(c: &mut Criterion) {
     let mut bare = move || {
         t += 0.02;
         let start = Instant::now();
-        ping.publish(state(t)).unwrap();
+        ping.publish(planar_state(t)).unwrap();
         loop {
             let m = pong.wait(Duration::from_secs(10)).unwrap().expect("echo");
             if m.header.stamp == Time::from_secs(t) {

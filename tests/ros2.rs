@@ -7,8 +7,10 @@
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-use arbor::ros2::msg::{Header, JointState, JointTrajectory, Text, TfMessage, Time};
+use arbor::ros2::msg::{JointState, JointTrajectory, Text, TfMessage, Time};
 use arbor::ros2::{Node, Ros2Qos};
+
+use crate::fake_robot::{HOME, planar_state, puck_at};
 
 const SCENE: &str = "scenes/ros2/hockey.yaml";
 
@@ -178,35 +180,11 @@ fn a_robot_that_falls_silent_fails_the_episode_and_is_commanded_to_hold() {
         .unwrap()
         .expect("the controller asks for an episode");
     assert!(request.data.contains("reset"), "{}", request.data);
-    let names: Vec<String> = (1..=3)
-        .map(|i| format!("planar_robot_1/joint_{i}"))
-        .collect();
-    let q = vec![-1.1557, 1.3002, 1.4428];
-    let state = |t: f64| JointState {
-        header: Header {
-            stamp: Time::from_secs(t),
-            frame_id: String::new(),
-        },
-        name: names.clone(),
-        position: q.clone(),
-        velocity: vec![0.0; 3],
-        effort: Vec::new(),
-    };
-    let puck = |t: f64| {
-        let mut tr = arbor::ros2::msg::TransformStamped::default();
-        tr.header.stamp = Time::from_secs(t);
-        tr.header.frame_id = "table".into();
-        tr.child_frame_id = "puck".into();
-        tr.transform.translation.x = -0.5;
-        TfMessage {
-            transforms: vec![tr],
-        }
-    };
     let mut answered = 0;
     for k in 0..3 {
         let t = k as f64 * 0.02;
-        tf.publish(puck(t)).unwrap();
-        states.publish(state(t)).unwrap();
+        tf.publish(puck_at(t, -0.5, 0.0)).unwrap();
+        states.publish(planar_state(t)).unwrap();
         let c = command
             .wait(Duration::from_secs(5))
             .unwrap()
@@ -224,7 +202,7 @@ fn a_robot_that_falls_silent_fails_the_episode_and_is_commanded_to_hold() {
         .unwrap()
         .expect("a hold command after the silence");
     let point = &hold.points[0];
-    assert_eq!(point.positions, q, "held where last seen");
+    assert_eq!(point.positions, HOME, "held where last seen");
     assert!(
         point.velocities.iter().all(|v| *v == 0.0),
         "at rest: {point:?}"
@@ -245,12 +223,12 @@ fn a_robot_that_falls_silent_fails_the_episode_and_is_commanded_to_hold() {
 }
 
 /// A live robot (a driver that knows nothing of arbor's episodes): its clock far from zero, its
-/// joint states twice as fast as the control rate. The controller starts on its stream, ticks
-/// once a control period, and ends when the tree finishes, leaving the robot a hold.
+/// joint states twice as fast as the control rate, its command subscription made half a second
+/// after its state stream began (as a driver's may be, and as discovery on a busy machine may
+/// make it seem: the 2-core CI at 55a3cc6 lost this test's hold so). The controller starts on
+/// its stream once the robot listens, ticks once a control period, and ends when the tree
+/// finishes, leaving the robot a hold.
 #[test]
-#[ignore = "intermittent on the 2-core CI: at 55a3cc6 its controller never finished the episode \
-            and said nothing before it was killed; passes alone (`cargo test --release -- \
-            --ignored ros2::a_live`), cause not found (docs/ros2.md)"]
 fn a_live_robot_is_controlled_from_its_stream_at_the_control_rate() {
     let domain = 66;
     let controller = run_tree(domain)
@@ -275,45 +253,27 @@ fn a_live_robot_is_controlled_from_its_stream_at_the_control_rate() {
     let states = node.publisher::<JointState>("/joint_states").unwrap();
     let tf = node.publisher::<TfMessage>("/tf").unwrap();
     let mut episode = node.subscription::<Text>("/arbor/episode").unwrap();
-    let mut command = node
-        .subscription::<JointTrajectory>("/arbor/joint_trajectory")
-        .unwrap();
-    let names: Vec<String> = (1..=3)
-        .map(|i| format!("planar_robot_1/joint_{i}"))
-        .collect();
-    // The scene's start pose: the mallet at home, at rest.
-    let q = vec![-1.1557, 1.3002, 1.4428];
+    let mut command = None;
     let mut commands = Vec::new();
     let mut hold = None;
     let start = Instant::now();
     let mut t = 1000.0;
     while hold.is_none() && start.elapsed() < Duration::from_secs(30) {
-        let mut tr = arbor::ros2::msg::TransformStamped::default();
-        tr.header.stamp = Time::from_secs(t);
-        tr.header.frame_id = "table".into();
-        tr.child_frame_id = "puck".into();
-        tr.transform.translation.x = 0.5;
-        tf.publish(TfMessage {
-            transforms: vec![tr],
-        })
-        .unwrap();
-        states
-            .publish(JointState {
-                header: Header {
-                    stamp: Time::from_secs(t),
-                    frame_id: String::new(),
-                },
-                name: names.clone(),
-                position: q.clone(),
-                velocity: vec![0.0; 3],
-                effort: Vec::new(),
-            })
-            .unwrap();
-        while let Some(c) = command.wait(Duration::from_millis(5)).unwrap() {
-            if c.header.stamp == Time::default() {
-                hold = Some(c);
-            } else {
-                commands.push(c.header.stamp.secs());
+        tf.publish(puck_at(t, 0.5, 0.0)).unwrap();
+        states.publish(planar_state(t)).unwrap();
+        if command.is_none() && start.elapsed() > Duration::from_millis(500) {
+            command = Some(
+                node.subscription::<JointTrajectory>("/arbor/joint_trajectory")
+                    .unwrap(),
+            );
+        }
+        if let Some(command) = command.as_mut() {
+            while let Some(c) = command.wait(Duration::from_millis(5)).unwrap() {
+                if c.header.stamp == Time::default() {
+                    hold = Some(c);
+                } else {
+                    commands.push(c.header.stamp.secs());
+                }
             }
         }
         t += 0.01;
@@ -333,13 +293,46 @@ fn a_live_robot_is_controlled_from_its_stream_at_the_control_rate() {
         "a live robot is asked for no episode"
     );
     let hold = hold.expect("a hold when the tree has finished");
-    assert_eq!(hold.points[0].positions, q);
+    assert_eq!(hold.points[0].positions, HOME);
     assert!(!commands.is_empty(), "the tree ticked on the stream");
     // One tick a control period (20 ms) of the robot's clock, not one a state (10 ms).
     for w in commands.windows(2) {
         assert!(w[1] - w[0] > 0.015, "ticks {:.3} s apart", w[1] - w[0]);
     }
     assert!(commands[0] >= 1000.0, "started on the stream's clock");
+}
+
+/// A robot that publishes its state but never subscribes to the command (a command topic the
+/// scene names wrong): the controller never commands into the void; it stops, naming the topic.
+#[test]
+fn a_robot_that_never_subscribes_to_the_command_is_refused_naming_the_topic() {
+    let domain = 69;
+    let controller = run_tree(domain)
+        .args(["tests/fixtures/ros2/ready.yaml", "--ros2", SCENE])
+        .args(["--world", "ros2.handshake=false"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the controller starts");
+    let mut controller = controller;
+    let mut node = Node::open("deaf_robot", domain, &Ros2Qos::default()).unwrap();
+    let states = node.publisher::<JointState>("/joint_states").unwrap();
+    let tf = node.publisher::<TfMessage>("/tf").unwrap();
+    let start = Instant::now();
+    let mut t = 0.0;
+    while controller.try_wait().unwrap().is_none() && start.elapsed() < Duration::from_secs(40) {
+        tf.publish(puck_at(t, 0.5, 0.0)).unwrap();
+        states.publish(planar_state(t)).unwrap();
+        t += 0.02;
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let out = finish(controller, Duration::from_secs(1));
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "refused, not killed: {said}");
+    assert!(
+        said.contains("nothing subscribes to `/arbor/joint_trajectory`"),
+        "{said}"
+    );
 }
 
 /// A live robot whose `/clock` runs twice as fast as its joint states' stamps (a simulator
@@ -375,40 +368,18 @@ fn a_live_robot_s_clock_sets_the_ticks_when_followed() {
     let mut command = node
         .subscription::<JointTrajectory>("/arbor/joint_trajectory")
         .unwrap();
-    let names: Vec<String> = (1..=3)
-        .map(|i| format!("planar_robot_1/joint_{i}"))
-        .collect();
     let mut answered = Vec::new();
     let start = Instant::now();
     let mut k = 0u32;
     while answered.len() < 12 && start.elapsed() < Duration::from_secs(30) {
         let (t_clock, t_state) = (100.0 + 0.02 * k as f64, 500.0 + 0.01 * k as f64);
-        let mut tr = arbor::ros2::msg::TransformStamped::default();
-        tr.header.stamp = Time::from_secs(t_state);
-        tr.header.frame_id = "table".into();
-        tr.child_frame_id = "puck".into();
-        tr.transform.translation.x = 0.5;
-        tf.publish(TfMessage {
-            transforms: vec![tr],
-        })
-        .unwrap();
+        tf.publish(puck_at(t_state, 0.5, 0.0)).unwrap();
         clock
             .publish(arbor::ros2::msg::Clock {
                 clock: Time::from_secs(t_clock),
             })
             .unwrap();
-        states
-            .publish(JointState {
-                header: Header {
-                    stamp: Time::from_secs(t_state),
-                    frame_id: String::new(),
-                },
-                name: names.clone(),
-                position: vec![-1.1557, 1.3002, 1.4428],
-                velocity: vec![0.0; 3],
-                effort: Vec::new(),
-            })
-            .unwrap();
+        states.publish(planar_state(t_state)).unwrap();
         // Each frame is given a while to be answered; on a busy machine an answer may come
         // late, and the tick then takes the latest state.
         let deadline = Instant::now() + Duration::from_millis(100);

@@ -14,6 +14,7 @@ mod controller;
 mod dataset;
 mod docs;
 mod export;
+mod fake_robot;
 mod fuzz_regressions;
 mod goals;
 mod hockey;

@@ -94,6 +94,13 @@ impl Node {
         self.domain
     }
 
+    /// How many subscriptions to `topic` (absolute) other participants on the domain have,
+    /// as discovery has seen them so far: a publisher's samples before the first is
+    /// discovered reach nobody (volatile durability keeps none for a late reader).
+    pub fn subscribers(&self, topic: &str) -> usize {
+        self.node.subscription_count(topic)
+    }
+
     fn topic<M: RosMessage>(&mut self, topic: &str) -> Result<rustdds::Topic, Ros2Error> {
         let bad = |error: String| Ros2Error::Topic {
             topic: topic.to_owned(),

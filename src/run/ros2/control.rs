@@ -5,15 +5,15 @@
 //! time). No joint state for `timeout_s` fails the episode, and the robot is commanded to hold
 //! where it was last seen: never to go on moving on stale data.
 
-use std::collections::HashMap;
 use std::path::Path;
 use std::time::{Duration, Instant};
 
+use super::observe::Observer;
 use super::protocol::{EpisodeRequest, TickReport, VerdictMsg};
 use crate::bt::{LoadErrors, Status};
 use crate::ros2::msg::{
     Clock, Float64MultiArray, Header, JointState, JointTrajectory, JointTrajectoryPoint, Text,
-    TfMessage, Time, Twist, TwistStamped, Vector3,
+    Time, Twist, TwistStamped, Vector3,
 };
 use crate::ros2::{Node, Publisher, Ros2Error, Ros2Settings, Subscription};
 use crate::run::loaded::file_error;
@@ -47,17 +47,29 @@ pub enum Ros2Run {
         /// The domain.
         domain: u16,
     },
+    /// The robot publishes its state but nothing subscribes to a command topic.
+    #[error(
+        "the robot publishes `{states}` but nothing subscribes to `{topic}` after {secs:.0} s: \
+         does the scene's `ros2:` section name the robot's command topic?"
+    )]
+    NoListener {
+        /// The command topic.
+        topic: String,
+        /// The joint state topic.
+        states: String,
+        /// Waited, s.
+        secs: f64,
+    },
 }
 
 /// A tree controlling a robot over ROS 2, episode by episode.
 pub struct Ros2Control<W: OutsideWorld> {
     run: OutsideRun<W>,
     /// The node: dropped, its participant and every topic below go with it.
-    _node: Node,
+    node: Node,
     settings: Ros2Settings,
     domain: u16,
     joint_states: Subscription<JointState>,
-    tf: Subscription<TfMessage>,
     /// The robot's `/clock`, when the scene follows it (`ros2.follow_clock`), and its time at
     /// the last tick.
     clock: Option<(Subscription<Clock>, f64)>,
@@ -65,10 +77,10 @@ pub struct Ros2Control<W: OutsideWorld> {
     episode: Publisher<Text>,
     tree_state: Publisher<Text>,
     command: CommandOut,
-    /// The tf child frames the observation maps (`tf.<frame>.position`).
-    frames: Vec<String>,
-    /// Each frame's latest pose (stamp, position, orientation) and the one before it.
-    poses: HashMap<String, Pose>,
+    /// The robot's `/tf`, tracked for the observation.
+    observer: Observer,
+    /// Whether the robot's command subscription has been discovered (once a run).
+    heard: bool,
 }
 
 /// The command's publishers, by the scene's command level.
@@ -90,15 +102,6 @@ enum CommandOut {
     },
 }
 
-#[derive(Clone, Copy, Debug)]
-struct Pose {
-    t: f64,
-    p: [f64; 3],
-    q: [f64; 4],
-    /// The velocity from the frame's last two poses, m/s (zero for the first).
-    v: [f64; 3],
-}
-
 impl<W: OutsideWorld> Ros2Control<W> {
     /// The tree at `tree` against the robot the scene file `scene` describes (its `outside:`
     /// and `ros2:` sections), with `overrides`; its node on the scene's domain.
@@ -106,11 +109,6 @@ impl<W: OutsideWorld> Ros2Control<W> {
         let mut run = OutsideRun::<W>::open(tree, scene, overrides)?;
         run.keep_tick_log(true);
         let settings = run.view().ros2().cloned().unwrap_or_default();
-        let mut frames: Vec<String> = (run.view().keys().iter())
-            .filter_map(|k| Some(k.strip_prefix("tf.")?.rsplit_once('.')?.0.to_owned()))
-            .collect();
-        frames.sort();
-        frames.dedup();
         let ros = |e: Ros2Error| file_error(scene, e.to_string());
         let domain = settings.domain();
         let mut node = Node::open("arbor_controller", domain, &settings.qos).map_err(ros)?;
@@ -148,17 +146,19 @@ impl<W: OutsideWorld> Ros2Control<W> {
                 )),
                 false => None,
             },
-            tf: node.subscription(&settings.tf).map_err(ros)?,
+            observer: Observer::new(
+                node.subscription(&settings.tf).map_err(ros)?,
+                &run.view().keys(),
+            ),
             verdict: node.subscription(&settings.verdict).map_err(ros)?,
             episode: node.publisher(&settings.episode).map_err(ros)?,
             tree_state: node.publisher(&settings.tree_state).map_err(ros)?,
             command,
-            _node: node,
+            node,
             run,
             settings,
             domain,
-            frames,
-            poses: HashMap::new(),
+            heard: false,
         })
     }
 
@@ -171,7 +171,7 @@ impl<W: OutsideWorld> Ros2Control<W> {
     /// the tree once per joint state until the robot's verdict. A robot that stops answering
     /// fails the episode (and is commanded to hold).
     pub fn episode(&mut self, index: usize, seed: u64) -> Result<(), Ros2Run> {
-        self.poses.clear();
+        self.observer.clear();
         while self.verdict.take()?.is_some() {}
         while self.joint_states.take()?.is_some() {}
         let request = EpisodeRequest::Reset {
@@ -206,6 +206,16 @@ impl<W: OutsideWorld> Ros2Control<W> {
             }
         };
         let mut state = first;
+        if !self.heard {
+            self.await_listener()?;
+            self.heard = true;
+            if live {
+                // The stream went on while discovery finished: start on its latest state.
+                while let Some(js) = self.joint_states.take()? {
+                    state = js;
+                }
+            }
+        }
         if let Some((clock, ticked)) = self.clock.as_mut() {
             // The first tick is at the clock's time now (or the state's, before any clock).
             *ticked = state.header.stamp.secs();
@@ -213,7 +223,7 @@ impl<W: OutsideWorld> Ros2Control<W> {
                 *ticked = c.clock.secs();
             }
         }
-        let obs = self.observation(&state, true)?;
+        let obs = self.observer.observe(&state, &self.settings, true)?;
         self.run.reset(&obs, index, seed)?;
         let mut changes = 0;
         let mut obs = obs;
@@ -230,7 +240,7 @@ impl<W: OutsideWorld> Ros2Control<W> {
                     Next::State(js) => {
                         boundary = js.header.stamp.secs() >= ticked + period - 0.5 * physics;
                         state = js;
-                        obs = self.observation(&state, boundary)?;
+                        obs = self.observer.observe(&state, &self.settings, boundary)?;
                         continue;
                     }
                     other => return self.end(other, &state),
@@ -273,11 +283,45 @@ impl<W: OutsideWorld> Ros2Control<W> {
                 Next::State(js) => {
                     boundary = !torque || js.header.stamp.secs() >= ticked + period - 0.5 * physics;
                     state = js;
-                    obs = self.observation(&state, boundary)?;
+                    obs = self.observer.observe(&state, &self.settings, boundary)?;
                 }
                 other => return self.end(other, &state),
             }
         }
+    }
+
+    /// Waits until the robot's subscriptions to the command topics have been discovered: a
+    /// command published before reaches nobody, and a live robot would miss its first commands
+    /// and the hold at the end (as the 2-core CI once saw). A robot that publishes its state but
+    /// never subscribes to the commands is refused, naming the topic.
+    fn await_listener(&self) -> Result<(), Ros2Run> {
+        let topics: Vec<&str> = match &self.command {
+            CommandOut::Trajectory(p) => vec![p.topic()],
+            CommandOut::Twist { twist, gripper, .. } => vec![twist.topic(), gripper.topic()],
+            CommandOut::Effort {
+                effort, gripper, ..
+            } => vec![effort.topic(), gripper.topic()],
+        };
+        let start = Instant::now();
+        let mut waited = false;
+        for topic in topics {
+            while self.node.subscribers(topic) == 0 {
+                if start.elapsed() > CONNECT {
+                    return Err(Ros2Run::NoListener {
+                        topic: topic.to_owned(),
+                        states: self.settings.joint_states.clone(),
+                        secs: CONNECT.as_secs_f64(),
+                    });
+                }
+                waited = true;
+                std::thread::sleep(Duration::from_millis(5));
+            }
+        }
+        if waited {
+            // Discovery's record comes a moment before the writer is matched to the reader.
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        Ok(())
     }
 
     /// Ends the episode at the robot's verdict, or as lost (the robot commanded to hold where
@@ -399,87 +443,6 @@ impl<W: OutsideWorld> Ros2Control<W> {
         }
     }
 
-    /// The observation of joint state `js` and the poses seen on `/tf` up to its stamp: keys
-    /// `joint_states.position`, `joint_states.velocity`, and for each frame
-    /// `tf.<frame>.position`, `.orientation` (x y z w) and `.velocity` (from its last two
-    /// poses).
-    fn observation(&mut self, js: &JointState, poses: bool) -> Result<Observation, Ros2Run> {
-        let t = js.header.stamp.secs();
-        let deadline = Instant::now() + Duration::from_secs_f64(self.settings.timeout_s);
-        loop {
-            while let Some(m) = self.tf.take()? {
-                self.take_poses(&m);
-            }
-            // In lockstep the robot's poses of this state's time come with it; a live robot's
-            // camera keeps its own clock, and its latest poses are the observation.
-            // Every mapped frame must have been seen once (its first pose may come after the
-            // first joint state: another writer, matched in its own time).
-            let seen = self.frames.iter().all(|f| self.poses.contains_key(f));
-            let current = self.poses.values().any(|p| p.t >= t);
-            let live = !self.settings.handshake;
-            if seen && (!poses || current || live) || Instant::now() > deadline {
-                break;
-            }
-            if let Some(m) = self.tf.wait(Duration::from_millis(2))? {
-                self.take_poses(&m);
-            }
-        }
-        let order = self
-            .settings
-            .joints
-            .clone()
-            .unwrap_or_else(|| js.name.clone());
-        let (position, velocity) = joints_of(js, &order);
-        let mut obs = Observation::new();
-        obs.insert("joint_states.position".into(), position);
-        obs.insert("joint_states.velocity".into(), velocity);
-        if !self.settings.fingers.is_empty() {
-            let (p, v) = joints_of(js, &self.settings.fingers);
-            obs.insert("fingers.position".into(), p);
-            obs.insert("fingers.velocity".into(), v);
-        }
-        for (frame, p) in &self.poses {
-            obs.insert(format!("tf.{frame}.position"), p.p.to_vec());
-            obs.insert(format!("tf.{frame}.orientation"), p.q.to_vec());
-            obs.insert(format!("tf.{frame}.velocity"), p.v.to_vec());
-        }
-        Ok(obs)
-    }
-
-    fn take_poses(&mut self, m: &TfMessage) {
-        for tr in &m.transforms {
-            if tr.header.frame_id != self.settings.world_frame {
-                continue;
-            }
-            let t = tr.header.stamp.secs();
-            let a = tr.transform.translation;
-            let r = tr.transform.rotation;
-            let p = [a.x, a.y, a.z];
-            let v = match self.poses.get(&tr.child_frame_id) {
-                Some(old) if t > old.t => {
-                    let dt = t - old.t;
-                    [
-                        (p[0] - old.p[0]) / dt,
-                        (p[1] - old.p[1]) / dt,
-                        (p[2] - old.p[2]) / dt,
-                    ]
-                }
-                Some(old) if t == old.t => old.v,
-                Some(_) => continue, // older than what was seen
-                None => [0.0; 3],
-            };
-            self.poses.insert(
-                tr.child_frame_id.clone(),
-                Pose {
-                    t,
-                    p,
-                    q: [r.x, r.y, r.z, r.w],
-                    v,
-                },
-            );
-        }
-    }
-
     /// Publishes the period's tick report and command, answering `state`: the gripper's
     /// command first, the tick report, then the command the robot steps on.
     fn send(&mut self, state: &JointState, action: &[f64], report: Text) -> Result<(), Ros2Run> {
@@ -491,10 +454,7 @@ impl<W: OutsideWorld> Ros2Control<W> {
         match &mut self.command {
             CommandOut::Effort { gripper, grip, .. } => {
                 *grip = self.run.view().grip_of(action).unwrap_or(-1.0);
-                gripper.publish(Float64MultiArray {
-                    data: vec![*grip],
-                    ..Default::default()
-                })?;
+                gripper.publish(grip_command(*grip))?;
                 self.tree_state.publish(report)?;
             }
             CommandOut::Trajectory(p) => {
@@ -512,10 +472,7 @@ impl<W: OutsideWorld> Ros2Control<W> {
                     unreachable!("a task-space world gives a displacement");
                 };
                 *grip = g;
-                gripper.publish(Float64MultiArray {
-                    data: vec![g],
-                    ..Default::default()
-                })?;
+                gripper.publish(grip_command(g))?;
                 self.tree_state.publish(report)?;
                 let v = |a: [f64; 3]| Vector3 {
                     x: a[0] / dt,
@@ -559,10 +516,7 @@ impl<W: OutsideWorld> Ros2Control<W> {
                 gripper,
                 grip,
             } => {
-                gripper.publish(Float64MultiArray {
-                    data: vec![*grip],
-                    ..Default::default()
-                })?;
+                gripper.publish(grip_command(*grip))?;
                 twist.publish(TwistStamped {
                     header,
                     twist: Twist::default(),
@@ -575,27 +529,19 @@ impl<W: OutsideWorld> Ros2Control<W> {
                 gripper,
                 grip,
             } => {
-                gripper.publish(Float64MultiArray {
-                    data: vec![*grip],
-                    ..Default::default()
-                })?;
+                gripper.publish(grip_command(*grip))?;
                 effort.publish(Float64MultiArray::default())
             }
         }
     }
 }
 
-/// The positions and velocities of the joints `names` in joint state `js`, NaN for a joint it
-/// lacks (which the observation's check then refuses, naming the key).
-fn joints_of(js: &JointState, names: &[String]) -> (Vec<f64>, Vec<f64>) {
-    names
-        .iter()
-        .map(|name| {
-            let i = js.name.iter().position(|n| n == name);
-            let at = |v: &[f64]| i.and_then(|i| v.get(i)).copied().unwrap_or(f64::NAN);
-            (at(&js.position), at(&js.velocity))
-        })
-        .unzip()
+/// The gripper's command: one value, −1 open to 1 closed.
+fn grip_command(grip: f64) -> Float64MultiArray {
+    Float64MultiArray {
+        data: vec![grip],
+        ..Default::default()
+    }
 }
 
 /// A one-point trajectory: the joints at `q`, moving at `qd`, one period `dt` on.

@@ -18,6 +18,7 @@
 
 mod arm;
 mod control;
+mod observe;
 mod protocol;
 mod serve;
 mod table;
