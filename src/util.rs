@@ -220,3 +220,16 @@ mod tests {
         );
     }
 }
+
+/// An error and its sources, joined by `: ` (as anyhow's `{:#}` prints them), for a message
+/// that leaves the process whole (a verdict, a report).
+pub fn chain(e: &dyn std::error::Error) -> String {
+    let mut text = e.to_string();
+    let mut source = e.source();
+    while let Some(s) = source {
+        text.push_str(": ");
+        text.push_str(&s.to_string());
+        source = s.source();
+    }
+    text
+}

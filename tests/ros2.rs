@@ -335,6 +335,168 @@ fn a_robot_that_never_subscribes_to_the_command_is_refused_naming_the_topic() {
     );
 }
 
+/// A stock peer's reset carries no blackboard, so the served stack cannot name its goal's
+/// `{source}`: that episode is refused with why, and the robot goes on serving (here to the
+/// end of its one episode) rather than stopping on the error.
+#[test]
+fn a_served_episode_whose_goal_cannot_be_named_is_refused_and_serving_goes_on() {
+    let domain = 70;
+    let robot = run_tree(domain)
+        .args([
+            "serve",
+            "scenes/ros2/stack.yaml",
+            "--ros2",
+            "--episodes",
+            "1",
+        ])
+        .args(["--idle-s", "30"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run-tree serve starts");
+    let mut node = Node::open("stock_peer", domain, &Ros2Qos::default()).unwrap();
+    let episode = node.publisher::<Text>("/arbor/episode").unwrap();
+    let mut verdict = node.subscription::<Text>("/arbor/verdict").unwrap();
+    let reset = r#"{"reset": {"index": 0, "seed": 5, "ticks_reported": false}}"#;
+    let start = Instant::now();
+    let mut said = None;
+    while said.is_none() && start.elapsed() < Duration::from_secs(30) {
+        episode.publish(Text { data: reset.into() }).unwrap();
+        said = verdict.wait(Duration::from_millis(200)).unwrap();
+    }
+    let said = said.expect("a verdict for the refused episode");
+    let v: serde_json::Value = serde_json::from_str(&said.data).unwrap();
+    assert_eq!(v["episode"], 0);
+    assert_eq!(v["success"], false);
+    let why = v["refused"].as_str().expect("refused, with why");
+    assert!(why.contains("{source}"), "names the missing key: {why}");
+    let out = finish(robot, Duration::from_secs(10));
+    let summary = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "serving ended well: {summary}");
+    assert!(summary.contains("1 refused"), "{summary}");
+}
+
+/// A robot whose own goal names a blackboard string the controller's tree does not have (its
+/// scene file not the controller's: `{payload}`): the robot refuses each episode, and the
+/// controller's report lists each as giving no result, with the robot's why; the run goes on
+/// to its last episode rather than stopping at the first. (The controller's own loader refuses
+/// a tree that lacks what its own scene's goal names, before any episode.)
+#[test]
+fn episodes_the_robot_refuses_are_reported_with_why_and_the_run_goes_on() {
+    let domain = 71;
+    let robot = run_tree(domain)
+        .args([
+            "serve",
+            "scenes/ros2/stack.yaml",
+            "--ros2",
+            "--episodes",
+            "2",
+        ])
+        .args([
+            "--idle-s",
+            "30",
+            "--world",
+            "goal.condition.all=~",
+            "--world",
+        ])
+        .arg(r#"goal.condition.on_top={object: "{payload}", on: cubeB}"#)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run-tree serve starts");
+    let out = run_tree(domain)
+        .args(["trees/stack.yaml", "--ros2", "scenes/ros2/stack.yaml"])
+        .args(["--episodes", "2", "--json", "-"])
+        .output()
+        .expect("the controller runs");
+    let report = json_of(&out);
+    assert_eq!(out.status.code(), Some(1), "ran, and failed: {report}");
+    assert_eq!(report["successes"], 0);
+    let errors = report["errors"].as_array().expect("errors").clone();
+    assert_eq!(errors.len(), 2, "{report}");
+    for (i, e) in errors.iter().enumerate() {
+        assert_eq!(e["episode"], i);
+        let why = e["message"].as_str().unwrap();
+        assert!(
+            why.contains("the robot refused it") && why.contains("{payload}"),
+            "{why}"
+        );
+    }
+    let served = finish(robot, Duration::from_secs(10));
+    assert!(String::from_utf8_lossy(&served.stderr).contains("2 refused"));
+}
+
+/// A scene whose `ros2.joints` name joints the robot's joint state does not have (the most
+/// common slip in connecting a driver): the controller stops at the first state, naming the
+/// joint, the field and the joints the robot has; the served robot hears no command.
+#[test]
+fn joint_names_the_robot_does_not_have_are_refused_naming_them() {
+    let domain = 72;
+    let robot = serve(domain, &[]);
+    let out = run_tree(domain)
+        .args(["trees/hockey_hit.yaml", "--ros2", SCENE])
+        .args(["--world", "ros2.joints=[j1, j2, j3]"])
+        .output()
+        .expect("the controller runs");
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{said}");
+    for part in ["no joint `j1`", "`ros2.joints`", "planar_robot_1/joint_1"] {
+        assert!(said.contains(part), "{part}: {said}");
+    }
+    let mut robot = robot;
+    let _ = robot.kill();
+    let _ = robot.wait();
+}
+
+/// `--tick-log` over ROS 2 writes the first episode's status changes as for a run in arbor's
+/// world (the hit runs, then succeeds); a flag that needs arbor's own world is refused.
+#[test]
+fn a_run_over_ros2_writes_its_tick_log_and_refuses_a_plot() {
+    let domain = 73;
+    let robot = serve(domain, &[]);
+    let dir = std::env::temp_dir().join(format!("arbor-ros2-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let log = dir.join("ticks.jsonl");
+    let out = run_tree(domain)
+        .args([
+            "trees/hockey_hit.yaml",
+            "--ros2",
+            SCENE,
+            "--stop-robot",
+            "--tick-log",
+        ])
+        .arg(&log)
+        .output()
+        .expect("the controller runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&log).expect("the tick log is written");
+    let lines: Vec<serde_json::Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines[0]["tree"], "trees/hockey_hit.yaml");
+    assert_eq!(lines[0]["episode"], 0);
+    let hit = |to: &str| {
+        lines
+            .iter()
+            .any(|l| l["node"].as_str().is_some_and(|n| n.ends_with("/hit")) && l["to"] == to)
+    };
+    assert!(hit("running") && hit("success"), "{text}");
+    let _ = finish(robot, Duration::from_secs(10));
+    let refused = run_tree(domain)
+        .args(["trees/hockey_hit.yaml", "--ros2", SCENE, "--plot"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(refused.status.code(), Some(2));
+    let said = String::from_utf8_lossy(&refused.stderr);
+    assert!(said.contains("--plot") && said.contains("--ros2"), "{said}");
+}
+
 /// A live robot whose `/clock` runs twice as fast as its joint states' stamps (a simulator
 /// stepping 20 ms a frame, its joint state broadcaster stamping 10 ms): with
 /// `ros2.follow_clock` the tree ticks once per 20 ms of the clock, so every joint state is

@@ -11,4 +11,4 @@ mod settings;
 
 pub use msg::RosMessage;
 pub use node::{Node, Publisher, Ros2Error, Subscription};
-pub use settings::{Reliability, Ros2Qos, Ros2Settings};
+pub use settings::{Reliability, Ros2Qos, Ros2Settings, TopicError};

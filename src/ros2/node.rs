@@ -11,7 +11,7 @@ use ros2_client::{
 use rustdds::mio1::{Events, Interest, Poll, Token};
 
 use super::msg::RosMessage;
-use super::settings::{Reliability, Ros2Qos, split_topic};
+use super::settings::{Reliability, Ros2Qos, TopicError, split_topic};
 
 /// Why a ROS 2 operation failed.
 #[derive(Debug, thiserror::Error)]
@@ -34,6 +34,9 @@ pub enum Ros2Error {
         /// Why.
         error: String,
     },
+    /// A topic name ROS 2 does not take.
+    #[error(transparent)]
+    Name(#[from] TopicError),
     /// A publish or take that failed.
     #[error("{what} on `{topic}`: {error}")]
     Io {
@@ -106,7 +109,7 @@ impl Node {
             topic: topic.to_owned(),
             error,
         };
-        let (ns, base) = split_topic(topic).map_err(bad)?;
+        let (ns, base) = split_topic(topic)?;
         let name = Name::new(&ns, &base).map_err(|e| bad(format!("{e:?}")))?;
         let (pkg, ty) = M::TYPE;
         self.node

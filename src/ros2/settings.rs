@@ -164,7 +164,7 @@ impl Ros2Settings {
         ];
         for (field, topic) in topics {
             if let Err(e) = split_topic(topic) {
-                c.fail(field, e);
+                c.fail(field, e.to_string());
             }
         }
         c.positive("timeout_s", self.timeout_s);
@@ -186,18 +186,35 @@ impl Ros2Settings {
     }
 }
 
+/// A topic name ROS 2 does not take.
+#[derive(Debug, thiserror::Error)]
+pub enum TopicError {
+    /// A relative name: arbor's nodes have no namespace to resolve it in.
+    #[error("`{0}` is not absolute: expected a name starting with `/`")]
+    Relative(String),
+    /// A name ROS 2's rules refuse (an empty part, a character it does not allow).
+    #[error("`{topic}` is not a ROS 2 topic name: {rule}")]
+    Invalid {
+        /// The name.
+        topic: String,
+        /// The rule it breaks.
+        rule: ros2_client::names::NameError,
+    },
+}
+
 /// A topic name split into its namespace and base name (`/arbor/episode`: `/arbor`,
 /// `episode`); a relative or empty name is refused.
-pub(crate) fn split_topic(topic: &str) -> Result<(String, String), String> {
+pub(crate) fn split_topic(topic: &str) -> Result<(String, String), TopicError> {
     let Some(rest) = topic.strip_prefix('/') else {
-        return Err(format!(
-            "`{topic}` is not absolute: expected a name starting with `/`"
-        ));
+        return Err(TopicError::Relative(topic.to_owned()));
     };
     let (ns, base) = match rest.rfind('/') {
         Some(i) => (format!("/{}", &rest[..i]), &rest[i + 1..]),
         None => ("/".to_owned(), rest),
     };
-    Name::new(&ns, base).map_err(|e| format!("`{topic}` is not a ROS 2 topic name: {e:?}"))?;
+    Name::new(&ns, base).map_err(|rule| TopicError::Invalid {
+        topic: topic.to_owned(),
+        rule,
+    })?;
     Ok((ns, base.to_owned()))
 }

@@ -128,8 +128,13 @@ pub(crate) struct RunArgs {
     #[arg(long, value_name = "K/N", value_parser = parse_shard, conflicts_with = "episode")]
     pub(crate) shard: Option<(usize, usize)>,
     /// Control a robot over ROS 2 instead of arbor's world: SCENE is the robot's scene file
-    /// (`outside:` and `ros2:` sections; docs/ros2.md). Episodes run one after another.
-    #[arg(long, value_name = "SCENE", conflicts_with = "shard")]
+    /// (`outside:` and `ros2:` sections; docs/ros2.md). Episodes run one after another; the
+    /// report, `--json` and `--tick-log` are written as for a run in arbor's world. What needs
+    /// arbor's own world (plots, recordings, viewers, threads, shards, an expert) is refused.
+    #[arg(long, value_name = "SCENE", conflicts_with_all = [
+        "shard", "threads", "btlog", "plot", "mcap", "rrd", "html", "groot", "live", "realtime",
+        "mcap_episodes", "mcap_failed", "record", "record_all", "record_feature", "expert",
+    ])]
     pub(crate) ros2: Option<PathBuf>,
     /// With --ros2: tell the robot to stop serving when the run ends.
     #[arg(long, requires = "ros2")]

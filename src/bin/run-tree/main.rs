@@ -208,7 +208,7 @@ fn run_ros2(args: &RunArgs, file: &Path, scene: &Path) -> Result<bool> {
         &|s| tick_bar(&bar, &ok, s),
     );
     bar.finish_and_clear();
-    let report = match report {
+    let ran = match report {
         Ok(r) => r,
         Err(arbor::run::ros2::Ros2Failure::Load(e)) => {
             print_errors(&e);
@@ -216,7 +216,14 @@ fn run_ros2(args: &RunArgs, file: &Path, scene: &Path) -> Result<bool> {
         }
         Err(e) => return Err(e.into()),
     };
+    let report = ran.report;
     print_report(&report, args.json.as_deref())?;
+    if let Some(path) = &args.tick_log {
+        let Some(log) = &ran.tick_log else {
+            anyhow::bail!("--tick-log {}: no episode finished", path.display());
+        };
+        output(Some(path), log)?;
+    }
     Ok(report.all_succeeded)
 }
 
@@ -230,9 +237,10 @@ fn serve(scene: &Path, episodes: Option<usize>, idle_s: f64, world: &[String]) -
         Ok(s) => {
             let ok = s.verdicts.iter().filter(|v| v.success).count();
             eprintln!(
-                "served {} episodes ({ok} succeeded), {} left unjudged",
+                "served {} episodes ({ok} succeeded), {} left unjudged, {} refused",
                 s.verdicts.len(),
-                s.abandoned
+                s.abandoned,
+                s.refused.len()
             );
             Ok(true)
         }

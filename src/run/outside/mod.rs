@@ -160,6 +160,8 @@ pub struct OutsideRun<W: OutsideWorld = ObservedArm> {
     labeller: Option<Labeller<W>>,
     /// The tree's action and condition leaves, pre-order (who acted, for a frame's label).
     leaves: Vec<usize>,
+    /// The episodes that gave no result (index, why): the report counts them as failed.
+    errors: Vec<(usize, super::EpisodeError)>,
     started: std::time::Instant,
 }
 
@@ -213,6 +215,7 @@ impl<W: OutsideWorld> OutsideRun<W> {
             recording: None,
             labeller: None,
             leaves,
+            errors: Vec::new(),
             started: std::time::Instant::now(),
         })
     }
@@ -424,6 +427,18 @@ impl<W: OutsideWorld> OutsideRun<W> {
             .expect("no constraint kinds given");
     }
 
+    /// Records episode `index` as giving no result, for `why` (its setup failed, the world
+    /// refused it, its tree or observation failed midway); an episode under way is dropped
+    /// unjudged. The report lists it and counts it as failed; the run may go on.
+    pub fn give_up(&mut self, index: usize, why: String) {
+        if self.current.take().is_some() {
+            // Its tree is halted now, its leaves told once; nothing of it is recorded.
+            let _ = self.controller.close(&mut self.world);
+            self.labeller = None;
+        }
+        self.errors.push((index, super::EpisodeError::Failed(why)));
+    }
+
     /// [`OutsideRun::close`], with the constraint kinds the world's own functions found
     /// violated in the episode (the table's `joint_position`, `joint_velocity`,
     /// `ee_position`); an unknown kind is refused and the episode stays open.
@@ -508,8 +523,8 @@ impl<W: OutsideWorld> OutsideRun<W> {
     /// run's (the world's) seed. The JSON also names the world and the scene file.
     pub fn report(&self, seed: u64) -> Report {
         let summary = Summary {
-            requested: self.episodes.len(),
-            errors: &[],
+            requested: self.episodes.len() + self.errors.len(),
+            errors: &self.errors,
             partial: false,
         };
         let wall = self.started.elapsed().as_secs_f64();

@@ -8,7 +8,7 @@ use std::sync::Arc;
 
 use nalgebra::{Isometry3, Vector3};
 
-use super::serve::{Drive, Served};
+use super::serve::{BuildError, Drive, Served};
 use crate::bt::LoadErrors;
 use crate::robot::Model;
 use crate::ros2::Ros2Settings;
@@ -35,20 +35,15 @@ impl Served for ArmEnv {
     fn resolve(
         config: &Self::Config,
         blackboard: &BTreeMap<String, String>,
-    ) -> Result<Option<Self::Config>, String> {
+    ) -> Result<Option<Self::Config>, BuildError> {
         let Some(c) = &config.goal.condition else {
             return Ok(None);
         };
-        let resolved = c
-            .resolve(&|k| blackboard.get(k).cloned())
-            .map_err(|e| format!("the scene's goal: {e} (the controller's tree gives none)"))?;
+        let resolved =
+            (c.resolve(&|k| blackboard.get(k).cloned())).map_err(BuildError::Unresolved)?;
         let mut check = crate::util::Checker::new("goal.condition");
         config.check_goal_names(&resolved, &mut check);
-        check.finish().map_err(|e| {
-            (e.iter().map(|f| f.to_string()))
-                .collect::<Vec<_>>()
-                .join("; ")
-        })?;
+        check.finish().map_err(BuildError::Names)?;
         let mut config = config.clone();
         config.goal.condition = Some(resolved);
         Ok(Some(config))

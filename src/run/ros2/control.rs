@@ -47,6 +47,24 @@ pub enum Ros2Run {
         /// The domain.
         domain: u16,
     },
+    /// The robot's joint state lacks a joint the scene names.
+    #[error(
+        "the joint state on `{topic}` has no joint `{joint}`, which `{field}` names (it has: \
+         {has}); name the robot's joints there, in the model's order"
+    )]
+    MissingJoint {
+        /// The joint state topic.
+        topic: String,
+        /// The joint.
+        joint: String,
+        /// The scene's field that names it.
+        field: String,
+        /// The joints the state has.
+        has: String,
+    },
+    /// The robot refused the episode before it began (why, as it said).
+    #[error("the robot refused the episode: {0}")]
+    Refused(String),
     /// The robot publishes its state but nothing subscribes to a command topic.
     #[error(
         "the robot publishes `{states}` but nothing subscribes to `{topic}` after {secs:.0} s: \
@@ -81,6 +99,8 @@ pub struct Ros2Control<W: OutsideWorld> {
     observer: Observer,
     /// Whether the robot's command subscription has been discovered (once a run).
     heard: bool,
+    /// The episode's latest joint state, where a hold keeps the robot.
+    last: Option<JointState>,
 }
 
 /// The command's publishers, by the scene's command level.
@@ -159,6 +179,7 @@ impl<W: OutsideWorld> Ros2Control<W> {
             settings,
             domain,
             heard: false,
+            last: None,
         })
     }
 
@@ -169,8 +190,32 @@ impl<W: OutsideWorld> Ros2Control<W> {
 
     /// Runs episode `index` of a run of seed `seed` on the robot: asks it to reset, then ticks
     /// the tree once per joint state until the robot's verdict. A robot that stops answering
-    /// fails the episode (and is commanded to hold).
+    /// fails the episode (and is commanded to hold). An episode the robot refuses, or whose
+    /// observation or tree fails, gives no result (the report lists why) and the robot is
+    /// commanded to hold; the run goes on. What ends the run is returned: the ROS 2 side
+    /// failing, no robot.
     pub fn episode(&mut self, index: usize, seed: u64) -> Result<(), Ros2Run> {
+        self.last = None;
+        match self.run_episode(index, seed) {
+            Err(Ros2Run::Outside(e)) => {
+                if let Some(state) = self.last.take() {
+                    self.hold(&state)?;
+                }
+                let why = crate::util::chain(&e);
+                tracing::warn!("episode {index}: {why}; the robot was commanded to hold");
+                self.run.give_up(index, why);
+                Ok(())
+            }
+            Err(Ros2Run::Refused(why)) => {
+                self.run
+                    .give_up(index, format!("the robot refused it: {why}"));
+                Ok(())
+            }
+            other => other,
+        }
+    }
+
+    fn run_episode(&mut self, index: usize, seed: u64) -> Result<(), Ros2Run> {
         self.observer.clear();
         while self.verdict.take()?.is_some() {}
         while self.joint_states.take()?.is_some() {}
@@ -196,6 +241,14 @@ impl<W: OutsideWorld> Ros2Control<W> {
                 && (live || js.header.stamp == Time::default())
             {
                 break js;
+            }
+            while let Some(v) = self.verdict.take()? {
+                if let Ok(v) = serde_json::from_str::<VerdictMsg>(&v.data)
+                    && v.episode == index
+                    && let Some(why) = v.refused
+                {
+                    return Err(Ros2Run::Refused(why));
+                }
             }
             if start.elapsed() > CONNECT {
                 return Err(Ros2Run::NoRobot {
@@ -223,6 +276,7 @@ impl<W: OutsideWorld> Ros2Control<W> {
                 *ticked = c.clock.secs();
             }
         }
+        self.last = Some(state.clone());
         let obs = self.observer.observe(&state, &self.settings, true)?;
         self.run.reset(&obs, index, seed)?;
         let mut changes = 0;
@@ -240,6 +294,7 @@ impl<W: OutsideWorld> Ros2Control<W> {
                     Next::State(js) => {
                         boundary = js.header.stamp.secs() >= ticked + period - 0.5 * physics;
                         state = js;
+                        self.last = Some(state.clone());
                         obs = self.observer.observe(&state, &self.settings, boundary)?;
                         continue;
                     }
@@ -283,6 +338,7 @@ impl<W: OutsideWorld> Ros2Control<W> {
                 Next::State(js) => {
                     boundary = !torque || js.header.stamp.secs() >= ticked + period - 0.5 * physics;
                     state = js;
+                    self.last = Some(state.clone());
                     obs = self.observer.observe(&state, &self.settings, boundary)?;
                 }
                 other => return self.end(other, &state),
@@ -582,9 +638,18 @@ pub enum Ros2Failure {
     Run(#[from] Ros2Run),
 }
 
+/// What a run over ROS 2 gives: the report, as `run-tree` reports, and the first finished
+/// episode's tick log (JSON lines, as `--tick-log` writes one).
+pub struct Ros2Ran {
+    /// The report.
+    pub report: Report,
+    /// The first finished episode's tick log.
+    pub tick_log: Option<String>,
+}
+
 /// Runs episodes `first..first + count` of a run of seed `seed` of the tree at `tree` against
-/// the robot the scene `scene` describes, over ROS 2; the report, as `run-tree` reports.
-/// `stop` asks the robot to stop serving at the end.
+/// the robot the scene `scene` describes, over ROS 2. `stop` asks the robot to stop serving at
+/// the end.
 pub fn run_over_ros2(
     tree: &Path,
     scene: &Path,
@@ -592,7 +657,7 @@ pub fn run_over_ros2(
     span: (usize, usize, u64),
     stop: bool,
     done: &dyn Fn(bool),
-) -> Result<Report, Ros2Failure> {
+) -> Result<Ros2Ran, Ros2Failure> {
     let (_, kind) = crate::run::plan_tree(tree)?;
     match kind.name() {
         "hockey" => {
@@ -613,7 +678,7 @@ fn run_kind<W: OutsideWorld>(
     (first, count, seed): (usize, usize, u64),
     stop: bool,
     done: &dyn Fn(bool),
-) -> Result<Report, Ros2Failure> {
+) -> Result<Ros2Ran, Ros2Failure> {
     let mut control = Ros2Control::<W>::open(tree, scene, overrides)?;
     for i in first..first + count {
         control.episode(i, seed)?;
@@ -628,5 +693,8 @@ fn run_kind<W: OutsideWorld>(
     if stop {
         control.stop()?;
     }
-    Ok(control.report(seed))
+    Ok(Ros2Ran {
+        report: control.report(seed),
+        tick_log: control.outside().tick_log_jsonl(0),
+    })
 }

@@ -17,15 +17,16 @@
 //! only publishes commands (a stock ROS 2 node) drives the served robot all the same.
 
 mod arm;
+mod command;
 mod control;
 mod observe;
 mod protocol;
 mod serve;
 mod table;
 
-pub use control::{Ros2Control, Ros2Failure, Ros2Run, run_over_ros2};
+pub use control::{Ros2Control, Ros2Failure, Ros2Ran, Ros2Run, run_over_ros2};
 pub use protocol::{EpisodeRequest, TickReport, VerdictMsg};
-pub use serve::{ServeError, ServeSummary, serve};
+pub use serve::{BuildError, ServeError, ServeSummary, serve};
 
 use std::path::Path;
 use std::sync::Arc;

@@ -5,8 +5,9 @@
 use std::collections::HashMap;
 use std::time::{Duration, Instant};
 
+use super::control::Ros2Run;
 use crate::ros2::msg::{JointState, TfMessage};
-use crate::ros2::{Ros2Error, Ros2Settings, Subscription};
+use crate::ros2::{Ros2Settings, Subscription};
 use crate::task::Observation;
 
 #[derive(Clone, Copy, Debug)]
@@ -57,7 +58,7 @@ impl Observer {
         js: &JointState,
         settings: &Ros2Settings,
         current: bool,
-    ) -> Result<Observation, Ros2Error> {
+    ) -> Result<Observation, Ros2Run> {
         let t = js.header.stamp.secs();
         let deadline = Instant::now() + Duration::from_secs_f64(settings.timeout_s);
         loop {
@@ -78,6 +79,13 @@ impl Observer {
             }
         }
         let order = (settings.joints.clone()).unwrap_or_else(|| js.name.clone());
+        missing(js, &order, "ros2.joints", &settings.joint_states)?;
+        missing(
+            js,
+            &settings.fingers,
+            "ros2.fingers",
+            &settings.joint_states,
+        )?;
         let (position, velocity) = joints_of(js, &order);
         let mut obs = Observation::new();
         obs.insert("joint_states.position".into(), position);
@@ -120,9 +128,23 @@ impl Observer {
     }
 }
 
-/// The positions and velocities of the joints `names` in joint state `js`, NaN for a joint it
-/// lacks (which the observation's check then refuses, naming the key).
-pub(super) fn joints_of(js: &JointState, names: &[String]) -> (Vec<f64>, Vec<f64>) {
+/// Refuses joint state `js` (on `topic`) if it lacks one of the joints `names` (from the
+/// scene's `field`): a driver naming its joints otherwise, which every state will repeat.
+fn missing(js: &JointState, names: &[String], field: &str, topic: &str) -> Result<(), Ros2Run> {
+    match names.iter().find(|n| !js.name.contains(n)) {
+        Some(joint) => Err(Ros2Run::MissingJoint {
+            topic: topic.to_owned(),
+            joint: joint.clone(),
+            field: field.to_owned(),
+            has: js.name.join(", "),
+        }),
+        None => Ok(()),
+    }
+}
+
+/// The positions and velocities of the joints `names` in joint state `js`, NaN for a joint
+/// without a value (which the observation's check then refuses, naming the key).
+fn joints_of(js: &JointState, names: &[String]) -> (Vec<f64>, Vec<f64>) {
     names
         .iter()
         .map(|name| {

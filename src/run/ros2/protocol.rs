@@ -67,4 +67,25 @@ pub struct VerdictMsg {
     pub ticks: u64,
     /// Commands the robot refused (wrong joints, not finite).
     pub commands_refused: u64,
+    /// Why the robot refused the episode before it began (its scene did not build for the
+    /// request: a goal naming a blackboard string the reset did not carry); nothing ran.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub refused: Option<String>,
+}
+
+impl VerdictMsg {
+    /// The verdict of episode `index`, refused before it began, for `why`.
+    pub fn refusal(index: usize, why: &str) -> Self {
+        VerdictMsg {
+            episode: index,
+            success: false,
+            detail: format!("refused: {why}"),
+            failed: Some(why.to_owned()),
+            violations: Vec::new(),
+            serves: Vec::new(),
+            ticks: 0,
+            commands_refused: 0,
+            refused: Some(why.to_owned()),
+        }
+    }
 }

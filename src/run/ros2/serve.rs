@@ -10,12 +10,13 @@ use std::time::{Duration, Instant};
 
 use nalgebra::Isometry3;
 
+use super::command::{Command, Received, joint_reference};
 use super::protocol::{EpisodeRequest, TickReport, VerdictMsg};
 use crate::bt::LoadErrors;
 use crate::robot::Model;
 use crate::ros2::msg::{
-    Clock, Float64MultiArray, Header, JointState, JointTrajectory, Quaternion, Text, TfMessage,
-    Time, Transform, TransformStamped, TwistStamped, Vector3,
+    Clock, Header, JointState, Quaternion, Text, TfMessage, Time, Transform, TransformStamped,
+    Vector3,
 };
 use crate::ros2::{Node, Publisher, Ros2Error, Ros2Settings, Subscription};
 use crate::task::Scene;
@@ -33,17 +34,23 @@ pub enum ServeError {
     /// The ROS 2 side failed.
     #[error(transparent)]
     Ros2(#[from] Ros2Error),
-    /// The scene could not be built.
-    #[error("building episode {index}'s scene: {error}")]
-    Build {
-        /// The episode.
-        index: usize,
-        /// Why.
-        error: String,
-    },
     /// No request came for `--idle` seconds.
     #[error("nothing came for {0:.1} s on `{1}`: the controller is gone")]
     Idle(f64, String),
+}
+
+/// Why a served episode's scene could not be built.
+#[derive(Debug, thiserror::Error)]
+pub enum BuildError {
+    /// The goal names a string of the controller's blackboard that its reset did not carry.
+    #[error("the scene's goal asks the controller's blackboard")]
+    Unresolved(#[source] crate::task::Unresolved),
+    /// The goal, resolved, names what the scene does not have.
+    #[error("the scene's goal: {}", .0.iter().map(ToString::to_string).collect::<Vec<_>>().join("; "))]
+    Names(Vec<crate::util::FieldError>),
+    /// The scene itself.
+    #[error(transparent)]
+    Scene(#[from] crate::task::TaskError),
 }
 
 /// What a served run did.
@@ -53,6 +60,8 @@ pub struct ServeSummary {
     pub verdicts: Vec<VerdictMsg>,
     /// Episodes left before their end (a new reset, the controller gone).
     pub abandoned: usize,
+    /// Episodes refused before they began (index, why): their scene did not build.
+    pub refused: Vec<(usize, String)>,
 }
 
 /// The command a served robot executes each period.
@@ -88,7 +97,7 @@ pub(super) trait Served: Scene {
     fn resolve(
         config: &Self::Config,
         _blackboard: &std::collections::BTreeMap<String, String>,
-    ) -> Result<Option<Self::Config>, String> {
+    ) -> Result<Option<Self::Config>, BuildError> {
         let _ = config;
         Ok(None)
     }
@@ -128,100 +137,6 @@ struct Wire {
     tree_state: Subscription<Text>,
 }
 
-/// The command's subscriptions.
-enum Command {
-    Trajectory(Subscription<JointTrajectory>),
-    Twist {
-        twist: Subscription<TwistStamped>,
-        gripper: Subscription<Float64MultiArray>,
-        /// The gripper's last command (open until one comes).
-        grip: f64,
-    },
-    Effort {
-        effort: Subscription<Float64MultiArray>,
-        gripper: Subscription<Float64MultiArray>,
-        grip: f64,
-    },
-}
-
-impl Command {
-    /// The gripper's latest command (kept from the last period if none came).
-    fn latest_grip(&mut self) -> Result<f64, Ros2Error> {
-        match self {
-            Command::Trajectory(_) => Ok(-1.0),
-            Command::Twist { gripper, grip, .. } | Command::Effort { gripper, grip, .. } => {
-                while let Some(g) = gripper.take()? {
-                    if let Some(&v) = g.data.first() {
-                        *grip = v;
-                    }
-                }
-                Ok(*grip)
-            }
-        }
-    }
-}
-
-/// One period's command, as received.
-enum Received {
-    Trajectory(JointTrajectory),
-    Twist(TwistStamped, f64),
-}
-
-impl Command {
-    /// The next command stamped `stamp` (or zero: a hold), waiting up to `wait`.
-    fn wait(&mut self, stamp: Time, wait: Duration) -> Result<Option<Received>, Ros2Error> {
-        let fits = |t: Time| t == stamp || t == Time::default();
-        match self {
-            Command::Trajectory(s) => Ok(s
-                .wait(wait)?
-                .filter(|c| fits(c.header.stamp))
-                .map(Received::Trajectory)),
-            Command::Effort { .. } => Ok(None),
-            Command::Twist {
-                twist,
-                gripper,
-                grip,
-            } => {
-                let Some(t) = twist.wait(wait)?.filter(|c| fits(c.header.stamp)) else {
-                    return Ok(None);
-                };
-                // The gripper's command is published before the twist: the latest one holds.
-                while let Some(g) = gripper.take()? {
-                    if let Some(&v) = g.data.first() {
-                        *grip = v;
-                    }
-                }
-                Ok(Some(Received::Twist(t, *grip)))
-            }
-        }
-    }
-
-    fn drain(&mut self) -> Result<(), Ros2Error> {
-        match self {
-            Command::Trajectory(s) => while s.take()?.is_some() {},
-            Command::Effort {
-                effort,
-                gripper,
-                grip,
-            } => {
-                while effort.take()?.is_some() {}
-                while gripper.take()?.is_some() {}
-                *grip = -1.0;
-            }
-            Command::Twist {
-                twist,
-                gripper,
-                grip,
-            } => {
-                while twist.take()?.is_some() {}
-                while gripper.take()?.is_some() {}
-                *grip = -1.0;
-            }
-        }
-        Ok(())
-    }
-}
-
 /// Serves the scene file `scene` (its `ros2:` section, or the defaults) as a ROS 2 robot until
 /// the controller says stop, `episodes` have ended, or no request comes for `idle`.
 pub fn serve(
@@ -253,19 +168,7 @@ fn serve_kind<S: Served>(
         j
     });
     let mut node = Node::open("arbor_robot", settings.domain(), &settings.qos)?;
-    let command = match drive {
-        Drive::JointReference => Command::Trajectory(node.subscription(&settings.command)?),
-        Drive::Twist => Command::Twist {
-            twist: node.subscription(&settings.command)?,
-            gripper: node.subscription(&settings.gripper)?,
-            grip: -1.0,
-        },
-        Drive::Effort => Command::Effort {
-            effort: node.subscription(&settings.command)?,
-            gripper: node.subscription(&settings.gripper)?,
-            grip: -1.0,
-        },
-    };
+    let command = Command::open(&mut node, &settings, drive)?;
     let mut wire = Wire {
         joint_states: node.publisher(&settings.joint_states)?,
         tf: node.publisher(&settings.tf)?,
@@ -282,7 +185,7 @@ fn serve_kind<S: Served>(
     // answered) is not a new episode.
     let mut judged = std::collections::HashSet::new();
     loop {
-        if episodes.is_some_and(|n| summary.verdicts.len() >= n) {
+        if episodes.is_some_and(|n| summary.verdicts.len() + summary.refused.len() >= n) {
             // The last verdict must reach the controller before this node goes: a reliable
             // writer dropped at once takes its unacknowledged samples with it.
             let _ = next_request(&mut wire.episode, LINGER)?;
@@ -300,6 +203,7 @@ fn serve_kind<S: Served>(
                 }
             },
         };
+        tracing::debug!("request: {request:?}");
         let (index, seed, reported, blackboard) = match request {
             EpisodeRequest::Stop => return Ok(summary),
             EpisodeRequest::Reset {
@@ -312,15 +216,29 @@ fn serve_kind<S: Served>(
         if judged.contains(&(index, seed)) {
             continue;
         }
-        let build = |error: String| ServeError::Build { index, error };
-        let resolved = S::resolve(&config, &blackboard).map_err(build)?;
         let episode_seed = super::super::episode_seed(seed, index);
-        let mut env = S::build(
-            resolved.as_ref().unwrap_or(&config),
-            model.clone(),
-            episode_seed,
-        )
-        .map_err(|e| build(e.to_string()))?;
+        let built = S::resolve(&config, &blackboard).and_then(|resolved| {
+            let config = resolved.as_ref().unwrap_or(&config);
+            Ok(S::build(config, model.clone(), episode_seed)?)
+        });
+        let mut env = match built {
+            Ok(env) => env,
+            Err(source) => {
+                // This episode is refused, with why; the robot serves on.
+                let why = format!(
+                    "building episode {index}'s scene: {}",
+                    crate::util::chain(&source)
+                );
+                tracing::warn!("{why}");
+                judged.insert((index, seed));
+                wire.verdict.publish(Text {
+                    data: serde_json::to_string(&VerdictMsg::refusal(index, &why))
+                        .expect("a verdict serialises"),
+                })?;
+                summary.refused.push((index, why));
+                continue;
+            }
+        };
         // Commands of an earlier episode still queued are not this one's.
         wire.command.drain()?;
         while wire.tree_state.take()?.is_some() {}
@@ -388,8 +306,12 @@ fn run_episode<S: Served>(
         publish_state(env, wire, settings, names)?;
         let tick = env.control_ticks();
         if matches!(wire.command, Command::Effort { .. }) {
-            if reported && let Some(s) = tick_status(wire, index, tick, timeout)? {
-                tree_status = s;
+            if reported {
+                match tick_status(wire, (index, seed), tick, timeout)? {
+                    Heard::Status(s) => tree_status = s,
+                    Heard::Request(r) => return Ok(Ended::Interrupted(r)),
+                    Heard::Nothing => {}
+                }
             }
             let grip = wire.command.latest_grip()?;
             let Wire {
@@ -455,14 +377,8 @@ fn run_episode<S: Served>(
                     settings.command.clone(),
                 ));
             }
-            if let Some(m) = wire.episode.take()?
-                && let Ok(r) = serde_json::from_str::<EpisodeRequest>(&m.data)
-            {
-                let again = matches!(&r, EpisodeRequest::Reset { index: i, seed: s, .. }
-                    if (*i, *s) == (index, seed));
-                if !again {
-                    return Ok(Ended::Interrupted(r));
-                }
+            if let Some(r) = interrupting(wire, (index, seed))? {
+                return Ok(Ended::Interrupted(r));
             }
             // None: an answer to an earlier state, or the controller is slow or gone (the
             // world waits).
@@ -473,8 +389,12 @@ fn run_episode<S: Served>(
                 break c;
             }
         };
-        if reported && let Some(s) = tick_status(wire, index, tick, timeout)? {
-            tree_status = s;
+        if reported {
+            match tick_status(wire, (index, seed), tick, timeout)? {
+                Heard::Status(s) => tree_status = s,
+                Heard::Request(r) => return Ok(Ended::Interrupted(r)),
+                Heard::Nothing => {}
+            }
         }
         let applied = match &command {
             Received::Trajectory(c) => {
@@ -500,27 +420,62 @@ fn run_episode<S: Served>(
     }
 }
 
-/// The tree's status in the tick report of `tick`, waiting up to `timeout`; `None` if it did
-/// not come (the status stays as last reported).
+/// What the robot heard while it waited for a tick report.
+enum Heard {
+    /// The tick's root status.
+    Status(String),
+    /// A request that ends the episode (a new reset, stop).
+    Request(EpisodeRequest),
+    /// Nothing within the wait.
+    Nothing,
+}
+
+/// The tree's status in the tick report of `tick` of episode `index`, waiting up to `timeout`;
+/// a request that ends the episode meanwhile is heard at once (a controller that stops or
+/// moves on does not wait for the robot to notice).
 fn tick_status(
     wire: &mut Wire,
-    index: usize,
+    (index, seed): (usize, u64),
     tick: u64,
     timeout: Duration,
-) -> Result<Option<String>, Ros2Error> {
+) -> Result<Heard, Ros2Error> {
     let deadline = Instant::now() + timeout;
     loop {
+        if let Some(r) = interrupting(wire, (index, seed))? {
+            return Ok(Heard::Request(r));
+        }
         let left = deadline.saturating_duration_since(Instant::now());
-        let Some(m) = wire.tree_state.wait(left)? else {
-            return Ok(None);
-        };
-        if let Ok(r) = serde_json::from_str::<TickReport>(&m.data)
+        if left.is_zero() {
+            return Ok(Heard::Nothing);
+        }
+        if let Some(m) = wire.tree_state.wait(left.min(Duration::from_millis(50)))?
+            && let Ok(r) = serde_json::from_str::<TickReport>(&m.data)
             && r.episode == index
             && r.tick == tick
         {
-            return Ok(Some(r.status));
+            return Ok(Heard::Status(r.status));
         }
     }
+}
+
+/// A request on the episode topic that ends episode `index` of seed `seed` (a new reset, stop),
+/// if one came; a resent request for this episode is not one.
+fn interrupting(
+    wire: &mut Wire,
+    (index, seed): (usize, u64),
+) -> Result<Option<EpisodeRequest>, Ros2Error> {
+    while let Some(m) = wire.episode.take()? {
+        let Ok(r) = serde_json::from_str::<EpisodeRequest>(&m.data) else {
+            continue;
+        };
+        let again = matches!(&r, EpisodeRequest::Reset { index: i, seed: s, .. }
+            if (*i, *s) == (index, seed));
+        if !again {
+            tracing::debug!(index, "a request ends the episode: {r:?}");
+            return Ok(Some(r));
+        }
+    }
+    Ok(None)
 }
 
 /// The referee's verdict of the episode, once it is over.
@@ -542,25 +497,8 @@ fn judged<S: Served>(env: &mut S, index: usize, tree_status: &str, refused: u64)
         serves: env.serves(),
         ticks: env.control_ticks(),
         commands_refused: refused,
+        refused: None,
     }
-}
-
-/// The joint positions and velocities of a trajectory's first point in the model's joint
-/// order (`names`); `None` if it lacks a joint or its lengths disagree.
-fn joint_reference(c: &JointTrajectory, names: &[String]) -> Option<(Vec<f64>, Vec<f64>)> {
-    let point = c.points.first()?;
-    let n = c.joint_names.len();
-    if point.positions.len() != n || (point.velocities.len() != n && !point.velocities.is_empty()) {
-        return None;
-    }
-    let mut q = Vec::with_capacity(names.len());
-    let mut qd = Vec::with_capacity(names.len());
-    for name in names {
-        let i = c.joint_names.iter().position(|j| j == name)?;
-        q.push(point.positions[i]);
-        qd.push(point.velocities.get(i).copied().unwrap_or(0.0));
-    }
-    Some((q, qd))
 }
 
 fn publish_state<S: Served>(

@@ -1,0 +1,146 @@
+//! What a served robot hears: the command's subscriptions by the scene's command level (a
+//! joint trajectory, a twist with a gripper command, joint torques), and a period's command
+//! taken from them.
+
+use std::time::Duration;
+
+use super::serve::Drive;
+use crate::ros2::msg::{Float64MultiArray, JointTrajectory, Time, TwistStamped};
+use crate::ros2::{Node, Ros2Error, Ros2Settings, Subscription};
+
+/// The command's subscriptions.
+pub(super) enum Command {
+    /// `joint_reference`: a one-point trajectory a period.
+    Trajectory(Subscription<JointTrajectory>),
+    /// `task_space`: a twist a period and the gripper's command.
+    Twist {
+        twist: Subscription<TwistStamped>,
+        gripper: Subscription<Float64MultiArray>,
+        /// The gripper's last command (open until one comes).
+        grip: f64,
+    },
+    /// `torque`: the joint torques each physics step (taken by the serve loop) and the
+    /// gripper's command.
+    Effort {
+        effort: Subscription<Float64MultiArray>,
+        gripper: Subscription<Float64MultiArray>,
+        /// The gripper's last command.
+        grip: f64,
+    },
+}
+
+/// One period's command, as received.
+pub(super) enum Received {
+    /// The period's joint reference.
+    Trajectory(JointTrajectory),
+    /// The period's twist and the gripper's latest command.
+    Twist(TwistStamped, f64),
+}
+
+impl Command {
+    /// The subscriptions of the command `drive`, on the topics of `settings`.
+    pub fn open(node: &mut Node, settings: &Ros2Settings, drive: Drive) -> Result<Self, Ros2Error> {
+        Ok(match drive {
+            Drive::JointReference => Command::Trajectory(node.subscription(&settings.command)?),
+            Drive::Twist => Command::Twist {
+                twist: node.subscription(&settings.command)?,
+                gripper: node.subscription(&settings.gripper)?,
+                grip: -1.0,
+            },
+            Drive::Effort => Command::Effort {
+                effort: node.subscription(&settings.command)?,
+                gripper: node.subscription(&settings.gripper)?,
+                grip: -1.0,
+            },
+        })
+    }
+
+    /// The gripper's latest command (kept from the last period if none came).
+    pub fn latest_grip(&mut self) -> Result<f64, Ros2Error> {
+        match self {
+            Command::Trajectory(_) => Ok(-1.0),
+            Command::Twist { gripper, grip, .. } | Command::Effort { gripper, grip, .. } => {
+                latest(gripper, grip)
+            }
+        }
+    }
+
+    /// The next command stamped `stamp` (or zero: a hold), waiting up to `wait`.
+    pub fn wait(&mut self, stamp: Time, wait: Duration) -> Result<Option<Received>, Ros2Error> {
+        let fits = |t: Time| t == stamp || t == Time::default();
+        match self {
+            Command::Trajectory(s) => Ok(s
+                .wait(wait)?
+                .filter(|c| fits(c.header.stamp))
+                .map(Received::Trajectory)),
+            Command::Effort { .. } => Ok(None),
+            Command::Twist {
+                twist,
+                gripper,
+                grip,
+            } => {
+                let Some(t) = twist.wait(wait)?.filter(|c| fits(c.header.stamp)) else {
+                    return Ok(None);
+                };
+                // The gripper's command is published before the twist: the latest one holds.
+                Ok(Some(Received::Twist(t, latest(gripper, grip)?)))
+            }
+        }
+    }
+
+    pub fn drain(&mut self) -> Result<(), Ros2Error> {
+        match self {
+            Command::Trajectory(s) => while s.take()?.is_some() {},
+            Command::Effort {
+                effort,
+                gripper,
+                grip,
+            } => {
+                while effort.take()?.is_some() {}
+                while gripper.take()?.is_some() {}
+                *grip = -1.0;
+            }
+            Command::Twist {
+                twist,
+                gripper,
+                grip,
+            } => {
+                while twist.take()?.is_some() {}
+                while gripper.take()?.is_some() {}
+                *grip = -1.0;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The joint positions and velocities of a trajectory's first point in the model's joint
+/// order (`names`); `None` if it lacks a joint or its lengths disagree.
+pub(super) fn joint_reference(
+    c: &JointTrajectory,
+    names: &[String],
+) -> Option<(Vec<f64>, Vec<f64>)> {
+    let point = c.points.first()?;
+    let n = c.joint_names.len();
+    if point.positions.len() != n || (point.velocities.len() != n && !point.velocities.is_empty()) {
+        return None;
+    }
+    let mut q = Vec::with_capacity(names.len());
+    let mut qd = Vec::with_capacity(names.len());
+    for name in names {
+        let i = c.joint_names.iter().position(|j| j == name)?;
+        q.push(point.positions[i]);
+        qd.push(point.velocities.get(i).copied().unwrap_or(0.0));
+    }
+    Some((q, qd))
+}
+
+/// The gripper's latest command on `gripper`, else `grip` kept.
+fn latest(gripper: &mut Subscription<Float64MultiArray>, grip: &mut f64) -> Result<f64, Ros2Error> {
+    while let Some(g) = gripper.take()? {
+        if let Some(&v) = g.data.first() {
+            *grip = v;
+        }
+    }
+    Ok(*grip)
+}
