@@ -15,7 +15,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 
 #[path = "../tests/fake_robot.rs"]
 mod fake_robot;
-use fake_robot::{planar_state, puck_at};
+use fake_robot::{first_answer, planar_state, puck_at};
 
 const DOMAIN: u16 = 90;
 
@@ -30,7 +30,8 @@ struct Robot {
 }
 
 impl Robot {
-    /// A robot in this process and the controller in another, through the first state.
+    /// A robot in this process and the controller in another, through the first state (its
+    /// answer sought until it comes, as the served robot's is).
     fn start() -> Robot {
         let controller = Command::new(env!("CARGO_BIN_EXE_run-tree"))
             .args(["trees/hockey_hit.yaml", "--ros2", "scenes/ros2/hockey.yaml"])
@@ -42,21 +43,23 @@ impl Robot {
             .expect("the controller starts");
         let mut node = Node::open("bench_robot", DOMAIN, &Ros2Qos::default()).unwrap();
         let mut episode = node.subscription::<Text>("/arbor/episode").unwrap();
+        let states = node.publisher("/joint_states").unwrap();
+        let tf = node.publisher("/tf").unwrap();
+        let mut commands = node.subscription("/arbor/joint_trajectory").unwrap();
         episode
             .wait(Duration::from_secs(30))
             .unwrap()
             .expect("the controller asks for an episode");
-        let mut r = Robot {
-            states: node.publisher("/joint_states").unwrap(),
-            tf: node.publisher("/tf").unwrap(),
-            commands: node.subscription("/arbor/joint_trajectory").unwrap(),
+        first_answer(&states, &tf, &mut commands, (-0.4, 0.1));
+        Robot {
+            states,
+            tf,
+            commands,
             _episode: episode,
-            t: 0.0,
+            t: 0.02,
             _node: node,
             controller,
-        };
-        r.round_trip();
-        r
+        }
     }
 
     /// One period: the state out, its command back.

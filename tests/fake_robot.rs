@@ -1,7 +1,10 @@
 //! The messages a fake planar hockey robot sends over ROS 2 (its joint state, the puck's pose on
 //! `/tf`), shared by the ROS 2 tests and the ROS 2 latency bench (`#[path]` there).
 
-use arbor::ros2::msg::{Header, JointState, TfMessage, Time, TransformStamped};
+use std::time::{Duration, Instant};
+
+use arbor::ros2::msg::{Header, JointState, JointTrajectory, TfMessage, Time, TransformStamped};
+use arbor::ros2::{Publisher, Subscription};
 
 /// The planar arm's start pose (rad): the mallet at home.
 pub const HOME: [f64; 3] = [-1.1557, 1.3002, 1.4428];
@@ -33,4 +36,31 @@ pub fn puck_at(t: f64, x: f64, y: f64) -> TfMessage {
     TfMessage {
         transforms: vec![tr],
     }
+}
+
+/// Publishes the puck at `(x, y)` and the arm's state at t = 0 until a command stamped 0 answers
+/// them, and returns it: the first may go out before the controller's reader has matched these
+/// writers (volatile samples before that reach nobody), as a served robot answers each resent
+/// reset.
+pub fn first_answer(
+    states: &Publisher<JointState>,
+    tf: &Publisher<TfMessage>,
+    commands: &mut Subscription<JointTrajectory>,
+    (x, y): (f64, f64),
+) -> JointTrajectory {
+    let start = Instant::now();
+    while start.elapsed() < Duration::from_secs(30) {
+        tf.publish(puck_at(0.0, x, y)).unwrap();
+        states.publish(planar_state(0.0)).unwrap();
+        let until = Instant::now() + Duration::from_millis(200);
+        while let Some(c) = commands
+            .wait(until.saturating_duration_since(Instant::now()))
+            .unwrap()
+        {
+            if c.header.stamp == Time::default() {
+                return c;
+            }
+        }
+    }
+    panic!("no command answered the first state in 30 s");
 }

@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 use arbor::ros2::msg::{JointState, JointTrajectory, Text, TfMessage, Time};
 use arbor::ros2::{Node, Ros2Qos};
 
-use crate::fake_robot::{HOME, planar_state, puck_at};
+use crate::fake_robot::{HOME, first_answer, planar_state, puck_at};
 
 const SCENE: &str = "scenes/ros2/hockey.yaml";
 
@@ -180,8 +180,9 @@ fn a_robot_that_falls_silent_fails_the_episode_and_is_commanded_to_hold() {
         .unwrap()
         .expect("the controller asks for an episode");
     assert!(request.data.contains("reset"), "{}", request.data);
-    let mut answered = 0;
-    for k in 0..3 {
+    first_answer(&states, &tf, &mut command, (-0.5, 0.0));
+    let mut answered = 1;
+    for k in 1..3 {
         let t = k as f64 * 0.02;
         tf.publish(puck_at(t, -0.5, 0.0)).unwrap();
         states.publish(planar_state(t)).unwrap();
