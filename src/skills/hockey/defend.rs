@@ -270,14 +270,16 @@ impl<E: HockeyContext> Leaf<E> for Defend {
         // along the puck model's path and smoothed, so the catch is planned from the puck and
         // not from the noise.
         let (p, v) = env.puck_estimate();
+        // The puck model's next 5 s (a slow puck drifts in), predicted once a tick if needed.
+        let ahead = std::cell::OnceCell::new();
+        let ahead_of = |env: &E| {
+            ahead.get_or_init(|| (env.puck_model()).predict(p, v, 0.01, super::ready::HEADING_IN_S))
+        };
+        let heading_in =
+            |env: &E| (ahead_of(env).last()).is_some_and(|s| env.puck_model().through_own_goal(s));
         // Slow is not stopped while the puck drifts into the goal (a catch that left it
         // sliding at 0.08 m/s toward the mouth, the mallet gone home beside its path).
-        if v.norm() < 0.1
-            && p.x < 0.0
-            && !env
-                .puck_model()
-                .reaches_own_goal(p, v, super::ready::HEADING_IN_S)
-        {
+        if v.norm() < 0.1 && p.x < 0.0 && !heading_in(env) {
             return Status::Success;
         }
         if p.x > 0.0 && v.x > 0.0 {
@@ -336,29 +338,19 @@ impl<E: HockeyContext> Leaf<E> for Defend {
                     // ahead of it, and any other is left to come off the end rim, the mallet
                     // at home out of its way: stood beside the mouth, it was hit from behind
                     // by the puck coming off the rim by the post, into the goal.
-                    let ahead = env
-                        .puck_model()
-                        .predict(p, v, 0.01, super::ready::HEADING_IN_S);
-                    let scores = ahead
-                        .last()
-                        .is_some_and(|s| env.puck_model().through_own_goal(s));
-                    let first_cross = || {
-                        let cross = ahead
-                            .iter()
-                            .find(|s| s.p.x <= -0.85 && s.v.x < 0.0)
-                            .map_or(p.y, |s| s.p.y);
-                        move_to(env, V2::new(-0.85, cross.clamp(-0.12, 0.12)))
+                    // On the mouth's line where the puck crosses it (else across from it).
+                    let stand = |env: &mut E, cross: Option<&PuckState>| {
+                        let y = cross.map_or(p.y, |s| s.p.y).clamp(-0.12, 0.12);
+                        move_to(env, V2::new(-0.85, y))
                     };
                     self.path = if rebounds {
-                        first_cross()
-                    } else if scores && p.x > -0.85 {
-                        let cross = ahead
-                            .iter()
-                            .rev()
+                        let first = (ahead_of(env).iter()).find(|s| s.p.x <= -0.85 && s.v.x < 0.0);
+                        stand(env, first)
+                    } else if p.x > -0.85 && heading_in(env) {
+                        let onto = (ahead_of(env).iter().rev())
                             .take_while(|s| s.p.x <= -0.85)
-                            .last()
-                            .map_or(p.y, |s| s.p.y);
-                        move_to(env, V2::new(-0.85, cross.clamp(-0.12, 0.12)))
+                            .last();
+                        stand(env, onto)
                     } else {
                         let home = env.home();
                         move_clear(env, home).unwrap_or_else(|| hold(env))
