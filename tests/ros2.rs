@@ -20,15 +20,31 @@ fn run_tree(domain: u16) -> Command {
     c
 }
 
-/// `run-tree serve SCENE --ros2` in the background.
+/// Starts a command with its output kept for the test (`Output` through [`finish`]).
+trait Piped {
+    fn piped(&mut self) -> Child;
+}
+
+impl Piped for Command {
+    fn piped(&mut self) -> Child {
+        self.stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("run-tree starts")
+    }
+}
+
+/// `run-tree serve SCENE --ros2` of the hockey scene in the background.
 fn serve(domain: u16, extra: &[&str]) -> Child {
+    serve_scene(domain, SCENE, extra)
+}
+
+/// `run-tree serve scene --ros2` in the background (idle 60 s: past every test's own wait).
+fn serve_scene(domain: u16, scene: &str, extra: &[&str]) -> Child {
     run_tree(domain)
-        .args(["serve", SCENE, "--ros2", "--idle-s", "60"])
+        .args(["serve", scene, "--ros2", "--idle-s", "60"])
         .args(extra)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("run-tree serve starts")
+        .piped()
 }
 
 fn json_of(o: &Output) -> serde_json::Value {
@@ -67,12 +83,7 @@ struct TwoWays {
 
 fn two_ways(domain: u16, tree: &str, scene: &str, episodes: usize, seed: u64) -> TwoWays {
     let n = episodes.to_string();
-    let robot = run_tree(domain)
-        .args(["serve", scene, "--ros2", "--idle-s", "60", "--episodes", &n])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("run-tree serve starts");
+    let robot = serve_scene(domain, scene, &["--episodes", &n]);
     let run = ["--episodes", &n, "--seed", &seed.to_string(), "--json", "-"];
     let over = run_tree(domain)
         .args([tree, "--ros2", scene])
@@ -164,10 +175,7 @@ fn a_robot_that_falls_silent_fails_the_episode_and_is_commanded_to_hold() {
     let controller = run_tree(domain)
         .args(["trees/hockey_hit.yaml", "--ros2", SCENE, "--json", "-"])
         .args(["--world", "ros2.timeout_s=1.0"])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the controller starts");
+        .piped();
     let mut node = Node::open("silent_robot", domain, &Ros2Qos::default()).unwrap();
     let states = node.publisher::<JointState>("/joint_states").unwrap();
     let tf = node.publisher::<TfMessage>("/tf").unwrap();
@@ -246,10 +254,7 @@ fn a_live_robot_is_controlled_from_its_stream_at_the_control_rate() {
             "--world",
             "ros2.timeout_s=10",
         ])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the controller starts");
+        .piped();
     let mut node = Node::open("live_robot", domain, &Ros2Qos::default()).unwrap();
     let states = node.publisher::<JointState>("/joint_states").unwrap();
     let tf = node.publisher::<TfMessage>("/tf").unwrap();
@@ -311,10 +316,7 @@ fn a_robot_that_never_subscribes_to_the_command_is_refused_naming_the_topic() {
     let controller = run_tree(domain)
         .args(["tests/fixtures/ros2/ready.yaml", "--ros2", SCENE])
         .args(["--world", "ros2.handshake=false"])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the controller starts");
+        .piped();
     let mut controller = controller;
     let mut node = Node::open("deaf_robot", domain, &Ros2Qos::default()).unwrap();
     let states = node.publisher::<JointState>("/joint_states").unwrap();
@@ -342,19 +344,7 @@ fn a_robot_that_never_subscribes_to_the_command_is_refused_naming_the_topic() {
 #[test]
 fn a_served_episode_whose_goal_cannot_be_named_is_refused_and_serving_goes_on() {
     let domain = 70;
-    let robot = run_tree(domain)
-        .args([
-            "serve",
-            "scenes/ros2/stack.yaml",
-            "--ros2",
-            "--episodes",
-            "1",
-        ])
-        .args(["--idle-s", "30"])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("run-tree serve starts");
+    let robot = serve_scene(domain, "scenes/ros2/stack.yaml", &["--episodes", "1"]);
     let mut node = Node::open("stock_peer", domain, &Ros2Qos::default()).unwrap();
     let episode = node.publisher::<Text>("/arbor/episode").unwrap();
     let mut verdict = node.subscription::<Text>("/arbor/verdict").unwrap();
@@ -385,26 +375,18 @@ fn a_served_episode_whose_goal_cannot_be_named_is_refused_and_serving_goes_on() 
 #[test]
 fn episodes_the_robot_refuses_are_reported_with_why_and_the_run_goes_on() {
     let domain = 71;
-    let robot = run_tree(domain)
-        .args([
-            "serve",
-            "scenes/ros2/stack.yaml",
-            "--ros2",
+    let robot = serve_scene(
+        domain,
+        "scenes/ros2/stack.yaml",
+        &[
             "--episodes",
             "2",
-        ])
-        .args([
-            "--idle-s",
-            "30",
             "--world",
             "goal.condition.all=~",
             "--world",
-        ])
-        .arg(r#"goal.condition.on_top={object: "{payload}", on: cubeB}"#)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("run-tree serve starts");
+            r#"goal.condition.on_top={object: "{payload}", on: cubeB}"#,
+        ],
+    );
     let out = run_tree(domain)
         .args(["trees/stack.yaml", "--ros2", "scenes/ros2/stack.yaml"])
         .args(["--episodes", "2", "--json", "-"])
@@ -520,10 +502,7 @@ fn a_live_robot_s_clock_sets_the_ticks_when_followed() {
             "ros2.follow_clock=true",
         ])
         .args(["--world", "ros2.timeout_s=10"])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the controller starts");
+        .piped();
     let mut node = Node::open("clocked_robot", domain, &Ros2Qos::default()).unwrap();
     let states = node.publisher::<JointState>("/joint_states").unwrap();
     let clock = node.publisher::<arbor::ros2::msg::Clock>("/clock").unwrap();
