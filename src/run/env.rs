@@ -16,12 +16,13 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, Sender, SyncSender, channel, sync_channel};
 use std::sync::{Arc, Mutex};
 
-pub use super::env_spec::EnvSpec;
+pub use super::env_spec::{EnvError, EnvSpec};
 use super::env_spec::{spec_of, usage};
 use super::{EpisodeError, Keep, Setup, episode_seed, isolated};
-use crate::bt::{Context, LoadErrors, Status};
+use crate::bt::{Context, Status};
 use crate::learn::{PolicyScene, Reward, RewardScene, observe_all};
-use crate::skills::agent::{Agent, attach};
+use crate::skills::agent::Agent;
+use crate::skills::attach;
 use crate::task::Scene;
 
 /// How an episode ended.
@@ -77,20 +78,6 @@ pub struct StepOut {
     pub t_s: f64,
     /// How the episode ended, once it has.
     pub end: Option<EpisodeEnd>,
-}
-
-/// Why an environment cannot do what it was asked.
-#[derive(Debug, thiserror::Error)]
-pub enum EnvError {
-    /// The tree or its world did not load.
-    #[error("{0}")]
-    Load(#[from] LoadErrors),
-    /// The environment cannot be made from this tree, or a call came out of order.
-    #[error("{0}")]
-    Usage(String),
-    /// The episode could not run, or panicked.
-    #[error("episode: {0}")]
-    Episode(#[from] EpisodeError),
 }
 
 /// The state at an agent's turn or at the end, as the episode's thread reports it.

@@ -2,9 +2,23 @@
 //! and `choose` nodes it fills must agree on one observation and one action (a slice of the
 //! scene's action, or a choice among as many children).
 
-use super::env::EnvError;
-use crate::bt::Plan;
+use super::EpisodeError;
+use crate::bt::{LoadErrors, Plan};
 use crate::learn::{PolicyScene, parse_action, parse_features};
+
+/// Why an environment cannot do what it was asked.
+#[derive(Debug, thiserror::Error)]
+pub enum EnvError {
+    /// The tree or its world did not load.
+    #[error("{0}")]
+    Load(#[from] LoadErrors),
+    /// The environment cannot be made from this tree, or a call came out of order.
+    #[error("{0}")]
+    Usage(String),
+    /// The episode could not run, or panicked.
+    #[error("episode: {0}")]
+    Episode(#[from] EpisodeError),
+}
 
 /// What an environment observes and commands.
 #[derive(Clone, Debug)]

@@ -1,7 +1,7 @@
 //! The `agent` leaf: the slot an outside agent fills (a Python policy being trained through
 //! `arbor.make_env`). It declares its observation features as `policy` does and commands the
 //! scene's action through the same guard; each tick it hands its observation to the agent
-//! attached to the registry ([`attach`]) and acts on the action that comes back. With no agent
+//! attached to the registry ([`super::attach`]) and acts on the action that comes back. With no agent
 //! attached (`run-tree`), the leaf runs its `model` as a `policy` leaf would, so the policy
 //! trained in the slot runs in the same tree once exported.
 //!
@@ -110,12 +110,14 @@ where
 }
 
 /// Makes `agent` leaves of trees built from `r` (for worlds of `layout`) act through `agent`
-/// instead of their model, and `choose` nodes choose by its discrete action.
-pub fn attach<S: PolicyScene>(r: &mut Registry<S>, agent: Arc<dyn Agent<S>>, layout: S::Layout)
-where
+/// instead of their model ([`super::attach`] attaches `choose` nodes too).
+pub(crate) fn attach<S: PolicyScene>(
+    r: &mut Registry<S>,
+    agent: Arc<dyn Agent<S>>,
+    layout: S::Layout,
+) where
     S::Feature: Send,
 {
-    super::choose::attach(r, agent.clone(), layout.clone());
     let build: LeafBuilder<S> = Arc::new(move |a: &LeafArgs<'_>| {
         let (features, names) = declared::<S>(a, &layout)?;
         Ok(Box::new(Slot::<S> {

@@ -1,7 +1,7 @@
 //! The `choose` node of every scene: a learned choice among subtrees. Its chooser reads the
 //! declared observation features, as `policy` does, and picks a child: from its ONNX `model`
 //! (one output per child, the largest wins), or under `arbor.make_env` from the outside agent,
-//! whose discrete action is the child's index ([`super::agent::attach`]). The engine keeps the
+//! whose discrete action is the child's index ([`super::attach`]). The engine keeps the
 //! choice (`rechoose`) and halts the child a new choice leaves (`bt/nodes/choose.rs`).
 //!
 //! | node | Success / Failure | Running |

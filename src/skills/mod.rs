@@ -21,6 +21,20 @@ pub use hockey::{
 
 use crate::learn::list_items;
 
+/// Makes the outside `agent` act in trees built from `r` (for worlds of `layout`): `agent`
+/// leaves act through it instead of their model, and `choose` nodes choose by its discrete
+/// action.
+pub fn attach<S: crate::learn::PolicyScene>(
+    r: &mut crate::bt::Registry<S>,
+    agent: std::sync::Arc<dyn agent::Agent<S>>,
+    layout: S::Layout,
+) where
+    S::Feature: Send,
+{
+    choose::attach(r, agent.clone(), layout.clone());
+    agent::attach(r, agent, layout);
+}
+
 /// The features the learned leaves (`policy`, `agent`) of `plan` observe, in tree order, each
 /// once: what a dataset recorded from the tree must hold to train them again.
 pub fn observed_features(plan: &crate::bt::Plan) -> Vec<String> {

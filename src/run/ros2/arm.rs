@@ -8,7 +8,8 @@ use std::sync::Arc;
 
 use nalgebra::{Isometry3, Vector3};
 
-use super::serve::{BuildError, Drive, Served};
+use super::command::Drive;
+use super::serve::{BuildError, Served};
 use crate::bt::LoadErrors;
 use crate::robot::Model;
 use crate::ros2::Ros2Settings;

@@ -4,9 +4,22 @@
 
 use std::time::Duration;
 
-use super::serve::Drive;
 use crate::ros2::msg::{Float64MultiArray, JointTrajectory, Time, TwistStamped};
 use crate::ros2::{Node, Ros2Error, Ros2Settings, Subscription};
+
+/// The command a served robot executes each period.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Drive {
+    /// A joint reference (`trajectory_msgs/JointTrajectory`, one point).
+    JointReference,
+    /// A task-space twist over the period (`geometry_msgs/TwistStamped`, base frame) and a
+    /// gripper command (`std_msgs/Float64MultiArray`, one value: > 0 closes).
+    Twist,
+    /// The arm's joint torques each physics step (`std_msgs/Float64MultiArray`, as a
+    /// `ros2_control` effort controller takes them) and the gripper command: the joint state
+    /// is published at every physics step.
+    Effort,
+}
 
 /// The command's subscriptions.
 pub(super) enum Command {

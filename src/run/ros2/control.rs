@@ -47,21 +47,10 @@ pub enum Ros2Run {
         /// The domain.
         domain: u16,
     },
-    /// The robot's joint state lacks a joint the scene names.
-    #[error(
-        "the joint state on `{topic}` has no joint `{joint}`, which `{field}` names (it has: \
-         {has}); name the robot's joints there, in the model's order"
-    )]
-    MissingJoint {
-        /// The joint state topic.
-        topic: String,
-        /// The joint.
-        joint: String,
-        /// The scene's field that names it.
-        field: String,
-        /// The joints the state has.
-        has: String,
-    },
+    /// The robot's observation could not be made (its joint state lacks a joint the scene
+    /// names).
+    #[error(transparent)]
+    Observe(#[from] super::observe::ObserveError),
     /// The robot refused the episode before it began (why, as it said).
     #[error("the robot refused the episode: {0}")]
     Refused(String),

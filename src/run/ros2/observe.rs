@@ -5,10 +5,32 @@
 use std::collections::HashMap;
 use std::time::{Duration, Instant};
 
-use super::control::Ros2Run;
 use crate::ros2::msg::{JointState, TfMessage};
-use crate::ros2::{Ros2Settings, Subscription};
+use crate::ros2::{Ros2Error, Ros2Settings, Subscription};
 use crate::task::Observation;
+
+/// Why the robot's observation could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum ObserveError {
+    /// The ROS 2 side failed.
+    #[error(transparent)]
+    Ros2(#[from] Ros2Error),
+    /// The robot's joint state lacks a joint the scene names.
+    #[error(
+        "the joint state on `{topic}` has no joint `{joint}`, which `{field}` names (it has: \
+         {has}); name the robot's joints there, in the model's order"
+    )]
+    MissingJoint {
+        /// The joint state topic.
+        topic: String,
+        /// The joint.
+        joint: String,
+        /// The scene's field that names it.
+        field: String,
+        /// The joints the state has.
+        has: String,
+    },
+}
 
 #[derive(Clone, Copy, Debug)]
 struct Pose {
@@ -58,7 +80,7 @@ impl Observer {
         js: &JointState,
         settings: &Ros2Settings,
         current: bool,
-    ) -> Result<Observation, Ros2Run> {
+    ) -> Result<Observation, ObserveError> {
         let t = js.header.stamp.secs();
         let deadline = Instant::now() + Duration::from_secs_f64(settings.timeout_s);
         loop {
@@ -130,9 +152,14 @@ impl Observer {
 
 /// Refuses joint state `js` (on `topic`) if it lacks one of the joints `names` (from the
 /// scene's `field`): a driver naming its joints otherwise, which every state will repeat.
-fn missing(js: &JointState, names: &[String], field: &str, topic: &str) -> Result<(), Ros2Run> {
+fn missing(
+    js: &JointState,
+    names: &[String],
+    field: &str,
+    topic: &str,
+) -> Result<(), ObserveError> {
     match names.iter().find(|n| !js.name.contains(n)) {
-        Some(joint) => Err(Ros2Run::MissingJoint {
+        Some(joint) => Err(ObserveError::MissingJoint {
             topic: topic.to_owned(),
             joint: joint.clone(),
             field: field.to_owned(),

@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 
 use nalgebra::Isometry3;
 
-use super::command::{Command, Received, joint_reference};
+use super::command::{Command, Drive, Received, joint_reference};
 use super::protocol::{EpisodeRequest, TickReport, VerdictMsg};
 use crate::bt::LoadErrors;
 use crate::robot::Model;
@@ -62,20 +62,6 @@ pub struct ServeSummary {
     pub abandoned: usize,
     /// Episodes refused before they began (index, why): their scene did not build.
     pub refused: Vec<(usize, String)>,
-}
-
-/// The command a served robot executes each period.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum Drive {
-    /// A joint reference (`trajectory_msgs/JointTrajectory`, one point).
-    JointReference,
-    /// A task-space twist over the period (`geometry_msgs/TwistStamped`, base frame) and a
-    /// gripper command (`std_msgs/Float64MultiArray`, one value: > 0 closes).
-    Twist,
-    /// The arm's joint torques each physics step (`std_msgs/Float64MultiArray`, as a
-    /// `ros2_control` effort controller takes them) and the gripper command: the joint state
-    /// is published at every physics step.
-    Effort,
 }
 
 /// A scene kind's world as a driver serves it: the robot's encoders, the objects' poses, and

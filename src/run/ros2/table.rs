@@ -6,7 +6,8 @@ use std::sync::Arc;
 
 use nalgebra::Isometry3;
 
-use super::serve::{Drive, Served};
+use super::command::Drive;
+use super::serve::Served;
 use crate::bt::LoadErrors;
 use crate::robot::Model;
 use crate::ros2::Ros2Settings;
