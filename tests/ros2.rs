@@ -483,7 +483,7 @@ fn a_run_over_ros2_writes_its_tick_log_and_refuses_a_plot() {
 /// A live robot whose `/clock` runs twice as fast as its joint states' stamps (a simulator
 /// stepping 20 ms a frame, its joint state broadcaster stamping 10 ms): with
 /// `ros2.follow_clock` the tree ticks once per 20 ms of the clock, so every joint state is
-/// answered.
+/// answered. Its clock starts three frames late, which the first tick waits for.
 #[test]
 fn a_live_robot_s_clock_sets_the_ticks_when_followed() {
     let domain = 68;
@@ -516,11 +516,15 @@ fn a_live_robot_s_clock_sets_the_ticks_when_followed() {
     while answered.len() < 12 && start.elapsed() < Duration::from_secs(30) {
         let (t_clock, t_state) = (100.0 + 0.02 * k as f64, 500.0 + 0.01 * k as f64);
         tf.publish(puck_at(t_state, 0.5, 0.0)).unwrap();
-        clock
-            .publish(arbor::ros2::msg::Clock {
-                clock: Time::from_secs(t_clock),
-            })
-            .unwrap();
+        // The clock starts three frames after the joint states (a simulator's bridge that
+        // comes up later): the first tick must wait for it, not take the joint state's stamp.
+        if k >= 3 {
+            clock
+                .publish(arbor::ros2::msg::Clock {
+                    clock: Time::from_secs(t_clock),
+                })
+                .unwrap();
+        }
         states.publish(planar_state(t_state)).unwrap();
         // Each frame is given a while to be answered; on a busy machine an answer may come
         // late, and the tick then takes the latest state.

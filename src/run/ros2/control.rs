@@ -259,10 +259,24 @@ impl<W: OutsideWorld> Ros2Control<W> {
             }
         }
         if let Some((clock, ticked)) = self.clock.as_mut() {
-            // The first tick is at the clock's time now (or the state's, before any clock).
-            *ticked = state.header.stamp.secs();
+            // The first tick is at the clock's time now: the latest `/clock`, else the first
+            // to come. Never the joint state's stamp, which may keep another time (the CI at
+            // 5405936 saw a first state before any clock, and the next tick then waited for a
+            // clock 400 s ahead).
+            *ticked = f64::NEG_INFINITY;
             while let Some(c) = clock.take()? {
                 *ticked = c.clock.secs();
+            }
+            if *ticked == f64::NEG_INFINITY
+                && let Some(c) = clock.wait(Duration::from_secs_f64(self.settings.timeout_s))?
+            {
+                *ticked = c.clock.secs();
+                // The tick answers the latest state, not one from before the wait.
+                while let Some(js) = self.joint_states.take()? {
+                    if live || js.header.stamp == state.header.stamp {
+                        state = js;
+                    }
+                }
             }
         }
         self.last = Some(state.clone());
