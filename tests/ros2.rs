@@ -339,20 +339,27 @@ fn a_robot_that_never_subscribes_to_the_command_is_refused_naming_the_topic() {
 }
 
 /// A stock peer's reset carries no blackboard, so the served stack cannot name its goal's
-/// `{source}`: that episode is refused with why, and the robot goes on serving (here to the
-/// end of its one episode) rather than stopping on the error.
+/// `{source}`: that episode is refused with why, and the robot goes on serving rather than
+/// stopping on the error. The peer listens for verdicts only after its first resets were
+/// refused (a reader matched late): the resent reset is answered with the verdict again.
 #[test]
 fn a_served_episode_whose_goal_cannot_be_named_is_refused_and_serving_goes_on() {
     let domain = 70;
-    let robot = serve_scene(domain, "scenes/ros2/stack.yaml", &["--episodes", "1"]);
+    let robot = serve_scene(domain, "scenes/ros2/stack.yaml", &["--episodes", "2"]);
     let mut node = Node::open("stock_peer", domain, &Ros2Qos::default()).unwrap();
     let episode = node.publisher::<Text>("/arbor/episode").unwrap();
+    let reset = || Text {
+        data: r#"{"reset": {"index": 0, "seed": 5, "ticks_reported": false}}"#.into(),
+    };
+    for _ in 0..5 {
+        episode.publish(reset()).unwrap();
+        std::thread::sleep(Duration::from_millis(200));
+    }
     let mut verdict = node.subscription::<Text>("/arbor/verdict").unwrap();
-    let reset = r#"{"reset": {"index": 0, "seed": 5, "ticks_reported": false}}"#;
     let start = Instant::now();
     let mut said = None;
     while said.is_none() && start.elapsed() < Duration::from_secs(30) {
-        episode.publish(Text { data: reset.into() }).unwrap();
+        episode.publish(reset()).unwrap();
         said = verdict.wait(Duration::from_millis(200)).unwrap();
     }
     let said = said.expect("a verdict for the refused episode");
@@ -361,6 +368,11 @@ fn a_served_episode_whose_goal_cannot_be_named_is_refused_and_serving_goes_on() 
     assert_eq!(v["success"], false);
     let why = v["refused"].as_str().expect("refused, with why");
     assert!(why.contains("{source}"), "names the missing key: {why}");
+    episode
+        .publish(Text {
+            data: r#""stop""#.into(),
+        })
+        .unwrap();
     let out = finish(robot, Duration::from_secs(10));
     let summary = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(0), "serving ended well: {summary}");

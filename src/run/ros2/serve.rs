@@ -167,14 +167,29 @@ fn serve_kind<S: Served>(
     let timeout = Duration::from_secs_f64(settings.timeout_s);
     let mut summary = ServeSummary::default();
     let mut pending = None;
-    // Episodes already judged: a request sent again for one (the controller resends until
-    // answered) is not a new episode.
-    let mut judged = std::collections::HashSet::new();
+    // Episodes already judged, with their verdicts: a request sent again for one (the
+    // controller resends until answered) is not a new episode, and is answered with its
+    // verdict again (the first may have gone out before the asker's reader was matched).
+    let mut judged = std::collections::HashMap::<(usize, u64), Text>::new();
+    let answer_again =
+        |wire: &Wire, judged: &std::collections::HashMap<_, Text>, key| match judged.get(&key) {
+            Some(v) => wire.verdict.publish(v.clone()).map(|()| true),
+            None => Ok(false),
+        };
     loop {
         if episodes.is_some_and(|n| summary.verdicts.len() + summary.refused.len() >= n) {
             // The last verdict must reach the controller before this node goes: a reliable
-            // writer dropped at once takes its unacknowledged samples with it.
-            let _ = next_request(&mut wire.episode, LINGER)?;
+            // writer dropped at once takes its unacknowledged samples with it. Meanwhile a
+            // request sent again is answered again.
+            let until = Instant::now() + LINGER;
+            let left = || until.saturating_duration_since(Instant::now());
+            while let Some(EpisodeRequest::Reset { index, seed, .. }) =
+                next_request(&mut wire.episode, left())?
+            {
+                if !answer_again(&wire, &judged, (index, seed))? {
+                    break;
+                }
+            }
             return Ok(summary);
         }
         let request = match pending.take() {
@@ -199,7 +214,7 @@ fn serve_kind<S: Served>(
                 blackboard,
             } => (index, seed, ticks_reported, blackboard),
         };
-        if judged.contains(&(index, seed)) {
+        if answer_again(&wire, &judged, (index, seed))? {
             continue;
         }
         let episode_seed = super::super::episode_seed(seed, index);
@@ -216,11 +231,12 @@ fn serve_kind<S: Served>(
                     crate::util::chain(&source)
                 );
                 tracing::warn!("{why}");
-                judged.insert((index, seed));
-                wire.verdict.publish(Text {
+                let verdict = Text {
                     data: serde_json::to_string(&VerdictMsg::refusal(index, &why))
                         .expect("a verdict serialises"),
-                })?;
+                };
+                wire.verdict.publish(verdict.clone())?;
+                judged.insert((index, seed), verdict);
                 summary.refused.push((index, why));
                 continue;
             }
@@ -239,10 +255,11 @@ fn serve_kind<S: Served>(
             (timeout, idle),
         )? {
             Ended::Judged(v) => {
-                judged.insert((index, seed));
-                wire.verdict.publish(Text {
+                let verdict = Text {
                     data: serde_json::to_string(&v).expect("a verdict serialises"),
-                })?;
+                };
+                wire.verdict.publish(verdict.clone())?;
+                judged.insert((index, seed), verdict);
                 summary.verdicts.push(v);
             }
             Ended::Interrupted(next) => {
