@@ -57,6 +57,21 @@ fn json_of(o: &Output) -> serde_json::Value {
     })
 }
 
+/// `run-tree TREE --ros2 SCENE --json -` for a live robot (`ros2.handshake=false`, a 10 s
+/// timeout: a busy machine may stall a process), with `extra` arguments.
+fn live_controller(domain: u16, tree: &str, extra: &[&str]) -> Child {
+    run_tree(domain)
+        .args([tree, "--ros2", SCENE, "--json", "-"])
+        .args([
+            "--world",
+            "ros2.handshake=false",
+            "--world",
+            "ros2.timeout_s=10",
+        ])
+        .args(extra)
+        .piped()
+}
+
 /// Waits for a child, killing it after `limit`.
 fn finish(mut child: Child, limit: Duration) -> Output {
     let start = Instant::now();
@@ -240,21 +255,7 @@ fn a_robot_that_falls_silent_fails_the_episode_and_is_commanded_to_hold() {
 #[test]
 fn a_live_robot_is_controlled_from_its_stream_at_the_control_rate() {
     let domain = 66;
-    let controller = run_tree(domain)
-        .args([
-            "tests/fixtures/ros2/ready.yaml",
-            "--ros2",
-            SCENE,
-            "--json",
-            "-",
-        ])
-        .args([
-            "--world",
-            "ros2.handshake=false",
-            "--world",
-            "ros2.timeout_s=10",
-        ])
-        .piped();
+    let controller = live_controller(domain, "tests/fixtures/ros2/ready.yaml", &[]);
     let mut node = Node::open("live_robot", domain, &Ros2Qos::default()).unwrap();
     let states = node.publisher::<JointState>("/joint_states").unwrap();
     let tf = node.publisher::<TfMessage>("/tf").unwrap();
@@ -313,10 +314,7 @@ fn a_live_robot_is_controlled_from_its_stream_at_the_control_rate() {
 #[test]
 fn a_robot_that_never_subscribes_to_the_command_is_refused_naming_the_topic() {
     let domain = 69;
-    let controller = run_tree(domain)
-        .args(["tests/fixtures/ros2/ready.yaml", "--ros2", SCENE])
-        .args(["--world", "ros2.handshake=false"])
-        .piped();
+    let controller = live_controller(domain, "tests/fixtures/ros2/ready.yaml", &[]);
     let mut controller = controller;
     let mut node = Node::open("deaf_robot", domain, &Ros2Qos::default()).unwrap();
     let states = node.publisher::<JointState>("/joint_states").unwrap();
@@ -499,22 +497,11 @@ fn a_run_over_ros2_writes_its_tick_log_and_refuses_a_plot() {
 #[test]
 fn a_live_robot_s_clock_sets_the_ticks_when_followed() {
     let domain = 68;
-    let controller = run_tree(domain)
-        .args([
-            "tests/fixtures/ros2/ready_long.yaml",
-            "--ros2",
-            SCENE,
-            "--json",
-            "-",
-        ])
-        .args([
-            "--world",
-            "ros2.handshake=false",
-            "--world",
-            "ros2.follow_clock=true",
-        ])
-        .args(["--world", "ros2.timeout_s=10"])
-        .piped();
+    let controller = live_controller(
+        domain,
+        "tests/fixtures/ros2/ready_long.yaml",
+        &["--world", "ros2.follow_clock=true"],
+    );
     let mut node = Node::open("clocked_robot", domain, &Ros2Qos::default()).unwrap();
     let states = node.publisher::<JointState>("/joint_states").unwrap();
     let clock = node.publisher::<arbor::ros2::msg::Clock>("/clock").unwrap();

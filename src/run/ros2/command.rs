@@ -1,11 +1,14 @@
-//! What a served robot hears: the command's subscriptions by the scene's command level (a
-//! joint trajectory, a twist with a gripper command, joint torques), and a period's command
-//! taken from them.
+//! The command on the wire, both ends, by the scene's command level (a joint trajectory, a
+//! twist with a gripper command, joint torques): the controller's publishers and its hold, and
+//! what a served robot hears: the subscriptions, and a period's command taken from them.
 
 use std::time::Duration;
 
-use crate::ros2::msg::{Float64MultiArray, JointTrajectory, Time, TwistStamped};
-use crate::ros2::{Node, Ros2Error, Ros2Settings, Subscription};
+use crate::ros2::msg::{
+    Float64MultiArray, Header, JointState, JointTrajectory, JointTrajectoryPoint, Time, Twist,
+    TwistStamped,
+};
+use crate::ros2::{Node, Publisher, Ros2Error, Ros2Settings, Subscription};
 
 /// The command a served robot executes each period.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -156,4 +159,109 @@ fn latest(gripper: &mut Subscription<Float64MultiArray>, grip: &mut f64) -> Resu
         }
     }
     Ok(*grip)
+}
+
+/// The command's publishers, by the scene's command level.
+pub(super) enum CommandOut {
+    /// `joint_reference`: a one-point `JointTrajectory`.
+    Trajectory(Publisher<JointTrajectory>),
+    /// `torque`: the arm's joint torques each physics step and the gripper's command.
+    Effort {
+        effort: Publisher<Float64MultiArray>,
+        gripper: Publisher<Float64MultiArray>,
+        grip: f64,
+    },
+    /// `task_space`: the period's twist (base frame) and the gripper's command.
+    Twist {
+        twist: Publisher<TwistStamped>,
+        gripper: Publisher<Float64MultiArray>,
+        /// The gripper's last command, which a hold keeps.
+        grip: f64,
+    },
+}
+
+impl CommandOut {
+    /// The topics the robot must subscribe to before it is commanded.
+    pub fn topics(&self) -> Vec<&str> {
+        match self {
+            CommandOut::Trajectory(p) => vec![p.topic()],
+            CommandOut::Twist { twist, gripper, .. } => vec![twist.topic(), gripper.topic()],
+            CommandOut::Effort {
+                effort, gripper, ..
+            } => vec![effort.topic(), gripper.topic()],
+        }
+    }
+
+    /// Commands the robot to hold where `state` saw it (the joints `joints`, else all it
+    /// names), at rest, stamped zero: an answer to whatever state the robot is in; the gripper
+    /// keeps its last command.
+    pub fn hold(
+        &self,
+        state: &JointState,
+        joints: Option<&[String]>,
+        dt: f64,
+    ) -> Result<(), Ros2Error> {
+        let header = Header::default();
+        match self {
+            CommandOut::Trajectory(p) => {
+                let names = joints.map_or_else(|| state.name.clone(), <[String]>::to_vec);
+                let order: Vec<usize> = (names.iter())
+                    .filter_map(|n| state.name.iter().position(|s| s == n))
+                    .collect();
+                let q: Vec<f64> = order.iter().map(|&i| state.position[i]).collect();
+                let rest = vec![0.0; q.len()];
+                p.publish(trajectory(header, names, &q, &rest, dt))
+            }
+            CommandOut::Twist {
+                twist,
+                gripper,
+                grip,
+            } => {
+                gripper.publish(grip_command(*grip))?;
+                twist.publish(TwistStamped {
+                    header,
+                    twist: Twist::default(),
+                })
+            }
+            // No torque holds an arm without its next joint state: an empty command leaves
+            // it to its driver's hold (arbor's served arm: gravity compensation).
+            CommandOut::Effort {
+                effort,
+                gripper,
+                grip,
+            } => {
+                gripper.publish(grip_command(*grip))?;
+                effort.publish(Float64MultiArray::default())
+            }
+        }
+    }
+}
+
+/// The gripper's command: one value, −1 open to 1 closed.
+pub(super) fn grip_command(grip: f64) -> Float64MultiArray {
+    Float64MultiArray {
+        data: vec![grip],
+        ..Default::default()
+    }
+}
+
+/// A one-point trajectory: the joints at `q`, moving at `qd`, one period `dt` on.
+pub(super) fn trajectory(
+    header: Header,
+    names: Vec<String>,
+    q: &[f64],
+    qd: &[f64],
+    dt: f64,
+) -> JointTrajectory {
+    JointTrajectory {
+        header,
+        joint_names: names,
+        points: vec![JointTrajectoryPoint {
+            positions: q.to_vec(),
+            velocities: qd.to_vec(),
+            accelerations: Vec::new(),
+            effort: Vec::new(),
+            time_from_start: crate::ros2::msg::Duration::from_secs(dt),
+        }],
+    }
 }

@@ -8,12 +8,12 @@
 use std::path::Path;
 use std::time::{Duration, Instant};
 
+use super::command::{CommandOut, grip_command, trajectory};
 use super::observe::Observer;
 use super::protocol::{EpisodeRequest, TickReport, VerdictMsg};
 use crate::bt::{LoadErrors, Status};
 use crate::ros2::msg::{
-    Clock, Float64MultiArray, Header, JointState, JointTrajectory, JointTrajectoryPoint, Text,
-    Time, Twist, TwistStamped, Vector3,
+    Clock, Float64MultiArray, Header, JointState, Text, Time, Twist, TwistStamped, Vector3,
 };
 use crate::ros2::{Node, Publisher, Ros2Error, Ros2Settings, Subscription};
 use crate::run::loaded::file_error;
@@ -90,25 +90,6 @@ pub struct Ros2Control<W: OutsideWorld> {
     heard: bool,
     /// The episode's latest joint state, where a hold keeps the robot.
     last: Option<JointState>,
-}
-
-/// The command's publishers, by the scene's command level.
-enum CommandOut {
-    /// `joint_reference`: a one-point `JointTrajectory`.
-    Trajectory(Publisher<JointTrajectory>),
-    /// `torque`: the arm's joint torques each physics step and the gripper's command.
-    Effort {
-        effort: Publisher<Float64MultiArray>,
-        gripper: Publisher<Float64MultiArray>,
-        grip: f64,
-    },
-    /// `task_space`: the period's twist (base frame) and the gripper's command.
-    Twist {
-        twist: Publisher<TwistStamped>,
-        gripper: Publisher<Float64MultiArray>,
-        /// The gripper's last command, which a hold keeps.
-        grip: f64,
-    },
 }
 
 impl<W: OutsideWorld> Ros2Control<W> {
@@ -354,16 +335,9 @@ impl<W: OutsideWorld> Ros2Control<W> {
     /// and the hold at the end (as the 2-core CI once saw). A robot that publishes its state but
     /// never subscribes to the commands is refused, naming the topic.
     fn await_listener(&self) -> Result<(), Ros2Run> {
-        let topics: Vec<&str> = match &self.command {
-            CommandOut::Trajectory(p) => vec![p.topic()],
-            CommandOut::Twist { twist, gripper, .. } => vec![twist.topic(), gripper.topic()],
-            CommandOut::Effort {
-                effort, gripper, ..
-            } => vec![effort.topic(), gripper.topic()],
-        };
         let start = Instant::now();
         let mut waited = false;
-        for topic in topics {
+        for topic in self.command.topics() {
             while self.node.subscribers(topic) == 0 {
                 if start.elapsed() > CONNECT {
                     return Err(Ros2Run::NoListener {
@@ -381,6 +355,13 @@ impl<W: OutsideWorld> Ros2Control<W> {
             std::thread::sleep(Duration::from_millis(50));
         }
         Ok(())
+    }
+
+    /// Commands the robot to hold where `state` saw it, at rest; the gripper keeps its last
+    /// command.
+    fn hold(&self, state: &JointState) -> Result<(), Ros2Error> {
+        let joints = self.settings.joints.as_deref();
+        self.command.hold(state, joints, self.run.view().period_s())
     }
 
     /// Ends the episode at the robot's verdict, or as lost (the robot commanded to hold where
@@ -548,79 +529,6 @@ impl<W: OutsideWorld> Ros2Control<W> {
             }
         }
         Ok(())
-    }
-
-    /// Commands the robot to hold where `state` saw it, at rest (stamped zero: an answer to
-    /// whatever state the robot is in); the gripper keeps its last command.
-    fn hold(&self, state: &JointState) -> Result<(), Ros2Error> {
-        let header = Header::default();
-        match &self.command {
-            CommandOut::Trajectory(p) => {
-                let names = (self.settings.joints.clone()).unwrap_or_else(|| state.name.clone());
-                let order: Vec<usize> = (names.iter())
-                    .filter_map(|n| state.name.iter().position(|s| s == n))
-                    .collect();
-                let q: Vec<f64> = order.iter().map(|&i| state.position[i]).collect();
-                let rest = vec![0.0; q.len()];
-                p.publish(trajectory(
-                    header,
-                    names,
-                    &q,
-                    &rest,
-                    self.run.view().period_s(),
-                ))
-            }
-            CommandOut::Twist {
-                twist,
-                gripper,
-                grip,
-            } => {
-                gripper.publish(grip_command(*grip))?;
-                twist.publish(TwistStamped {
-                    header,
-                    twist: Twist::default(),
-                })
-            }
-            // No torque holds an arm without its next joint state: an empty command leaves
-            // it to its driver's hold (arbor's served arm: gravity compensation).
-            CommandOut::Effort {
-                effort,
-                gripper,
-                grip,
-            } => {
-                gripper.publish(grip_command(*grip))?;
-                effort.publish(Float64MultiArray::default())
-            }
-        }
-    }
-}
-
-/// The gripper's command: one value, −1 open to 1 closed.
-fn grip_command(grip: f64) -> Float64MultiArray {
-    Float64MultiArray {
-        data: vec![grip],
-        ..Default::default()
-    }
-}
-
-/// A one-point trajectory: the joints at `q`, moving at `qd`, one period `dt` on.
-fn trajectory(
-    header: Header,
-    names: Vec<String>,
-    q: &[f64],
-    qd: &[f64],
-    dt: f64,
-) -> JointTrajectory {
-    JointTrajectory {
-        header,
-        joint_names: names,
-        points: vec![JointTrajectoryPoint {
-            positions: q.to_vec(),
-            velocities: qd.to_vec(),
-            accelerations: Vec::new(),
-            effort: Vec::new(),
-            time_from_start: crate::ros2::msg::Duration::from_secs(dt),
-        }],
     }
 }
 
