@@ -310,8 +310,16 @@ impl<W: OutsideWorld> Ros2Control<W> {
             }
             if live && status != "RUNNING" {
                 // No referee on a live robot: the tree's own status is the verdict, and the
-                // robot is left holding where it is.
+                // robot is left holding where it is. The hold answers each state for half a
+                // second more: sent once, it was lost to a command reader matched late (the
+                // clean-clone CI at 740cab4, after discovery had seen that reader).
                 self.hold(&state)?;
+                let until = Instant::now() + super::serve::LINGER;
+                while let Some(_) =
+                    (self.joint_states).wait(until.saturating_duration_since(Instant::now()))?
+                {
+                    self.hold(&state)?;
+                }
                 let detail = format!("the tree's status, {status} (a live robot has no referee)");
                 self.run.close(status == "SUCCESS", &detail);
                 return Ok(());
